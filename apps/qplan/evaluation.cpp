@@ -1,0 +1,120 @@
+#include "evaluation.hpp"
+
+#include <chrono>
+#include <nlohmann/json.hpp>
+
+#include "qplan/grid/motion.hpp"
+#include "qplan/grid/shortest_path.hpp"
+#include "qplan/stats.hpp"
+
+namespace qplan::app {
+
+namespace {
+
+nlohmann::json episodeJson(const GridEpisode& e, std::uint64_t seed,
+                           const std::optional<double>& optimal) {
+  nlohmann::json poses = nlohmann::json::array();
+  for (const auto& p : e.poses) poses.push_back({p.x, p.y, p.heading});
+  nlohmann::json j;
+  j["seed"] = seed;
+  j["map"] = e.map.toRows();
+  j["corner_cutting"] = toString(e.corner_cutting);
+  j["start"] = {e.start.x, e.start.y, e.start.heading};
+  j["goal"] = {e.goal.x, e.goal.y};
+  j["actions"] = e.actions;
+  j["poses"] = poses;
+  j["outcome"] = toString(e.outcome);
+  j["path_length"] = grid::pathLength(e.poses);
+  if (optimal) j["optimal_length"] = *optimal;
+  return j;
+}
+
+}  // namespace
+
+EvalReport evaluate(Environment& env, Policy& policy, TaskStream stream, std::uint32_t run_seed,
+                    long episodes, std::ostream* dump, bool path_metrics) {
+  const auto t0 = std::chrono::steady_clock::now();
+  EvalReport r;
+  Rng unused_rng(0);  // greedy acting draws nothing
+  double ratio_sum = 0.0;
+  double length_sum = 0.0;
+  double steps_sum = 0.0;
+  for (long i = 0; i < episodes; ++i) {
+    const std::uint64_t seed = taskSeed(stream, run_seed, static_cast<std::uint32_t>(i));
+    ResetResult start = env.reset(seed, ResetOptions{true});
+    Outcome outcome = Outcome::Deadlock;  // a start with no legal action
+    if (!start.mask.none()) {
+      Eigen::VectorXd obs = std::move(start.observation);
+      ActionMask mask = start.mask;
+      for (;;) {
+        const int action = policy.act(obs, mask, ActMode::Greedy, unused_rng);
+        StepResult s = env.step(action);
+        if (s.terminated || s.truncated) {
+          outcome = s.outcome;
+          break;
+        }
+        obs = std::move(s.observation);
+        mask = s.mask;
+      }
+    }
+    ++r.episodes;
+    const GridEpisode* episode = env.gridEpisode();
+    std::optional<double> optimal;
+    if (episode && (path_metrics || dump))
+      optimal = grid::motionModelOptimalLength(episode->map, episode->start, episode->goal,
+                                               episode->corner_cutting);
+    switch (outcome) {
+      case Outcome::Success: {
+        ++r.successes;
+        if (episode) {
+          const double length = grid::pathLength(episode->poses);
+          length_sum += length;
+          steps_sum += static_cast<double>(episode->actions.size());
+          if (optimal && *optimal > 0) {
+            ratio_sum += length / *optimal;
+            r.path_ratio_max = std::max(r.path_ratio_max, length / *optimal);
+          }
+        }
+        break;
+      }
+      case Outcome::Collision: ++r.collisions; break;
+      case Outcome::Truncated: ++r.truncations; break;
+      case Outcome::Deadlock: ++r.deadlocks; break;
+      case Outcome::Running: break;
+    }
+    if (dump && episode) {
+      GridEpisode copy = *episode;
+      copy.outcome = outcome;
+      *dump << episodeJson(copy, seed, optimal).dump() << '\n';
+    }
+  }
+  const double n = static_cast<double>(std::max(1L, r.episodes));
+  r.success_rate = r.successes / n;
+  r.success_ci95 = wilsonInterval95(r.successes, r.episodes);
+  if (r.successes > 0) {
+    r.path_length_mean = length_sum / r.successes;
+    r.path_steps_mean = steps_sum / r.successes;
+    r.path_ratio_mean = ratio_sum / r.successes;
+  }
+  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+std::string toJson(const EvalReport& r) {
+  const double n = static_cast<double>(std::max(1L, r.episodes));
+  nlohmann::json j;
+  j["episodes"] = r.episodes;
+  j["success_rate"] = r.success_rate;
+  j["success_ci95"] = {r.success_ci95[0], r.success_ci95[1]};
+  j["collision_rate"] = r.collisions / n;
+  j["truncation_rate"] = r.truncations / n;
+  j["deadlock_rate"] = r.deadlocks / n;
+  j["path_length_mean"] = r.path_length_mean;
+  j["path_steps_mean"] = r.path_steps_mean;
+  j["path_ratio_mean"] = r.path_ratio_mean;
+  j["path_ratio_max"] = r.path_ratio_max;
+  j["wall_seconds"] = r.wall_seconds;
+  return j.dump();
+}
+
+}  // namespace qplan::app

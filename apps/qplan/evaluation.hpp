@@ -1,0 +1,40 @@
+#pragma once
+#include <array>
+#include <cstdint>
+#include <ostream>
+#include <string>
+
+#include "qplan/environment.hpp"
+#include "qplan/policy.hpp"
+#include "qplan/task_seeds.hpp"
+
+namespace qplan::app {
+
+struct EvalReport {
+  long episodes = 0;
+  long successes = 0;
+  long collisions = 0;
+  long truncations = 0;
+  long deadlocks = 0;
+  double success_rate = 0.0;
+  std::array<double, 2> success_ci95{0.0, 1.0};
+  double path_length_mean = 0.0;  // Euclidean, over successes
+  double path_steps_mean = 0.0;   // over successes
+  double path_ratio_mean = 0.0;   // length / motion-model optimum, over successes
+  double path_ratio_max = 0.0;
+  double wall_seconds = 0.0;
+};
+
+/// Greedy evaluation with deadlock detection on tasks taskSeed(stream,
+/// run_seed, 0..episodes-1). With `dump`, writes one JSON line per episode
+/// (map, corner_cutting, start, goal, actions, poses, outcome) that an outside
+/// checker can replay.
+/// `path_metrics` false skips the optimal-path search (evaluation curves
+/// during training only need the success rate).
+EvalReport evaluate(Environment& env, Policy& policy, TaskStream stream, std::uint32_t run_seed,
+                    long episodes, std::ostream* dump = nullptr, bool path_metrics = true);
+
+/// The JSON object `qplan eval --json` prints.
+std::string toJson(const EvalReport& report);
+
+}  // namespace qplan::app

@@ -1,0 +1,196 @@
+#include "training.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "components.hpp"
+#include "qplan/config.hpp"
+#include "qplan/errors.hpp"
+#include "qplan/rng.hpp"
+
+namespace qplan::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+enum SeedStream : std::uint64_t { kPolicyInit = 1, kExploration = 2, kReplaySampling = 3 };
+
+void writeFileAtomically(const fs::path& path, const std::string& text) {
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    if (!out) throw Error(path.string() + ": cannot open for writing");
+    out << text;
+    if (!out) throw Error(path.string() + ": write failed");
+  }
+  fs::rename(tmp, path);
+}
+
+std::string metricsCsv(const std::vector<RoundMetrics>& rounds) {
+  std::ostringstream csv;
+  csv << "round,learn_calls,env_steps,episodes,epsilon,eval_success_rate,mean_loss,wall_seconds\n";
+  for (const auto& m : rounds) {
+    char line[256];
+    std::snprintf(line, sizeof line, "%ld,%lld,%ld,%ld,%.6f,%.6f,%.8g,%.3f\n", m.round,
+                  static_cast<long long>(m.learn_calls), m.env_steps, m.episodes, m.exploitation,
+                  m.eval_success, m.mean_loss, m.wall_seconds);
+    csv << line;
+  }
+  return csv.str();
+}
+
+}  // namespace
+
+TrainingSchedule readSchedule(Params& s) {
+  TrainingSchedule t;
+  t.episodes = s.getIntIn("episodes", 1, 100000000, t.episodes);
+  t.start_step = s.getIntIn("start_step", 0, 1000000000, t.start_step);
+  t.batch_size = static_cast<int>(s.getIntIn("batch_size", 1, 65536, t.batch_size));
+  t.learn_every = s.getIntIn("learn_every", 1, 1000000, t.learn_every);
+  t.learn_step = s.getIntIn("learn_step", 1, 100000000, t.learn_step);
+  t.eval_episodes = s.getIntIn("eval_episodes", 1, 1000000, t.eval_episodes);
+  t.test_episodes = s.getIntIn("test_episodes", 1, 10000000, t.test_episodes);
+  t.test_seed = static_cast<std::uint32_t>(s.getIntIn("test_seed", 0, 0xFFFFFF, t.test_seed));
+  t.keep_best = s.getBool("keep_best", t.keep_best);
+  t.target_success = s.getDoubleIn("stop_at_success", 0.0, 1.1, t.target_success);
+  return t;
+}
+
+TrainingResult train(Params config, const std::string& out_dir, const ProgressFn& progress) {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  // ---- everything that can fail on bad input happens before any output.
+  const auto run_seed = static_cast<std::uint32_t>(config.getIntIn("seed", 0, 0xFFFFFF, 0));
+  Params schedule_section = config.child("training", true);
+  const TrainingSchedule schedule = readSchedule(schedule_section);
+  PluginLoader loader;
+  auto env = makeEnvironment(loader, config.child("environment"));
+  auto eval_env = makeEnvironment(loader, config.child("environment").clone());
+  auto policy = makePolicy(loader, config.child("policy"), *env, deriveSeed(run_seed, kPolicyInit));
+  const int obs_dim = env->observationSpace().dim();
+  auto replay = makeReplay(loader, config.child("replay"), obs_dim);
+  std::string init_from;
+  if (config.has("init_weights"))
+    init_from = resolveConfigPath(config, config.getString("init_weights"));
+  config.rejectUnusedKeys("qplan train");
+  if (!init_from.empty()) policy->transferFrom(init_from);
+
+  fs::create_directories(out_dir);
+  const fs::path out(out_dir);
+  const std::string weights_path = (out / "weights.qpw").string();
+  const std::string best_path = (out / "best.qpw.partial").string();
+  writeFileAtomically(out / "config.yaml", toYaml(config));
+
+  Rng explore_rng(deriveSeed(run_seed, kExploration));
+  Rng replay_rng(deriveSeed(run_seed, kReplaySampling));
+  Batch batch;
+  batch.resize(obs_dim, schedule.batch_size);
+  Eigen::VectorXd td_errors(schedule.batch_size);
+
+  TrainingResult result;
+  long env_steps = 0;
+  long round = 0;
+  double loss_sum = 0.0;
+  long loss_count = 0;
+  double best_success = -1.0;
+  bool stop = false;
+  Transition t;
+
+  for (long episode = 0; episode < schedule.episodes && !stop; ++episode) {
+    ResetResult start =
+        env->reset(taskSeed(TaskStream::Training, run_seed, static_cast<std::uint32_t>(episode)));
+    if (start.mask.none()) continue;
+    Eigen::VectorXd obs = std::move(start.observation);
+    ActionMask mask = start.mask;
+    for (;;) {
+      int action;
+      if (env_steps < schedule.start_step) {
+        action = mask.nth(static_cast<int>(explore_rng.uniformIndex(mask.count())));
+      } else {
+        action = policy->act(obs, mask, ActMode::Explore, explore_rng);
+      }
+      StepResult s = env->step(action);
+      ++env_steps;
+      t.observation = obs;
+      t.action = action;
+      t.reward = s.reward;
+      t.next_observation = s.observation;
+      t.terminated = s.terminated;
+      t.next_mask = s.mask;
+      replay->add(t);
+
+      if (env_steps > schedule.start_step && env_steps % schedule.learn_every == 0 &&
+          replay->size() > 0) {
+        replay->setProgress(static_cast<double>(episode) / schedule.episodes);
+        replay->sample(schedule.batch_size, replay_rng, batch);
+        const LearnResult lr = policy->learn(batch, td_errors);
+        replay->updatePriorities(batch.indices, td_errors);
+        loss_sum += lr.loss;
+        ++loss_count;
+        if (policy->learnCalls() % schedule.learn_step == 0) {
+          ++round;
+          const EvalReport e = evaluate(*eval_env, *policy, TaskStream::EvaluationCurve, 0,
+                                        schedule.eval_episodes, nullptr, false);
+          RoundMetrics m{round,      policy->learnCalls(), env_steps,
+                         episode,    policy->exploitationRate(),
+                         e.success_rate, loss_count ? loss_sum / loss_count : 0.0, elapsed()};
+          result.rounds.push_back(m);
+          loss_sum = 0.0;
+          loss_count = 0;
+          if (schedule.keep_best && e.success_rate > best_success) {
+            best_success = e.success_rate;
+            result.best_round = round;
+            policy->save(best_path);
+          }
+          if (e.success_rate >= schedule.target_success) stop = true;
+          if (progress) {
+            char line[200];
+            std::snprintf(line, sizeof line,
+                          "round %ld  episode %ld/%ld  eps %.3f  eval success %.3f  loss %.4g",
+                          round, episode + 1, schedule.episodes, m.exploitation, e.success_rate,
+                          m.mean_loss);
+            progress(static_cast<double>(episode + 1) / schedule.episodes, line);
+          }
+        }
+      }
+      if (s.terminated || s.truncated) break;
+      obs = std::move(s.observation);
+      mask = s.mask;
+    }
+  }
+  if (schedule.keep_best && result.best_round > 0) {
+    policy->load(best_path);
+    fs::remove(best_path);
+  }
+  result.train_wall_seconds = elapsed();
+  policy->save(weights_path);
+  result.weights_path = weights_path;
+  writeFileAtomically(out / "metrics.csv", metricsCsv(result.rounds));
+
+  if (progress) progress(1.0, "testing on " + std::to_string(schedule.test_episodes) + " tasks");
+  result.test = evaluate(*eval_env, *policy, TaskStream::Test, schedule.test_seed,
+                         schedule.test_episodes);
+
+  nlohmann::json summary;
+  summary["seed"] = run_seed;
+  summary["rounds"] = result.rounds.size();
+  summary["learn_calls"] = policy->learnCalls();
+  summary["env_steps"] = env_steps;
+  summary["train_wall_seconds"] = result.train_wall_seconds;
+  summary["best_round"] = result.best_round;
+  summary["final_eval_success"] = result.rounds.empty() ? 0.0 : result.rounds.back().eval_success;
+  summary["test"] = nlohmann::json::parse(toJson(result.test));
+  summary["test_seed"] = schedule.test_seed;
+  summary["weights"] = weights_path;
+  writeFileAtomically(out / "summary.json", summary.dump(2) + "\n");
+  return result;
+}
+
+}  // namespace qplan::app

@@ -1,0 +1,55 @@
+#pragma once
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "evaluation.hpp"
+#include "qplan/params.hpp"
+
+namespace qplan::app {
+
+/// The learning schedule (notes §5; our reading is in docs/paper-mapping.md).
+struct TrainingSchedule {
+  long episodes = 600;          // training episodes, roaming ones included
+  long start_step = 3000;       // random roaming env steps before any learning
+  int batch_size = 256;
+  long learn_every = 1;         // env steps between learning calls
+  long learn_step = 50;         // learning calls per round of parameter update (p_step)
+  long eval_episodes = 100;     // fixed evaluation-curve set, greedy, after each round
+  long test_episodes = 1000;    // final test set
+  std::uint32_t test_seed = 0;  // selects the test set (disjoint seed stream)
+  bool keep_best = false;       // keep the weights of the best evaluation round
+  double target_success = 1.1;  // stop early once an evaluation round reaches it (>1: never)
+};
+
+struct RoundMetrics {
+  long round = 0;
+  std::int64_t learn_calls = 0;
+  long env_steps = 0;
+  long episodes = 0;
+  double exploitation = 0.0;
+  double eval_success = 0.0;
+  double mean_loss = 0.0;
+  double wall_seconds = 0.0;
+};
+
+struct TrainingResult {
+  std::vector<RoundMetrics> rounds;
+  EvalReport test;
+  long best_round = -1;
+  double train_wall_seconds = 0.0;
+  std::string weights_path;
+};
+
+/// Progress callback: (fraction done, one-line status).
+using ProgressFn = std::function<void(double, const std::string&)>;
+
+/// Runs a whole training job from a parsed config and writes weights,
+/// config.yaml (as used), metrics.csv and summary.json into `out_dir`.
+/// Throws ConfigError/PluginError before anything is written when the config is bad.
+TrainingResult train(Params config, const std::string& out_dir, const ProgressFn& progress);
+
+/// Reads the `training` section (filling in defaults).
+TrainingSchedule readSchedule(Params& section);
+
+}  // namespace qplan::app

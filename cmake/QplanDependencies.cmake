@@ -1,0 +1,25 @@
+# One place that finds every third-party dependency and names its target.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)          # target: yaml-cpp (0.7 has no namespace)
+find_package(CLI11 REQUIRED)             # target: CLI11::CLI11
+find_package(nlohmann_json 3 REQUIRED)   # target: nlohmann_json::nlohmann_json
+find_package(Threads REQUIRED)
+
+# OMPL 1.5 on Debian ships a lowercase config that only sets variables; wrap it
+# in an imported target so consumers link one name. Its link line also needs the
+# Boost libraries that libompl-dev does not pull in.
+find_package(ompl QUIET)
+if(ompl_FOUND OR OMPL_FOUND)
+  find_package(Boost REQUIRED COMPONENTS serialization filesystem system)
+  if(NOT TARGET qplan::ompl)
+    add_library(qplan::ompl INTERFACE IMPORTED)
+    set_target_properties(qplan::ompl PROPERTIES
+      INTERFACE_INCLUDE_DIRECTORIES "${OMPL_INCLUDE_DIRS}"
+      INTERFACE_LINK_LIBRARIES "${OMPL_LIBRARIES};Boost::serialization;Boost::filesystem;Boost::system")
+  endif()
+  set(QPLAN_HAVE_OMPL ON)
+else()
+  set(QPLAN_HAVE_OMPL OFF)
+endif()
+
+find_package(fcl QUIET)                  # target: fcl

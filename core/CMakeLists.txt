@@ -1,0 +1,23 @@
+# libqplan_core: interfaces, value types, the plugin loader, configs and the
+# grid geometry every plugin and tool shares. Shared, so that interface
+# type_info is unique across plugins.
+add_library(qplan_core SHARED
+  src/config.cpp
+  src/grid/motion.cpp
+  src/grid/shortest_path.cpp
+  src/interfaces.cpp
+  src/params.cpp
+  src/plugin_loader.cpp
+  src/rng.cpp
+  src/types.cpp
+  src/weights_file.cpp)
+add_library(qplan::core ALIAS qplan_core)
+target_include_directories(qplan_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(qplan_core PUBLIC Eigen3::Eigen PRIVATE yaml-cpp ${CMAKE_DL_LIBS} qplan_warnings)
+target_compile_definitions(qplan_core PRIVATE
+  QPLAN_BUILD_PLUGIN_DIR="${QPLAN_BUILD_PLUGIN_DIR}"
+  QPLAN_INSTALL_PLUGIN_DIR="${QPLAN_INSTALL_PLUGIN_DIR}")
+install(TARGETS qplan_core LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/qplan DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

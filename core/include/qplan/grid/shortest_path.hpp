@@ -1,0 +1,38 @@
+#pragma once
+// The motion-model optimum: Dijkstra over (x, y, heading) with the three
+// actions, step cost = Euclidean step length. Every evaluation's yardstick.
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "qplan/types.hpp"
+
+namespace qplan::grid {
+
+struct OptimalPath {
+  double length = 0.0;          // Euclidean
+  std::vector<int> actions;     // one optimal action sequence
+};
+
+/// Shortest path from `start` to any heading on `goal`, or nullopt when the
+/// goal cannot be reached under the motion model.
+std::optional<OptimalPath> motionModelOptimum(const GridMap& map, const GridPose& start,
+                                              GridCell goal, CornerCutting rule);
+
+/// Only the length; cheaper (no path reconstruction).
+std::optional<double> motionModelOptimalLength(const GridMap& map, const GridPose& start,
+                                               GridCell goal, CornerCutting rule);
+
+/// Breadth-first reachability under the motion model, with buffers reused
+/// across calls (task generators test thousands of candidate tasks).
+class ReachabilityChecker {
+ public:
+  bool reachable(const GridMap& map, const GridPose& start, GridCell goal, CornerCutting rule);
+
+ private:
+  std::vector<std::uint32_t> visited_stamp_;
+  std::vector<int> frontier_;
+  std::uint32_t stamp_ = 0;
+};
+
+}  // namespace qplan::grid

@@ -1,0 +1,107 @@
+#pragma once
+// Params: the tree of plugin parameters, read from a YAML config (or built in
+// code) and handed to configure(). Every value remembers where it came from,
+// so that an error can name the file, the line and the key. Getters that take
+// a default write the default back, so the tree ends up holding the effective
+// configuration ("config as used").
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace qplan {
+
+class Params {
+ public:
+  /// An empty map, not tied to any file.
+  Params();
+  /// An empty map whose errors name `source` (a file path or a description).
+  explicit Params(std::string source);
+
+  // ---- reading: each throws ConfigError naming file:line, key and expectation.
+  bool has(const std::string& key) const;
+  double getDouble(const std::string& key) const;
+  double getDouble(const std::string& key, double fallback);
+  std::int64_t getInt(const std::string& key) const;
+  std::int64_t getInt(const std::string& key, std::int64_t fallback);
+  bool getBool(const std::string& key) const;
+  bool getBool(const std::string& key, bool fallback);
+  std::string getString(const std::string& key) const;
+  std::string getString(const std::string& key, const std::string& fallback);
+  /// A string that must be one of `choices`.
+  std::string getChoice(const std::string& key, const std::vector<std::string>& choices,
+                        const std::string& fallback);
+  std::vector<std::int64_t> getIntList(const std::string& key) const;
+  std::vector<std::int64_t> getIntList(const std::string& key,
+                                       const std::vector<std::int64_t>& fallback);
+  /// A scalar string or a list of strings, as a list.
+  std::vector<std::string> getStringList(const std::string& key,
+                                         const std::vector<std::string>& fallback);
+  /// A nested map. Missing: throws. Use child(key, true) to create an empty one.
+  Params child(const std::string& key) const;
+  Params child(const std::string& key, bool create_if_missing);
+
+  /// Like the getters' range checks: throws ConfigError unless lo <= v <= hi.
+  double getDoubleIn(const std::string& key, double lo, double hi, double fallback);
+  std::int64_t getIntIn(const std::string& key, std::int64_t lo, std::int64_t hi,
+                        std::int64_t fallback);
+
+  // ---- writing (for code-built configs and tests).
+  Params& set(const std::string& key, double value);
+  Params& set(const std::string& key, std::int64_t value);
+  Params& set(const std::string& key, int value) { return set(key, std::int64_t{value}); }
+  Params& set(const std::string& key, bool value);
+  Params& set(const std::string& key, const std::string& value);
+  Params& set(const std::string& key, const char* value) { return set(key, std::string(value)); }
+  Params& set(const std::string& key, const std::vector<std::int64_t>& value);
+  Params& set(const std::string& key, const std::vector<std::string>& value);
+  Params& setChild(const std::string& key, const Params& value);
+  /// Command-line override "a.b.c=value": creates maps on the way; the value
+  /// is typed by whichever getter reads it, as a YAML plain scalar would be.
+  /// A value in [brackets] is a comma-separated list. Throws ConfigError.
+  void applyOverride(const std::string& assignment);
+  void erase(const std::string& key);
+
+  /// Keys of this map, in insertion order.
+  std::vector<std::string> keys() const;
+  /// Dotted path of this map inside its document, e.g. "policy.epsilon".
+  const std::string& path() const;
+  /// "file:line:col" of this map, or the source description.
+  std::string location() const;
+  /// Throws ConfigError naming every key of this map (recursively) that no
+  /// getter read: a misspelt key must not be silently ignored.
+  void rejectUnusedKeys(const std::string& owner) const;
+  /// Deep copy, detached from this tree.
+  Params clone() const;
+
+  /// Error helper: "<location of key>: <path.key>: <what>".
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const;
+
+  struct Node;
+  explicit Params(std::shared_ptr<Node> node);
+  const std::shared_ptr<Node>& node() const { return node_; }
+
+ private:
+  std::shared_ptr<Node> node_;
+};
+
+/// The node tree behind Params; public so that the YAML reader and writer can
+/// build and walk it, but no plugin needs it.
+struct Params::Node {
+  enum class Kind { Scalar, Sequence, Map, Null };
+  Kind kind = Kind::Map;
+  std::string scalar;
+  bool quoted = false;
+  std::vector<std::shared_ptr<Node>> items;
+  std::vector<std::pair<std::string, std::shared_ptr<Node>>> fields;
+  std::string source;  // file path
+  int line = 0;        // 1-based, 0 when unknown
+  int column = 0;
+  std::string path;    // dotted path from the document root
+  mutable bool used = false;
+
+  std::shared_ptr<Node> find(const std::string& key) const;
+  std::string location() const;
+};
+
+}  // namespace qplan

@@ -1,0 +1,79 @@
+#pragma once
+// The .so boundary. A plugin is a MODULE library that exports one C symbol,
+// qplan_plugin_descriptor(), returning a PluginDescriptor. Its object is
+// created with a default constructor and then configured through the
+// interface's own configure(); see plugin_loader.hpp.
+#include <cstdint>
+#include <memory>
+
+namespace qplan {
+
+/// Bumped whenever an interface header, a value type crossing the boundary or
+/// PluginDescriptor changes layout. The loader refuses plugins built against
+/// another value before touching anything but the descriptor's first field.
+inline constexpr std::uint32_t kPluginAbiVersion = 1;
+
+/// Common root of every plugin interface. No data members; the key function
+/// (the out-of-line destructor) keeps its vtable and type_info in libqplan_core.
+class PluginBase {
+ public:
+  virtual ~PluginBase();
+};
+
+/// Layout contract: `abi_version` is first and stays first in every ABI.
+struct PluginDescriptor {
+  std::uint32_t abi_version;
+  const char* kind;         // "environment", "sensor", "policy" or "replay_buffer"
+  const char* name;         // the name configs use
+  const char* version;      // the plugin's own version string
+  const char* description;  // one line, for `qplan plugins`
+  std::unique_ptr<PluginBase> (*create)();
+};
+
+class LibraryHandle;
+
+/// Deleter that keeps the plugin's library loaded until its object is gone.
+template <class T>
+class PluginDeleter {
+ public:
+  PluginDeleter() = default;
+  explicit PluginDeleter(std::shared_ptr<const LibraryHandle> library)
+      : library_(std::move(library)) {}
+  template <class U>
+  PluginDeleter(const PluginDeleter<U>& other) : library_(other.library()) {}  // NOLINT
+  void operator()(T* object) const noexcept { std::default_delete<T>()(object); }
+  const std::shared_ptr<const LibraryHandle>& library() const { return library_; }
+
+ private:
+  std::shared_ptr<const LibraryHandle> library_;
+};
+
+/// Owning pointer to a plugin object. Moving it moves the library reference.
+template <class T>
+using PluginPtr = std::unique_ptr<T, PluginDeleter<T>>;
+
+/// Wraps an object built in-process (tests, statically linked code) so it can
+/// go where a loaded plugin would.
+template <class T, class U>
+PluginPtr<T> adoptInProcess(std::unique_ptr<U> object) {
+  return PluginPtr<T>(object.release(), PluginDeleter<T>());
+}
+
+}  // namespace qplan
+
+#ifndef QPLAN_PLUGIN_ABI_VERSION
+#define QPLAN_PLUGIN_ABI_VERSION ::qplan::kPluginAbiVersion
+#endif
+
+/// Exports `Class` (default-constructible, derived from the interface whose
+/// kKind is used) under `name`. Use once per MODULE library.
+#define QPLAN_REGISTER_PLUGIN(Class, Interface, name, version, description)          \
+  extern "C" __attribute__((visibility("default"))) const ::qplan::PluginDescriptor* \
+  qplan_plugin_descriptor() {                                                        \
+    static const ::qplan::PluginDescriptor descriptor{                               \
+        QPLAN_PLUGIN_ABI_VERSION, Interface::kKind, name, version, description,       \
+        []() -> std::unique_ptr<::qplan::PluginBase> {                                \
+          return std::make_unique<Class>();                                          \
+        }};                                                                          \
+    return &descriptor;                                                              \
+  }

@@ -1,0 +1,122 @@
+#include "qplan/config.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "qplan/errors.hpp"
+
+namespace qplan {
+
+using Node = Params::Node;
+
+namespace {
+
+std::shared_ptr<Node> convert(const YAML::Node& y, const std::string& source,
+                              const std::string& path) {
+  auto n = std::make_shared<Node>();
+  n->source = source;
+  n->path = path;
+  const YAML::Mark mark = y.Mark();
+  if (mark.line >= 0) {
+    n->line = mark.line + 1;
+    n->column = mark.column + 1;
+  }
+  switch (y.Type()) {
+    case YAML::NodeType::Null:
+    case YAML::NodeType::Undefined:
+      n->kind = Node::Kind::Null;
+      break;
+    case YAML::NodeType::Scalar:
+      n->kind = Node::Kind::Scalar;
+      n->scalar = y.Scalar();
+      n->quoted = y.Tag() == "!";
+      break;
+    case YAML::NodeType::Sequence:
+      n->kind = Node::Kind::Sequence;
+      for (std::size_t i = 0; i < y.size(); ++i)
+        n->items.push_back(convert(y[i], source, path + "[" + std::to_string(i) + "]"));
+      break;
+    case YAML::NodeType::Map:
+      n->kind = Node::Kind::Map;
+      for (const auto& kv : y) {
+        const std::string key = kv.first.as<std::string>();
+        if (n->find(key))
+          throw ConfigError(source + ":" + std::to_string(kv.first.Mark().line + 1) +
+                            ": duplicate key '" + key + "'");
+        n->fields.emplace_back(key,
+                               convert(kv.second, source, path.empty() ? key : path + "." + key));
+      }
+      break;
+  }
+  return n;
+}
+
+void emit(YAML::Emitter& out, const Node& n) {
+  switch (n.kind) {
+    case Node::Kind::Null: out << YAML::Null; break;
+    case Node::Kind::Scalar:
+      if (n.quoted)
+        out << YAML::DoubleQuoted << n.scalar;
+      else
+        out << n.scalar;
+      break;
+    case Node::Kind::Sequence:
+      out << YAML::Flow << YAML::BeginSeq;
+      for (const auto& item : n.items) emit(out, *item);
+      out << YAML::EndSeq;
+      break;
+    case Node::Kind::Map:
+      out << YAML::BeginMap;
+      for (const auto& [key, child] : n.fields) {
+        out << YAML::Key << key << YAML::Value;
+        emit(out, *child);
+      }
+      out << YAML::EndMap;
+      break;
+  }
+}
+
+}  // namespace
+
+Params parseConfig(const std::string& yaml_text, const std::string& source) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(source + ":" + std::to_string(e.mark.line + 1) + ":" +
+                      std::to_string(e.mark.column + 1) + ": YAML syntax error: " + e.msg);
+  }
+  if (!root.IsMap())
+    throw ConfigError(source + ": expected a YAML map at the top level");
+  return Params(convert(root, source, ""));
+}
+
+Params loadConfigFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path + ": cannot open config file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parseConfig(text.str(), path);
+}
+
+std::string toYaml(const Params& params) {
+  YAML::Emitter out;
+  emit(out, *params.node());
+  return std::string(out.c_str()) + "\n";
+}
+
+}  // namespace qplan
+
+#include <filesystem>
+
+namespace qplan {
+std::string resolveConfigPath(const Params& params, const std::string& path) {
+  namespace fs = std::filesystem;
+  if (path.empty() || fs::path(path).is_absolute()) return path;
+  const std::string& source = params.node()->source;
+  if (source.empty() || !fs::exists(source)) return path;
+  return (fs::path(source).parent_path() / path).lexically_normal().string();
+}
+}  // namespace qplan

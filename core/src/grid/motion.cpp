@@ -1,0 +1,37 @@
+#include "qplan/grid/motion.hpp"
+
+#include <cmath>
+
+#include "qplan/grid/grid_world.hpp"
+
+namespace qplan::grid {
+
+bool stepCollides(const GridMap& map, const GridPose& pose, int action, CornerCutting rule) {
+  const GridPose next = kinematicStep(pose, action);
+  if (map.occupied(next.x, next.y)) return true;
+  if (rule == CornerCutting::Forbid && isDiagonal(next.heading)) {
+    const int dx = kHeadingDx[next.heading];
+    const int dy = kHeadingDy[next.heading];
+    if (map.occupied(pose.x + dx, pose.y) || map.occupied(pose.x, pose.y + dy)) return true;
+  }
+  return false;
+}
+
+int headingToward(GridCell from, GridCell to) {
+  const double angle = std::atan2(to.y - from.y, to.x - from.x);
+  return wrapHeading(static_cast<int>(std::lround(angle / (M_PI / 4.0))));
+}
+
+double pathLength(const std::vector<GridPose>& poses) {
+  double length = 0.0;
+  for (std::size_t i = 1; i < poses.size(); ++i)
+    length += std::hypot(poses[i].x - poses[i - 1].x, poses[i].y - poses[i - 1].y);
+  return length;
+}
+
+Pose2D toWorld(const GridMap& map, const GridPose& pose) {
+  const Eigen::Vector2d c = map.cellCentre(pose.cell());
+  return {c.x(), c.y(), pose.heading * M_PI / 4.0};
+}
+
+}  // namespace qplan::grid

@@ -1,0 +1,18 @@
+// Key functions: defining each interface's destructor here puts its vtable and
+// type_info in libqplan_core only, so dynamic_cast works across dlopen'ed
+// plugins loaded with RTLD_LOCAL.
+#include "qplan/environment.hpp"
+#include "qplan/plugin.hpp"
+#include "qplan/policy.hpp"
+#include "qplan/replay_buffer.hpp"
+#include "qplan/sensor.hpp"
+#include "qplan/world.hpp"
+
+namespace qplan {
+PluginBase::~PluginBase() = default;
+WorldQuery::~WorldQuery() = default;
+Sensor::~Sensor() = default;
+Environment::~Environment() = default;
+Policy::~Policy() = default;
+ReplayBuffer::~ReplayBuffer() = default;
+}  // namespace qplan

@@ -1,0 +1,403 @@
+#include "qplan/params.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+
+#include "qplan/errors.hpp"
+
+namespace qplan {
+
+using Node = Params::Node;
+
+std::shared_ptr<Node> Node::find(const std::string& key) const {
+  for (const auto& [name, child] : fields)
+    if (name == key) return child;
+  return nullptr;
+}
+
+std::string Node::location() const {
+  std::string where = source.empty() ? std::string("<params>") : source;
+  if (line > 0) where += ":" + std::to_string(line) + ":" + std::to_string(column);
+  return where;
+}
+
+namespace {
+
+std::string describe(const Node& n) {
+  switch (n.kind) {
+    case Node::Kind::Scalar: return "'" + n.scalar + "'";
+    case Node::Kind::Sequence: return "a list";
+    case Node::Kind::Map: return "a map";
+    case Node::Kind::Null: return "nothing (null)";
+  }
+  return "?";
+}
+
+std::string joinPath(const std::string& parent, const std::string& key) {
+  return parent.empty() ? key : parent + "." + key;
+}
+
+[[noreturn]] void typeError(const Node& n, const std::string& expected) {
+  throw ConfigError(n.location() + ": " + n.path + ": expected " + expected + ", got " +
+                    describe(n));
+}
+
+bool parseDouble(const Node& n, double& out) {
+  if (n.kind != Node::Kind::Scalar || n.quoted || n.scalar.empty()) return false;
+  const char* begin = n.scalar.c_str();
+  char* end = nullptr;
+  errno = 0;
+  out = std::strtod(begin, &end);
+  return errno == 0 && end != begin && *end == '\0' && std::isfinite(out);
+}
+
+bool parseInt(const Node& n, std::int64_t& out) {
+  if (n.kind != Node::Kind::Scalar || n.quoted || n.scalar.empty()) return false;
+  const char* begin = n.scalar.c_str();
+  char* end = nullptr;
+  errno = 0;
+  const long long v = std::strtoll(begin, &end, 10);
+  if (errno == 0 && end != begin && *end == '\0') {
+    out = v;
+    return true;
+  }
+  // Accept integral values written as 1e4 or 20000.0: configs copy numbers from papers.
+  double d = 0;
+  if (parseDouble(n, d) && std::floor(d) == d && std::fabs(d) < 9.0e15) {
+    out = static_cast<std::int64_t>(d);
+    return true;
+  }
+  return false;
+}
+
+bool parseBool(const Node& n, bool& out) {
+  if (n.kind != Node::Kind::Scalar || n.quoted) return false;
+  if (n.scalar == "true" || n.scalar == "True" || n.scalar == "TRUE") {
+    out = true;
+    return true;
+  }
+  if (n.scalar == "false" || n.scalar == "False" || n.scalar == "FALSE") {
+    out = false;
+    return true;
+  }
+  return false;
+}
+
+std::string formatDouble(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  // Prefer the shortest representation that round-trips.
+  for (int precision = 1; precision < 17; ++precision) {
+    char shorter[64];
+    std::snprintf(shorter, sizeof shorter, "%.*g", precision, v);
+    if (std::strtod(shorter, nullptr) == v) return shorter;
+  }
+  return buf;
+}
+
+std::shared_ptr<Node> makeScalar(const std::string& text, bool quoted) {
+  auto n = std::make_shared<Node>();
+  n->kind = Node::Kind::Scalar;
+  n->scalar = text;
+  n->quoted = quoted;
+  return n;
+}
+
+void stampTree(Node& n, const std::string& source, const std::string& path) {
+  n.source = source;
+  n.path = path;
+  for (auto& [key, child] : n.fields) stampTree(*child, source, joinPath(path, key));
+  for (std::size_t i = 0; i < n.items.size(); ++i)
+    stampTree(*n.items[i], source, path + "[" + std::to_string(i) + "]");
+}
+
+std::shared_ptr<Node> deepCopy(const Node& n) {
+  auto copy = std::make_shared<Node>(n);
+  for (auto& [key, child] : copy->fields) child = deepCopy(*child);
+  for (auto& item : copy->items) item = deepCopy(*item);
+  return copy;
+}
+
+}  // namespace
+
+namespace {
+void putField(Node& map, const std::string& key, std::shared_ptr<Node> value) {
+  stampTree(*value, map.source, joinPath(map.path, key));
+  for (auto& [name, child] : map.fields)
+    if (name == key) {
+      child = std::move(value);
+      return;
+    }
+  map.fields.emplace_back(key, std::move(value));
+}
+}  // namespace
+
+Params::Params() : Params(std::string()) {}
+
+Params::Params(std::string source) : node_(std::make_shared<Node>()) {
+  node_->kind = Node::Kind::Map;
+  node_->source = std::move(source);
+}
+
+Params::Params(std::shared_ptr<Node> node) : node_(std::move(node)) {}
+
+bool Params::has(const std::string& key) const { return node_->find(key) != nullptr; }
+
+void Params::fail(const std::string& key, const std::string& what) const {
+  const auto n = node_->find(key);
+  const std::string where = n ? n->location() : node_->location();
+  throw ConfigError(where + ": " + joinPath(node_->path, key) + ": " + what);
+}
+
+namespace {
+const Node& require(const Node& map, const std::string& key, const std::string& expected) {
+  const auto n = map.find(key);
+  if (!n)
+    throw ConfigError(map.location() + ": " + (map.path.empty() ? "top level" : map.path) +
+                      ": missing required key '" + key + "' (expected " + expected + ")");
+  n->used = true;
+  return *n;
+}
+}  // namespace
+
+double Params::getDouble(const std::string& key) const {
+  const Node& n = require(*node_, key, "a number");
+  double v = 0;
+  if (!parseDouble(n, v)) typeError(n, "a number");
+  return v;
+}
+
+double Params::getDouble(const std::string& key, double fallback) {
+  if (!has(key)) set(key, fallback);
+  return getDouble(key);
+}
+
+std::int64_t Params::getInt(const std::string& key) const {
+  const Node& n = require(*node_, key, "an integer");
+  std::int64_t v = 0;
+  if (!parseInt(n, v)) typeError(n, "an integer");
+  return v;
+}
+
+std::int64_t Params::getInt(const std::string& key, std::int64_t fallback) {
+  if (!has(key)) set(key, fallback);
+  return getInt(key);
+}
+
+bool Params::getBool(const std::string& key) const {
+  const Node& n = require(*node_, key, "true or false");
+  bool v = false;
+  if (!parseBool(n, v)) typeError(n, "true or false");
+  return v;
+}
+
+bool Params::getBool(const std::string& key, bool fallback) {
+  if (!has(key)) set(key, fallback);
+  return getBool(key);
+}
+
+std::string Params::getString(const std::string& key) const {
+  const Node& n = require(*node_, key, "a string");
+  if (n.kind != Node::Kind::Scalar) typeError(n, "a string");
+  return n.scalar;
+}
+
+std::string Params::getString(const std::string& key, const std::string& fallback) {
+  if (!has(key)) set(key, fallback);
+  return getString(key);
+}
+
+std::string Params::getChoice(const std::string& key, const std::vector<std::string>& choices,
+                              const std::string& fallback) {
+  const std::string value = getString(key, fallback);
+  for (const auto& c : choices)
+    if (c == value) return value;
+  std::string list;
+  for (const auto& c : choices) list += (list.empty() ? "" : ", ") + c;
+  typeError(*node_->find(key), "one of: " + list);
+}
+
+std::vector<std::int64_t> Params::getIntList(const std::string& key) const {
+  const Node& n = require(*node_, key, "a list of integers");
+  if (n.kind != Node::Kind::Sequence) typeError(n, "a list of integers");
+  std::vector<std::int64_t> out;
+  for (const auto& item : n.items) {
+    std::int64_t v = 0;
+    if (!parseInt(*item, v)) typeError(*item, "an integer");
+    out.push_back(v);
+  }
+  return out;
+}
+
+std::vector<std::int64_t> Params::getIntList(const std::string& key,
+                                             const std::vector<std::int64_t>& fallback) {
+  if (!has(key)) set(key, fallback);
+  return getIntList(key);
+}
+
+std::vector<std::string> Params::getStringList(const std::string& key,
+                                               const std::vector<std::string>& fallback) {
+  if (!has(key)) set(key, fallback);
+  const Node& n = require(*node_, key, "a string or a list of strings");
+  if (n.kind == Node::Kind::Scalar) return {n.scalar};
+  if (n.kind != Node::Kind::Sequence) typeError(n, "a string or a list of strings");
+  std::vector<std::string> out;
+  for (const auto& item : n.items) {
+    if (item->kind != Node::Kind::Scalar) typeError(*item, "a string");
+    out.push_back(item->scalar);
+  }
+  return out;
+}
+
+Params Params::child(const std::string& key) const {
+  const Node& n = require(*node_, key, "a map");
+  if (n.kind != Node::Kind::Map) typeError(n, "a map");
+  return Params(node_->find(key));
+}
+
+Params Params::child(const std::string& key, bool create_if_missing) {
+  if (!has(key) && create_if_missing) setChild(key, Params());
+  return child(key);
+}
+
+double Params::getDoubleIn(const std::string& key, double lo, double hi, double fallback) {
+  const double v = getDouble(key, fallback);
+  if (v < lo || v > hi)
+    fail(key, "expected a number in [" + formatDouble(lo) + ", " + formatDouble(hi) + "], got " +
+                  formatDouble(v));
+  return v;
+}
+
+std::int64_t Params::getIntIn(const std::string& key, std::int64_t lo, std::int64_t hi,
+                              std::int64_t fallback) {
+  const std::int64_t v = getInt(key, fallback);
+  if (v < lo || v > hi)
+    fail(key, "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                  "], got " + std::to_string(v));
+  return v;
+}
+
+
+Params& Params::set(const std::string& key, double value) {
+  putField(*node_, key, makeScalar(formatDouble(value), false));
+  return *this;
+}
+Params& Params::set(const std::string& key, std::int64_t value) {
+  putField(*node_, key, makeScalar(std::to_string(value), false));
+  return *this;
+}
+Params& Params::set(const std::string& key, bool value) {
+  putField(*node_, key, makeScalar(value ? "true" : "false", false));
+  return *this;
+}
+Params& Params::set(const std::string& key, const std::string& value) {
+  putField(*node_, key, makeScalar(value, true));
+  return *this;
+}
+Params& Params::set(const std::string& key, const std::vector<std::int64_t>& value) {
+  auto seq = std::make_shared<Node>();
+  seq->kind = Node::Kind::Sequence;
+  for (auto v : value) seq->items.push_back(makeScalar(std::to_string(v), false));
+  putField(*node_, key, seq);
+  return *this;
+}
+Params& Params::set(const std::string& key, const std::vector<std::string>& value) {
+  auto seq = std::make_shared<Node>();
+  seq->kind = Node::Kind::Sequence;
+  for (const auto& v : value) seq->items.push_back(makeScalar(v, true));
+  putField(*node_, key, seq);
+  return *this;
+}
+Params& Params::setChild(const std::string& key, const Params& value) {
+  putField(*node_, key, deepCopy(*value.node_));
+  return *this;
+}
+
+void Params::applyOverride(const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw ConfigError("override '" + assignment + "': expected key.path=value");
+  const std::string dotted = assignment.substr(0, eq);
+  const std::string value = assignment.substr(eq + 1);
+  Params map = *this;
+  std::size_t start = 0;
+  for (;;) {
+    const auto dot = dotted.find('.', start);
+    const std::string key = dotted.substr(start, dot == std::string::npos ? dot : dot - start);
+    if (key.empty()) throw ConfigError("override '" + assignment + "': empty key in path");
+    if (dot == std::string::npos) {
+      std::shared_ptr<Node> leaf;
+      if (value.size() >= 2 && value.front() == '[' && value.back() == ']') {
+        leaf = std::make_shared<Node>();
+        leaf->kind = Node::Kind::Sequence;
+        std::stringstream items(value.substr(1, value.size() - 2));
+        std::string item;
+        while (std::getline(items, item, ','))
+          if (!item.empty()) leaf->items.push_back(makeScalar(item, false));
+      } else {
+        leaf = makeScalar(value, false);
+      }
+      leaf->source = "--set " + assignment;
+      putField(*map.node_, key, leaf);
+      map.node_->find(key)->source = "--set " + assignment;
+      return;
+    }
+    const auto existing = map.node_->find(key);
+    if (existing && existing->kind != Node::Kind::Map)
+      throw ConfigError("override '" + assignment + "': '" + key + "' is not a map");
+    map = map.child(key, true);
+    start = dot + 1;
+  }
+}
+
+void Params::erase(const std::string& key) {
+  auto& f = node_->fields;
+  for (auto it = f.begin(); it != f.end(); ++it)
+    if (it->first == key) {
+      f.erase(it);
+      return;
+    }
+}
+
+std::vector<std::string> Params::keys() const {
+  std::vector<std::string> out;
+  for (const auto& [key, child] : node_->fields) out.push_back(key);
+  return out;
+}
+
+const std::string& Params::path() const { return node_->path; }
+std::string Params::location() const { return node_->location(); }
+
+namespace {
+void collectUnused(const Node& map, std::vector<const Node*>& unused) {
+  for (const auto& [key, child] : map.fields) {
+    if (!child->used)
+      unused.push_back(child.get());
+    else if (child->kind == Node::Kind::Map)
+      collectUnused(*child, unused);
+  }
+}
+}  // namespace
+
+void Params::rejectUnusedKeys(const std::string& owner) const {
+  std::vector<const Node*> unused;
+  collectUnused(*node_, unused);
+  if (unused.empty()) return;
+  std::ostringstream msg;
+  for (std::size_t i = 0; i < unused.size(); ++i) {
+    if (i) msg << "\n";
+    msg << unused[i]->location() << ": " << unused[i]->path << ": unknown key for " << owner;
+  }
+  std::string known;
+  for (const auto& [key, child] : node_->fields)
+    if (child->used) known += (known.empty() ? "" : ", ") + key;
+  if (!known.empty()) msg << " (keys it read here: " << known << ")";
+  throw ConfigError(msg.str());
+}
+
+Params Params::clone() const { return Params(deepCopy(*node_)); }
+
+}  // namespace qplan

@@ -1,0 +1,129 @@
+#include "qplan/weights_file.hpp"
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "qplan/errors.hpp"
+
+namespace qplan {
+
+namespace {
+
+constexpr char kMagic[8] = {'Q', 'P', 'L', 'A', 'N', 'W', 'T', '1'};
+
+std::uint64_t fnv1a(const std::string& bytes) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (unsigned char c : bytes) {
+    h ^= c;
+    h *= 0x100000001b3ULL;
+  }
+  return h;
+}
+
+template <class T>
+void putLE(std::string& out, T value) {
+  for (std::size_t i = 0; i < sizeof(T); ++i)
+    out.push_back(static_cast<char>((static_cast<std::uint64_t>(value) >> (8 * i)) & 0xFF));
+}
+
+template <class T>
+T getLE(const std::string& in, std::size_t offset) {
+  std::uint64_t v = 0;
+  for (std::size_t i = 0; i < sizeof(T); ++i)
+    v |= static_cast<std::uint64_t>(static_cast<unsigned char>(in[offset + i])) << (8 * i);
+  return static_cast<T>(v);
+}
+
+}  // namespace
+
+void writeWeightsFile(const std::string& path, const WeightsFile& file) {
+  std::string meta;
+  for (const auto& [key, value] : file.metadata) {
+    if (key.find_first_of("=\n") != std::string::npos || value.find('\n') != std::string::npos)
+      throw Error("weights metadata key/value may not contain '=' or newlines: " + key);
+    meta += key + "=" + value + "\n";
+  }
+  std::string bytes(kMagic, sizeof kMagic);
+  putLE<std::uint32_t>(bytes, kWeightsFormatVersion);
+  putLE<std::uint32_t>(bytes, static_cast<std::uint32_t>(meta.size()));
+  bytes += meta;
+  putLE<std::uint64_t>(bytes, file.values.size());
+  for (double v : file.values) {
+    std::uint64_t bits = 0;
+    std::memcpy(&bits, &v, sizeof bits);
+    putLE<std::uint64_t>(bytes, bits);
+  }
+  putLE<std::uint64_t>(bytes, fnv1a(bytes));
+
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw Error(path + ": cannot open for writing");
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    if (!out) throw Error(path + ": write failed");
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw Error(path + ": cannot move finished file into place: " + ec.message());
+}
+
+WeightsFile readWeightsFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw FileFormatError(path + ": cannot open weights file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  const std::string bytes = ss.str();
+  auto bad = [&](const std::string& what) {
+    return FileFormatError(path + ": not a valid qplan weights file: " + what);
+  };
+  if (bytes.size() < sizeof kMagic + 8 || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
+    throw bad("missing the QPLANWT1 header");
+  std::size_t pos = sizeof kMagic;
+  const auto version = getLE<std::uint32_t>(bytes, pos);
+  pos += 4;
+  if (version != kWeightsFormatVersion)
+    throw bad("format version " + std::to_string(version) + ", this qplan reads version " +
+              std::to_string(kWeightsFormatVersion));
+  const auto meta_size = getLE<std::uint32_t>(bytes, pos);
+  pos += 4;
+  if (bytes.size() < pos + meta_size + 16) throw bad("truncated metadata");
+  const std::string meta = bytes.substr(pos, meta_size);
+  pos += meta_size;
+  const auto count = getLE<std::uint64_t>(bytes, pos);
+  pos += 8;
+  if (count > (bytes.size() - pos) / 8 || bytes.size() != pos + count * 8 + 8)
+    throw bad("truncated or oversized parameter block (file has " + std::to_string(bytes.size()) +
+              " bytes)");
+  const auto stored = getLE<std::uint64_t>(bytes, bytes.size() - 8);
+  if (stored != fnv1a(bytes.substr(0, bytes.size() - 8)))
+    throw bad("checksum mismatch (the file is corrupt)");
+
+  WeightsFile file;
+  std::istringstream lines(meta);
+  std::string line;
+  while (std::getline(lines, line)) {
+    const auto eq = line.find('=');
+    if (eq == std::string::npos) throw bad("metadata line without '=': " + line);
+    file.metadata[line.substr(0, eq)] = line.substr(eq + 1);
+  }
+  file.values.resize(count);
+  for (std::uint64_t i = 0; i < count; ++i) {
+    const auto bits = getLE<std::uint64_t>(bytes, pos + i * 8);
+    std::memcpy(&file.values[i], &bits, sizeof bits);
+  }
+  if (!file.metadata.count("plugin")) throw bad("metadata has no 'plugin' entry");
+  return file;
+}
+
+void expectMetadata(const WeightsFile& file, const std::string& path, const std::string& key,
+                    const std::string& expected) {
+  const auto it = file.metadata.find(key);
+  const std::string got = it == file.metadata.end() ? "<missing>" : it->second;
+  if (got != expected)
+    throw FileFormatError(path + ": weights were saved with " + key + "=" + got +
+                          ", but this policy has " + key + "=" + expected);
+}
+
+}  // namespace qplan

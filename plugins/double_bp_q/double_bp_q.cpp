@@ -1,0 +1,150 @@
+#include "double_bp_q.hpp"
+
+#include <stdexcept>
+
+#include "double_q_target.hpp"
+#include "qplan/errors.hpp"
+#include "qplan/weights_file.hpp"
+
+namespace qplan::plugins {
+
+namespace {
+constexpr const char* kPluginName = "double_bp_q";
+}
+
+void DoubleBpQ::configure(Params& params, const PolicyContext& context) {
+  std::vector<int> sizes{context.observation_space.dim()};
+  for (auto h : params.getIntList("hidden", {13})) {
+    if (h <= 0 || h > 4096) params.fail("hidden", "layer sizes must be in [1, 4096]");
+    sizes.push_back(static_cast<int>(h));
+  }
+  sizes.push_back(context.action_space.n);
+  Activation activation{};
+  try {
+    activation = parseActivation(params.getString("activation", "tanh"));
+  } catch (const std::invalid_argument& e) {
+    params.fail("activation", e.what());
+  }
+
+  OptimizerConfig opt;
+  try {
+    opt.kind = parseOptimizer(params.getString("optimizer", "adam"));
+  } catch (const std::invalid_argument& e) {
+    params.fail("optimizer", e.what());
+  }
+  opt.learning_rate = params.getDoubleIn("lr", 1e-12, 10.0, 0.001);
+  opt.grad_clip_norm = params.getDoubleIn("grad_clip_norm", 0.0, 1e9, 0.0);
+  gamma_ = params.getDoubleIn("gamma", 0.0, 1.0, 0.95);
+  replace_size_ = static_cast<int>(params.getIntIn("replace_size", 1, 100000000, 20));
+
+  Params eps = params.child("epsilon", true);
+  schedule_.start = eps.getDoubleIn("start", 0.0, 1.0, 0.0);
+  schedule_.end = eps.getDoubleIn("end", 0.0, 1.0, 0.95);
+  schedule_.increment = eps.getDoubleIn("increment", 0.0, 1.0, 0.001);
+  if (schedule_.end < schedule_.start)
+    eps.fail("end", "must be >= epsilon.start (epsilon is the greedy probability)");
+
+  eval_ = Mlp(sizes, activation);
+  Rng init(context.seed);
+  eval_.initialize(init);
+  target_ = eval_;
+  optimizer_ = Optimizer(opt, static_cast<Eigen::Index>(eval_.parameterCount()));
+  grad_.setZero(static_cast<Eigen::Index>(eval_.parameterCount()));
+  learn_calls_ = 0;
+  eval_.reserve(act_ws_, 1);
+}
+
+void DoubleBpQ::reserve(int batch) {
+  if (eval_ws_.max_batch >= batch) return;
+  eval_.reserve(eval_ws_, batch);
+  eval_.reserve(eval_next_ws_, batch);
+  target_.reserve(target_next_ws_, batch);
+  targets_.setZero(batch);
+  output_grad_.setZero(eval_.outputs(), batch);
+}
+
+Eigen::VectorXd DoubleBpQ::qValues(const Eigen::Ref<const Eigen::VectorXd>& observation) {
+  eval_.forward(observation, 1, act_ws_);
+  return eval_.output(act_ws_, 1).col(0);
+}
+
+int DoubleBpQ::act(const Eigen::Ref<const Eigen::VectorXd>& observation, const ActionMask& mask,
+                   ActMode mode, Rng& rng) {
+  if (mask.none()) throw std::logic_error("double_bp_q: act() called with no legal action");
+  if (mode == ActMode::Explore && !rng.bernoulli(exploitationRate()))
+    return mask.nth(static_cast<int>(rng.uniformIndex(static_cast<std::uint64_t>(mask.count()))));
+  eval_.forward(observation, 1, act_ws_);
+  return maskedArgmax(eval_.output(act_ws_, 1).col(0), mask);
+}
+
+LearnResult DoubleBpQ::learn(const Batch& batch, Eigen::Ref<Eigen::VectorXd> td_errors) {
+  const int n = batch.size();
+  reserve(n);
+  eval_.forward(batch.next_observations, n, eval_next_ws_);
+  target_.forward(batch.next_observations, n, target_next_ws_);
+  doubleQTargets(eval_.output(eval_next_ws_, n), target_.output(target_next_ws_, n),
+                 batch.rewards, batch.terminated, batch.next_masks, gamma_, n, targets_);
+
+  eval_.forward(batch.observations, n, eval_ws_);
+  auto q = eval_.output(eval_ws_, n);
+  auto out_grad = output_grad_.leftCols(n);
+  out_grad.setZero();
+  double loss = 0.0;
+  const double scale = 1.0 / n;
+  for (int i = 0; i < n; ++i) {
+    const int a = batch.actions(i);
+    const double delta = targets_(i) - q(a, i);
+    td_errors(i) = delta;
+    const double w = batch.weights(i);
+    loss += w * delta * delta;
+    out_grad(a, i) = -2.0 * w * delta * scale;
+  }
+  eval_.backward(batch.observations, out_grad, n, eval_ws_, grad_);
+  optimizer_.step(eval_.parameters(), grad_);
+
+  ++learn_calls_;
+  if (learn_calls_ % replace_size_ == 0) target_.parameters() = eval_.parameters();
+  return {loss * scale};
+}
+
+std::string DoubleBpQ::architecture() const {
+  std::string s;
+  for (int size : eval_.sizes()) s += (s.empty() ? "" : ",") + std::to_string(size);
+  return s;
+}
+
+void DoubleBpQ::save(const std::string& path) const {
+  WeightsFile file;
+  file.metadata = {{"plugin", kPluginName},
+                   {"layers", architecture()},
+                   {"activation", toString(eval_.activation())},
+                   {"learn_calls", std::to_string(learn_calls_)}};
+  const auto& e = eval_.parameters();
+  const auto& t = target_.parameters();
+  file.values.assign(e.data(), e.data() + e.size());
+  file.values.insert(file.values.end(), t.data(), t.data() + t.size());
+  writeWeightsFile(path, file);
+}
+
+void DoubleBpQ::load(const std::string& path) {
+  const WeightsFile file = readWeightsFile(path);
+  expectMetadata(file, path, "plugin", kPluginName);
+  expectMetadata(file, path, "layers", architecture());
+  expectMetadata(file, path, "activation", toString(eval_.activation()));
+  const auto count = static_cast<std::size_t>(eval_.parameterCount());
+  if (file.values.size() != 2 * count)
+    throw FileFormatError(path + ": expected " + std::to_string(2 * count) +
+                          " parameters, found " + std::to_string(file.values.size()));
+  eval_.parameters() = Eigen::Map<const Eigen::VectorXd>(file.values.data(), count);
+  target_.parameters() = Eigen::Map<const Eigen::VectorXd>(file.values.data() + count, count);
+  optimizer_.reset();
+}
+
+void DoubleBpQ::transferFrom(const std::string& path) {
+  load(path);
+  // A new stage starts its own schedule from its parent's weights (Figure 5).
+  target_.parameters() = eval_.parameters();
+  learn_calls_ = 0;
+}
+
+}  // namespace qplan::plugins

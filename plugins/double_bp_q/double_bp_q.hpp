@@ -1,0 +1,51 @@
+#pragma once
+#include "mlp.hpp"
+#include "optimizer.hpp"
+#include "qplan/exploration.hpp"
+#include "qplan/policy.hpp"
+
+namespace qplan::plugins {
+
+/// The paper's Double BP Q learner: eval and target MLPs, Double-DQN target
+/// with masked argmax, importance-weighted squared TD loss, target copy every
+/// replace_size learning calls, dynamic epsilon.
+class DoubleBpQ final : public Policy {
+ public:
+  void configure(Params& params, const PolicyContext& context) override;
+  PolicySpecs specs() const override { return {true, true, true, true}; }
+  int act(const Eigen::Ref<const Eigen::VectorXd>& observation, const ActionMask& mask,
+          ActMode mode, Rng& rng) override;
+  LearnResult learn(const Batch& batch, Eigen::Ref<Eigen::VectorXd> td_errors) override;
+  double exploitationRate() const override { return schedule_.at(learn_calls_); }
+  std::int64_t learnCalls() const override { return learn_calls_; }
+  void save(const std::string& path) const override;
+  void load(const std::string& path) override;
+  void transferFrom(const std::string& path) override;
+
+  /// Greedy Q values of one observation (for tests and tools).
+  Eigen::VectorXd qValues(const Eigen::Ref<const Eigen::VectorXd>& observation);
+  const Mlp& evalNetwork() const { return eval_; }
+  const Mlp& targetNetwork() const { return target_; }
+
+ private:
+  void reserve(int batch);
+  std::string architecture() const;
+
+  Mlp eval_;
+  Mlp target_;
+  Optimizer optimizer_;
+  ExploitationSchedule schedule_;
+  double gamma_ = 0.95;
+  int replace_size_ = 20;
+  std::int64_t learn_calls_ = 0;
+
+  Mlp::Workspace act_ws_;
+  Mlp::Workspace eval_next_ws_;
+  Mlp::Workspace target_next_ws_;
+  Mlp::Workspace eval_ws_;
+  Eigen::VectorXd targets_;
+  Eigen::MatrixXd output_grad_;
+  Eigen::VectorXd grad_;
+};
+
+}  // namespace qplan::plugins

@@ -1,0 +1,58 @@
+#include "optimizer.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace qplan::plugins {
+
+OptimizerKind parseOptimizer(const std::string& name) {
+  if (name == "sgd") return OptimizerKind::Sgd;
+  if (name == "rmsprop") return OptimizerKind::RmsProp;
+  if (name == "adam") return OptimizerKind::Adam;
+  throw std::invalid_argument("unknown optimizer '" + name + "' (expected sgd, rmsprop or adam)");
+}
+
+const char* toString(OptimizerKind k) {
+  switch (k) {
+    case OptimizerKind::Sgd: return "sgd";
+    case OptimizerKind::RmsProp: return "rmsprop";
+    case OptimizerKind::Adam: return "adam";
+  }
+  return "?";
+}
+
+Optimizer::Optimizer(OptimizerConfig config, Eigen::Index parameter_count)
+    : config_(config), m_(Eigen::VectorXd::Zero(parameter_count)),
+      v_(Eigen::VectorXd::Zero(parameter_count)) {}
+
+void Optimizer::reset() {
+  m_.setZero();
+  v_.setZero();
+  steps_ = 0;
+}
+
+void Optimizer::step(Eigen::Ref<Eigen::VectorXd> params, Eigen::Ref<Eigen::VectorXd> grad) {
+  if (config_.grad_clip_norm > 0.0) {
+    const double norm = grad.norm();
+    if (norm > config_.grad_clip_norm) grad *= config_.grad_clip_norm / norm;
+  }
+  const double lr = config_.learning_rate;
+  switch (config_.kind) {
+    case OptimizerKind::Sgd: params -= lr * grad; break;
+    case OptimizerKind::RmsProp:
+      v_ = config_.rms_decay * v_ + (1.0 - config_.rms_decay) * grad.cwiseAbs2();
+      params.array() -= lr * grad.array() / (v_.array().sqrt() + config_.epsilon);
+      break;
+    case OptimizerKind::Adam: {
+      ++steps_;
+      m_ = config_.beta1 * m_ + (1.0 - config_.beta1) * grad;
+      v_ = config_.beta2 * v_ + (1.0 - config_.beta2) * grad.cwiseAbs2();
+      const double c1 = 1.0 - std::pow(config_.beta1, static_cast<double>(steps_));
+      const double c2 = 1.0 - std::pow(config_.beta2, static_cast<double>(steps_));
+      params.array() -= lr * (m_.array() / c1) / ((v_.array() / c2).sqrt() + config_.epsilon);
+      break;
+    }
+  }
+}
+
+}  // namespace qplan::plugins

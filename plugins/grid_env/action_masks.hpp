@@ -1,0 +1,45 @@
+#pragma once
+// Action masks (notes §9): none, table1, sensor_rule, motion_valid, and
+// intersections of them.
+#include <array>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "qplan/action_mask.hpp"
+#include "qplan/types.hpp"
+
+namespace qplan::plugins {
+
+/// Paper Table 1 as data: reading (D_UL, D_U, D_UR) -> allowed action bits.
+class RulesTable {
+ public:
+  /// Parses the CSV format of configs/rules/table1.csv; throws FileFormatError
+  /// naming file and line.
+  static RulesTable load(const std::string& path);
+  static RulesTable parse(const std::string& text, const std::string& source);
+  /// Allowed actions for a reading; all three when the reading is not listed.
+  ActionMask allowed(const std::array<int, 3>& reading) const;
+  std::size_t size() const { return rows_.size(); }
+
+ private:
+  std::map<std::array<int, 3>, std::uint64_t> rows_;
+};
+
+/// The table's rule for every reading: an action whose sector reads 1 is not allowed.
+ActionMask sensorRuleMask(const std::array<int, 3>& reading);
+
+/// Actions whose step does not collide under the motion model.
+ActionMask motionValidMask(const GridMap& map, const GridPose& pose, CornerCutting rule);
+
+struct MaskModes {
+  bool table1 = false;
+  bool sensor_rule = false;
+  bool motion_valid = false;
+  bool any() const { return table1 || sensor_rule || motion_valid; }
+  bool needsReading() const { return table1 || sensor_rule; }
+  /// From config strings; "none" alone means no mask. Throws std::invalid_argument.
+  static MaskModes parse(const std::vector<std::string>& modes);
+};
+
+}  // namespace qplan::plugins

@@ -1,0 +1,172 @@
+#include "grid_env.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "qplan/config.hpp"
+#include "qplan/errors.hpp"
+#include "qplan/grid/motion.hpp"
+#include "qplan/normalize.hpp"
+
+#ifndef QPLAN_DEFAULT_RULES_FILE
+#define QPLAN_DEFAULT_RULES_FILE ""
+#endif
+
+namespace qplan::plugins {
+
+void GridEnv::configure(Params& params, PluginPtr<Sensor> sensor) {
+  if (!sensor) throw ConfigError(params.location() + ": grid_env needs a sensor");
+  sensor_ = std::move(sensor);
+  spec_ = sensor_->spec();
+
+  TaskGeneratorConfig tasks;
+  tasks.kind = params.getChoice("generator", {"empty"}, "empty");
+  tasks.width = static_cast<int>(params.getIntIn("width", 2, 4096, 21));
+  tasks.height = static_cast<int>(params.getIntIn("height", 2, 4096, 21));
+  tasks.min_start_goal_distance = params.getDoubleIn("min_start_goal_distance", 1.0, 1e6, 5.0);
+  corner_cutting_ =
+      params.getChoice("corner_cutting", {"allow", "forbid"}, "allow") == "allow"
+          ? CornerCutting::Allow
+          : CornerCutting::Forbid;
+  tasks.corner_cutting = corner_cutting_;
+  try {
+    generator_ = TaskGenerator(tasks);
+  } catch (const ConfigError& e) {
+    params.fail("min_start_goal_distance", e.what());
+  }
+  max_steps_ = static_cast<int>(
+      params.getIntIn("max_steps", 1, 100000000, 4 * (tasks.width + tasks.height)));
+
+  Params reward = params.child("reward", true);
+  reward_.r_target = reward.getDouble("r_target", reward_.r_target);
+  reward_.r_obstacle = reward.getDouble("r_obstacle", reward_.r_obstacle);
+  reward_.r_dead_end = reward.getDouble("r_dead_end", reward_.r_obstacle);
+  reward_.mu = reward.getDoubleIn("mu", 1e-9, 1e9, reward_.mu);
+  reward_.eta = reward.getDoubleIn("eta", 1e-9, 1e9, reward_.eta);
+
+  try {
+    masks_ = MaskModes::parse(params.getStringList("mask", {"none"}));
+  } catch (const std::invalid_argument& e) {
+    params.fail("mask", e.what());
+  }
+  if (masks_.needsReading() && spec_.action_features.size() != 3)
+    params.fail("mask", "table1 and sensor_rule need a sensor that maps a sector to each action; "
+                        "this sensor declares none");
+  const std::string rules_file = params.getString("rules_file", QPLAN_DEFAULT_RULES_FILE);
+  if (masks_.table1) {
+    if (rules_file.empty()) params.fail("rules_file", "mask table1 needs a rules_file");
+    try {
+      rules_ = RulesTable::load(resolveConfigPath(params, rules_file));
+    } catch (const FileFormatError& e) {
+      params.fail("rules_file", e.what());
+    }
+  }
+  if (spec_.obstacle_features.empty())
+    throw ConfigError(params.location() +
+                      ": grid_env's reward needs a sensor with obstacle-distance features");
+  raw_.resize(spec_.features.dim());
+  obs_.resize(spec_.features.dim());
+}
+
+double GridEnv::obstacleDistance() const {
+  double d = spec_.obstacle_range + 1.0;
+  for (int i : spec_.obstacle_features)
+    if (raw_(i) > 0.0) d = std::min(d, raw_(i));
+  return d;
+}
+
+std::array<int, 3> GridEnv::actionReadings() const {
+  return {static_cast<int>(raw_(spec_.action_features[0])),
+          static_cast<int>(raw_(spec_.action_features[1])),
+          static_cast<int>(raw_(spec_.action_features[2]))};
+}
+
+void GridEnv::sense() {
+  sensor_->measure(world_, grid::toWorld(episode_.map, pose_),
+                   episode_.map.cellCentre(episode_.goal), raw_);
+  normalizeInto(raw_, spec_.features, obs_);
+  mask_ = ActionMask::all(3);
+  if (masks_.needsReading()) {
+    const auto reading = actionReadings();
+    if (masks_.table1) mask_ = mask_ & rules_->allowed(reading);
+    if (masks_.sensor_rule) mask_ = mask_ & sensorRuleMask(reading);
+  }
+  if (masks_.motion_valid) mask_ = mask_ & motionValidMask(episode_.map, pose_, corner_cutting_);
+}
+
+ResetResult GridEnv::reset(std::uint64_t seed, const ResetOptions& options) {
+  GridTask task = generator_.generate(seed);
+  episode_.map = std::move(task.map);
+  world_.rebind(episode_.map);
+  episode_.corner_cutting = corner_cutting_;
+  episode_.start = task.start;
+  episode_.goal = task.goal;
+  episode_.actions.clear();
+  episode_.poses.assign(1, task.start);
+  episode_.outcome = Outcome::Running;
+  pose_ = task.start;
+  steps_ = 0;
+  running_ = true;
+  detect_deadlock_ = options.detect_deadlock;
+  if (detect_deadlock_) {
+    visited_.assign(static_cast<std::size_t>(episode_.map.width()) * episode_.map.height() * 8, 0);
+    visited_[(pose_.y * episode_.map.width() + pose_.x) * 8 + pose_.heading] = 1;
+  }
+  sense();
+  return {obs_, mask_};
+}
+
+StepResult GridEnv::step(int action) {
+  if (!running_) throw std::logic_error("grid_env: step() called without a running episode");
+  if (action < 0 || action >= 3)
+    throw std::out_of_range("grid_env: action " + std::to_string(action) + " is not in {0, 1, 2}");
+  StepResult result;
+  const GridPose next = grid::kinematicStep(pose_, action);
+  episode_.actions.push_back(action);
+  episode_.poses.push_back(next);
+  ++steps_;
+
+  if (grid::stepCollides(episode_.map, pose_, action, corner_cutting_)) {
+    result.reward = reward_.r_obstacle;
+    result.terminated = true;
+    result.outcome = Outcome::Collision;
+  } else {
+    const double goal_before = raw_(3);
+    const double obstacle_before = obstacleDistance();
+    pose_ = next;
+    sense();
+    if (pose_.cell() == episode_.goal) {
+      result.reward = reward_.r_target;
+      result.terminated = true;
+      result.outcome = Outcome::Success;
+    } else if (mask_.none()) {
+      result.reward = reward_.r_dead_end;
+      result.terminated = true;
+      result.outcome = Outcome::Deadlock;
+    } else {
+      result.reward = shapingReward(reward_, goal_before, raw_(3), obstacle_before,
+                                    obstacleDistance());
+      if (detect_deadlock_) {
+        auto& seen = visited_[(pose_.y * episode_.map.width() + pose_.x) * 8 + pose_.heading];
+        if (seen) {
+          result.truncated = true;
+          result.outcome = Outcome::Deadlock;
+        }
+        seen = 1;
+      }
+      if (result.outcome == Outcome::Running && steps_ >= max_steps_) {
+        result.truncated = true;
+        result.outcome = Outcome::Truncated;
+      }
+    }
+  }
+  result.observation = obs_;
+  result.mask = mask_;
+  if (result.terminated || result.truncated) {
+    running_ = false;
+    episode_.outcome = result.outcome;
+  }
+  return result;
+}
+
+}  // namespace qplan::plugins

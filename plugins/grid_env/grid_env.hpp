@@ -1,0 +1,52 @@
+#pragma once
+#include <array>
+#include <optional>
+#include <vector>
+
+#include "action_masks.hpp"
+#include "qplan/environment.hpp"
+#include "qplan/grid/grid_world.hpp"
+#include "reward.hpp"
+#include "task_generator.hpp"
+
+namespace qplan::plugins {
+
+/// The paper's grid world (notes §1-3).
+class GridEnv final : public Environment {
+ public:
+  GridEnv() = default;
+  void configure(Params& params, PluginPtr<Sensor> sensor) override;
+  BoxSpace observationSpace() const override { return spec_.features; }
+  DiscreteSpace actionSpace() const override { return {3, {"a1_left", "a2_forward", "a3_right"}}; }
+  ResetResult reset(std::uint64_t seed, const ResetOptions& options) override;
+  StepResult step(int action) override;
+  EnvironmentCapabilities capabilities() const override { return {true, true}; }
+  const GridEpisode* gridEpisode() const override { return &episode_; }
+
+ private:
+  void sense();  // raw_, obs_, mask_ for the current pose
+  double obstacleDistance() const;
+  std::array<int, 3> actionReadings() const;
+
+  PluginPtr<Sensor> sensor_;
+  SensorSpec spec_;
+  TaskGenerator generator_;
+  RewardConfig reward_;
+  MaskModes masks_;
+  std::optional<RulesTable> rules_;
+  int max_steps_ = 0;
+  CornerCutting corner_cutting_ = CornerCutting::Allow;
+
+  GridEpisode episode_;
+  grid::GridWorld world_{episode_.map};
+  GridPose pose_;
+  int steps_ = 0;
+  bool running_ = false;
+  bool detect_deadlock_ = false;
+  std::vector<std::uint8_t> visited_;
+  Eigen::VectorXd raw_;
+  Eigen::VectorXd obs_;
+  ActionMask mask_;
+};
+
+}  // namespace qplan::plugins

@@ -1,0 +1,52 @@
+#pragma once
+// The paper's three-sector sensor (paper §2, notes §2). In the robot frame
+// forward is 90°; sectors are left [110°, 160°], front [70°, 110°] and right
+// [20°, 70°]. A sample point's distance is its Chebyshev distance in steps
+// from the robot; a sector reads the nearest occupied sample, or 0 for none.
+#include <array>
+#include <vector>
+
+#include "qplan/sensor.hpp"
+
+namespace qplan::plugins {
+
+/// Sector index of a bearing (robot frame, degrees, forward = 90°), or -1.
+/// 0 = left (λ1), 1 = front (λ2), 2 = right (λ3).
+int sectorOfBearing(double bearing_deg);
+
+/// Signed angle from `yaw` to the direction (dx, dy), in (-π, π], left positive.
+double relativeBearing(double yaw, double dx, double dy);
+
+struct SectorSample {
+  int dx;
+  int dy;
+  int steps;   // Chebyshev distance
+  int sector;  // 0, 1 or 2
+};
+
+/// The sample offsets (world-aligned lattice) that fall in a sector for a
+/// robot with heading `yaw`, sorted by distance.
+std::vector<SectorSample> sectorSamples(double yaw, int range);
+
+/// Readings (d1, d2, d3) for a robot at `position` with heading `yaw`.
+std::array<int, 3> sectorReadings(const WorldQuery& world, const Eigen::Vector2d& position,
+                                  double yaw, int range, double step);
+
+class SectorSensor final : public Sensor {
+ public:
+  void configure(Params& params) override;
+  SensorSpec spec() const override { return spec_; }
+  void measure(const WorldQuery& world, const Pose2D& pose, const Eigen::Vector2d& goal,
+               Eigen::Ref<Eigen::VectorXd> out) const override;
+
+ private:
+  const std::vector<SectorSample>& samplesFor(double yaw, std::vector<SectorSample>& scratch) const;
+
+  int range_ = 3;
+  double goal_distance_max_ = 30.0;
+  double step_ = 0.0;  // 0: the world's resolution
+  std::array<std::vector<SectorSample>, 8> by_heading_;
+  SensorSpec spec_;
+};
+
+}  // namespace qplan::plugins
