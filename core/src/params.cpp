@@ -372,10 +372,14 @@ const std::string& Params::path() const { return node_->path; }
 std::string Params::location() const { return node_->location(); }
 
 namespace {
-void collectUnused(const Node& map, std::vector<const Node*>& unused) {
+struct Unused {
+  const Node* node;
+  const Node* parent;
+};
+void collectUnused(const Node& map, std::vector<Unused>& unused) {
   for (const auto& [key, child] : map.fields) {
     if (!child->used)
-      unused.push_back(child.get());
+      unused.push_back({child.get(), &map});
     else if (child->kind == Node::Kind::Map)
       collectUnused(*child, unused);
   }
@@ -383,18 +387,19 @@ void collectUnused(const Node& map, std::vector<const Node*>& unused) {
 }  // namespace
 
 void Params::rejectUnusedKeys(const std::string& owner) const {
-  std::vector<const Node*> unused;
+  std::vector<Unused> unused;
   collectUnused(*node_, unused);
   if (unused.empty()) return;
   std::ostringstream msg;
   for (std::size_t i = 0; i < unused.size(); ++i) {
     if (i) msg << "\n";
-    msg << unused[i]->location() << ": " << unused[i]->path << ": unknown key for " << owner;
+    msg << unused[i].node->location() << ": " << unused[i].node->path << ": unknown key for "
+        << owner;
+    std::string known;
+    for (const auto& [key, child] : unused[i].parent->fields)
+      if (child->used) known += (known.empty() ? "" : ", ") + key;
+    if (!known.empty()) msg << " (known keys here: " << known << ")";
   }
-  std::string known;
-  for (const auto& [key, child] : node_->fields)
-    if (child->used) known += (known.empty() ? "" : ", ") + key;
-  if (!known.empty()) msg << " (keys it read here: " << known << ")";
   throw ConfigError(msg.str());
 }
 

@@ -29,6 +29,8 @@ void GridEnv::configure(Params& params, PluginPtr<Sensor> sensor) {
           ? CornerCutting::Allow
           : CornerCutting::Forbid;
   tasks.corner_cutting = corner_cutting_;
+  tasks.random_start_heading =
+      params.getChoice("start_heading", {"toward_goal", "random"}, "toward_goal") == "random";
   try {
     generator_ = TaskGenerator(tasks);
   } catch (const ConfigError& e) {
@@ -43,6 +45,14 @@ void GridEnv::configure(Params& params, PluginPtr<Sensor> sensor) {
   reward_.r_dead_end = reward.getDouble("r_dead_end", reward_.r_obstacle);
   reward_.mu = reward.getDoubleIn("mu", 1e-9, 1e9, reward_.mu);
   reward_.eta = reward.getDoubleIn("eta", 1e-9, 1e9, reward_.eta);
+  reward_.length_cost = reward.getDoubleIn("length_cost", 0.0, 1e9, reward_.length_cost);
+  reward_.shaping = reward.getChoice("shaping", {"eq8", "potential"}, "eq8") == "eq8"
+                        ? ShapingForm::Eq8
+                        : ShapingForm::Potential;
+  if (reward_.shaping == ShapingForm::Potential) {
+    reward_.potential_scale = reward.getDoubleIn("potential_scale", 0.0, 1e9, 1.0);
+    reward_.potential_gamma = reward.getDoubleIn("potential_gamma", 0.0, 1.0, 0.95);
+  }
 
   try {
     masks_ = MaskModes::parse(params.getStringList("mask", {"none"}));
@@ -126,12 +136,12 @@ StepResult GridEnv::step(int action) {
   episode_.poses.push_back(next);
   ++steps_;
 
+  const double goal_before = raw_(3);
   if (grid::stepCollides(episode_.map, pose_, action, corner_cutting_)) {
     result.reward = reward_.r_obstacle;
     result.terminated = true;
     result.outcome = Outcome::Collision;
   } else {
-    const double goal_before = raw_(3);
     const double obstacle_before = obstacleDistance();
     pose_ = next;
     sense();
@@ -144,8 +154,10 @@ StepResult GridEnv::step(int action) {
       result.terminated = true;
       result.outcome = Outcome::Deadlock;
     } else {
-      result.reward = shapingReward(reward_, goal_before, raw_(3), obstacle_before,
-                                    obstacleDistance());
+      result.reward = reward_.shaping == ShapingForm::Eq8
+                          ? shapingReward(reward_, goal_before, raw_(3), obstacle_before,
+                                          obstacleDistance())
+                          : potentialShaping(reward_, goal_before, raw_(3));
       if (detect_deadlock_) {
         auto& seen = visited_[(pose_.y * episode_.map.width() + pose_.x) * 8 + pose_.heading];
         if (seen) {
@@ -160,6 +172,10 @@ StepResult GridEnv::step(int action) {
       }
     }
   }
+  if (result.outcome != Outcome::Collision)
+    result.reward -= reward_.length_cost * grid::stepLength(next.heading);
+  if (reward_.shaping == ShapingForm::Potential && result.terminated)
+    result.reward += potentialShaping(reward_, goal_before, -1.0);
   result.observation = obs_;
   result.mask = mask_;
   if (result.terminated || result.truncated) {

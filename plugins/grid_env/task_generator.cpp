@@ -26,7 +26,9 @@ GridTask TaskGenerator::generate(std::uint64_t seed) {
     if (start == goal ||
         std::hypot(goal.x - start.x, goal.y - start.y) < config_.min_start_goal_distance)
       continue;
-    task.start = {start.x, start.y, grid::headingToward(start, goal)};
+    const int heading = config_.random_start_heading ? rng.uniformInt(0, grid::kHeadings - 1)
+                                                     : grid::headingToward(start, goal);
+    task.start = {start.x, start.y, heading};
     task.goal = goal;
     if (!reachability_.reachable(task.map, task.start, goal, config_.corner_cutting)) continue;
     return task;

@@ -22,6 +22,9 @@ struct TaskGeneratorConfig {
   int height = 21;
   double min_start_goal_distance = 5.0;  // Euclidean, cells
   CornerCutting corner_cutting = CornerCutting::Allow;
+  /// Paper §4.5 step 1: the first heading points at the goal. `random` draws
+  /// one of the 8 headings instead (a training-distribution choice).
+  bool random_start_heading = false;
 };
 
 class TaskGenerator {

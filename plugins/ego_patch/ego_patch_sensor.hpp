@@ -1,0 +1,46 @@
+#pragma once
+// A sensor that sees more than the paper's (not in the paper). It keeps the
+// five sector3 values and adds, in the robot's own frame, one-hot patches of
+// the goal cell and (optionally) of occupied cells within `patch_radius`,
+// plus a heading-parity bit. Rationale and evidence: docs/beyond-the-paper.md.
+//
+// Frame: the world-aligned lattice offset (dx, dy) is rotated by -90°·(h div 2)
+// (exact integer rotation) so that "forward" is +u for axis headings and the
+// +u,+v diagonal... for diagonal ones; the parity bit tells the two apart.
+// Headings must be multiples of 45° (grid worlds); others are rejected.
+#include <vector>
+
+#include "qplan/sensor.hpp"
+
+namespace qplan::plugins {
+
+/// Rotates a lattice offset by -90°·quarter_turns.
+inline void canonicalOffset(int dx, int dy, int quarter_turns, int& u, int& v) {
+  switch (((quarter_turns % 4) + 4) % 4) {
+    case 0: u = dx; v = dy; break;
+    case 1: u = dy; v = -dx; break;
+    case 2: u = -dx; v = -dy; break;
+    default: u = -dy; v = dx; break;
+  }
+}
+
+class EgoPatchSensor final : public Sensor {
+ public:
+  void configure(Params& params) override;
+  SensorSpec spec() const override { return spec_; }
+  void measure(const WorldQuery& world, const Pose2D& pose, const Eigen::Vector2d& goal,
+               Eigen::Ref<Eigen::VectorXd> out) const override;
+
+ private:
+  int patchIndex(int u, int v) const;  // -1 for the centre or outside
+
+  int range_ = 3;
+  int radius_ = 3;
+  double goal_distance_max_ = 30.0;
+  bool occupancy_patch_ = true;
+  int goal_offset_ = 0;       // first goal-patch feature
+  int occupancy_offset_ = 0;  // first occupancy-patch feature
+  SensorSpec spec_;
+};
+
+}  // namespace qplan::plugins
