@@ -1,8 +1,9 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# Unit tests link implementations directly; conformance and loader tests go
-# through dlopen like users do.
+# qplan_test(<name> SOURCES ... LIBS ...): one GoogleTest binary, discovered
+# into ctest. Unit tests link plugin implementations directly; loader,
+# conformance and CLI tests go through dlopen and the qplan binary like users.
 function(qplan_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
@@ -10,8 +11,12 @@ function(qplan_test name)
   target_compile_definitions(${name} PRIVATE
     QPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     QPLAN_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
-    QPLAN_TEST_PLUGIN_DIR="${CMAKE_CURRENT_BINARY_DIR}/test_plugins")
+    QPLAN_BUILD_PLUGIN_DIR="${QPLAN_BUILD_PLUGIN_DIR}"
+    QPLAN_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/tests/test_plugins"
+    QPLAN_BINARY="$<TARGET_FILE:qplan>")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
-qplan_test(test_mlp SOURCES test_mlp.cpp LIBS qplan_double_bp_q_impl)
+add_subdirectory(unit)
+add_subdirectory(plugin)
+add_subdirectory(learning)

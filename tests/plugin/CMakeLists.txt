@@ -1,0 +1,1 @@
+# loader, conformance and CLI tests
