@@ -13,10 +13,9 @@ namespace qplan::app {
 
 /// Environment from `section` (its `sensor` sub-section gives the sensor).
 PluginPtr<Environment> makeEnvironment(const PluginLoader& loader, Params section);
-PluginPtr<Policy> makePolicy(const PluginLoader& loader, Params section,
-                             const Environment& env, std::uint64_t seed);
-PluginPtr<ReplayBuffer> makeReplay(const PluginLoader& loader, Params section,
-                                   int observation_dim);
+PluginPtr<Policy> makePolicy(const PluginLoader& loader, Params section, const Environment& env,
+                             std::uint64_t seed);
+PluginPtr<ReplayBuffer> makeReplay(const PluginLoader& loader, Params section, int observation_dim);
 
 /// Strips and returns `plugin`, failing with file:line when it is missing.
 std::string pluginName(Params& section);

@@ -77,10 +77,17 @@ EvalReport evaluate(Environment& env, Policy& policy, TaskStream stream, std::ui
         }
         break;
       }
-      case Outcome::Collision: ++r.collisions; break;
-      case Outcome::Truncated: ++r.truncations; break;
-      case Outcome::Deadlock: ++r.deadlocks; break;
-      case Outcome::Running: break;
+      case Outcome::Collision:
+        ++r.collisions;
+        break;
+      case Outcome::Truncated:
+        ++r.truncations;
+        break;
+      case Outcome::Deadlock:
+        ++r.deadlocks;
+        break;
+      case Outcome::Running:
+        break;
     }
     if (dump && episode) {
       GridEpisode copy = *episode;

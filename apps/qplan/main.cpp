@@ -54,8 +54,8 @@ int runTrain(const std::string& config_path, const std::vector<std::string>& ove
              const std::string& out_dir, bool quiet) {
   Params config = loadWithOverrides(config_path, overrides);
   Progress progress;
-  const auto result = app::train(config, out_dir,
-                                 quiet ? app::ProgressFn() : app::ProgressFn(std::ref(progress)));
+  const auto result =
+      app::train(config, out_dir, quiet ? app::ProgressFn() : app::ProgressFn(std::ref(progress)));
   const auto& t = result.test;
   std::printf("trained %zu rounds in %.1f s; weights: %s\n", result.rounds.size(),
               result.train_wall_seconds, result.weights_path.c_str());
@@ -133,7 +133,8 @@ int main(int argc, char** argv) {
   auto* eval = cli.add_subcommand("eval", "Evaluate saved weights greedily on test tasks");
   eval->add_option("config", config_path, "YAML config")->required()->check(CLI::ExistingFile);
   eval->add_option("--weights", weights, "Weights file (.qpw)")->required();
-  eval->add_option("--episodes", episodes, "Number of test tasks")->check(CLI::Range(1L, 100000000L));
+  eval->add_option("--episodes", episodes, "Number of test tasks")
+      ->check(CLI::Range(1L, 100000000L));
   eval->add_option("--seed", seed, "Test-set seed (a stream disjoint from training)")
       ->check(CLI::Range(0u, 0xFFFFFFu));
   eval->add_flag("--json", json, "Print one JSON object");

@@ -78,8 +78,7 @@ TrainingResult train(Params config, const std::string& out_dir, const ProgressFn
   if (schedule_section.has("environment_overrides")) {
     Params overrides = schedule_section.child("environment_overrides");
     for (const auto& key : overrides.keys()) {
-      if (!train_env_section.has(key) && key != "start_heading" &&
-          key != "min_start_goal_distance")
+      if (!train_env_section.has(key) && key != "start_heading" && key != "min_start_goal_distance")
         overrides.fail(key, "no such key in environment to override");
       train_env_section.node()->fields.erase(
           std::remove_if(train_env_section.node()->fields.begin(),
@@ -119,6 +118,7 @@ TrainingResult train(Params config, const std::string& out_dir, const ProgressFn
   double loss_sum = 0.0;
   long loss_count = 0;
   double best_success = -1.0;
+  double best_ratio = 0.0;
   bool stop = false;
   Transition t;
 
@@ -156,15 +156,24 @@ TrainingResult train(Params config, const std::string& out_dir, const ProgressFn
         if (policy->learnCalls() % schedule.learn_step == 0) {
           ++round;
           const EvalReport e = evaluate(*eval_env, *policy, TaskStream::EvaluationCurve, 0,
-                                        schedule.eval_episodes, nullptr, false);
-          RoundMetrics m{round,      policy->learnCalls(), env_steps,
-                         episode,    policy->exploitationRate(),
-                         e.success_rate, loss_count ? loss_sum / loss_count : 0.0, elapsed()};
+                                        schedule.eval_episodes, nullptr, schedule.keep_best);
+          RoundMetrics m{round,
+                         policy->learnCalls(),
+                         env_steps,
+                         episode,
+                         policy->exploitationRate(),
+                         e.success_rate,
+                         loss_count ? loss_sum / loss_count : 0.0,
+                         elapsed()};
           result.rounds.push_back(m);
           loss_sum = 0.0;
           loss_count = 0;
-          if (schedule.keep_best && e.success_rate > best_success) {
+          // Best = highest success, then the shortest paths (mean ratio to optimum).
+          const bool better = e.success_rate > best_success ||
+                              (e.success_rate == best_success && e.path_ratio_mean < best_ratio);
+          if (schedule.keep_best && better) {
             best_success = e.success_rate;
+            best_ratio = e.path_ratio_mean;
             result.best_round = round;
             policy->save(best_path);
           }
@@ -194,8 +203,8 @@ TrainingResult train(Params config, const std::string& out_dir, const ProgressFn
   writeFileAtomically(out / "metrics.csv", metricsCsv(result.rounds));
 
   if (progress) progress(1.0, "testing on " + std::to_string(schedule.test_episodes) + " tasks");
-  result.test = evaluate(*eval_env, *policy, TaskStream::Test, schedule.test_seed,
-                         schedule.test_episodes);
+  result.test =
+      evaluate(*eval_env, *policy, TaskStream::Test, schedule.test_seed, schedule.test_episodes);
 
   nlohmann::json summary;
   summary["seed"] = run_seed;

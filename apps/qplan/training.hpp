@@ -10,15 +10,15 @@ namespace qplan::app {
 
 /// The learning schedule (notes §5; our reading is in docs/paper-mapping.md).
 struct TrainingSchedule {
-  long episodes = 600;          // training episodes, roaming ones included
-  long start_step = 3000;       // random roaming env steps before any learning
+  long episodes = 600;     // training episodes, roaming ones included
+  long start_step = 3000;  // random roaming env steps before any learning
   int batch_size = 256;
   long learn_every = 1;         // env steps between learning calls
   long learn_step = 50;         // learning calls per round of parameter update (p_step)
   long eval_episodes = 100;     // fixed evaluation-curve set, greedy, after each round
   long test_episodes = 1000;    // final test set
   std::uint32_t test_seed = 0;  // selects the test set (disjoint seed stream)
-  bool keep_best = false;       // keep the weights of the best evaluation round
+  bool keep_best = false;  // keep the best evaluation round's weights (success, then path ratio)
   double target_success = 1.1;  // stop early once an evaluation round reaches it (>1: never)
 };
 

@@ -1,5 +1,8 @@
 # Paper-faithful: obstacle-free 21x21 maps, Table 2 (paper §5.1), mask none.
-# Open choices (notes §2-§6) are ours and recorded in docs/paper-mapping.md.
+# Fixed by the paper: the 5-value state (sector3), the 5 -> 13 -> 3 MLP pair
+# with a Double-DQN target, PER, dynamic epsilon and every Table 2 number.
+# Open choices (notes §2-§6) are ours, each with its reason in
+# docs/paper-mapping.md.
 seed: 1
 
 environment:
@@ -8,10 +11,14 @@ environment:
   width: 21
   height: 21
   min_start_goal_distance: 5
-  max_steps: 168              # 4 * (W + H), as the reference implementation
-  corner_cutting: allow       # notes §1 default; the only reading the sensor can fully observe
+  max_steps: 168              # 4 * (W + H)
+  corner_cutting: allow       # notes §1 default: the only rule the sensor can fully observe
   mask: none                  # notes §9: paper configs use none outside the special stage
-  reward: {r_target: 10, r_obstacle: -10, mu: 1, eta: 3}
+  reward:                     # eq. 8; constants are open (notes §3)
+    r_target: 30
+    r_obstacle: -10
+    mu: 0.1
+    eta: 100
   sensor:
     plugin: sector3
     range: 3
@@ -19,17 +26,19 @@ environment:
 
 policy:
   plugin: double_bp_q
-  hidden: [13]                # 5 -> 13 -> 3
-  activation: tanh
-  optimizer: adam
+  hidden: [13]                # 5 -> 13 -> 3 (paper §3)
+  activation: relu            # open
+  optimizer: adam             # open
   lr: 0.001                   # Table 2 l_r
   gamma: 0.95                 # Table 2
   replace_size: 20            # Table 2
   epsilon: {start: 0.0, end: 0.95, increment: 0.001}   # Table 2 eps_0, eps_end, eps_i
 
 replay:
-  plugin: replay_uniform      # PER (paper §4.3) arrives as replay_per with issue #3
+  plugin: replay_per          # paper §4.3
   capacity: 20000             # Table 2 m_size
+  alpha: 0.6
+  beta_start: 0.4
 
 training:
   episodes: 600               # Table 2 episode
@@ -37,5 +46,6 @@ training:
   batch_size: 256             # Table 2
   learn_every: 1              # one learning call per env step after roaming
   learn_step: 50              # learning calls per round of parameter update (p_step)
-  eval_episodes: 100
+  eval_episodes: 100          # fixed evaluation-curve set, after every round
+  keep_best: true             # keep the best evaluation round's weights
   test_episodes: 1000

@@ -1,5 +1,11 @@
-# qplan recommended: obstacle-free 21x21 maps.
-# Open choices (notes §2-§6) are ours and recorded in docs/paper-mapping.md.
+# qplan recommended: obstacle-free 21x21 maps. Same tasks and test set as
+# configs/paper/empty.yaml; every open choice made for the result, and three
+# departures from the paper, each measured in docs/beyond-the-paper.md:
+#   - sensor ego_patch: the paper's 5 values plus a one-hot egocentric goal
+#     patch (the 5-value state makes Q* near the goal too hard to fit);
+#   - a dueling 64-64 network, and a reward with a path-length cost instead of
+#     eq. 8's obstacle term (eq. 8's own optimum is ~8% longer than shortest);
+#   - the sensor_rule mask (never step into a cell the sensor reads as blocked).
 seed: 1
 
 environment:
@@ -8,34 +14,43 @@ environment:
   width: 21
   height: 21
   min_start_goal_distance: 5
-  max_steps: 168              # 4 * (W + H), as the reference implementation
-  corner_cutting: allow       # notes §1 default; the only reading the sensor can fully observe
-  mask: none                  # notes §9: paper configs use none outside the special stage
-  reward: {r_target: 10, r_obstacle: -10, mu: 1, eta: 3}
+  max_steps: 168
+  corner_cutting: allow
+  mask: sensor_rule
+  reward:
+    r_target: 30
+    r_obstacle: -10
+    mu: 0.2
+    eta: 1.0e9                # obstacle term off: the mask already prevents collisions
+    length_cost: 1.0          # per unit of path length: makes the shortest path optimal
   sensor:
-    plugin: sector3
+    plugin: ego_patch
     range: 3
-    goal_distance_max: 30     # D_max, fixed so the state means the same on bigger maps
+    goal_distance_max: 30
+    patch_radius: 2
+    occupancy_patch: false    # empty maps: nothing to see
 
 policy:
   plugin: double_bp_q
-  hidden: [13]                # 5 -> 13 -> 3
-  activation: tanh
+  hidden: [64, 64]
+  activation: relu
+  dueling: true
   optimizer: adam
-  lr: 0.001                   # Table 2 l_r
-  gamma: 0.95                 # Table 2
-  replace_size: 20            # Table 2
-  epsilon: {start: 0.0, end: 0.95, increment: 0.001}   # Table 2 eps_0, eps_end, eps_i
+  lr: 0.001
+  gamma: 0.95
+  replace_size: 20
+  epsilon: {start: 0.0, end: 0.95, increment: 0.001}
 
 replay:
-  plugin: replay_uniform      # PER (paper §4.3) arrives as replay_per with issue #3
-  capacity: 20000             # Table 2 m_size
+  plugin: replay_uniform
+  capacity: 20000
 
 training:
-  episodes: 600               # Table 2 episode
-  start_step: 3000            # Table 2 start_step
-  batch_size: 256             # Table 2
-  learn_every: 1              # one learning call per env step after roaming
-  learn_step: 50              # learning calls per round of parameter update (p_step)
-  eval_episodes: 100
+  episodes: 1000
+  start_step: 3000
+  batch_size: 256
+  learn_every: 1
+  learn_step: 50
+  eval_episodes: 200
+  keep_best: true
   test_episodes: 1000

@@ -55,7 +55,9 @@ std::shared_ptr<Node> convert(const YAML::Node& y, const std::string& source,
 
 void emit(YAML::Emitter& out, const Node& n) {
   switch (n.kind) {
-    case Node::Kind::Null: out << YAML::Null; break;
+    case Node::Kind::Null:
+      out << YAML::Null;
+      break;
     case Node::Kind::Scalar:
       if (n.quoted)
         out << YAML::DoubleQuoted << n.scalar;
@@ -88,8 +90,7 @@ Params parseConfig(const std::string& yaml_text, const std::string& source) {
     throw ConfigError(source + ":" + std::to_string(e.mark.line + 1) + ":" +
                       std::to_string(e.mark.column + 1) + ": YAML syntax error: " + e.msg);
   }
-  if (!root.IsMap())
-    throw ConfigError(source + ": expected a YAML map at the top level");
+  if (!root.IsMap()) throw ConfigError(source + ": expected a YAML map at the top level");
   return Params(convert(root, source, ""));
 }
 

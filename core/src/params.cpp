@@ -28,10 +28,14 @@ namespace {
 
 std::string describe(const Node& n) {
   switch (n.kind) {
-    case Node::Kind::Scalar: return "'" + n.scalar + "'";
-    case Node::Kind::Sequence: return "a list";
-    case Node::Kind::Map: return "a map";
-    case Node::Kind::Null: return "nothing (null)";
+    case Node::Kind::Scalar:
+      return "'" + n.scalar + "'";
+    case Node::Kind::Sequence:
+      return "a list";
+    case Node::Kind::Map:
+      return "a map";
+    case Node::Kind::Null:
+      return "nothing (null)";
   }
   return "?";
 }
@@ -144,7 +148,9 @@ Params::Params(std::string source) : node_(std::make_shared<Node>()) {
 
 Params::Params(std::shared_ptr<Node> node) : node_(std::move(node)) {}
 
-bool Params::has(const std::string& key) const { return node_->find(key) != nullptr; }
+bool Params::has(const std::string& key) const {
+  return node_->find(key) != nullptr;
+}
 
 void Params::fail(const std::string& key, const std::string& what) const {
   const auto n = node_->find(key);
@@ -280,7 +286,6 @@ std::int64_t Params::getIntIn(const std::string& key, std::int64_t lo, std::int6
   return v;
 }
 
-
 Params& Params::set(const std::string& key, double value) {
   putField(*node_, key, makeScalar(formatDouble(value), false));
   return *this;
@@ -368,8 +373,12 @@ std::vector<std::string> Params::keys() const {
   return out;
 }
 
-const std::string& Params::path() const { return node_->path; }
-std::string Params::location() const { return node_->location(); }
+const std::string& Params::path() const {
+  return node_->path;
+}
+std::string Params::location() const {
+  return node_->location();
+}
 
 namespace {
 struct Unused {
@@ -403,6 +412,8 @@ void Params::rejectUnusedKeys(const std::string& owner) const {
   throw ConfigError(msg.str());
 }
 
-Params Params::clone() const { return Params(deepCopy(*node_)); }
+Params Params::clone() const {
+  return Params(deepCopy(*node_));
+}
 
 }  // namespace qplan

@@ -72,8 +72,8 @@ const PluginDescriptor& descriptorOf(const LibraryHandle& lib) {
 }
 
 PluginInfo infoOf(const PluginDescriptor& d, const std::string& path) {
-  return {d.name, d.kind, d.version ? d.version : "", d.description ? d.description : "", path,
-          d.abi_version};
+  return {d.name, d.kind,       d.version ? d.version : "", d.description ? d.description : "",
+          path,   d.abi_version};
 }
 
 std::vector<std::string> defaultSearchPath() {
@@ -143,8 +143,7 @@ std::string PluginLoader::findFile(const std::string& name) const {
       if (fs::is_regular_file(candidate, ec)) return candidate.string();
     }
   std::string available;
-  for (const auto& info : list())
-    available += "\n  " + info.name + " (" + info.kind + ")";
+  for (const auto& info : list()) available += "\n  " + info.name + " (" + info.kind + ")";
   std::string dirs;
   for (const auto& d : search_path_) dirs += (dirs.empty() ? "" : ":") + d;
   throw PluginNotFoundError("no plugin named '" + name + "' on the search path [" + dirs + "]" +
@@ -161,8 +160,8 @@ PluginLoader::Opened PluginLoader::open(const std::string& name, const std::stri
     throw PluginSymbolError(path + " is named '" + name + "' on disk but declares itself '" +
                             info.name + "'");
   if (info.kind != kind)
-    throw PluginKindError("plugin '" + name + "' (" + path + ") is a " + info.kind +
-                          ", but a " + kind + " was asked for here");
+    throw PluginKindError("plugin '" + name + "' (" + path + ") is a " + info.kind + ", but a " +
+                          kind + " was asked for here");
   std::unique_ptr<PluginBase> object = d.create();
   if (!object) throw PluginError("plugin '" + name + "' (" + path + ") created no object");
   return {std::move(lib), std::move(object), std::move(info)};

@@ -8,11 +8,16 @@ namespace qplan {
 
 const char* toString(Outcome outcome) {
   switch (outcome) {
-    case Outcome::Running: return "running";
-    case Outcome::Success: return "success";
-    case Outcome::Collision: return "collision";
-    case Outcome::Truncated: return "truncated";
-    case Outcome::Deadlock: return "deadlock";
+    case Outcome::Running:
+      return "running";
+    case Outcome::Success:
+      return "success";
+    case Outcome::Collision:
+      return "collision";
+    case Outcome::Truncated:
+      return "truncated";
+    case Outcome::Deadlock:
+      return "deadlock";
   }
   return "unknown";
 }

@@ -18,7 +18,9 @@ void DoubleBpQ::configure(Params& params, const PolicyContext& context) {
     if (h <= 0 || h > 4096) params.fail("hidden", "layer sizes must be in [1, 4096]");
     sizes.push_back(static_cast<int>(h));
   }
-  sizes.push_back(context.action_space.n);
+  actions_ = context.action_space.n;
+  dueling_ = params.getBool("dueling", false);
+  sizes.push_back(dueling_ ? actions_ + 1 : actions_);
   Activation activation{};
   try {
     activation = parseActivation(params.getString("activation", "tanh"));
@@ -52,6 +54,19 @@ void DoubleBpQ::configure(Params& params, const PolicyContext& context) {
   grad_.setZero(static_cast<Eigen::Index>(eval_.parameterCount()));
   learn_calls_ = 0;
   eval_.reserve(act_ws_, 1);
+  q_single_.setZero(actions_);
+}
+
+void DoubleBpQ::toQ(const Eigen::Ref<const Eigen::MatrixXd>& raw, int n,
+                    Eigen::Ref<Eigen::MatrixXd> q) const {
+  if (!dueling_) {
+    q.leftCols(n) = raw.leftCols(n);
+    return;
+  }
+  for (int i = 0; i < n; ++i) {
+    const auto advantages = raw.col(i).head(actions_);
+    q.col(i) = (raw(actions_, i) - advantages.mean()) + advantages.array();
+  }
 }
 
 void DoubleBpQ::reserve(int batch) {
@@ -61,11 +76,18 @@ void DoubleBpQ::reserve(int batch) {
   target_.reserve(target_next_ws_, batch);
   targets_.setZero(batch);
   output_grad_.setZero(eval_.outputs(), batch);
+  q_eval_next_.setZero(actions_, batch);
+  q_target_next_.setZero(actions_, batch);
+  q_eval_.setZero(actions_, batch);
+  q_grad_.setZero(actions_, batch);
+  q_grad_sums_.setZero(batch);
 }
 
 Eigen::VectorXd DoubleBpQ::qValues(const Eigen::Ref<const Eigen::VectorXd>& observation) {
   eval_.forward(observation, 1, act_ws_);
-  return eval_.output(act_ws_, 1).col(0);
+  Eigen::MatrixXd q(actions_, 1);
+  toQ(eval_.output(act_ws_, 1), 1, q);
+  return q.col(0);
 }
 
 int DoubleBpQ::act(const Eigen::Ref<const Eigen::VectorXd>& observation, const ActionMask& mask,
@@ -74,7 +96,9 @@ int DoubleBpQ::act(const Eigen::Ref<const Eigen::VectorXd>& observation, const A
   if (mode == ActMode::Explore && !rng.bernoulli(exploitationRate()))
     return mask.nth(static_cast<int>(rng.uniformIndex(static_cast<std::uint64_t>(mask.count()))));
   eval_.forward(observation, 1, act_ws_);
-  return maskedArgmax(eval_.output(act_ws_, 1).col(0), mask);
+  Eigen::Map<Eigen::MatrixXd> q(q_single_.data(), actions_, 1);
+  toQ(eval_.output(act_ws_, 1), 1, q);
+  return maskedArgmax(q_single_, mask);
 }
 
 LearnResult DoubleBpQ::learn(const Batch& batch, Eigen::Ref<Eigen::VectorXd> td_errors) {
@@ -82,12 +106,15 @@ LearnResult DoubleBpQ::learn(const Batch& batch, Eigen::Ref<Eigen::VectorXd> td_
   reserve(n);
   eval_.forward(batch.next_observations, n, eval_next_ws_);
   target_.forward(batch.next_observations, n, target_next_ws_);
-  doubleQTargets(eval_.output(eval_next_ws_, n), target_.output(target_next_ws_, n),
-                 batch.rewards, batch.terminated, batch.next_masks, gamma_, n, targets_);
+  toQ(eval_.output(eval_next_ws_, n), n, q_eval_next_);
+  toQ(target_.output(target_next_ws_, n), n, q_target_next_);
+  doubleQTargets(q_eval_next_.leftCols(n), q_target_next_.leftCols(n), batch.rewards,
+                 batch.terminated, batch.next_masks, gamma_, n, targets_);
 
   eval_.forward(batch.observations, n, eval_ws_);
-  auto q = eval_.output(eval_ws_, n);
-  auto out_grad = output_grad_.leftCols(n);
+  toQ(eval_.output(eval_ws_, n), n, q_eval_);
+  auto q = q_eval_.leftCols(n);
+  auto out_grad = dueling_ ? q_grad_.leftCols(n) : output_grad_.leftCols(n);
   out_grad.setZero();
   double loss = 0.0;
   const double scale = 1.0 / n;
@@ -99,7 +126,16 @@ LearnResult DoubleBpQ::learn(const Batch& batch, Eigen::Ref<Eigen::VectorXd> td_
     loss += w * delta * delta;
     out_grad(a, i) = -2.0 * w * delta * scale;
   }
-  eval_.backward(batch.observations, out_grad, n, eval_ws_, grad_);
+  if (dueling_) {
+    // dQ_a/dV = 1 and dQ_a/dA_b = [a == b] - 1/|A|.
+    auto raw_grad = output_grad_.leftCols(n);
+    auto column_sums = q_grad_sums_.head(n);
+    column_sums.noalias() = out_grad.colwise().sum().transpose();
+    for (int a = 0; a < actions_; ++a)
+      raw_grad.row(a) = out_grad.row(a) - column_sums.transpose() / static_cast<double>(actions_);
+    raw_grad.row(actions_) = column_sums.transpose();
+  }
+  eval_.backward(batch.observations, output_grad_.leftCols(n), n, eval_ws_, grad_);
   optimizer_.step(eval_.parameters(), grad_);
 
   ++learn_calls_;
@@ -118,6 +154,7 @@ void DoubleBpQ::save(const std::string& path) const {
   file.metadata = {{"plugin", kPluginName},
                    {"layers", architecture()},
                    {"activation", toString(eval_.activation())},
+                   {"dueling", dueling_ ? "true" : "false"},
                    {"learn_calls", std::to_string(learn_calls_)}};
   const auto& e = eval_.parameters();
   const auto& t = target_.parameters();
@@ -131,13 +168,17 @@ void DoubleBpQ::load(const std::string& path) {
   expectMetadata(file, path, "plugin", kPluginName);
   expectMetadata(file, path, "layers", architecture());
   expectMetadata(file, path, "activation", toString(eval_.activation()));
+  expectMetadata(file, path, "dueling", dueling_ ? "true" : "false");
   const auto count = static_cast<std::size_t>(eval_.parameterCount());
   if (file.values.size() != 2 * count)
-    throw FileFormatError(path + ": expected " + std::to_string(2 * count) +
-                          " parameters, found " + std::to_string(file.values.size()));
+    throw FileFormatError(path + ": expected " + std::to_string(2 * count) + " parameters, found " +
+                          std::to_string(file.values.size()));
   eval_.parameters() = Eigen::Map<const Eigen::VectorXd>(file.values.data(), count);
   target_.parameters() = Eigen::Map<const Eigen::VectorXd>(file.values.data() + count, count);
   optimizer_.reset();
+  // Resuming keeps the schedule where it was (transferFrom restarts it).
+  const auto calls = file.metadata.find("learn_calls");
+  if (calls != file.metadata.end()) learn_calls_ = std::stoll(calls->second);
 }
 
 void DoubleBpQ::transferFrom(const std::string& path) {

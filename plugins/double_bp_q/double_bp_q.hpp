@@ -30,6 +30,10 @@ class DoubleBpQ final : public Policy {
  private:
   void reserve(int batch);
   std::string architecture() const;
+  /// Q values (actions x n) from the network's raw outputs: identity, or for
+  /// the dueling head (Wang et al. 2016, not in the paper) V + A - mean(A).
+  void toQ(const Eigen::Ref<const Eigen::MatrixXd>& raw, int n,
+           Eigen::Ref<Eigen::MatrixXd> q) const;
 
   Mlp eval_;
   Mlp target_;
@@ -37,6 +41,8 @@ class DoubleBpQ final : public Policy {
   ExploitationSchedule schedule_;
   double gamma_ = 0.95;
   int replace_size_ = 20;
+  int actions_ = 3;
+  bool dueling_ = false;
   std::int64_t learn_calls_ = 0;
 
   Mlp::Workspace act_ws_;
@@ -44,6 +50,12 @@ class DoubleBpQ final : public Policy {
   Mlp::Workspace target_next_ws_;
   Mlp::Workspace eval_ws_;
   Eigen::VectorXd targets_;
+  Eigen::MatrixXd q_eval_next_;
+  Eigen::MatrixXd q_target_next_;
+  Eigen::MatrixXd q_eval_;
+  Eigen::MatrixXd q_grad_;
+  Eigen::VectorXd q_grad_sums_;
+  Eigen::VectorXd q_single_;
   Eigen::MatrixXd output_grad_;
   Eigen::VectorXd grad_;
 };

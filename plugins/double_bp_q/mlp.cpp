@@ -16,10 +16,14 @@ Activation parseActivation(const std::string& name) {
 
 const char* toString(Activation a) {
   switch (a) {
-    case Activation::Relu: return "relu";
-    case Activation::Tanh: return "tanh";
-    case Activation::Sigmoid: return "sigmoid";
-    case Activation::LeakyRelu: return "leaky_relu";
+    case Activation::Relu:
+      return "relu";
+    case Activation::Tanh:
+      return "tanh";
+    case Activation::Sigmoid:
+      return "sigmoid";
+    case Activation::LeakyRelu:
+      return "leaky_relu";
   }
   return "?";
 }
@@ -30,10 +34,18 @@ constexpr double kLeak = 0.01;
 template <class In, class Out>
 void activate(Activation a, const In& z, Out&& h) {
   switch (a) {
-    case Activation::Relu: h = z.cwiseMax(0.0); break;
-    case Activation::Tanh: h = z.array().tanh(); break;
-    case Activation::Sigmoid: h = (1.0 + (-z.array()).exp()).inverse(); break;
-    case Activation::LeakyRelu: h = z.cwiseMax(kLeak * z); break;
+    case Activation::Relu:
+      h = z.cwiseMax(0.0);
+      break;
+    case Activation::Tanh:
+      h = z.array().tanh();
+      break;
+    case Activation::Sigmoid:
+      h = (1.0 + (-z.array()).exp()).inverse();
+      break;
+    case Activation::LeakyRelu:
+      h = z.cwiseMax(kLeak * z);
+      break;
   }
 }
 
@@ -41,11 +53,18 @@ void activate(Activation a, const In& z, Out&& h) {
 template <class Z, class H, class D>
 void applyDerivative(Activation a, const Z& z, const H& h, D&& delta) {
   switch (a) {
-    case Activation::Relu: delta.array() *= (z.array() > 0.0).template cast<double>(); break;
-    case Activation::Tanh: delta.array() *= 1.0 - h.array().square(); break;
-    case Activation::Sigmoid: delta.array() *= h.array() * (1.0 - h.array()); break;
+    case Activation::Relu:
+      delta.array() *= (z.array() > 0.0).template cast<double>();
+      break;
+    case Activation::Tanh:
+      delta.array() *= 1.0 - h.array().square();
+      break;
+    case Activation::Sigmoid:
+      delta.array() *= h.array() * (1.0 - h.array());
+      break;
     case Activation::LeakyRelu:
-      delta.array() *= (z.array() > 0.0).select(1.0, Eigen::ArrayXXd::Constant(z.rows(), z.cols(), kLeak));
+      delta.array() *=
+          (z.array() > 0.0).select(1.0, Eigen::ArrayXXd::Constant(z.rows(), z.cols(), kLeak));
       break;
   }
 }
@@ -53,7 +72,8 @@ void applyDerivative(Activation a, const Z& z, const H& h, D&& delta) {
 
 Mlp::Mlp(std::vector<int> sizes, Activation activation)
     : sizes_(std::move(sizes)), activation_(activation) {
-  if (sizes_.size() < 2) throw std::invalid_argument("an MLP needs at least input and output sizes");
+  if (sizes_.size() < 2)
+    throw std::invalid_argument("an MLP needs at least input and output sizes");
   for (int s : sizes_)
     if (s <= 0) throw std::invalid_argument("MLP layer sizes must be positive");
   Eigen::Index total = 0;
@@ -68,7 +88,8 @@ Eigen::Map<const Eigen::MatrixXd> Mlp::weights(int layer) const {
   return {params_.data() + offsets_[layer], sizes_[layer + 1], sizes_[layer]};
 }
 Eigen::Map<const Eigen::VectorXd> Mlp::bias(int layer) const {
-  return {params_.data() + offsets_[layer] + static_cast<Eigen::Index>(sizes_[layer + 1]) * sizes_[layer],
+  return {params_.data() + offsets_[layer] +
+              static_cast<Eigen::Index>(sizes_[layer + 1]) * sizes_[layer],
           sizes_[layer + 1]};
 }
 

@@ -40,7 +40,7 @@ class Mlp {
   void forward(const Eigen::Ref<const Eigen::MatrixXd>& input, int batch, Workspace& ws) const;
   /// Output block of the last forward pass.
   Eigen::Block<Eigen::MatrixXd, Eigen::Dynamic, Eigen::Dynamic, true> output(Workspace& ws,
-                                                                       int batch) const {
+                                                                             int batch) const {
     return ws.post.back().leftCols(batch);
   }
   /// Accumulates dLoss/dparams into `grad` (zeroed first) from dLoss/doutput

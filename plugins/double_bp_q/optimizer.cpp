@@ -14,15 +14,19 @@ OptimizerKind parseOptimizer(const std::string& name) {
 
 const char* toString(OptimizerKind k) {
   switch (k) {
-    case OptimizerKind::Sgd: return "sgd";
-    case OptimizerKind::RmsProp: return "rmsprop";
-    case OptimizerKind::Adam: return "adam";
+    case OptimizerKind::Sgd:
+      return "sgd";
+    case OptimizerKind::RmsProp:
+      return "rmsprop";
+    case OptimizerKind::Adam:
+      return "adam";
   }
   return "?";
 }
 
 Optimizer::Optimizer(OptimizerConfig config, Eigen::Index parameter_count)
-    : config_(config), m_(Eigen::VectorXd::Zero(parameter_count)),
+    : config_(config),
+      m_(Eigen::VectorXd::Zero(parameter_count)),
       v_(Eigen::VectorXd::Zero(parameter_count)) {}
 
 void Optimizer::reset() {
@@ -38,7 +42,9 @@ void Optimizer::step(Eigen::Ref<Eigen::VectorXd> params, Eigen::Ref<Eigen::Vecto
   }
   const double lr = config_.learning_rate;
   switch (config_.kind) {
-    case OptimizerKind::Sgd: params -= lr * grad; break;
+    case OptimizerKind::Sgd:
+      params -= lr * grad;
+      break;
     case OptimizerKind::RmsProp:
       v_ = config_.rms_decay * v_ + (1.0 - config_.rms_decay) * grad.cwiseAbs2();
       params.array() -= lr * grad.array() / (v_.array().sqrt() + config_.epsilon);

@@ -14,8 +14,8 @@ const char* toString(OptimizerKind k);
 struct OptimizerConfig {
   OptimizerKind kind = OptimizerKind::Adam;
   double learning_rate = 0.001;
-  double beta1 = 0.9;        // Adam first moment
-  double beta2 = 0.999;      // Adam second moment; RMSProp's decay uses rms_decay
+  double beta1 = 0.9;    // Adam first moment
+  double beta2 = 0.999;  // Adam second moment; RMSProp's decay uses rms_decay
   double rms_decay = 0.99;
   double epsilon = 1e-8;
   double grad_clip_norm = 0.0;  // 0: no clipping

@@ -82,7 +82,8 @@ MaskModes MaskModes::parse(const std::vector<std::string>& modes) {
   MaskModes m;
   for (const auto& mode : modes) {
     if (mode == "none") {
-      if (modes.size() > 1) throw std::invalid_argument("'none' cannot be combined with other modes");
+      if (modes.size() > 1)
+        throw std::invalid_argument("'none' cannot be combined with other modes");
     } else if (mode == "table1") {
       m.table1 = true;
     } else if (mode == "sensor_rule") {

@@ -24,10 +24,9 @@ void GridEnv::configure(Params& params, PluginPtr<Sensor> sensor) {
   tasks.width = static_cast<int>(params.getIntIn("width", 2, 4096, 21));
   tasks.height = static_cast<int>(params.getIntIn("height", 2, 4096, 21));
   tasks.min_start_goal_distance = params.getDoubleIn("min_start_goal_distance", 1.0, 1e6, 5.0);
-  corner_cutting_ =
-      params.getChoice("corner_cutting", {"allow", "forbid"}, "allow") == "allow"
-          ? CornerCutting::Allow
-          : CornerCutting::Forbid;
+  corner_cutting_ = params.getChoice("corner_cutting", {"allow", "forbid"}, "allow") == "allow"
+                        ? CornerCutting::Allow
+                        : CornerCutting::Forbid;
   tasks.corner_cutting = corner_cutting_;
   tasks.random_start_heading =
       params.getChoice("start_heading", {"toward_goal", "random"}, "toward_goal") == "random";
@@ -60,8 +59,9 @@ void GridEnv::configure(Params& params, PluginPtr<Sensor> sensor) {
     params.fail("mask", e.what());
   }
   if (masks_.needsReading() && spec_.action_features.size() != 3)
-    params.fail("mask", "table1 and sensor_rule need a sensor that maps a sector to each action; "
-                        "this sensor declares none");
+    params.fail("mask",
+                "table1 and sensor_rule need a sensor that maps a sector to each action; "
+                "this sensor declares none");
   const std::string rules_file = params.getString("rules_file", QPLAN_DEFAULT_RULES_FILE);
   if (masks_.table1) {
     if (rules_file.empty()) params.fail("rules_file", "mask table1 needs a rules_file");
@@ -154,10 +154,10 @@ StepResult GridEnv::step(int action) {
       result.terminated = true;
       result.outcome = Outcome::Deadlock;
     } else {
-      result.reward = reward_.shaping == ShapingForm::Eq8
-                          ? shapingReward(reward_, goal_before, raw_(3), obstacle_before,
-                                          obstacleDistance())
-                          : potentialShaping(reward_, goal_before, raw_(3));
+      result.reward =
+          reward_.shaping == ShapingForm::Eq8
+              ? shapingReward(reward_, goal_before, raw_(3), obstacle_before, obstacleDistance())
+              : potentialShaping(reward_, goal_before, raw_(3));
       if (detect_deadlock_) {
         auto& seen = visited_[(pose_.y * episode_.map.width() + pose_.x) * 8 + pose_.heading];
         if (seen) {

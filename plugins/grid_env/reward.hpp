@@ -28,7 +28,6 @@ inline double potentialShaping(const RewardConfig& c, double goal_before, double
   return c.potential_gamma * phi_now - phi_before;
 }
 
-
 /// Reward of an ordinary step: (D_before − D_now)/(μ·D_now) + (d_now − d_before)/η.
 /// D: distance to the goal (> 0 here: reaching it is r_target); d: smallest
 /// obstacle reading, "none" counted as range + 1.

@@ -21,8 +21,10 @@ GridTask TaskGenerator::generate(std::uint64_t seed) {
   constexpr int kMaxDraws = 10000;
   for (int draw = 0; draw < kMaxDraws; ++draw) {
     GridTask task{GridMap(config_.width, config_.height), {}, {}};
-    const GridCell start{rng.uniformInt(0, config_.width - 1), rng.uniformInt(0, config_.height - 1)};
-    const GridCell goal{rng.uniformInt(0, config_.width - 1), rng.uniformInt(0, config_.height - 1)};
+    const GridCell start{rng.uniformInt(0, config_.width - 1),
+                         rng.uniformInt(0, config_.height - 1)};
+    const GridCell goal{rng.uniformInt(0, config_.width - 1),
+                        rng.uniformInt(0, config_.height - 1)};
     if (start == goal ||
         std::hypot(goal.x - start.x, goal.y - start.y) < config_.min_start_goal_distance)
       continue;

@@ -77,8 +77,8 @@ void SectorSensor::configure(Params& params) {
   spec_.action_features = {0, 1, 2};  // a1 <-> left, a2 <-> front, a3 <-> right
 }
 
-const std::vector<SectorSample>& SectorSensor::samplesFor(double yaw,
-                                                          std::vector<SectorSample>& scratch) const {
+const std::vector<SectorSample>& SectorSensor::samplesFor(
+    double yaw, std::vector<SectorSample>& scratch) const {
   const double k = yaw / (M_PI / 4.0);
   const double nearest = std::round(k);
   if (std::fabs(k - nearest) < 1e-9) {
@@ -89,8 +89,8 @@ const std::vector<SectorSample>& SectorSensor::samplesFor(double yaw,
   return scratch;
 }
 
-void SectorSensor::measure(const WorldQuery& world, const Pose2D& pose,
-                           const Eigen::Vector2d& goal, Eigen::Ref<Eigen::VectorXd> out) const {
+void SectorSensor::measure(const WorldQuery& world, const Pose2D& pose, const Eigen::Vector2d& goal,
+                           Eigen::Ref<Eigen::VectorXd> out) const {
   const double step = step_ > 0.0 ? step_ : world.resolution();
   const Eigen::Vector2d position(pose.x, pose.y);
   std::vector<SectorSample> scratch;

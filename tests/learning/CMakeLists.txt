@@ -1,1 +1,3 @@
-# learning tests
+qplan_test(test_learning SOURCES test_learning.cpp LIBS qplan_runtime)
+add_dependencies(test_learning qplan_sector3 qplan_ego_patch qplan_grid_env qplan_double_bp_q
+                 qplan_replay_uniform qplan_replay_per)

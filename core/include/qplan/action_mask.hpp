@@ -25,7 +25,9 @@ class ActionMask {
 
   int size() const { return size_; }
   std::uint64_t bits() const { return bits_; }
-  bool allowed(int action) const { return action >= 0 && action < size_ && ((bits_ >> action) & 1ULL); }
+  bool allowed(int action) const {
+    return action >= 0 && action < size_ && ((bits_ >> action) & 1ULL);
+  }
   void set(int action, bool allow) {
     if (allow)
       bits_ |= (1ULL << action);

@@ -46,7 +46,7 @@ struct GridEpisode {
 };
 
 struct EnvironmentCapabilities {
-  bool grid_based = false;       // gridEpisode() returns non-null
+  bool grid_based = false;  // gridEpisode() returns non-null
   bool supports_deadlock = false;
 };
 

@@ -8,8 +8,8 @@
 namespace qplan {
 
 struct ExploitationSchedule {
-  double start = 0.0;      // epsilon_0
-  double end = 0.95;       // epsilon_end
+  double start = 0.0;        // epsilon_0
+  double end = 0.95;         // epsilon_end
   double increment = 0.001;  // epsilon_i, per learning call
 
   /// Probability of acting greedily after `learn_calls` learning calls.

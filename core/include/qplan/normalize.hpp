@@ -9,7 +9,8 @@ namespace qplan {
 
 inline void normalizeInto(const Eigen::Ref<const Eigen::VectorXd>& raw, const BoxSpace& bounds,
                           Eigen::Ref<Eigen::VectorXd> out) {
-  out = ((raw - bounds.low).array() / (bounds.high - bounds.low).array()).cwiseMax(0.0).cwiseMin(1.0);
+  out =
+      ((raw - bounds.low).array() / (bounds.high - bounds.low).array()).cwiseMax(0.0).cwiseMin(1.0);
 }
 
 }  // namespace qplan

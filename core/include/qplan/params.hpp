@@ -97,7 +97,7 @@ struct Params::Node {
   std::string source;  // file path
   int line = 0;        // 1-based, 0 when unknown
   int column = 0;
-  std::string path;    // dotted path from the document root
+  std::string path;  // dotted path from the document root
   mutable bool used = false;
 
   std::shared_ptr<Node> find(const std::string& key) const;

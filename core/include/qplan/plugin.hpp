@@ -67,13 +67,15 @@ PluginPtr<T> adoptInProcess(std::unique_ptr<U> object) {
 
 /// Exports `Class` (default-constructible, derived from the interface whose
 /// kKind is used) under `name`. Use once per MODULE library.
-#define QPLAN_REGISTER_PLUGIN(Class, Interface, name, version, description)          \
-  extern "C" __attribute__((visibility("default"))) const ::qplan::PluginDescriptor* \
-  qplan_plugin_descriptor() {                                                        \
-    static const ::qplan::PluginDescriptor descriptor{                               \
-        QPLAN_PLUGIN_ABI_VERSION, Interface::kKind, name, version, description,       \
-        []() -> std::unique_ptr<::qplan::PluginBase> {                                \
-          return std::make_unique<Class>();                                          \
-        }};                                                                          \
-    return &descriptor;                                                              \
+#define QPLAN_REGISTER_PLUGIN(Class, Interface, name, version, description)                  \
+  extern "C" __attribute__((visibility("default"))) const ::qplan::PluginDescriptor*         \
+  qplan_plugin_descriptor() {                                                                \
+    static const ::qplan::PluginDescriptor descriptor{                                       \
+        QPLAN_PLUGIN_ABI_VERSION,                                                            \
+        Interface::kKind,                                                                    \
+        name,                                                                                \
+        version,                                                                             \
+        description,                                                                         \
+        []() -> std::unique_ptr<::qplan::PluginBase> { return std::make_unique<Class>(); }}; \
+    return &descriptor;                                                                      \
   }

@@ -42,9 +42,8 @@ class PluginLoader {
     auto opened = open(name, Interface::kKind);
     auto* typed = dynamic_cast<Interface*>(opened.object.get());
     if (typed == nullptr)
-      throw PluginKindError("plugin '" + name + "' (" + opened.info.path +
-                            ") says it is a " + Interface::kKind +
-                            " but does not implement that interface");
+      throw PluginKindError("plugin '" + name + "' (" + opened.info.path + ") says it is a " +
+                            Interface::kKind + " but does not implement that interface");
     opened.object.release();
     return PluginPtr<Interface>(typed, PluginDeleter<Interface>(opened.library));
   }

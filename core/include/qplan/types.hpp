@@ -35,9 +35,7 @@ struct GridPose {
   int y = 0;
   int heading = 0;
   GridCell cell() const { return {x, y}; }
-  bool operator==(const GridPose& o) const {
-    return x == o.x && y == o.y && heading == o.heading;
-  }
+  bool operator==(const GridPose& o) const { return x == o.x && y == o.y && heading == o.heading; }
   bool operator!=(const GridPose& o) const { return !(*this == o); }
 };
 
@@ -118,14 +116,14 @@ struct Transition {
 /// A sampled mini-batch, column i is sample i. Sized once by resize() and then
 /// reused, so that sampling and learning do not allocate.
 struct Batch {
-  Eigen::MatrixXd observations;       // obs_dim x size
-  Eigen::VectorXi actions;            // size
-  Eigen::VectorXd rewards;            // size
-  Eigen::MatrixXd next_observations;  // obs_dim x size
-  Eigen::VectorXd terminated;         // size, 1.0 or 0.0
-  std::vector<ActionMask> next_masks; // size
-  Eigen::VectorXd weights;            // importance weights, 1.0 for uniform replay
-  std::vector<std::size_t> indices;   // buffer slots, for update_priorities
+  Eigen::MatrixXd observations;        // obs_dim x size
+  Eigen::VectorXi actions;             // size
+  Eigen::VectorXd rewards;             // size
+  Eigen::MatrixXd next_observations;   // obs_dim x size
+  Eigen::VectorXd terminated;          // size, 1.0 or 0.0
+  std::vector<ActionMask> next_masks;  // size
+  Eigen::VectorXd weights;             // importance weights, 1.0 for uniform replay
+  std::vector<std::size_t> indices;    // buffer slots, for update_priorities
 
   int size() const { return static_cast<int>(actions.size()); }
   void resize(int obs_dim, int batch_size);

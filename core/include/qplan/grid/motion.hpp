@@ -17,12 +17,20 @@ inline constexpr int kTurnRightAction = 2;  // a3
 inline constexpr int kHeadingDx[kHeadings] = {1, 1, 0, -1, -1, -1, 0, 1};
 inline constexpr int kHeadingDy[kHeadings] = {0, 1, 1, 1, 0, -1, -1, -1};
 
-inline int wrapHeading(int h) { return ((h % kHeadings) + kHeadings) % kHeadings; }
-inline bool isDiagonal(int heading) { return (heading & 1) != 0; }
-inline double stepLength(int heading) { return isDiagonal(heading) ? std::sqrt(2.0) : 1.0; }
+inline int wrapHeading(int h) {
+  return ((h % kHeadings) + kHeadings) % kHeadings;
+}
+inline bool isDiagonal(int heading) {
+  return (heading & 1) != 0;
+}
+inline double stepLength(int heading) {
+  return isDiagonal(heading) ? std::sqrt(2.0) : 1.0;
+}
 
 /// Heading after taking `action` from `heading`.
-inline int headingAfter(int heading, int action) { return wrapHeading(heading + 1 - action); }
+inline int headingAfter(int heading, int action) {
+  return wrapHeading(heading + 1 - action);
+}
 
 /// Pose reached by `action` ignoring obstacles.
 inline GridPose kinematicStep(const GridPose& pose, int action) {

@@ -10,8 +10,8 @@
 namespace qplan::grid {
 
 struct OptimalPath {
-  double length = 0.0;          // Euclidean
-  std::vector<int> actions;     // one optimal action sequence
+  double length = 0.0;       // Euclidean
+  std::vector<int> actions;  // one optimal action sequence
 };
 
 /// Shortest path from `start` to any heading on `goal`, or nullopt when the

@@ -1,0 +1,805 @@
+// GridEnv (notes §1-3, §9) driven directly, with the three-sector sensor.
+//
+// Most hand-worked cases use a 7x7 map with min_start_goal_distance 8: only
+// opposite corners are that far apart (hypot(6,6) = 8.49, hypot(6,5) = 7.81),
+// so the task is one of four, and we pick a seed whose task is start (0,0),
+// goal (6,6). The start heading then points at the goal: NE (h1).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "action_masks.hpp"
+#include "grid_env.hpp"
+#include "qplan/errors.hpp"
+#include "qplan/grid/motion.hpp"
+#include "qplan/params.hpp"
+#include "qplan/rng.hpp"
+#include "reward.hpp"
+#include "sector_sensor.hpp"
+
+namespace qplan::plugins {
+namespace {
+
+const double kSqrt2 = std::sqrt(2.0);
+const std::string kTable1 = QPLAN_SOURCE_DIR "/configs/rules/table1.csv";
+
+std::unique_ptr<GridEnv> makeEnv(Params env_params, Params sensor_params = Params("sensor")) {
+  auto sensor = std::make_unique<SectorSensor>();
+  sensor->configure(sensor_params);
+  auto env = std::make_unique<GridEnv>();
+  env->configure(env_params, adoptInProcess<Sensor>(std::move(sensor)));
+  return env;
+}
+
+Params cornerParams() {
+  Params p("env");
+  p.set("width", 7).set("height", 7).set("min_start_goal_distance", 8.0);
+  return p;
+}
+
+// First seed whose task satisfies `pred`.
+std::uint64_t findSeed(GridEnv& env, const std::function<bool(const GridEpisode&)>& pred) {
+  for (std::uint64_t seed = 0; seed < 10000; ++seed) {
+    env.reset(seed, ResetOptions{});
+    if (pred(*env.gridEpisode())) return seed;
+  }
+  ADD_FAILURE() << "no seed found";
+  return 0;
+}
+
+std::uint64_t cornerSeed(GridEnv& env) {
+  return findSeed(env, [](const GridEpisode& e) {
+    return e.start.cell() == GridCell{0, 0} && e.goal == GridCell{6, 6};
+  });
+}
+
+// Sensor readings (d_left, d_front, d_right) back from a normalised observation.
+std::array<int, 3> readings(const Eigen::VectorXd& obs) {
+  return {static_cast<int>(std::lround(obs(0) * 3)), static_cast<int>(std::lround(obs(1) * 3)),
+          static_cast<int>(std::lround(obs(2) * 3))};
+}
+
+// The reward's d: smallest reading, "none" (0) counted as range + 1 = 4.
+double obstacleTerm(const std::array<int, 3>& r) {
+  double d = 4.0;
+  for (int v : r)
+    if (v > 0) d = std::min(d, static_cast<double>(v));
+  return d;
+}
+
+double goalDistance(const GridPose& p, GridCell goal) {
+  return std::hypot(goal.x - p.x, goal.y - p.y);
+}
+
+// ---------------------------------------------------------------------------
+// reset()
+// ---------------------------------------------------------------------------
+
+TEST(GridEnvReset, SameSeedSameTaskDifferentSeedsDiffer) {
+  auto a = makeEnv(Params("env"));
+  auto b = makeEnv(Params("env"));
+  std::set<std::vector<int>> distinct;
+  for (std::uint64_t seed = 100; seed < 130; ++seed) {
+    const ResetResult ra = a->reset(seed, ResetOptions{});
+    const GridEpisode ea = *a->gridEpisode();
+    const ResetResult rb = b->reset(seed, ResetOptions{});
+    const GridEpisode& eb = *b->gridEpisode();
+    EXPECT_EQ(ea.start, eb.start);
+    EXPECT_EQ(ea.goal, eb.goal);
+    EXPECT_EQ(ra.observation, rb.observation);
+    EXPECT_EQ(ra.mask, rb.mask);
+    EXPECT_EQ(ea.map.toRows(), eb.map.toRows());
+    // Reset again on the same object after other seeds: still the same task.
+    a->reset(seed + 1000, ResetOptions{});
+    const ResetResult again = a->reset(seed, ResetOptions{});
+    EXPECT_EQ(a->gridEpisode()->start, ea.start);
+    EXPECT_EQ(a->gridEpisode()->goal, ea.goal);
+    EXPECT_EQ(again.observation, ra.observation);
+    distinct.insert({ea.start.x, ea.start.y, ea.start.heading, ea.goal.x, ea.goal.y});
+  }
+  // 30 seeds on a 21x21 map: practically all tasks differ.
+  EXPECT_GE(distinct.size(), 25u);
+}
+
+TEST(GridEnvReset, EpisodeStartsClean) {
+  auto env = makeEnv(Params("env"));
+  env->reset(3, ResetOptions{});
+  env->step(1);
+  env->step(1);
+  const ResetResult r = env->reset(4, ResetOptions{});
+  const GridEpisode& e = *env->gridEpisode();
+  EXPECT_TRUE(e.actions.empty());
+  ASSERT_EQ(e.poses.size(), 1u);
+  EXPECT_EQ(e.poses[0], e.start);
+  EXPECT_EQ(e.outcome, Outcome::Running);
+  EXPECT_EQ(e.map.width(), 21);
+  EXPECT_EQ(e.map.height(), 21);
+  EXPECT_EQ(e.map.occupiedCount(), 0);  // generator "empty"
+  EXPECT_EQ(r.observation.size(), 5);
+  EXPECT_EQ(env->observationSpace().dim(), 5);
+  EXPECT_EQ(env->actionSpace().n, 3);
+  EXPECT_TRUE(env->capabilities().grid_based);
+  EXPECT_TRUE(env->capabilities().supports_deadlock);
+}
+
+TEST(GridEnvReset, StartHeadingPointsAtGoal) {
+  auto env = makeEnv(Params("env"));
+  for (std::uint64_t seed = 0; seed < 300; ++seed) {
+    const ResetResult r = env->reset(seed, ResetOptions{});
+    const GridEpisode& e = *env->gridEpisode();
+    // The nearest of the 8 headings: within 22.5° of the goal direction.
+    const double alpha = std::atan2(e.goal.y - e.start.y, e.goal.x - e.start.x);
+    const double diff = std::remainder(alpha - e.start.heading * M_PI / 4, 2 * M_PI);
+    EXPECT_LE(std::fabs(diff), M_PI / 8 + 1e-9) << "seed " << seed;
+    // ... and the observed goal bearing (normalised over [−π, π]) agrees.
+    const double bearing = r.observation(4) * 2 * M_PI - M_PI;
+    EXPECT_NEAR(bearing, diff, 1e-9) << "seed " << seed;
+  }
+}
+
+TEST(GridEnvReset, RandomStartHeadingOption) {
+  Params p("env");
+  p.set("start_heading", "random");
+  auto env = makeEnv(p);
+  std::set<int> headings;
+  for (std::uint64_t seed = 0; seed < 100; ++seed) {
+    env->reset(seed, ResetOptions{});
+    headings.insert(env->gridEpisode()->start.heading);
+  }
+  EXPECT_EQ(headings.size(), 8u);
+}
+
+TEST(GridEnvReset, MinStartGoalDistanceHonoured) {
+  Params p("env");
+  p.set("width", 10).set("height", 10).set("min_start_goal_distance", 6.0);
+  auto env = makeEnv(p);
+  double closest = 1e9;
+  for (std::uint64_t seed = 0; seed < 500; ++seed) {
+    const ResetResult r = env->reset(seed, ResetOptions{});
+    const GridEpisode& e = *env->gridEpisode();
+    ASSERT_TRUE(e.map.inBounds(e.start.x, e.start.y));
+    ASSERT_TRUE(e.map.inBounds(e.goal.x, e.goal.y));
+    const double d = goalDistance(e.start, e.goal);
+    EXPECT_GE(d, 6.0) << "seed " << seed;
+    closest = std::min(closest, d);
+    // The observation's goal distance is the same Euclidean distance (D_max 30).
+    EXPECT_NEAR(r.observation(3) * 30.0, d, 1e-9);
+  }
+  // Not vacuous: distances near the limit occur (6.0 itself, e.g. (0,0)-(6,0)).
+  EXPECT_LT(closest, 6.1);
+}
+
+// ---------------------------------------------------------------------------
+// Rewards (eq. 8) and episode ends
+// ---------------------------------------------------------------------------
+
+TEST(GridEnvReward, HandWorkedEpisodeToTheGoal) {
+  Params p = cornerParams();
+  p.child("reward", true).set("r_target", 7.0);
+  auto env = makeEnv(p);
+  const std::uint64_t seed = cornerSeed(*env);
+  const ResetResult r0 = env->reset(seed, ResetOptions{});
+  ASSERT_EQ(env->gridEpisode()->start, (GridPose{0, 0, 1}));
+  // At (0,0) facing NE: left cells (0,1) (0,2) (0,3) (1,3) inside, (−1,3) off
+  // at 3 steps; front all inside; right (3,−1) off at 3 steps.
+  EXPECT_EQ(readings(r0.observation), (std::array<int, 3>{3, 0, 3}));
+
+  // reward = (D_before − D_now)/(μ·D_now) + (d_now − d_before)/η, μ = 1, η = 3.
+  // Step 1, (0,0) -> (1,1): D 6√2 -> 5√2 gives 1/5; d 3 -> none (4) gives 1/3.
+  // Step 2, (1,1) -> (2,2): D 5√2 -> 4√2 gives 1/4; d 4 -> 4.
+  // Step 3, (2,2) -> (3,3): 1/3; d 4 -> 4.
+  // Step 4, (3,3) -> (4,4): 1/2; at (4,4) left (4,7), front (7,7), right
+  //   (7,4) are off the map at 3 steps: d 4 -> 3 gives −1/3.
+  // Step 5, (4,4) -> (5,5): D 2√2 -> √2 gives 1; all three sectors read 2
+  //   ((5,7), (7,7), (7,5) off): d 3 -> 2 gives −1/3.
+  // Step 6 reaches (6,6): r_target.
+  const double expected[6] = {1.0 / 5 + 1.0 / 3, 1.0 / 4,       1.0 / 3,
+                              1.0 / 2 - 1.0 / 3, 1.0 - 1.0 / 3, 7.0};
+  const std::array<int, 3> expected_readings[5] = {
+      {0, 0, 0}, {0, 0, 0}, {0, 0, 0}, {3, 3, 3}, {2, 2, 2}};
+  for (int i = 0; i < 6; ++i) {
+    SCOPED_TRACE(::testing::Message() << "step " << i + 1);
+    const StepResult s = env->step(grid::kForwardAction);
+    EXPECT_NEAR(s.reward, expected[i], 1e-12);
+    if (i < 5) {
+      EXPECT_EQ(readings(s.observation), expected_readings[i]);
+      EXPECT_EQ(s.outcome, Outcome::Running);
+      EXPECT_FALSE(s.terminated);
+      EXPECT_FALSE(s.truncated);
+    } else {
+      EXPECT_EQ(s.outcome, Outcome::Success);
+      EXPECT_TRUE(s.terminated);
+      EXPECT_FALSE(s.truncated);
+    }
+  }
+  const GridEpisode& e = *env->gridEpisode();
+  EXPECT_EQ(e.outcome, Outcome::Success);
+  EXPECT_EQ(e.actions, (std::vector<int>(6, 1)));
+  ASSERT_EQ(e.poses.size(), 7u);
+  EXPECT_EQ(e.poses.back(), (GridPose{6, 6, 1}));
+  EXPECT_THROW(env->step(1), std::logic_error);  // the episode is over
+}
+
+TEST(GridEnvReward, MuAndEtaAreUsed) {
+  Params p = cornerParams();
+  p.child("reward", true).set("mu", 2.0).set("eta", 4.0);
+  auto env = makeEnv(p);
+  env->reset(cornerSeed(*env), ResetOptions{});
+  // Step 1: (√2)/(2·5√2) + (4 − 3)/4 = 0.1 + 0.25.
+  EXPECT_NEAR(env->step(1).reward, 0.35, 1e-12);
+}
+
+TEST(GridEnvReward, ShapingRewardFunction) {
+  RewardConfig c;  // μ = 1, η = 3
+  EXPECT_NEAR(shapingReward(c, 6 * kSqrt2, 5 * kSqrt2, 3.0, 4.0), 1.0 / 5 + 1.0 / 3, 1e-12);
+  // Moving away and closer to an obstacle: (5 − 6)/6 + (1 − 4)/3.
+  EXPECT_NEAR(shapingReward(c, 5.0, 6.0, 4.0, 1.0), -1.0 / 6 - 1.0, 1e-12);
+  c.mu = 0.5;
+  c.eta = 2.0;
+  EXPECT_NEAR(shapingReward(c, 4.0, 2.0, 2.0, 3.0), 2.0 / (0.5 * 2.0) + 0.5, 1e-12);
+}
+
+TEST(GridEnvReward, RandomWalksMatchEq8FromEpisodePoses) {
+  // Every ordinary step's reward from D (episode poses) and d (observations).
+  auto env = makeEnv(Params("env"));
+  Rng rng(11);
+  int checked = 0;
+  for (std::uint64_t seed = 0; seed < 60; ++seed) {
+    ResetResult r = env->reset(seed, ResetOptions{});
+    Eigen::VectorXd obs = r.observation;
+    for (int t = 0; t < 200; ++t) {
+      const int action = static_cast<int>(rng.uniformIndex(3));
+      const GridEpisode& e = *env->gridEpisode();
+      const GridPose before = e.poses.back();
+      const StepResult s = env->step(action);
+      if (s.outcome != Outcome::Running && s.outcome != Outcome::Truncated) {
+        if (s.outcome == Outcome::Collision) {
+          EXPECT_DOUBLE_EQ(s.reward, -10.0);
+          EXPECT_TRUE(grid::stepCollides(e.map, before, action, CornerCutting::Allow));
+        }
+        if (s.outcome == Outcome::Success) {
+          EXPECT_DOUBLE_EQ(s.reward, 10.0);
+        }
+        break;
+      }
+      const GridPose now = e.poses.back();
+      const double expected =
+          (goalDistance(before, e.goal) - goalDistance(now, e.goal)) / goalDistance(now, e.goal) +
+          (obstacleTerm(readings(s.observation)) - obstacleTerm(readings(obs))) / 3.0;
+      EXPECT_NEAR(s.reward, expected, 1e-9);
+      ++checked;
+      obs = s.observation;
+      if (s.truncated) break;
+    }
+  }
+  EXPECT_GT(checked, 500);
+}
+
+TEST(GridEnvReward, CollisionIsTerminalWithRObstacle) {
+  Params p = cornerParams();
+  p.child("reward", true).set("r_obstacle", -7.0);
+  auto env = makeEnv(p);
+  env->reset(cornerSeed(*env), ResetOptions{});
+  // a3 from (0,0) NE turns E to (1,0). Readings there: front (4,−1) off at 3,
+  // right (2,−1) off at 1. Reward: (6√2 − √61)/√61 + (1 − 3)/3.
+  const StepResult s1 = env->step(grid::kTurnRightAction);
+  EXPECT_EQ(readings(s1.observation), (std::array<int, 3>{0, 3, 1}));
+  EXPECT_NEAR(s1.reward, (6 * kSqrt2 - std::sqrt(61.0)) / std::sqrt(61.0) - 2.0 / 3.0, 1e-12);
+  EXPECT_EQ(s1.outcome, Outcome::Running);
+  // a3 again turns SE to (2,−1): off the map.
+  const StepResult s2 = env->step(grid::kTurnRightAction);
+  EXPECT_EQ(s2.outcome, Outcome::Collision);
+  EXPECT_DOUBLE_EQ(s2.reward, -7.0);
+  EXPECT_TRUE(s2.terminated);
+  EXPECT_FALSE(s2.truncated);
+  EXPECT_EQ(env->gridEpisode()->outcome, Outcome::Collision);
+  EXPECT_THROW(env->step(0), std::logic_error);
+}
+
+TEST(GridEnvReward, StepRejectsActionsOutsideTheSpace) {
+  auto env = makeEnv(Params("env"));
+  env->reset(1, ResetOptions{});
+  EXPECT_THROW(env->step(3), std::out_of_range);
+  EXPECT_THROW(env->step(-1), std::out_of_range);
+}
+
+TEST(GridEnvReward, MaxStepsTruncatesWithoutTerminating) {
+  Params p = cornerParams();
+  p.set("max_steps", 2);
+  auto env = makeEnv(p);
+  env->reset(cornerSeed(*env), ResetOptions{});
+  const StepResult s1 = env->step(1);
+  EXPECT_FALSE(s1.truncated);
+  EXPECT_EQ(s1.outcome, Outcome::Running);
+  const StepResult s2 = env->step(1);
+  EXPECT_TRUE(s2.truncated);
+  EXPECT_FALSE(s2.terminated);
+  EXPECT_EQ(s2.outcome, Outcome::Truncated);
+  EXPECT_NEAR(s2.reward, 0.25, 1e-12);  // still the ordinary eq. 8 reward
+  EXPECT_EQ(env->gridEpisode()->outcome, Outcome::Truncated);
+  EXPECT_THROW(env->step(1), std::logic_error);
+}
+
+TEST(GridEnvReward, SuccessOnTheLastAllowedStepIsSuccess) {
+  Params p = cornerParams();
+  p.set("max_steps", 6);
+  auto env = makeEnv(p);
+  env->reset(cornerSeed(*env), ResetOptions{});
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(env->step(1).outcome, Outcome::Running);
+  const StepResult s = env->step(1);
+  EXPECT_EQ(s.outcome, Outcome::Success);
+  EXPECT_TRUE(s.terminated);
+  EXPECT_FALSE(s.truncated);
+}
+
+TEST(GridEnvReward, DefaultMaxStepsIsFourTimesWidthPlusHeight) {
+  Params p = cornerParams();
+  makeEnv(p);
+  EXPECT_EQ(p.getInt("max_steps"), 4 * (7 + 7));
+}
+
+TEST(GridEnvReward, LengthCost) {
+  Params p = cornerParams();
+  p.child("reward", true).set("length_cost", 0.1).set("r_obstacle", -5.0);
+  auto env = makeEnv(p);
+  const std::uint64_t seed = cornerSeed(*env);
+  env->reset(seed, ResetOptions{});
+  // Diagonal step: eq. 8 value minus 0.1·√2.
+  EXPECT_NEAR(env->step(1).reward, 1.0 / 5 + 1.0 / 3 - 0.1 * kSqrt2, 1e-12);
+  for (int i = 0; i < 4; ++i) env->step(1);
+  // The successful step pays the length cost too.
+  EXPECT_NEAR(env->step(1).reward, 10.0 - 0.1 * kSqrt2, 1e-12);
+  // Axis step: cost 0.1; a collision pays no length cost.
+  env->reset(seed, ResetOptions{});
+  EXPECT_NEAR(env->step(2).reward,
+              (6 * kSqrt2 - std::sqrt(61.0)) / std::sqrt(61.0) - 2.0 / 3.0 - 0.1, 1e-12);
+  EXPECT_DOUBLE_EQ(env->step(2).reward, -5.0);
+}
+
+TEST(GridEnvReward, PotentialShaping) {
+  Params p = cornerParams();
+  p.child("reward", true).set("shaping", "potential");
+  auto env = makeEnv(p);
+  const std::uint64_t seed = cornerSeed(*env);
+  env->reset(seed, ResetOptions{});
+  // Φ(s) = −D(s), γ = 0.95: F = γΦ(s') − Φ(s) = D_before − 0.95·D_now.
+  // Step 1: 6√2 − 0.95·5√2 = 1.25√2 (the d term plays no part).
+  EXPECT_NEAR(env->step(1).reward, 1.25 * kSqrt2, 1e-12);
+  // Step 2: 5√2 − 0.95·4√2 = 1.2√2.
+  EXPECT_NEAR(env->step(1).reward, 1.2 * kSqrt2, 1e-12);
+  for (int i = 0; i < 3; ++i) env->step(1);
+  // Terminal s' has Φ = 0: r_target + D_before = 10 + √2.
+  EXPECT_NEAR(env->step(1).reward, 10.0 + kSqrt2, 1e-12);
+  // Collision from (1,0) (D = √61): r_obstacle + √61.
+  env->reset(seed, ResetOptions{});
+  env->step(2);
+  const StepResult c = env->step(2);
+  EXPECT_EQ(c.outcome, Outcome::Collision);
+  EXPECT_NEAR(c.reward, -10.0 + std::sqrt(61.0), 1e-12);
+  // Written-back defaults.
+  EXPECT_DOUBLE_EQ(p.child("reward").getDouble("potential_scale"), 1.0);
+  EXPECT_DOUBLE_EQ(p.child("reward").getDouble("potential_gamma"), 0.95);
+}
+
+TEST(GridEnvReward, PotentialScaleAndGamma) {
+  Params p = cornerParams();
+  p.child("reward", true)
+      .set("shaping", "potential")
+      .set("potential_scale", 2.0)
+      .set("potential_gamma", 0.5);
+  auto env = makeEnv(p);
+  env->reset(cornerSeed(*env), ResetOptions{});
+  // 2·(6√2 − 0.5·5√2) = 7√2.
+  EXPECT_NEAR(env->step(1).reward, 7 * kSqrt2, 1e-12);
+  EXPECT_NEAR(potentialShaping(RewardConfig{}, 3.0, 2.0), 3.0 - 0.95 * 2.0, 1e-12);
+  EXPECT_NEAR(potentialShaping(RewardConfig{}, 3.0, -1.0), 3.0, 1e-12);
+}
+
+// ---------------------------------------------------------------------------
+// Deadlocks
+// ---------------------------------------------------------------------------
+
+// From (0,0) NE: a2 to (3,3), then eight a1 steps circle through (3,4) (2,5)
+// (1,5) (0,4) (0,3) (1,2) (2,2) back to (3,3) facing NE: the pose repeats.
+const std::vector<int> kLoop = {1, 1, 1, 0, 0, 0, 0, 0, 0, 0, 0};
+
+TEST(GridEnvDeadlock, RepeatedPoseIsDeadlockWhenDetecting) {
+  auto env = makeEnv(cornerParams());
+  const std::uint64_t seed = cornerSeed(*env);
+  env->reset(seed, ResetOptions{true});
+  for (std::size_t i = 0; i + 1 < kLoop.size(); ++i) {
+    const StepResult s = env->step(kLoop[i]);
+    ASSERT_EQ(s.outcome, Outcome::Running) << "step " << i;
+  }
+  const StepResult s = env->step(kLoop.back());
+  EXPECT_EQ(env->gridEpisode()->poses.back(), (GridPose{3, 3, 1}));
+  EXPECT_EQ(s.outcome, Outcome::Deadlock);
+  EXPECT_TRUE(s.truncated);
+  EXPECT_FALSE(s.terminated);
+  EXPECT_EQ(env->gridEpisode()->outcome, Outcome::Deadlock);
+
+  // Without detection the same walk just goes on.
+  env->reset(seed, ResetOptions{false});
+  StepResult last;
+  for (int a : kLoop) last = env->step(a);
+  EXPECT_EQ(last.outcome, Outcome::Running);
+  EXPECT_FALSE(last.truncated);
+}
+
+TEST(GridEnvDeadlock, StartPoseCountsAsVisitedAndResetForgets) {
+  // Eight a1 steps turn a full circle and come back to the start pose itself.
+  // Pick a 21x21 task whose circle stays on the map and avoids the goal.
+  auto env = makeEnv(Params("env"));
+  const std::uint64_t seed = findSeed(*env, [](const GridEpisode& e) {
+    GridPose p = e.start;
+    for (int i = 0; i < 8; ++i) {
+      p = grid::kinematicStep(p, grid::kTurnLeftAction);
+      if (!e.map.inBounds(p.x, p.y) || p.cell() == e.goal) return false;
+    }
+    return p == e.start;
+  });
+  for (int round = 0; round < 2; ++round) {  // the second episode must not remember the first
+    env->reset(seed, ResetOptions{true});
+    for (int i = 0; i < 7; ++i)
+      ASSERT_EQ(env->step(grid::kTurnLeftAction).outcome, Outcome::Running) << i;
+    const StepResult s = env->step(grid::kTurnLeftAction);
+    EXPECT_EQ(env->gridEpisode()->poses.back(), env->gridEpisode()->start);
+    EXPECT_EQ(s.outcome, Outcome::Deadlock);
+    EXPECT_TRUE(s.truncated);
+    EXPECT_FALSE(s.terminated);
+  }
+}
+
+// (0,0) NE -> a2 x4 to (4,4) -> a1 x4 to (3,6) (2,6) (1,5) facing SW -> a1 to
+// (1,4) facing S -> a2 x3 to (1,1) -> a3 turns SW into (0,0): facing SW in the
+// corner, where every action leaves the map and all sectors read 1.
+const std::vector<int> kIntoCorner = {1, 1, 1, 1, 0, 0, 0, 0, 0, 1, 1, 1, 2};
+
+class GridEnvNoLegalAction : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(GridEnvNoLegalAction, IsReportedAsTerminalDeadlock) {
+  Params p = cornerParams();
+  p.set("mask", GetParam());
+  p.child("reward", true).set("r_dead_end", -3.0);
+  auto env = makeEnv(p);
+  env->reset(cornerSeed(*env), ResetOptions{});
+  for (std::size_t i = 0; i + 1 < kIntoCorner.size(); ++i) {
+    const StepResult s = env->step(kIntoCorner[i]);
+    ASSERT_EQ(s.outcome, Outcome::Running) << "step " << i;
+    ASSERT_FALSE(s.mask.none());
+  }
+  const StepResult s = env->step(kIntoCorner.back());
+  EXPECT_EQ(env->gridEpisode()->poses.back(), (GridPose{0, 0, 5}));
+  EXPECT_EQ(readings(s.observation), (std::array<int, 3>{1, 1, 1}));
+  EXPECT_TRUE(s.mask.none());
+  EXPECT_EQ(s.outcome, Outcome::Deadlock);
+  EXPECT_TRUE(s.terminated);
+  EXPECT_FALSE(s.truncated);
+  EXPECT_DOUBLE_EQ(s.reward, -3.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Masks, GridEnvNoLegalAction,
+                         ::testing::Values("sensor_rule", "motion_valid"),
+                         [](const ::testing::TestParamInfo<const char*>& p) {
+                           return std::string(p.param);
+                         });
+
+TEST(GridEnvDeadlock, Table1AllowsEverythingOnTheUnlistedReading111) {
+  // (1,1,1) is not in Table 1, so table1 alone leaves all actions "legal"
+  // there; intersected with motion_valid nothing is left.
+  Params p = cornerParams();
+  p.set("mask", "table1");
+  auto env = makeEnv(p);
+  const std::uint64_t seed = cornerSeed(*env);
+  env->reset(seed, ResetOptions{});
+  StepResult s;
+  for (int a : kIntoCorner) s = env->step(a);
+  EXPECT_EQ(s.outcome, Outcome::Running);
+  EXPECT_EQ(s.mask, ActionMask::all(3));
+
+  Params q = cornerParams();
+  q.set("mask", std::vector<std::string>{"table1", "motion_valid"});
+  auto both = makeEnv(q);
+  both->reset(seed, ResetOptions{});
+  for (int a : kIntoCorner) s = both->step(a);
+  EXPECT_EQ(s.outcome, Outcome::Deadlock);
+  EXPECT_TRUE(s.terminated);
+}
+
+// ---------------------------------------------------------------------------
+// Masks
+// ---------------------------------------------------------------------------
+
+TEST(RulesTable, ShippedTable1) {
+  const RulesTable t = RulesTable::load(kTable1);
+  EXPECT_EQ(t.size(), 26u);
+  // The row with lost marks: the rule gives {a1, a3}.
+  EXPECT_EQ(t.allowed({0, 1, 0}), ActionMask::fromBits(3, 0b101));
+  // A few rows read off the paper's table.
+  EXPECT_EQ(t.allowed({1, 1, 0}), ActionMask::fromBits(3, 0b100));  // only a3
+  EXPECT_EQ(t.allowed({1, 0, 1}), ActionMask::fromBits(3, 0b010));  // only a2
+  EXPECT_EQ(t.allowed({0, 3, 1}), ActionMask::fromBits(3, 0b011));  // a1, a2
+  // Unlisted readings allow all three, including (1,1,1) and readings without a 1.
+  EXPECT_EQ(t.allowed({1, 1, 1}), ActionMask::all(3));
+  EXPECT_EQ(t.allowed({0, 0, 0}), ActionMask::all(3));
+  EXPECT_EQ(t.allowed({2, 3, 2}), ActionMask::all(3));
+  // Every listed row follows the rule "an action whose sector reads 1 is not
+  // allowed"; 37 readings contain a 1, so 11 of them are unlisted.
+  int listed = 0, unlisted_with_one = 0;
+  for (int l = 0; l < 4; ++l)
+    for (int f = 0; f < 4; ++f)
+      for (int r = 0; r < 4; ++r) {
+        const std::array<int, 3> reading{l, f, r};
+        const bool has_one = l == 1 || f == 1 || r == 1;
+        const ActionMask m = t.allowed(reading);
+        if (m != ActionMask::all(3)) {
+          ++listed;
+          EXPECT_TRUE(has_one);
+          EXPECT_EQ(m, sensorRuleMask(reading)) << l << f << r;
+        } else if (has_one) {
+          ++unlisted_with_one;
+        }
+      }
+  EXPECT_EQ(listed, 26);
+  EXPECT_EQ(unlisted_with_one, 11);
+}
+
+TEST(RulesTable, SensorRuleMask) {
+  EXPECT_EQ(sensorRuleMask({0, 0, 0}), ActionMask::all(3));
+  EXPECT_EQ(sensorRuleMask({1, 2, 3}), ActionMask::fromBits(3, 0b110));
+  EXPECT_EQ(sensorRuleMask({2, 1, 0}), ActionMask::fromBits(3, 0b101));
+  EXPECT_EQ(sensorRuleMask({3, 3, 1}), ActionMask::fromBits(3, 0b011));
+  EXPECT_TRUE(sensorRuleMask({1, 1, 1}).none());
+}
+
+void expectParseError(const std::string& text, const std::string& where) {
+  try {
+    RulesTable::parse(text, "rules.csv");
+    ADD_FAILURE() << "no error, expected one at " << where;
+  } catch (const FileFormatError& e) {
+    EXPECT_NE(std::string(e.what()).find(where), std::string::npos) << e.what();
+  }
+}
+
+TEST(RulesTable, ParseErrorsNameFileAndLine) {
+  const std::string header = "D_UL,D_U,D_UR,a1,a2,a3\n";
+  expectParseError("# comment\nD_UL,D_U,D_UR\n", "rules.csv:2:");           // bad header
+  expectParseError(header + "0,1,0,1,0\n", "rules.csv:2:");                 // 5 fields
+  expectParseError(header + "0,1,0,1,0,1,1\n", "rules.csv:2:");             // 7 fields
+  expectParseError(header + "# c\n\n0,1,4,1,0,1\n", "rules.csv:4:");        // reading 4
+  expectParseError(header + "0,1,0,1,0,1\n0,1,x,1,0,1\n", "rules.csv:3:");  // not a digit
+  expectParseError(header + "0,1,0,1,0,2\n", "rules.csv:2:");               // mark 2
+  expectParseError(header + "0,1,0,1,0,1\n0,1,0,1,0,1\n", "rules.csv:3:");  // duplicate
+  expectParseError(header + "0,1,10,1,0,1\n", "rules.csv:2:");              // two digits
+  expectParseError("# only a comment\n", "rules.csv: rules table is empty");
+  // CRLF line endings are accepted.
+  const RulesTable t = RulesTable::parse("D_UL,D_U,D_UR,a1,a2,a3\r\n1,0,0,0,1,1\r\n", "crlf");
+  EXPECT_EQ(t.size(), 1u);
+  EXPECT_EQ(t.allowed({1, 0, 0}), ActionMask::fromBits(3, 0b110));
+  // A missing file is named.
+  try {
+    RulesTable::load("/nonexistent/dir/table.csv");
+    ADD_FAILURE();
+  } catch (const FileFormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/dir/table.csv"), std::string::npos);
+  }
+}
+
+TEST(MaskModesParse, ModesAndErrors) {
+  EXPECT_FALSE(MaskModes::parse({"none"}).any());
+  EXPECT_FALSE(MaskModes::parse({}).any());
+  const MaskModes t = MaskModes::parse({"table1"});
+  EXPECT_TRUE(t.table1 && !t.sensor_rule && !t.motion_valid);
+  EXPECT_TRUE(t.needsReading());
+  const MaskModes m = MaskModes::parse({"motion_valid"});
+  EXPECT_TRUE(m.motion_valid && !m.table1 && !m.sensor_rule);
+  EXPECT_FALSE(m.needsReading());
+  const MaskModes all = MaskModes::parse({"table1", "sensor_rule", "motion_valid"});
+  EXPECT_TRUE(all.table1 && all.sensor_rule && all.motion_valid);
+  EXPECT_THROW(MaskModes::parse({"bogus"}), std::invalid_argument);
+  EXPECT_THROW(MaskModes::parse({"table1", "bogus"}), std::invalid_argument);
+  EXPECT_THROW(MaskModes::parse({"none", "table1"}), std::invalid_argument);
+  EXPECT_THROW(MaskModes::parse({"sensor_rule", "none"}), std::invalid_argument);
+}
+
+TEST(MotionValidMask, ForbidSeesTheUnobservableSideCell) {
+  // (2,2) facing E with an obstacle directly to the left at (2,3): at 90°
+  // from forward it lies in no sector, so the sensor reads (0,0,0) and
+  // sensor_rule allows everything. Under forbid, a1 (NE to (3,3)) passes
+  // (2,3) and collides: motion_valid removes it. Under allow nothing collides.
+  GridMap map(5, 5);
+  map.setOccupied(2, 3, true);
+  EXPECT_EQ(motionValidMask(map, {2, 2, 0}, CornerCutting::Allow), ActionMask::all(3));
+  EXPECT_EQ(motionValidMask(map, {2, 2, 0}, CornerCutting::Forbid), ActionMask::fromBits(3, 0b110));
+  SectorSensor sensor;
+  Params sp("s");
+  sensor.configure(sp);
+  grid::GridWorld world(map);
+  Eigen::VectorXd raw(5);
+  sensor.measure(world, grid::toWorld(map, {2, 2, 0}), map.cellCentre({4, 4}), raw);
+  EXPECT_EQ(sensorRuleMask(
+                {static_cast<int>(raw(0)), static_cast<int>(raw(1)), static_cast<int>(raw(2))}),
+            ActionMask::all(3));
+  // At the corner facing SW nothing is valid under either rule.
+  EXPECT_TRUE(motionValidMask(map, {0, 0, 5}, CornerCutting::Allow).none());
+}
+
+// Walks random legal actions and hands every state's mask to `check`. With
+// `mask_prevents_collisions`, a legal action must never collide.
+void walkMasks(
+    GridEnv& env, int episodes,
+    const std::function<void(const GridEpisode&, const Eigen::VectorXd&, const ActionMask&)>& check,
+    bool mask_prevents_collisions = true) {
+  Rng rng(99);
+  for (int ep = 0; ep < episodes; ++ep) {
+    ResetResult r = env.reset(static_cast<std::uint64_t>(ep), ResetOptions{});
+    Eigen::VectorXd obs = r.observation;
+    ActionMask mask = r.mask;
+    for (int t = 0; t < 80; ++t) {
+      check(*env.gridEpisode(), obs, mask);
+      if (mask.none()) break;
+      const int a = mask.nth(static_cast<int>(rng.uniformIndex(mask.count())));
+      const StepResult s = env.step(a);
+      if (mask_prevents_collisions) {
+        EXPECT_NE(s.outcome, Outcome::Collision) << "a legal action collided";
+      }
+      if (s.terminated || s.truncated) break;
+      obs = s.observation;
+      mask = s.mask;
+    }
+  }
+}
+
+TEST(GridEnvMasks, NoneAllowsEverything) {
+  auto env = makeEnv(Params("env"));
+  int states = 0;
+  walkMasks(
+      *env, 20,
+      [&](const GridEpisode&, const Eigen::VectorXd&, const ActionMask& m) {
+        EXPECT_EQ(m, ActionMask::all(3));
+        ++states;
+      },
+      false);
+  EXPECT_GT(states, 100);
+}
+
+TEST(GridEnvMasks, SensorRuleForbidsExactlyTheActionsReadingOne) {
+  Params p("env");
+  p.set("width", 9).set("height", 9).set("mask", "sensor_rule");
+  auto env = makeEnv(p);
+  int restricted = 0;
+  walkMasks(*env, 40, [&](const GridEpisode& e, const Eigen::VectorXd& obs, const ActionMask& m) {
+    const auto r = readings(obs);
+    for (int a = 0; a < 3; ++a) EXPECT_EQ(m.allowed(a), r[static_cast<std::size_t>(a)] != 1);
+    // Under allow this is exactly the set of non-colliding actions.
+    EXPECT_EQ(m, motionValidMask(e.map, e.poses.back(), CornerCutting::Allow));
+    restricted += m != ActionMask::all(3);
+  });
+  EXPECT_GT(restricted, 20);  // the border was met often enough to mean something
+}
+
+TEST(GridEnvMasks, Table1MatchesTheTable) {
+  Params p("env");
+  p.set("width", 9).set("height", 9).set("mask", "table1").set("rules_file", kTable1);
+  auto env = makeEnv(p);
+  const RulesTable table = RulesTable::load(kTable1);
+  int restricted = 0;
+  walkMasks(
+      *env, 40,
+      [&](const GridEpisode&, const Eigen::VectorXd& obs, const ActionMask& m) {
+        EXPECT_EQ(m, table.allowed(readings(obs)));
+        restricted += m != ActionMask::all(3);
+      },
+      false);  // unlisted readings such as (1,1,1) allow colliding actions
+  EXPECT_GT(restricted, 20);
+}
+
+TEST(GridEnvMasks, Table1HandWorkedState) {
+  // At (1,0) facing E (corner task after a3) the reading is (0,3,1): Table 1
+  // row "0,3,1,1,1,0" allows a1 and a2.
+  Params p = cornerParams();
+  p.set("mask", "table1");
+  auto env = makeEnv(p);
+  const ResetResult r = env->reset(cornerSeed(*env), ResetOptions{});
+  EXPECT_EQ(r.mask, ActionMask::all(3));  // reading (3,0,3) is not in the table
+  const StepResult s = env->step(2);
+  EXPECT_EQ(readings(s.observation), (std::array<int, 3>{0, 3, 1}));
+  EXPECT_EQ(s.mask, ActionMask::fromBits(3, 0b011));
+}
+
+TEST(GridEnvMasks, MotionValidUnderForbidIsTheNonCollidingSet) {
+  Params p("env");
+  p.set("width", 9).set("height", 9).set("corner_cutting", "forbid").set("mask", "motion_valid");
+  auto env = makeEnv(p);
+  int restricted = 0;
+  walkMasks(*env, 40, [&](const GridEpisode& e, const Eigen::VectorXd&, const ActionMask& m) {
+    EXPECT_EQ(e.corner_cutting, CornerCutting::Forbid);
+    for (int a = 0; a < 3; ++a)
+      EXPECT_EQ(m.allowed(a), !grid::stepCollides(e.map, e.poses.back(), a, CornerCutting::Forbid));
+    restricted += m != ActionMask::all(3);
+  });
+  EXPECT_GT(restricted, 20);
+}
+
+TEST(GridEnvMasks, ListOfModesIsTheirIntersection) {
+  Params p("env");
+  p.set("width", 9).set("height", 9);
+  p.set("mask", std::vector<std::string>{"table1", "sensor_rule", "motion_valid"});
+  auto env = makeEnv(p);
+  const RulesTable table = RulesTable::load(kTable1);
+  walkMasks(*env, 30, [&](const GridEpisode& e, const Eigen::VectorXd& obs, const ActionMask& m) {
+    const auto r = readings(obs);
+    EXPECT_EQ(m, table.allowed(r) & sensorRuleMask(r) &
+                     motionValidMask(e.map, e.poses.back(), CornerCutting::Allow));
+  });
+}
+
+// ---------------------------------------------------------------------------
+// Bad parameters
+// ---------------------------------------------------------------------------
+
+void expectEnvConfigError(Params p, const std::string& key, const std::string& also = "") {
+  SCOPED_TRACE(key);
+  auto sensor = std::make_unique<SectorSensor>();
+  Params sp("sensor");
+  sensor->configure(sp);
+  GridEnv env;
+  try {
+    env.configure(p, adoptInProcess<Sensor>(std::move(sensor)));
+    ADD_FAILURE() << "no ConfigError";
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(key), std::string::npos) << what;
+    if (!also.empty()) {
+      EXPECT_NE(what.find(also), std::string::npos) << what;
+    }
+  }
+}
+
+TEST(GridEnvConfig, BadParamsNameTheKey) {
+  expectEnvConfigError(Params("env.yaml").set("width", 1), "width");
+  expectEnvConfigError(Params("env.yaml").set("height", 0), "height");
+  expectEnvConfigError(Params("env.yaml").set("corner_cutting", "sometimes"), "corner_cutting",
+                       "allow, forbid");
+  expectEnvConfigError(Params("env.yaml").set("mask", std::vector<std::string>{"bogus"}), "mask",
+                       "bogus");
+  expectEnvConfigError(Params("env.yaml").set("mask", std::vector<std::string>{"none", "table1"}),
+                       "mask");
+  // 5x5: the diagonal is hypot(4,4) = 5.66.
+  expectEnvConfigError(
+      Params("env.yaml").set("width", 5).set("height", 5).set("min_start_goal_distance", 6.0),
+      "min_start_goal_distance", "5.65");
+  expectEnvConfigError(Params("env.yaml").set("min_start_goal_distance", 0.5),
+                       "min_start_goal_distance");
+  expectEnvConfigError(Params("env.yaml").set("max_steps", 0), "max_steps");
+  expectEnvConfigError(Params("env.yaml").set("generator", "maze"), "generator");
+  expectEnvConfigError(Params("env.yaml").set("start_heading", "north"), "start_heading");
+  Params reward("env.yaml");
+  reward.child("reward", true).set("mu", 0.0);
+  expectEnvConfigError(reward, "reward.mu");
+  Params shaping("env.yaml");
+  shaping.child("reward", true).set("shaping", "quadratic");
+  expectEnvConfigError(shaping, "reward.shaping");
+  Params gamma("env.yaml");
+  gamma.child("reward", true).set("shaping", "potential").set("potential_gamma", 1.5);
+  expectEnvConfigError(gamma, "reward.potential_gamma");
+  expectEnvConfigError(
+      Params("env.yaml").set("mask", "table1").set("rules_file", "/nonexistent/t.csv"),
+      "rules_file", "/nonexistent/t.csv");
+  expectEnvConfigError(Params("env.yaml").set("mask", "table1").set("rules_file", ""),
+                       "rules_file");
+}
+
+TEST(GridEnvConfig, NeedsASensor) {
+  GridEnv env;
+  Params p("env.yaml");
+  EXPECT_THROW(env.configure(p, PluginPtr<Sensor>()), ConfigError);
+}
+
+}  // namespace
+}  // namespace qplan::plugins

@@ -1,0 +1,649 @@
+// Params, YAML configs, weights files, statistics, task seeds and the PRNG.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <limits>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "qplan/config.hpp"
+#include "qplan/errors.hpp"
+#include "qplan/params.hpp"
+#include "qplan/rng.hpp"
+#include "qplan/stats.hpp"
+#include "qplan/task_seeds.hpp"
+#include "qplan/weights_file.hpp"
+
+namespace qplan {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Runs `f`, expects a ConfigError, and returns its message.
+template <class F>
+std::string configError(F&& f) {
+  try {
+    f();
+  } catch (const ConfigError& e) {
+    return e.what();
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "expected ConfigError, got another exception: " << e.what();
+    return {};
+  }
+  ADD_FAILURE() << "expected ConfigError, nothing thrown";
+  return {};
+}
+
+#define EXPECT_CONTAINS(haystack, needle)                          \
+  EXPECT_NE(std::string(haystack).find(needle), std::string::npos) \
+      << "'" << (haystack) << "' does not contain '" << (needle) << "'"
+
+// Line numbers below are 1-based, columns too.
+const char* kConfig =
+    "policy:\n"                          // 1
+    "  lr: 0.01\n"                       // 2
+    "  name: abc\n"                      // 3
+    "  hidden: [8, 4]\n"                 // 4
+    "  mode: fast\n"                     // 5
+    "env:\n"                             // 6
+    "  width: \"wide\"\n"                // 7: the quote is at column 10
+    "  height: 21\n"                     // 8
+    "  big: 1e4\n"                       // 9
+    "  half: 2.5\n"                      // 10
+    "  flag: true\n"                     // 11
+    "  masks: [table1, motion_valid]\n"  // 12
+    "  mask: sensor_rule\n";             // 13
+
+// ---------------------------------------------------------------------------
+// Getters and their errors
+// ---------------------------------------------------------------------------
+
+TEST(Params, GettersReadTypedValues) {
+  Params p = parseConfig(kConfig, "cfg.yaml");
+  Params policy = p.child("policy");
+  EXPECT_DOUBLE_EQ(policy.getDouble("lr"), 0.01);
+  EXPECT_EQ(policy.getString("name"), "abc");
+  EXPECT_EQ(policy.getIntList("hidden"), (std::vector<std::int64_t>{8, 4}));
+  Params env = p.child("env");
+  EXPECT_EQ(env.getInt("height"), 21);
+  EXPECT_DOUBLE_EQ(env.getDouble("height"), 21.0);
+  EXPECT_EQ(env.getInt("big"), 10000);  // integral values in exponent form are integers
+  EXPECT_DOUBLE_EQ(env.getDouble("half"), 2.5);
+  EXPECT_TRUE(env.getBool("flag"));
+  EXPECT_EQ(env.getStringList("masks", {}), (std::vector<std::string>{"table1", "motion_valid"}));
+  EXPECT_EQ(env.getStringList("mask", {}), (std::vector<std::string>{"sensor_rule"}));
+  EXPECT_EQ(p.keys(), (std::vector<std::string>{"policy", "env"}));
+  EXPECT_EQ(env.path(), "env");
+  EXPECT_EQ(env.location(), "cfg.yaml:7:3");  // the map starts at its first key
+}
+
+TEST(Params, MissingRequiredKeyNamesFileAndKey) {
+  Params p = parseConfig(kConfig, "configs/run.yaml");
+  const std::string msg = configError([&] { p.child("policy").getDouble("gamma"); });
+  EXPECT_CONTAINS(msg, "configs/run.yaml");
+  EXPECT_CONTAINS(msg, "policy");
+  EXPECT_CONTAINS(msg, "'gamma'");
+  EXPECT_CONTAINS(msg, "missing required key");
+  const std::string top = configError([&] { p.getInt("seed"); });
+  EXPECT_CONTAINS(top, "configs/run.yaml");
+  EXPECT_CONTAINS(top, "'seed'");
+  const std::string child = configError([&] { p.child("replay"); });
+  EXPECT_CONTAINS(child, "'replay'");
+}
+
+TEST(Params, WrongTypeNamesFileLineColumnKeyAndExpectation) {
+  Params p = parseConfig(kConfig, "cfg.yaml");
+  // env.width is the string "wide" on line 7, its value starting at column 10.
+  const std::string msg = configError([&] { p.child("env").getDouble("width"); });
+  EXPECT_CONTAINS(msg, "cfg.yaml:7:10");
+  EXPECT_CONTAINS(msg, "env.width");
+  EXPECT_CONTAINS(msg, "expected a number");
+  EXPECT_CONTAINS(msg, "'wide'");
+  // 2.5 is not an integer (line 10, column 9).
+  const std::string half = configError([&] { p.child("env").getInt("half"); });
+  EXPECT_CONTAINS(half, "cfg.yaml:10:9");
+  EXPECT_CONTAINS(half, "env.half");
+  EXPECT_CONTAINS(half, "expected an integer");
+  // A scalar where a list is expected, a list where a scalar is expected.
+  EXPECT_CONTAINS(configError([&] { p.child("env").getIntList("height"); }),
+                  "expected a list of integers");
+  EXPECT_CONTAINS(configError([&] { p.child("policy").getString("hidden"); }),
+                  "expected a string, got a list");
+  EXPECT_CONTAINS(configError([&] { p.child("env").getBool("height"); }), "expected true or false");
+  EXPECT_CONTAINS(configError([&] { p.child("env").child("height"); }), "expected a map");
+  // A quoted number is a string, not a number.
+  Params q = parseConfig("n: \"3\"\n", "q.yaml");
+  EXPECT_CONTAINS(configError([&] { q.getDouble("n"); }), "expected a number");
+  EXPECT_EQ(q.getString("n"), "3");
+}
+
+TEST(Params, ListItemErrorsNameTheItem) {
+  Params p = parseConfig("hidden: [8, x, 4]\n", "l.yaml");
+  const std::string msg = configError([&] { p.getIntList("hidden"); });
+  EXPECT_CONTAINS(msg, "hidden[1]");
+  EXPECT_CONTAINS(msg, "'x'");
+  EXPECT_CONTAINS(msg, "l.yaml:1:13");
+}
+
+TEST(Params, GetChoiceListsTheChoices) {
+  Params p = parseConfig(kConfig, "cfg.yaml");
+  Params policy = p.child("policy");
+  const std::string msg = configError([&] {
+    policy.getChoice("mode", {"slow", "medium"}, "slow");
+  });
+  EXPECT_CONTAINS(msg, "one of: slow, medium");
+  EXPECT_CONTAINS(msg, "'fast'");
+  EXPECT_CONTAINS(msg, "policy.mode");
+  EXPECT_CONTAINS(msg, "cfg.yaml:5:9");
+  EXPECT_EQ(policy.getChoice("mode", {"slow", "fast"}, "slow"), "fast");
+  EXPECT_EQ(policy.getChoice("speed", {"slow", "fast"}, "slow"), "slow");  // default
+}
+
+TEST(Params, RangeChecks) {
+  Params p("code");
+  p.set("x", 5.0).set("n", 7);
+  EXPECT_DOUBLE_EQ(p.getDoubleIn("x", 0.0, 10.0, 1.0), 5.0);
+  const std::string msg = configError([&] { p.getDoubleIn("x", 0.0, 1.0, 0.5); });
+  EXPECT_CONTAINS(msg, "x: expected a number in [0, 1], got 5");
+  EXPECT_CONTAINS(configError([&] { p.getIntIn("n", 1, 3, 2); }),
+                  "n: expected an integer in [1, 3], got 7");
+  // Defaults are range-checked too.
+  EXPECT_THROW(p.getIntIn("m", 1, 3, 9), ConfigError);
+}
+
+TEST(Params, RejectUnusedKeysNamesKeyAndLine) {
+  Params p = parseConfig(
+      "policy:\n"     // 1
+      "  lr: 0.01\n"  // 2
+      "  lrr: 3\n"    // 3: misspelt, value at column 8
+      "env:\n"        // 4
+      "  width: 5\n"  // 5
+      "extra: 1\n",   // 6: unknown, value at column 8
+      "cfg.yaml");
+  p.child("policy").getDouble("lr");
+  p.child("env").getInt("width");
+  const std::string msg = configError([&] { p.rejectUnusedKeys("qplan run"); });
+  EXPECT_CONTAINS(msg, "cfg.yaml:3:8: policy.lrr: unknown key for qplan run");
+  EXPECT_CONTAINS(msg, "(known keys here: lr)");
+  EXPECT_CONTAINS(msg, "cfg.yaml:6:8: extra: unknown key");
+  EXPECT_EQ(msg.find("width"), std::string::npos) << "a read key was reported: " << msg;
+  // Once everything is read, nothing is reported.
+  p.child("policy").getInt("lrr");
+  p.getInt("extra");
+  EXPECT_NO_THROW(p.rejectUnusedKeys("qplan run"));
+}
+
+TEST(Params, UnreadNestedMapIsReportedAsOneKey) {
+  Params p = parseConfig("a: 1\nopt:\n  x: 1\n  y: 2\n", "n.yaml");
+  p.getInt("a");
+  const std::string msg = configError([&] { p.rejectUnusedKeys("test"); });
+  EXPECT_CONTAINS(msg, "opt: unknown key");
+  EXPECT_CONTAINS(msg, "n.yaml:3:");
+}
+
+// ---------------------------------------------------------------------------
+// YAML parsing
+// ---------------------------------------------------------------------------
+
+TEST(Config, YamlSyntaxErrorNamesFileAndLine) {
+  // Line 3 has an extra ']' at column 10.
+  const std::string flow = configError([] { parseConfig("a: 1\nb: 2\nc: [1, 2]]\n", "bad.yaml"); });
+  EXPECT_CONTAINS(flow, "bad.yaml:3:10");
+  EXPECT_CONTAINS(flow, "YAML syntax error");
+  // Line 3 is indented under a scalar: the ':' at column 3 is illegal.
+  const std::string indent = configError([] { parseConfig("a: 1\nb: 2\n c: 3\n", "ind.yaml"); });
+  EXPECT_CONTAINS(indent, "ind.yaml:3:3");
+  // The top level must be a map.
+  EXPECT_CONTAINS(configError([] { parseConfig("- 1\n- 2\n", "seq.yaml"); }),
+                  "seq.yaml: expected a YAML map");
+}
+
+TEST(Config, DuplicateKeysRejected) {
+  EXPECT_CONTAINS(configError([] { parseConfig("a: 1\nb: 2\na: 3\n", "dup.yaml"); }),
+                  "dup.yaml:3: duplicate key 'a'");
+  EXPECT_CONTAINS(configError([] { parseConfig("m:\n  x: 1\n  y: 2\n  x: 3\n", "dup.yaml"); }),
+                  "dup.yaml:4: duplicate key 'x'");
+}
+
+TEST(Config, DefaultsAreWrittenBackAndAppearInToYaml) {
+  Params p = parseConfig("lr: 0.01\n", "cfg.yaml");
+  EXPECT_DOUBLE_EQ(p.getDouble("lr", 0.5), 0.01);  // present: the file wins
+  EXPECT_DOUBLE_EQ(p.getDouble("gamma", 0.95), 0.95);
+  EXPECT_EQ(p.getInt("batch", 256), 256);
+  EXPECT_FALSE(p.getBool("dueling", false));
+  EXPECT_EQ(p.getString("activation", "tanh"), "tanh");
+  EXPECT_EQ(p.getIntList("hidden", {13}), (std::vector<std::int64_t>{13}));
+  EXPECT_DOUBLE_EQ(p.child("epsilon", true).getDouble("start", 0.2), 0.2);
+  EXPECT_TRUE(p.has("gamma"));
+  EXPECT_TRUE(p.has("epsilon"));
+  const std::string yaml = toYaml(p);
+  EXPECT_CONTAINS(yaml, "lr: 0.01");
+  EXPECT_CONTAINS(yaml, "gamma: 0.95");
+  EXPECT_CONTAINS(yaml, "batch: 256");
+  EXPECT_CONTAINS(yaml, "dueling: false");
+  EXPECT_CONTAINS(yaml, "activation: \"tanh\"");
+  EXPECT_CONTAINS(yaml, "hidden: [13]");
+  EXPECT_CONTAINS(yaml, "epsilon:\n  start: 0.2");
+  // The effective config reads back to the same values.
+  Params back = parseConfig(yaml, "back.yaml");
+  EXPECT_DOUBLE_EQ(back.getDouble("lr"), 0.01);
+  EXPECT_DOUBLE_EQ(back.getDouble("gamma"), 0.95);
+  EXPECT_EQ(back.getInt("batch"), 256);
+  EXPECT_FALSE(back.getBool("dueling"));
+  EXPECT_EQ(back.getString("activation"), "tanh");
+  EXPECT_EQ(back.getIntList("hidden"), (std::vector<std::int64_t>{13}));
+  EXPECT_DOUBLE_EQ(back.child("epsilon").getDouble("start"), 0.2);
+  EXPECT_EQ(back.keys(), p.keys());  // insertion order kept
+}
+
+TEST(Config, DoublesRoundTripExactly) {
+  Params p("code");
+  const double values[] = {0.1, 1.0 / 3.0, 1e-300, 123456789.125, -2.5e17};
+  for (int i = 0; i < 5; ++i) p.set("v" + std::to_string(i), values[i]);
+  Params back = parseConfig(toYaml(p), "back.yaml");
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(back.getDouble("v" + std::to_string(i)), values[i]);
+  EXPECT_CONTAINS(toYaml(p), "v0: 0.1\n");  // shortest form that round-trips
+}
+
+TEST(Config, CloneIsDeep) {
+  Params p = parseConfig("a:\n  b: 1\n", "c.yaml");
+  Params c = p.clone();
+  c.child("a").set("b", 2);
+  EXPECT_EQ(p.child("a").getInt("b"), 1);
+  EXPECT_EQ(c.child("a").getInt("b"), 2);
+  // A plain copy shares the tree.
+  Params shared = p;
+  shared.child("a").set("b", 3);
+  EXPECT_EQ(p.child("a").getInt("b"), 3);
+}
+
+// ---------------------------------------------------------------------------
+// Overrides
+// ---------------------------------------------------------------------------
+
+TEST(Config, ApplyOverride) {
+  Params p = parseConfig("a:\n  b: 1\n  s: x\nc: 2\n", "cfg.yaml");
+  p.applyOverride("a.b=3");
+  EXPECT_EQ(p.child("a").getInt("b"), 3);
+  EXPECT_DOUBLE_EQ(p.child("a").getDouble("b"), 3.0);
+  p.applyOverride("a.list=[1,2]");
+  EXPECT_EQ(p.child("a").getIntList("list"), (std::vector<std::int64_t>{1, 2}));
+  p.applyOverride("a.names=[table1,motion_valid]");
+  EXPECT_EQ(p.child("a").getStringList("names", {}),
+            (std::vector<std::string>{"table1", "motion_valid"}));
+  p.applyOverride("new.deep.key=0.5");  // creates the maps on the way
+  EXPECT_DOUBLE_EQ(p.child("new").child("deep").getDouble("key"), 0.5);
+  p.applyOverride("a.s=hello");
+  EXPECT_EQ(p.child("a").getString("s"), "hello");
+  p.applyOverride("flag=true");
+  EXPECT_TRUE(p.getBool("flag"));
+  p.applyOverride("a.empty=[]");
+  EXPECT_TRUE(p.child("a").getIntList("empty").empty());
+  // Errors.
+  EXPECT_CONTAINS(configError([&] { p.applyOverride("noequals"); }), "expected key.path=value");
+  EXPECT_CONTAINS(configError([&] { p.applyOverride("=3"); }), "expected key.path=value");
+  EXPECT_CONTAINS(configError([&] { p.applyOverride("a..b=1"); }), "empty key");
+  EXPECT_CONTAINS(configError([&] { p.applyOverride("c.x=1"); }), "'c' is not a map");
+  // An override's value names the override in errors.
+  p.applyOverride("a.b=notanumber");
+  EXPECT_CONTAINS(configError([&] { p.child("a").getInt("b"); }), "--set a.b=notanumber");
+}
+
+// ---------------------------------------------------------------------------
+// Files and paths
+// ---------------------------------------------------------------------------
+
+class ConfigFiles : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::path(::testing::TempDir()) /
+           ("qplan_params_test_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string write(const std::string& relative, const std::string& text) {
+    const fs::path p = dir_ / relative;
+    fs::create_directories(p.parent_path());
+    std::ofstream(p, std::ios::binary) << text;
+    return p.string();
+  }
+  static std::string read(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  }
+  fs::path dir_;
+};
+
+TEST_F(ConfigFiles, ResolveConfigPathIsRelativeToTheConfigFolder) {
+  const std::string cfg = write("sub/cfg.yaml", "env:\n  rules_file: rules/t.csv\n");
+  Params p = loadConfigFile(cfg);
+  const std::string folder = (dir_ / "sub").string();
+  EXPECT_EQ(resolveConfigPath(p, "rules/t.csv"), folder + "/rules/t.csv");
+  EXPECT_EQ(resolveConfigPath(p, "../maps/m.txt"), dir_.string() + "/maps/m.txt");
+  // A nested map resolves against the same file.
+  Params env = p.child("env");
+  EXPECT_EQ(resolveConfigPath(env, env.getString("rules_file")), folder + "/rules/t.csv");
+  // Absolute and empty paths are left alone.
+  EXPECT_EQ(resolveConfigPath(p, "/abs/x.csv"), "/abs/x.csv");
+  EXPECT_EQ(resolveConfigPath(p, ""), "");
+  // Params not read from a file: the path is returned unchanged.
+  Params code("built in code");
+  EXPECT_EQ(resolveConfigPath(code, "rules/t.csv"), "rules/t.csv");
+}
+
+TEST_F(ConfigFiles, LoadConfigFile) {
+  const std::string cfg = write("c.yaml", "a: 1\nb:\n  c: [1, 2]\n");
+  Params p = loadConfigFile(cfg);
+  EXPECT_EQ(p.getInt("a"), 1);
+  EXPECT_EQ(p.child("b").getIntList("c"), (std::vector<std::int64_t>{1, 2}));
+  // Errors name the real file.
+  const std::string msg = configError([&] { p.getInt("zz"); });
+  EXPECT_CONTAINS(msg, cfg);
+  const std::string missing = (dir_ / "nope" / "missing.yaml").string();
+  EXPECT_CONTAINS(configError([&] { loadConfigFile(missing); }), missing);
+  const std::string bad = write("bad.yaml", "a: [1\n");
+  EXPECT_CONTAINS(configError([&] { loadConfigFile(bad); }), bad + ":");
+}
+
+// ---------------------------------------------------------------------------
+// Weights files
+// ---------------------------------------------------------------------------
+
+std::uint64_t fnv1a(const std::string& bytes) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;  // FNV-1a 64-bit offset basis
+  for (unsigned char c : bytes) {
+    h ^= c;
+    h *= 0x100000001b3ULL;  // FNV 64-bit prime
+  }
+  return h;
+}
+
+template <class T>
+void putLE(std::string& out, T v) {
+  for (std::size_t i = 0; i < sizeof(T); ++i)
+    out.push_back(static_cast<char>((static_cast<std::uint64_t>(v) >> (8 * i)) & 0xFF));
+}
+
+std::string expectFormatError(const std::string& path) {
+  try {
+    readWeightsFile(path);
+  } catch (const FileFormatError& e) {
+    EXPECT_CONTAINS(e.what(), path);
+    return e.what();
+  }
+  ADD_FAILURE() << "no FileFormatError for " << path;
+  return {};
+}
+
+TEST(WeightsFileFormat, Fnv1aKnownAnswers) {
+  EXPECT_EQ(fnv1a(""), 0xcbf29ce484222325ULL);
+  EXPECT_EQ(fnv1a("a"), 0xaf63dc4c8601ec8cULL);
+}
+
+TEST_F(ConfigFiles, WeightsFileRoundTripIsBitExact) {
+  WeightsFile wf;
+  wf.metadata = {{"plugin", "x"}, {"layers", "5,13,3"}, {"note", "a b c"}};
+  wf.values = {1.5,
+               -0.0,
+               1e-310,  // subnormal
+               std::numeric_limits<double>::infinity(),
+               std::numeric_limits<double>::quiet_NaN(),
+               -123456.789};
+  const std::string path = (dir_ / "w.qw").string();
+  writeWeightsFile(path, wf);
+  EXPECT_FALSE(fs::exists(path + ".tmp"));  // written to a temporary and renamed
+  const WeightsFile back = readWeightsFile(path);
+  EXPECT_EQ(back.metadata, wf.metadata);
+  ASSERT_EQ(back.values.size(), wf.values.size());
+  EXPECT_EQ(std::memcmp(back.values.data(), wf.values.data(), wf.values.size() * sizeof(double)),
+            0);
+  EXPECT_TRUE(std::signbit(back.values[1]));
+  // Empty value list.
+  wf.values.clear();
+  writeWeightsFile(path, wf);
+  EXPECT_TRUE(readWeightsFile(path).values.empty());
+}
+
+TEST_F(ConfigFiles, WeightsFileHasTheDocumentedLayout) {
+  // Build a file byte by byte from the header's description and read it.
+  const std::string meta = "k=v\nplugin=hand\n";  // keys in sorted order
+  std::string bytes = "QPLANWT1";
+  putLE<std::uint32_t>(bytes, 1);
+  putLE<std::uint32_t>(bytes, static_cast<std::uint32_t>(meta.size()));
+  bytes += meta;
+  putLE<std::uint64_t>(bytes, 2);
+  const double vals[2] = {0.25, -3.0};
+  for (double v : vals) {
+    std::uint64_t b = 0;
+    std::memcpy(&b, &v, sizeof b);
+    putLE<std::uint64_t>(bytes, b);
+  }
+  putLE<std::uint64_t>(bytes, fnv1a(bytes));
+  const std::string path = write("hand.qw", bytes);
+  const WeightsFile wf = readWeightsFile(path);
+  EXPECT_EQ(wf.metadata.at("plugin"), "hand");
+  EXPECT_EQ(wf.metadata.at("k"), "v");
+  EXPECT_EQ(wf.values, (std::vector<double>{0.25, -3.0}));
+  // And the writer produces exactly these bytes.
+  WeightsFile same;
+  same.metadata = {{"k", "v"}, {"plugin", "hand"}};  // std::map: written sorted by key
+  same.values = {0.25, -3.0};
+  const std::string written = (dir_ / "written.qw").string();
+  writeWeightsFile(written, same);
+  EXPECT_EQ(read(written), bytes);
+}
+
+TEST_F(ConfigFiles, WeightsFileErrors) {
+  WeightsFile wf;
+  wf.metadata = {{"plugin", "x"}};
+  wf.values = {1.0, 2.0, 3.0};
+  const std::string good = (dir_ / "good.qw").string();
+  writeWeightsFile(good, wf);
+  const std::string bytes = read(good);
+
+  std::string flipped = bytes;
+  flipped[bytes.size() - 12] ^= 0x40;
+  EXPECT_CONTAINS(expectFormatError(write("flip.qw", flipped)), "checksum");
+  std::string checksum = bytes;
+  checksum.back() ^= 0x01;
+  EXPECT_CONTAINS(expectFormatError(write("sum.qw", checksum)), "checksum");
+  EXPECT_CONTAINS(expectFormatError(write("trunc.qw", bytes.substr(0, bytes.size() - 1))),
+                  "truncated");
+  EXPECT_CONTAINS(expectFormatError(write("meta.qw", bytes.substr(0, 20))), "truncated");
+  EXPECT_CONTAINS(expectFormatError(write("empty.qw", "")), "QPLANWT1");
+  std::string magic = bytes;
+  magic[7] = '2';
+  EXPECT_CONTAINS(expectFormatError(write("magic.qw", magic)), "QPLANWT1");
+  std::string version = bytes;
+  version[8] = 9;
+  EXPECT_CONTAINS(expectFormatError(write("version.qw", version)), "format version 9");
+  EXPECT_CONTAINS(expectFormatError((dir_ / "missing.qw").string()), "cannot open");
+
+  // Metadata without a plugin entry.
+  WeightsFile anonymous;
+  anonymous.metadata = {{"layers", "1"}};
+  const std::string anon = (dir_ / "anon.qw").string();
+  writeWeightsFile(anon, anonymous);
+  EXPECT_CONTAINS(expectFormatError(anon), "'plugin'");
+
+  // Keys and values that would break the key=value lines are refused on write.
+  WeightsFile bad_key;
+  bad_key.metadata = {{"plugin", "x"}, {"a=b", "c"}};
+  EXPECT_THROW(writeWeightsFile((dir_ / "bk.qw").string(), bad_key), Error);
+  WeightsFile bad_value;
+  bad_value.metadata = {{"plugin", "x\ny"}};
+  EXPECT_THROW(writeWeightsFile((dir_ / "bv.qw").string(), bad_value), Error);
+  // An unwritable location.
+  EXPECT_THROW(writeWeightsFile((dir_ / "no" / "such" / "dir.qw").string(), wf), Error);
+}
+
+TEST(WeightsFileFormat, ExpectMetadata) {
+  WeightsFile wf;
+  wf.metadata = {{"plugin", "double_bp_q"}, {"layers", "5,13,3"}};
+  EXPECT_NO_THROW(expectMetadata(wf, "f.qw", "layers", "5,13,3"));
+  try {
+    expectMetadata(wf, "f.qw", "layers", "5,8,3");
+    ADD_FAILURE();
+  } catch (const FileFormatError& e) {
+    EXPECT_CONTAINS(e.what(), "f.qw");
+    EXPECT_CONTAINS(e.what(), "layers=5,13,3");
+    EXPECT_CONTAINS(e.what(), "layers=5,8,3");
+  }
+  try {
+    expectMetadata(wf, "f.qw", "activation", "tanh");
+    ADD_FAILURE();
+  } catch (const FileFormatError& e) {
+    EXPECT_CONTAINS(e.what(), "activation=<missing>");
+  }
+}
+
+// ---------------------------------------------------------------------------
+// Statistics, task seeds, PRNG
+// ---------------------------------------------------------------------------
+
+TEST(Stats, WilsonInterval95) {
+  // 95/100 by hand: p = 0.95, z² = 3.8415, denominator 1 + z²/n = 1.038415,
+  // centre (0.95 + 0.019207)/1.038415 = 0.93336,
+  // half 1.96·sqrt(0.000475 + 0.000096)/1.038415 = 0.045104 -> [0.8883, 0.9785].
+  auto w = wilsonInterval95(95, 100);
+  EXPECT_NEAR(w[0], 0.8883, 5e-4);
+  EXPECT_NEAR(w[1], 0.9785, 5e-4);
+  // 0/10: centre = half = (z²/20)/(1 + z²/10) = 0.13877 -> [0, 0.2775].
+  w = wilsonInterval95(0, 10);
+  EXPECT_DOUBLE_EQ(w[0], 0.0);
+  EXPECT_NEAR(w[1], 0.2775, 5e-4);
+  // 10/10 mirrors it: [0.7225, 1].
+  w = wilsonInterval95(10, 10);
+  EXPECT_NEAR(w[0], 0.7225, 5e-4);
+  EXPECT_NEAR(w[1], 1.0, 1e-12);
+  // 50/100: centre 0.5, half 1.96·sqrt(0.0025 + 0.000096)/1.038415 = 0.09617.
+  w = wilsonInterval95(50, 100);
+  EXPECT_NEAR(w[0], 0.4038, 5e-4);
+  EXPECT_NEAR(w[1], 0.5962, 5e-4);
+  EXPECT_NEAR(w[0] + w[1], 1.0, 1e-12);  // symmetric
+  // No trials: the whole range.
+  w = wilsonInterval95(0, 0);
+  EXPECT_EQ(w[0], 0.0);
+  EXPECT_EQ(w[1], 1.0);
+  // Narrower with more trials, always containing the point estimate.
+  const auto small = wilsonInterval95(8, 10), large = wilsonInterval95(800, 1000);
+  EXPECT_LT(large[1] - large[0], small[1] - small[0]);
+  EXPECT_LT(large[0], 0.8);
+  EXPECT_GT(large[1], 0.8);
+}
+
+TEST(TaskSeeds, LayoutAndDisjointStreams) {
+  // Stream in the top byte, the run seed's low 24 bits next, the index below.
+  EXPECT_EQ(taskSeed(TaskStream::Training, 1, 2), 0x0100000100000002ULL);
+  EXPECT_EQ(taskSeed(TaskStream::Test, 0xABCDEF, 0xFFFFFFFFu), 0x03ABCDEFFFFFFFFFULL);
+  std::set<std::uint64_t> seen;
+  std::size_t total = 0;
+  for (TaskStream s : {TaskStream::Training, TaskStream::EvaluationCurve, TaskStream::Test})
+    for (std::uint32_t run : {0u, 1u, 7u, 0xFFFFFFu})
+      for (std::uint32_t i = 0; i < 1000; ++i) {
+        seen.insert(taskSeed(s, run, i));
+        ++total;
+      }
+  EXPECT_EQ(seen.size(), total);  // no two (stream, run, index) share a seed
+  // Streams never overlap whatever the indices: the top byte differs.
+  EXPECT_NE(taskSeed(TaskStream::Training, 5, 0xFFFFFFFFu) >> 56,
+            taskSeed(TaskStream::EvaluationCurve, 5, 0) >> 56);
+}
+
+TEST(Rng, Splitmix64KnownAnswers) {
+  // The reference splitmix64 sequence from state 0.
+  std::uint64_t state = 0;
+  EXPECT_EQ(splitmix64(state), 0xE220A8397B1DCDAFULL);
+  EXPECT_EQ(splitmix64(state), 0x6E789E6AA1B965F4ULL);
+  EXPECT_EQ(state, 2 * 0x9E3779B97F4A7C15ULL);
+}
+
+TEST(Rng, SameSeedSameSequence) {
+  Rng a(42), b(42), c(43);
+  bool differs = false;
+  for (int i = 0; i < 1000; ++i) {
+    const std::uint64_t x = a.nextU64();
+    EXPECT_EQ(x, b.nextU64());
+    differs |= x != c.nextU64();
+  }
+  EXPECT_TRUE(differs);
+  // reseed restarts the sequence.
+  Rng d(42);
+  const std::uint64_t first = d.nextU64();
+  d.nextU64();
+  d.reseed(42);
+  EXPECT_EQ(d.nextU64(), first);
+}
+
+TEST(Rng, UniformIndexRangeAndUniformity) {
+  Rng rng(7);
+  for (int i = 0; i < 100; ++i) EXPECT_EQ(rng.uniformIndex(1), 0u);
+  const std::uint64_t huge = (1ULL << 63) + 12345;
+  for (int i = 0; i < 1000; ++i) EXPECT_LT(rng.uniformIndex(huge), huge);
+  std::vector<int> counts(10, 0);
+  const int n = 100000;
+  for (int i = 0; i < n; ++i) {
+    const std::uint64_t k = rng.uniformIndex(10);
+    ASSERT_LT(k, 10u);
+    ++counts[k];
+  }
+  double chi = 0.0;
+  for (int c : counts) chi += (c - n / 10.0) * (c - n / 10.0) / (n / 10.0);
+  EXPECT_LT(chi, 27.9);  // χ², 9 dof, 0.1%
+  // uniformInt is inclusive at both ends.
+  std::set<int> ends;
+  for (int i = 0; i < 2000; ++i) {
+    const int v = rng.uniformInt(-2, 2);
+    EXPECT_GE(v, -2);
+    EXPECT_LE(v, 2);
+    ends.insert(v);
+  }
+  EXPECT_EQ(ends, (std::set<int>{-2, -1, 0, 1, 2}));
+}
+
+TEST(Rng, Uniform01NormalBernoulli) {
+  Rng rng(8);
+  double sum = 0.0, sum_n = 0.0, sum_n2 = 0.0;
+  const int n = 100000;
+  for (int i = 0; i < n; ++i) {
+    const double u = rng.uniform01();
+    ASSERT_GE(u, 0.0);
+    ASSERT_LT(u, 1.0);
+    sum += u;
+    const double z = rng.normal();
+    sum_n += z;
+    sum_n2 += z * z;
+  }
+  EXPECT_NEAR(sum / n, 0.5, 0.005);    // σ of the mean ≈ 0.0009
+  EXPECT_NEAR(sum_n / n, 0.0, 0.015);  // σ ≈ 0.003
+  EXPECT_NEAR(sum_n2 / n, 1.0, 0.02);  // σ ≈ 0.0045
+  for (int i = 0; i < 100; ++i) {
+    EXPECT_FALSE(rng.bernoulli(0.0));
+    EXPECT_TRUE(rng.bernoulli(1.0));
+  }
+}
+
+TEST(Rng, DeriveSeedDiffersPerStreamAndSeed) {
+  std::set<std::uint64_t> seeds;
+  for (std::uint64_t seed : {0ULL, 1ULL, 2ULL, 0xFFFFFFFFFFFFFFFFULL})
+    for (std::uint64_t stream = 0; stream < 256; ++stream) {
+      const std::uint64_t d = deriveSeed(seed, stream);
+      EXPECT_EQ(d, deriveSeed(seed, stream));  // deterministic
+      seeds.insert(d);
+    }
+  EXPECT_EQ(seeds.size(), 4u * 256u);
+  // Derived streams give different sequences.
+  Rng a(deriveSeed(5, 0)), b(deriveSeed(5, 1));
+  EXPECT_NE(a.nextU64(), b.nextU64());
+}
+
+}  // namespace
+}  // namespace qplan
