@@ -193,6 +193,7 @@ TrainingResult train(Params config, const std::string& out_dir, const ProgressFn
       mask = s.mask;
     }
   }
+  const std::int64_t total_learn_calls = policy->learnCalls();
   if (schedule.keep_best && result.best_round > 0) {
     policy->load(best_path);
     fs::remove(best_path);
@@ -209,7 +210,7 @@ TrainingResult train(Params config, const std::string& out_dir, const ProgressFn
   nlohmann::json summary;
   summary["seed"] = run_seed;
   summary["rounds"] = result.rounds.size();
-  summary["learn_calls"] = policy->learnCalls();
+  summary["learn_calls"] = total_learn_calls;
   summary["env_steps"] = env_steps;
   summary["train_wall_seconds"] = result.train_wall_seconds;
   summary["best_round"] = result.best_round;

@@ -124,6 +124,9 @@ std::vector<PluginInfo> PluginLoader::list() const {
     for (const auto& file : pluginFilesIn(dir)) {
       try {
         PluginInfo info = inspect(file);
+        // Only names that create() can find: the file name decides the lookup.
+        const std::string expected = std::string(kFilePrefix) + info.name + kFileSuffix;
+        if (fs::path(file).filename() != expected) continue;
         if (seen.insert(info.name).second) out.push_back(std::move(info));
       } catch (const PluginError&) {
         // Not loadable here; `qplan plugins` is a listing, open() reports why.

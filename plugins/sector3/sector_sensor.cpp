@@ -55,7 +55,6 @@ void SectorSensor::configure(Params& params) {
   range_ = static_cast<int>(params.getIntIn("range", 1, 16, 3));
   goal_distance_max_ = params.getDoubleIn("goal_distance_max", 1e-6, 1e9, 30.0);
   step_ = params.getDoubleIn("step", 0.0, 1e9, 0.0);
-  goal_offset_features_ = params.getBool("goal_offset_features", false);
   for (int h = 0; h < 8; ++h) by_heading_[h] = sectorSamples(h * M_PI / 4.0, range_);
 
   spec_ = SensorSpec{};
@@ -64,14 +63,6 @@ void SectorSensor::configure(Params& params) {
   spec_.features.low(4) = -M_PI;
   spec_.features.high.resize(5);
   spec_.features.high << range_, range_, range_, goal_distance_max_, M_PI;
-  if (goal_offset_features_) {
-    spec_.features.names.push_back("goal_forward");
-    spec_.features.names.push_back("goal_left");
-    spec_.features.low.conservativeResize(7);
-    spec_.features.high.conservativeResize(7);
-    spec_.features.low.tail(2).setConstant(-range_);
-    spec_.features.high.tail(2).setConstant(range_);
-  }
   spec_.obstacle_features = {0, 1, 2};
   spec_.obstacle_range = range_;
   spec_.action_features = {0, 1, 2};  // a1 <-> left, a2 <-> front, a3 <-> right
@@ -101,10 +92,6 @@ void SectorSensor::measure(const WorldQuery& world, const Pose2D& pose, const Ei
   out(2) = d[2];
   out(3) = to_goal.norm() / step;
   out(4) = to_goal.squaredNorm() > 0.0 ? relativeBearing(pose.yaw, to_goal.x(), to_goal.y()) : 0.0;
-  if (goal_offset_features_) {
-    out(5) = (std::cos(pose.yaw) * to_goal.x() + std::sin(pose.yaw) * to_goal.y()) / step;
-    out(6) = (-std::sin(pose.yaw) * to_goal.x() + std::cos(pose.yaw) * to_goal.y()) / step;
-  }
 }
 
 }  // namespace qplan::plugins

@@ -45,7 +45,6 @@ class SectorSensor final : public Sensor {
   int range_ = 3;
   double goal_distance_max_ = 30.0;
   double step_ = 0.0;  // 0: the world's resolution
-  bool goal_offset_features_ = false;
   std::array<std::vector<SectorSample>, 8> by_heading_;
   SensorSpec spec_;
 };

@@ -1,1 +1,90 @@
-# loader, conformance and CLI tests
+# Plugin-level tests: the loader against deliberately broken plugins, the
+# conformance suite every plugin of a kind must pass, the `qplan` command, and
+# an independent replay of dumped episodes (scripts/verify_episodes.py).
+
+# ---- test plugins: MODULE libraries in <build>/tests/test_plugins, never installed.
+set(QPLAN_TEST_PLUGIN_OUTPUT_DIR ${CMAKE_BINARY_DIR}/tests/test_plugins)
+set(QPLAN_TEST_PLUGIN_TARGETS "")
+
+# qplan_test_plugin(<file name> SOURCES ... [DEFINITIONS ...]) -> qplan_<file name>.so
+function(qplan_test_plugin file_name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEFINITIONS" ${ARGN})
+  set(target qplan_test_plugin_${file_name})
+  add_library(${target} MODULE ${ARG_SOURCES})
+  target_link_libraries(${target} PRIVATE qplan_core qplan_warnings)
+  target_compile_definitions(${target} PRIVATE ${ARG_DEFINITIONS})
+  set_target_properties(${target} PROPERTIES
+    PREFIX ""
+    OUTPUT_NAME qplan_${file_name}
+    LIBRARY_OUTPUT_DIRECTORY ${QPLAN_TEST_PLUGIN_OUTPUT_DIR}
+    CXX_VISIBILITY_PRESET hidden
+    VISIBILITY_INLINES_HIDDEN ON)
+  set(QPLAN_TEST_PLUGIN_TARGETS ${QPLAN_TEST_PLUGIN_TARGETS} ${target} PARENT_SCOPE)
+endfunction()
+
+set(test_sensor ${CMAKE_CURRENT_SOURCE_DIR}/test_plugins/test_sensor.cpp)
+qplan_test_plugin(bad_abi SOURCES ${test_sensor}
+  DEFINITIONS TEST_PLUGIN_NAME="bad_abi" QPLAN_PLUGIN_ABI_VERSION=999)
+qplan_test_plugin(no_symbol SOURCES test_plugins/no_symbol.cpp)
+qplan_test_plugin(throws_in_configure SOURCES ${test_sensor}
+  DEFINITIONS TEST_PLUGIN_NAME="throws_in_configure" TEST_SENSOR_THROWS)
+qplan_test_plugin(wrong_kind SOURCES ${test_sensor} DEFINITIONS TEST_PLUGIN_NAME="wrong_kind")
+qplan_test_plugin(misnamed SOURCES ${test_sensor} DEFINITIONS TEST_PLUGIN_NAME="something_else")
+qplan_test_plugin(kind_lie SOURCES ${test_sensor}
+  DEFINITIONS TEST_PLUGIN_NAME="kind_lie" TEST_KIND_LIE)
+qplan_test_plugin(null_descriptor SOURCES ${test_sensor}
+  DEFINITIONS TEST_PLUGIN_NAME="null_descriptor" TEST_NULL_DESCRIPTOR)
+# Not a shared object at all: list() must skip it, create() must say why.
+file(MAKE_DIRECTORY ${QPLAN_TEST_PLUGIN_OUTPUT_DIR})
+file(WRITE ${QPLAN_TEST_PLUGIN_OUTPUT_DIR}/qplan_not_elf.so "this is not an ELF file\n")
+
+add_custom_target(qplan_test_plugins DEPENDS ${QPLAN_TEST_PLUGIN_TARGETS})
+# What the dlopen-based tests need built, though nothing links it.
+set(QPLAN_RUNTIME_TARGETS qplan qplan_sector3 qplan_ego_patch qplan_grid_env qplan_double_bp_q
+                          qplan_replay_uniform)
+if(TARGET qplan_replay_per)
+  list(APPEND QPLAN_RUNTIME_TARGETS qplan_replay_per)
+endif()
+
+# ---- GoogleTest binaries.
+find_package(Threads REQUIRED)
+qplan_test(test_plugin_loader SOURCES test_plugin_loader.cpp LIBS ${CMAKE_DL_LIBS} Threads::Threads)
+add_dependencies(test_plugin_loader qplan_test_plugins ${QPLAN_RUNTIME_TARGETS})
+
+qplan_test(test_conformance SOURCES test_conformance.cpp LIBS Threads::Threads)
+add_dependencies(test_conformance ${QPLAN_RUNTIME_TARGETS})
+
+qplan_test(test_cli SOURCES test_cli.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(test_cli qplan_test_plugins ${QPLAN_RUNTIME_TARGETS})
+
+# ---- scripts/verify_episodes.py: an independent replay of `qplan eval --dump-episodes`.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  set(verify_script ${PROJECT_SOURCE_DIR}/scripts/verify_episodes.py)
+  set(expect ${CMAKE_CURRENT_SOURCE_DIR}/expect_run.py)
+  set(data ${CMAKE_CURRENT_SOURCE_DIR}/data)
+  set(work ${CMAKE_CURRENT_BINARY_DIR}/verify_episodes)
+
+  # Train a tiny config, dump 50 greedy test episodes, replay them all.
+  add_test(NAME verify_episodes.trained_dump
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/trained_dump_check.py
+            --qplan $<TARGET_FILE:qplan> --verifier ${verify_script}
+            --config ${PROJECT_SOURCE_DIR}/configs/paper/empty.yaml --work ${work}/trained
+            --episodes 50)
+  # Hand-made dumps: the valid one must pass with exact counts, every tampered
+  # one must be rejected with exit code 1 and a summary line (not a crash).
+  add_test(NAME verify_episodes.valid_fixture
+    COMMAND ${Python3_EXECUTABLE} ${expect} --exit 0
+            --stdout "^5 episodes, 2 successes verified, 0 failed$"
+            -- ${Python3_EXECUTABLE} ${verify_script} ${data}/valid.jsonl)
+  foreach(tampered success_not_on_goal success_through_wall success_cuts_corner pose_mismatch
+                   collision_without_collision action_after_collision)
+    add_test(NAME verify_episodes.rejects_${tampered}
+      COMMAND ${Python3_EXECUTABLE} ${expect} --exit 1
+              --stdout "^1 episodes, 0 successes verified, 1 failed$"
+              -- ${Python3_EXECUTABLE} ${verify_script} ${data}/tampered_${tampered}.jsonl)
+  endforeach()
+  set_tests_properties(verify_episodes.trained_dump PROPERTIES TIMEOUT 120)
+else()
+  message(WARNING "python3 not found: verify_episodes tests are not registered")
+endif()

@@ -42,8 +42,8 @@ TEST_P(MlpGradient, MatchesCentralFiniteDifferences) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Activations, MlpGradient,
-                         ::testing::Values(Activation::Tanh, Activation::Relu,
-                                           Activation::Sigmoid, Activation::LeakyRelu),
+                         ::testing::Values(Activation::Tanh, Activation::Relu, Activation::Sigmoid,
+                                           Activation::LeakyRelu),
                          [](const auto& p) { return std::string(toString(p.param)); });
 
 TEST(Mlp, ForwardMatchesHandComputedNetwork) {

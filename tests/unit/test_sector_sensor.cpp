@@ -347,24 +347,12 @@ TEST(SectorSensor, ExplicitStepOverridesResolution) {
   EXPECT_EQ(readingOf(measure(sensor, between, {10, 10, 0}, {13, 14})), (Reading{0, 0, 0}));
 }
 
-TEST(SectorSensor, GoalOffsetFeatures) {
+TEST(SectorSensor, UnknownOptionIsRejectedAfterConfigure) {
   Params p("test");
-  p.set("goal_offset_features", true);
-  const SectorSensor sensor = makeSensor(p);
-  ASSERT_EQ(sensor.spec().features.dim(), 7);
-  EXPECT_EQ(sensor.spec().features.names[5], "goal_forward");
-  EXPECT_EQ(sensor.spec().features.names[6], "goal_left");
-  EXPECT_DOUBLE_EQ(sensor.spec().features.low(5), -3.0);
-  EXPECT_DOUBLE_EQ(sensor.spec().features.high(6), 3.0);
-  const GridMap map(11, 11);
-  // Facing north, goal offset (3,4): 4 ahead, 3 to the right (left = −3).
-  const Eigen::VectorXd north = measure(sensor, map, {5, 5, 2}, {8, 9});
-  EXPECT_NEAR(north(5), 4.0, 1e-12);
-  EXPECT_NEAR(north(6), -3.0, 1e-12);
-  // Facing east: 3 ahead, 4 to the left.
-  const Eigen::VectorXd east = measure(sensor, map, {5, 5, 0}, {8, 9});
-  EXPECT_NEAR(east(5), 3.0, 1e-12);
-  EXPECT_NEAR(east(6), 4.0, 1e-12);
+  p.set("goal_offset_features", true);  // an experiment that did not stay in the paper's sensor
+  SectorSensor sensor;
+  sensor.configure(p);
+  EXPECT_THROW(p.rejectUnusedKeys("sector3"), ConfigError);
 }
 
 // ---------------------------------------------------------------------------

@@ -39,13 +39,20 @@ class PluginDeleter {
   PluginDeleter() = default;
   explicit PluginDeleter(std::shared_ptr<const LibraryHandle> library)
       : library_(std::move(library)) {}
+  /// Converting moves (PluginPtr<Derived> -> PluginPtr<Base>) move the reference.
   template <class U>
-  PluginDeleter(const PluginDeleter<U>& other) : library_(other.library()) {}  // NOLINT
-  void operator()(T* object) const noexcept { std::default_delete<T>()(object); }
+  PluginDeleter(PluginDeleter<U>&& other) noexcept : library_(other.releaseLibrary()) {}  // NOLINT
+  /// Deletes the object, then drops the library reference: the last object of
+  /// a plugin unloads its library as soon as it is destroyed.
+  void operator()(T* object) const noexcept {
+    std::default_delete<T>()(object);
+    library_.reset();
+  }
   const std::shared_ptr<const LibraryHandle>& library() const { return library_; }
+  std::shared_ptr<const LibraryHandle> releaseLibrary() noexcept { return std::move(library_); }
 
  private:
-  std::shared_ptr<const LibraryHandle> library_;
+  mutable std::shared_ptr<const LibraryHandle> library_;
 };
 
 /// Owning pointer to a plugin object. Moving it moves the library reference.

@@ -1,0 +1,545 @@
+// The `qplan` command as a user runs it: real binary, real plugins, configs
+// in a temporary folder (configs/paper/empty.yaml with a tiny budget).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "test_util.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using qplan_test::readFile;
+using qplan_test::TempDir;
+using qplan_test::writeFile;
+
+const std::string kQplan = QPLAN_BINARY;
+const std::string kPaperConfig = std::string(QPLAN_SOURCE_DIR) + "/configs/paper/empty.yaml";
+
+std::string shellQuote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+struct RunResult {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+  std::string command;
+};
+
+/// Runs qplan with `args`; `env` is prepended as VAR=value assignments.
+RunResult runQplan(const std::vector<std::string>& args, const std::string& env = "") {
+  static int counter = 0;
+  TempDir capture("qplan_cli_capture");
+  const std::string out = capture.file("out" + std::to_string(counter) + ".txt");
+  const std::string err = capture.file("err" + std::to_string(counter++) + ".txt");
+  RunResult r;
+  r.command = env.empty() ? "" : env + " ";
+  r.command += shellQuote(kQplan);
+  for (const auto& a : args) r.command += " " + shellQuote(a);
+  const int status = std::system(
+      (r.command + " >" + shellQuote(out) + " 2>" + shellQuote(err) + " </dev/null").c_str());
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.out = readFile(out);
+  r.err = readFile(err);
+  return r;
+}
+
+std::string describe(const RunResult& r) {
+  return "command: " + r.command + "\nexit code: " + std::to_string(r.exit_code) +
+         "\n--- stdout ---\n" + r.out + "--- stderr ---\n" + r.err;
+}
+
+std::vector<std::string> splitLines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) lines.push_back(line);
+  return lines;
+}
+
+std::string joinLines(const std::vector<std::string>& lines) {
+  std::string s;
+  for (const auto& l : lines) s += l + "\n";
+  return s;
+}
+
+/// Replaces the one line starting with `prefix` by `replacement` (or removes
+/// it when `replacement` is empty); fails the test unless exactly one matches.
+std::string replaceLine(const std::string& yaml, const std::string& prefix,
+                        const std::optional<std::string>& replacement) {
+  auto lines = splitLines(yaml);
+  int matches = 0;
+  std::vector<std::string> out;
+  for (const auto& l : lines) {
+    if (l.rfind(prefix, 0) == 0) {
+      ++matches;
+      if (replacement) out.push_back(*replacement);
+    } else {
+      out.push_back(l);
+    }
+  }
+  EXPECT_EQ(matches, 1) << "configs/paper/empty.yaml: expected one line starting with '" << prefix
+                        << "'";
+  return joinLines(out);
+}
+
+/// Inserts `line` right after the one starting with `after`.
+std::string insertAfter(const std::string& yaml, const std::string& after,
+                        const std::string& line) {
+  std::vector<std::string> out;
+  int matches = 0;
+  for (const auto& l : splitLines(yaml)) {
+    out.push_back(l);
+    if (l.rfind(after, 0) == 0) {
+      ++matches;
+      out.push_back(line);
+    }
+  }
+  EXPECT_EQ(matches, 1) << "no unique line starting with '" << after << "'";
+  return joinLines(out);
+}
+
+/// 1-based number of the line starting with `prefix`.
+int lineOf(const std::string& yaml, const std::string& prefix) {
+  const auto lines = splitLines(yaml);
+  for (std::size_t i = 0; i < lines.size(); ++i)
+    if (lines[i].rfind(prefix, 0) == 0) return static_cast<int>(i) + 1;
+  ADD_FAILURE() << "no line starting with " << prefix;
+  return -1;
+}
+
+/// The paper config with a budget that trains in well under a second.
+std::string tinyConfigText() {
+  std::string yaml = readFile(kPaperConfig);
+  for (const auto& [key, value] :
+       std::vector<std::pair<std::string, std::string>>{{"episodes", "30"},
+                                                        {"start_step", "200"},
+                                                        {"batch_size", "32"},
+                                                        {"learn_step", "10"},
+                                                        {"eval_episodes", "5"},
+                                                        {"test_episodes", "20"}})
+    yaml = replaceLine(yaml, "  " + key + ":", "  " + key + ": " + value);
+  return yaml;
+}
+
+bool noPartialFilesIn(const fs::path& dir) {
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    if (name.find(".tmp") != std::string::npos || name.find(".partial") != std::string::npos)
+      return false;
+  }
+  return true;
+}
+
+std::vector<std::vector<std::string>> readCsv(const std::string& text) {
+  std::vector<std::vector<std::string>> rows;
+  for (const auto& line : splitLines(text)) {
+    std::vector<std::string> fields;
+    std::stringstream ss(line);
+    std::string f;
+    while (std::getline(ss, f, ',')) fields.push_back(f);
+    rows.push_back(fields);
+  }
+  return rows;
+}
+
+/// metrics.csv without its wall_seconds column (the only non-deterministic one).
+std::string withoutWallSeconds(const std::string& csv) {
+  std::string out;
+  for (auto& row : readCsv(csv)) {
+    EXPECT_FALSE(row.empty());
+    if (!row.empty()) row.pop_back();
+    for (const auto& f : row) out += f + ",";
+    out += "\n";
+  }
+  return out;
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    unsetenv("QPLAN_PLUGIN_PATH");  // only the build tree's plugins
+  }
+  void SetUp() override {
+    config_text_ = tinyConfigText();
+    config_ = dir_.file("tiny.yaml");
+    writeFile(config_, config_text_);
+  }
+  /// Writes `text` as a config and returns its path.
+  std::string writeConfig(const std::string& name, const std::string& text) {
+    const std::string path = dir_.file(name);
+    writeFile(path, text);
+    return path;
+  }
+  /// Trains the tiny config into `out` and expects success.
+  void trainInto(const std::string& out, const std::string& config = "",
+                 const std::vector<std::string>& extra = {}) {
+    std::vector<std::string> args{"train", config.empty() ? config_ : config, "--out", out,
+                                  "--quiet"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const RunResult r = runQplan(args);
+    ASSERT_EQ(r.exit_code, 0) << describe(r);
+  }
+  const std::string& trainedWeights() {
+    if (weights_.empty()) {
+      trainInto(dir_.file("trained"));
+      weights_ = dir_.file("trained/weights.qpw");
+    }
+    return weights_;
+  }
+  nlohmann::json evalJson(const std::vector<std::string>& extra = {},
+                          const std::string& seed = "3") {
+    std::vector<std::string> args{"eval", config_,  "--weights", trainedWeights(), "--episodes",
+                                  "20",   "--seed", seed,        "--json"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const RunResult r = runQplan(args);
+    EXPECT_EQ(r.exit_code, 0) << describe(r);
+    try {
+      return nlohmann::json::parse(r.out);
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "stdout is not one JSON object: " << e.what() << "\n" << describe(r);
+      return nlohmann::json::object();
+    }
+  }
+  /// Expects qplan to fail on `config` with messages containing `needles`,
+  /// without leaving an output folder behind.
+  RunResult expectTrainFails(const std::string& config, const std::vector<std::string>& needles,
+                             const std::vector<std::string>& extra = {},
+                             const std::string& env = "") {
+    const std::string out = dir_.file("failed_out");
+    std::vector<std::string> args{"train", config, "--out", out, "--quiet"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const RunResult r = runQplan(args, env);
+    EXPECT_NE(r.exit_code, 0) << describe(r);
+    for (const auto& n : needles) EXPECT_CONTAINS(r.err, n) << describe(r);
+    EXPECT_FALSE(fs::exists(out)) << "a failed run left " << out << " behind\n" << describe(r);
+    EXPECT_EQ(r.out, "") << "nothing on stdout for a failed run";
+    return r;
+  }
+
+  TempDir dir_{"qplan_cli"};
+  std::string config_text_;
+  std::string config_;
+  std::string weights_;
+};
+
+// ---- qplan plugins ----------------------------------------------------------
+
+TEST_F(Cli, PluginsListsTheRealPluginsWithKinds) {
+  const RunResult r = runQplan({"plugins"});
+  ASSERT_EQ(r.exit_code, 0) << describe(r);
+  for (const auto& [name, kind] :
+       std::vector<std::pair<std::string, std::string>>{{"sector3", "sensor"},
+                                                        {"ego_patch", "sensor"},
+                                                        {"grid_env", "environment"},
+                                                        {"double_bp_q", "policy"},
+                                                        {"replay_uniform", "replay_buffer"}}) {
+    bool found = false;
+    for (const auto& line : splitLines(r.out))
+      if (line.rfind(name + " ", 0) == 0) {
+        found = true;
+        EXPECT_CONTAINS(line, kind);
+        EXPECT_CONTAINS(line, std::string(QPLAN_BUILD_PLUGIN_DIR) + "/qplan_" + name + ".so");
+      }
+    EXPECT_TRUE(found) << name << " not listed\n" << describe(r);
+  }
+  EXPECT_CONTAINS(r.out, "search path: " + std::string(QPLAN_BUILD_PLUGIN_DIR));
+  EXPECT_NOT_CONTAINS(r.out, "wrong_kind");
+}
+
+TEST_F(Cli, PluginsHonoursQplanPluginPathAndSkipsBrokenFiles) {
+  const RunResult r =
+      runQplan({"plugins"}, "QPLAN_PLUGIN_PATH=" + shellQuote(QPLAN_TEST_PLUGIN_DIR));
+  ASSERT_EQ(r.exit_code, 0) << describe(r);
+  EXPECT_CONTAINS(r.out, "wrong_kind");
+  EXPECT_CONTAINS(r.out, "grid_env");
+  EXPECT_CONTAINS(r.out, "search path: " + std::string(QPLAN_TEST_PLUGIN_DIR) + ":");
+  for (const char* broken : {"bad_abi", "no_symbol", "not_elf", "null_descriptor"})
+    EXPECT_NOT_CONTAINS(r.out, broken);
+}
+
+// ---- qplan train -------------------------------------------------------------
+
+TEST_F(Cli, TrainWritesWeightsConfigMetricsAndSummary) {
+  const std::string out = dir_.file("run");
+  const RunResult r = runQplan({"train", config_, "--out", out, "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << describe(r);
+  for (const char* f : {"weights.qpw", "config.yaml", "metrics.csv", "summary.json"})
+    EXPECT_TRUE(fs::is_regular_file(fs::path(out) / f)) << f;
+  EXPECT_TRUE(noPartialFilesIn(out));
+  EXPECT_CONTAINS(r.out, out + "/weights.qpw");
+
+  const auto rows = readCsv(readFile(out + "/metrics.csv"));
+  ASSERT_GE(rows.size(), 2u) << "a header and at least one round";
+  EXPECT_EQ(rows[0],
+            (std::vector<std::string>{"round", "learn_calls", "env_steps", "episodes", "epsilon",
+                                      "eval_success_rate", "mean_loss", "wall_seconds"}));
+  long previous_calls = 0;
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    ASSERT_EQ(rows[i].size(), 8u) << "row " << i;
+    EXPECT_EQ(std::stol(rows[i][0]), static_cast<long>(i)) << "rounds count from 1";
+    const long calls = std::stol(rows[i][1]);
+    EXPECT_EQ(calls, previous_calls + 10) << "learn_step 10 calls per round";
+    previous_calls = calls;
+    EXPECT_GE(std::stod(rows[i][4]), 0.0);
+    EXPECT_LE(std::stod(rows[i][4]), 1.0);
+    EXPECT_GE(std::stod(rows[i][5]), 0.0);
+    EXPECT_LE(std::stod(rows[i][5]), 1.0);
+    EXPECT_TRUE(std::isfinite(std::stod(rows[i][6])));
+  }
+
+  const auto summary = nlohmann::json::parse(readFile(out + "/summary.json"));
+  EXPECT_EQ(summary.at("seed"), 1);
+  EXPECT_EQ(summary.at("rounds").get<std::size_t>(), rows.size() - 1);
+  const long best_round = summary.at("best_round").get<long>();
+  EXPECT_TRUE(best_round == -1 || (best_round >= 1 && best_round < static_cast<long>(rows.size())))
+      << best_round;
+  EXPECT_EQ(summary.at("test").at("episodes"), 20);
+  EXPECT_EQ(summary.at("test_seed"), 0);
+
+  // The config as used names the plugins and carries the defaults filled in.
+  const std::string used = readFile(out + "/config.yaml");
+  for (const char* s : {"grid_env", "sector3", "double_bp_q", "replay:", "learn_step"})
+    EXPECT_CONTAINS(used, s);
+}
+
+TEST_F(Cli, SummaryLearnCallsCountTheWholeRun) {
+  // summary.json puts learn_calls beside rounds and env_steps: the run's
+  // totals. With keep_best the kept weights may come from an earlier round,
+  // but the run still made every learning call that metrics.csv shows.
+  trainInto(dir_.file("run"));
+  const auto rows = readCsv(readFile(dir_.file("run/metrics.csv")));
+  ASSERT_GE(rows.size(), 2u);
+  const long last_row_calls = std::stol(rows.back()[1]);
+  const auto summary = nlohmann::json::parse(readFile(dir_.file("run/summary.json")));
+  const long calls = summary.at("learn_calls").get<long>();
+  // Calls after the last full round are counted but make no row (learn_step 10).
+  EXPECT_GE(calls, last_row_calls) << "summary.json: " << summary.dump();
+  EXPECT_LT(calls, last_row_calls + 10) << "summary.json: " << summary.dump();
+}
+
+TEST_F(Cli, TrainTwiceWithTheSameSeedIsByteIdentical) {
+  trainInto(dir_.file("a"));
+  trainInto(dir_.file("b"));
+  EXPECT_EQ(readFile(dir_.file("a/weights.qpw")), readFile(dir_.file("b/weights.qpw")));
+  EXPECT_EQ(withoutWallSeconds(readFile(dir_.file("a/metrics.csv"))),
+            withoutWallSeconds(readFile(dir_.file("b/metrics.csv"))));
+  EXPECT_EQ(readFile(dir_.file("a/config.yaml")), readFile(dir_.file("b/config.yaml")));
+  // ... and another seed trains something else.
+  trainInto(dir_.file("c"), "", {"--set", "seed=2"});
+  EXPECT_NE(readFile(dir_.file("a/weights.qpw")), readFile(dir_.file("c/weights.qpw")));
+}
+
+TEST_F(Cli, TheConfigAsUsedReproducesTheRun) {
+  trainInto(dir_.file("first"));
+  // config.yaml is itself a complete config: training from it gives the same weights.
+  trainInto(dir_.file("second"), dir_.file("first/config.yaml"));
+  EXPECT_EQ(readFile(dir_.file("first/weights.qpw")), readFile(dir_.file("second/weights.qpw")));
+  EXPECT_EQ(readFile(dir_.file("first/config.yaml")), readFile(dir_.file("second/config.yaml")));
+}
+
+// ---- qplan eval ---------------------------------------------------------------
+
+TEST_F(Cli, EvalJsonHasTheDocumentedKeysAndConsistentNumbers) {
+  const nlohmann::json j = evalJson();
+  ASSERT_TRUE(j.is_object());
+  for (const char* key :
+       {"episodes", "success_rate", "success_ci95", "collision_rate", "truncation_rate",
+        "deadlock_rate", "path_length_mean", "path_ratio_mean", "wall_seconds"})
+    EXPECT_TRUE(j.contains(key)) << key << " missing in " << j.dump();
+  if (::testing::Test::HasFailure()) return;
+  EXPECT_EQ(j["episodes"], 20);
+  ASSERT_TRUE(j["success_ci95"].is_array());
+  ASSERT_EQ(j["success_ci95"].size(), 2u);
+  ASSERT_TRUE(j["success_ci95"][0].is_number() && j["success_ci95"][1].is_number());
+  const double rate = j["success_rate"];
+  const double lo = j["success_ci95"][0], hi = j["success_ci95"][1];
+  EXPECT_LE(0.0, lo);
+  EXPECT_LE(lo, rate);
+  EXPECT_LE(rate, hi);
+  EXPECT_LE(hi, 1.0);
+  const double total = rate + j["collision_rate"].get<double>() +
+                       j["truncation_rate"].get<double>() + j["deadlock_rate"].get<double>();
+  EXPECT_NEAR(total, 1.0, 1e-12) << "every episode ends in exactly one way: " << j.dump();
+  for (const char* key : {"success_rate", "collision_rate", "truncation_rate", "deadlock_rate"}) {
+    const double v = j[key];
+    EXPECT_DOUBLE_EQ(v * 20, std::round(v * 20)) << key << " is not a count out of 20";
+  }
+  if (rate > 0) {
+    EXPECT_GE(j["path_ratio_mean"].get<double>(), 1.0 - 1e-12);
+  }
+  EXPECT_GE(j["wall_seconds"].get<double>(), 0.0);
+}
+
+TEST_F(Cli, EvalIsDeterministicApartFromWallSeconds) {
+  nlohmann::json a = evalJson();
+  nlohmann::json b = evalJson();
+  ASSERT_TRUE(a.contains("wall_seconds") && b.contains("wall_seconds"));
+  a.erase("wall_seconds");
+  b.erase("wall_seconds");
+  EXPECT_EQ(a.dump(), b.dump());
+}
+
+TEST_F(Cli, EvalDumpsOneReplayableLinePerEpisode) {
+  const std::string dump_a = dir_.file("a.jsonl"), dump_b = dir_.file("b.jsonl");
+  const nlohmann::json report = evalJson({"--dump-episodes", dump_a});
+  evalJson({"--dump-episodes", dump_b});
+  ASSERT_TRUE(fs::is_regular_file(dump_a));
+  EXPECT_FALSE(fs::exists(dump_a + ".partial"));
+  const std::string text = readFile(dump_a);
+  EXPECT_EQ(text, readFile(dump_b)) << "same seed, same episodes";
+  const auto lines = splitLines(text);
+  ASSERT_EQ(lines.size(), 20u);
+  int successes = 0;
+  for (const auto& line : lines) {
+    const auto e = nlohmann::json::parse(line);
+    for (const char* key :
+         {"map", "corner_cutting", "start", "goal", "actions", "poses", "outcome"})
+      ASSERT_TRUE(e.contains(key)) << key << " missing: " << line;
+    EXPECT_EQ(e["poses"].size(), e["actions"].size() + 1);
+    EXPECT_EQ(e["poses"][0], e["start"]);
+    successes += e["outcome"] == "success";
+  }
+  EXPECT_DOUBLE_EQ(report["success_rate"].get<double>(), successes / 20.0);
+  // Another test seed is another set of tasks.
+  const std::string dump_c = dir_.file("c.jsonl");
+  evalJson({"--dump-episodes", dump_c}, "4");
+  EXPECT_NE(readFile(dump_c), text);
+}
+
+// ---- errors: non-zero exit, a message naming the file and the problem, no debris
+
+TEST_F(Cli, UnknownPluginNameListsTheAvailableOnes) {
+  const std::string bad =
+      writeConfig("bad_plugin.yaml",
+                  replaceLine(config_text_, "  plugin: double_bp_q", "  plugin: no_such_policy"));
+  const RunResult r = expectTrainFails(
+      bad, {bad, "no_such_policy", "double_bp_q", "sector3", "grid_env", "replay_uniform"});
+  EXPECT_EQ(r.exit_code, 3) << "plugin errors exit with 3";
+  EXPECT_CONTAINS(r.err, bad + ":" + std::to_string(lineOf(config_text_, "  plugin: double_bp_q")));
+}
+
+TEST_F(Cli, PluginOfTheWrongKindIsAPluginError) {
+  const std::string bad = writeConfig(
+      "wrong_kind.yaml", replaceLine(config_text_, "  plugin: double_bp_q", "  plugin: sector3"));
+  const RunResult r = expectTrainFails(bad, {bad, "sector3", "policy"});
+  EXPECT_EQ(r.exit_code, 3);
+}
+
+TEST_F(Cli, BrokenPluginsNameTheConfigLineAndTheDefect) {
+  const std::string env = "QPLAN_PLUGIN_PATH=" + shellQuote(QPLAN_TEST_PLUGIN_DIR);
+  const int sensor_line = lineOf(config_text_, "    plugin: sector3");
+  // A sensor built against another ABI.
+  const std::string abi = writeConfig(
+      "bad_abi.yaml", replaceLine(config_text_, "    plugin: sector3", "    plugin: bad_abi"));
+  const RunResult r_abi = expectTrainFails(
+      abi, {abi + ":" + std::to_string(sensor_line), "bad_abi", "999", "rebuild"}, {}, env);
+  EXPECT_EQ(r_abi.exit_code, 3);
+  // A sensor whose configure() throws std::runtime_error("boom").
+  const std::string boom = writeConfig("boom.yaml", replaceLine(config_text_, "    plugin: sector3",
+                                                                "    plugin: throws_in_configure"));
+  const RunResult r_boom = expectTrainFails(boom, {boom, "throws_in_configure", "boom"}, {}, env);
+  EXPECT_EQ(r_boom.exit_code, 3);
+}
+
+TEST_F(Cli, MissingRequiredKeyNamesTheSection) {
+  const std::string bad =
+      writeConfig("no_env_plugin.yaml", replaceLine(config_text_, "  plugin: grid_env", {}));
+  const RunResult r = expectTrainFails(bad, {bad, "environment", "plugin", "missing"});
+  EXPECT_EQ(r.exit_code, 2) << "config errors exit with 2";
+}
+
+TEST_F(Cli, WronglyTypedValueNamesFileLineAndExpectation) {
+  const std::string text = replaceLine(config_text_, "  lr:", "  lr: \"abc\"");
+  const std::string bad = writeConfig("bad_lr.yaml", text);
+  const RunResult r = expectTrainFails(
+      bad, {bad + ":" + std::to_string(lineOf(text, "  lr:")), "policy.lr", "expected a number"});
+  EXPECT_EQ(r.exit_code, 2);
+}
+
+TEST_F(Cli, UnknownKeyIsRejectedWithItsLine) {
+  const std::string text = insertAfter(config_text_, "  lr:", "  lrr: 0.001");
+  const std::string bad = writeConfig("unknown_key.yaml", text);
+  const RunResult r = expectTrainFails(
+      bad, {bad + ":" + std::to_string(lineOf(text, "  lrr:")), "policy.lrr", "unknown key"});
+  EXPECT_EQ(r.exit_code, 2);
+}
+
+TEST_F(Cli, UnknownTopLevelAndTrainingKeysAreRejected) {
+  const std::string top = writeConfig("top.yaml", "sed: 4\n" + config_text_);
+  expectTrainFails(top, {top, "sed", "unknown key"});
+  const std::string training =
+      writeConfig("training.yaml", insertAfter(config_text_, "  learn_step:", "  learn_stp: 3"));
+  expectTrainFails(training, {training, "training.learn_stp", "unknown key"});
+}
+
+TEST_F(Cli, BadOverrideIsAConfigError) {
+  const RunResult r =
+      expectTrainFails(config_, {"policy.lr", "expected a number"}, {"--set", "policy.lr=abc"});
+  EXPECT_EQ(r.exit_code, 2);
+  const RunResult range =
+      expectTrainFails(config_, {"environment.width"}, {"--set", "environment.width=1"});
+  EXPECT_EQ(range.exit_code, 2);
+}
+
+TEST_F(Cli, NonexistentConfigIsNamed) {
+  const std::string missing = dir_.file("does_not_exist.yaml");
+  expectTrainFails(missing, {missing});
+  const RunResult r = runQplan({"eval", missing, "--weights", dir_.file("w.qpw")});
+  EXPECT_NE(r.exit_code, 0) << describe(r);
+  EXPECT_CONTAINS(r.err, missing);
+}
+
+TEST_F(Cli, MalformedYamlNamesFileAndLine) {
+  const std::string bad = writeConfig("broken.yaml", config_text_ + "policy: [unclosed\n");
+  expectTrainFails(bad, {bad});
+}
+
+TEST_F(Cli, CorruptWeightsAreNamedAndNoDumpIsLeft) {
+  const std::string good = readFile(trainedWeights());
+  const std::string corrupt = dir_.file("corrupt.qpw");
+  std::string bytes = good;
+  bytes[bytes.size() / 2] = static_cast<char>(bytes[bytes.size() / 2] ^ 0x40);
+  writeFile(corrupt, bytes);
+  const std::string truncated = dir_.file("truncated.qpw");
+  writeFile(truncated, good.substr(0, good.size() / 3));
+  const std::string missing = dir_.file("missing.qpw");
+  for (const std::string& weights : {corrupt, truncated, missing}) {
+    SCOPED_TRACE(weights);
+    const std::string dump = dir_.file("dump.jsonl");
+    const RunResult r = runQplan({"eval", config_, "--weights", weights, "--episodes", "5",
+                                  "--dump-episodes", dump, "--json"});
+    EXPECT_NE(r.exit_code, 0) << describe(r);
+    EXPECT_CONTAINS(r.err, weights);
+    EXPECT_EQ(r.out, "");
+    EXPECT_FALSE(fs::exists(dump)) << describe(r);
+    EXPECT_FALSE(fs::exists(dump + ".partial")) << describe(r);
+  }
+}
+
+TEST_F(Cli, WeightsOfAnotherArchitectureAreRejected) {
+  const RunResult r = runQplan({"eval", config_, "--weights", trainedWeights(), "--episodes", "5",
+                                "--set", "policy.hidden=[7]"});
+  EXPECT_EQ(r.exit_code, 4) << describe(r);
+  EXPECT_CONTAINS(r.err, trainedWeights());
+}
+
+TEST_F(Cli, EvalConfigErrorsAreReportedToo) {
+  const std::string text = replaceLine(config_text_, "  lr:", "  lr: \"abc\"");
+  const std::string bad = writeConfig("bad_lr.yaml", text);
+  const RunResult r = runQplan({"eval", bad, "--weights", trainedWeights(), "--episodes", "5"});
+  EXPECT_EQ(r.exit_code, 2) << describe(r);
+  EXPECT_CONTAINS(r.err, bad + ":" + std::to_string(lineOf(text, "  lr:")));
+}
+
+}  // namespace
