@@ -1,1 +1,12 @@
+find_package(benchmark REQUIRED)
+add_executable(qplan_bench bench_core.cpp)
+target_link_libraries(qplan_bench PRIVATE benchmark::benchmark qplan_core qplan_double_bp_q_impl
+                                          qplan_sector3_impl qplan_ego_patch_impl
+                                          qplan_grid_env_impl qplan_replay_uniform_impl
+                                          qplan_replay_per_impl qplan_warnings)
 
+# Evidence tool for docs/beyond-the-paper.md (not a benchmark: prints one line).
+add_executable(qplan_probe_capacity probe_policy_capacity.cpp)
+target_link_libraries(qplan_probe_capacity PRIVATE qplan_core qplan_double_bp_q_impl
+                                                   qplan_sector3_impl qplan_grid_env_impl
+                                                   qplan_warnings)

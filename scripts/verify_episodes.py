@@ -36,6 +36,7 @@ episode fails a check (in particular when any claimed success is invalid),
 """
 
 import argparse
+import gzip
 import heapq
 import json
 import math
@@ -211,14 +212,15 @@ def check_episode(episode, check_optimal=True):
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("dump", help="JSON-lines file from qplan eval --dump-episodes")
+    parser.add_argument("dump", help="JSON-lines file from qplan eval --dump-episodes (.gz accepted)")
     parser.add_argument("--no-optimal", action="store_true",
                         help="skip re-computing optimal_length (faster on big maps)")
     parser.add_argument("--verbose", "-v", action="store_true", help="list every problem")
     args = parser.parse_args(argv)
 
     try:
-        with open(args.dump, encoding="utf-8") as f:
+        opener = gzip.open if args.dump.endswith(".gz") else open
+        with opener(args.dump, "rt", encoding="utf-8") as f:
             lines = f.read().splitlines()
     except OSError as e:
         print("verify_episodes: cannot read %s: %s" % (args.dump, e), file=sys.stderr)

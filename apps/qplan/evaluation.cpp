@@ -39,6 +39,7 @@ EvalReport evaluate(Environment& env, Policy& policy, TaskStream stream, std::ui
   double ratio_sum = 0.0;
   double length_sum = 0.0;
   double steps_sum = 0.0;
+  double steps_ratio_sum = 0.0;
   for (long i = 0; i < episodes; ++i) {
     const std::uint64_t seed = taskSeed(stream, run_seed, static_cast<std::uint32_t>(i));
     ResetResult start = env.reset(seed, ResetOptions{true});
@@ -70,6 +71,12 @@ EvalReport evaluate(Environment& env, Policy& policy, TaskStream stream, std::ui
           const double length = grid::pathLength(episode->poses);
           length_sum += length;
           steps_sum += static_cast<double>(episode->actions.size());
+          if (path_metrics) {
+            const auto fewest = grid::motionModelMinSteps(episode->map, episode->start,
+                                                          episode->goal, episode->corner_cutting);
+            if (fewest && *fewest > 0)
+              steps_ratio_sum += static_cast<double>(episode->actions.size()) / *fewest;
+          }
           if (optimal && *optimal > 0) {
             ratio_sum += length / *optimal;
             r.path_ratio_max = std::max(r.path_ratio_max, length / *optimal);
@@ -102,6 +109,7 @@ EvalReport evaluate(Environment& env, Policy& policy, TaskStream stream, std::ui
     r.path_length_mean = length_sum / r.successes;
     r.path_steps_mean = steps_sum / r.successes;
     r.path_ratio_mean = ratio_sum / r.successes;
+    r.path_steps_ratio_mean = steps_ratio_sum / r.successes;
   }
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
@@ -120,6 +128,7 @@ std::string toJson(const EvalReport& r) {
   j["path_steps_mean"] = r.path_steps_mean;
   j["path_ratio_mean"] = r.path_ratio_mean;
   j["path_ratio_max"] = r.path_ratio_max;
+  j["path_steps_ratio_mean"] = r.path_steps_ratio_mean;
   j["wall_seconds"] = r.wall_seconds;
   return j.dump();
 }

@@ -22,6 +22,7 @@ struct EvalReport {
   double path_steps_mean = 0.0;   // over successes
   double path_ratio_mean = 0.0;   // length / motion-model optimum, over successes
   double path_ratio_max = 0.0;
+  double path_steps_ratio_mean = 0.0;  // steps / fewest possible steps, over successes
   double wall_seconds = 0.0;
 };
 

@@ -334,6 +334,10 @@ void Params::applyOverride(const std::string& assignment) {
     const std::string key = dotted.substr(start, dot == std::string::npos ? dot : dot - start);
     if (key.empty()) throw ConfigError("override '" + assignment + "': empty key in path");
     if (dot == std::string::npos) {
+      if (value == "~") {  // YAML's null: remove the key, so its default applies
+        map.erase(key);
+        return;
+      }
       std::shared_ptr<Node> leaf;
       if (value.size() >= 2 && value.front() == '[' && value.back() == ']') {
         leaf = std::make_shared<Node>();

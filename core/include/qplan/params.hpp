@@ -58,7 +58,8 @@ class Params {
   Params& setChild(const std::string& key, const Params& value);
   /// Command-line override "a.b.c=value": creates maps on the way; the value
   /// is typed by whichever getter reads it, as a YAML plain scalar would be.
-  /// A value in [brackets] is a comma-separated list. Throws ConfigError.
+  /// A value in [brackets] is a comma-separated list; "~" removes the key.
+  /// Throws ConfigError.
   void applyOverride(const std::string& assignment);
   void erase(const std::string& key);
 

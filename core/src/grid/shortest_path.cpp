@@ -79,6 +79,32 @@ std::optional<OptimalPath> motionModelOptimum(const GridMap& map, const GridPose
   return path;
 }
 
+std::optional<int> motionModelMinSteps(const GridMap& map, const GridPose& start, GridCell goal,
+                                       CornerCutting rule) {
+  if (map.occupied(start.x, start.y) || map.occupied(goal)) return std::nullopt;
+  if (start.cell() == goal) return 0;
+  const int w = map.width();
+  auto index = [w](const GridPose& p) { return (p.y * w + p.x) * kHeadings + p.heading; };
+  std::vector<int> depth(static_cast<std::size_t>(w) * map.height() * kHeadings, -1);
+  std::vector<int> frontier{index(start)};
+  depth[index(start)] = 0;
+  for (std::size_t head = 0; head < frontier.size(); ++head) {
+    const int state = frontier[head];
+    const GridPose pose{(state / kHeadings) % w, (state / kHeadings) / w, state % kHeadings};
+    for (int a = 0; a < kActions; ++a) {
+      if (stepCollides(map, pose, a, rule)) continue;
+      const GridPose next = kinematicStep(pose, a);
+      if (next.cell() == goal) return depth[state] + 1;
+      const int ni = index(next);
+      if (depth[ni] < 0) {
+        depth[ni] = depth[state] + 1;
+        frontier.push_back(ni);
+      }
+    }
+  }
+  return std::nullopt;
+}
+
 bool ReachabilityChecker::reachable(const GridMap& map, const GridPose& start, GridCell goal,
                                     CornerCutting rule) {
   if (map.occupied(start.x, start.y) || map.occupied(goal)) return false;

@@ -23,6 +23,11 @@ std::optional<OptimalPath> motionModelOptimum(const GridMap& map, const GridPose
 std::optional<double> motionModelOptimalLength(const GridMap& map, const GridPose& start,
                                                GridCell goal, CornerCutting rule);
 
+/// Fewest actions from `start` to `goal` (the paper counts path length in
+/// steps), or nullopt when unreachable.
+std::optional<int> motionModelMinSteps(const GridMap& map, const GridPose& start, GridCell goal,
+                                       CornerCutting rule);
+
 /// Breadth-first reachability under the motion model, with buffers reused
 /// across calls (task generators test thousands of candidate tasks).
 class ReachabilityChecker {

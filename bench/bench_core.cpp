@@ -1,0 +1,153 @@
+// Micro-benchmarks of the hot paths. Run: build/release/bin/qplan_bench
+//   --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+// Figures and how they were taken: docs/benchmarks.md.
+#include <benchmark/benchmark.h>
+
+#include "double_bp_q.hpp"
+#include "ego_patch_sensor.hpp"
+#include "grid_env.hpp"
+#include "prioritized_replay.hpp"
+#include "qplan/grid/grid_world.hpp"
+#include "qplan/grid/shortest_path.hpp"
+#include "sector_sensor.hpp"
+#include "uniform_replay.hpp"
+
+namespace {
+
+using namespace qplan;
+using namespace qplan::plugins;
+
+BoxSpace unitBox(int dim) {
+  return {Eigen::VectorXd::Zero(dim), Eigen::VectorXd::Ones(dim), {}};
+}
+
+Batch randomBatch(int dim, int size, Rng& rng) {
+  Batch b;
+  b.resize(dim, size);
+  for (int i = 0; i < size; ++i) {
+    for (int d = 0; d < dim; ++d) {
+      b.observations(d, i) = rng.uniform01();
+      b.next_observations(d, i) = rng.uniform01();
+    }
+    b.actions(i) = static_cast<int>(rng.uniformIndex(3));
+    b.rewards(i) = rng.uniform01();
+    b.terminated(i) = rng.bernoulli(0.1) ? 1.0 : 0.0;
+    b.next_masks[static_cast<std::size_t>(i)] = ActionMask::all(3);
+  }
+  return b;
+}
+
+/// One learning call: args = {observation dim, hidden width, hidden layers, dueling}.
+void BM_DoubleBpQLearn(benchmark::State& state) {
+  const int dim = static_cast<int>(state.range(0));
+  Params p;
+  std::vector<std::int64_t> hidden(static_cast<std::size_t>(state.range(2)), state.range(1));
+  p.set("hidden", hidden);
+  p.set("dueling", state.range(3) != 0);
+  p.set("activation", "relu");
+  DoubleBpQ policy;
+  policy.configure(p, {unitBox(dim), {3, {}}, 1});
+  Rng rng(3);
+  const Batch batch = randomBatch(dim, 256, rng);
+  Eigen::VectorXd td(256);
+  for (auto _ : state) benchmark::DoNotOptimize(policy.learn(batch, td).loss);
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_DoubleBpQLearn)
+    ->ArgNames({"dim", "width", "layers", "dueling"})
+    ->Args({5, 13, 1, 0})    // the paper's 5 -> 13 -> 3
+    ->Args({30, 64, 2, 1});  // configs/qplan/empty.yaml
+
+void BM_DoubleBpQGreedyAct(benchmark::State& state) {
+  Params p;
+  DoubleBpQ policy;
+  policy.configure(p, {unitBox(5), {3, {}}, 1});
+  Rng rng(1);
+  Eigen::VectorXd obs = Eigen::VectorXd::Constant(5, 0.3);
+  for (auto _ : state)
+    benchmark::DoNotOptimize(policy.act(obs, ActionMask::all(3), ActMode::Greedy, rng));
+}
+BENCHMARK(BM_DoubleBpQGreedyAct);
+
+template <class SensorT>
+void measureBench(benchmark::State& state, Params p) {
+  SensorT sensor;
+  sensor.configure(p);
+  GridMap map(21, 21);
+  Rng rng(5);
+  for (int i = 0; i < 60; ++i) map.setOccupied(rng.uniformInt(0, 20), rng.uniformInt(0, 20), true);
+  grid::GridWorld world(map);
+  Eigen::VectorXd out(sensor.spec().features.dim());
+  int h = 0;
+  for (auto _ : state) {
+    sensor.measure(world, grid::toWorld(map, {10, 10, h}), {3.5, 17.5}, out);
+    h = (h + 1) % 8;
+    benchmark::DoNotOptimize(out.data());
+  }
+}
+void BM_Sector3Measure(benchmark::State& state) {
+  measureBench<SectorSensor>(state, Params());
+}
+BENCHMARK(BM_Sector3Measure);
+void BM_EgoPatchMeasure(benchmark::State& state) {
+  measureBench<EgoPatchSensor>(state, Params());
+}
+BENCHMARK(BM_EgoPatchMeasure);
+
+void BM_GridEnvStep(benchmark::State& state) {
+  GridEnv env;
+  Params p, sensor_params;
+  auto sensor = std::make_unique<SectorSensor>();
+  sensor->configure(sensor_params);
+  env.configure(p, adoptInProcess<Sensor>(std::move(sensor)));
+  std::uint64_t seed = 0;
+  env.reset(seed++, {});
+  Rng rng(2);
+  for (auto _ : state) {
+    const StepResult r = env.step(static_cast<int>(rng.uniformIndex(3)));
+    if (r.terminated || r.truncated) env.reset(seed++, {});
+  }
+}
+BENCHMARK(BM_GridEnvStep);
+
+template <class ReplayT>
+void replayBench(benchmark::State& state) {
+  ReplayT replay;
+  Params p;
+  p.set("capacity", 20000);
+  replay.configure(p, 5);
+  Rng rng(4);
+  Transition t{Eigen::VectorXd::Zero(5), 0,     0.0,
+               Eigen::VectorXd::Zero(5), false, ActionMask::all(3)};
+  for (int i = 0; i < 20000; ++i) {
+    t.reward = rng.uniform01();
+    replay.add(t);
+  }
+  Batch batch;
+  Eigen::VectorXd td(256);
+  for (auto _ : state) {
+    replay.sample(256, rng, batch);
+    for (int i = 0; i < 256; ++i) td(i) = rng.uniform01();
+    replay.updatePriorities(batch.indices, td);
+  }
+}
+void BM_UniformSample256(benchmark::State& state) {
+  replayBench<UniformReplay>(state);
+}
+BENCHMARK(BM_UniformSample256);
+void BM_PerSampleAndUpdate256(benchmark::State& state) {
+  replayBench<PrioritizedReplay>(state);
+}
+BENCHMARK(BM_PerSampleAndUpdate256);
+
+void BM_MotionModelOptimum21(benchmark::State& state) {
+  GridMap map(21, 21);
+  for (auto _ : state)
+    benchmark::DoNotOptimize(
+        grid::motionModelOptimalLength(map, {0, 0, 0}, {20, 13}, CornerCutting::Allow));
+}
+BENCHMARK(BM_MotionModelOptimum21);
+
+}  // namespace
+
+BENCHMARK_MAIN();
