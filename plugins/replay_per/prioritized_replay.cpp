@@ -6,8 +6,7 @@
 namespace qplan::plugins {
 
 void PrioritizedReplay::configure(Params& params, int observation_dim) {
-  if (observation_dim <= 0) throw std::invalid_argument("replay_per: observation_dim <= 0");
-  capacity_ = static_cast<std::size_t>(params.getIntIn("capacity", 1, 100000000, 20000));
+  const auto capacity = static_cast<std::size_t>(params.getIntIn("capacity", 1, 100000000, 20000));
   alpha_ = params.getDoubleIn("alpha", 0.0, 10.0, 0.6);
   beta_start_ = params.getDoubleIn("beta_start", 0.0, 1.0, 0.4);
   beta_ = beta_start_;
@@ -15,15 +14,8 @@ void PrioritizedReplay::configure(Params& params, int observation_dim) {
   clip_ = params.getDoubleIn("priority_clip", 0.0, 1e12, 0.0);
   if (params.getChoice("variant", {"proportional"}, "proportional") != "proportional")
     params.fail("variant", "unsupported");
-  tree_.reset(capacity_);
-  const auto cap = static_cast<Eigen::Index>(capacity_);
-  observations_.setZero(observation_dim, cap);
-  next_observations_.setZero(observation_dim, cap);
-  actions_.setZero(cap);
-  rewards_.setZero(cap);
-  terminated_.setZero(cap);
-  next_masks_.assign(capacity_, ActionMask());
-  size_ = next_ = 0;
+  ring_.reset(capacity, observation_dim);
+  tree_.reset(capacity);
   max_priority_ = 1.0;
 }
 
@@ -34,19 +26,7 @@ double PrioritizedReplay::priorityOf(double td_error) const {
 }
 
 void PrioritizedReplay::add(const Transition& t) {
-  if (t.observation.size() != observations_.rows() ||
-      t.next_observation.size() != observations_.rows())
-    throw std::invalid_argument("replay_per: observation size does not match configure()");
-  const auto i = static_cast<Eigen::Index>(next_);
-  observations_.col(i) = t.observation;
-  next_observations_.col(i) = t.next_observation;
-  actions_(i) = t.action;
-  rewards_(i) = t.reward;
-  terminated_(i) = t.terminated ? 1.0 : 0.0;
-  next_masks_[next_] = t.next_mask;
-  tree_.set(next_, std::pow(max_priority_, alpha_));
-  next_ = (next_ + 1) % capacity_;
-  if (size_ < capacity_) ++size_;
+  tree_.set(ring_.add(t), std::pow(max_priority_, alpha_));
 }
 
 void PrioritizedReplay::setProgress(double fraction) {
@@ -55,24 +35,17 @@ void PrioritizedReplay::setProgress(double fraction) {
 }
 
 void PrioritizedReplay::sample(int batch_size, Rng& rng, Batch& out) {
-  if (size_ == 0) throw std::logic_error("replay_per: sample() from an empty buffer");
-  out.resize(static_cast<int>(observations_.rows()), batch_size);
+  if (ring_.size() == 0) throw std::logic_error("replay_per: sample() from an empty buffer");
+  out.resize(ring_.observationDim(), batch_size);
   const double total = tree_.total();
   const double p_min = tree_.minimum() / total;
   const double segment = total / batch_size;
   for (int k = 0; k < batch_size; ++k) {
     // Stratified: one draw per equal-mass segment, as in Schaul et al.
     const double mass = std::min((k + rng.uniform01()) * segment, std::nextafter(total, 0.0));
-    const std::size_t slot = std::min(tree_.find(mass), size_ - 1);
-    const auto i = static_cast<Eigen::Index>(slot);
-    out.observations.col(k) = observations_.col(i);
-    out.next_observations.col(k) = next_observations_.col(i);
-    out.actions(k) = actions_(i);
-    out.rewards(k) = rewards_(i);
-    out.terminated(k) = terminated_(i);
-    out.next_masks[static_cast<std::size_t>(k)] = next_masks_[slot];
+    const std::size_t slot = std::min(tree_.find(mass), ring_.size() - 1);
+    ring_.copyTo(slot, k, out);
     out.weights(k) = importanceWeight(tree_.get(slot) / total, p_min, beta_);
-    out.indices[static_cast<std::size_t>(k)] = slot;
   }
 }
 
@@ -81,7 +54,7 @@ void PrioritizedReplay::updatePriorities(const std::vector<std::size_t>& indices
   if (static_cast<Eigen::Index>(indices.size()) != td_errors.size())
     throw std::invalid_argument("replay_per: indices and td_errors differ in size");
   for (std::size_t k = 0; k < indices.size(); ++k) {
-    if (indices[k] >= size_) throw std::out_of_range("replay_per: index out of range");
+    if (indices[k] >= ring_.size()) throw std::out_of_range("replay_per: index out of range");
     const double p = priorityOf(td_errors(static_cast<Eigen::Index>(k)));
     max_priority_ = std::max(max_priority_, p);
     tree_.set(indices[k], std::pow(p, alpha_));

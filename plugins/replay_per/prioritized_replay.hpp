@@ -8,6 +8,7 @@
 
 #include "qplan/replay_buffer.hpp"
 #include "sum_tree.hpp"
+#include "transition_ring.hpp"
 
 namespace qplan::plugins {
 
@@ -23,8 +24,8 @@ class PrioritizedReplay final : public ReplayBuffer {
   void sample(int batch_size, Rng& rng, Batch& out) override;
   void updatePriorities(const std::vector<std::size_t>& indices,
                         const Eigen::Ref<const Eigen::VectorXd>& td_errors) override;
-  std::size_t size() const override { return size_; }
-  std::size_t capacity() const override { return capacity_; }
+  std::size_t size() const override { return ring_.size(); }
+  std::size_t capacity() const override { return ring_.capacity(); }
   void setProgress(double fraction) override;
 
   double probability(std::size_t slot) const { return tree_.get(slot) / tree_.total(); }
@@ -39,16 +40,8 @@ class PrioritizedReplay final : public ReplayBuffer {
   double epsilon_ = 1e-3;
   double clip_ = 0.0;  // 0: no clip
   double max_priority_ = 1.0;
-  std::size_t capacity_ = 0;
-  std::size_t size_ = 0;
-  std::size_t next_ = 0;
+  TransitionRing ring_;
   SumTree<double> tree_;
-  Eigen::MatrixXd observations_;
-  Eigen::MatrixXd next_observations_;
-  Eigen::VectorXi actions_;
-  Eigen::VectorXd rewards_;
-  Eigen::VectorXd terminated_;
-  std::vector<ActionMask> next_masks_;
 };
 
 inline double importanceWeight(double p, double p_min, double beta) {

@@ -2,6 +2,7 @@
 #include <vector>
 
 #include "qplan/replay_buffer.hpp"
+#include "transition_ring.hpp"
 
 namespace qplan::plugins {
 
@@ -10,23 +11,15 @@ class UniformReplay final : public ReplayBuffer {
  public:
   void configure(Params& params, int observation_dim) override;
   ReplaySpecs specs() const override { return {false}; }
-  void add(const Transition& transition) override;
+  void add(const Transition& transition) override { ring_.add(transition); }
   void sample(int batch_size, Rng& rng, Batch& out) override;
   void updatePriorities(const std::vector<std::size_t>&,
                         const Eigen::Ref<const Eigen::VectorXd>&) override {}
-  std::size_t size() const override { return size_; }
-  std::size_t capacity() const override { return capacity_; }
+  std::size_t size() const override { return ring_.size(); }
+  std::size_t capacity() const override { return ring_.capacity(); }
 
  private:
-  std::size_t capacity_ = 0;
-  std::size_t size_ = 0;
-  std::size_t next_ = 0;
-  Eigen::MatrixXd observations_;
-  Eigen::MatrixXd next_observations_;
-  Eigen::VectorXi actions_;
-  Eigen::VectorXd rewards_;
-  Eigen::VectorXd terminated_;
-  std::vector<ActionMask> next_masks_;
+  TransitionRing ring_;
 };
 
 }  // namespace qplan::plugins

@@ -771,7 +771,7 @@ TEST_P(EnvironmentConformance, DeadlockMeansARepeatedPoseOrADeadEnd) {
   for (std::uint64_t seed = 0; seed < 30; ++seed) {
     const ResetResult start = env->reset(seed, ResetOptions{true});
     if (start.mask.none()) continue;
-    // A stubborn "policy": always the same allowed action when it can.
+    // A fixed-action "policy": always the same allowed action when it can.
     const int preferred = static_cast<int>(seed % 3);
     ActionMask mask = start.mask;
     StepResult r;
@@ -790,7 +790,7 @@ TEST_P(EnvironmentConformance, DeadlockMeansARepeatedPoseOrADeadEnd) {
     EXPECT_TRUE(repeated || r.mask.none())
         << "seed " << seed << ": deadlock without a repeated pose or a dead end";
   }
-  EXPECT_GT(deadlocks, 0) << "a stubborn policy should loop at least once in 30 tasks";
+  EXPECT_GT(deadlocks, 0) << "a fixed-action policy should loop at least once in 30 tasks";
 }
 
 TEST_P(EnvironmentConformance, RejectsUnknownParams) {
