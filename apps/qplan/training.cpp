@@ -1,6 +1,5 @@
 #include "training.hpp"
 
-#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -75,20 +74,8 @@ TrainingResult train(Params config, const std::string& out_dir, const ProgressFn
   // The training environment may differ from the evaluated one (a wider task
   // distribution, say); evaluation-curve and test tasks always use `environment`.
   Params train_env_section = config.child("environment").clone();
-  if (schedule_section.has("environment_overrides")) {
-    Params overrides = schedule_section.child("environment_overrides");
-    for (const auto& key : overrides.keys()) {
-      if (!train_env_section.has(key) && key != "start_heading" && key != "min_start_goal_distance")
-        overrides.fail(key, "no such key in environment to override");
-      train_env_section.node()->fields.erase(
-          std::remove_if(train_env_section.node()->fields.begin(),
-                         train_env_section.node()->fields.end(),
-                         [&](const auto& f) { return f.first == key; }),
-          train_env_section.node()->fields.end());
-      train_env_section.node()->fields.emplace_back(key, overrides.node()->find(key));
-      overrides.node()->find(key)->used = true;
-    }
-  }
+  if (schedule_section.has("environment_overrides"))
+    train_env_section.merge(schedule_section.child("environment_overrides"));
   auto env = makeEnvironment(loader, train_env_section);
   auto eval_env = makeEnvironment(loader, config.child("environment"));
   auto policy = makePolicy(loader, config.child("policy"), *env, deriveSeed(run_seed, kPolicyInit));

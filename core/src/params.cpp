@@ -118,6 +118,12 @@ void stampTree(Node& n, const std::string& source, const std::string& path) {
     stampTree(*n.items[i], source, path + "[" + std::to_string(i) + "]");
 }
 
+void markUnread(Node& n) {
+  n.used = false;
+  for (auto& [key, child] : n.fields) markUnread(*child);
+  for (auto& item : n.items) markUnread(*item);
+}
+
 std::shared_ptr<Node> deepCopy(const Node& n) {
   auto copy = std::make_shared<Node>(n);
   for (auto& [key, child] : copy->fields) child = deepCopy(*child);
@@ -369,6 +375,23 @@ void Params::erase(const std::string& key) {
       f.erase(it);
       return;
     }
+}
+
+void Params::merge(const Params& overrides) {
+  overrides.node_->used = true;
+  for (const auto& [key, incoming] : overrides.node_->fields) {
+    incoming->used = true;
+    const auto existing = node_->find(key);
+    if (existing && existing->kind == Node::Kind::Map && incoming->kind == Node::Kind::Map) {
+      Params(existing).merge(Params(incoming));
+    } else {
+      // The copy is unread: whoever consumes this map must still read it.
+      auto copy = deepCopy(*incoming);
+      markUnread(*copy);
+      putField(*node_, key, copy);
+      copy->source = incoming->source;
+    }
+  }
 }
 
 std::vector<std::string> Params::keys() const {

@@ -647,3 +647,28 @@ TEST(Rng, DeriveSeedDiffersPerStreamAndSeed) {
 
 }  // namespace
 }  // namespace qplan
+
+namespace qplan {
+namespace {
+
+TEST(ParamsMerge, NestedMapsMergeAndScalarsReplace) {
+  Params base = parseConfig("a: 1\nreward: {mu: 1, eta: 3}\nmask: none\n", "base.yaml");
+  const Params over = parseConfig("reward: {mu: 0.2}\nmask: [sensor_rule]\nnew: 5\n", "over.yaml");
+  base.merge(over);
+  EXPECT_EQ(base.getInt("a"), 1);
+  EXPECT_DOUBLE_EQ(base.child("reward").getDouble("mu"), 0.2);
+  EXPECT_DOUBLE_EQ(base.child("reward").getDouble("eta"), 3.0);
+  EXPECT_EQ(base.getStringList("mask", {}), std::vector<std::string>{"sensor_rule"});
+  EXPECT_EQ(base.getInt("new"), 5);
+  EXPECT_NO_THROW(over.rejectUnusedKeys("test"));  // merged keys count as read
+}
+
+TEST(ParamsMerge, MergedKeysMustStillBeReadByTheirConsumer) {
+  Params base = parseConfig("a: 1\n", "base.yaml");
+  base.merge(parseConfig("bogus: 2\n", "over.yaml"));
+  base.getInt("a");
+  EXPECT_THROW(base.rejectUnusedKeys("test"), ConfigError);
+}
+
+}  // namespace
+}  // namespace qplan

@@ -62,6 +62,9 @@ class Params {
   /// Throws ConfigError.
   void applyOverride(const std::string& assignment);
   void erase(const std::string& key);
+  /// Deep-merges `overrides` into this map: nested maps merge, anything else
+  /// replaces. The overrides' nodes count as read.
+  void merge(const Params& overrides);
 
   /// Keys of this map, in insertion order.
   std::vector<std::string> keys() const;
