@@ -4,9 +4,9 @@
 // the goal cell and (optionally) of occupied cells within `patch_radius`,
 // plus a heading-parity bit. Rationale and evidence: docs/beyond-the-paper.md.
 //
-// Frame: the world-aligned lattice offset (dx, dy) is rotated by -90°·(h div 2)
-// (exact integer rotation) so that "forward" is +u for axis headings and the
-// +u,+v diagonal... for diagonal ones; the parity bit tells the two apart.
+// Frame: the world-aligned lattice offset (dx, dy) is rotated by -90°·(h div 2),
+// an exact integer rotation, so forward is +u for axis headings and the (+u, +v)
+// diagonal for diagonal ones; the parity bit tells the two cases apart.
 // Headings must be multiples of 45° (grid worlds); others are rejected.
 #include <vector>
 

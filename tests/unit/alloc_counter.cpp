@@ -7,6 +7,8 @@
 #include <cstddef>
 #include <new>
 
+#if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
+
 extern "C" {
 void* __libc_malloc(std::size_t size);
 void* __libc_calloc(std::size_t count, std::size_t size);
@@ -83,3 +85,14 @@ void operator delete(void* ptr, std::size_t) noexcept {
 void operator delete[](void* ptr, std::size_t) noexcept {
   __libc_free(ptr);
 }
+
+#else
+
+namespace qplan::test {
+std::size_t countedAllocations() {
+  return 0;
+}
+void setCountingAllocations(bool) {}
+}  // namespace qplan::test
+
+#endif

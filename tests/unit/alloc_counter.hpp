@@ -6,6 +6,14 @@
 
 namespace qplan::test {
 
+/// Sanitizers own malloc, so the counter cannot interpose it there; tests
+/// that count allocations skip themselves under a sanitizer build.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+inline constexpr bool kCanCountAllocations = false;
+#else
+inline constexpr bool kCanCountAllocations = true;
+#endif
+
 /// Allocations counted so far (only while counting is on).
 std::size_t countedAllocations();
 void setCountingAllocations(bool on);

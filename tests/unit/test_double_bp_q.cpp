@@ -443,6 +443,8 @@ TEST(DoubleBpQLearn, RepeatedCallsReduceTheLossOnAFixedBatch) {
 }
 
 TEST(AllocationCounter, SeesNewAndEigenAllocations) {
+  if (!qplan::test::kCanCountAllocations)
+    GTEST_SKIP() << "malloc is not interposable under sanitizers";
   // The counter itself must work, or the next test proves nothing.
   qplan::test::AllocationScope scope;
   auto* v = new std::vector<int>(100);
@@ -455,6 +457,8 @@ TEST(AllocationCounter, SeesNewAndEigenAllocations) {
 // Allocations during 10 learn() calls on a warmed-up batch size, and during
 // one call on a smaller batch afterwards (which needs nothing new either).
 void expectLearnDoesNotAllocate(bool dueling) {
+  if (!qplan::test::kCanCountAllocations)
+    GTEST_SKIP() << "malloc is not interposable under sanitizers";
   for (const char* activation : {"tanh", "relu", "sigmoid", "leaky_relu"}) {
     for (const char* optimizer : {"adam", "sgd", "rmsprop"}) {
       SCOPED_TRACE(::testing::Message() << activation << " " << optimizer);
@@ -492,6 +496,8 @@ TEST(DoubleBpQDueling, NoHeapAllocationAfterWarmUp) {
 }
 
 TEST(DoubleBpQAct, GreedyActDoesNotAllocate) {
+  if (!qplan::test::kCanCountAllocations)
+    GTEST_SKIP() << "malloc is not interposable under sanitizers";
   auto policy = makePolicy();
   const Eigen::VectorXd obs = vec({0.3, 0.1, 0.9, 0.5, 0.5});
   Rng rng(1);

@@ -186,6 +186,8 @@ TEST(UniformReplay, SamplingIsDeterministicForASeed) {
 }
 
 TEST(UniformReplay, SampleDoesNotAllocateOnceSized) {
+  if (!qplan::test::kCanCountAllocations)
+    GTEST_SKIP() << "malloc is not interposable under sanitizers";
   auto r = makeReplay(100);
   for (int i = 0; i < 100; ++i) r->add(transition(i));
   Rng rng(5);
