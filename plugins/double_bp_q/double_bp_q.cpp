@@ -36,6 +36,7 @@ void DoubleBpQ::configure(Params& params, const PolicyContext& context) {
   }
   opt.learning_rate = params.getDoubleIn("lr", 1e-12, 10.0, 0.001);
   opt.grad_clip_norm = params.getDoubleIn("grad_clip_norm", 0.0, 1e9, 0.0);
+  opt.epsilon = params.getDoubleIn("optimizer_epsilon", 1e-12, 1.0, opt.epsilon);
   gamma_ = params.getDoubleIn("gamma", 0.0, 1.0, 0.95);
   replace_size_ = static_cast<int>(params.getIntIn("replace_size", 1, 100000000, 20));
 
