@@ -3,12 +3,12 @@
 #include <cmath>
 
 #include "qplan/errors.hpp"
-#include "sector_sensor.hpp"
 
 namespace qplan::plugins {
 
 void EgoPatchSensor::configure(Params& params) {
-  range_ = static_cast<int>(params.getIntIn("range", 1, 16, 3));
+  const int range = static_cast<int>(params.getIntIn("range", 1, 16, 3));
+  sampler_ = SectorSampler(range);
   radius_ = static_cast<int>(params.getIntIn("patch_radius", 1, 8, 3));
   goal_distance_max_ = params.getDoubleIn("goal_distance_max", 1e-6, 1e9, 30.0);
   occupancy_patch_ = params.getBool("occupancy_patch", true);
@@ -26,9 +26,9 @@ void EgoPatchSensor::configure(Params& params) {
   f.low = Eigen::VectorXd::Zero(dim);
   f.high = Eigen::VectorXd::Ones(dim);
   f.low(4) = -M_PI;
-  f.high.head(5) << range_, range_, range_, goal_distance_max_, M_PI;
+  f.high.head(5) << range, range, range, goal_distance_max_, M_PI;
   spec_.obstacle_features = {0, 1, 2};
-  spec_.obstacle_range = range_;
+  spec_.obstacle_range = range;
   spec_.action_features = {0, 1, 2};
 }
 
@@ -52,7 +52,7 @@ void EgoPatchSensor::measure(const WorldQuery& world, const Pose2D& pose,
   const double step = world.resolution();
   const Eigen::Vector2d position(pose.x, pose.y);
 
-  const auto d = sectorReadings(world, position, pose.yaw, range_, step);
+  const auto d = sampler_.readings(world, position, pose.yaw, step);
   const Eigen::Vector2d to_goal = goal - position;
   out.setZero();
   out(0) = d[0];

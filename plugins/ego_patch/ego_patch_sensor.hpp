@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "qplan/sensor.hpp"
+#include "sector_sensor.hpp"
 
 namespace qplan::plugins {
 
@@ -46,7 +47,7 @@ class EgoPatchSensor final : public Sensor {
  private:
   int patchIndex(int u, int v) const;  // -1 for the centre or outside
 
-  int range_ = 3;
+  SectorSampler sampler_;
   int radius_ = 3;
   double goal_distance_max_ = 30.0;
   bool occupancy_patch_ = true;

@@ -46,46 +46,43 @@ std::array<int, 3> readingsFrom(const std::vector<SectorSample>& samples, const 
 }
 }  // namespace
 
-std::array<int, 3> sectorReadings(const WorldQuery& world, const Eigen::Vector2d& position,
-                                  double yaw, int range, double step) {
-  return readingsFrom(sectorSamples(yaw, range), world, position, step);
+SectorSampler::SectorSampler(int range) : range_(range) {
+  for (int h = 0; h < 8; ++h) by_heading_[h] = sectorSamples(h * M_PI / 4.0, range_);
+}
+
+std::array<int, 3> SectorSampler::readings(const WorldQuery& world, const Eigen::Vector2d& position,
+                                           double yaw, double step) const {
+  const double k = yaw / (M_PI / 4.0);
+  const double nearest = std::round(k);
+  if (std::fabs(k - nearest) < 1e-9) {
+    const int h = ((static_cast<int>(nearest) % 8) + 8) % 8;
+    return readingsFrom(by_heading_[h], world, position, step);
+  }
+  return readingsFrom(sectorSamples(yaw, range_), world, position, step);
 }
 
 void SectorSensor::configure(Params& params) {
-  range_ = static_cast<int>(params.getIntIn("range", 1, 16, 3));
+  const int range = static_cast<int>(params.getIntIn("range", 1, 16, 3));
+  sampler_ = SectorSampler(range);
   goal_distance_max_ = params.getDoubleIn("goal_distance_max", 1e-6, 1e9, 30.0);
   step_ = params.getDoubleIn("step", 0.0, 1e9, 0.0);
-  for (int h = 0; h < 8; ++h) by_heading_[h] = sectorSamples(h * M_PI / 4.0, range_);
 
   spec_ = SensorSpec{};
   spec_.features.names = {"d_left", "d_front", "d_right", "goal_distance", "goal_bearing"};
   spec_.features.low = Eigen::VectorXd::Zero(5);
   spec_.features.low(4) = -M_PI;
   spec_.features.high.resize(5);
-  spec_.features.high << range_, range_, range_, goal_distance_max_, M_PI;
+  spec_.features.high << range, range, range, goal_distance_max_, M_PI;
   spec_.obstacle_features = {0, 1, 2};
-  spec_.obstacle_range = range_;
+  spec_.obstacle_range = range;
   spec_.action_features = {0, 1, 2};  // a1 <-> left, a2 <-> front, a3 <-> right
-}
-
-const std::vector<SectorSample>& SectorSensor::samplesFor(
-    double yaw, std::vector<SectorSample>& scratch) const {
-  const double k = yaw / (M_PI / 4.0);
-  const double nearest = std::round(k);
-  if (std::fabs(k - nearest) < 1e-9) {
-    const int h = ((static_cast<int>(nearest) % 8) + 8) % 8;
-    return by_heading_[h];
-  }
-  scratch = sectorSamples(yaw, range_);
-  return scratch;
 }
 
 void SectorSensor::measure(const WorldQuery& world, const Pose2D& pose, const Eigen::Vector2d& goal,
                            Eigen::Ref<Eigen::VectorXd> out) const {
   const double step = step_ > 0.0 ? step_ : world.resolution();
   const Eigen::Vector2d position(pose.x, pose.y);
-  std::vector<SectorSample> scratch;
-  const auto d = readingsFrom(samplesFor(pose.yaw, scratch), world, position, step);
+  const auto d = sampler_.readings(world, position, pose.yaw, step);
   const Eigen::Vector2d to_goal = goal - position;
   out(0) = d[0];
   out(1) = d[1];

@@ -28,9 +28,20 @@ struct SectorSample {
 /// robot with heading `yaw`, sorted by distance.
 std::vector<SectorSample> sectorSamples(double yaw, int range);
 
-/// Readings (d1, d2, d3) for a robot at `position` with heading `yaw`.
-std::array<int, 3> sectorReadings(const WorldQuery& world, const Eigen::Vector2d& position,
-                                  double yaw, int range, double step);
+/// Sector readings (d1, d2, d3) with the sample lists of the 8 grid headings
+/// computed once; other headings are computed per call.
+class SectorSampler {
+ public:
+  explicit SectorSampler(int range = 3);
+  int range() const { return range_; }
+  /// Readings for a robot at `position` with heading `yaw`, samples `step` apart.
+  std::array<int, 3> readings(const WorldQuery& world, const Eigen::Vector2d& position, double yaw,
+                              double step) const;
+
+ private:
+  int range_;
+  std::array<std::vector<SectorSample>, 8> by_heading_;
+};
 
 class SectorSensor final : public Sensor {
  public:
@@ -40,12 +51,9 @@ class SectorSensor final : public Sensor {
                Eigen::Ref<Eigen::VectorXd> out) const override;
 
  private:
-  const std::vector<SectorSample>& samplesFor(double yaw, std::vector<SectorSample>& scratch) const;
-
-  int range_ = 3;
+  SectorSampler sampler_;
   double goal_distance_max_ = 30.0;
   double step_ = 0.0;  // 0: the world's resolution
-  std::array<std::vector<SectorSample>, 8> by_heading_;
   SensorSpec spec_;
 };
 
