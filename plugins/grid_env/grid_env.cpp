@@ -14,13 +14,44 @@
 
 namespace qplan::plugins {
 
+namespace {
+
+IntRange readRange(Params& params, const std::string& key, IntRange fallback, int lo, int hi) {
+  const auto values = params.getIntList(key, {fallback.min, fallback.max});
+  if (values.size() != 2 || values[0] > values[1] || values[0] < lo || values[1] > hi)
+    params.fail(key, "expected [min, max] with " + std::to_string(lo) +
+                         " <= min <= max <= " + std::to_string(hi));
+  return {static_cast<int>(values[0]), static_cast<int>(values[1])};
+}
+
+void readSpecialConfig(Params params, SpecialMapConfig& special) {
+  special.shapes.clear();
+  for (const auto& name : params.getStringList("shapes", {"u_trap", "wall", "mixed"})) {
+    if (name == "u_trap") {
+      special.shapes.push_back(SpecialShape::UTrap);
+    } else if (name == "wall") {
+      special.shapes.push_back(SpecialShape::Wall);
+    } else if (name == "mixed") {
+      special.shapes.push_back(SpecialShape::Mixed);
+    } else {
+      params.fail("shapes", "unknown shape '" + name + "' (expected u_trap, wall or mixed)");
+    }
+  }
+  if (special.shapes.empty()) params.fail("shapes", "expected at least one shape");
+  special.trap_width = readRange(params, "trap_width", special.trap_width, 1, 64);
+  special.trap_depth = readRange(params, "trap_depth", special.trap_depth, 1, 64);
+  special.wall_length = readRange(params, "wall_length", special.wall_length, 1, 256);
+}
+
+}  // namespace
+
 void GridEnv::configure(Params& params, PluginPtr<Sensor> sensor) {
   if (!sensor) throw ConfigError(params.location() + ": grid_env needs a sensor");
   sensor_ = std::move(sensor);
   spec_ = sensor_->spec();
 
   TaskGeneratorConfig tasks;
-  tasks.kind = params.getChoice("generator", {"empty"}, "empty");
+  tasks.kind = params.getChoice("generator", {"empty", "sparse", "dense", "special"}, "empty");
   tasks.width = static_cast<int>(params.getIntIn("width", 2, 4096, 21));
   tasks.height = static_cast<int>(params.getIntIn("height", 2, 4096, 21));
   tasks.min_start_goal_distance = params.getDoubleIn("min_start_goal_distance", 1.0, 1e6, 5.0);
@@ -30,6 +61,10 @@ void GridEnv::configure(Params& params, PluginPtr<Sensor> sensor) {
   tasks.corner_cutting = corner_cutting_;
   tasks.random_start_heading =
       params.getChoice("start_heading", {"toward_goal", "random"}, "toward_goal") == "random";
+  if (tasks.kind == "sparse" || tasks.kind == "dense")
+    tasks.obstacle_density =
+        params.getDoubleIn("obstacle_density", 0.0, 0.9, defaultObstacleDensity(tasks.kind));
+  if (tasks.kind == "special") readSpecialConfig(params.child("special", true), tasks.special);
   try {
     generator_ = TaskGenerator(tasks);
   } catch (const ConfigError& e) {

@@ -1,11 +1,13 @@
 #pragma once
 // Task generation: a map, a start pose and a goal cell as a pure function of a
-// seed. Every task is checked solvable under the motion model.
+// seed (notes §10). Every task is checked solvable under the motion model by a
+// breadth-first search over (x, y, heading) before it is returned.
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "qplan/grid/shortest_path.hpp"
-#include "qplan/params.hpp"
+#include "qplan/rng.hpp"
 #include "qplan/types.hpp"
 
 namespace qplan::plugins {
@@ -16,7 +18,25 @@ struct GridTask {
   GridCell goal;
 };
 
+/// An inclusive integer range drawn uniformly.
+struct IntRange {
+  int min = 0;
+  int max = 0;
+};
+
+/// The paper's "special" maps (§5): U-shaped traps whose opening faces the
+/// robot and "—" walls across the start-goal line.
+enum class SpecialShape { UTrap, Wall, Mixed };
+
+struct SpecialMapConfig {
+  std::vector<SpecialShape> shapes{SpecialShape::UTrap, SpecialShape::Wall, SpecialShape::Mixed};
+  IntRange trap_width{3, 5};   // free cells inside the U, across the opening
+  IntRange trap_depth{2, 4};   // length of the U's arms
+  IntRange wall_length{5, 9};  // cells
+};
+
 struct TaskGeneratorConfig {
+  /// empty | sparse | dense | special
   std::string kind = "empty";
   int width = 21;
   int height = 21;
@@ -25,20 +45,36 @@ struct TaskGeneratorConfig {
   /// Paper §4.5 step 1: the first heading points at the goal. `random` draws
   /// one of the 8 headings instead (a training-distribution choice).
   bool random_start_heading = false;
+  /// sparse and dense: the fraction of cells holding a single-cell obstacle.
+  double obstacle_density = 0.0;
+  SpecialMapConfig special;
 };
+
+/// Default obstacle density of a map kind (notes §10 suggests 5-10% for
+/// sparse and 15-25% for dense; these match the reference run of §14).
+double defaultObstacleDensity(const std::string& kind);
+
+/// Places the obstacles of one special map: `shape` centred on the start-goal
+/// line. Exposed for tests; cells outside the map are skipped.
+void placeSpecialObstacles(GridMap& map, GridCell start, GridCell goal, SpecialShape shape,
+                           const SpecialMapConfig& config, Rng& rng);
 
 class TaskGenerator {
  public:
   TaskGenerator() = default;
+  /// Throws ConfigError on a config that cannot produce tasks.
   explicit TaskGenerator(TaskGeneratorConfig config);
   /// Throws Error if no solvable task is found within a bounded number of
-  /// draws (a config that asks for the impossible, e.g. min distance > diagonal).
+  /// draws (a config that asks for the impossible, e.g. density 0.9).
   GridTask generate(std::uint64_t seed);
   const TaskGeneratorConfig& config() const { return config_; }
 
  private:
+  void placeObstacles(GridTask& task, Rng& rng);
+
   TaskGeneratorConfig config_;
   grid::ReachabilityChecker reachability_;
+  std::vector<int> cell_order_;
 };
 
 }  // namespace qplan::plugins

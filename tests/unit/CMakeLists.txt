@@ -5,3 +5,4 @@ qplan_test(test_grid_env SOURCES test_grid_env.cpp LIBS qplan_grid_env_impl qpla
 qplan_test(test_double_bp_q SOURCES test_double_bp_q.cpp alloc_counter.cpp LIBS qplan_double_bp_q_impl)
 qplan_test(test_replay_uniform SOURCES test_replay_uniform.cpp alloc_counter.cpp LIBS qplan_replay_uniform_impl)
 qplan_test(test_params_config SOURCES test_params_config.cpp)
+qplan_test(test_task_generator SOURCES test_task_generator.cpp LIBS qplan_grid_env_impl qplan_sector3_impl)
