@@ -4,6 +4,7 @@ find_package(yaml-cpp REQUIRED)          # target: yaml-cpp (0.7 has no namespac
 find_package(CLI11 REQUIRED)             # target: CLI11::CLI11
 find_package(nlohmann_json 3 REQUIRED)   # target: nlohmann_json::nlohmann_json
 find_package(Threads REQUIRED)
+find_package(ZLIB REQUIRED)              # target: ZLIB::ZLIB (gzip episode dumps)
 
 # OMPL 1.5 on Debian ships a lowercase config that only sets variables; wrap it
 # in an imported target so consumers link one name. Its link line also needs the

@@ -9,7 +9,8 @@ packages=(
   libeigen3-dev
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   libfcl-dev libccd-dev
-  libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
+  libyaml-cpp-dev libcli11-dev nlohmann-json3-dev zlib1g-dev
+  python3-matplotlib
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 

@@ -20,3 +20,12 @@ endfunction()
 add_subdirectory(unit)
 add_subdirectory(plugin)
 add_subdirectory(learning)
+
+# The report script (matplotlib, Debian's /usr/bin/python3): stdlib unittest.
+find_program(QPLAN_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT QPLAN_SYSTEM_PYTHON)
+  find_program(QPLAN_SYSTEM_PYTHON NAMES python3 REQUIRED)
+endif()
+add_test(NAME report.make_report
+         COMMAND ${QPLAN_SYSTEM_PYTHON} -m unittest discover -s ${PROJECT_SOURCE_DIR}/tests/report)
+set_tests_properties(report.make_report PROPERTIES TIMEOUT 300)

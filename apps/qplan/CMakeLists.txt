@@ -1,11 +1,13 @@
 # The runtime (trainer, evaluator, config -> plugins) as a library so tests
 # can drive it, and the `qplan` command on top.
-add_library(qplan_runtime STATIC components.cpp evaluation.cpp training.cpp)
+add_library(qplan_runtime STATIC components.cpp curriculum.cpp episode_dump.cpp evaluation.cpp training.cpp)
 target_include_directories(qplan_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(qplan_runtime PUBLIC qplan_core PRIVATE nlohmann_json::nlohmann_json
-                                                               qplan_warnings)
+                                                               ZLIB::ZLIB qplan_warnings)
 
 add_executable(qplan main.cpp)
 target_link_libraries(qplan PRIVATE qplan_runtime CLI11::CLI11 qplan_warnings)
+target_compile_definitions(
+  qplan PRIVATE QPLAN_REPORT_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/report/make_report.py")
 set_target_properties(qplan PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 install(TARGETS qplan RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,4 +1,5 @@
 // qplan: train, evaluate and inspect learned local planners.
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -8,6 +9,8 @@
 #include <iostream>
 
 #include "components.hpp"
+#include "curriculum.hpp"
+#include "episode_dump.hpp"
 #include "evaluation.hpp"
 #include "qplan/config.hpp"
 #include "qplan/errors.hpp"
@@ -77,18 +80,11 @@ int runEval(const std::string& config_path, const std::vector<std::string>& over
   auto policy = app::makePolicy(loader, config.child("policy"), *env, 0);
   policy->load(weights);
 
-  std::ofstream dump;
-  const std::string dump_tmp = dump_path + ".partial";
-  if (!dump_path.empty()) {
-    dump.open(dump_tmp, std::ios::trunc);
-    if (!dump) throw Error(dump_path + ": cannot open for writing");
-  }
+  std::unique_ptr<app::EpisodeDumpFile> dump;
+  if (!dump_path.empty()) dump = std::make_unique<app::EpisodeDumpFile>(dump_path);
   const auto report = app::evaluate(*env, *policy, TaskStream::Test, seed, episodes,
-                                    dump_path.empty() ? nullptr : &dump);
-  if (!dump_path.empty()) {
-    dump.close();
-    std::filesystem::rename(dump_tmp, dump_path);
-  }
+                                    dump ? &dump->stream() : nullptr);
+  if (dump) dump->commit();
   if (json) {
     std::printf("%s\n", app::toJson(report).c_str());
   } else {
@@ -98,6 +94,71 @@ int runEval(const std::string& config_path, const std::vector<std::string>& over
                 report.wall_seconds);
   }
   return 0;
+}
+
+/// The report is drawn by a matplotlib script (scripts/report/make_report.py).
+std::string reportScript() {
+  if (const char* env = std::getenv("QPLAN_REPORT_SCRIPT")) return env;
+  return QPLAN_REPORT_SCRIPT;
+}
+
+std::string python() {
+  if (const char* env = std::getenv("QPLAN_PYTHON")) return env;
+  // Debian's interpreter has python3-matplotlib; a pyenv shim on PATH may not.
+  return std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+}
+
+int runReport(const std::vector<std::string>& dirs, const std::string& out) {
+  const std::string script = reportScript();
+  if (!std::filesystem::exists(script))
+    throw Error("report script not found: " + script + " (set QPLAN_REPORT_SCRIPT)");
+  std::vector<std::string> args{python(), script};
+  args.insert(args.end(), dirs.begin(), dirs.end());
+  if (!out.empty()) {
+    args.push_back("--out");
+    args.push_back(out);
+  }
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::fflush(nullptr);
+  const pid_t child = fork();
+  if (child < 0) throw Error("cannot start " + args[0]);
+  if (child == 0) {
+    execvp(argv[0], argv.data());
+    std::fprintf(stderr, "qplan: cannot run %s\n", argv[0]);
+    _exit(127);
+  }
+  int status = 0;
+  if (waitpid(child, &status, 0) < 0) throw Error("waiting for the report script failed");
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    std::fprintf(stderr, "qplan: the report script failed (%s)\n", script.c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 1;
+  }
+  return 0;
+}
+
+int runCurriculum(const std::string& path, const app::CurriculumOptions& options,
+                  const std::string& out_dir, bool quiet, bool report) {
+  Progress progress;
+  const auto runs = app::runCurriculum(
+      path, out_dir, options, quiet ? app::ProgressFn() : app::ProgressFn(std::ref(progress)));
+  std::printf("%-18s %-10s %8s %16s %8s %8s %8s %7s %8s\n", "algorithm", "stage", "success",
+              "95% CI", "collide", "truncate", "deadlock", "ratio", "train s");
+  for (const auto& run : runs) {
+    const auto& t = run.result.test;
+    const double n = static_cast<double>(std::max(1L, t.episodes));
+    std::printf("%-18s %-10s %7.1f%% [%5.1f, %5.1f] %7.1f%% %7.1f%% %7.1f%% %7.3f %8.1f\n",
+                run.algorithm.c_str(), run.stage.c_str(), 100 * t.success_rate,
+                100 * t.success_ci95[0], 100 * t.success_ci95[1], 100 * t.collisions / n,
+                100 * t.truncations / n, 100 * t.deadlocks / n, t.path_ratio_mean,
+                run.result.train_wall_seconds);
+  }
+  std::printf("outputs in %s\n", out_dir.c_str());
+  if (!report) return 0;
+  const int rc = runReport({out_dir}, "");
+  if (rc == 0) std::printf("report: %s/report.md\n", out_dir.c_str());
+  return rc;
 }
 
 int runPlugins() {
@@ -139,13 +200,45 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0u, 0xFFFFFFu));
   eval->add_flag("--json", json, "Print one JSON object");
   eval->add_option("--set", overrides, "Override a config value: key.path=value (repeatable)");
-  eval->add_option("--dump-episodes", dump_path, "Write one JSON line per episode");
+  eval->add_option("--dump-episodes", dump_path,
+                   "Write one JSON line per episode (gzip-compressed if the name ends in .gz)");
+
+  auto* curriculum = cli.add_subcommand(
+      "curriculum", "Train every stage of a transfer curriculum for every algorithm, then report");
+  app::CurriculumOptions curriculum_options;
+  bool no_report = false;
+  curriculum->add_option("config", config_path, "Curriculum YAML")
+      ->required()
+      ->check(CLI::ExistingFile);
+  curriculum->add_option("--out", out_dir, "Output folder")->required();
+  curriculum->add_option("--algorithm", curriculum_options.algorithms,
+                         "Only this algorithm (repeatable)");
+  curriculum->add_option("--set", overrides,
+                         "Override a value in every stage config: key.path=value (repeatable)");
+  curriculum->add_flag("--no-report", no_report, "Skip the report");
+  curriculum->add_flag("--quiet", quiet, "No progress on stderr");
+
+  auto* report = cli.add_subcommand(
+      "report", "Write report.md and figures from one or more curriculum output folders");
+  std::vector<std::string> report_dirs;
+  std::string report_out;
+  report->add_option("dirs", report_dirs, "Curriculum output folders")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  report->add_option("--out", report_out, "Report folder (default: the first folder)");
 
   cli.add_subcommand("plugins", "List the plugins on the search path");
 
   CLI11_PARSE(cli, argc, argv);
   try {
     if (*train) return runTrain(config_path, overrides, out_dir, quiet);
+    if (*curriculum) {
+      curriculum_options.overrides = overrides;
+      for (int i = 0; i < argc; ++i)
+        curriculum_options.command_line += (i ? " " : "") + std::string(argv[i]);
+      return runCurriculum(config_path, curriculum_options, out_dir, quiet, !no_report);
+    }
+    if (*report) return runReport(report_dirs, report_out);
     if (*eval) return runEval(config_path, overrides, weights, episodes, seed, json, dump_path);
     return runPlugins();
   } catch (const ConfigError& e) {

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "components.hpp"
+#include "episode_dump.hpp"
 #include "qplan/config.hpp"
 #include "qplan/errors.hpp"
 #include "qplan/rng.hpp"
@@ -44,7 +45,48 @@ std::string metricsCsv(const std::vector<RoundMetrics>& rounds) {
   return csv.str();
 }
 
+struct TrainingSetup {
+  std::uint32_t run_seed = 0;
+  TrainingSchedule schedule;
+  PluginPtr<Environment> env;       // training tasks
+  PluginPtr<Environment> eval_env;  // evaluation-curve and test tasks
+  PluginPtr<Policy> policy;
+  PluginPtr<ReplayBuffer> replay;  // null for online policies
+  std::string init_from;
+};
+
+/// Builds every component and reads every key; throws on any bad input.
+TrainingSetup prepare(Params& config) {
+  TrainingSetup s;
+  s.run_seed = static_cast<std::uint32_t>(config.getIntIn("seed", 0, 0xFFFFFF, 0));
+  Params schedule_section = config.child("training", true);
+  s.schedule = readSchedule(schedule_section);
+  PluginLoader loader;
+  // The training environment may differ from the evaluated one (a wider task
+  // distribution, say); evaluation-curve and test tasks always use `environment`.
+  Params train_env_section = config.child("environment").clone();
+  if (schedule_section.has("environment_overrides"))
+    train_env_section.merge(schedule_section.child("environment_overrides"));
+  s.env = makeEnvironment(loader, train_env_section);
+  s.eval_env = makeEnvironment(loader, config.child("environment"));
+  s.policy =
+      makePolicy(loader, config.child("policy"), *s.env, deriveSeed(s.run_seed, kPolicyInit));
+  if (s.policy->specs().uses_replay) {
+    s.replay = makeReplay(loader, config.child("replay"), s.env->observationSpace().dim());
+  } else if (config.has("replay")) {
+    config.fail("replay", "policy '" + config.child("policy").getString("plugin") +
+                              "' learns online from the latest transition and uses no replay; "
+                              "remove the replay section");
+  }
+  if (config.has("init_weights"))
+    s.init_from = resolveConfigPath(config, config.getString("init_weights"));
+  config.rejectUnusedKeys("qplan train");
+  return s;
+}
+
 }  // namespace
+
+void validateTrainingConfig(Params config) { prepare(config); }
 
 TrainingSchedule readSchedule(Params& s) {
   TrainingSchedule t;
@@ -61,31 +103,23 @@ TrainingSchedule readSchedule(Params& s) {
   return t;
 }
 
-TrainingResult train(Params config, const std::string& out_dir, const ProgressFn& progress) {
+TrainingResult train(Params config, const std::string& out_dir, const ProgressFn& progress,
+                     const TrainingOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   };
   // ---- everything that can fail on bad input happens before any output.
-  const auto run_seed = static_cast<std::uint32_t>(config.getIntIn("seed", 0, 0xFFFFFF, 0));
-  Params schedule_section = config.child("training", true);
-  const TrainingSchedule schedule = readSchedule(schedule_section);
-  PluginLoader loader;
-  // The training environment may differ from the evaluated one (a wider task
-  // distribution, say); evaluation-curve and test tasks always use `environment`.
-  Params train_env_section = config.child("environment").clone();
-  if (schedule_section.has("environment_overrides"))
-    train_env_section.merge(schedule_section.child("environment_overrides"));
-  auto env = makeEnvironment(loader, train_env_section);
-  auto eval_env = makeEnvironment(loader, config.child("environment"));
-  auto policy = makePolicy(loader, config.child("policy"), *env, deriveSeed(run_seed, kPolicyInit));
+  TrainingSetup setup = prepare(config);
+  const auto run_seed = setup.run_seed;
+  const TrainingSchedule& schedule = setup.schedule;
+  auto& env = setup.env;
+  auto& eval_env = setup.eval_env;
+  auto& policy = setup.policy;
+  auto& replay = setup.replay;
   const int obs_dim = env->observationSpace().dim();
-  auto replay = makeReplay(loader, config.child("replay"), obs_dim);
-  std::string init_from;
-  if (config.has("init_weights"))
-    init_from = resolveConfigPath(config, config.getString("init_weights"));
-  config.rejectUnusedKeys("qplan train");
-  if (!init_from.empty()) policy->transferFrom(init_from);
+  const bool online = !replay;
+  if (!setup.init_from.empty()) policy->transferFrom(setup.init_from);
 
   fs::create_directories(out_dir);
   const fs::path out(out_dir);
@@ -95,9 +129,10 @@ TrainingResult train(Params config, const std::string& out_dir, const ProgressFn
 
   Rng explore_rng(deriveSeed(run_seed, kExploration));
   Rng replay_rng(deriveSeed(run_seed, kReplaySampling));
+  const int batch_size = online ? 1 : schedule.batch_size;
   Batch batch;
-  batch.resize(obs_dim, schedule.batch_size);
-  Eigen::VectorXd td_errors(schedule.batch_size);
+  batch.resize(obs_dim, batch_size);
+  Eigen::VectorXd td_errors(batch_size);
 
   TrainingResult result;
   long env_steps = 0;
@@ -130,14 +165,26 @@ TrainingResult train(Params config, const std::string& out_dir, const ProgressFn
       t.next_observation = s.observation;
       t.terminated = s.terminated;
       t.next_mask = s.mask;
-      replay->add(t);
+      if (online) {
+        batch.observations.col(0) = t.observation;
+        batch.actions(0) = t.action;
+        batch.rewards(0) = t.reward;
+        batch.next_observations.col(0) = t.next_observation;
+        batch.terminated(0) = t.terminated ? 1.0 : 0.0;
+        batch.next_masks[0] = t.next_mask;
+        batch.weights(0) = 1.0;
+        batch.indices[0] = 0;
+      } else {
+        replay->add(t);
+      }
 
-      if (env_steps > schedule.start_step && env_steps % schedule.learn_every == 0 &&
-          replay->size() > 0) {
-        replay->setProgress(static_cast<double>(episode) / schedule.episodes);
-        replay->sample(schedule.batch_size, replay_rng, batch);
+      if (env_steps > schedule.start_step && env_steps % schedule.learn_every == 0) {
+        if (!online) {
+          replay->setProgress(static_cast<double>(episode) / schedule.episodes);
+          replay->sample(schedule.batch_size, replay_rng, batch);
+        }
         const LearnResult lr = policy->learn(batch, td_errors);
-        replay->updatePriorities(batch.indices, td_errors);
+        if (!online) replay->updatePriorities(batch.indices, td_errors);
         loss_sum += lr.loss;
         ++loss_count;
         if (policy->learnCalls() % schedule.learn_step == 0) {
@@ -191,8 +238,12 @@ TrainingResult train(Params config, const std::string& out_dir, const ProgressFn
   writeFileAtomically(out / "metrics.csv", metricsCsv(result.rounds));
 
   if (progress) progress(1.0, "testing on " + std::to_string(schedule.test_episodes) + " tasks");
-  result.test =
-      evaluate(*eval_env, *policy, TaskStream::Test, schedule.test_seed, schedule.test_episodes);
+  std::unique_ptr<EpisodeDumpFile> dump;
+  if (!options.test_dump_path.empty())
+    dump = std::make_unique<EpisodeDumpFile>(options.test_dump_path);
+  result.test = evaluate(*eval_env, *policy, TaskStream::Test, schedule.test_seed,
+                         schedule.test_episodes, dump ? &dump->stream() : nullptr);
+  if (dump) dump->commit();
 
   nlohmann::json summary;
   summary["seed"] = run_seed;

@@ -44,10 +44,24 @@ struct TrainingResult {
 /// Progress callback: (fraction done, one-line status).
 using ProgressFn = std::function<void(double, const std::string&)>;
 
+struct TrainingOptions {
+  /// Where the final test's episodes go (JSON lines; gzip for ".gz"), or empty.
+  std::string test_dump_path;
+};
+
 /// Runs a whole training job from a parsed config and writes weights,
 /// config.yaml (as used), metrics.csv and summary.json into `out_dir`.
 /// Throws ConfigError/PluginError before anything is written when the config is bad.
-TrainingResult train(Params config, const std::string& out_dir, const ProgressFn& progress);
+///
+/// A policy whose specs() say it uses no replay (tabular Double Q) learns
+/// online: one learning call per `learn_every` steps on the latest transition
+/// alone, and the config must then have no `replay` section.
+TrainingResult train(Params config, const std::string& out_dir, const ProgressFn& progress,
+                     const TrainingOptions& options = {});
+
+/// Everything train() checks before it writes anything: builds the plugins
+/// and rejects bad or unused keys. Does not read `init_weights`.
+void validateTrainingConfig(Params config);
 
 /// Reads the `training` section (filling in defaults).
 TrainingSchedule readSchedule(Params& section);

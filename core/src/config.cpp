@@ -94,12 +94,35 @@ Params parseConfig(const std::string& yaml_text, const std::string& source) {
   return Params(convert(root, source, ""));
 }
 
-Params loadConfigFile(const std::string& path) {
+namespace {
+Params loadConfigFile(const std::string& path, int depth) {
   std::ifstream in(path);
   if (!in) throw ConfigError(path + ": cannot open config file");
   std::ostringstream text;
   text << in.rdbuf();
-  return parseConfig(text.str(), path);
+  Params config = parseConfig(text.str(), path);
+  if (!config.has("base")) return config;
+  constexpr int kMaxBaseDepth = 8;
+  if (depth >= kMaxBaseDepth)
+    config.fail("base", "more than " + std::to_string(kMaxBaseDepth) +
+                            " levels of base files (a cycle?)");
+  const std::string base_path = resolveConfigPath(config, config.getString("base"));
+  Params base = [&] {
+    try {
+      return loadConfigFile(base_path, depth + 1);
+    } catch (const ConfigError& e) {
+      if (std::string(e.what()).find("cannot open config file") == std::string::npos) throw;
+      config.fail("base", std::string("cannot open ") + base_path);
+    }
+  }();
+  config.erase("base");
+  base.merge(config);
+  return base;
+}
+}  // namespace
+
+Params loadConfigFile(const std::string& path) {
+  return loadConfigFile(path, 0);
 }
 
 std::string toYaml(const Params& params) {

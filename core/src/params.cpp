@@ -382,7 +382,9 @@ void Params::merge(const Params& overrides) {
   for (const auto& [key, incoming] : overrides.node_->fields) {
     incoming->used = true;
     const auto existing = node_->find(key);
-    if (existing && existing->kind == Node::Kind::Map && incoming->kind == Node::Kind::Map) {
+    if (incoming->kind == Node::Kind::Null) {
+      erase(key);
+    } else if (existing && existing->kind == Node::Kind::Map && incoming->kind == Node::Kind::Map) {
       Params(existing).merge(Params(incoming));
     } else {
       // The copy is unread: whoever consumes this map must still read it.

@@ -672,3 +672,81 @@ TEST(ParamsMerge, MergedKeysMustStillBeReadByTheirConsumer) {
 
 }  // namespace
 }  // namespace qplan
+
+namespace qplan {
+namespace {
+
+class BaseFiles : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::path(::testing::TempDir()) /
+           ("qplan_base_test_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::string write(const std::string& name, const std::string& text) {
+    const auto p = dir_ / name;
+    std::ofstream(p, std::ios::binary) << text;
+    return p.string();
+  }
+  std::filesystem::path dir_;
+};
+
+TEST_F(BaseFiles, ChildMergesOverItsBase) {
+  write("base.yaml",
+        "seed: 1\nenv:\n  width: 21\n  generator: empty\n  reward: {mu: 0.1, eta: 100}\n"
+        "replay: {plugin: replay_per}\n");
+  const std::string child = write(
+      "child.yaml", "base: base.yaml\nenv:\n  generator: sparse\n  reward: {eta: 3}\nreplay: ~\n");
+  Params p = loadConfigFile(child);
+  EXPECT_FALSE(p.has("base"));
+  EXPECT_FALSE(p.has("replay"));
+  EXPECT_EQ(p.getInt("seed"), 1);
+  Params env = p.child("env");
+  EXPECT_EQ(env.getInt("width"), 21);
+  EXPECT_EQ(env.getString("generator"), "sparse");
+  EXPECT_EQ(env.child("reward").getDouble("mu"), 0.1);
+  EXPECT_EQ(env.child("reward").getDouble("eta"), 3.0);
+}
+
+TEST_F(BaseFiles, ErrorsNameTheFileTheValueCameFrom) {
+  write("base.yaml", "env:\n  width: wide\n");
+  const std::string child = write("child.yaml", "base: base.yaml\nenv:\n  height: tall\n");
+  Params p = loadConfigFile(child);
+  try {
+    p.child("env").getInt("width");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("base.yaml:2"), std::string::npos) << e.what();
+  }
+  try {
+    p.child("env").getInt("height");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("child.yaml:3"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(BaseFiles, MissingBaseAndCyclesAreClearErrors) {
+  const std::string missing = write("missing.yaml", "base: nowhere.yaml\n");
+  try {
+    loadConfigFile(missing);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("missing.yaml:1"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("nowhere.yaml"), std::string::npos) << e.what();
+  }
+  const std::string a = write("a.yaml", "base: b.yaml\n");
+  write("b.yaml", "base: a.yaml\n");
+  try {
+    loadConfigFile(a);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("levels of base files"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace qplan

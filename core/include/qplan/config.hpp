@@ -8,6 +8,11 @@ namespace qplan {
 
 /// Parses a YAML file into Params. Throws ConfigError naming file and line on
 /// a missing file or a YAML syntax error.
+///
+/// A top-level `base: other.yaml` (relative to this file) loads that file
+/// first and deep-merges this one over it: maps merge key by key, anything
+/// else replaces, and a null value (`~`) removes the key. Errors still name
+/// the file and line each value came from.
 Params loadConfigFile(const std::string& path);
 /// Parses YAML text; `source` names it in errors.
 Params parseConfig(const std::string& yaml_text, const std::string& source);

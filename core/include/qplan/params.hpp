@@ -63,7 +63,7 @@ class Params {
   void applyOverride(const std::string& assignment);
   void erase(const std::string& key);
   /// Deep-merges `overrides` into this map: nested maps merge, anything else
-  /// replaces. The overrides' nodes count as read.
+  /// replaces, and a null removes the key. The overrides' nodes count as read.
   void merge(const Params& overrides);
 
   /// Keys of this map, in insertion order.

@@ -1,0 +1,222 @@
+#include "curriculum.hpp"
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "qplan/config.hpp"
+#include "qplan/errors.hpp"
+
+namespace qplan::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Stage {
+  std::string name;
+  std::string parent;  // empty: trained from scratch
+  std::string config_path;
+};
+
+struct Algorithm {
+  std::string name;
+  Params adapt;  // the algorithms.<name> section
+};
+
+struct Plan {
+  std::string name;
+  std::uint32_t seed = 0;
+  std::vector<Stage> stages;
+  std::vector<Algorithm> algorithms;
+  nlohmann::json paper = nlohmann::json::object();
+};
+
+/// The free-form `paper` section as JSON: numbers stay numbers.
+nlohmann::json nodeToJson(const Params::Node& node) {
+  node.used = true;
+  switch (node.kind) {
+    case Params::Node::Kind::Map: {
+      nlohmann::json j = nlohmann::json::object();
+      for (const auto& [key, child] : node.fields) j[key] = nodeToJson(*child);
+      return j;
+    }
+    case Params::Node::Kind::Sequence: {
+      nlohmann::json j = nlohmann::json::array();
+      for (const auto& item : node.items) j.push_back(nodeToJson(*item));
+      return j;
+    }
+    case Params::Node::Kind::Null:
+      return nullptr;
+    case Params::Node::Kind::Scalar:
+      break;
+  }
+  if (!node.quoted) {
+    if (node.scalar == "null" || node.scalar == "~") return nullptr;
+    char* end = nullptr;
+    const double value = std::strtod(node.scalar.c_str(), &end);
+    if (!node.scalar.empty() && end && *end == '\0') return value;
+  }
+  return node.scalar;
+}
+
+void markRead(const Params::Node& node) {
+  node.used = true;
+  for (const auto& [key, child] : node.fields) markRead(*child);
+  for (const auto& item : node.items) markRead(*item);
+}
+
+Plan readPlan(Params& file, const CurriculumOptions& options) {
+  Plan plan;
+  plan.name = file.getString("name");
+  plan.seed = static_cast<std::uint32_t>(file.getIntIn("seed", 0, 0xFFFFFF, 0));
+  Params stages = file.child("stages");
+  std::set<std::string> seen;
+  for (const auto& name : stages.keys()) {
+    Params s = stages.child(name);
+    Stage stage{name, s.has("parent") ? s.getString("parent") : "",
+                resolveConfigPath(s, s.getString("config"))};
+    if (!stage.parent.empty() && !seen.count(stage.parent))
+      s.fail("parent", "'" + stage.parent + "' is not a stage listed before '" + name + "'");
+    seen.insert(name);
+    plan.stages.push_back(stage);
+  }
+  if (plan.stages.empty()) file.fail("stages", "expected at least one stage");
+  Params algorithms = file.child("algorithms");
+  const std::set<std::string> wanted(options.algorithms.begin(), options.algorithms.end());
+  std::set<std::string> listed;
+  for (const auto& name : algorithms.keys()) {
+    Params adapt = algorithms.child(name);
+    listed.insert(name);
+    for (const auto& key : adapt.keys())
+      if (key != "policy" && key != "replay" && key != "set")
+        adapt.fail(key, "unknown key (expected policy, replay or set)");
+    // Its contents are checked when applied to each stage config.
+    markRead(*adapt.node());
+    if (wanted.empty() || wanted.count(name)) plan.algorithms.push_back({name, adapt});
+  }
+  for (const auto& name : wanted)
+    if (!listed.count(name))
+      algorithms.fail(name, "not an algorithm of this curriculum");
+  if (plan.algorithms.empty()) file.fail("algorithms", "expected at least one algorithm");
+  if (file.has("paper")) {
+    plan.paper = nodeToJson(*file.child("paper").node());
+  }
+  file.rejectUnusedKeys("qplan curriculum");
+  return plan;
+}
+
+/// The stage config as this algorithm trains it.
+Params stageConfig(const Stage& stage, const Algorithm& algorithm, const Plan& plan,
+                   const CurriculumOptions& options) {
+  Params config = loadConfigFile(stage.config_path);
+  if (config.has("init_weights"))
+    config.fail("init_weights", "a curriculum stage is initialised from its parent; remove it");
+  Params adapt = algorithm.adapt.clone();
+  if (adapt.has("policy")) {
+    Params policy = adapt.child("policy").clone();
+    Params original = config.child("policy", true);
+    if (!policy.has("epsilon") && original.has("epsilon"))
+      policy.setChild("epsilon", original.child("epsilon").clone());
+    config.setChild("policy", policy);
+  }
+  if (adapt.has("replay")) {
+    if (adapt.node()->find("replay")->kind == Params::Node::Kind::Map) {
+      config.setChild("replay", adapt.child("replay").clone());
+    } else if (adapt.getString("replay") == "none") {
+      config.erase("replay");
+    } else {
+      adapt.fail("replay", "expected a replay section or 'none'");
+    }
+  }
+  for (const auto& o : adapt.getStringList("set", {})) config.applyOverride(o);
+  for (const auto& o : options.overrides) config.applyOverride(o);
+  config.set("seed", static_cast<std::int64_t>(plan.seed));
+  return config;
+}
+
+void writeJsonAtomically(const fs::path& path, const nlohmann::json& j) {
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    if (!out) throw Error(path.string() + ": cannot open for writing");
+    out << j.dump(2) << "\n";
+    if (!out) throw Error(path.string() + ": write failed");
+  }
+  fs::rename(tmp, path);
+}
+
+}  // namespace
+
+std::vector<CurriculumRun> runCurriculum(const std::string& curriculum_path,
+                                         const std::string& out_dir,
+                                         const CurriculumOptions& options,
+                                         const ProgressFn& progress) {
+  Params file = loadConfigFile(curriculum_path);
+  const Plan plan = readPlan(file, options);
+  // Check every stage of every algorithm before the first (long) training run.
+  for (const auto& algorithm : plan.algorithms)
+    for (const auto& stage : plan.stages) {
+      try {
+        validateTrainingConfig(stageConfig(stage, algorithm, plan, options));
+      } catch (const ConfigError& e) {
+        throw ConfigError(std::string(e.what()) + " (curriculum " + curriculum_path + ", stage " +
+                          stage.name + ", algorithm " + algorithm.name + ")");
+      }
+    }
+
+  nlohmann::json record;
+  record["name"] = plan.name;
+  record["config"] = curriculum_path;
+  record["command"] = options.command_line;
+  record["seed"] = plan.seed;
+  record["algorithms"] = nlohmann::json::array();
+  for (const auto& a : plan.algorithms) record["algorithms"].push_back(a.name);
+  record["stages"] = nlohmann::json::array();
+  for (const auto& s : plan.stages)
+    record["stages"].push_back({{"name", s.name},
+                                {"parent", s.parent.empty() ? nlohmann::json(nullptr)
+                                                            : nlohmann::json(s.parent)},
+                                {"config", s.config_path}});
+  record["paper"] = plan.paper;
+  record["runs"] = nlohmann::json::array();
+  record["total_wall_seconds"] = nlohmann::json::object();
+
+  std::vector<CurriculumRun> runs;
+  fs::create_directories(out_dir);
+  for (const auto& algorithm : plan.algorithms) {
+    double total = 0.0;
+    std::map<std::string, std::string> weights_of;
+    for (const auto& stage : plan.stages) {
+      Params config = stageConfig(stage, algorithm, plan, options);
+      if (!stage.parent.empty())
+        config.set("init_weights", fs::absolute(weights_of.at(stage.parent)).string());
+      const std::string dir = algorithm.name + "/" + stage.name;
+      const fs::path stage_dir = fs::path(out_dir) / dir;
+      const std::string label = algorithm.name + "/" + stage.name;
+      ProgressFn stage_progress;
+      if (progress)
+        stage_progress = [&](double f, const std::string& line) { progress(f, label + ": " + line); };
+      TrainingOptions training_options;
+      training_options.test_dump_path = (stage_dir / "test_episodes.jsonl.gz").string();
+      TrainingResult result = train(config, stage_dir.string(), stage_progress, training_options);
+      weights_of[stage.name] = result.weights_path;
+      total += result.train_wall_seconds;
+      record["runs"].push_back({{"algorithm", algorithm.name},
+                                {"stage", stage.name},
+                                {"dir", dir},
+                                {"train_wall_seconds", result.train_wall_seconds},
+                                {"test_success_rate", result.test.success_rate}});
+      record["total_wall_seconds"][algorithm.name] = total;
+      writeJsonAtomically(fs::path(out_dir) / "curriculum.json", record);
+      runs.push_back({algorithm.name, stage.name, dir, std::move(result)});
+    }
+  }
+  return runs;
+}
+
+}  // namespace qplan::app

@@ -1,0 +1,52 @@
+#pragma once
+// The transfer curriculum (paper §4.4, Figure 5; notes §11): stages trained in
+// order, each initialised from its parent's weights, for every algorithm.
+//
+// A curriculum file names its stage configs (paths relative to itself) and,
+// per algorithm, how a stage config is adapted to it:
+//
+//   name: paper
+//   seed: 0
+//   stages:                      # in run order; a parent comes before its children
+//     empty:   {config: empty.yaml}
+//     sparse:  {config: sparse.yaml, parent: empty}
+//   algorithms:
+//     double_bp_q: {}            # the stage configs as written
+//     double_q_tabular:
+//       policy: {plugin: double_q_tabular, lr: 0.1}  # replaces the stage's policy
+//                                # section; the stage's epsilon schedule is kept
+//       replay: none             # drop the stage's replay section (or a new one)
+//       set: [training.learn_step=100]               # like `qplan train --set`
+//   paper:                       # the paper's numbers, for the report (optional)
+//     sparse: {double_bp_q: {success: 0.76, text: "76% on varied maps"}}
+#include <string>
+#include <vector>
+
+#include "qplan/params.hpp"
+#include "training.hpp"
+
+namespace qplan::app {
+
+struct CurriculumRun {
+  std::string algorithm;
+  std::string stage;
+  std::string dir;  // relative to the output folder
+  TrainingResult result;
+};
+
+struct CurriculumOptions {
+  std::vector<std::string> algorithms;  // empty: all
+  std::vector<std::string> overrides;   // applied to every stage config of every algorithm
+  std::string command_line;             // recorded in curriculum.json
+};
+
+/// Checks every stage config of every algorithm before training anything,
+/// then trains stage by stage. Writes <out>/<algorithm>/<stage>/ (the outputs
+/// of `qplan train`, plus test_episodes.jsonl.gz) and <out>/curriculum.json.
+/// Throws ConfigError naming the file, line and key on bad input.
+std::vector<CurriculumRun> runCurriculum(const std::string& curriculum_path,
+                                         const std::string& out_dir,
+                                         const CurriculumOptions& options,
+                                         const ProgressFn& progress);
+
+}  // namespace qplan::app
