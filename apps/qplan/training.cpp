@@ -92,6 +92,7 @@ TrainingSchedule readSchedule(Params& s) {
   TrainingSchedule t;
   t.episodes = s.getIntIn("episodes", 1, 100000000, t.episodes);
   t.start_step = s.getIntIn("start_step", 0, 1000000000, t.start_step);
+  t.count_roaming_episodes = s.getBool("count_roaming_episodes", t.count_roaming_episodes);
   t.batch_size = static_cast<int>(s.getIntIn("batch_size", 1, 65536, t.batch_size));
   t.learn_every = s.getIntIn("learn_every", 1, 1000000, t.learn_every);
   t.learn_step = s.getIntIn("learn_step", 1, 100000000, t.learn_step);
@@ -144,7 +145,11 @@ TrainingResult train(Params config, const std::string& out_dir, const ProgressFn
   bool stop = false;
   Transition t;
 
-  for (long episode = 0; episode < schedule.episodes && !stop; ++episode) {
+  long counted_episodes = 0;  // toward schedule.episodes
+  long episodes_run = 0;
+  for (long episode = 0; counted_episodes < schedule.episodes && !stop; ++episode) {
+    if (schedule.count_roaming_episodes || env_steps >= schedule.start_step) ++counted_episodes;
+    ++episodes_run;
     ResetResult start =
         env->reset(taskSeed(TaskStream::Training, run_seed, static_cast<std::uint32_t>(episode)));
     if (start.mask.none()) continue;
@@ -180,7 +185,7 @@ TrainingResult train(Params config, const std::string& out_dir, const ProgressFn
 
       if (env_steps > schedule.start_step && env_steps % schedule.learn_every == 0) {
         if (!online) {
-          replay->setProgress(static_cast<double>(episode) / schedule.episodes);
+          replay->setProgress(static_cast<double>(counted_episodes) / schedule.episodes);
           replay->sample(schedule.batch_size, replay_rng, batch);
         }
         const LearnResult lr = policy->learn(batch, td_errors);
@@ -216,9 +221,9 @@ TrainingResult train(Params config, const std::string& out_dir, const ProgressFn
             char line[200];
             std::snprintf(line, sizeof line,
                           "round %ld  episode %ld/%ld  eps %.3f  eval success %.3f  loss %.4g",
-                          round, episode + 1, schedule.episodes, m.exploitation, e.success_rate,
+                          round, counted_episodes, schedule.episodes, m.exploitation, e.success_rate,
                           m.mean_loss);
-            progress(static_cast<double>(episode + 1) / schedule.episodes, line);
+            progress(static_cast<double>(counted_episodes) / schedule.episodes, line);
           }
         }
       }
@@ -250,6 +255,8 @@ TrainingResult train(Params config, const std::string& out_dir, const ProgressFn
   summary["rounds"] = result.rounds.size();
   summary["learn_calls"] = total_learn_calls;
   summary["env_steps"] = env_steps;
+  summary["episodes"] = episodes_run;
+  summary["eval_episodes"] = schedule.eval_episodes;
   summary["train_wall_seconds"] = result.train_wall_seconds;
   summary["best_round"] = result.best_round;
   summary["final_eval_success"] = result.rounds.empty() ? 0.0 : result.rounds.back().eval_success;

@@ -12,6 +12,10 @@ namespace qplan::app {
 struct TrainingSchedule {
   long episodes = 600;     // training episodes, roaming ones included
   long start_step = 3000;  // random roaming env steps before any learning
+  /// Whether episodes that start during roaming count toward `episodes`
+  /// (open in the paper: with short collision episodes on dense maps, counting
+  /// them can leave no episode for learning at all).
+  bool count_roaming_episodes = true;
   int batch_size = 256;
   long learn_every = 1;         // env steps between learning calls
   long learn_step = 50;         // learning calls per round of parameter update (p_step)

@@ -43,6 +43,7 @@ replay:
 training:
   episodes: 600               # Table 2 episode
   start_step: 3000            # Table 2 start_step
+  count_roaming_episodes: false  # open: the episode budget counts from the end of roaming
   batch_size: 256             # Table 2
   learn_every: 1              # one learning call per env step after roaming
   learn_step: 50              # learning calls per round of parameter update (p_step)

@@ -179,7 +179,16 @@ void DoubleBpQ::load(const std::string& path) {
   optimizer_.reset();
   // Resuming keeps the schedule where it was (transferFrom restarts it).
   const auto calls = file.metadata.find("learn_calls");
-  if (calls != file.metadata.end()) learn_calls_ = std::stoll(calls->second);
+  if (calls != file.metadata.end()) {
+    try {
+      std::size_t used = 0;
+      learn_calls_ = std::stoll(calls->second, &used);
+      if (used != calls->second.size() || learn_calls_ < 0) throw std::invalid_argument("");
+    } catch (const std::exception&) {
+      throw FileFormatError(path + ": learn_calls '" + calls->second +
+                            "' is not a non-negative integer");
+    }
+  }
 }
 
 void DoubleBpQ::transferFrom(const std::string& path) {

@@ -1,9 +1,35 @@
 #pragma once
-// Proportional prioritised replay (Schaul et al. 2016; paper §4.3, eq. 10):
-// P(i) = p_i^α / Σ p^α with p_i = min(|δ_i| + ε, clip); new samples enter at
-// the current maximum priority; weights w_i = (N·P(i))^−β / max_j w_j with β
-// annealed linearly from beta_start to 1 over training progress.
+// Prioritised experience replay (Schaul et al. 2016; paper §4.3), two variants
+// chosen by `variant`:
+//
+//  proportional (eq. 10): p_i = min(|δ_i| + ε, clip), P(i) = p_i^α / Σ_k p_k^α.
+//      The p_i^α live in a SumTree; sampling is stratified: batch slot k draws
+//      a uniform mass in the k-th of batch_size equal-mass segments and finds
+//      its leaf. add/update O(log N), sample O(log N) per draw.
+//
+//  rank (eq. 11): p_i = 1 / rank(i), rank 1 = the largest priority (the same
+//      p_i as above, so the largest |δ|), P(i) = rank(i)^-α / Σ_{r=1..N} r^-α.
+//      The ranks are kept EXACT at all times (no periodic re-sort, unlike the
+//      approximate binary-heap scheme of Schaul et al.): RankOrder below is an
+//      order-statistics treap whose nodes are the buffer slots, ordered by
+//      priority, with ties broken in favour of the most recently inserted or
+//      updated slot. P depends on the rank only, so the cumulative mass
+//      C(r) = Σ_{j<=r} j^-α is tabulated once per buffer size; a draw picks a
+//      rank by binary search of C (stratified into batch_size equal-mass
+//      segments exactly like the proportional variant) and the slot of that
+//      rank by an order-statistics select. add/update O(log N) expected,
+//      sample O(log N) per draw, memory O(capacity); nothing is ever sorted.
+//
+// Both: new samples enter at the largest priority ever given (1 before any
+// update, or the clip if that is smaller), so for rank at rank 1, ties going
+// to the newest; priority_epsilon and priority_clip shape p for both (for
+// rank, ε cannot change the order, and a clip makes ties); importance weights
+// w_i = (N·P(i))^−β / max_j w_j over the N stored samples, β annealed linearly
+// from beta_start to 1 by setProgress(fraction). Neither add(), sample() (once
+// `out` is sized) nor updatePriorities() allocates.
 #include <cmath>
+#include <cstdint>
+#include <string>
 #include <vector>
 
 #include "qplan/replay_buffer.hpp"
@@ -12,28 +38,99 @@
 
 namespace qplan::plugins {
 
-/// Importance weight of a sample with probability `p` , normalised by
-/// the weight of the least likely sample (`p_min`).
+/// Importance weight of a sample with probability `p`, normalised by the
+/// weight of the least likely sample (`p_min`). Both may share any positive
+/// normalisation constant, which cancels.
 inline double importanceWeight(double p, double p_min, double beta);
+
+/// Slots 0..capacity-1 (each present at most once) in descending order of a
+/// priority; among equal priorities the most recently inserted comes first.
+/// An order-statistics treap stored in one array sized by reset(), node i
+/// being slot i; the treap's heap keys are a hash of (slot, insertion count),
+/// so it is deterministic. Every operation is O(log n) expected and none
+/// allocates.
+class RankOrder {
+ public:
+  void reset(std::size_t capacity);
+  std::size_t capacity() const { return nodes_.size(); }
+  std::size_t size() const { return count(root_); }
+  bool contains(std::size_t slot) const { return slot < nodes_.size() && nodes_[slot].linked; }
+  /// Inserts an absent slot; it ranks before every slot of equal priority.
+  void insert(std::size_t slot, double priority);
+  /// Removes a present slot.
+  void erase(std::size_t slot);
+  /// 1-based rank of a present slot (1 = largest priority).
+  std::size_t rankOf(std::size_t slot) const;
+  /// The slot of 1-based rank `rank`, in [1, size()].
+  std::size_t slotAt(std::size_t rank) const;
+  double priority(std::size_t slot) const;
+
+ private:
+  static constexpr std::uint32_t kNil = 0xFFFFFFFFu;
+  struct Node {
+    double priority = 0.0;
+    std::uint64_t stamp = 0;  // insertion count: later ranks first among ties
+    std::uint64_t heap = 0;   // treap key: a parent's is >= its children's
+    std::uint32_t left = kNil;
+    std::uint32_t right = kNil;
+    std::uint32_t count = 0;  // nodes in this subtree
+    bool linked = false;
+  };
+
+  std::uint32_t count(std::uint32_t t) const { return t == kNil ? 0u : nodes_[t].count; }
+  /// Strict total order: a ranks before b.
+  bool before(std::uint32_t a, std::uint32_t b) const {
+    const Node& x = nodes_[a];
+    const Node& y = nodes_[b];
+    return x.priority > y.priority || (x.priority == y.priority && x.stamp > y.stamp);
+  }
+  void pull(std::uint32_t t) {
+    nodes_[t].count = 1 + count(nodes_[t].left) + count(nodes_[t].right);
+  }
+  /// Every node of `a` ranks before every node of `b`.
+  std::uint32_t merge(std::uint32_t a, std::uint32_t b);
+  /// Splits `t` into the nodes that rank before `pivot` and the others.
+  void split(std::uint32_t t, std::uint32_t pivot, std::uint32_t& before_pivot,
+             std::uint32_t& rest);
+  std::uint32_t eraseFrom(std::uint32_t t, std::uint32_t slot);
+  void checkSlot(std::size_t slot, const char* what) const;
+
+  std::vector<Node> nodes_;
+  std::uint32_t root_ = kNil;
+  std::uint64_t clock_ = 0;
+};
 
 class PrioritizedReplay final : public ReplayBuffer {
  public:
+  enum class Variant { Proportional, Rank };
+
   void configure(Params& params, int observation_dim) override;
   ReplaySpecs specs() const override { return {true}; }
   void add(const Transition& transition) override;
   void sample(int batch_size, Rng& rng, Batch& out) override;
+  /// Throws (changing nothing) on a size mismatch, an index >= size() or a
+  /// non-finite TD error or priority.
   void updatePriorities(const std::vector<std::size_t>& indices,
                         const Eigen::Ref<const Eigen::VectorXd>& td_errors) override;
   std::size_t size() const override { return ring_.size(); }
   std::size_t capacity() const override { return ring_.capacity(); }
   void setProgress(double fraction) override;
 
-  double probability(std::size_t slot) const { return tree_.get(slot) / tree_.total(); }
+  Variant variant() const { return variant_; }
+  /// P(slot) as sample() draws it; 0 for a slot that holds nothing.
+  double probability(std::size_t slot) const;
+  /// Rank variant only: 1-based rank of a stored slot (1 = largest |δ|).
+  std::size_t rankOf(std::size_t slot) const;
+  double alpha() const { return alpha_; }
   double beta() const { return beta_; }
 
  private:
   double priorityOf(double td_error) const;
+  double rankWeight(std::size_t rank) const { return std::pow(static_cast<double>(rank), -alpha_); }
+  /// The 1-based rank whose segment of rank_mass_ holds `mass` in [0, C(N)).
+  std::size_t rankForMass(double mass) const;
 
+  Variant variant_ = Variant::Proportional;
   double alpha_ = 0.6;
   double beta_start_ = 0.4;
   double beta_ = 0.4;
@@ -41,7 +138,10 @@ class PrioritizedReplay final : public ReplayBuffer {
   double clip_ = 0.0;  // 0: no clip
   double max_priority_ = 1.0;
   TransitionRing ring_;
-  SumTree<double> tree_;
+  SumTree<double> tree_;  // proportional: p_i^α per slot
+  RankOrder order_;       // rank: the slots by p_i
+  // rank: rank_mass_[r] = Σ_{j=1..r} j^-α, filled up to size() as it grows.
+  std::vector<double> rank_mass_;
 };
 
 inline double importanceWeight(double p, double p_min, double beta) {

@@ -77,12 +77,14 @@ void PrintTo(const EnvironmentCase& c, std::ostream* os) {
 const std::vector<PluginCase> kPolicyCases = {
     {"double_bp_q", "double_bp_q", {}},
     {"double_bp_q_relu_two_layers", "double_bp_q", {"activation=relu", "hidden=[8,6]"}},
+    {"double_q_tabular", "double_q_tabular", {}},
 };
 
 constexpr std::size_t kReplayCapacity = 16;  // every case below must configure this capacity
 const std::vector<PluginCase> kReplayCases = {
     {"replay_uniform", "replay_uniform", {"capacity=16"}},
     {"replay_per", "replay_per", {"capacity=16"}},
+    {"per_rank", "replay_per", {"capacity=16", "variant=rank"}},
 };
 
 // ============================================================================
@@ -1089,6 +1091,23 @@ TEST_P(PolicyConformance, TheSeedSelectsTheInitialParameters) {
   const auto a = makePolicy(GetParam(), 1);
   const auto b = makePolicy(GetParam(), 2);
   if (!a->specs().learns) GTEST_SKIP() << "no learned parameters";
+  a->save(dir_.file("a.w"));
+  b->save(dir_.file("b.w"));
+  if (a->specs().random_initialisation) {
+    EXPECT_NE(qplan_test::readFile(dir_.file("a.w")), qplan_test::readFile(dir_.file("b.w")));
+    return;
+  }
+  // A constant start must really be constant, and the seed must still matter
+  // once learning draws from it.
+  EXPECT_EQ(qplan_test::readFile(dir_.file("a.w")), qplan_test::readFile(dir_.file("b.w")));
+  Rng rng(17);
+  Batch batch;
+  randomBatch(rng, 32, a->specs().uses_importance_weights, batch);
+  Eigen::VectorXd td(32);
+  for (int i = 0; i < 20; ++i) {
+    a->learn(batch, td);
+    b->learn(batch, td);
+  }
   a->save(dir_.file("a.w"));
   b->save(dir_.file("b.w"));
   EXPECT_NE(qplan_test::readFile(dir_.file("a.w")), qplan_test::readFile(dir_.file("b.w")));

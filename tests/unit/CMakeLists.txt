@@ -4,5 +4,7 @@ qplan_test(test_sector_sensor SOURCES test_sector_sensor.cpp LIBS qplan_sector3_
 qplan_test(test_grid_env SOURCES test_grid_env.cpp LIBS qplan_grid_env_impl qplan_sector3_impl)
 qplan_test(test_double_bp_q SOURCES test_double_bp_q.cpp alloc_counter.cpp LIBS qplan_double_bp_q_impl)
 qplan_test(test_replay_uniform SOURCES test_replay_uniform.cpp alloc_counter.cpp LIBS qplan_replay_uniform_impl)
+qplan_test(test_replay_per SOURCES test_replay_per.cpp alloc_counter.cpp LIBS qplan_replay_per_impl)
 qplan_test(test_params_config SOURCES test_params_config.cpp)
 qplan_test(test_task_generator SOURCES test_task_generator.cpp LIBS qplan_grid_env_impl qplan_sector3_impl)
+qplan_test(test_double_q_tabular SOURCES test_double_q_tabular.cpp alloc_counter.cpp LIBS qplan_double_q_tabular_impl)

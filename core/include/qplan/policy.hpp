@@ -19,6 +19,10 @@ struct PolicySpecs {
   bool uses_replay = true;               // learns from sampled batches (else: latest transition)
   bool uses_importance_weights = false;  // honours Batch::weights
   bool supports_masks = true;            // respects ActionMask in act() and targets
+  /// Initial parameters are drawn from PolicyContext::seed. False for
+  /// policies that start from a constant (tabular Q); their seed drives
+  /// learning only.
+  bool random_initialisation = true;
 };
 
 /// What a policy is configured against.
