@@ -8,13 +8,13 @@
 // Usage: qplan_probe_capacity [hidden=13] [activation=relu] [tasks=40] [iterations=200000]
 #include <cstdio>
 #include <cstdlib>
-#include <queue>
 #include <string>
 
 #include "mlp.hpp"
 #include "optimizer.hpp"
 #include "qplan/grid/grid_world.hpp"
 #include "qplan/grid/motion.hpp"
+#include "qplan/grid/shortest_path.hpp"
 #include "qplan/normalize.hpp"
 #include "sector_sensor.hpp"
 #include "task_generator.hpp"
@@ -25,37 +25,8 @@ using namespace qplan::grid;
 
 namespace {
 
-/// Euclidean cost-to-go to `goal` from every pose (infinity if unreachable).
 std::vector<double> costToGo(const GridMap& map, GridCell goal) {
-  const int w = map.width();
-  std::vector<double> cost(static_cast<std::size_t>(w) * map.height() * kHeadings, 1e18);
-  using Entry = std::pair<double, int>;
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
-  for (int h = 0; h < kHeadings; ++h) {
-    const int i = (goal.y * w + goal.x) * kHeadings + h;
-    cost[i] = 0;
-    open.emplace(0, i);
-  }
-  while (!open.empty()) {
-    const auto [d, i] = open.top();
-    open.pop();
-    if (d > cost[i]) continue;
-    const int heading = i % kHeadings, x = (i / kHeadings) % w, y = (i / kHeadings) / w;
-    for (int a = 0; a < kActions; ++a) {
-      const GridPose prev{x - kHeadingDx[heading], y - kHeadingDy[heading],
-                          wrapHeading(heading - 1 + a)};
-      if (map.occupied(prev.x, prev.y) || prev.cell() == goal ||
-          stepCollides(map, prev, a, CornerCutting::Allow))
-        continue;
-      const int pi = (prev.y * w + prev.x) * kHeadings + prev.heading;
-      const double nd = d + stepLength(heading);
-      if (nd < cost[pi]) {
-        cost[pi] = nd;
-        open.emplace(nd, pi);
-      }
-    }
-  }
-  return cost;
+  return costToGoal(map, goal, CornerCutting::Allow);
 }
 
 }  // namespace

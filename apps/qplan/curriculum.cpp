@@ -100,8 +100,7 @@ Plan readPlan(Params& file, const CurriculumOptions& options) {
     if (wanted.empty() || wanted.count(name)) plan.algorithms.push_back({name, adapt});
   }
   for (const auto& name : wanted)
-    if (!listed.count(name))
-      algorithms.fail(name, "not an algorithm of this curriculum");
+    if (!listed.count(name)) algorithms.fail(name, "not an algorithm of this curriculum");
   if (plan.algorithms.empty()) file.fail("algorithms", "expected at least one algorithm");
   if (file.has("paper")) {
     plan.paper = nodeToJson(*file.child("paper").node());
@@ -178,10 +177,10 @@ std::vector<CurriculumRun> runCurriculum(const std::string& curriculum_path,
   for (const auto& a : plan.algorithms) record["algorithms"].push_back(a.name);
   record["stages"] = nlohmann::json::array();
   for (const auto& s : plan.stages)
-    record["stages"].push_back({{"name", s.name},
-                                {"parent", s.parent.empty() ? nlohmann::json(nullptr)
-                                                            : nlohmann::json(s.parent)},
-                                {"config", s.config_path}});
+    record["stages"].push_back(
+        {{"name", s.name},
+         {"parent", s.parent.empty() ? nlohmann::json(nullptr) : nlohmann::json(s.parent)},
+         {"config", s.config_path}});
   record["paper"] = plan.paper;
   record["runs"] = nlohmann::json::array();
   record["total_wall_seconds"] = nlohmann::json::object();
@@ -200,7 +199,9 @@ std::vector<CurriculumRun> runCurriculum(const std::string& curriculum_path,
       const std::string label = algorithm.name + "/" + stage.name;
       ProgressFn stage_progress;
       if (progress)
-        stage_progress = [&](double f, const std::string& line) { progress(f, label + ": " + line); };
+        stage_progress = [&](double f, const std::string& line) {
+          progress(f, label + ": " + line);
+        };
       TrainingOptions training_options;
       training_options.test_dump_path = (stage_dir / "test_episodes.jsonl.gz").string();
       TrainingResult result = train(config, stage_dir.string(), stage_progress, training_options);

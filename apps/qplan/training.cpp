@@ -86,7 +86,9 @@ TrainingSetup prepare(Params& config) {
 
 }  // namespace
 
-void validateTrainingConfig(Params config) { prepare(config); }
+void validateTrainingConfig(Params config) {
+  prepare(config);
+}
 
 TrainingSchedule readSchedule(Params& s) {
   TrainingSchedule t;
@@ -221,8 +223,8 @@ TrainingResult train(Params config, const std::string& out_dir, const ProgressFn
             char line[200];
             std::snprintf(line, sizeof line,
                           "round %ld  episode %ld/%ld  eps %.3f  eval success %.3f  loss %.4g",
-                          round, counted_episodes, schedule.episodes, m.exploitation, e.success_rate,
-                          m.mean_loss);
+                          round, counted_episodes, schedule.episodes, m.exploitation,
+                          e.success_rate, m.mean_loss);
             progress(static_cast<double>(counted_episodes) / schedule.episodes, line);
           }
         }

@@ -461,6 +461,17 @@ TEST(ShortestPath, RandomMapsAgreeWithOracles) {
     ASSERT_EQ(len.has_value(), oracle.has_value());
     ASSERT_EQ(opt.has_value(), oracle.has_value());
     EXPECT_EQ(reach, oracle.has_value());
+    const auto to_goal = costToGoal(map, goal, rule);
+    const double reverse =
+        to_goal[static_cast<std::size_t>((start.y * w + start.x) * kHeadings + start.heading)];
+    if (start.cell() == goal) {
+      EXPECT_EQ(reverse, map.occupied(goal) ? std::numeric_limits<double>::infinity() : 0.0);
+    } else {
+      EXPECT_EQ(std::isfinite(reverse), oracle.has_value());
+      if (oracle) {
+        EXPECT_NEAR(reverse, *oracle, 1e-9);
+      }
+    }
     if (oracle) {
       ++reachable;
       EXPECT_NEAR(*len, *oracle, 1e-9);

@@ -140,4 +140,41 @@ bool ReachabilityChecker::reachable(const GridMap& map, const GridPose& start, G
   return false;
 }
 
+std::vector<double> costToGoal(const GridMap& map, GridCell goal, CornerCutting rule) {
+  const int w = map.width();
+  std::vector<double> cost(static_cast<std::size_t>(w) * map.height() * kHeadings,
+                           std::numeric_limits<double>::infinity());
+  if (map.occupied(goal)) return cost;
+  using Entry = std::pair<double, int>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
+  for (int h = 0; h < kHeadings; ++h) {
+    const int i = (goal.y * w + goal.x) * kHeadings + h;
+    cost[static_cast<std::size_t>(i)] = 0.0;
+    open.emplace(0.0, i);
+  }
+  while (!open.empty()) {
+    const auto [d, i] = open.top();
+    open.pop();
+    if (d > cost[static_cast<std::size_t>(i)]) continue;
+    const int heading = i % kHeadings;
+    const int x = (i / kHeadings) % w;
+    const int y = (i / kHeadings) / w;
+    for (int a = 0; a < kActions; ++a) {
+      // The pose that reaches (x, y, heading) with action a.
+      const GridPose prev{x - kHeadingDx[heading], y - kHeadingDy[heading],
+                          wrapHeading(heading - 1 + a)};
+      // Episodes end on the goal cell, so no path passes through it.
+      if (map.occupied(prev.x, prev.y) || prev.cell() == goal || stepCollides(map, prev, a, rule))
+        continue;
+      const auto pi = static_cast<std::size_t>((prev.y * w + prev.x) * kHeadings + prev.heading);
+      const double nd = d + stepLength(heading);
+      if (nd < cost[pi]) {
+        cost[pi] = nd;
+        open.emplace(nd, static_cast<int>(pi));
+      }
+    }
+  }
+  return cost;
+}
+
 }  // namespace qplan::grid

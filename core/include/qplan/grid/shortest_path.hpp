@@ -28,6 +28,11 @@ std::optional<double> motionModelOptimalLength(const GridMap& map, const GridPos
 std::optional<int> motionModelMinSteps(const GridMap& map, const GridPose& start, GridCell goal,
                                        CornerCutting rule);
 
+/// Euclidean cost-to-go to `goal` from every pose, indexed
+/// (y * width + x) * kHeadings + heading; infinity where the goal cannot be
+/// reached. One reverse Dijkstra: the optimal actions of every pose at once.
+std::vector<double> costToGoal(const GridMap& map, GridCell goal, CornerCutting rule);
+
 /// Breadth-first reachability under the motion model, with buffers reused
 /// across calls (task generators test thousands of candidate tasks).
 class ReachabilityChecker {
