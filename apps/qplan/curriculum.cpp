@@ -1,5 +1,6 @@
 #include "curriculum.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -86,6 +87,24 @@ Plan readPlan(Params& file, const CurriculumOptions& options) {
     plan.stages.push_back(stage);
   }
   if (plan.stages.empty()) file.fail("stages", "expected at least one stage");
+  if (!options.stages.empty()) {
+    // Keep the requested stages and every ancestor, in the file's order.
+    std::set<std::string> keep;
+    for (const auto& name : options.stages) {
+      if (!seen.count(name)) stages.fail(name, "not a stage of this curriculum");
+      for (std::string n = name; !n.empty();) {
+        keep.insert(n);
+        n = std::find_if(plan.stages.begin(), plan.stages.end(), [&](const Stage& st) {
+              return st.name == n;
+            })->parent;
+      }
+    }
+    std::vector<Stage> kept;
+    for (const auto& st : plan.stages)
+      if (keep.count(st.name)) kept.push_back(st);
+    plan.stages = kept;
+  }
+  if (options.seed >= 0) plan.seed = static_cast<std::uint32_t>(options.seed);
   Params algorithms = file.child("algorithms");
   const std::set<std::string> wanted(options.algorithms.begin(), options.algorithms.end());
   std::set<std::string> listed;

@@ -36,7 +36,9 @@ struct CurriculumRun {
 
 struct CurriculumOptions {
   std::vector<std::string> algorithms;  // empty: all
+  std::vector<std::string> stages;      // empty: all; else these and their ancestors
   std::vector<std::string> overrides;   // applied to every stage config of every algorithm
+  long seed = -1;                       // >= 0: replaces the curriculum's seed
   std::string command_line;             // recorded in curriculum.json
 };
 

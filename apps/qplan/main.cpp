@@ -215,6 +215,10 @@ int main(int argc, char** argv) {
                          "Only this algorithm (repeatable)");
   curriculum->add_option("--set", overrides,
                          "Override a value in every stage config: key.path=value (repeatable)");
+  curriculum->add_option("--stage", curriculum_options.stages,
+                         "Only this stage and its ancestors (repeatable)");
+  curriculum->add_option("--seed", curriculum_options.seed, "Replace the curriculum's seed")
+      ->check(CLI::Range(0L, 0xFFFFFFL));
   curriculum->add_flag("--no-report", no_report, "Skip the report");
   curriculum->add_flag("--quiet", quiet, "No progress on stderr");
 

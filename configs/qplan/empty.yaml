@@ -27,8 +27,8 @@ environment:
     plugin: ego_patch
     range: 3
     goal_distance_max: 30
-    patch_radius: 2
-    occupancy_patch: false    # empty maps: nothing to see
+    patch_radius: 3           # a 7x7 egocentric patch
+    occupancy_patch: true     # the same state on every stage, so weights transfer
 
 policy:
   plugin: double_bp_q

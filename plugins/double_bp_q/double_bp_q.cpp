@@ -37,6 +37,8 @@ void DoubleBpQ::configure(Params& params, const PolicyContext& context) {
   opt.learning_rate = params.getDoubleIn("lr", 1e-12, 10.0, 0.001);
   opt.grad_clip_norm = params.getDoubleIn("grad_clip_norm", 0.0, 1e9, 0.0);
   opt.epsilon = params.getDoubleIn("optimizer_epsilon", 1e-12, 1.0, opt.epsilon);
+  transfer_l2_ = params.getDoubleIn("transfer_l2", 0.0, 1e6, 0.0);
+  anchor_.resize(0);
   gamma_ = params.getDoubleIn("gamma", 0.0, 1.0, 0.95);
   replace_size_ = static_cast<int>(params.getIntIn("replace_size", 1, 100000000, 20));
 
@@ -137,6 +139,9 @@ LearnResult DoubleBpQ::learn(const Batch& batch, Eigen::Ref<Eigen::VectorXd> td_
     raw_grad.row(actions_) = column_sums.transpose();
   }
   eval_.backward(batch.observations, output_grad_.leftCols(n), n, eval_ws_, grad_);
+  // Notes §11: a Gaussian prior centred on the parent stage's weights.
+  if (anchor_.size() == grad_.size())
+    grad_ += (2.0 * transfer_l2_) * (eval_.parameters() - anchor_);
   optimizer_.step(eval_.parameters(), grad_);
 
   ++learn_calls_;
@@ -196,6 +201,7 @@ void DoubleBpQ::transferFrom(const std::string& path) {
   // A new stage starts its own schedule from its parent's weights (Figure 5).
   target_.parameters() = eval_.parameters();
   learn_calls_ = 0;
+  if (transfer_l2_ > 0.0) anchor_ = eval_.parameters();
 }
 
 }  // namespace qplan::plugins

@@ -44,6 +44,8 @@ class DoubleBpQ final : public Policy {
   int actions_ = 3;
   bool dueling_ = false;
   std::int64_t learn_calls_ = 0;
+  double transfer_l2_ = 0.0;  // λ of the pull toward the transferred weights
+  Eigen::VectorXd anchor_;    // the parent's weights; empty when not pulling
 
   Mlp::Workspace act_ws_;
   Mlp::Workspace eval_next_ws_;

@@ -770,5 +770,35 @@ TEST_F(DoubleBpQFiles, TransferFromResetsLearnCallsAndCopiesEvalToTarget) {
   EXPECT_NEAR(b->exploitationRate(), 0.3, 1e-12);
 }
 
+// Notes §11: with transfer_l2 = λ, SGD adds 2λ(θ − θ_parent) to the gradient,
+// so a zero-weight batch (no TD gradient) still pulls θ toward the parent.
+TEST_F(DoubleBpQFiles, TransferL2PullsTowardTheParentWeights) {
+  auto parent = trained();
+  const std::string file = path("parent.qw");
+  parent->save(file);
+  const Eigen::VectorXd anchor = parent->evalNetwork().parameters();
+  Params p("p");
+  p.set("optimizer", "sgd").set("lr", 0.1).set("transfer_l2", 0.5);
+  auto child = makePolicy(p, 3);
+  child->transferFrom(file);
+  Batch batch = makeBatch(8, 9, true);
+  Eigen::VectorXd td(8);
+  child->learn(batch, td);  // a real step moves θ away from the anchor
+  const Eigen::VectorXd moved = child->evalNetwork().parameters();
+  ASSERT_GT((moved - anchor).norm(), 0.0);
+  batch.weights.setZero();
+  child->learn(batch, td);
+  // θ' = θ − lr · 2λ (θ − anchor) = θ − 0.1 (θ − anchor).
+  const Eigen::VectorXd expected = moved - 0.1 * (moved - anchor);
+  EXPECT_LT((child->evalNetwork().parameters() - expected).norm(), 1e-12);
+
+  Params off("p");
+  off.set("optimizer", "sgd").set("lr", 0.1);  // λ = 0: plain initialisation
+  auto plain = makePolicy(off, 3);
+  plain->transferFrom(file);
+  plain->learn(batch, td);
+  EXPECT_EQ(plain->evalNetwork().parameters(), anchor);
+}
+
 }  // namespace
 }  // namespace qplan::plugins
