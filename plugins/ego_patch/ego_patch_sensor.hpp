@@ -10,32 +10,13 @@
 // Headings must be multiples of 45° (grid worlds); others are rejected.
 #include <vector>
 
+#include "qplan/grid/motion.hpp"
 #include "qplan/sensor.hpp"
 #include "sector_sensor.hpp"
 
 namespace qplan::plugins {
 
-/// Rotates a lattice offset by -90°·quarter_turns.
-inline void canonicalOffset(int dx, int dy, int quarter_turns, int& u, int& v) {
-  switch (((quarter_turns % 4) + 4) % 4) {
-    case 0:
-      u = dx;
-      v = dy;
-      break;
-    case 1:
-      u = dy;
-      v = -dx;
-      break;
-    case 2:
-      u = -dx;
-      v = -dy;
-      break;
-    default:
-      u = -dy;
-      v = dx;
-      break;
-  }
-}
+using grid::canonicalOffset;
 
 class EgoPatchSensor final : public Sensor {
  public:

@@ -109,8 +109,27 @@ void GridEnv::configure(Params& params, PluginPtr<Sensor> sensor) {
   if (spec_.obstacle_features.empty())
     throw ConfigError(params.location() +
                       ": grid_env's reward needs a sensor with obstacle-distance features");
+  sensor_dim_ = spec_.features.dim();
+  memory_radius_ = static_cast<int>(params.getIntIn("memory_patch_radius", 0, 8, 0));
+  if (memory_radius_ > 0) {
+    const int side = 2 * memory_radius_ + 1;
+    const int cells = side * side - 1;
+    auto& f = spec_.features;
+    f.low.conservativeResize(sensor_dim_ + cells);
+    f.high.conservativeResize(sensor_dim_ + cells);
+    f.low.tail(cells).setZero();
+    f.high.tail(cells).setOnes();
+    for (int i = 0; i < cells; ++i) f.names.push_back("visited_patch_" + std::to_string(i));
+  }
   raw_.resize(spec_.features.dim());
   obs_.resize(spec_.features.dim());
+}
+
+void GridEnv::markVisited(GridCell cell) {
+  if (memory_radius_ == 0) return;
+  auto& seen = visited_cells_[static_cast<std::size_t>(cell.y * episode_.map.width() + cell.x)];
+  if (!seen) ++visited_cell_count_;
+  seen = 1;
 }
 
 double GridEnv::obstacleDistance() const {
@@ -128,7 +147,24 @@ std::array<int, 3> GridEnv::actionReadings() const {
 
 void GridEnv::sense() {
   sensor_->measure(world_, grid::toWorld(episode_.map, pose_),
-                   episode_.map.cellCentre(episode_.goal), raw_);
+                   episode_.map.cellCentre(episode_.goal), raw_.head(sensor_dim_));
+  if (memory_radius_ > 0) {
+    auto memory = raw_.tail(raw_.size() - sensor_dim_);
+    memory.setZero();
+    const int side = 2 * memory_radius_ + 1;
+    const int centre = memory_radius_ * side + memory_radius_;
+    for (int dy = -memory_radius_; dy <= memory_radius_; ++dy)
+      for (int dx = -memory_radius_; dx <= memory_radius_; ++dx) {
+        const int x = pose_.x + dx, y = pose_.y + dy;
+        if ((dx == 0 && dy == 0) || !episode_.map.inBounds(x, y) ||
+            !visited_cells_[static_cast<std::size_t>(y * episode_.map.width() + x)])
+          continue;
+        int u = 0, v = 0;
+        grid::canonicalOffset(dx, dy, pose_.heading / 2, u, v);
+        const int flat = (v + memory_radius_) * side + (u + memory_radius_);
+        memory(flat < centre ? flat : flat - 1) = 1.0;
+      }
+  }
   normalizeInto(raw_, spec_.features, obs_);
   mask_ = ActionMask::all(3);
   if (masks_.needsReading()) {
@@ -153,9 +189,20 @@ ResetResult GridEnv::reset(std::uint64_t seed, const ResetOptions& options) {
   steps_ = 0;
   running_ = true;
   detect_deadlock_ = options.detect_deadlock;
+  const auto cells = static_cast<std::size_t>(episode_.map.width()) * episode_.map.height();
+  if (memory_radius_ > 0) {
+    visited_cells_.assign(cells, 0);
+    visited_cell_count_ = 0;
+    markVisited(pose_.cell());
+  }
   if (detect_deadlock_) {
-    visited_.assign(static_cast<std::size_t>(episode_.map.width()) * episode_.map.height() * 8, 0);
+    visited_.assign(cells * 8, 0);
     visited_[(pose_.y * episode_.map.width() + pose_.x) * 8 + pose_.heading] = 1;
+    if (memory_radius_ > 0) {
+      cells_seen_at_pose_.assign(cells * 8, -1);
+      cells_seen_at_pose_[(pose_.y * episode_.map.width() + pose_.x) * 8 + pose_.heading] =
+          visited_cell_count_;
+    }
   }
   sense();
   return {obs_, mask_};
@@ -179,6 +226,7 @@ StepResult GridEnv::step(int action) {
   } else {
     const double obstacle_before = obstacleDistance();
     pose_ = next;
+    markVisited(pose_.cell());
     sense();
     if (pose_.cell() == episode_.goal) {
       result.reward = reward_.r_target;
@@ -194,12 +242,19 @@ StepResult GridEnv::step(int action) {
               ? shapingReward(reward_, goal_before, raw_(3), obstacle_before, obstacleDistance())
               : potentialShaping(reward_, goal_before, raw_(3));
       if (detect_deadlock_) {
-        auto& seen = visited_[(pose_.y * episode_.map.width() + pose_.x) * 8 + pose_.heading];
-        if (seen) {
+        const auto index = static_cast<std::size_t>((pose_.y * episode_.map.width() + pose_.x) * 8 +
+                                                    pose_.heading);
+        // A deterministic policy of the pose alone loops forever once a pose
+        // repeats. With the memory patch its state is the pose plus the visited
+        // cells, which repeat only if no new cell was visited since.
+        const bool loop = memory_radius_ > 0 ? cells_seen_at_pose_[index] == visited_cell_count_
+                                             : visited_[index] != 0;
+        if (loop) {
           result.truncated = true;
           result.outcome = Outcome::Deadlock;
         }
-        seen = 1;
+        visited_[index] = 1;
+        if (memory_radius_ > 0) cells_seen_at_pose_[index] = visited_cell_count_;
       }
       if (result.outcome == Outcome::Running && steps_ >= max_steps_) {
         result.truncated = true;

@@ -25,6 +25,7 @@ class GridEnv final : public Environment {
 
  private:
   void sense();  // raw_, obs_, mask_ for the current pose
+  void markVisited(GridCell cell);
   double obstacleDistance() const;
   std::array<int, 3> actionReadings() const;
 
@@ -44,6 +45,13 @@ class GridEnv final : public Environment {
   bool running_ = false;
   bool detect_deadlock_ = false;
   std::vector<std::uint8_t> visited_;
+  // Memory feature (not in the paper): an egocentric patch of the cells this
+  // episode has visited, appended to the sensor's features.
+  int memory_radius_ = 0;
+  int sensor_dim_ = 0;
+  std::vector<std::uint8_t> visited_cells_;
+  int visited_cell_count_ = 0;
+  std::vector<int> cells_seen_at_pose_;  // visited_cell_count_ at the last visit of a pose
   Eigen::VectorXd raw_;
   Eigen::VectorXd obs_;
   ActionMask mask_;

@@ -69,6 +69,13 @@ const std::vector<EnvironmentCase> kEnvironmentCases = {
       "start_heading=random"}},
     // Short episodes, so that truncation (not only termination) is exercised.
     {"grid_env_truncating", "grid_env", "sector3", {"max_steps=6", "mask=motion_valid"}},
+    {"grid_env_sparse", "grid_env", "sector3", {"generator=sparse"}},
+    {"grid_env_dense_table1", "grid_env", "sector3", {"generator=dense", "mask=table1"}},
+    {"grid_env_special_memory",
+     "grid_env",
+     "ego_patch",
+     {"generator=special", "min_start_goal_distance=10", "mask=sensor_rule",
+      "memory_patch_radius=3"}},
 };
 void PrintTo(const EnvironmentCase& c, std::ostream* os) {
   *os << c.label;

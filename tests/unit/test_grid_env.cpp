@@ -455,6 +455,73 @@ TEST(GridEnvDeadlock, StartPoseCountsAsVisitedAndResetForgets) {
   }
 }
 
+// ---------------------------------------------------------------------------
+// Memory feature: the egocentric visited-cell patch
+// ---------------------------------------------------------------------------
+
+Params memoryParams() {
+  Params p = cornerParams();
+  p.set("memory_patch_radius", 2);
+  return p;
+}
+
+TEST(GridEnvMemory, AppendsAVisitedPatchInTheRobotFrame) {
+  auto plain = makeEnv(cornerParams());
+  auto env = makeEnv(memoryParams());
+  const int sensor_dim = plain->observationSpace().dim();
+  ASSERT_EQ(env->observationSpace().dim(), sensor_dim + 24);
+  EXPECT_EQ(env->observationSpace().names.back(), "visited_patch_23");
+  const std::uint64_t seed = cornerSeed(*env);
+  const ResetResult r = env->reset(seed, ResetOptions{});
+  EXPECT_EQ(r.observation.tail(24).sum(), 0.0);  // only the centre is visited
+  EXPECT_EQ(r.observation.head(sensor_dim), plain->reset(seed, ResetOptions{}).observation);
+  // (0,0) NE -> a2 -> (1,1) NE: the start cell is one diagonal step behind,
+  // i.e. offset (-1,-1); NE is h1, quarter turns 0, so (u,v) = (-1,-1): flat
+  // index (v+2)*5 + (u+2) = 6.
+  StepResult s = env->step(1);
+  Eigen::VectorXd memory = s.observation.tail(24);
+  EXPECT_EQ(memory.sum(), 1.0);
+  EXPECT_EQ(memory(6), 1.0);
+  // a1 turns to N (h2, one quarter turn) into (1,2): visited (0,0) at (-1,-2)
+  // and (1,1) at (0,-1); rotated by -90°: (u,v) = (dy,-dx) = (-2,1) and (-1,0).
+  s = env->step(0);
+  memory = s.observation.tail(24);
+  EXPECT_EQ(memory.sum(), 2.0);
+  EXPECT_EQ(memory((1 + 2) * 5 + (-2 + 2) - 1), 1.0);  // (-2, 1): after the centre, 15 - 1
+  EXPECT_EQ(memory((0 + 2) * 5 + (-1 + 2)), 1.0);      // (-1, 0): before the centre, 11
+}
+
+TEST(GridEnvMemory, APoseRepeatsAsADeadlockOnlyWithoutNewCells) {
+  auto env = makeEnv(memoryParams());
+  const std::uint64_t seed = cornerSeed(*env);
+  env->reset(seed, ResetOptions{true});
+  // The first circle visits new cells, so coming back to (3,3) NE is not a
+  // loop of the memory policy's state. Going round again visits none: the
+  // first pose that repeats with no new cell since, (1,2) heading SE (first
+  // reached when (1,2) itself was the newest cell), is the deadlock.
+  std::vector<int> twice = kLoop;
+  twice.insert(twice.end(), kLoop.begin() + 3, kLoop.end());
+  std::size_t i = 0;
+  StepResult s;
+  for (; i < twice.size(); ++i) {
+    s = env->step(twice[i]);
+    if (s.outcome != Outcome::Running) break;
+  }
+  ASSERT_LT(i, twice.size());
+  EXPECT_EQ(s.outcome, Outcome::Deadlock);
+  EXPECT_TRUE(s.truncated);
+  const auto& poses = env->gridEpisode()->poses;
+  EXPECT_EQ(i, 16u);  // well past the first return to (3,3) NE at step 10
+  EXPECT_EQ(poses.back(), poses[9]);
+  EXPECT_EQ(poses[11], (GridPose{3, 3, 1}));
+}
+
+TEST(GridEnvMemory, RejectsABadRadius) {
+  Params p = cornerParams();
+  p.set("memory_patch_radius", 9);
+  EXPECT_THROW(makeEnv(p), ConfigError);
+}
+
 // (0,0) NE -> a2 x4 to (4,4) -> a1 x4 to (3,6) (2,6) (1,5) facing SW -> a1 to
 // (1,4) facing S -> a2 x3 to (1,1) -> a3 turns SW into (0,0): facing SW in the
 // corner, where every action leaves the map and all sectors read 1.

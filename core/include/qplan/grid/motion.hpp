@@ -27,6 +27,30 @@ inline double stepLength(int heading) {
   return isDiagonal(heading) ? std::sqrt(2.0) : 1.0;
 }
 
+/// Rotates a lattice offset by -90°·quarter_turns: with quarter_turns =
+/// heading / 2, the robot's egocentric frame in which forward is +u (axis
+/// headings) or the (+u, +v) diagonal (diagonal headings).
+inline void canonicalOffset(int dx, int dy, int quarter_turns, int& u, int& v) {
+  switch (((quarter_turns % 4) + 4) % 4) {
+    case 0:
+      u = dx;
+      v = dy;
+      break;
+    case 1:
+      u = dy;
+      v = -dx;
+      break;
+    case 2:
+      u = -dx;
+      v = -dy;
+      break;
+    default:
+      u = -dy;
+      v = dx;
+      break;
+  }
+}
+
 /// Heading after taking `action` from `heading`.
 inline int headingAfter(int heading, int action) {
   return wrapHeading(heading + 1 - action);
