@@ -78,6 +78,28 @@ ActionMask motionValidMask(const GridMap& map, const GridPose& pose, CornerCutti
   return m;
 }
 
+namespace {
+bool canContinue(const GridMap& map, const GridPose& pose, GridCell goal, CornerCutting rule,
+                 int depth) {
+  if (depth == 0 || pose.cell() == goal) return true;
+  for (int a = 0; a < grid::kActions; ++a)
+    if (!grid::stepCollides(map, pose, a, rule) &&
+        canContinue(map, grid::kinematicStep(pose, a), goal, rule, depth - 1))
+      return true;
+  return false;
+}
+}  // namespace
+
+ActionMask deadEndFreeMask(const GridMap& map, const GridPose& pose, GridCell goal,
+                           CornerCutting rule, int depth) {
+  ActionMask m = ActionMask::all(grid::kActions);
+  for (int a = 0; a < grid::kActions; ++a)
+    if (grid::stepCollides(map, pose, a, rule) ||
+        !canContinue(map, grid::kinematicStep(pose, a), goal, rule, depth))
+      m.set(a, false);
+  return m;
+}
+
 MaskModes MaskModes::parse(const std::vector<std::string>& modes) {
   MaskModes m;
   for (const auto& mode : modes) {
@@ -90,10 +112,12 @@ MaskModes MaskModes::parse(const std::vector<std::string>& modes) {
       m.sensor_rule = true;
     } else if (mode == "motion_valid") {
       m.motion_valid = true;
+    } else if (mode == "dead_end") {
+      m.dead_end = true;
     } else {
       throw std::invalid_argument("unknown mask mode '" + mode +
-                                  "' (expected none, table1, sensor_rule, motion_valid, or a list "
-                                  "of them for their intersection)");
+                                  "' (expected none, table1, sensor_rule, motion_valid, dead_end, "
+                                  "or a list of them for their intersection)");
     }
   }
   return m;

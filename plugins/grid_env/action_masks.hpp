@@ -1,6 +1,6 @@
 #pragma once
 // Action masks (notes §9): none, table1, sensor_rule, motion_valid, and
-// intersections of them.
+// intersections of them; plus qplan's dead_end lookahead (not in the paper).
 #include <array>
 #include <map>
 #include <string>
@@ -32,11 +32,19 @@ ActionMask sensorRuleMask(const std::array<int, 3>& reading);
 /// Actions whose step does not collide under the motion model.
 ActionMask motionValidMask(const GridMap& map, const GridPose& pose, CornerCutting rule);
 
+/// Actions after which some `depth` further actions avoid collision (or the
+/// goal is reached on the way): a local lookahead that keeps the robot out of
+/// pockets its turning radius cannot leave. It looks only at cells within
+/// depth + 1 steps, i.e. inside a sensor patch of that radius.
+ActionMask deadEndFreeMask(const GridMap& map, const GridPose& pose, GridCell goal,
+                           CornerCutting rule, int depth);
+
 struct MaskModes {
   bool table1 = false;
   bool sensor_rule = false;
   bool motion_valid = false;
-  bool any() const { return table1 || sensor_rule || motion_valid; }
+  bool dead_end = false;
+  bool any() const { return table1 || sensor_rule || motion_valid || dead_end; }
   bool needsReading() const { return table1 || sensor_rule; }
   /// From config strings; "none" alone means no mask. Throws std::invalid_argument.
   static MaskModes parse(const std::vector<std::string>& modes);

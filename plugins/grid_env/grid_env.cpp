@@ -97,6 +97,8 @@ void GridEnv::configure(Params& params, PluginPtr<Sensor> sensor) {
     params.fail("mask",
                 "table1 and sensor_rule need a sensor that maps a sector to each action; "
                 "this sensor declares none");
+  if (masks_.dead_end)
+    dead_end_depth_ = static_cast<int>(params.getIntIn("dead_end_lookahead", 1, 8, 3));
   const std::string rules_file = params.getString("rules_file", QPLAN_DEFAULT_RULES_FILE);
   if (masks_.table1) {
     if (rules_file.empty()) params.fail("rules_file", "mask table1 needs a rules_file");
@@ -173,6 +175,9 @@ void GridEnv::sense() {
     if (masks_.sensor_rule) mask_ = mask_ & sensorRuleMask(reading);
   }
   if (masks_.motion_valid) mask_ = mask_ & motionValidMask(episode_.map, pose_, corner_cutting_);
+  if (masks_.dead_end)
+    mask_ = mask_ &
+            deadEndFreeMask(episode_.map, pose_, episode_.goal, corner_cutting_, dead_end_depth_);
 }
 
 ResetResult GridEnv::reset(std::uint64_t seed, const ResetOptions& options) {

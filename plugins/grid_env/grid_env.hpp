@@ -36,6 +36,7 @@ class GridEnv final : public Environment {
   MaskModes masks_;
   std::optional<RulesTable> rules_;
   int max_steps_ = 0;
+  int dead_end_depth_ = 3;
   CornerCutting corner_cutting_ = CornerCutting::Allow;
 
   GridEpisode episode_;

@@ -74,7 +74,7 @@ const std::vector<EnvironmentCase> kEnvironmentCases = {
     {"grid_env_special_memory",
      "grid_env",
      "ego_patch",
-     {"generator=special", "min_start_goal_distance=10", "mask=sensor_rule",
+     {"generator=special", "min_start_goal_distance=10", "mask=[sensor_rule,dead_end]",
       "memory_patch_radius=3"}},
 };
 void PrintTo(const EnvironmentCase& c, std::ostream* os) {

@@ -674,6 +674,38 @@ TEST(MaskModesParse, ModesAndErrors) {
   EXPECT_THROW(MaskModes::parse({"sensor_rule", "none"}), std::invalid_argument);
 }
 
+// A pocket: from (3,2) heading N all three targets (2,3) (3,3) (4,3) are walls.
+TEST(DeadEndMask, ForbidsSteppingIntoAPocketTheRobotCannotLeave) {
+  GridMap map(7, 7);
+  for (int x = 2; x <= 4; ++x) map.setOccupied(x, 3, true);
+  const GridPose pose{3, 1, 2};  // heading N, the pocket ahead
+  const GridCell far_goal{6, 6};
+  // Forward reaches (3,2), which has no legal action; left/right stay open.
+  EXPECT_EQ(deadEndFreeMask(map, pose, far_goal, CornerCutting::Allow, 1).bits(), 0b101u);
+  EXPECT_EQ(motionValidMask(map, pose, CornerCutting::Allow).bits(), 0b111u);
+  // The goal ends the episode, so a pocket holding the goal is no dead end.
+  EXPECT_EQ(deadEndFreeMask(map, pose, GridCell{3, 2}, CornerCutting::Allow, 3).bits(), 0b111u);
+  // Deeper lookahead sees further: from (3,0) heading N, forward is fine at
+  // depth 1 (then turn away at (3,1)) and at depth 3 as well.
+  EXPECT_TRUE(deadEndFreeMask(map, {3, 0, 2}, far_goal, CornerCutting::Allow, 3).allowed(1));
+}
+
+TEST(DeadEndMask, IsAConfigurableMaskMode) {
+  const MaskModes m = MaskModes::parse({"sensor_rule", "dead_end"});
+  EXPECT_TRUE(m.dead_end);
+  EXPECT_TRUE(m.sensor_rule);
+  Params p = cornerParams();
+  p.applyOverride("mask=[sensor_rule,dead_end]");
+  p.set("dead_end_lookahead", 2);
+  auto env = makeEnv(p);
+  const ResetResult r = env->reset(cornerSeed(*env), ResetOptions{});
+  EXPECT_FALSE(r.mask.none());
+  Params bad = cornerParams();
+  bad.applyOverride("mask=dead_end");
+  bad.set("dead_end_lookahead", 0);
+  EXPECT_THROW(makeEnv(bad), ConfigError);
+}
+
 TEST(MotionValidMask, ForbidSeesTheUnobservableSideCell) {
   // (2,2) facing E with an obstacle directly to the left at (2,3): at 90°
   // from forward it lies in no sector, so the sensor reads (0,0,0) and
