@@ -5,6 +5,7 @@
 
 #include <filesystem>
 
+#include "curriculum.hpp"
 #include "qplan/config.hpp"
 #include "training.hpp"
 
@@ -36,6 +37,43 @@ TEST(Learning, PaperEmptyLearnsFarBeyondChance) {
   // (docs/results/empty.md); a policy that learned nothing scores ~0 here.
   const auto result = trainReduced("paper/empty.yaml", 600, "paper");
   EXPECT_GE(result.test.success_rate, 0.50);
+}
+
+TEST(Learning, TabularDoubleQLearnsTheEmptyStage) {
+  // The paper's baseline on the paper's empty stage, as the curriculum runs it.
+  Params params = loadConfigFile(std::string(QPLAN_SOURCE_DIR) + "/configs/paper/empty.yaml");
+  Params policy = parseConfig(
+      "plugin: double_q_tabular\nlr: 0.1\ngamma: 0.95\nbins: [4, 4, 4, 8, 8]\n", "test");
+  policy.setChild("epsilon", params.child("policy").child("epsilon").clone());
+  params.setChild("policy", policy);
+  params.erase("replay");
+  params.applyOverride("training.eval_episodes=50");
+  params.applyOverride("training.test_episodes=200");
+  params.applyOverride("training.test_seed=7");
+  const auto out = std::filesystem::temp_directory_path() / "qplan-learning-tabular";
+  std::filesystem::remove_all(out);
+  const auto result = app::train(params, out.string(), {});
+  std::filesystem::remove_all(out);
+  // Measured 67.5%; an untrained table (all ties -> always a1) circles and scores ~0.
+  EXPECT_GE(result.test.success_rate, 0.50);
+}
+
+TEST(Learning, CurriculumTransfersTabularDoubleQToSparseMaps) {
+  // empty -> sparse through `qplan curriculum`, with the paper's budgets.
+  const auto out = std::filesystem::temp_directory_path() / "qplan-learning-curriculum";
+  std::filesystem::remove_all(out);
+  app::CurriculumOptions options;
+  options.algorithms = {"double_q_tabular"};
+  options.stages = {"sparse"};
+  options.overrides = {"training.eval_episodes=50", "training.test_episodes=200"};
+  const auto runs = app::runCurriculum(
+      std::string(QPLAN_SOURCE_DIR) + "/configs/paper/curriculum.yaml", out.string(), options, {});
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_EQ(runs[1].stage, "sparse");
+  EXPECT_TRUE(std::filesystem::exists(out / "double_q_tabular/sparse/test_episodes.jsonl.gz"));
+  EXPECT_TRUE(std::filesystem::exists(out / "curriculum.json"));
+  EXPECT_GE(runs[1].result.test.success_rate, 0.35);
+  std::filesystem::remove_all(out);
 }
 
 }  // namespace
