@@ -13,8 +13,9 @@ stages:
 algorithms:
   double_bp_q: {}
   double_q_tabular:
-    # A table cannot index ego_patch's 59 features, so the baseline keeps the
-    # paper's 5-value state; everything else is the qplan stage config.
+    # A table cannot index ego_patch's and the memory patch's 150 features, so
+    # the baseline keeps the paper's 5-value state; everything else (masks,
+    # reward, budgets) is the qplan stage config.
     policy:
       plugin: double_q_tabular
       lr: 0.1
@@ -25,6 +26,7 @@ algorithms:
       - environment.sensor.plugin=sector3
       - environment.sensor.patch_radius=~
       - environment.sensor.occupancy_patch=~
+      - environment.memory_patch_radius=~
 
 paper:                        # notes §12
   empty:

@@ -5,7 +5,11 @@
 #     patch (the 5-value state makes Q* near the goal too hard to fit);
 #   - a dueling 64-64 network, and a reward with a path-length cost instead of
 #     eq. 8's obstacle term (eq. 8's own optimum is ~8% longer than shortest);
-#   - the sensor_rule mask (never step into a cell the sensor reads as blocked).
+#   - the sensor_rule mask (never step into a cell the sensor reads as blocked);
+#   - for the obstacle stages, which inherit this file: a memory patch of the
+#     cells visited so far (no more greedy loops) and the dead_end lookahead
+#     mask (no pockets the three-action turning radius cannot leave). Both are
+#     on here too, so that every stage has the same state and weights transfer.
 seed: 1
 
 environment:
@@ -16,7 +20,9 @@ environment:
   min_start_goal_distance: 5
   max_steps: 168
   corner_cutting: allow
-  mask: sensor_rule
+  mask: [sensor_rule, dead_end]
+  dead_end_lookahead: 6       # reads occupancy within 7 cells, a local 15x15 window
+  memory_patch_radius: 3      # 7x7 egocentric patch of visited cells
   reward:
     r_target: 30
     r_obstacle: -10
