@@ -111,10 +111,11 @@ void BM_GridEnvStep(benchmark::State& state) {
 BENCHMARK(BM_GridEnvStep);
 
 template <class ReplayT>
-void replayBench(benchmark::State& state) {
+void replayBench(benchmark::State& state, const char* variant = nullptr) {
   ReplayT replay;
   Params p;
   p.set("capacity", 20000);
+  if (variant) p.set("variant", variant);
   replay.configure(p, 5);
   Rng rng(4);
   Transition t{Eigen::VectorXd::Zero(5), 0,     0.0,
@@ -139,6 +140,32 @@ void BM_PerSampleAndUpdate256(benchmark::State& state) {
   replayBench<PrioritizedReplay>(state);
 }
 BENCHMARK(BM_PerSampleAndUpdate256);
+void BM_PerRankSampleAndUpdate256(benchmark::State& state) {
+  replayBench<PrioritizedReplay>(state, "rank");
+}
+BENCHMARK(BM_PerRankSampleAndUpdate256);
+
+void BM_TaskGenerator(benchmark::State& state, const char* kind) {
+  TaskGeneratorConfig c;
+  c.kind = kind;
+  c.obstacle_density = defaultObstacleDensity(kind);
+  if (c.kind == "special") c.min_start_goal_distance = 10.0;
+  TaskGenerator generator(c);
+  std::uint64_t seed = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(generator.generate(seed++));
+}
+BENCHMARK_CAPTURE(BM_TaskGenerator, dense, "dense");
+BENCHMARK_CAPTURE(BM_TaskGenerator, special, "special");
+
+void BM_CostToGoal21Dense(benchmark::State& state) {
+  TaskGeneratorConfig c;
+  c.kind = "dense";
+  c.obstacle_density = 0.2;
+  const GridTask task = TaskGenerator(c).generate(1);
+  for (auto _ : state)
+    benchmark::DoNotOptimize(grid::costToGoal(task.map, task.goal, CornerCutting::Allow));
+}
+BENCHMARK(BM_CostToGoal21Dense);
 
 void BM_MotionModelOptimum21(benchmark::State& state) {
   GridMap map(21, 21);

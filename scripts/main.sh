@@ -11,7 +11,7 @@ out=${1:-runs/main}
 qplan=./build/release/bin/qplan
 # The two sets are independent: run them side by side on the two cores.
 mkdir -p "$out"
-"$qplan" curriculum configs/paper/curriculum.yaml --out "$out/paper" --no-report \
+"$qplan" curriculum configs/paper/curriculum.yaml --out "$out/paper" --no-report --quiet \
   > "$out/paper.log" 2>&1 &
 paper=$!
 "$qplan" curriculum configs/qplan/curriculum.yaml --out "$out/qplan" --no-report

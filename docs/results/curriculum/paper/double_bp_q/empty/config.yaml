@@ -1,0 +1,62 @@
+seed: 1
+environment:
+  plugin: grid_env
+  generator: empty
+  width: 21
+  height: 21
+  min_start_goal_distance: 5
+  max_steps: 168
+  corner_cutting: allow
+  mask: none
+  reward:
+    r_target: 30
+    r_obstacle: -10
+    mu: 0.1
+    eta: 100
+    r_dead_end: -1e+01
+    length_cost: 0
+    shaping: "eq8"
+  sensor:
+    plugin: sector3
+    range: 3
+    goal_distance_max: 30
+    step: 0
+  start_heading: "toward_goal"
+  rules_file: "/work/main/configs/rules/table1.csv"
+  memory_patch_radius: 0
+policy:
+  plugin: double_bp_q
+  hidden: [13]
+  activation: relu
+  optimizer: adam
+  lr: 0.001
+  gamma: 0.95
+  replace_size: 20
+  epsilon:
+    start: 0.0
+    end: 0.95
+    increment: 0.001
+  dueling: false
+  grad_clip_norm: 0
+  optimizer_epsilon: 1e-08
+  transfer_l2: 0
+replay:
+  plugin: replay_per
+  capacity: 20000
+  alpha: 0.6
+  beta_start: 0.4
+  variant: "proportional"
+  priority_epsilon: 0.001
+  priority_clip: 0
+training:
+  episodes: 600
+  start_step: 3000
+  count_roaming_episodes: false
+  batch_size: 256
+  learn_every: 1
+  learn_step: 50
+  eval_episodes: 100
+  keep_best: true
+  test_episodes: 1000
+  test_seed: 0
+  stop_at_success: 1.1

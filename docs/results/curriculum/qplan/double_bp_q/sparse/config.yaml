@@ -1,0 +1,61 @@
+seed: 1
+environment:
+  plugin: grid_env
+  generator: sparse
+  width: 21
+  height: 21
+  min_start_goal_distance: 5
+  max_steps: 168
+  corner_cutting: allow
+  mask: [sensor_rule, dead_end]
+  dead_end_lookahead: 6
+  memory_patch_radius: 3
+  reward:
+    r_target: 30
+    r_obstacle: -10
+    mu: 0.2
+    eta: 1.0e9
+    length_cost: 1.0
+    r_dead_end: -1e+01
+    shaping: "eq8"
+  sensor:
+    plugin: ego_patch
+    range: 3
+    goal_distance_max: 30
+    patch_radius: 3
+    occupancy_patch: true
+  obstacle_density: 0.07
+  start_heading: "toward_goal"
+  rules_file: "/work/main/configs/rules/table1.csv"
+policy:
+  plugin: double_bp_q
+  hidden: [64, 64]
+  activation: relu
+  dueling: true
+  optimizer: adam
+  lr: 0.001
+  gamma: 0.95
+  replace_size: 20
+  epsilon:
+    start: 0.2
+    end: 0.95
+    increment: 0.001
+  grad_clip_norm: 0
+  optimizer_epsilon: 1e-08
+  transfer_l2: 0
+replay:
+  plugin: replay_uniform
+  capacity: 20000
+training:
+  episodes: 1500
+  start_step: 3000
+  batch_size: 256
+  learn_every: 1
+  learn_step: 50
+  eval_episodes: 200
+  keep_best: true
+  test_episodes: 1000
+  count_roaming_episodes: false
+  test_seed: 0
+  stop_at_success: 1.1
+init_weights: "/work/main/runs/main/qplan/double_bp_q/empty/weights.qpw"

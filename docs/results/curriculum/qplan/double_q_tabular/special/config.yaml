@@ -1,0 +1,55 @@
+seed: 1
+environment:
+  plugin: grid_env
+  generator: special
+  width: 21
+  height: 21
+  min_start_goal_distance: 10
+  max_steps: 168
+  corner_cutting: allow
+  mask: [sensor_rule, dead_end]
+  dead_end_lookahead: 6
+  reward:
+    r_target: 30
+    r_obstacle: -10
+    mu: 0.2
+    eta: 1.0e9
+    length_cost: 1.0
+    r_dead_end: -1e+01
+    shaping: "eq8"
+  sensor:
+    plugin: sector3
+    range: 3
+    goal_distance_max: 30
+    step: 0
+  special:
+    shapes: [u_trap, wall, mixed]
+    trap_width: [3, 5]
+    trap_depth: [2, 4]
+    wall_length: [5, 9]
+  start_heading: "toward_goal"
+  rules_file: "/work/main/configs/rules/table1.csv"
+  memory_patch_radius: 0
+policy:
+  plugin: double_q_tabular
+  lr: 0.1
+  gamma: 0.95
+  bins: [4, 4, 4, 8, 9]
+  epsilon:
+    start: 0.2
+    end: 0.95
+    increment: 0.001
+  initial_q: 0
+training:
+  episodes: 1500
+  start_step: 3000
+  batch_size: 256
+  learn_every: 1
+  learn_step: 50
+  eval_episodes: 200
+  keep_best: true
+  test_episodes: 1000
+  count_roaming_episodes: false
+  test_seed: 0
+  stop_at_success: 1.1
+init_weights: "/work/main/runs/main/qplan/double_q_tabular/empty/weights.qpw"
