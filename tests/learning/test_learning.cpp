@@ -3,6 +3,8 @@
 // from the training and evaluation-curve streams.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <filesystem>
 
 #include "curriculum.hpp"
@@ -12,13 +14,19 @@
 namespace qplan {
 namespace {
 
+// Per process, so that two test runs (two build trees) never share a folder.
+std::filesystem::path scratchDir(const std::string& tag) {
+  return std::filesystem::temp_directory_path() /
+         ("qplan-learning-" + tag + "-" + std::to_string(getpid()));
+}
+
 app::TrainingResult trainReduced(const std::string& config, long episodes, const std::string& tag) {
   Params params = loadConfigFile(std::string(QPLAN_SOURCE_DIR) + "/configs/" + config);
   params.applyOverride("training.episodes=" + std::to_string(episodes));
   params.applyOverride("training.eval_episodes=50");
   params.applyOverride("training.test_episodes=200");
   params.applyOverride("training.test_seed=7");
-  const auto out = std::filesystem::temp_directory_path() / ("qplan-learning-" + tag);
+  const auto out = scratchDir(tag);
   std::filesystem::remove_all(out);
   auto result = app::train(params, out.string(), {});
   std::filesystem::remove_all(out);
@@ -50,7 +58,7 @@ TEST(Learning, TabularDoubleQLearnsTheEmptyStage) {
   params.applyOverride("training.eval_episodes=50");
   params.applyOverride("training.test_episodes=200");
   params.applyOverride("training.test_seed=7");
-  const auto out = std::filesystem::temp_directory_path() / "qplan-learning-tabular";
+  const auto out = scratchDir("tabular");
   std::filesystem::remove_all(out);
   const auto result = app::train(params, out.string(), {});
   std::filesystem::remove_all(out);
@@ -60,7 +68,7 @@ TEST(Learning, TabularDoubleQLearnsTheEmptyStage) {
 
 TEST(Learning, CurriculumTransfersTabularDoubleQToSparseMaps) {
   // empty -> sparse through `qplan curriculum`, with the paper's budgets.
-  const auto out = std::filesystem::temp_directory_path() / "qplan-learning-curriculum";
+  const auto out = scratchDir("curriculum");
   std::filesystem::remove_all(out);
   app::CurriculumOptions options;
   options.algorithms = {"double_q_tabular"};

@@ -1,6 +1,8 @@
 // The Double BP Q learner (notes §4-6): masked argmax, Double-DQN targets,
 // the exploitation schedule, target copies, learning, allocation-free
 // learn(), and the weights file round trip and its failure modes.
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -147,7 +149,7 @@ Eigen::VectorXd forwardOne(const Mlp& net, const Eigen::VectorXd& x) {
 }
 
 std::string tempPath(const std::string& name) {
-  return ::testing::TempDir() + "qplan_test_double_bp_q_" + name;
+  return ::testing::TempDir() + "qplan_test_double_bp_q_" + std::to_string(getpid()) + "_" + name;
 }
 
 std::string readBytes(const std::string& path) {

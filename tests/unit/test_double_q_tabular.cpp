@@ -2,6 +2,8 @@
 // update for both tables, masks, the exploitation schedule, the weights file
 // round trip and its failure modes, determinism, allocation-free learn()/act(),
 // and learning a small grid world.
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -115,7 +117,8 @@ bool bitEqual(const std::vector<double>& x, const std::vector<double>& y) {
 }
 
 std::string tempPath(const std::string& name) {
-  return ::testing::TempDir() + "qplan_test_double_q_tabular_" + name;
+  return ::testing::TempDir() + "qplan_test_double_q_tabular_" + std::to_string(getpid()) + "_" +
+         name;
 }
 
 std::string readBytes(const std::string& path) {
