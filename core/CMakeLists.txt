@@ -6,6 +6,7 @@ add_library(qplan_core SHARED
   src/grid/motion.cpp
   src/grid/shortest_path.cpp
   src/interfaces.cpp
+  src/maps/map_files.cpp
   src/params.cpp
   src/plugin_loader.cpp
   src/rng.cpp

@@ -8,3 +8,4 @@ qplan_test(test_replay_per SOURCES test_replay_per.cpp alloc_counter.cpp LIBS qp
 qplan_test(test_params_config SOURCES test_params_config.cpp)
 qplan_test(test_task_generator SOURCES test_task_generator.cpp LIBS qplan_grid_env_impl qplan_sector3_impl)
 qplan_test(test_double_q_tabular SOURCES test_double_q_tabular.cpp alloc_counter.cpp LIBS qplan_double_q_tabular_impl)
+qplan_test(test_map_files SOURCES test_map_files.cpp)
