@@ -42,12 +42,7 @@ void DoubleBpQ::configure(Params& params, const PolicyContext& context) {
   gamma_ = params.getDoubleIn("gamma", 0.0, 1.0, 0.95);
   replace_size_ = static_cast<int>(params.getIntIn("replace_size", 1, 100000000, 20));
 
-  Params eps = params.child("epsilon", true);
-  schedule_.start = eps.getDoubleIn("start", 0.0, 1.0, 0.0);
-  schedule_.end = eps.getDoubleIn("end", 0.0, 1.0, 0.95);
-  schedule_.increment = eps.getDoubleIn("increment", 0.0, 1.0, 0.001);
-  if (schedule_.end < schedule_.start)
-    eps.fail("end", "must be >= epsilon.start (epsilon is the greedy probability)");
+  schedule_ = readExploitationSchedule(params);
 
   eval_ = Mlp(sizes, activation);
   Rng init(context.seed);

@@ -77,13 +77,7 @@ void DoubleQTabular::configure(Params& params, const PolicyContext& context) {
   gamma_ = params.getDoubleIn("gamma", 0.0, 1.0, 0.95);
   const double initial_q = params.getDoubleIn("initial_q", -1e12, 1e12, 0.0);
 
-  // Exactly double_bp_q's schedule keys and meaning (notes §4).
-  Params eps = params.child("epsilon", true);
-  schedule_.start = eps.getDoubleIn("start", 0.0, 1.0, 0.0);
-  schedule_.end = eps.getDoubleIn("end", 0.0, 1.0, 0.95);
-  schedule_.increment = eps.getDoubleIn("increment", 0.0, 1.0, 0.001);
-  if (schedule_.end < schedule_.start)
-    eps.fail("end", "must be >= epsilon.start (epsilon is the greedy probability)");
+  schedule_ = readExploitationSchedule(params);  // double_bp_q's keys and meaning
 
   bins_.assign(bins.begin(), bins.end());
   states_ = states;

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cstdint>
 
+#include "qplan/params.hpp"
+
 namespace qplan {
 
 struct ExploitationSchedule {
@@ -17,5 +19,19 @@ struct ExploitationSchedule {
     return std::min(start + increment * static_cast<double>(learn_calls), end);
   }
 };
+
+/// Reads a policy's `epsilon: {start, end, increment}` section (created with
+/// the defaults above when missing), so every policy plugin shares its keys
+/// and meaning. Throws ConfigError when end < start.
+inline ExploitationSchedule readExploitationSchedule(Params& policy_params) {
+  ExploitationSchedule schedule;
+  Params eps = policy_params.child("epsilon", true);
+  schedule.start = eps.getDoubleIn("start", 0.0, 1.0, schedule.start);
+  schedule.end = eps.getDoubleIn("end", 0.0, 1.0, schedule.end);
+  schedule.increment = eps.getDoubleIn("increment", 0.0, 1.0, schedule.increment);
+  if (schedule.end < schedule.start)
+    eps.fail("end", "must be >= epsilon.start (epsilon is the greedy probability)");
+  return schedule;
+}
 
 }  // namespace qplan
