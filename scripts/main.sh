@@ -3,7 +3,7 @@
 # -> dense, empty -> special) for Double BP Q and tabular Double Q with both
 # config sets -- configs/paper/ (faithful) and configs/qplan/ (recommended) --
 # and write one reproduction report over both.
-# Usage: scripts/main.sh [OUT_DIR]          (default runs/main; ~15 min on 2 cores)
+# Usage: scripts/main.sh [OUT_DIR]          (default runs/main; ~11 min on 2 cores)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-runs/main}
