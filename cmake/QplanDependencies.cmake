@@ -23,4 +23,4 @@ else()
   set(QPLAN_HAVE_OMPL OFF)
 endif()
 
-find_package(fcl QUIET)                  # target: fcl
+find_package(fcl REQUIRED)               # target: fcl (with libccd); the bridge's collision world

@@ -20,6 +20,7 @@ endfunction()
 add_subdirectory(unit)
 add_subdirectory(plugin)
 add_subdirectory(learning)
+add_subdirectory(bridge)
 
 # The report script (matplotlib, Debian's /usr/bin/python3): stdlib unittest.
 find_program(QPLAN_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
