@@ -10,7 +10,7 @@ function(qplan_test name)
   target_link_libraries(${name} PRIVATE GTest::gtest_main qplan_core qplan_warnings ${ARG_LIBS})
   target_compile_definitions(${name} PRIVATE
     QPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    QPLAN_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
+    QPLAN_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data/real_maps"
     QPLAN_BUILD_PLUGIN_DIR="${QPLAN_BUILD_PLUGIN_DIR}"
     QPLAN_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/tests/test_plugins"
     QPLAN_BINARY="$<TARGET_FILE:qplan>")

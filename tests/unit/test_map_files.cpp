@@ -1,6 +1,7 @@
 // Real map loaders (issue #4 §5): MovingAI .map/.scen, ROS map_server
 // YAML + PGM, OMPL maze PPM and OMPL's text grid, on the files in
-// ../shared/data and on small synthetic files written to a temp folder.
+// tests/data/real_maps (a copy of ../shared/data) and on small synthetic files
+// written to a temp folder.
 //
 // The expected contents of the real files are read here with independent,
 // minimal readers of the raw bytes (not the loaders), so the orientation flip
