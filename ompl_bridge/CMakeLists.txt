@@ -1,8 +1,6 @@
-# The OMPL bridge (issue #4). So far: the FCL world (qplan_fcl_world). The
-# PolicyPlanner / LocalPolicyStepper wrappers over OMPL are still to come.
-if(QPLAN_HAVE_OMPL)
-  message(STATUS "qplan: OMPL found (${OMPL_VERSION}); PolicyPlanner sources arrive with issue #4")
-endif()
+# The OMPL bridge (issue #4). So far: the FCL world (qplan_fcl_world) and the
+# OMPL adapters over it (qplan_ompl_bridge). The PolicyPlanner /
+# LocalPolicyStepper wrappers over OMPL are still to come.
 
 # qplan_fcl_world: a continuous 2D collision world over FCL. Its header does
 # not include FCL (pimpl), and core does not depend on it.
@@ -12,4 +10,15 @@ if(TARGET fcl)
   target_link_libraries(qplan_fcl_world PUBLIC qplan_core PRIVATE fcl qplan_warnings)
 else()
   message(STATUS "qplan: FCL not found; qplan_fcl_world and its tests are skipped")
+endif()
+
+# qplan_ompl_bridge: OMPL StateValidityChecker / MotionValidator over the FCL
+# world, and a SpaceInformation factory (SE2 and RealVector(2)).
+if(QPLAN_HAVE_OMPL AND TARGET qplan_fcl_world)
+  message(STATUS "qplan: OMPL found (${OMPL_VERSION}); building qplan_ompl_bridge")
+  add_library(qplan_ompl_bridge STATIC src/ompl_adapters.cpp)
+  target_include_directories(qplan_ompl_bridge PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(qplan_ompl_bridge PUBLIC qplan_fcl_world qplan::ompl PRIVATE qplan_warnings)
+else()
+  message(STATUS "qplan: OMPL or FCL not found; qplan_ompl_bridge and its tests are skipped")
 endif()
