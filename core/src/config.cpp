@@ -104,8 +104,8 @@ Params loadConfigFile(const std::string& path, int depth) {
   if (!config.has("base")) return config;
   constexpr int kMaxBaseDepth = 8;
   if (depth >= kMaxBaseDepth)
-    config.fail("base", "more than " + std::to_string(kMaxBaseDepth) +
-                            " levels of base files (a cycle?)");
+    config.fail("base",
+                "more than " + std::to_string(kMaxBaseDepth) + " levels of base files (a cycle?)");
   const std::string base_path = resolveConfigPath(config, config.getString("base"));
   Params base = [&] {
     try {

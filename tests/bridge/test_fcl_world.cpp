@@ -9,6 +9,7 @@
 #include <thread>
 #include <vector>
 
+#include "grid_samples.hpp"
 #include "qplan/bridge/fcl_world.hpp"
 #include "qplan/grid/grid_world.hpp"
 #include "qplan/grid/motion.hpp"
@@ -20,30 +21,12 @@
 namespace qplan::bridge {
 namespace {
 
+using bridge_test::freeCells;
+using bridge_test::nearCellEdge;
+using bridge_test::randomMap;
+
 // Random map: size, density, resolution and origin all drawn from the seed, so
 // the tests cover non-unit resolutions and non-zero origins too.
-GridMap randomMap(Rng& rng, bool unit_frame = false) {
-  const int w = rng.uniformInt(1, 40);
-  const int h = rng.uniformInt(1, 40);
-  static const double kResolutions[] = {1.0, 0.05, 0.5, 2.0};
-  const double res = unit_frame ? 1.0 : kResolutions[rng.uniformInt(0, 3)];
-  const Eigen::Vector2d origin =
-      unit_frame ? Eigen::Vector2d(0.0, 0.0)
-                 : Eigen::Vector2d(rng.uniformInt(-20, 20) * 0.5, rng.uniformInt(-20, 20) * 0.5);
-  GridMap map(w, h, res, origin);
-  const double density = rng.uniform01() * 0.6;
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) map.setOccupied(x, y, rng.bernoulli(density));
-  return map;
-}
-
-// True when the point is within 1e-6 cells of a cell edge (where the grid's
-// half-open cells and FCL's closed boxes may legitimately disagree).
-bool nearCellEdge(const GridMap& map, const Eigen::Vector2d& p) {
-  const Eigen::Vector2d local = (p - map.origin()) / map.resolution();
-  return std::fabs(local.x() - std::round(local.x())) < 1e-6 ||
-         std::fabs(local.y() - std::round(local.y())) < 1e-6;
-}
 
 Eigen::Vector2d randomPoint(Rng& rng, const GridMap& map, double margin_cells) {
   const double res = map.resolution();
@@ -52,14 +35,6 @@ Eigen::Vector2d randomPoint(Rng& rng, const GridMap& map, double margin_cells) {
   const double y =
       map.origin().y() + (rng.uniform01() * (map.height() + 2 * margin_cells) - margin_cells) * res;
   return {x, y};
-}
-
-std::vector<GridCell> freeCells(const GridMap& map) {
-  std::vector<GridCell> cells;
-  for (int y = 0; y < map.height(); ++y)
-    for (int x = 0; x < map.width(); ++x)
-      if (!map.occupied(x, y)) cells.push_back({x, y});
-  return cells;
 }
 
 // Each occupied in-bounds cell covered exactly once, nothing else covered.
@@ -84,7 +59,7 @@ void expectExactCover(const GridMap& map, const std::vector<CellRect>& rects) {
 TEST(MergeOccupiedCells, CoversExactlyTheOccupiedCellsOnRandomMaps) {
   Rng rng(101);
   for (int trial = 0; trial < 300; ++trial) {
-    const GridMap map = randomMap(rng);
+    const GridMap map = randomMap(rng, 40);
     const auto rects = mergeOccupiedCells(map);
     expectExactCover(map, rects);
     EXPECT_LE(static_cast<int>(rects.size()), map.occupiedCount());
@@ -138,7 +113,7 @@ TEST(FclWorldValidity, PointRobotAgreesWithTheGridOnRandomPoints) {
   Rng rng(202);
   long checked = 0, occupied = 0, skipped = 0;
   for (int trial = 0; trial < 200; ++trial) {
-    const GridMap map = randomMap(rng);
+    const GridMap map = randomMap(rng, 40);
     const FclWorld world = FclWorld::fromGrid(map);
     for (int i = 0; i < 200; ++i) {
       const Eigen::Vector2d p = randomPoint(rng, map, 3.0);  // also outside the map
@@ -174,7 +149,7 @@ TEST(FclWorldValidity, CircleRobotAgreesWithDiscCellOverlap) {
   Rng rng(303);
   long checked = 0;
   for (int trial = 0; trial < 100; ++trial) {
-    const GridMap map = randomMap(rng);
+    const GridMap map = randomMap(rng, 40);
     const double r = (0.05 + rng.uniform01()) * map.resolution();
     const FclWorld world = FclWorld::fromGrid(map, RobotShape::circle(r));
     for (int i = 0; i < 100; ++i) {
@@ -221,7 +196,7 @@ TEST(FclWorldQuery, SectorSensorReadsTheSameAsOnTheGrid) {
   long grid_poses = 0, continuous_poses = 0, nonzero = 0;
   Eigen::VectorXd on_grid(5), on_fcl(5);
   for (int trial = 0; trial < 200; ++trial) {
-    const GridMap map = randomMap(rng);
+    const GridMap map = randomMap(rng, 40);
     const grid::GridWorld grid_world(map);
     const FclWorld world = FclWorld::fromGrid(map);
     const FclWorldQuery query(world, map.resolution());
@@ -266,7 +241,7 @@ template <typename F>
 void forRandomSteps(std::uint64_t seed, int maps, bool unit_frame, F&& f) {
   Rng rng(seed);
   for (int trial = 0; trial < maps; ++trial) {
-    const GridMap map = randomMap(rng, unit_frame);
+    const GridMap map = randomMap(rng, 40, unit_frame);
     const auto free = freeCells(map);
     if (free.empty()) continue;
     for (int i = 0; i < 60; ++i) {
@@ -391,7 +366,7 @@ TEST(FclWorldClearance, AgreesWithBruteForce) {
   double worst = 0.0;
   long checked = 0, zero = 0;
   for (int trial = 0; trial < 100; ++trial) {
-    const GridMap map = randomMap(rng);
+    const GridMap map = randomMap(rng, 40);
     const double r = rng.bernoulli(0.5) ? 0.0 : rng.uniform01() * map.resolution();
     const FclWorld world =
         FclWorld::fromGrid(map, r > 0.0 ? RobotShape::circle(r) : RobotShape::point());
@@ -457,7 +432,7 @@ TEST(FclWorldRay, AgreesWithAFineRayMarch) {
   double worst = 0.0;
   long checked = 0, hits = 0;
   for (int trial = 0; trial < 100; ++trial) {
-    const GridMap map = randomMap(rng);
+    const GridMap map = randomMap(rng, 40);
     const FclWorld world = FclWorld::fromGrid(map);
     const double res = map.resolution();
     const double step = 1e-3 * res;

@@ -18,6 +18,7 @@
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
+#include "grid_samples.hpp"
 #include "qplan/bridge/fcl_world.hpp"
 #include "qplan/bridge/ompl_adapters.hpp"
 #include "qplan/grid/grid_world.hpp"
@@ -26,6 +27,10 @@
 
 namespace qplan::bridge {
 namespace {
+
+using bridge_test::freeCells;
+using bridge_test::nearCellEdge;
+using bridge_test::randomMap;
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
@@ -41,34 +46,6 @@ const bool kOmplQuiet = [] {
 constexpr SpaceKind kKinds[] = {SpaceKind::SE2, SpaceKind::R2};
 const char* kindName(SpaceKind k) {
   return k == SpaceKind::SE2 ? "SE2" : "R2";
-}
-
-// Random map: size, density, resolution and origin drawn from the seed.
-GridMap randomMap(Rng& rng) {
-  const int w = rng.uniformInt(1, 30);
-  const int h = rng.uniformInt(1, 30);
-  static const double kResolutions[] = {1.0, 0.05, 0.5, 2.0};
-  const double res = kResolutions[rng.uniformInt(0, 3)];
-  const Eigen::Vector2d origin(rng.uniformInt(-20, 20) * 0.5, rng.uniformInt(-20, 20) * 0.5);
-  GridMap map(w, h, res, origin);
-  const double density = rng.uniform01() * 0.6;
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) map.setOccupied(x, y, rng.bernoulli(density));
-  return map;
-}
-
-bool nearCellEdge(const GridMap& map, const Eigen::Vector2d& p) {
-  const Eigen::Vector2d local = (p - map.origin()) / map.resolution();
-  return std::fabs(local.x() - std::round(local.x())) < 1e-6 ||
-         std::fabs(local.y() - std::round(local.y())) < 1e-6;
-}
-
-std::vector<GridCell> freeCells(const GridMap& map) {
-  std::vector<GridCell> cells;
-  for (int y = 0; y < map.height(); ++y)
-    for (int x = 0; x < map.width(); ++x)
-      if (!map.occupied(x, y)) cells.push_back({x, y});
-  return cells;
 }
 
 std::shared_ptr<const FclWorld> worldOf(const ob::SpaceInformationPtr& si) {
@@ -150,7 +127,7 @@ TEST(FclValidityChecker, AgreesWithTheGridOnRandomStates) {
     Rng rng(kind == SpaceKind::SE2 ? 1101 : 1102);
     long agree = 0, occupied = 0, skipped = 0;
     for (int trial = 0; trial < 120; ++trial) {
-      const GridMap map = randomMap(rng);
+      const GridMap map = randomMap(rng, 30);
       const auto si = makeSpaceInformation(map, RobotShape::point(), kind);
       const auto& checker = dynamic_cast<const FclValidityChecker&>(*si->getStateValidityChecker());
       ob::State* state = si->allocState();
@@ -219,7 +196,7 @@ template <typename F>
 void forRandomGridSteps(std::uint64_t seed, int maps, F&& f) {
   Rng rng(seed);
   for (int trial = 0; trial < maps; ++trial) {
-    const GridMap map = randomMap(rng);
+    const GridMap map = randomMap(rng, 30);
     const auto free = freeCells(map);
     if (free.empty()) continue;
     std::vector<GridStep> steps;
@@ -303,7 +280,7 @@ TEST(FclMotionValidator, EqualsFclWorldIsMotionValidAndCountsEverySample) {
   Rng rng(1301);
   long motions = 0, valid = 0;
   for (int trial = 0; trial < 60; ++trial) {
-    const GridMap map = randomMap(rng);
+    const GridMap map = randomMap(rng, 30);
     const RobotShape robot = trial % 3 == 0 ? RobotShape::point()
                              : trial % 3 == 1
                                  ? RobotShape::circle(0.3 * map.resolution())
@@ -437,7 +414,7 @@ TEST(FclMotionValidator, LastValidIsConsistentOnRandomMotions) {
   Rng rng(1401);
   long invalid = 0, at_start = 0;
   for (int trial = 0; trial < 80; ++trial) {
-    const GridMap map = randomMap(rng);
+    const GridMap map = randomMap(rng, 30);
     const auto free = freeCells(map);
     if (free.empty()) continue;
     const SpaceKind kind = kKinds[trial % 2];
