@@ -1,6 +1,7 @@
 # The OMPL bridge (issue #4). So far: the FCL world (qplan_fcl_world) and the
-# OMPL adapters over it (qplan_ompl_bridge). The PolicyPlanner /
-# LocalPolicyStepper wrappers over OMPL are still to come.
+# OMPL adapters over it (qplan_ompl_bridge), and PolicyPlanner
+# (qplan_policy_planner). The
+# LocalPolicyStepper wrapper over OMPL is still to come.
 
 # qplan_fcl_world: a continuous 2D collision world over FCL. Its header does
 # not include FCL (pimpl), and core does not depend on it.
@@ -21,4 +22,13 @@ if(QPLAN_HAVE_OMPL AND TARGET qplan_fcl_world)
   target_link_libraries(qplan_ompl_bridge PUBLIC qplan_fcl_world qplan::ompl PRIVATE qplan_warnings)
 else()
   message(STATUS "qplan: OMPL or FCL not found; qplan_ompl_bridge and its tests are skipped")
+endif()
+
+# qplan_policy_planner: PolicyPlanner, an OMPL planner rolling out a learned
+# qplan policy on the grid motion model (issue #4 §3). Loads plugins at run time.
+if(TARGET qplan_ompl_bridge)
+  add_library(qplan_policy_planner STATIC src/policy_planner.cpp)
+  target_include_directories(qplan_policy_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(qplan_policy_planner PUBLIC qplan_ompl_bridge qplan_core qplan::ompl
+                        PRIVATE qplan_warnings)
 endif()

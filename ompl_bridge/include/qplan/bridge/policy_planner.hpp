@@ -1,0 +1,137 @@
+#pragma once
+// PolicyPlanner (issue #4 §3): an ompl::base::Planner that rolls out a learned
+// qplan policy on the grid motion model (qplan/grid/motion.hpp).
+//
+// The rollout, from the start state:
+// - the start pose (SE2, or R2 with the heading toward the goal) is snapped
+//   to its grid cell's centre and to the nearest of the 8 headings
+//   (round(yaw / 45°), ties away from zero as std::lround does; for R2
+//   grid::headingToward(start cell, goal cell)). When the snapped pose differs
+//   from the start state, the path starts with the start state and the motion
+//   start -> snapped pose is checked with si->checkMotion like every step;
+// - each step: the sensor measures on the world (cell-centre pose, goal cell
+//   centre, as grid_env does), the observation is normalizeInto(raw,
+//   SensorSpec::features), the policy acts greedily under the mask, the next
+//   pose is grid::kinematicStep, and si->checkMotion(current, next) decides;
+// - it stops when the goal region is satisfied (EXACT_SOLUTION), on an
+//   invalid motion, an all-blocked mask, a repeated grid pose (deadlock: a
+//   greedy policy of the pose alone loops forever once a pose repeats), at
+//   max_steps (all APPROXIMATE_SOLUTION, the path prefix ending at the state
+//   closest to the goal), or when the termination condition fires (the same
+//   approximate path is added, but the status is TIMEOUT).
+//
+// The mask: the environment's `sensor_rule` when the config's environment
+// lists it (an action whose sector reading is 1 is not allowed;
+// SensorSpec::action_features give the reading indices), optionally ANDed with
+// the motion-validator mask (PolicyPlannerConfig::motion_validator_mask: an
+// action is allowed iff si->checkMotion of its step is true). No mask ("none")
+// is the paper's setting. Other grid_env masks (table1, dead_end,
+// motion_valid) and grid_env's memory patch (memory_patch_radius > 0) are
+// rejected by policyPlannerConfigFromFile: the memory patch is appended by the
+// environment, not the sensor, so the policy's observation would not match.
+//
+// The world the sensor reads: PolicyPlannerConfig::world when set, else an
+// FclWorldQuery over the SpaceInformation's FclValidityChecker's world.
+//
+// The goal must be a GoalSampleableRegion (e.g. GoalState): the sensor needs a
+// goal point, the first goal sample (snapped to its cell centre).
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <ompl/base/Planner.h>
+#include <ompl/base/StateValidityChecker.h>
+
+#include "qplan/params.hpp"
+#include "qplan/plugin.hpp"
+#include "qplan/policy.hpp"
+#include "qplan/sensor.hpp"
+#include "qplan/types.hpp"
+#include "qplan/world.hpp"
+
+namespace qplan::bridge {
+
+struct PolicyPlannerConfig {
+  /// The training config's `policy` section (needs `plugin`).
+  Params policy;
+  /// The training config's `environment.sensor` section (needs `plugin`).
+  Params sensor;
+  /// Weights saved by the policy plugin (Policy::load).
+  std::string weights_path;
+  /// Path of the config the sections came from (reported by the
+  /// `policy_config` param; informational when the sections were built in code).
+  std::string policy_config_path;
+  /// Rollout step limit (grid steps).
+  int max_steps = 168;
+  /// Grid cell size in map units (the step size of an axis step) and the grid
+  /// origin in the world frame.
+  double resolution = 1.0;
+  Eigen::Vector2d origin{0.0, 0.0};
+  /// Apply grid_env's sensor_rule mask.
+  bool sensor_rule_mask = false;
+  /// AND the motion-validator mask in.
+  bool motion_validator_mask = false;
+  /// The world the sensor reads; null = the SpaceInformation's FclValidityChecker's.
+  std::shared_ptr<const WorldQuery> world;
+  /// Plugin search path; empty = PluginLoader's default.
+  std::vector<std::string> plugin_search_path;
+  /// Seed handed to the policy's configure (greedy acting never draws).
+  std::uint64_t seed = 0;
+};
+
+/// Reads a qplan training config (loadConfigFile): `policy`,
+/// `environment.sensor`, `environment.max_steps` (default 168) and
+/// `environment.mask` (none or sensor_rule). Throws ConfigError on a config
+/// with memory_patch_radius > 0 or another mask.
+PolicyPlannerConfig policyPlannerConfigFromFile(const std::string& config_path,
+                                                const std::string& weights_path,
+                                                double resolution = 1.0);
+
+/// How the last rollout ended.
+enum class RolloutEnd { None, Goal, InvalidMotion, MaskBlocked, Deadlock, MaxSteps, Terminated };
+const char* toString(RolloutEnd end);
+
+class PolicyPlanner : public ompl::base::Planner {
+ public:
+  /// Loads and configures the sensor and policy plugins and the weights.
+  /// Throws ConfigError / PluginError / qplan::Error on failure.
+  PolicyPlanner(const ompl::base::SpaceInformationPtr& si, PolicyPlannerConfig config);
+  ~PolicyPlanner() override;
+
+  ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition& ptc) override;
+  void clear() override;
+  void setup() override;
+
+  /// Params (also declared as OMPL params). Setting the config or weights
+  /// path reloads the plugins (throws on failure).
+  void setPolicyConfig(const std::string& path);
+  const std::string& policyConfig() const { return config_.policy_config_path; }
+  void setWeights(const std::string& path);
+  const std::string& weights() const { return config_.weights_path; }
+  void setMaxSteps(int steps) { config_.max_steps = steps; }
+  int maxSteps() const { return config_.max_steps; }
+  void setStepSize(double resolution) { config_.resolution = resolution; }
+  double stepSize() const { return config_.resolution; }
+
+  /// The last rollout: how it ended and its grid poses (snapped start first).
+  RolloutEnd lastRolloutEnd() const { return last_end_; }
+  const std::vector<GridPose>& lastRollout() const { return last_poses_; }
+
+ private:
+  void loadPlugins();
+  const WorldQuery& worldQuery();
+
+  PolicyPlannerConfig config_;
+  PluginPtr<Sensor> sensor_;
+  PluginPtr<Policy> policy_;
+  SensorSpec spec_;
+  std::shared_ptr<const WorldQuery> fcl_query_;
+  std::shared_ptr<const ompl::base::StateValidityChecker> query_checker_;
+  RolloutEnd last_end_ = RolloutEnd::None;
+  std::vector<GridPose> last_poses_;
+};
+
+}  // namespace qplan::bridge

@@ -1,0 +1,350 @@
+#include "qplan/bridge/policy_planner.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <utility>
+
+#include <ompl/base/goals/GoalSampleableRegion.h>
+#include <ompl/geometric/PathGeometric.h>
+
+#include "qplan/bridge/fcl_world.hpp"
+#include "qplan/bridge/ompl_adapters.hpp"
+#include "qplan/config.hpp"
+#include "qplan/errors.hpp"
+#include "qplan/grid/motion.hpp"
+#include "qplan/normalize.hpp"
+#include "qplan/plugin_loader.hpp"
+#include "qplan/rng.hpp"
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+namespace qplan::bridge {
+
+namespace {
+
+std::string pluginNameOf(Params& section) {
+  const std::string name = section.getString("plugin");
+  if (name.empty()) section.fail("plugin", "expected a plugin name");
+  return name;
+}
+
+/// The cell of a world-frame point on the grid (resolution, origin).
+GridCell cellOf(const PolicyPlannerConfig& c, double x, double y) {
+  return {static_cast<int>(std::floor((x - c.origin.x()) / c.resolution)),
+          static_cast<int>(std::floor((y - c.origin.y()) / c.resolution))};
+}
+
+Eigen::Vector2d cellCentre(const PolicyPlannerConfig& c, GridCell cell) {
+  return c.origin + c.resolution * Eigen::Vector2d(cell.x + 0.5, cell.y + 0.5);
+}
+
+Pose2D worldPose(const PolicyPlannerConfig& c, const GridPose& p) {
+  const Eigen::Vector2d centre = cellCentre(c, p.cell());
+  return {centre.x(), centre.y(), p.heading * M_PI / 4.0};
+}
+
+/// Nearest of the 8 headings to `yaw` (radians).
+int nearestHeading(double yaw) {
+  return grid::wrapHeading(static_cast<int>(std::lround(yaw / (M_PI / 4.0))));
+}
+
+}  // namespace
+
+const char* toString(RolloutEnd end) {
+  switch (end) {
+    case RolloutEnd::None:
+      return "none";
+    case RolloutEnd::Goal:
+      return "goal";
+    case RolloutEnd::InvalidMotion:
+      return "invalid_motion";
+    case RolloutEnd::MaskBlocked:
+      return "mask_blocked";
+    case RolloutEnd::Deadlock:
+      return "deadlock";
+    case RolloutEnd::MaxSteps:
+      return "max_steps";
+    case RolloutEnd::Terminated:
+      return "terminated";
+  }
+  return "?";
+}
+
+PolicyPlannerConfig policyPlannerConfigFromFile(const std::string& config_path,
+                                                const std::string& weights_path,
+                                                double resolution) {
+  Params root = loadConfigFile(config_path);
+  PolicyPlannerConfig c;
+  c.policy_config_path = config_path;
+  c.weights_path = weights_path;
+  c.resolution = resolution;
+  c.policy = root.child("policy").clone();
+  Params env = root.child("environment");
+  c.sensor = env.child("sensor").clone();
+  c.max_steps = static_cast<int>(env.getIntIn("max_steps", 1, 100000000, 168));
+  if (env.getIntIn("memory_patch_radius", 0, 8, 0) > 0)
+    env.fail("memory_patch_radius",
+             "PolicyPlanner does not support grid_env's memory patch (it is appended by the "
+             "environment, not the sensor, so the policy's observation would not match); use a "
+             "config and weights trained with memory_patch_radius: 0");
+  for (const std::string& mode : env.getStringList("mask", {"none"})) {
+    if (mode == "none") continue;
+    if (mode == "sensor_rule") {
+      c.sensor_rule_mask = true;
+      continue;
+    }
+    env.fail("mask",
+             "PolicyPlanner supports the masks none and sensor_rule only, not '" + mode + "'");
+  }
+  return c;
+}
+
+PolicyPlanner::PolicyPlanner(const ob::SpaceInformationPtr& si, PolicyPlannerConfig config)
+    : ob::Planner(si, "PolicyPlanner"), config_(std::move(config)) {
+  detectSpaceKind(*si->getStateSpace());  // throws on an unsupported space
+  specs_.approximateSolutions = true;
+  specs_.optimizingPaths = false;
+  specs_.multithreaded = false;
+  specs_.directed = true;
+  specs_.provingSolutionNonExistence = false;
+  specs_.canReportIntermediateSolutions = false;
+  specs_.recognizedGoal = ob::GOAL_SAMPLEABLE_REGION;
+
+  declareParam<std::string>("policy_config", this, &PolicyPlanner::setPolicyConfig,
+                            &PolicyPlanner::policyConfig);
+  declareParam<std::string>("weights", this, &PolicyPlanner::setWeights, &PolicyPlanner::weights);
+  declareParam<int>("max_steps", this, &PolicyPlanner::setMaxSteps, &PolicyPlanner::maxSteps,
+                    "1:1:100000");
+  declareParam<double>("step_size", this, &PolicyPlanner::setStepSize, &PolicyPlanner::stepSize);
+  loadPlugins();
+}
+
+PolicyPlanner::~PolicyPlanner() = default;
+
+void PolicyPlanner::setPolicyConfig(const std::string& path) {
+  PolicyPlannerConfig c =
+      policyPlannerConfigFromFile(path, config_.weights_path, config_.resolution);
+  c.origin = config_.origin;
+  c.motion_validator_mask = config_.motion_validator_mask;
+  c.world = config_.world;
+  c.plugin_search_path = config_.plugin_search_path;
+  c.seed = config_.seed;
+  config_ = std::move(c);
+  loadPlugins();
+}
+
+void PolicyPlanner::setWeights(const std::string& path) {
+  config_.weights_path = path;
+  loadPlugins();
+}
+
+void PolicyPlanner::loadPlugins() {
+  const PluginLoader loader = config_.plugin_search_path.empty()
+                                  ? PluginLoader()
+                                  : PluginLoader(config_.plugin_search_path);
+  Params sensor_section = config_.sensor.clone();
+  const std::string sensor_name = pluginNameOf(sensor_section);
+  auto sensor = loader.create<Sensor>(sensor_name);
+  configurePlugin(sensor_name, sensor_section, [&] { sensor->configure(sensor_section); });
+  SensorSpec spec = sensor->spec();
+  if (config_.sensor_rule_mask && spec.action_features.size() != grid::kActions)
+    throw ConfigError(
+        "PolicyPlanner: mask sensor_rule needs a sensor that maps a sector to each "
+        "action; sensor '" +
+        sensor_name + "' declares none");
+
+  Params policy_section = config_.policy.clone();
+  const std::string policy_name = pluginNameOf(policy_section);
+  auto policy = loader.create<Policy>(policy_name);
+  DiscreteSpace actions;
+  actions.n = grid::kActions;
+  actions.names = {"turn_left", "forward", "turn_right"};
+  const PolicyContext context{spec.features, actions, config_.seed};
+  configurePlugin(policy_name, policy_section, [&] { policy->configure(policy_section, context); });
+  if (config_.weights_path.empty()) throw ConfigError("PolicyPlanner: no weights path given");
+  policy->load(config_.weights_path);
+
+  sensor_ = std::move(sensor);
+  policy_ = std::move(policy);
+  spec_ = std::move(spec);
+}
+
+void PolicyPlanner::setup() {
+  ob::Planner::setup();
+  if (!(config_.resolution > 0.0) || !std::isfinite(config_.resolution))
+    throw std::invalid_argument("PolicyPlanner: step_size (grid resolution) must be > 0");
+  if (config_.max_steps < 1) throw std::invalid_argument("PolicyPlanner: max_steps must be >= 1");
+}
+
+void PolicyPlanner::clear() {
+  ob::Planner::clear();
+  last_end_ = RolloutEnd::None;
+  last_poses_.clear();
+}
+
+const WorldQuery& PolicyPlanner::worldQuery() {
+  if (config_.world) return *config_.world;
+  if (!fcl_query_) {
+    const auto checker =
+        std::dynamic_pointer_cast<const FclValidityChecker>(si_->getStateValidityChecker());
+    if (!checker)
+      throw std::invalid_argument(
+          "PolicyPlanner: no world for the sensor: set PolicyPlannerConfig::world or use an "
+          "FclValidityChecker");
+    // The checker owns a shared_ptr to the world; keep it alive with the adapter.
+    query_checker_ = checker;
+    fcl_query_ = std::make_shared<FclWorldQuery>(checker->world(), config_.resolution);
+  }
+  return *fcl_query_;
+}
+
+ob::PlannerStatus PolicyPlanner::solve(const ob::PlannerTerminationCondition& ptc) {
+  checkValidity();
+  last_end_ = RolloutEnd::None;
+  last_poses_.clear();
+
+  auto* goal = dynamic_cast<ob::GoalSampleableRegion*>(pdef_->getGoal().get());
+  if (goal == nullptr || !goal->canSample()) {
+    OMPL_ERROR("%s: the goal must be a sampleable region (e.g. GoalState)", getName().c_str());
+    return ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE;
+  }
+  const ob::State* start = pis_.nextStart();
+  if (start == nullptr) {
+    OMPL_ERROR("%s: no valid start state", getName().c_str());
+    return ob::PlannerStatus::INVALID_START;
+  }
+
+  const SpaceKind kind = detectSpaceKind(*si_->getStateSpace());
+  const WorldQuery& world = worldQuery();
+
+  ob::State* goal_sample = si_->allocState();
+  goal->sampleGoal(goal_sample);
+  const Pose2D goal_pose = stateToPose(kind, goal_sample);
+  si_->freeState(goal_sample);
+  const GridCell goal_cell = cellOf(config_, goal_pose.x, goal_pose.y);
+  const Eigen::Vector2d goal_point = cellCentre(config_, goal_cell);
+
+  const Pose2D start_pose = stateToPose(kind, start);
+  GridPose pose;
+  {
+    const GridCell c = cellOf(config_, start_pose.x, start_pose.y);
+    pose.x = c.x;
+    pose.y = c.y;
+    if (kind == SpaceKind::SE2)
+      pose.heading = nearestHeading(start_pose.yaw);
+    else
+      pose.heading = c == goal_cell ? 0 : grid::headingToward(c, goal_cell);
+  }
+
+  auto path = std::make_shared<og::PathGeometric>(si_);
+  path->append(start);
+  double best_distance = std::numeric_limits<double>::infinity();
+  std::size_t best_count = 1;
+  bool reached = goal->isSatisfied(start, &best_distance);
+
+  ob::State* current = si_->allocState();
+  ob::State* next = si_->allocState();
+  si_->copyState(current, start);
+
+  // The snapped start.
+  poseToState(kind, worldPose(config_, pose), next);
+  RolloutEnd end = RolloutEnd::None;
+  if (!reached && si_->distance(current, next) > 0.0) {
+    if (!si_->checkMotion(current, next)) {
+      end = RolloutEnd::InvalidMotion;
+    } else {
+      path->append(next);
+      std::swap(current, next);
+      double d = 0.0;
+      reached = goal->isSatisfied(current, &d);
+      if (d < best_distance) {
+        best_distance = d;
+        best_count = path->getStateCount();
+      }
+    }
+  }
+  if (reached) end = RolloutEnd::Goal;
+  last_poses_.push_back(pose);
+
+  std::vector<GridPose> seen{pose};
+  Eigen::VectorXd raw(spec_.features.dim());
+  Eigen::VectorXd obs(spec_.features.dim());
+  Rng rng(config_.seed);
+  int steps = 0;
+  while (end == RolloutEnd::None) {
+    if (ptc()) {
+      end = RolloutEnd::Terminated;
+      break;
+    }
+    if (steps >= config_.max_steps) {
+      end = RolloutEnd::MaxSteps;
+      break;
+    }
+    sensor_->measure(world, worldPose(config_, pose), goal_point, raw);
+    normalizeInto(raw, spec_.features, obs);
+    ActionMask mask = ActionMask::all(grid::kActions);
+    if (config_.sensor_rule_mask)
+      for (int a = 0; a < grid::kActions; ++a)
+        if (static_cast<int>(raw(spec_.action_features[static_cast<std::size_t>(a)])) == 1)
+          mask.set(a, false);
+    if (config_.motion_validator_mask)
+      for (int a = 0; a < grid::kActions; ++a) {
+        if (!mask.allowed(a)) continue;
+        poseToState(kind, worldPose(config_, grid::kinematicStep(pose, a)), next);
+        if (!si_->checkMotion(current, next)) mask.set(a, false);
+      }
+    if (mask.none()) {
+      end = RolloutEnd::MaskBlocked;
+      break;
+    }
+    const int action = policy_->act(obs, mask, ActMode::Greedy, rng);
+    const GridPose next_pose = grid::kinematicStep(pose, action);
+    poseToState(kind, worldPose(config_, next_pose), next);
+    ++steps;
+    if (!si_->checkMotion(current, next)) {
+      end = RolloutEnd::InvalidMotion;
+      break;
+    }
+    path->append(next);
+    std::swap(current, next);
+    pose = next_pose;
+    last_poses_.push_back(pose);
+    double d = 0.0;
+    if (goal->isSatisfied(current, &d)) {
+      best_distance = d;
+      best_count = path->getStateCount();
+      end = RolloutEnd::Goal;
+      break;
+    }
+    if (d < best_distance) {
+      best_distance = d;
+      best_count = path->getStateCount();
+    }
+    bool repeated = false;
+    for (const GridPose& p : seen) repeated = repeated || p == pose;
+    if (repeated) {
+      end = RolloutEnd::Deadlock;
+      break;
+    }
+    seen.push_back(pose);
+  }
+  si_->freeState(current);
+  si_->freeState(next);
+  last_end_ = end;
+
+  if (end == RolloutEnd::Goal) {
+    pdef_->addSolutionPath(path, false, 0.0, getName());
+    return ob::PlannerStatus::EXACT_SOLUTION;
+  }
+  // The prefix ending at the state closest to the goal (by index: a deadlocked
+  // rollout revisits positions, so OMPL's keepBefore could cut elsewhere).
+  auto best = std::make_shared<og::PathGeometric>(si_);
+  for (std::size_t i = 0; i < best_count; ++i) best->append(path->getState(i));
+  pdef_->addSolutionPath(best, true, best_distance, getName());
+  return end == RolloutEnd::Terminated ? ob::PlannerStatus::TIMEOUT
+                                       : ob::PlannerStatus::APPROXIMATE_SOLUTION;
+}
+
+}  // namespace qplan::bridge
