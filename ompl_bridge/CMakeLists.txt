@@ -1,7 +1,6 @@
 # The OMPL bridge (issue #4). So far: the FCL world (qplan_fcl_world) and the
 # OMPL adapters over it (qplan_ompl_bridge), and PolicyPlanner
-# (qplan_policy_planner). The
-# LocalPolicyStepper wrapper over OMPL is still to come.
+# (qplan_policy_planner, which also holds LocalPolicyStepper, issue #4 §4).
 
 # qplan_fcl_world: a continuous 2D collision world over FCL. Its header does
 # not include FCL (pimpl), and core does not depend on it.
@@ -25,9 +24,11 @@ else()
 endif()
 
 # qplan_policy_planner: PolicyPlanner, an OMPL planner rolling out a learned
-# qplan policy on the grid motion model (issue #4 §3). Loads plugins at run time.
+# qplan policy on the grid motion model (issue #4 §3), and LocalPolicyStepper
+# (§4), sharing the greedy step (policy_step_core). Loads plugins at run time.
 if(TARGET qplan_ompl_bridge)
-  add_library(qplan_policy_planner STATIC src/policy_planner.cpp)
+  add_library(qplan_policy_planner STATIC src/policy_planner.cpp src/policy_step_core.cpp
+                                       src/local_policy_stepper.cpp)
   target_include_directories(qplan_policy_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
   target_link_libraries(qplan_policy_planner PUBLIC qplan_ompl_bridge qplan_core qplan::ompl
                         PRIVATE qplan_warnings)

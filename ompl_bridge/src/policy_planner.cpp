@@ -8,13 +8,11 @@
 #include <ompl/base/goals/GoalSampleableRegion.h>
 #include <ompl/geometric/PathGeometric.h>
 
-#include "qplan/bridge/fcl_world.hpp"
 #include "qplan/bridge/ompl_adapters.hpp"
+#include "qplan/bridge/policy_step_core.hpp"
 #include "qplan/config.hpp"
 #include "qplan/errors.hpp"
 #include "qplan/grid/motion.hpp"
-#include "qplan/normalize.hpp"
-#include "qplan/plugin_loader.hpp"
 #include "qplan/rng.hpp"
 
 namespace ob = ompl::base;
@@ -22,35 +20,10 @@ namespace og = ompl::geometric;
 
 namespace qplan::bridge {
 
-namespace {
-
-std::string pluginNameOf(Params& section) {
-  const std::string name = section.getString("plugin");
-  if (name.empty()) section.fail("plugin", "expected a plugin name");
-  return name;
-}
-
-/// The cell of a world-frame point on the grid (resolution, origin).
-GridCell cellOf(const PolicyPlannerConfig& c, double x, double y) {
-  return {static_cast<int>(std::floor((x - c.origin.x()) / c.resolution)),
-          static_cast<int>(std::floor((y - c.origin.y()) / c.resolution))};
-}
-
-Eigen::Vector2d cellCentre(const PolicyPlannerConfig& c, GridCell cell) {
-  return c.origin + c.resolution * Eigen::Vector2d(cell.x + 0.5, cell.y + 0.5);
-}
-
-Pose2D worldPose(const PolicyPlannerConfig& c, const GridPose& p) {
-  const Eigen::Vector2d centre = cellCentre(c, p.cell());
-  return {centre.x(), centre.y(), p.heading * M_PI / 4.0};
-}
-
-/// Nearest of the 8 headings to `yaw` (radians).
-int nearestHeading(double yaw) {
-  return grid::wrapHeading(static_cast<int>(std::lround(yaw / (M_PI / 4.0))));
-}
-
-}  // namespace
+using detail::cellCentre;
+using detail::cellOf;
+using detail::nearestHeading;
+using detail::worldPose;
 
 const char* toString(RolloutEnd end) {
   switch (end) {
@@ -141,34 +114,8 @@ void PolicyPlanner::setWeights(const std::string& path) {
 }
 
 void PolicyPlanner::loadPlugins() {
-  const PluginLoader loader = config_.plugin_search_path.empty()
-                                  ? PluginLoader()
-                                  : PluginLoader(config_.plugin_search_path);
-  Params sensor_section = config_.sensor.clone();
-  const std::string sensor_name = pluginNameOf(sensor_section);
-  auto sensor = loader.create<Sensor>(sensor_name);
-  configurePlugin(sensor_name, sensor_section, [&] { sensor->configure(sensor_section); });
-  SensorSpec spec = sensor->spec();
-  if (config_.sensor_rule_mask && spec.action_features.size() != grid::kActions)
-    throw ConfigError(
-        "PolicyPlanner: mask sensor_rule needs a sensor that maps a sector to each "
-        "action; sensor '" +
-        sensor_name + "' declares none");
-
-  Params policy_section = config_.policy.clone();
-  const std::string policy_name = pluginNameOf(policy_section);
-  auto policy = loader.create<Policy>(policy_name);
-  DiscreteSpace actions;
-  actions.n = grid::kActions;
-  actions.names = {"turn_left", "forward", "turn_right"};
-  const PolicyContext context{spec.features, actions, config_.seed};
-  configurePlugin(policy_name, policy_section, [&] { policy->configure(policy_section, context); });
-  if (config_.weights_path.empty()) throw ConfigError("PolicyPlanner: no weights path given");
-  policy->load(config_.weights_path);
-
-  sensor_ = std::move(sensor);
-  policy_ = std::move(policy);
-  spec_ = std::move(spec);
+  if (!core_) core_ = std::make_unique<detail::PolicyStepCore>();
+  core_->load(config_, "PolicyPlanner");
 }
 
 void PolicyPlanner::setup() {
@@ -185,19 +132,7 @@ void PolicyPlanner::clear() {
 }
 
 const WorldQuery& PolicyPlanner::worldQuery() {
-  if (config_.world) return *config_.world;
-  if (!fcl_query_) {
-    const auto checker =
-        std::dynamic_pointer_cast<const FclValidityChecker>(si_->getStateValidityChecker());
-    if (!checker)
-      throw std::invalid_argument(
-          "PolicyPlanner: no world for the sensor: set PolicyPlannerConfig::world or use an "
-          "FclValidityChecker");
-    // The checker owns a shared_ptr to the world; keep it alive with the adapter.
-    query_checker_ = checker;
-    fcl_query_ = std::make_shared<FclWorldQuery>(checker->world(), config_.resolution);
-  }
-  return *fcl_query_;
+  return core_->worldQuery(config_, *si_, "PolicyPlanner");
 }
 
 ob::PlannerStatus PolicyPlanner::solve(const ob::PlannerTerminationCondition& ptc) {
@@ -269,8 +204,6 @@ ob::PlannerStatus PolicyPlanner::solve(const ob::PlannerTerminationCondition& pt
   last_poses_.push_back(pose);
 
   std::vector<GridPose> seen{pose};
-  Eigen::VectorXd raw(spec_.features.dim());
-  Eigen::VectorXd obs(spec_.features.dim());
   Rng rng(config_.seed);
   int steps = 0;
   while (end == RolloutEnd::None) {
@@ -282,28 +215,15 @@ ob::PlannerStatus PolicyPlanner::solve(const ob::PlannerTerminationCondition& pt
       end = RolloutEnd::MaxSteps;
       break;
     }
-    sensor_->measure(world, worldPose(config_, pose), goal_point, raw);
-    normalizeInto(raw, spec_.features, obs);
-    ActionMask mask = ActionMask::all(grid::kActions);
-    if (config_.sensor_rule_mask)
-      for (int a = 0; a < grid::kActions; ++a)
-        if (static_cast<int>(raw(spec_.action_features[static_cast<std::size_t>(a)])) == 1)
-          mask.set(a, false);
-    if (config_.motion_validator_mask)
-      for (int a = 0; a < grid::kActions; ++a) {
-        if (!mask.allowed(a)) continue;
-        poseToState(kind, worldPose(config_, grid::kinematicStep(pose, a)), next);
-        if (!si_->checkMotion(current, next)) mask.set(a, false);
-      }
-    if (mask.none()) {
+    GridPose next_pose;
+    const detail::GreedyStep result =
+        core_->step(config_, *si_, kind, world, pose, current, goal_point, rng, next, &next_pose);
+    if (result == detail::GreedyStep::MaskBlocked) {
       end = RolloutEnd::MaskBlocked;
       break;
     }
-    const int action = policy_->act(obs, mask, ActMode::Greedy, rng);
-    const GridPose next_pose = grid::kinematicStep(pose, action);
-    poseToState(kind, worldPose(config_, next_pose), next);
     ++steps;
-    if (!si_->checkMotion(current, next)) {
+    if (result == detail::GreedyStep::InvalidMotion) {
       end = RolloutEnd::InvalidMotion;
       break;
     }

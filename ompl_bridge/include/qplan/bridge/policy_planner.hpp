@@ -54,6 +54,10 @@
 
 namespace qplan::bridge {
 
+namespace detail {
+class PolicyStepCore;  // policy_step_core.hpp
+}
+
 struct PolicyPlannerConfig {
   /// The training config's `policy` section (needs `plugin`).
   Params policy;
@@ -125,11 +129,7 @@ class PolicyPlanner : public ompl::base::Planner {
   const WorldQuery& worldQuery();
 
   PolicyPlannerConfig config_;
-  PluginPtr<Sensor> sensor_;
-  PluginPtr<Policy> policy_;
-  SensorSpec spec_;
-  std::shared_ptr<const WorldQuery> fcl_query_;
-  std::shared_ptr<const ompl::base::StateValidityChecker> query_checker_;
+  std::unique_ptr<detail::PolicyStepCore> core_;
   RolloutEnd last_end_ = RolloutEnd::None;
   std::vector<GridPose> last_poses_;
 };

@@ -1,0 +1,79 @@
+#pragma once
+// Internal: the greedy policy step shared by PolicyPlanner and
+// LocalPolicyStepper (issue #4 §3, §4). Not a stable API.
+//
+// Frames and units: world-frame map units; the grid has cells of
+// PolicyPlannerConfig::resolution map units with cell (0, 0)'s lower corner at
+// PolicyPlannerConfig::origin; headings are the 8 grid headings (k * 45°).
+//
+// Not thread safe (the sensor/observation buffers are reused).
+#include <Eigen/Core>
+
+#include <memory>
+#include <string>
+
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/base/StateValidityChecker.h>
+
+#include "qplan/bridge/ompl_adapters.hpp"
+#include "qplan/bridge/policy_planner.hpp"
+#include "qplan/plugin.hpp"
+#include "qplan/policy.hpp"
+#include "qplan/rng.hpp"
+#include "qplan/sensor.hpp"
+#include "qplan/types.hpp"
+#include "qplan/world.hpp"
+
+namespace qplan::bridge::detail {
+
+/// The cell of a world-frame point on the grid (resolution, origin).
+GridCell cellOf(const PolicyPlannerConfig& c, double x, double y);
+/// The centre of a grid cell, world frame.
+Eigen::Vector2d cellCentre(const PolicyPlannerConfig& c, GridCell cell);
+/// A grid pose as a world-frame pose (cell centre, heading * 45°).
+Pose2D worldPose(const PolicyPlannerConfig& c, const GridPose& p);
+/// Nearest of the 8 headings to `yaw` (radians; ties away from zero).
+int nearestHeading(double yaw);
+
+/// How one greedy step ended.
+enum class GreedyStep { Ok, MaskBlocked, InvalidMotion };
+
+/// The loaded sensor and policy plugins and the sensor's world query.
+class PolicyStepCore {
+ public:
+  PolicyStepCore();
+  ~PolicyStepCore();
+  PolicyStepCore(const PolicyStepCore&) = delete;
+  PolicyStepCore& operator=(const PolicyStepCore&) = delete;
+
+  /// Loads and configures the sensor and policy plugins and the weights
+  /// (replacing the loaded ones only on success). `owner` prefixes errors.
+  void load(const PolicyPlannerConfig& config, const std::string& owner);
+
+  /// The world the sensor reads: config.world, else an FclWorldQuery over the
+  /// SpaceInformation's FclValidityChecker's world (built on the first call,
+  /// with the resolution of that call, and cached).
+  const WorldQuery& worldQuery(const PolicyPlannerConfig& config,
+                               const ompl::base::SpaceInformation& si, const std::string& owner);
+
+  /// One greedy step from `pose` (whose state is `current`) toward
+  /// `goal_point`: sense on `world`, normalize, mask (sensor_rule and/or the
+  /// motion-validator mask per config), act greedily, grid::kinematicStep and
+  /// si.checkMotion(current, next). Writes the next pose and its state (on
+  /// InvalidMotion `next` holds the rejected state; on MaskBlocked it is
+  /// unspecified).
+  GreedyStep step(const PolicyPlannerConfig& config, const ompl::base::SpaceInformation& si,
+                  SpaceKind kind, const WorldQuery& world, const GridPose& pose,
+                  const ompl::base::State* current, const Eigen::Vector2d& goal_point, Rng& rng,
+                  ompl::base::State* next, GridPose* next_pose, int* action = nullptr);
+
+ private:
+  PluginPtr<Sensor> sensor_;
+  PluginPtr<Policy> policy_;
+  SensorSpec spec_;
+  Eigen::VectorXd raw_, obs_;
+  std::shared_ptr<const WorldQuery> fcl_query_;
+  std::shared_ptr<const ompl::base::StateValidityChecker> query_checker_;
+};
+
+}  // namespace qplan::bridge::detail

@@ -1,0 +1,124 @@
+#include "qplan/bridge/policy_step_core.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+
+#include "qplan/bridge/fcl_world.hpp"
+#include "qplan/errors.hpp"
+#include "qplan/grid/motion.hpp"
+#include "qplan/normalize.hpp"
+#include "qplan/plugin_loader.hpp"
+
+namespace ob = ompl::base;
+
+namespace qplan::bridge::detail {
+
+namespace {
+
+std::string pluginNameOf(Params& section) {
+  const std::string name = section.getString("plugin");
+  if (name.empty()) section.fail("plugin", "expected a plugin name");
+  return name;
+}
+
+}  // namespace
+
+GridCell cellOf(const PolicyPlannerConfig& c, double x, double y) {
+  return {static_cast<int>(std::floor((x - c.origin.x()) / c.resolution)),
+          static_cast<int>(std::floor((y - c.origin.y()) / c.resolution))};
+}
+
+Eigen::Vector2d cellCentre(const PolicyPlannerConfig& c, GridCell cell) {
+  return c.origin + c.resolution * Eigen::Vector2d(cell.x + 0.5, cell.y + 0.5);
+}
+
+Pose2D worldPose(const PolicyPlannerConfig& c, const GridPose& p) {
+  const Eigen::Vector2d centre = cellCentre(c, p.cell());
+  return {centre.x(), centre.y(), p.heading * M_PI / 4.0};
+}
+
+int nearestHeading(double yaw) {
+  return grid::wrapHeading(static_cast<int>(std::lround(yaw / (M_PI / 4.0))));
+}
+
+PolicyStepCore::PolicyStepCore() = default;
+PolicyStepCore::~PolicyStepCore() = default;
+
+void PolicyStepCore::load(const PolicyPlannerConfig& config, const std::string& owner) {
+  const PluginLoader loader =
+      config.plugin_search_path.empty() ? PluginLoader() : PluginLoader(config.plugin_search_path);
+  Params sensor_section = config.sensor.clone();
+  const std::string sensor_name = pluginNameOf(sensor_section);
+  auto sensor = loader.create<Sensor>(sensor_name);
+  configurePlugin(sensor_name, sensor_section, [&] { sensor->configure(sensor_section); });
+  SensorSpec spec = sensor->spec();
+  if (config.sensor_rule_mask && spec.action_features.size() != grid::kActions)
+    throw ConfigError(owner +
+                      ": mask sensor_rule needs a sensor that maps a sector to each "
+                      "action; sensor '" +
+                      sensor_name + "' declares none");
+
+  Params policy_section = config.policy.clone();
+  const std::string policy_name = pluginNameOf(policy_section);
+  auto policy = loader.create<Policy>(policy_name);
+  DiscreteSpace actions;
+  actions.n = grid::kActions;
+  actions.names = {"turn_left", "forward", "turn_right"};
+  const PolicyContext context{spec.features, actions, config.seed};
+  configurePlugin(policy_name, policy_section, [&] { policy->configure(policy_section, context); });
+  if (config.weights_path.empty()) throw ConfigError(owner + ": no weights path given");
+  policy->load(config.weights_path);
+
+  sensor_ = std::move(sensor);
+  policy_ = std::move(policy);
+  spec_ = std::move(spec);
+  raw_.resize(spec_.features.dim());
+  obs_.resize(spec_.features.dim());
+}
+
+const WorldQuery& PolicyStepCore::worldQuery(const PolicyPlannerConfig& config,
+                                             const ob::SpaceInformation& si,
+                                             const std::string& owner) {
+  if (config.world) return *config.world;
+  if (!fcl_query_) {
+    const auto checker =
+        std::dynamic_pointer_cast<const FclValidityChecker>(si.getStateValidityChecker());
+    if (!checker)
+      throw std::invalid_argument(
+          owner +
+          ": no world for the sensor: set PolicyPlannerConfig::world or use an "
+          "FclValidityChecker");
+    // The checker owns a shared_ptr to the world; keep it alive with the adapter.
+    query_checker_ = checker;
+    fcl_query_ = std::make_shared<FclWorldQuery>(checker->world(), config.resolution);
+  }
+  return *fcl_query_;
+}
+
+GreedyStep PolicyStepCore::step(const PolicyPlannerConfig& config, const ob::SpaceInformation& si,
+                                SpaceKind kind, const WorldQuery& world, const GridPose& pose,
+                                const ob::State* current, const Eigen::Vector2d& goal_point,
+                                Rng& rng, ob::State* next, GridPose* next_pose, int* action_out) {
+  sensor_->measure(world, worldPose(config, pose), goal_point, raw_);
+  normalizeInto(raw_, spec_.features, obs_);
+  ActionMask mask = ActionMask::all(grid::kActions);
+  if (config.sensor_rule_mask)
+    for (int a = 0; a < grid::kActions; ++a)
+      if (static_cast<int>(raw_(spec_.action_features[static_cast<std::size_t>(a)])) == 1)
+        mask.set(a, false);
+  if (config.motion_validator_mask)
+    for (int a = 0; a < grid::kActions; ++a) {
+      if (!mask.allowed(a)) continue;
+      poseToState(kind, worldPose(config, grid::kinematicStep(pose, a)), next);
+      if (!si.checkMotion(current, next)) mask.set(a, false);
+    }
+  if (mask.none()) return GreedyStep::MaskBlocked;
+  const int action = policy_->act(obs_, mask, ActMode::Greedy, rng);
+  if (action_out != nullptr) *action_out = action;
+  *next_pose = grid::kinematicStep(pose, action);
+  poseToState(kind, worldPose(config, *next_pose), next);
+  return si.checkMotion(current, next) ? GreedyStep::Ok : GreedyStep::InvalidMotion;
+}
+
+}  // namespace qplan::bridge::detail
