@@ -1,1 +1,11 @@
-# Examples arrive with the OMPL bridge (issue #4).
+# Examples (issue #4): they need the OMPL bridge and the learned policy plugins.
+if(TARGET qplan_policy_planner)
+  add_executable(qplan_example_hybrid hybrid_mode.cpp)
+  target_link_libraries(qplan_example_hybrid PRIVATE qplan_policy_planner qplan_core
+                                                     qplan_warnings)
+  # The weights and config live in the source tree (docs/results/weights).
+  target_compile_definitions(qplan_example_hybrid PRIVATE
+    QPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # The stepper dlopens the sensor and policy plugins from the build tree.
+  add_dependencies(qplan_example_hybrid qplan_ego_patch qplan_double_bp_q)
+endif()
