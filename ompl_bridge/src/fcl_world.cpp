@@ -322,22 +322,38 @@ bool FclWorld::isValid(const Pose2D& pose) const {
 }
 
 bool FclWorld::isMotionValid(const Pose2D& a, const Pose2D& b, double resolution) const {
+  return sampleMotion(a, b, resolution).first_invalid < 0;
+}
+
+Pose2D FclWorld::motionSample(const Pose2D& a, const Pose2D& b, int i, int n) {
+  if (i == 0) return a;
+  if (i == n) return b;
+  const double t = static_cast<double>(i) / n;
+  const double dyaw = std::remainder(b.yaw - a.yaw, 2.0 * M_PI);
+  return {a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), a.yaw + t * dyaw};
+}
+
+FclWorld::MotionSamples FclWorld::sampleMotion(const Pose2D& a, const Pose2D& b,
+                                               double resolution) const {
   if (!(resolution > 0.0))
     throw std::invalid_argument("FclWorld::isMotionValid: resolution must be > 0");
-  const double dx = b.x - a.x;
-  const double dy = b.y - a.y;
-  const double dyaw = std::remainder(b.yaw - a.yaw, 2.0 * M_PI);
-  const double length = std::hypot(dx, dy);
-  const double span = length > 0.0 ? length : std::fabs(dyaw);
+  const double length = std::hypot(b.x - a.x, b.y - a.y);
+  const double span = length > 0.0 ? length : std::fabs(std::remainder(b.yaw - a.yaw, 2.0 * M_PI));
   const double steps = std::ceil(span / resolution);
-  if (!finite(steps)) return false;
-  const int n = std::max(1, static_cast<int>(std::min(steps, 1e9)));
-  if (!isValid(a)) return false;
-  for (int i = 1; i < n; ++i) {
-    const double t = static_cast<double>(i) / n;
-    if (!isValid({a.x + t * dx, a.y + t * dy, a.yaw + t * dyaw})) return false;
+  MotionSamples m;
+  if (!finite(steps)) {
+    m.first_invalid = 0;
+    return m;
   }
-  return isValid(b);
+  m.segments = std::max(1, static_cast<int>(std::min(steps, 1e9)));
+  for (int i = 0; i <= m.segments; ++i) {
+    ++m.checks;
+    if (!isValid(motionSample(a, b, i, m.segments))) {
+      m.first_invalid = i;
+      break;
+    }
+  }
+  return m;
 }
 
 double FclWorld::clearance(const Pose2D& pose) const {

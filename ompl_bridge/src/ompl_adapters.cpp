@@ -102,39 +102,11 @@ FclMotionValidator::FclMotionValidator(const ob::SpaceInformationPtr& si,
                                 std::to_string(resolution));
 }
 
-// Mirrors FclWorld::isMotionValid sample for sample (same arithmetic), so that
-// both give the same answer; sampling here lets every check be counted and
-// the first invalid sample be known.
 int FclMotionValidator::firstInvalidSample(const Pose2D& a, const Pose2D& b, int& n) const {
-  const double dx = b.x - a.x;
-  const double dy = b.y - a.y;
-  const double dyaw = std::remainder(b.yaw - a.yaw, 2.0 * M_PI);
-  const double length = std::hypot(dx, dy);
-  const double span = length > 0.0 ? length : std::fabs(dyaw);
-  const double steps = std::ceil(span / resolution_);
-  n = 1;
-  if (!std::isfinite(steps)) return 0;
-  n = std::max(1, static_cast<int>(std::min(steps, 1e9)));
-  std::uint64_t done = 1;
-  int invalid = -1;
-  if (!world_->isValid(a)) {
-    invalid = 0;
-  } else {
-    for (int i = 1; i < n; ++i) {
-      const double t = static_cast<double>(i) / n;
-      ++done;
-      if (!world_->isValid({a.x + t * dx, a.y + t * dy, a.yaw + t * dyaw})) {
-        invalid = i;
-        break;
-      }
-    }
-    if (invalid < 0) {
-      ++done;
-      if (!world_->isValid(b)) invalid = n;
-    }
-  }
-  checks_.fetch_add(done, std::memory_order_relaxed);
-  return invalid;
+  const FclWorld::MotionSamples m = world_->sampleMotion(a, b, resolution_);
+  checks_.fetch_add(static_cast<std::uint64_t>(m.checks), std::memory_order_relaxed);
+  n = m.segments;
+  return m.first_invalid;
 }
 
 bool FclMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2) const {
@@ -162,9 +134,7 @@ bool FclMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2,
     if (last == 0) {
       si_->copyState(lastValid.first, s1);
     } else {
-      const double dyaw = std::remainder(b.yaw - a.yaw, 2.0 * M_PI);
-      poseToState(kind_, {a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), a.yaw + t * dyaw},
-                  lastValid.first);
+      poseToState(kind_, FclWorld::motionSample(a, b, last, n), lastValid.first);
     }
   }
   return false;

@@ -128,6 +128,18 @@ class FclWorld {
   ///   some sample come within r of that corner. E.g. r = 0.25, resolution 0.1.
   bool isMotionValid(const Pose2D& a, const Pose2D& b, double resolution) const;
 
+  /// isMotionValid's sampling, with what a caller needs to count checks and
+  /// report the last valid state: `segments` = n, `first_invalid` = index of
+  /// the first invalid sample (0 = a, n = b) or -1, `checks` = poses tested.
+  struct MotionSamples {
+    int segments = 1;
+    int first_invalid = -1;
+    int checks = 0;
+  };
+  MotionSamples sampleMotion(const Pose2D& a, const Pose2D& b, double resolution) const;
+  /// Sample i of n on the motion a -> b (yaw along the shorter arc).
+  static Pose2D motionSample(const Pose2D& a, const Pose2D& b, int i, int n);
+
   /// Distance (map units) from the robot's footprint to the nearest obstacle
   /// or boundary box; 0 when the robot is in collision or outside the bounds
   /// (no penetration depth). +infinity for an unbounded world without
