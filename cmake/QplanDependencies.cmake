@@ -24,3 +24,14 @@ else()
 endif()
 
 find_package(fcl REQUIRED)               # target: fcl (with libccd); the bridge's collision world
+
+# OMPL's ompl_benchmark_statistics.py, fetched (not installed) from Debian's
+# ompl-demos by scripts/fetch-ompl-tools.sh, which scripts/install-deps.sh
+# calls. `qplan bench` converts its logs with it; test_benchmark_log needs it.
+if(DEFINED ENV{QPLAN_TOOLS_DIR})
+  set(_qplan_tools_dir "$ENV{QPLAN_TOOLS_DIR}")
+else()
+  set(_qplan_tools_dir "$ENV{HOME}/.cache/qplan/tools")
+endif()
+set(QPLAN_OMPL_BENCHMARK_STATISTICS "${_qplan_tools_dir}/ompl_benchmark_statistics.py"
+    CACHE FILEPATH "OMPL's ompl_benchmark_statistics.py (scripts/fetch-ompl-tools.sh)")

@@ -1,18 +1,20 @@
-// qplan_example_hybrid: hybrid mode (issue #4 §4). A global RRTConnect path
-// on the known map is cut into waypoints every ~3 cells; obstacles the global
-// map did not have are then added on that path, and the learned local policy
-// (LocalPolicyStepper) drives between the waypoints on the true world.
+// qplan_example_hybrid: hybrid mode (issue #4 §4). RRTConnect plans on the
+// map the robot knows; cells of that map's optimal path then become obstacles
+// of the true world, and the learned local policy (issue #3's dense-stage
+// Double BP Q policy) drives between waypoints every 3 cells on the true
+// world, re-planning globally when it is stuck.
 //
-// Usage: qplan_example_hybrid [RUNS=20] [MAP.map]
-//   RUNS seeded runs (seeds 1..RUNS) on an empty 21x21 grid, or on a MovingAI
-//   map. The policy is issue #2's recommended empty-map policy.
-// Measured (seeds 1..N): empty 21x21 + 3 new cells 20/20, 198/200; on
-// room-32-32-4.map only 1/100: the steps are mostly Blocked at walls, not yet
-// diagnosed (the motion-validator mask did not change it).
+// Usage: qplan_example_hybrid MAP.map [SCEN.scen] [--new-obstacles N] [--rows K]
+//                             [--spacing CELLS]
+//   Runs every row of the MovingAI scenario (or the first K), or 100 seeded
+//   random start/goal pairs when no scenario is given, and prints each run and
+//   the success rate. The robot is a circle of 0.25 cells (the grid's
+//   no-corner-cutting rule, as MovingAI's optimal lengths assume).
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <string>
+#include <vector>
 
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
@@ -20,41 +22,86 @@
 #include "hybrid_mode.hpp"
 #include "qplan/maps/map_files.hpp"
 
+namespace {
+
+int usage(const char* argv0) {
+  std::fprintf(stderr,
+               "usage: %s MAP.map [SCEN.scen] [--new-obstacles N] [--rows K] [--spacing CELLS]\n",
+               argv0);
+  return 2;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  using namespace qplan;
   try {
-    const int runs = argc > 1 ? std::atoi(argv[1]) : 20;
-    if (runs <= 0) {
-      std::fprintf(stderr, "usage: %s [RUNS=20] [MAP.map]\n", argv[0]);
-      return 2;
+    std::vector<std::string> positional;
+    examples::HybridRunSettings settings;
+    int max_rows = -1;
+    for (int i = 1; i < argc; ++i) {
+      const std::string arg = argv[i];
+      if (arg == "--spacing" && i + 1 < argc) {
+        char* end = nullptr;
+        settings.planner.waypoint_spacing = std::strtod(argv[++i], &end);
+        if (*end != '\0' || !(settings.planner.waypoint_spacing > 0.0)) return usage(argv[0]);
+      } else if ((arg == "--new-obstacles" || arg == "--rows") && i + 1 < argc) {
+        char* end = nullptr;
+        const long v = std::strtol(argv[++i], &end, 10);
+        if (*end != '\0' || v < 0) return usage(argv[0]);
+        (arg == "--rows" ? max_rows : settings.new_obstacles) = static_cast<int>(v);
+      } else if (!arg.empty() && arg[0] == '-') {
+        return usage(argv[0]);
+      } else {
+        positional.push_back(arg);
+      }
     }
+    if (positional.empty() || positional.size() > 2) return usage(argv[0]);
     // OMPL's sampler seed is global and must be set before any sampler
     // exists; with it and the per-run seeds the whole output is reproducible.
     ompl::RNG::setSeed(1);
-    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);  // no per-solve chatter
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
 
-    const qplan::GridMap map =
-        argc > 2 ? qplan::maps::loadMovingAiMap(argv[2]) : qplan::GridMap(21, 21);
-    const std::string src = QPLAN_SOURCE_DIR;
-    const auto config = qplan::bridge::policyPlannerConfigFromFile(
-        src + "/docs/results/weights/qplan-empty-seed1.yaml",
-        src + "/docs/results/weights/qplan-empty-seed1.qpw", map.resolution());
-
-    std::printf("map %dx%d, %d runs\n", map.width(), map.height(), runs);
-    std::printf("%4s %-9s %-9s %6s %6s %8s %9s %7s\n", "run", "start", "goal", "global", "reached",
-                "steps", "length", "wp");
-    int successes = 0;
-    for (int r = 1; r <= runs; ++r) {
-      const qplan::examples::HybridRun run =
-          qplan::examples::runHybrid(map, config, static_cast<std::uint64_t>(r));
-      successes += run.reached_goal ? 1 : 0;
-      const std::string s = std::to_string(run.start.x) + "," + std::to_string(run.start.y);
-      const std::string g = std::to_string(run.goal.x) + "," + std::to_string(run.goal.y);
-      std::printf("%4d %-9s %-9s %6s %7s %8d %9.2f %3d/%-3d (skipped %d)\n", r, s.c_str(),
-                  g.c_str(), run.global_solved ? "yes" : "no", run.reached_goal ? "yes" : "no",
-                  run.steps, run.path_length, run.waypoints_reached, run.waypoints,
-                  run.waypoints_skipped);
+    const GridMap map = maps::loadMovingAiMap(positional[0]);
+    std::vector<examples::HybridTask> tasks;
+    if (positional.size() == 2) {
+      for (const auto& row : maps::loadMovingAiScenario(positional[1], map))
+        tasks.push_back({row.start, row.goal});
+    } else {
+      Rng rng(1);
+      while (tasks.size() < 100) {
+        const GridCell s{rng.uniformInt(0, map.width() - 1), rng.uniformInt(0, map.height() - 1)};
+        const GridCell g{rng.uniformInt(0, map.width() - 1), rng.uniformInt(0, map.height() - 1)};
+        if (!map.occupied(s) && !map.occupied(g) && !(s == g) &&
+            maps::octileShortestPath(map, s, g))
+          tasks.push_back({s, g});
+      }
     }
-    std::printf("success rate: %d/%d (%.1f%%)\n", successes, runs, 100.0 * successes / runs);
+    if (max_rows >= 0 && static_cast<std::size_t>(max_rows) < tasks.size())
+      tasks.resize(static_cast<std::size_t>(max_rows));
+
+    const auto local = examples::defaultLocalPolicy(map.resolution());
+    std::printf("map %s (%dx%d), %zu tasks, %d new obstacles per run\n", positional[0].c_str(),
+                map.width(), map.height(), tasks.size(), settings.new_obstacles);
+    std::printf("%4s %-7s %-7s %7s %9s %6s %8s %7s %6s\n", "run", "start", "goal", "reached",
+                "invalid", "plans", "steps", "length", "wp");
+    int successes = 0, invalidated = 0;
+    for (std::size_t r = 0; r < tasks.size(); ++r) {
+      const auto& t = tasks[r];
+      const examples::HybridRun run = examples::runHybrid(map, local, t, r + 1, settings);
+      successes += run.reached_goal ? 1 : 0;
+      invalidated += run.plan_invalidated ? 1 : 0;
+      const std::string s = std::to_string(t.start.x) + "," + std::to_string(t.start.y);
+      const std::string g = std::to_string(t.goal.x) + "," + std::to_string(t.goal.y);
+      std::printf("%4zu %-7s %-7s %7s %9s %6d %8d %7.2f %3d/%d\n", r + 1, s.c_str(), g.c_str(),
+                  run.reached_goal ? "yes" : "no", run.plan_invalidated ? "yes" : "no",
+                  run.report.global_plans, run.report.policy_steps, run.path_length,
+                  run.report.waypoints_reached, run.report.waypoints);
+    }
+    const double n = static_cast<double>(tasks.size());
+    std::printf(
+        "success rate: %d/%zu (%.1f%%); global plan crossed a new obstacle in %d (%.1f%%)\n",
+        successes, tasks.size(), 100.0 * successes / n, invalidated, 100.0 * invalidated / n);
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

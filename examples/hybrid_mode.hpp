@@ -1,178 +1,156 @@
 #pragma once
-// Hybrid mode (issue #4 §4): a global OMPL path (RRTConnect) on the map we
-// know, cut into waypoints, and the learned local policy (LocalPolicyStepper)
-// driving between them on the *true* world, which has obstacles the global
+// Hybrid mode (issue #4 §4): bridge::HybridPlanner plans globally with
+// RRTConnect on the map the robot knows and lets the learned local policy
+// drive between waypoints on the *true* world, which has obstacles the known
 // map did not have. Header-only so that the example and its test share it.
+//
+// The new obstacles are cells of the known map's optimal grid path (8-connected,
+// no corner cutting), away from start and goal, that leave a local detour: the
+// global planner's paths run close to that path, so the plan is wrong there.
+// Each run reports whether its first global path actually crosses one.
 #include <Eigen/Core>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/ScopedState.h>
+#include <ompl/base/goals/GoalState.h>
 #include <ompl/geometric/PathGeometric.h>
-#include <ompl/geometric/SimpleSetup.h>
-#include <ompl/geometric/planners/rrt/RRTConnect.h>
 
-#include "qplan/bridge/local_policy_stepper.hpp"
+#include "qplan/bridge/grid_astar_planner.hpp"
+#include "qplan/bridge/hybrid_planner.hpp"
 #include "qplan/bridge/ompl_adapters.hpp"
 #include "qplan/bridge/policy_planner.hpp"
+#include "qplan/maps/map_files.hpp"
 #include "qplan/rng.hpp"
 #include "qplan/types.hpp"
 
 namespace qplan::examples {
 
-struct HybridSettings {
-  double waypoint_spacing = 3.0;  ///< arc length between waypoints, cells
-  int new_obstacles = 3;          ///< cells added on the global path
-  double global_time = 1.0;       ///< RRTConnect time limit, seconds
-  /// Step budget per waypoint: spacing * factor (the policy turns in place,
-  /// and detours around a new obstacle cost a few extra steps).
-  double budget_factor = 6.0;
-  int goal_budget = 60;  ///< extra budget for the final waypoint (the goal)
-};
+/// The local policy the example uses: issue #3's dense-stage Double BP Q
+/// policy of the qplan config set (ego_patch, memory patch, dead-end mask).
+inline bridge::PolicyPlannerConfig defaultLocalPolicy(double resolution = 1.0) {
+  const std::string stage =
+      std::string(QPLAN_SOURCE_DIR) + "/docs/results/curriculum/qplan/double_bp_q/dense/";
+  return bridge::policyPlannerConfigFromFile(stage + "config.yaml", stage + "weights.qpw",
+                                             resolution);
+}
 
-struct HybridRun {
-  bool global_solved = false;
-  bool reached_goal = false;
-  int steps = 0;
-  double path_length = 0.0;  ///< map units, along the driven states
-  int waypoints = 0;         ///< waypoints after cutting (goal included)
-  int waypoints_reached = 0;
-  int waypoints_skipped = 0;  ///< inside a new obstacle
+struct HybridTask {
   GridCell start, goal;
 };
 
-namespace detail {
+struct HybridRunSettings {
+  int new_obstacles = 3;          ///< cells added on the optimal path of the known map
+  double max_detour_cells = 4.0;  ///< how much longer they may make the optimum
+  /// Re-plans know the new cells within this range of the driven path.
+  double sensor_range_cells = 3.0;
+  /// The robot: a circle of 0.25 cells moves like the grid's forbid rule
+  /// (MovingAI's optimal lengths assume it).
+  double robot_radius_cells = 0.25;
+  bridge::HybridSettings planner;
+};
 
-inline Eigen::Vector2d xy(const ompl::base::State* s) {
-  const Pose2D p = bridge::stateToPose(bridge::SpaceKind::R2, s);
-  return {p.x, p.y};
-}
+struct HybridRun {
+  bool reached_goal = false;
+  bool plan_invalidated = false;  ///< the first global path crosses a new obstacle
+  int new_obstacles = 0;          ///< cells actually added
+  double path_length = 0.0;       ///< map units, along the driven states
+  bridge::HybridPlanner::Report report;
+};
 
-// Points every `spacing` map units of arc length along the path, plus its end.
-inline std::vector<Eigen::Vector2d> cutPath(const ompl::geometric::PathGeometric& path,
-                                            double spacing) {
-  std::vector<Eigen::Vector2d> out;
-  double carried = 0.0;  // arc length since the last waypoint
-  for (std::size_t i = 1; i < path.getStateCount(); ++i) {
-    const Eigen::Vector2d a = xy(path.getState(i - 1)), b = xy(path.getState(i));
-    const double len = (b - a).norm();
-    double t = spacing - carried;  // distance along this segment of the next cut
-    while (t <= len) {
-      out.push_back(a + (b - a) * (t / len));
-      t += spacing;
-    }
-    carried = len - (t - spacing);
-  }
-  const Eigen::Vector2d end = xy(path.getState(path.getStateCount() - 1));
-  if (out.empty() || (out.back() - end).norm() > 1e-9) out.push_back(end);
-  return out;
-}
-
-inline GridCell randomFreeCell(const GridMap& map, Rng& rng) {
-  GridCell c;
-  do c = {rng.uniformInt(0, map.width() - 1), rng.uniformInt(0, map.height() - 1)};
-  while (map.occupied(c));
-  return c;
-}
-
-}  // namespace detail
-
-/// One seeded hybrid run on `global_map` (what the global planner knows).
-/// The true world is global_map plus `settings.new_obstacles` cells placed on
-/// the global path, away from start and goal. A fresh stepper is built per
-/// run because it is bound to the true world's SpaceInformation.
-inline HybridRun runHybrid(const GridMap& global_map, const bridge::PolicyPlannerConfig& config,
-                           std::uint64_t seed, const HybridSettings& settings = {}) {
+/// One hybrid run on `known_map` from task.start to task.goal. `seed` places
+/// the new obstacles; OMPL's global RNG (ompl::RNG::setSeed) drives RRTConnect.
+inline HybridRun runHybrid(const GridMap& known_map, const bridge::PolicyPlannerConfig& local,
+                           const HybridTask& task, std::uint64_t seed,
+                           const HybridRunSettings& settings = {}) {
   namespace ob = ompl::base;
   namespace og = ompl::geometric;
   using bridge::SpaceKind;
-  Rng rng(seed);
   HybridRun run;
+  const double res = known_map.resolution();
+  const auto robot = settings.robot_radius_cells > 0.0
+                         ? bridge::RobotShape::circle(settings.robot_radius_cells * res)
+                         : bridge::RobotShape::point();
 
-  // Start and goal far enough apart that the path crosses several waypoints.
-  const double min_dist = 0.4 * std::max(global_map.width(), global_map.height());
-  do {
-    run.start = detail::randomFreeCell(global_map, rng);
-    run.goal = detail::randomFreeCell(global_map, rng);
-  } while (std::hypot(run.start.x - run.goal.x, run.start.y - run.goal.y) < min_dist);
-
-  // (1) Global plan on the known map: point robot, R2.
-  auto global_si =
-      bridge::makeSpaceInformation(global_map, bridge::RobotShape::point(), SpaceKind::R2);
-  og::SimpleSetup ss(global_si);
-  ss.setPlanner(std::make_shared<og::RRTConnect>(global_si));
-  ob::ScopedState<> s(global_si->getStateSpace()), g(global_si->getStateSpace());
-  const Eigen::Vector2d sc = global_map.cellCentre(run.start), gc = global_map.cellCentre(run.goal);
-  bridge::poseToState(SpaceKind::R2, {sc.x(), sc.y(), 0.0}, s.get());
-  bridge::poseToState(SpaceKind::R2, {gc.x(), gc.y(), 0.0}, g.get());
-  ss.setStartAndGoalStates(s, g);
-  ss.solve(settings.global_time);
-  if (!ss.haveExactSolutionPath()) return run;
-  run.global_solved = true;
-  ss.simplifySolution();  // shorter, straighter: fewer zig-zag waypoints
-
-  // (2) Interpolate (dense states, so the cut follows the path closely) and
-  // cut into waypoints every ~waypoint_spacing cells.
-  og::PathGeometric path = ss.getSolutionPath();
-  path.interpolate();
-  const double res = global_map.resolution();
-  const std::vector<Eigen::Vector2d> waypoints =
-      detail::cutPath(path, settings.waypoint_spacing * res);
-  run.waypoints = static_cast<int>(waypoints.size());
-
-  // (3) The true world: new obstacle cells on the global path, so the plan is
-  // wrong there and the local policy has to detour. Not next to start or goal
-  // (the goal must stay reachable, and the start free).
-  GridMap true_map = global_map;
+  // The true world: new cells on the optimal path, not next to start or goal.
+  GridMap true_map = known_map;
+  const auto optimal = bridge::octileAStar(known_map, task.start, task.goal);
+  std::vector<GridCell> path_cells;
+  if (optimal) path_cells = optimal->cells;
   const auto nearEnd = [&](GridCell c) {
-    return std::max(std::abs(c.x - run.start.x), std::abs(c.y - run.start.y)) <= 1 ||
-           std::max(std::abs(c.x - run.goal.x), std::abs(c.y - run.goal.y)) <= 1;
+    return std::max(std::abs(c.x - task.start.x), std::abs(c.y - task.start.y)) <= 1 ||
+           std::max(std::abs(c.x - task.goal.x), std::abs(c.y - task.goal.y)) <= 1;
   };
-  for (int k = 0, tries = 0; k < settings.new_obstacles && tries < 100; ++tries) {
+  path_cells.erase(std::remove_if(path_cells.begin(), path_cells.end(), nearEnd), path_cells.end());
+  Rng rng(seed);
+  // Only cells that leave a local detour: the true world's optimum stays
+  // within `max_detour_cells` of the known one. Closing a 1-cell door would
+  // make the task one for a new global plan with the obstacle mapped, not for
+  // the local policy.
+  while (run.new_obstacles < settings.new_obstacles && !path_cells.empty()) {
     const auto i =
-        static_cast<std::size_t>(rng.uniformInt(0, static_cast<int>(path.getStateCount()) - 1));
-    const GridCell c = true_map.cellAt(detail::xy(path.getState(i)));
-    if (true_map.occupied(c) || nearEnd(c)) continue;
+        static_cast<std::size_t>(rng.uniformInt(0, static_cast<int>(path_cells.size()) - 1));
+    const GridCell c = path_cells[i];
+    path_cells.erase(path_cells.begin() + static_cast<std::ptrdiff_t>(i));
     true_map.setOccupied(c.x, c.y, true);
-    ++k;
-  }
-  auto si = bridge::makeSpaceInformation(true_map, bridge::RobotShape::point(), SpaceKind::R2);
-
-  // (4) Drive from waypoint to waypoint on the true world.
-  bridge::LocalPolicyStepper stepper(si, config);
-  ob::ScopedState<> cur(si->getStateSpace()), next(si->getStateSpace());
-  bridge::poseToState(SpaceKind::R2, {sc.x(), sc.y(), 0.0}, cur.get());
-  const int budget =
-      static_cast<int>(std::ceil(settings.waypoint_spacing * settings.budget_factor));
-  for (std::size_t w = 0; w < waypoints.size(); ++w) {
-    const bool last = w + 1 == waypoints.size();
-    // A waypoint inside a new obstacle can never be reached: go for the next.
-    if (true_map.occupied(true_map.cellAt(waypoints[w]))) {
-      ++run.waypoints_skipped;
+    const auto detour = maps::octileShortestPath(true_map, task.start, task.goal);
+    if (!optimal || !detour || *detour > optimal->length + settings.max_detour_cells) {
+      true_map.setOccupied(c.x, c.y, false);
       continue;
     }
-    // A failed waypoint (blocked, deadlock, budget) is given up, not the run:
-    // the next waypoint may be reachable from where the robot stands.
-    const int limit = budget + (last ? settings.goal_budget : 0);
-    for (int i = 0; i < limit; ++i) {
-      const bridge::StepOutcome out = stepper.step(cur.get(), waypoints[w], next.get());
-      if (out.status == bridge::StepStatus::Blocked) break;
-      const double d = si->distance(cur.get(), next.get());
-      if (d > 0.0) ++run.steps;  // "already there" is no step
-      run.path_length += d;
-      si->copyState(cur.get(), next.get());
-      if (out.status == bridge::StepStatus::ReachedSubgoal) {
-        ++run.waypoints_reached;
-        break;
-      }
-      if (out.status == bridge::StepStatus::Deadlock) break;
-    }
+    ++run.new_obstacles;
   }
-  run.reached_goal = true_map.cellAt(detail::xy(cur.get())) == run.goal;
+
+  auto known_si = bridge::makeSpaceInformation(known_map, robot, SpaceKind::R2);
+  auto true_si = bridge::makeSpaceInformation(true_map, robot, SpaceKind::R2);
+  bridge::HybridPlanner planner(true_si, local, known_si, settings.planner);
+  bool first_plan = true;
+  planner.setGlobalPathCallback([&](const og::PathGeometric& global_path) {
+    if (!first_plan) return;
+    first_plan = false;
+    for (std::size_t i = 1; i < global_path.getStateCount(); ++i)
+      if (!true_si->checkMotion(global_path.getState(i - 1), global_path.getState(i)))
+        run.plan_invalidated = true;
+  });
+  // The mapping layer: a re-plan knows the new cells the robot has passed
+  // within its sensor's range (the ego patch's 3 cells).
+  planner.setReplanWorld([&](const og::PathGeometric& driven) {
+    GridMap seen = known_map;
+    for (int y = 0; y < true_map.height(); ++y)
+      for (int x = 0; x < true_map.width(); ++x) {
+        if (!true_map.occupied({x, y}) || known_map.occupied({x, y})) continue;
+        const Eigen::Vector2d c = true_map.cellCentre({x, y});
+        for (std::size_t i = 0; i < driven.getStateCount(); ++i) {
+          const Pose2D p = bridge::stateToPose(SpaceKind::R2, driven.getState(i));
+          if (std::max(std::abs(p.x - c.x()), std::abs(p.y - c.y())) <=
+              settings.sensor_range_cells * res + 1e-9) {
+            seen.setOccupied(x, y, true);
+            break;
+          }
+        }
+      }
+    return bridge::makeSpaceInformation(seen, robot, SpaceKind::R2);
+  });
+  planner.setup();
+
+  auto pdef = std::make_shared<ob::ProblemDefinition>(true_si);
+  ob::ScopedState<> s(true_si->getStateSpace()), g(true_si->getStateSpace());
+  const Eigen::Vector2d sc = known_map.cellCentre(task.start), gc = known_map.cellCentre(task.goal);
+  bridge::poseToState(SpaceKind::R2, {sc.x(), sc.y(), 0.0}, s.get());
+  bridge::poseToState(SpaceKind::R2, {gc.x(), gc.y(), 0.0}, g.get());
+  pdef->setStartAndGoalStates(s, g, 0.49 * res);  // the goal cell
+  planner.setProblemDefinition(pdef);
+  const ob::PlannerStatus status = planner.solve(ob::timedPlannerTerminationCondition(30.0));
+  run.reached_goal = status == ob::PlannerStatus::EXACT_SOLUTION;
+  run.report = planner.lastReport();
+  if (pdef->hasSolution())
+    run.path_length = pdef->getSolutionPath()->as<og::PathGeometric>()->length();
   return run;
 }
 

@@ -28,8 +28,18 @@ endif()
 # (§4), sharing the greedy step (policy_step_core). Loads plugins at run time.
 if(TARGET qplan_ompl_bridge)
   add_library(qplan_policy_planner STATIC src/policy_planner.cpp src/policy_step_core.cpp
-                                       src/local_policy_stepper.cpp)
+                                       src/local_policy_stepper.cpp src/hybrid_planner.cpp)
   target_include_directories(qplan_policy_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
   target_link_libraries(qplan_policy_planner PUBLIC qplan_ompl_bridge qplan_core qplan::ompl
+                        PRIVATE qplan_warnings)
+endif()
+
+# qplan_bench_support: what `qplan bench` needs around OMPL's benchmarking:
+# GridAStarPlanner (the octile A* yardstick as an OMPL planner) and
+# MergedBenchmarkLog (one OMPL .log for an experiment over many tasks).
+if(TARGET qplan_ompl_bridge)
+  add_library(qplan_bench_support STATIC src/grid_astar_planner.cpp src/benchmark_log.cpp)
+  target_include_directories(qplan_bench_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(qplan_bench_support PUBLIC qplan_ompl_bridge qplan_core qplan::ompl
                         PRIVATE qplan_warnings)
 endif()

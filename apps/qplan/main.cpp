@@ -9,6 +9,9 @@
 #include <iostream>
 
 #include "components.hpp"
+#ifdef QPLAN_HAVE_BENCH
+#include "bench.hpp"
+#endif
 #include "curriculum.hpp"
 #include "episode_dump.hpp"
 #include "evaluation.hpp"
@@ -231,6 +234,20 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingDirectory);
   report->add_option("--out", report_out, "Report folder (default: the first folder)");
 
+#ifdef QPLAN_HAVE_BENCH
+  auto* bench = cli.add_subcommand(
+      "bench", "Learned planners, hybrid mode, OMPL planners and grid A* on the same tasks");
+  app::BenchOptions bench_options;
+  bench_options.statistics_script = QPLAN_OMPL_BENCHMARK_STATISTICS;
+  std::string bench_out = "runs/bench";
+  bench->add_option("config", config_path, "Bench YAML (e.g. configs/bench/bench.yaml)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  bench->add_option("--out", bench_out, "Output folder (default runs/bench)");
+  bench->add_option("--set", bench_options.overrides,
+                    "Override a config value: key.path=value (repeatable)");
+  bench->add_flag("--quiet", bench_options.quiet, "No progress on stderr");
+#endif
   cli.add_subcommand("plugins", "List the plugins on the search path");
 
   CLI11_PARSE(cli, argc, argv);
@@ -243,6 +260,9 @@ int main(int argc, char** argv) {
       return runCurriculum(config_path, curriculum_options, out_dir, quiet, !no_report);
     }
     if (*report) return runReport(report_dirs, report_out);
+#ifdef QPLAN_HAVE_BENCH
+    if (*bench) return app::runBench(config_path, bench_out, bench_options);
+#endif
     if (*eval) return runEval(config_path, overrides, weights, episodes, seed, json, dump_path);
     return runPlugins();
   } catch (const ConfigError& e) {

@@ -148,6 +148,23 @@ struct FclWorld::Impl {
 
   bool outside(const Eigen::Vector2d& p) const { return bounds && !contains(*bounds, p); }
 
+  // The disc swept from a to b (a capsule in the z = 0 plane; FCL's capsule
+  // axis is z, turned onto the segment): exact continuous collision for a
+  // circle robot's translation. Both ends must be valid poses already.
+  std::unique_ptr<fcl::CollisionObjectd> sweptDisc(const Eigen::Vector2d& a,
+                                                   const Eigen::Vector2d& b) const {
+    const Eigen::Vector2d d = b - a;
+    const double length = d.norm();
+    fcl::Transform3d tf = fcl::Transform3d::Identity();
+    tf.linear() = (Eigen::AngleAxisd(std::atan2(d.y(), d.x()), Eigen::Vector3d::UnitZ()) *
+                   Eigen::AngleAxisd(M_PI / 2.0, Eigen::Vector3d::UnitY()))
+                      .toRotationMatrix();
+    const Eigen::Vector2d mid = 0.5 * (a + b);
+    tf.translation() = Eigen::Vector3d(mid.x(), mid.y(), 0.0);
+    return std::make_unique<fcl::CollisionObjectd>(
+        std::make_shared<fcl::Capsuled>(robot.radius, length), tf);
+  }
+
   // A fresh query object per call: FCL writes into a geometry when it builds
   // a CollisionObject, so sharing one across threads would race.
   std::unique_ptr<fcl::CollisionObjectd> robotObject(const Pose2D& pose) const {
@@ -346,9 +363,20 @@ FclWorld::MotionSamples FclWorld::sampleMotion(const Pose2D& a, const Pose2D& b,
     return m;
   }
   m.segments = std::max(1, static_cast<int>(std::min(steps, 1e9)));
+  const bool disc = impl_->robot.kind == RobotShape::Kind::Circle && length > 0.0;
   for (int i = 0; i <= m.segments; ++i) {
     ++m.checks;
-    if (!isValid(motionSample(a, b, i, m.segments))) {
+    const Pose2D sample = motionSample(a, b, i, m.segments);
+    bool valid = isValid(sample);
+    if (valid && disc && i > 0) {
+      // Between samples too: the disc swept from the previous sample.
+      const Pose2D before = motionSample(a, b, i - 1, m.segments);
+      const auto swept = impl_->sweptDisc({before.x, before.y}, {sample.x, sample.y});
+      CollideData data{&impl_->all, false, {sample.x, sample.y}};
+      impl_->manager.collide(swept.get(), &data, collideCallback);
+      valid = !data.hit;
+    }
+    if (!valid) {
       m.first_invalid = i;
       break;
     }

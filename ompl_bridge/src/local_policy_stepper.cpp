@@ -12,15 +12,7 @@ namespace ob = ompl::base;
 namespace qplan::bridge {
 
 namespace {
-
 constexpr const char* kOwner = "LocalPolicyStepper";
-
-std::uint64_t poseKey(const GridPose& p) {
-  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(p.x)) << 32) ^
-         (static_cast<std::uint64_t>(static_cast<std::uint32_t>(p.y)) << 3) ^
-         static_cast<std::uint64_t>(p.heading & 7);
-}
-
 }  // namespace
 
 const char* toString(StepStatus status) {
@@ -33,6 +25,8 @@ const char* toString(StepStatus status) {
       return "blocked";
     case StepStatus::Deadlock:
       return "deadlock";
+    case StepStatus::Rotated:
+      return "rotated";
   }
   return "?";
 }
@@ -46,14 +40,24 @@ LocalPolicyStepper::LocalPolicyStepper(ob::SpaceInformationPtr si, PolicyPlanner
   if (!(config_.resolution > 0.0) || !std::isfinite(config_.resolution))
     throw std::invalid_argument("LocalPolicyStepper: the grid resolution must be > 0");
   core_->load(config_, kOwner);
+  turning_config_ = config_;
+  turning_config_.dead_end_lookahead = 0;
+  turning_config_.motion_validator_mask = true;
+}
+
+void LocalPolicyStepper::setTurnInPlace(bool on) {
+  turn_in_place_ = on;
+  spin_direction_ = 0;
 }
 
 LocalPolicyStepper::~LocalPolicyStepper() = default;
 
 void LocalPolicyStepper::reset() {
   seen_.clear();
+  core_->resetMemory();
   seen_subgoal_.reset();
   last_pose_.reset();
+  spin_direction_ = 0;
 }
 
 GridCell LocalPolicyStepper::cellOf(const Eigen::Vector2d& point) const {
@@ -67,6 +71,7 @@ StepOutcome LocalPolicyStepper::step(const ob::State* current, const Eigen::Vect
   if (seen_subgoal_ != goal_cell) {
     seen_.clear();
     seen_subgoal_ = goal_cell;
+    spin_direction_ = 0;
   }
   const Eigen::Vector2d goal_point = detail::cellCentre(config_, goal_cell);
 
@@ -102,21 +107,60 @@ StepOutcome LocalPolicyStepper::step(const ob::State* current, const Eigen::Vect
     return out;
   }
 
-  seen_.insert(poseKey(pose));
+  core_->markVisited(pose.cell());
+  seen_.repeats(pose, core_->visitedCellCount());
+  // Rotation shim: face the sub-goal before the policy drives (the policy
+  // cannot turn sharper than 45° per cell, which a 1-cell door needs).
+  // Not during a blocked-spin recovery, which turns the other way at times.
+  if (turn_in_place_ && spin_direction_ == 0) {
+    const int diff = grid::wrapHeading(grid::headingToward(cell, goal_cell) - pose.heading);
+    if (diff >= 2 && diff <= 6) {
+      const GridPose spun{pose.x, pose.y, grid::wrapHeading(pose.heading + (diff <= 4 ? 1 : -1))};
+      poseToState(kind_, detail::worldPose(config_, spun), next);
+      if (kind_ == SpaceKind::R2 || si_->checkMotion(current, next)) {
+        out.pose = spun;
+        last_pose_ = spun;
+        out.status = seen_.repeats(spun, core_->visitedCellCount()) ? StepStatus::Deadlock
+                                                                    : StepStatus::Rotated;
+        return out;
+      }
+    }
+  }
   GridPose next_pose;
-  const detail::GreedyStep result = core_->step(config_, *si_, kind_, world, pose, current,
-                                                goal_point, rng_, next, &next_pose, &out.action);
+  const detail::GreedyStep result =
+      core_->step(turn_in_place_ ? turning_config_ : config_, *si_, kind_, world, pose, current,
+                  goal_point, rng_, next, &next_pose, &out.action);
   if (result != detail::GreedyStep::Ok) {
+    if (turn_in_place_) {
+      if (spin_direction_ == 0) {
+        // Toward the sub-goal: the shorter way round (left on a tie).
+        const int diff = grid::wrapHeading(grid::headingToward(cell, goal_cell) - pose.heading);
+        spin_direction_ = diff >= 1 && diff <= 4 ? 1 : -1;
+        if (diff == 0) spin_direction_ = 1;
+      }
+      const GridPose spun{pose.x, pose.y, grid::wrapHeading(pose.heading + spin_direction_)};
+      poseToState(kind_, detail::worldPose(config_, spun), next);
+      if (kind_ == SpaceKind::R2 || si_->checkMotion(current, next)) {
+        out.action = -1;
+        out.pose = spun;
+        last_pose_ = spun;
+        out.status = seen_.repeats(spun, core_->visitedCellCount()) ? StepStatus::Deadlock
+                                                                    : StepStatus::Rotated;
+        return out;
+      }
+    }
     si_->copyState(next, current);
     last_pose_ = pose;
     out.status = StepStatus::Blocked;
     return out;
   }
+  spin_direction_ = 0;
   out.pose = next_pose;
   last_pose_ = next_pose;
+  core_->markVisited(next_pose.cell());
   if (next_pose.cell() == goal_cell)
     out.status = StepStatus::ReachedSubgoal;
-  else if (!seen_.insert(poseKey(next_pose)).second)
+  else if (seen_.repeats(next_pose, core_->visitedCellCount()))
     out.status = StepStatus::Deadlock;
   else
     out.status = StepStatus::Advanced;

@@ -142,6 +142,39 @@ bool FclMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2,
 
 // ------------------------------------------------------ space information --
 
+namespace {
+
+// The plane (x, y) as a projection. Debian's OMPL 1.5.2 with Eigen 3.4 aborts
+// in RealVectorIdentityProjectionEvaluator::project (the default projection
+// of a 2-D RealVector space, used by KPIECE1 and others): it resizes an
+// Eigen::Ref. This one writes the coordinates without resizing.
+class PlaneProjection : public ob::ProjectionEvaluator {
+ public:
+  explicit PlaneProjection(const ob::StateSpace* space) : ob::ProjectionEvaluator(space) {}
+  unsigned int getDimension() const override { return 2; }
+  void defaultCellSizes() override {
+    const auto& b = space_->as<ob::RealVectorStateSpace>()->getBounds();
+    cellSizes_ = {(b.high[0] - b.low[0]) / 20.0, (b.high[1] - b.low[1]) / 20.0};
+  }
+  void project(const ob::State* state, Eigen::Ref<Eigen::VectorXd> projection) const override {
+    const double* v = state->as<ob::RealVectorStateSpace::StateType>()->values;
+    projection(0) = v[0];
+    projection(1) = v[1];
+  }
+};
+
+// RealVector(2) with PlaneProjection as its default projection (registered
+// where OMPL registers its own, so the space's params stay consistent).
+class PlaneStateSpace : public ob::RealVectorStateSpace {
+ public:
+  PlaneStateSpace() : ob::RealVectorStateSpace(2) {}
+  void registerProjections() override {
+    registerDefaultProjection(std::make_shared<PlaneProjection>(this));
+  }
+};
+
+}  // namespace
+
 ob::SpaceInformationPtr makeSpaceInformation(std::shared_ptr<const FclWorld> world, SpaceKind kind,
                                              double motion_resolution) {
   world = requireWorld(std::move(world), "makeSpaceInformation");
@@ -158,7 +191,7 @@ ob::SpaceInformationPtr makeSpaceInformation(std::shared_ptr<const FclWorld> wor
     se2->setBounds(bounds);
     space = se2;
   } else {
-    auto r2 = std::make_shared<ob::RealVectorStateSpace>(2);
+    auto r2 = std::make_shared<PlaneStateSpace>();
     r2->setBounds(bounds);
     space = r2;
   }

@@ -12,6 +12,7 @@
 #include "qplan/bridge/policy_step_core.hpp"
 #include "qplan/config.hpp"
 #include "qplan/errors.hpp"
+#include "qplan/grid/local_features.hpp"
 #include "qplan/grid/motion.hpp"
 #include "qplan/rng.hpp"
 
@@ -57,19 +58,23 @@ PolicyPlannerConfig policyPlannerConfigFromFile(const std::string& config_path,
   Params env = root.child("environment");
   c.sensor = env.child("sensor").clone();
   c.max_steps = static_cast<int>(env.getIntIn("max_steps", 1, 100000000, 168));
-  if (env.getIntIn("memory_patch_radius", 0, 8, 0) > 0)
-    env.fail("memory_patch_radius",
-             "PolicyPlanner does not support grid_env's memory patch (it is appended by the "
-             "environment, not the sensor, so the policy's observation would not match); use a "
-             "config and weights trained with memory_patch_radius: 0");
+  c.memory_patch_radius = static_cast<int>(env.getIntIn("memory_patch_radius", 0, 8, 0));
   for (const std::string& mode : env.getStringList("mask", {"none"})) {
     if (mode == "none") continue;
     if (mode == "sensor_rule") {
       c.sensor_rule_mask = true;
-      continue;
+    } else if (mode == "motion_valid") {
+      c.motion_validator_mask = true;
+    } else if (mode == "dead_end") {
+      c.dead_end_lookahead = static_cast<int>(env.getIntIn("dead_end_lookahead", 1, 8, 3));
+    } else if (mode == "table1") {
+      env.fail("mask",
+               "the table1 mask needs grid_env's rules table, which the OMPL bridge does not "
+               "load; use sensor_rule (Table 1's rule on every reading)");
+    } else {
+      env.fail("mask", "unknown mask mode '" + mode +
+                           "' (expected none, sensor_rule, motion_valid, dead_end or a list)");
     }
-    env.fail("mask",
-             "PolicyPlanner supports the masks none and sensor_rule only, not '" + mode + "'");
   }
   return c;
 }
@@ -100,7 +105,7 @@ void PolicyPlanner::setPolicyConfig(const std::string& path) {
   PolicyPlannerConfig c =
       policyPlannerConfigFromFile(path, config_.weights_path, config_.resolution);
   c.origin = config_.origin;
-  c.motion_validator_mask = config_.motion_validator_mask;
+  c.motion_validator_mask = c.motion_validator_mask || config_.motion_validator_mask;
   c.world = config_.world;
   c.plugin_search_path = config_.plugin_search_path;
   c.seed = config_.seed;
@@ -203,7 +208,10 @@ ob::PlannerStatus PolicyPlanner::solve(const ob::PlannerTerminationCondition& pt
   if (reached) end = RolloutEnd::Goal;
   last_poses_.push_back(pose);
 
-  std::vector<GridPose> seen{pose};
+  core_->resetMemory();
+  core_->markVisited(pose.cell());
+  grid::LoopDetector loops;
+  loops.repeats(pose, core_->visitedCellCount());
   Rng rng(config_.seed);
   int steps = 0;
   while (end == RolloutEnd::None) {
@@ -242,13 +250,11 @@ ob::PlannerStatus PolicyPlanner::solve(const ob::PlannerTerminationCondition& pt
       best_distance = d;
       best_count = path->getStateCount();
     }
-    bool repeated = false;
-    for (const GridPose& p : seen) repeated = repeated || p == pose;
-    if (repeated) {
+    core_->markVisited(pose.cell());
+    if (loops.repeats(pose, core_->visitedCellCount())) {
       end = RolloutEnd::Deadlock;
       break;
     }
-    seen.push_back(pose);
   }
   si_->freeState(current);
   si_->freeState(next);

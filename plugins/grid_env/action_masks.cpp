@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "qplan/errors.hpp"
+#include "qplan/grid/local_features.hpp"
 #include "qplan/grid/motion.hpp"
 
 namespace qplan::plugins {
@@ -78,26 +79,11 @@ ActionMask motionValidMask(const GridMap& map, const GridPose& pose, CornerCutti
   return m;
 }
 
-namespace {
-bool canContinue(const GridMap& map, const GridPose& pose, GridCell goal, CornerCutting rule,
-                 int depth) {
-  if (depth == 0 || pose.cell() == goal) return true;
-  for (int a = 0; a < grid::kActions; ++a)
-    if (!grid::stepCollides(map, pose, a, rule) &&
-        canContinue(map, grid::kinematicStep(pose, a), goal, rule, depth - 1))
-      return true;
-  return false;
-}
-}  // namespace
-
 ActionMask deadEndFreeMask(const GridMap& map, const GridPose& pose, GridCell goal,
                            CornerCutting rule, int depth) {
-  ActionMask m = ActionMask::all(grid::kActions);
-  for (int a = 0; a < grid::kActions; ++a)
-    if (grid::stepCollides(map, pose, a, rule) ||
-        !canContinue(map, grid::kinematicStep(pose, a), goal, rule, depth))
-      m.set(a, false);
-  return m;
+  return grid::deadEndFreeMask(pose, goal, depth, [&](const GridPose& p, int action) {
+    return !grid::stepCollides(map, p, action, rule);
+  });
 }
 
 MaskModes MaskModes::parse(const std::vector<std::string>& modes) {

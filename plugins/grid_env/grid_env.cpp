@@ -5,6 +5,7 @@
 
 #include "qplan/config.hpp"
 #include "qplan/errors.hpp"
+#include "qplan/grid/local_features.hpp"
 #include "qplan/grid/motion.hpp"
 #include "qplan/normalize.hpp"
 
@@ -113,16 +114,7 @@ void GridEnv::configure(Params& params, PluginPtr<Sensor> sensor) {
                       ": grid_env's reward needs a sensor with obstacle-distance features");
   sensor_dim_ = spec_.features.dim();
   memory_radius_ = static_cast<int>(params.getIntIn("memory_patch_radius", 0, 8, 0));
-  if (memory_radius_ > 0) {
-    const int side = 2 * memory_radius_ + 1;
-    const int cells = side * side - 1;
-    auto& f = spec_.features;
-    f.low.conservativeResize(sensor_dim_ + cells);
-    f.high.conservativeResize(sensor_dim_ + cells);
-    f.low.tail(cells).setZero();
-    f.high.tail(cells).setOnes();
-    for (int i = 0; i < cells; ++i) f.names.push_back("visited_patch_" + std::to_string(i));
-  }
+  if (memory_radius_ > 0) grid::appendVisitedPatchFeatures(spec_.features, memory_radius_);
   raw_.resize(spec_.features.dim());
   obs_.resize(spec_.features.dim());
 }
@@ -151,21 +143,11 @@ void GridEnv::sense() {
   sensor_->measure(world_, grid::toWorld(episode_.map, pose_),
                    episode_.map.cellCentre(episode_.goal), raw_.head(sensor_dim_));
   if (memory_radius_ > 0) {
-    auto memory = raw_.tail(raw_.size() - sensor_dim_);
-    memory.setZero();
-    const int side = 2 * memory_radius_ + 1;
-    const int centre = memory_radius_ * side + memory_radius_;
-    for (int dy = -memory_radius_; dy <= memory_radius_; ++dy)
-      for (int dx = -memory_radius_; dx <= memory_radius_; ++dx) {
-        const int x = pose_.x + dx, y = pose_.y + dy;
-        if ((dx == 0 && dy == 0) || !episode_.map.inBounds(x, y) ||
-            !visited_cells_[static_cast<std::size_t>(y * episode_.map.width() + x)])
-          continue;
-        int u = 0, v = 0;
-        grid::canonicalOffset(dx, dy, pose_.heading / 2, u, v);
-        const int flat = (v + memory_radius_) * side + (u + memory_radius_);
-        memory(flat < centre ? flat : flat - 1) = 1.0;
-      }
+    const auto visited = [this](int x, int y) {
+      return episode_.map.inBounds(x, y) &&
+             visited_cells_[static_cast<std::size_t>(y * episode_.map.width() + x)] != 0;
+    };
+    grid::writeVisitedPatch(pose_, memory_radius_, visited, raw_.tail(raw_.size() - sensor_dim_));
   }
   normalizeInto(raw_, spec_.features, obs_);
   mask_ = ActionMask::all(3);

@@ -13,7 +13,31 @@ if(TARGET qplan_policy_planner)
   add_dependencies(test_local_stepper qplan_ego_patch qplan_double_bp_q)
 endif()
 if(TARGET qplan_policy_planner)
-  qplan_test(test_hybrid_example SOURCES test_hybrid_example.cpp LIBS qplan_policy_planner)
+  qplan_test(test_hybrid_example SOURCES test_hybrid_example.cpp
+             LIBS qplan_policy_planner qplan_bench_support)
   target_include_directories(test_hybrid_example PRIVATE ${PROJECT_SOURCE_DIR}/examples)
   add_dependencies(test_hybrid_example qplan_ego_patch qplan_double_bp_q)
+endif()
+if(TARGET qplan_bench_support)
+  qplan_test(test_grid_astar SOURCES test_grid_astar.cpp LIBS qplan_bench_support)
+endif()
+# test_benchmark_log runs OMPL's ompl_benchmark_statistics.py (fetched by
+# scripts/fetch-ompl-tools.sh, which scripts/install-deps.sh calls) with
+# Debian's python3; a missing script fails the test, naming install-deps.sh.
+if(TARGET qplan_bench_support)
+  # Debian's python3, as tests/CMakeLists.txt finds it for the report tests.
+  find_program(QPLAN_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  if(NOT QPLAN_SYSTEM_PYTHON)
+    find_program(QPLAN_SYSTEM_PYTHON NAMES python3 REQUIRED)
+  endif()
+  qplan_test(test_benchmark_log SOURCES test_benchmark_log.cpp LIBS qplan_bench_support)
+  target_compile_definitions(test_benchmark_log PRIVATE
+    QPLAN_OMPL_BENCHMARK_STATISTICS="${QPLAN_OMPL_BENCHMARK_STATISTICS}"
+    QPLAN_SYSTEM_PYTHON="${QPLAN_SYSTEM_PYTHON}")
+endif()
+if(TARGET qplan_policy_planner)
+  qplan_test(test_dump_replay SOURCES test_dump_replay.cpp
+             LIBS qplan_policy_planner nlohmann_json::nlohmann_json ZLIB::ZLIB)
+  add_dependencies(test_dump_replay qplan_sector3 qplan_ego_patch qplan_double_bp_q
+                   qplan_double_q_tabular)
 endif()

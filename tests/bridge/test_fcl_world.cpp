@@ -320,19 +320,40 @@ TEST(FclWorldMotion, CircleRobotAgreesWithForbid) {
   }
 }
 
-TEST(FclWorldMotion, TheRadiusBoundsAreTight) {
-  // Outside (s / (2·sqrt(2)), 0.5) the swept-circle check and `forbid` part:
-  // r = 0.55 also reaches the cells beside an axis step; r = 0.02 with s = 0.1
-  // lets the samples skip past the corner of a diagonal step.
-  for (const double r_cells : {0.02, 0.55}) {
+TEST(FclWorldMotion, TheRadiusBoundIsTightAndTheSweepIsExact) {
+  // r = 0.55 also reaches the cells beside an axis step, so the swept-circle
+  // check and `forbid` part. Below 0.5 every radius matches, however small:
+  // the sweep between samples is exact (a sampled check with r = 0.02 and
+  // spacing 0.1 would skip past the corner of a diagonal step).
+  for (const double r_cells : {0.02, 0.25, 0.45, 0.55}) {
     long differ = 0;
     forRandomSteps(708, 40, false, [&](const GridMap& map, const StepCase& s) {
       const FclWorld world =
           FclWorld::fromGrid(map, RobotShape::circle(r_cells * map.resolution()));
       differ += world.isMotionValid(s.from, s.to, 0.1 * map.resolution()) == s.grid_forbid_collides;
     });
-    EXPECT_GT(differ, 0) << "r = " << r_cells;
+    if (r_cells < 0.5)
+      EXPECT_EQ(differ, 0) << "r = " << r_cells;
+    else
+      EXPECT_GT(differ, 0) << "r = " << r_cells;
   }
+}
+
+TEST(FclWorldMotion, CircleSweepCatchesAGrazeBetweenSamples) {
+  // r = 0.25 moving along y = 2.8 passes 0.2 below the obstacle [3, 4] x [3, 4];
+  // with a spacing of 10 only the two ends are sampled, and both are clear.
+  GridMap map(6, 6);
+  map.setOccupied(3, 3, true);
+  const FclWorld world = FclWorld::fromGrid(map, RobotShape::circle(0.25));
+  const Pose2D a{0.5, 2.8, 0.0}, b{5.5, 2.8, 0.0};
+  EXPECT_TRUE(world.isValid(a));
+  EXPECT_TRUE(world.isValid(b));
+  const FclWorld::MotionSamples m = world.sampleMotion(a, b, 10.0);
+  EXPECT_EQ(m.segments, 1);
+  EXPECT_EQ(m.first_invalid, 1);
+  EXPECT_FALSE(world.isMotionValid(a, b, 10.0));
+  // 0.3 below it is clear.
+  EXPECT_TRUE(world.isMotionValid({0.5, 2.7, 0.0}, {5.5, 2.7, 0.0}, 10.0));
 }
 
 TEST(FclWorldMotion, ValidatesItsResolution) {

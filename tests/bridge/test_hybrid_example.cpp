@@ -1,6 +1,6 @@
-// Hybrid mode (issue #4 §4, examples/hybrid_mode.hpp): a global RRTConnect
-// path on an empty 21x21 map, new obstacle cells placed on it afterwards, and
-// the learned local policy driving between the waypoints on the true world.
+// Hybrid mode (issue #4 §4, examples/hybrid_mode.hpp): RRTConnect on the known
+// map, new obstacle cells on its optimal path, and the learned local policy
+// driving between the waypoints on the true world.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -10,28 +10,50 @@
 #include <ompl/util/RandomNumbers.h>
 
 #include "hybrid_mode.hpp"
+#include "qplan/maps/map_files.hpp"
 
 using namespace qplan;
 
-TEST(HybridExample, EmptyMapWithNewObstacles) {
+namespace {
+
+struct Rate {
+  int reached = 0, invalidated = 0, runs = 0;
+};
+
+Rate runScenario(const std::string& name, int rows, int new_obstacles) {
+  const std::string dir = QPLAN_SHARED_DATA_DIR "/movingai/";
+  const GridMap map = maps::loadMovingAiMap(dir + name + ".map");
+  const auto scen = maps::loadMovingAiScenario(dir + name + "-random-1.scen", map);
+  const auto local = examples::defaultLocalPolicy();
+  examples::HybridRunSettings settings;
+  settings.new_obstacles = new_obstacles;
+  Rate rate;
+  for (int r = 0; r < rows && r < static_cast<int>(scen.size()); ++r) {
+    const auto& row = scen[static_cast<std::size_t>(r)];
+    const examples::HybridRun run =
+        examples::runHybrid(map, local, {row.start, row.goal}, r + 1, settings);
+    ++rate.runs;
+    rate.reached += run.reached_goal ? 1 : 0;
+    rate.invalidated += run.plan_invalidated ? 1 : 0;
+  }
+  std::printf("hybrid, %s, %d new obstacles: %d/%d reached; plan crossed a new obstacle in %d\n",
+              name.c_str(), new_obstacles, rate.reached, rate.runs, rate.invalidated);
+  return rate;
+}
+
+}  // namespace
+
+TEST(HybridExample, RoomScenarioRowsWithNewObstacles) {
   ompl::RNG::setSeed(1);
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-  const std::string src = QPLAN_SOURCE_DIR;
-  const auto config =
-      bridge::policyPlannerConfigFromFile(src + "/docs/results/weights/qplan-empty-seed1.yaml",
-                                          src + "/docs/results/weights/qplan-empty-seed1.qpw");
-  const GridMap map(21, 21);
-  constexpr int kRuns = 20;
-  int reached = 0;
-  for (int seed = 1; seed <= kRuns; ++seed) {
-    const examples::HybridRun run = examples::runHybrid(map, config, seed);
-    EXPECT_TRUE(run.global_solved) << seed;
-    EXPECT_GE(run.waypoints, 2) << seed;
-    if (run.reached_goal) ++reached;
-  }
-  const double rate = static_cast<double>(reached) / kRuns;
-  std::printf("hybrid, empty 21x21 + 3 new obstacles: %d/%d (%.0f%%)\n", reached, kRuns,
-              100.0 * rate);
-  // Measured: 20/20 (1.00) here, 198/200 over seeds 1..200; margin 0.15.
-  EXPECT_GE(rate, 0.85);
+  const Rate rate = runScenario("room-32-32-4", 40, 3);
+  EXPECT_GE(rate.invalidated, rate.runs / 4);  // the new cells do block global plans
+  EXPECT_GE(rate.reached, 36);
+}
+
+TEST(HybridExample, MazeScenarioRowsWithNewObstacles) {
+  ompl::RNG::setSeed(1);
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  const Rate rate = runScenario("maze-32-32-2", 40, 3);
+  EXPECT_GE(rate.reached, 36);
 }

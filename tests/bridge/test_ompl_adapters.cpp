@@ -343,7 +343,8 @@ void expectConsistentLastValid(const ob::SpaceInformationPtr& si, const ob::Stat
   // The state is the motion's point at the reported fraction.
   si->getStateSpace()->interpolate(s1, s2, lv.second, expected);
   ASSERT_LT(si->distance(last, expected), 1e-9);
-  // The motion up to it is valid; one resolution step further is not valid.
+  // The motion up to it is valid; one resolution step further is not (an
+  // invalid pose, or for a circle robot a sweep that grazes an obstacle).
   ASSERT_TRUE(mv.checkMotion(s1, last));
   const Pose2D a = stateToPose(mv.kind(), s1);
   const Pose2D b = stateToPose(mv.kind(), s2);
@@ -351,7 +352,7 @@ void expectConsistentLastValid(const ob::SpaceInformationPtr& si, const ob::Stat
   const double span = length > 0.0 ? length : std::fabs(std::remainder(b.yaw - a.yaw, 2.0 * M_PI));
   const double n = std::max(1.0, std::ceil(span / mv.resolution()));
   si->getStateSpace()->interpolate(s1, s2, std::min(1.0, lv.second + 1.0 / n), expected);
-  ASSERT_FALSE(si->isValid(expected));
+  ASSERT_FALSE(mv.checkMotion(last, expected));
   // Without storage only the fraction is reported.
   std::pair<ob::State*, double> no_state{nullptr, -1.0};
   ASSERT_FALSE(mv.checkMotion(s1, s2, no_state));

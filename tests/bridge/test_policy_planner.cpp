@@ -156,12 +156,6 @@ TEST(PolicyPlanner, R2StartsTowardTheGoal) {
   EXPECT_NEAR(r2, se2, 1e-12);
 }
 
-TEST(PolicyPlanner, RejectsMemoryPatchConfig) {
-  EXPECT_THROW(policyPlannerConfigFromFile(kSrc + "/configs/qplan/empty.yaml",
-                                           kSrc + "/docs/results/weights/qplan-empty-seed1.qpw"),
-               ConfigError);
-}
-
 TEST(PolicyPlanner, DeclaresParamsAndSpecs) {
   GridMap map(21, 21);
   auto si = makeSpaceInformation(map, RobotShape::point(), SpaceKind::SE2);

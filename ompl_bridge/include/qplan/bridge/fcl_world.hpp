@@ -112,7 +112,11 @@ class FclWorld {
   /// `resolution` map units apart; valid when every sample is. A pure rotation
   /// (a and b at the same point) samples the yaw every `resolution` radians.
   /// The spacing bounds the reference point's travel only (a rotating box's
-  /// corners move further). Throws std::invalid_argument unless resolution > 0.
+  /// corners move further). A circle robot is also checked between samples:
+  /// the disc swept from each sample to the next (a capsule) must be free, so
+  /// its answer is exact, not sampled (first_invalid is then the first sample
+  /// whose pose or incoming sweep collides). Throws std::invalid_argument
+  /// unless resolution > 0.
   ///
   /// Grid steps, centre to centre (tests/bridge/test_fcl_world.cpp):
   /// - point robot: an axis step meets only the start and target cells, so it
@@ -121,11 +125,10 @@ class FclWorld {
   ///   even and exact arithmetic, e.g. unit cells at the origin) the closed
   ///   boxes make it collide with an occupied side cell (the Forbid answer),
   ///   otherwise only start and target matter (the Allow answer).
-  /// - circle of radius r: matches CornerCutting::Forbid for
-  ///   resolution / (2·sqrt(2)) < r < 0.5 cells. Below 0.5 the swept disc
-  ///   reaches no cell beyond start, target and (diagonal) the two side cells,
-  ///   which it always touches at their shared corner; the lower bound makes
-  ///   some sample come within r of that corner. E.g. r = 0.25, resolution 0.1.
+  /// - circle of radius r: matches CornerCutting::Forbid for 0 < r < 0.5
+  ///   cells. Below 0.5 the swept disc reaches no cell beyond start, target
+  ///   and (diagonal) the two side cells, which it always touches at their
+  ///   shared corner. E.g. r = 0.25.
   bool isMotionValid(const Pose2D& a, const Pose2D& b, double resolution) const;
 
   /// isMotionValid's sampling, with what a caller needs to count checks and

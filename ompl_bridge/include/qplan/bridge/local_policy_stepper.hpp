@@ -29,15 +29,31 @@
 //   the mask allows no action or the chosen step's motion is invalid;
 //   ReachedSubgoal when the new pose is in the sub-goal cell; Deadlock when the
 //   new grid pose (cell and heading) was already visited since the last
-//   reset() (a greedy policy of the pose alone then loops forever; `next` is
-//   still the valid new state); else Advanced.
+//   reset() (a greedy policy of the pose alone then loops forever; with a
+//   memory patch only if no new cell was visited since, grid::LoopDetector;
+//   `next` is still the valid new state); else Advanced.
 //
-// So every state written to `next` with Advanced / ReachedSubgoal / Deadlock is
-// valid and the motion current -> next passed si->checkMotion.
+// Turning in place (off by default; setTurnInPlace). The paper's three
+// actions all move forward, so the robot cannot turn on the spot: in a
+// 1-cell corridor or facing a wall it has no legal action. Under that motion
+// model only 55% of room-32-32-4's and 51% of maze-32-32-2's MovingAI rows are
+// feasible from the heading toward the goal (docs/ompl-bridge.md). With turning
+// in place on, a Blocked policy step becomes a 45° rotation on the spot
+// (Rotated; like Nav2's spin recovery), toward the sub-goal and then on in the
+// same direction until a policy step succeeds; a full turn without progress is
+// a Deadlock. SE2 rotations are checked with si->checkMotion (R2 states do
+// not change). A robot that can turn on the spot has no dead ends, so with
+// turning in place the config's dead_end lookahead is replaced by the
+// motion-validator mask (the lookahead models the three actions only; in
+// room-32-32-4's 3x3 rooms it masks every action at some poses).
+//
+// So every state written to `next` with Advanced / Rotated / ReachedSubgoal /
+// Deadlock is valid and the motion current -> next passed si->checkMotion.
 //
 // The deadlock memory (visited grid poses) is cleared by reset() and
 // automatically when the sub-goal's cell differs from the previous step's.
-// reset() also forgets the R2 heading.
+// reset() also forgets the R2 heading and the memory patch's visited cells
+// (those persist across sub-goals: the trail behind the robot, as in training).
 //
 // Not thread safe: one stepper per thread (the policy and buffers are shared
 // state). The SpaceInformation must be set up (si->setup()).
@@ -46,13 +62,13 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
-#include <unordered_set>
 
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/State.h>
 
 #include "qplan/bridge/ompl_adapters.hpp"
 #include "qplan/bridge/policy_planner.hpp"
+#include "qplan/grid/local_features.hpp"
 #include "qplan/rng.hpp"
 #include "qplan/types.hpp"
 
@@ -67,6 +83,7 @@ enum class StepStatus {
   ReachedSubgoal,  ///< current (no motion) or the new state is in the sub-goal's cell
   Blocked,         ///< no allowed action, or the snap / chosen step's motion is invalid
   Deadlock,        ///< the new grid pose repeats one visited since the last reset()
+  Rotated,         ///< turned 45° in place (turn-in-place recovery); same cell
 };
 const char* toString(StepStatus status);
 
@@ -95,8 +112,12 @@ class LocalPolicyStepper {
   StepOutcome step(const ompl::base::State* current, const Eigen::Vector2d& subgoal,
                    ompl::base::State* next);
 
-  /// Clears the deadlock memory and the R2 heading memory.
+  /// Clears the deadlock memory, the memory patch and the R2 heading memory.
   void reset();
+
+  /// Rotate in place when the policy is blocked (see above). Default off.
+  void setTurnInPlace(bool on);
+  bool turnInPlace() const { return turn_in_place_; }
 
   /// The grid cell of a world-frame point.
   GridCell cellOf(const Eigen::Vector2d& point) const;
@@ -107,12 +128,15 @@ class LocalPolicyStepper {
  private:
   ompl::base::SpaceInformationPtr si_;
   PolicyPlannerConfig config_;
+  PolicyPlannerConfig turning_config_;  // config_ for turning in place
   SpaceKind kind_;
   std::unique_ptr<detail::PolicyStepCore> core_;
   Rng rng_;
-  std::unordered_set<std::uint64_t> seen_;
+  grid::LoopDetector seen_;
   std::optional<GridCell> seen_subgoal_;
   std::optional<GridPose> last_pose_;
+  bool turn_in_place_ = false;
+  int spin_direction_ = 0;  // +1 / -1 while a turn-in-place recovery runs
 };
 
 }  // namespace qplan::bridge

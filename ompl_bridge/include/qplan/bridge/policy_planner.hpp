@@ -78,6 +78,11 @@ struct PolicyPlannerConfig {
   bool sensor_rule_mask = false;
   /// AND the motion-validator mask in.
   bool motion_validator_mask = false;
+  /// grid_env's dead_end mask with this lookahead (steps; 0 = off), its
+  /// steps checked with the SpaceInformation's motion validator.
+  int dead_end_lookahead = 0;
+  /// grid_env's memory patch of visited cells (radius in cells; 0 = off).
+  int memory_patch_radius = 0;
   /// The world the sensor reads; null = the SpaceInformation's FclValidityChecker's.
   std::shared_ptr<const WorldQuery> world;
   /// Plugin search path; empty = PluginLoader's default.
@@ -88,8 +93,11 @@ struct PolicyPlannerConfig {
 
 /// Reads a qplan training config (loadConfigFile): `policy`,
 /// `environment.sensor`, `environment.max_steps` (default 168) and
-/// `environment.mask` (none or sensor_rule). Throws ConfigError on a config
-/// with memory_patch_radius > 0 or another mask.
+/// `environment.mask` (none, sensor_rule, motion_valid, dead_end or a list:
+/// motion_valid is the motion-validator mask, dead_end reads
+/// `dead_end_lookahead`, default 3) and `environment.memory_patch_radius`.
+/// Throws ConfigError naming the file and key on table1 (its rules table
+/// belongs to grid_env) or an unknown mask.
 PolicyPlannerConfig policyPlannerConfigFromFile(const std::string& config_path,
                                                 const std::string& weights_path,
                                                 double resolution = 1.0);

@@ -9,8 +9,11 @@
 // Not thread safe (the sensor/observation buffers are reused).
 #include <Eigen/Core>
 
+#include <cstdint>
 #include <memory>
 #include <string>
+#include <unordered_map>
+#include <unordered_set>
 
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/StateValidityChecker.h>
@@ -56,9 +59,19 @@ class PolicyStepCore {
   const WorldQuery& worldQuery(const PolicyPlannerConfig& config,
                                const ompl::base::SpaceInformation& si, const std::string& owner);
 
+  /// Forgets the visited cells of the memory patch (a new rollout / run).
+  void resetMemory();
+  /// Marks a cell visited (no-op without a memory patch). step() marks the
+  /// pose it senses from; callers mark each pose they move to, so that the
+  /// memory stamp of LoopDetector counts it.
+  void markVisited(GridCell cell);
+  /// Cells visited since resetMemory() (0 without a memory patch).
+  std::int64_t visitedCellCount() const { return static_cast<std::int64_t>(visited_.size()); }
+
   /// One greedy step from `pose` (whose state is `current`) toward
   /// `goal_point`: sense on `world`, normalize, mask (sensor_rule and/or the
-  /// motion-validator mask per config), act greedily, grid::kinematicStep and
+  /// motion-validator mask and/or the dead-end lookahead over
+  /// si.checkMotion, per config; plus the memory patch), act greedily, grid::kinematicStep and
   /// si.checkMotion(current, next). Writes the next pose and its state (on
   /// InvalidMotion `next` holds the rejected state; on MaskBlocked it is
   /// unspecified).
@@ -71,6 +84,10 @@ class PolicyStepCore {
   PluginPtr<Sensor> sensor_;
   PluginPtr<Policy> policy_;
   SensorSpec spec_;
+  int sensor_dim_ = 0;
+  int memory_radius_ = 0;
+  std::unordered_set<std::uint64_t> visited_;          // cells, memory patch only
+  std::unordered_map<std::uint64_t, bool> step_free_;  // per step() call
   Eigen::VectorXd raw_, obs_;
   std::shared_ptr<const WorldQuery> fcl_query_;
   std::shared_ptr<const ompl::base::StateValidityChecker> query_checker_;

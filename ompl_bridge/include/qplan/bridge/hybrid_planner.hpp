@@ -1,0 +1,108 @@
+#pragma once
+// HybridPlanner (issue #4 §4): a global OMPL plan on the map the robot knows,
+// cut into waypoints, and the learned local policy (LocalPolicyStepper)
+// driving between them on the world it actually moves in. The known map may
+// lack obstacles of the true world; the local policy then detours around them.
+//
+// Two SpaceInformations:
+//   - `si` (the planner's own): the true world. Every driven motion is checked
+//     with its motion validator, and the solution path is valid in it.
+//   - `global_si`: the known map the global planner plans on (default: `si`).
+//     Both must be the same kind of space (SE2 or RealVector(2)) with the same
+//     bounds and frame.
+//
+// When the local policy gives up on a waypoint (blocked, deadlock, step
+// budget) it goes for the next one; when the last waypoint fails, the global
+// planner is asked again from where the robot stands, up to `max_replans`
+// times, on the world setReplanWorld's mapping layer returns (default: the
+// known map again). Status: EXACT_SOLUTION at the goal; else APPROXIMATE_SOLUTION with the
+// driven path up to its state closest to the goal, or TIMEOUT when the
+// termination condition fired first; a global failure before any motion gives
+// the global planner's status.
+//
+// Frames and units: world-frame map units; `waypoint_spacing` is in grid
+// cells of the local policy's resolution. Not thread safe.
+#include <Eigen/Core>
+
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include <ompl/base/Planner.h>
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/geometric/PathGeometric.h>
+
+#include "qplan/bridge/policy_planner.hpp"
+
+namespace qplan::bridge {
+
+struct HybridSettings {
+  double waypoint_spacing = 3.0;  ///< arc length between waypoints, cells
+  /// Step budget per waypoint: spacing * budget_factor policy steps (the
+  /// policy cannot turn in place, and detours cost extra steps).
+  double budget_factor = 6.0;
+  int goal_budget = 60;         ///< extra steps for the last waypoint (the goal)
+  int max_replans = 3;          ///< global re-plans from the robot's pose
+  double global_time = 1.0;     ///< time limit of each global plan, seconds
+  bool simplify_global = true;  ///< shortcut the global path before cutting
+  /// LocalPolicyStepper::setTurnInPlace: rotate on the spot when blocked
+  /// (the paper's motion model cannot; see local_policy_stepper.hpp).
+  bool turn_in_place = true;
+};
+
+/// Cuts a path into points every `spacing` map units of arc length (in the
+/// xy plane), ending with its last state's position.
+std::vector<Eigen::Vector2d> cutPath(const ompl::geometric::PathGeometric& path, double spacing);
+
+class HybridPlanner : public ompl::base::Planner {
+ public:
+  using GlobalPlannerAllocator =
+      std::function<ompl::base::PlannerPtr(const ompl::base::SpaceInformationPtr&)>;
+
+  /// Loads the local policy (throws like LocalPolicyStepper). The global
+  /// planner defaults to RRTConnect on `global_si` (null: `si`).
+  HybridPlanner(const ompl::base::SpaceInformationPtr& si, PolicyPlannerConfig local,
+                ompl::base::SpaceInformationPtr global_si = nullptr, HybridSettings settings = {});
+  ~HybridPlanner() override;
+
+  ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition& ptc) override;
+  void clear() override;
+  void setup() override;
+
+  void setGlobalPlanner(GlobalPlannerAllocator allocator) { global_alloc_ = std::move(allocator); }
+  /// The robot's mapping layer: before each re-plan, returns the
+  /// SpaceInformation to plan on, given the path driven so far (e.g. the
+  /// known map plus the obstacles seen from that path). Default: global_si.
+  using ReplanWorld =
+      std::function<ompl::base::SpaceInformationPtr(const ompl::geometric::PathGeometric& driven)>;
+  void setReplanWorld(ReplanWorld provider) { replan_world_ = std::move(provider); }
+  /// Called with each global path (simplified, before it is cut), e.g. to
+  /// record or check it; must not keep references to its states.
+  void setGlobalPathCallback(std::function<void(const ompl::geometric::PathGeometric&)> callback) {
+    on_global_path_ = std::move(callback);
+  }
+  const HybridSettings& settings() const { return settings_; }
+  HybridSettings& settings() { return settings_; }
+
+  /// What the last solve did.
+  struct Report {
+    int global_plans = 0;  ///< global planner calls (1 + re-plans)
+    int waypoints = 0;     ///< waypoints cut, over all global plans
+    int waypoints_reached = 0;
+    int waypoints_skipped = 0;  ///< inside an obstacle of the true world
+    int policy_steps = 0;       ///< motions driven by the local policy
+    int rotations = 0;          ///< turn-in-place recoveries
+  };
+  const Report& lastReport() const { return report_; }
+
+ private:
+  ompl::base::SpaceInformationPtr global_si_;
+  PolicyPlannerConfig local_;
+  HybridSettings settings_;
+  GlobalPlannerAllocator global_alloc_;
+  std::function<void(const ompl::geometric::PathGeometric&)> on_global_path_;
+  ReplanWorld replan_world_;
+  Report report_;
+};
+
+}  // namespace qplan::bridge

@@ -1,0 +1,219 @@
+#include "qplan/bridge/hybrid_planner.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <utility>
+
+#include <ompl/base/PlannerTerminationCondition.h>
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/goals/GoalSampleableRegion.h>
+#include <ompl/base/goals/GoalState.h>
+#include <ompl/geometric/PathSimplifier.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+
+#include "qplan/bridge/local_policy_stepper.hpp"
+#include "qplan/bridge/ompl_adapters.hpp"
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+namespace qplan::bridge {
+
+namespace {
+
+Eigen::Vector2d xyOf(SpaceKind kind, const ob::State* s) {
+  const Pose2D p = stateToPose(kind, s);
+  return {p.x, p.y};
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector2d> cutPath(const og::PathGeometric& path, double spacing) {
+  if (!(spacing > 0.0)) throw std::invalid_argument("cutPath: spacing must be > 0");
+  std::vector<Eigen::Vector2d> out;
+  if (path.getStateCount() == 0) return out;
+  const SpaceKind kind = detectSpaceKind(*path.getSpaceInformation()->getStateSpace());
+  double carried = 0.0;  // arc length since the last cut
+  for (std::size_t i = 1; i < path.getStateCount(); ++i) {
+    const Eigen::Vector2d a = xyOf(kind, path.getState(i - 1)), b = xyOf(kind, path.getState(i));
+    const double len = (b - a).norm();
+    double t = spacing - carried;  // distance along this segment of the next cut
+    while (t <= len) {
+      out.push_back(a + (b - a) * (t / len));
+      t += spacing;
+    }
+    carried = len - (t - spacing);
+  }
+  const Eigen::Vector2d end = xyOf(kind, path.getState(path.getStateCount() - 1));
+  if (out.empty() || (out.back() - end).norm() > 1e-9) out.push_back(end);
+  return out;
+}
+
+HybridPlanner::HybridPlanner(const ob::SpaceInformationPtr& si, PolicyPlannerConfig local,
+                             ob::SpaceInformationPtr global_si, HybridSettings settings)
+    : ob::Planner(si, "HybridPlanner"),
+      global_si_(global_si ? std::move(global_si) : si),
+      local_(std::move(local)),
+      settings_(settings),
+      global_alloc_([](const ob::SpaceInformationPtr& gsi) -> ob::PlannerPtr {
+        return std::make_shared<og::RRTConnect>(gsi);
+      }) {
+  const SpaceKind kind = detectSpaceKind(*si->getStateSpace());
+  if (detectSpaceKind(*global_si_->getStateSpace()) != kind)
+    throw std::invalid_argument("HybridPlanner: the global and local spaces differ in kind");
+  specs_.approximateSolutions = true;
+  specs_.optimizingPaths = false;
+  specs_.multithreaded = false;
+  specs_.directed = true;
+  specs_.recognizedGoal = ob::GOAL_SAMPLEABLE_REGION;
+  params_.declareParam<double>(
+      "waypoint_spacing", [this](double v) { settings_.waypoint_spacing = v; },
+      [this] { return settings_.waypoint_spacing; });
+  params_.declareParam<int>(
+      "max_replans", [this](int v) { settings_.max_replans = v; },
+      [this] { return settings_.max_replans; });
+  params_.declareParam<double>(
+      "global_time", [this](double v) { settings_.global_time = v; },
+      [this] { return settings_.global_time; });
+  // Fail on a bad policy config now, not at the first solve.
+  LocalPolicyStepper probe(si, local_);
+}
+
+HybridPlanner::~HybridPlanner() = default;
+
+void HybridPlanner::setup() {
+  ob::Planner::setup();
+  if (!global_si_->isSetup()) global_si_->setup();
+  if (!(settings_.waypoint_spacing > 0.0) || !(settings_.budget_factor > 0.0) ||
+      settings_.goal_budget < 0 || settings_.max_replans < 0 || !(settings_.global_time > 0.0))
+    throw std::invalid_argument(
+        "HybridPlanner: waypoint_spacing, budget_factor and global_time must be > 0, "
+        "goal_budget and max_replans >= 0");
+}
+
+void HybridPlanner::clear() {
+  ob::Planner::clear();
+  report_ = {};
+}
+
+ob::PlannerStatus HybridPlanner::solve(const ob::PlannerTerminationCondition& ptc) {
+  checkValidity();
+  report_ = {};
+  auto* goal = dynamic_cast<ob::GoalSampleableRegion*>(pdef_->getGoal().get());
+  if (goal == nullptr || !goal->canSample()) {
+    OMPL_ERROR("%s: the goal must be a sampleable region (e.g. GoalState)", getName().c_str());
+    return ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE;
+  }
+  const ob::State* start = pis_.nextStart();
+  if (start == nullptr) {
+    OMPL_ERROR("%s: no valid start state", getName().c_str());
+    return ob::PlannerStatus::INVALID_START;
+  }
+  const SpaceKind kind = detectSpaceKind(*si_->getStateSpace());
+  ob::ScopedState<> goal_state(si_->getStateSpace());
+  goal->sampleGoal(goal_state.get());
+  const double goal_threshold = goal->getThreshold();
+
+  // One stepper per solve: the true world's SpaceInformation may have been
+  // changed between solves; loading costs far less than a global plan.
+  LocalPolicyStepper stepper(si_, local_);
+  stepper.setTurnInPlace(settings_.turn_in_place);
+  ob::ScopedState<> current(si_->getStateSpace()), next(si_->getStateSpace());
+  si_->copyState(current.get(), start);
+  auto driven = std::make_shared<og::PathGeometric>(si_);
+  driven->append(current.get());
+  double best_distance = std::numeric_limits<double>::infinity();
+  std::size_t best_count = 1;
+  bool reached = goal->isSatisfied(current.get(), &best_distance);
+  ob::PlannerStatus global_status = ob::PlannerStatus::UNKNOWN;
+  bool timed_out = false;
+
+  const double cell = local_.resolution;
+  const int budget =
+      static_cast<int>(std::ceil(settings_.waypoint_spacing * settings_.budget_factor));
+  for (int plan = 0; !reached && plan <= settings_.max_replans; ++plan) {
+    if (ptc()) {
+      timed_out = true;
+      break;
+    }
+    // (1) The global plan on the known map, from where the robot stands;
+    // re-plans on what the mapping layer has learnt since.
+    const ob::SpaceInformationPtr plan_si =
+        plan > 0 && replan_world_ ? replan_world_(*driven) : global_si_;
+    if (!plan_si->isSetup()) plan_si->setup();
+    auto gpdef = std::make_shared<ob::ProblemDefinition>(plan_si);
+    gpdef->addStartState(current.get());
+    auto ggoal = std::make_shared<ob::GoalState>(plan_si);
+    ggoal->setState(goal_state.get());
+    ggoal->setThreshold(goal_threshold);
+    gpdef->setGoal(ggoal);
+    ob::PlannerPtr global = global_alloc_(plan_si);
+    global->setProblemDefinition(gpdef);
+    global->setup();
+    ++report_.global_plans;
+    global_status = global->solve(ob::plannerOrTerminationCondition(
+        ptc, ob::timedPlannerTerminationCondition(settings_.global_time)));
+    if (global_status != ob::PlannerStatus::EXACT_SOLUTION) break;
+    og::PathGeometric path = *gpdef->getSolutionPath()->as<og::PathGeometric>();
+    if (settings_.simplify_global) og::PathSimplifier(plan_si).simplifyMax(path);
+    if (on_global_path_) on_global_path_(path);
+    path.interpolate();  // dense states, so the cuts follow the path closely
+    const std::vector<Eigen::Vector2d> waypoints = cutPath(path, settings_.waypoint_spacing * cell);
+    report_.waypoints += static_cast<int>(waypoints.size());
+
+    // (2) Drive from waypoint to waypoint on the true world.
+    for (std::size_t w = 0; w < waypoints.size() && !reached && !timed_out; ++w) {
+      const bool last = w + 1 == waypoints.size();
+      poseToState(kind, {waypoints[w].x(), waypoints[w].y(), 0.0}, next.get());
+      // A waypoint inside an obstacle the known map lacked cannot be reached.
+      if (!last && !si_->isValid(next.get())) {
+        ++report_.waypoints_skipped;
+        continue;
+      }
+      // A failed waypoint (blocked, deadlock, budget) is given up, not the
+      // run: the next one may be reachable from where the robot stands.
+      const int limit = budget + (last ? settings_.goal_budget : 0);
+      for (int i = 0; i < limit; ++i) {
+        if (ptc()) {
+          timed_out = true;
+          break;
+        }
+        const StepOutcome out = stepper.step(current.get(), waypoints[w], next.get());
+        if (out.status == StepStatus::Blocked) break;
+        if (out.status == StepStatus::Rotated) ++report_.rotations;
+        if (si_->distance(current.get(), next.get()) > 0.0) {
+          ++report_.policy_steps;
+          driven->append(next.get());
+          si_->copyState(current.get(), next.get());
+          double d = 0.0;
+          reached = goal->isSatisfied(current.get(), &d);
+          if (d < best_distance) {
+            best_distance = d;
+            best_count = driven->getStateCount();
+          }
+          if (reached) break;
+        }
+        if (out.status == StepStatus::ReachedSubgoal) {
+          ++report_.waypoints_reached;
+          break;
+        }
+        if (out.status == StepStatus::Deadlock) break;
+      }
+    }
+  }
+
+  if (reached) {
+    pdef_->addSolutionPath(driven, false, 0.0, getName());
+    return ob::PlannerStatus::EXACT_SOLUTION;
+  }
+  if (driven->getStateCount() == 1 && global_status != ob::PlannerStatus::EXACT_SOLUTION &&
+      global_status != ob::PlannerStatus::UNKNOWN)
+    return global_status;
+  auto best = std::make_shared<og::PathGeometric>(si_);
+  for (std::size_t i = 0; i < best_count; ++i) best->append(driven->getState(i));
+  pdef_->addSolutionPath(best, true, best_distance, getName());
+  return timed_out ? ob::PlannerStatus::TIMEOUT : ob::PlannerStatus::APPROXIMATE_SOLUTION;
+}
+
+}  // namespace qplan::bridge
