@@ -41,3 +41,14 @@ if(TARGET qplan_policy_planner)
   add_dependencies(test_dump_replay qplan_sector3 qplan_ego_patch qplan_double_bp_q
                    qplan_double_q_tabular)
 endif()
+if(TARGET qplan_policy_planner)
+  qplan_test(test_hybrid_planner SOURCES test_hybrid_planner.cpp LIBS qplan_policy_planner)
+  add_dependencies(test_hybrid_planner qplan_ego_patch qplan_double_bp_q)
+endif()
+if(TARGET qplan_bench_app)
+  qplan_test(test_bench_app SOURCES test_bench_app.cpp LIBS qplan_bench_app nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_bench_app PRIVATE
+    QPLAN_OMPL_BENCHMARK_STATISTICS="${QPLAN_OMPL_BENCHMARK_STATISTICS}"
+    QPLAN_SYSTEM_PYTHON="${QPLAN_SYSTEM_PYTHON}")
+  add_dependencies(test_bench_app qplan_grid_env qplan_ego_patch qplan_double_bp_q)
+endif()

@@ -195,3 +195,88 @@ TEST(LocalPolicyStepper, FollowsAChainOfWaypoints) {
     }
   }
 }
+
+// ---------------------------------------------------------- turning in place
+
+namespace {
+
+const std::string kDenseStage = kSrc + "/docs/results/curriculum/qplan/double_bp_q/dense/";
+
+PolicyPlannerConfig denseStagePolicy() {
+  return policyPlannerConfigFromFile(kDenseStage + "config.yaml", kDenseStage + "weights.qpw");
+}
+
+// Steps until the sub-goal, Blocked or Deadlock (Rotated and Advanced go on).
+Drive driveTurning(LocalPolicyStepper& stepper, const ob::SpaceInformationPtr& si, ob::State* state,
+                   const Eigen::Vector2d& subgoal, int budget, int* rotations) {
+  Drive d;
+  ob::State* next = si->allocState();
+  while (d.steps < budget) {
+    const StepOutcome out = stepper.step(state, subgoal, next);
+    ++d.steps;
+    d.last = out.status;
+    if (!si->isValid(next) || !si->checkMotion(state, next)) ++d.invalid;
+    if (out.status == StepStatus::Rotated) ++*rotations;
+    si->copyState(state, next);
+    if (out.status != StepStatus::Advanced && out.status != StepStatus::Rotated) break;
+  }
+  si->freeState(next);
+  return d;
+}
+
+}  // namespace
+
+TEST(LocalPolicyStepper, TurnsInPlaceOutOfADeadEndCorridor) {
+  // A 1-cell corridor along x, closed at x = 10; the robot at its end faces
+  // the wall and the sub-goal is behind it. The three forward actions all
+  // collide; turning in place, then driving back, reaches it.
+  GridMap map(12, 3);
+  for (int x = 0; x < 12; ++x) {
+    map.setOccupied(x, 0, true);
+    map.setOccupied(x, 2, true);
+  }
+  map.setOccupied(10, 1, true);
+  map.setOccupied(11, 1, true);
+  for (SpaceKind kind : {SpaceKind::SE2, SpaceKind::R2}) {
+    auto si = makeSpaceInformation(map, RobotShape::circle(0.25), kind);
+    LocalPolicyStepper stepper(si, denseStagePolicy());
+    ob::ScopedState<> s(si->getStateSpace());
+    poseToState(kind, {9.5, 1.5, 0.0}, s.get());
+    ob::ScopedState<> n(si->getStateSpace());
+    // Without turning: stuck. (R2 starts facing the sub-goal, so only SE2.)
+    if (kind == SpaceKind::SE2) {
+      EXPECT_EQ(stepper.step(s.get(), centre({1, 1}), n.get()).status, StepStatus::Blocked);
+    }
+    stepper.setTurnInPlace(true);
+    stepper.reset();
+    int rotations = 0;
+    const Drive d = driveTurning(stepper, si, s.get(), centre({1, 1}), 60, &rotations);
+    EXPECT_EQ(d.invalid, 0);
+    EXPECT_EQ(d.last, StepStatus::ReachedSubgoal) << toString(d.last);
+    if (kind == SpaceKind::SE2) {
+      EXPECT_EQ(rotations, 3);  // to 135°; the policy's left turn does the rest
+    }
+  }
+}
+
+TEST(LocalPolicyStepper, TurningInPlaceStopsAfterAFullTurn) {
+  // Enclosed in one cell: every heading is blocked, so the spin recovery
+  // comes back to its first heading and reports Deadlock, never an invalid
+  // state.
+  GridMap map(3, 3);
+  for (int y = 0; y < 3; ++y)
+    for (int x = 0; x < 3; ++x)
+      if (x != 1 || y != 1) map.setOccupied(x, y, true);
+  auto si = makeSpaceInformation(map, RobotShape::circle(0.25), SpaceKind::SE2);
+  LocalPolicyStepper stepper(si, denseStagePolicy());
+  stepper.setTurnInPlace(true);
+  ob::ScopedState<> s(si->getStateSpace());
+  poseToState(SpaceKind::SE2, {1.5, 1.5, 0.0}, s.get());
+  int rotations = 0;
+  const Drive d =
+      driveTurning(stepper, si, s.get(), centre({2, 1}) + Eigen::Vector2d(5, 0), 40, &rotations);
+  EXPECT_EQ(d.invalid, 0);
+  EXPECT_EQ(d.last, StepStatus::Deadlock) << toString(d.last);
+  EXPECT_LE(d.steps, 9);
+  EXPECT_EQ(stateToPose(SpaceKind::SE2, s.get()).x, 1.5);
+}

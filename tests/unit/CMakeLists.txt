@@ -1,5 +1,6 @@
 qplan_test(test_mlp SOURCES test_mlp.cpp LIBS qplan_double_bp_q_impl)
 qplan_test(test_motion SOURCES test_motion.cpp)
+qplan_test(test_local_features SOURCES test_local_features.cpp)
 qplan_test(test_sector_sensor SOURCES test_sector_sensor.cpp LIBS qplan_sector3_impl)
 qplan_test(test_grid_env SOURCES test_grid_env.cpp LIBS qplan_grid_env_impl qplan_sector3_impl)
 qplan_test(test_double_bp_q SOURCES test_double_bp_q.cpp alloc_counter.cpp LIBS qplan_double_bp_q_impl)

@@ -65,6 +65,7 @@ class HybridPlanner : public ompl::base::Planner {
                 ompl::base::SpaceInformationPtr global_si = nullptr, HybridSettings settings = {});
   ~HybridPlanner() override;
 
+  using ompl::base::Planner::solve;  // solve(double seconds) etc.
   ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition& ptc) override;
   void clear() override;
   void setup() override;

@@ -113,6 +113,7 @@ class PolicyPlanner : public ompl::base::Planner {
   PolicyPlanner(const ompl::base::SpaceInformationPtr& si, PolicyPlannerConfig config);
   ~PolicyPlanner() override;
 
+  using ompl::base::Planner::solve;  // solve(double seconds) etc.
   ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition& ptc) override;
   void clear() override;
   void setup() override;
