@@ -16,3 +16,12 @@ add_executable(qplan_probe_aliasing probe_state_aliasing.cpp)
 target_link_libraries(qplan_probe_aliasing PRIVATE qplan_core qplan_sector3_impl
                                                    qplan_ego_patch_impl qplan_grid_env_impl
                                                    qplan_warnings)
+
+# The OMPL bridge's hot paths (issue #4).
+if(TARGET qplan_bench_support)
+  add_executable(qplan_bench_bridge bench_bridge.cpp)
+  target_link_libraries(qplan_bench_bridge PRIVATE benchmark::benchmark qplan_bench_support
+                                                   qplan_policy_planner qplan_warnings)
+  target_compile_definitions(qplan_bench_bridge PRIVATE QPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(qplan_bench_bridge qplan_ego_patch qplan_double_bp_q)
+endif()

@@ -5,7 +5,7 @@
 // world, re-planning globally when it is stuck.
 //
 // Usage: qplan_example_hybrid MAP.map [SCEN.scen] [--new-obstacles N] [--rows K]
-//                             [--spacing CELLS]
+//                             [--spacing CELLS] [--no-turning]
 //   Runs every row of the MovingAI scenario (or the first K), or 100 seeded
 //   random start/goal pairs when no scenario is given, and prints each run and
 //   the success rate. The robot is a circle of 0.25 cells (the grid's
@@ -26,7 +26,8 @@ namespace {
 
 int usage(const char* argv0) {
   std::fprintf(stderr,
-               "usage: %s MAP.map [SCEN.scen] [--new-obstacles N] [--rows K] [--spacing CELLS]\n",
+               "usage: %s MAP.map [SCEN.scen] [--new-obstacles N] [--rows K] [--spacing CELLS] "
+               "[--no-turning]\n",
                argv0);
   return 2;
 }
@@ -41,7 +42,9 @@ int main(int argc, char** argv) {
     int max_rows = -1;
     for (int i = 1; i < argc; ++i) {
       const std::string arg = argv[i];
-      if (arg == "--spacing" && i + 1 < argc) {
+      if (arg == "--no-turning") {
+        settings.planner.turn_in_place = false;
+      } else if (arg == "--spacing" && i + 1 < argc) {
         char* end = nullptr;
         settings.planner.waypoint_spacing = std::strtod(argv[++i], &end);
         if (*end != '\0' || !(settings.planner.waypoint_spacing > 0.0)) return usage(argv[0]);

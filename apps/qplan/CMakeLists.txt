@@ -1,6 +1,7 @@
 # The runtime (trainer, evaluator, config -> plugins) as a library so tests
 # can drive it, and the `qplan` command on top.
-add_library(qplan_runtime STATIC components.cpp curriculum.cpp episode_dump.cpp evaluation.cpp training.cpp)
+add_library(qplan_runtime STATIC components.cpp curriculum.cpp episode_dump.cpp evaluation.cpp
+                              process.cpp training.cpp)
 target_include_directories(qplan_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(qplan_runtime PUBLIC qplan_core PRIVATE nlohmann_json::nlohmann_json
                                                                ZLIB::ZLIB qplan_warnings)

@@ -36,6 +36,7 @@
 
 #include "components.hpp"
 #include "episode_dump.hpp"
+#include "process.hpp"
 #include "qplan/bridge/benchmark_log.hpp"
 #include "qplan/bridge/grid_astar_planner.hpp"
 #include "qplan/bridge/hybrid_planner.hpp"
@@ -495,24 +496,25 @@ int runBench(const std::string& config_path, const std::string& out_dir,
   if (!options.statistics_script.empty() && fs::exists(options.statistics_script)) {
     const std::string db = out_dir + "/bench.db";
     fs::remove(db);
-    std::string cmd = options.python + " '" + options.statistics_script + "'";
-    for (const auto& l : logs) cmd += " '" + l + "'";
-    cmd += " -d '" + db + "' > '" + out_dir + "/ompl_benchmark_statistics.txt' 2>&1";
-    if (std::system(cmd.c_str()) != 0)
-      throw Error("ompl_benchmark_statistics failed; see " + out_dir +
-                  "/ompl_benchmark_statistics.txt");
+    std::vector<std::string> args{options.python, options.statistics_script};
+    args.insert(args.end(), logs.begin(), logs.end());
+    args.push_back("-d");
+    args.push_back(db);
+    const std::string log_out = out_dir + "/ompl_benchmark_statistics.txt";
+    if (runProcess(args, log_out) != 0)
+      throw Error("ompl_benchmark_statistics failed; see " + log_out);
     std::size_t expected = 0;
     for (const auto& s : sets) expected += s.tasks.size() * planners.size();
-    const std::string count_cmd = options.python +
-                                  " -c \"import sqlite3,sys; print(sqlite3.connect(sys.argv[1])"
-                                  ".execute('SELECT COUNT(*) FROM runs').fetchone()[0])\" '" +
-                                  db + "'";
-    FILE* pipe = popen(count_cmd.c_str(), "r");
+    const std::string count_out = out_dir + "/bench.db.runs";
+    const int rc = runProcess({options.python, "-c",
+                               "import sqlite3, sys\n"
+                               "print(sqlite3.connect(sys.argv[1]).execute("
+                               "'SELECT COUNT(*) FROM runs').fetchone()[0])",
+                               db},
+                              count_out);
     long rows = -1;
-    if (pipe != nullptr) {
-      if (std::fscanf(pipe, "%ld", &rows) != 1) rows = -1;
-      pclose(pipe);
-    }
+    if (rc == 0) std::ifstream(count_out) >> rows;
+    fs::remove(count_out);
     std::printf("Planner Arena database %s: %ld run rows (expected %zu)\n", db.c_str(), rows,
                 expected);
     if (rows != static_cast<long>(expected)) return 1;

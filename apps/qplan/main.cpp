@@ -1,5 +1,4 @@
 // qplan: train, evaluate and inspect learned local planners.
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -15,6 +14,7 @@
 #include "curriculum.hpp"
 #include "episode_dump.hpp"
 #include "evaluation.hpp"
+#include "process.hpp"
 #include "qplan/config.hpp"
 #include "qplan/errors.hpp"
 #include "qplan/plugin_loader.hpp"
@@ -105,40 +105,19 @@ std::string reportScript() {
   return QPLAN_REPORT_SCRIPT;
 }
 
-std::string python() {
-  if (const char* env = std::getenv("QPLAN_PYTHON")) return env;
-  // Debian's interpreter has python3-matplotlib; a pyenv shim on PATH may not.
-  return std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-}
-
 int runReport(const std::vector<std::string>& dirs, const std::string& out) {
   const std::string script = reportScript();
   if (!std::filesystem::exists(script))
     throw Error("report script not found: " + script + " (set QPLAN_REPORT_SCRIPT)");
-  std::vector<std::string> args{python(), script};
+  std::vector<std::string> args{app::systemPython(), script};
   args.insert(args.end(), dirs.begin(), dirs.end());
   if (!out.empty()) {
     args.push_back("--out");
     args.push_back(out);
   }
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  std::fflush(nullptr);
-  const pid_t child = fork();
-  if (child < 0) throw Error("cannot start " + args[0]);
-  if (child == 0) {
-    execvp(argv[0], argv.data());
-    std::fprintf(stderr, "qplan: cannot run %s\n", argv[0]);
-    _exit(127);
-  }
-  int status = 0;
-  if (waitpid(child, &status, 0) < 0) throw Error("waiting for the report script failed");
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    std::fprintf(stderr, "qplan: the report script failed (%s)\n", script.c_str());
-    return WIFEXITED(status) ? WEXITSTATUS(status) : 1;
-  }
-  return 0;
+  const int rc = app::runProcess(args);
+  if (rc != 0) std::fprintf(stderr, "qplan: the report script failed (%s)\n", script.c_str());
+  return rc;
 }
 
 int runCurriculum(const std::string& path, const app::CurriculumOptions& options,

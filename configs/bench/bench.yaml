@@ -32,7 +32,8 @@ planners:
   RRTstar: {type: ompl, time_limit: 0.1}
   PRMstar: {type: ompl, time_limit: 0.1}
   BITstar: {type: ompl, time_limit: 0.1}
-  # The learned planners: issue #3's dense-stage weights of both config sets.
+  # The learned planners: issue #3's dense-stage weights of both config sets
+  # (trained with corner_cutting: allow), ...
   DoubleBPQ-qplan:
     type: policy
     config: ../../docs/results/curriculum/qplan/double_bp_q/dense/config.yaml
@@ -49,6 +50,18 @@ planners:
     type: policy
     config: ../../docs/results/curriculum/paper/double_q_tabular/dense/config.yaml
     weights: ../../docs/results/curriculum/paper/double_q_tabular/dense/weights.qpw
+  # The paper's 5-value state cannot see the side cells a diagonal step
+  # passes under `forbid`; with the motion-validator mask it never tries one.
+  DoubleBPQ-paper-mv:
+    type: policy
+    config: ../../docs/results/curriculum/paper/double_bp_q/dense/config.yaml
+    weights: ../../docs/results/curriculum/paper/double_bp_q/dense/weights.qpw
+    motion_validator_mask: true
+  TabularDQ-paper-mv:
+    type: policy
+    config: ../../docs/results/curriculum/paper/double_q_tabular/dense/config.yaml
+    weights: ../../docs/results/curriculum/paper/double_q_tabular/dense/weights.qpw
+    motion_validator_mask: true
   # RRTConnect's global path, driven by the qplan Double BP Q policy.
   Hybrid-qplan:
     type: hybrid

@@ -22,6 +22,8 @@
 #include <vector>
 
 #include "qplan/errors.hpp"
+#include "qplan/grid/motion.hpp"
+#include "qplan/grid/shortest_path.hpp"
 #include "qplan/maps/map_files.hpp"
 
 namespace qplan::maps {
@@ -886,6 +888,41 @@ TEST_F(MapFiles, OmplTextGridMalformed) {
     const std::string msg = formatError([&] { loadOmplTextGrid(path); });
     EXPECT_CONTAINS(msg, path + c.where);
     EXPECT_CONTAINS(msg, c.what);
+  }
+}
+
+// Why hybrid mode turns in place (docs/ompl-bridge.md): under the paper's
+// motion model (three actions, each moving one cell, 45° turns) and no corner
+// cutting, many MovingAI rows cannot be driven at all, from the heading toward
+// the goal (grid_env's start) or even from the best of the 8 headings.
+TEST(MovingAiScenario, ThreeActionModelCannotDriveManyRoomAndMazeRows) {
+  struct Expected {
+    const char* name;
+    int rows, from_toward, from_best;
+  };
+  for (const Expected& e : {Expected{"room-32-32-4", 341, 186, 271},
+                            Expected{"maze-32-32-2", 333, 170, 300},
+                            Expected{"random-32-32-10", 461, 432, 461},
+                            Expected{"empty-32-32", 512, 512, 512}}) {
+    const std::string base = kData + "/movingai/" + e.name;
+    const GridMap map = loadMovingAiMap(base + ".map");
+    const auto rows = loadMovingAiScenario(base + "-random-1.scen", map);
+    int toward = 0, best = 0;
+    for (const auto& r : rows) {
+      const int h = grid::headingToward(r.start, r.goal);
+      toward += grid::motionModelMinSteps(map, {r.start.x, r.start.y, h}, r.goal,
+                                          CornerCutting::Forbid)
+                    .has_value();
+      bool any = false;
+      for (int k = 0; k < grid::kHeadings && !any; ++k)
+        any = grid::motionModelMinSteps(map, {r.start.x, r.start.y, k}, r.goal,
+                                        CornerCutting::Forbid)
+                  .has_value();
+      best += any;
+    }
+    EXPECT_EQ(static_cast<int>(rows.size()), e.rows) << e.name;
+    EXPECT_EQ(toward, e.from_toward) << e.name;
+    EXPECT_EQ(best, e.from_best) << e.name;
   }
 }
 

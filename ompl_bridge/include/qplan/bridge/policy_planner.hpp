@@ -15,20 +15,26 @@
 //   pose is grid::kinematicStep, and si->checkMotion(current, next) decides;
 // - it stops when the goal region is satisfied (EXACT_SOLUTION), on an
 //   invalid motion, an all-blocked mask, a repeated grid pose (deadlock: a
-//   greedy policy of the pose alone loops forever once a pose repeats), at
-//   max_steps (all APPROXIMATE_SOLUTION, the path prefix ending at the state
-//   closest to the goal), or when the termination condition fires (the same
-//   approximate path is added, but the status is TIMEOUT).
+//   greedy policy of the pose alone loops forever once a pose repeats; with
+//   the memory patch only when no new cell was visited since, as grid_env's
+//   rule, grid::LoopDetector), at max_steps (all APPROXIMATE_SOLUTION, the
+//   path prefix ending at the state closest to the goal), or when the
+//   termination condition fires (the same approximate path is added, but the
+//   status is TIMEOUT).
 //
-// The mask: the environment's `sensor_rule` when the config's environment
-// lists it (an action whose sector reading is 1 is not allowed;
-// SensorSpec::action_features give the reading indices), optionally ANDed with
-// the motion-validator mask (PolicyPlannerConfig::motion_validator_mask: an
-// action is allowed iff si->checkMotion of its step is true). No mask ("none")
-// is the paper's setting. Other grid_env masks (table1, dead_end,
-// motion_valid) and grid_env's memory patch (memory_patch_radius > 0) are
-// rejected by policyPlannerConfigFromFile: the memory patch is appended by the
-// environment, not the sensor, so the policy's observation would not match.
+// The mask, as grid_env builds it (tests/bridge/test_dump_replay.cpp checks
+// that the rollout retraces grid_env's test episodes exactly):
+// - `sensor_rule`: an action whose sector reading is 1 is not allowed
+//   (SensorSpec::action_features give the reading indices);
+// - `motion_valid` (or PolicyPlannerConfig::motion_validator_mask): an action
+//   is allowed iff si->checkMotion of its step is true;
+// - `dead_end` (dead_end_lookahead): grid::deadEndFreeMask with each lattice
+//   step decided by si->checkMotion (memoised within one step);
+// - no mask ("none") is the paper's setting. `table1` is rejected: its rules
+//   table belongs to grid_env; sensor_rule applies Table 1's rule to every
+//   reading.
+// grid_env's memory patch (memory_patch_radius) is rebuilt from the cells the
+// rollout visited and appended to the sensor's features, as in training.
 //
 // The world the sensor reads: PolicyPlannerConfig::world when set, else an
 // FclWorldQuery over the SpaceInformation's FclValidityChecker's world.

@@ -1,0 +1,19 @@
+#pragma once
+// Runs an external tool (the report script, OMPL's ompl_benchmark_statistics)
+// without a shell, so that paths need no quoting.
+#include <string>
+#include <vector>
+
+namespace qplan::app {
+
+/// Runs args[0] (looked up on PATH) with `args` and waits for it. With
+/// `output_path`, its stdout and stderr go to that file (truncated); else they
+/// are inherited. Returns its exit code; 127 when it could not be started, 128
+/// + the signal when a signal ended it. Throws Error when fork or wait fail.
+int runProcess(const std::vector<std::string>& args, const std::string& output_path = "");
+
+/// Debian's python3 (QPLAN_PYTHON overrides): its packages (python3-matplotlib)
+/// are the ones install-deps.sh installed, which a pyenv shim on PATH may lack.
+std::string systemPython();
+
+}  // namespace qplan::app
