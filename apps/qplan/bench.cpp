@@ -44,6 +44,8 @@
 #include "qplan/bridge/policy_planner.hpp"
 #include "qplan/config.hpp"
 #include "qplan/errors.hpp"
+#include "qplan/grid/motion.hpp"
+#include "qplan/grid/shortest_path.hpp"
 #include "qplan/maps/map_files.hpp"
 #include "qplan/stats.hpp"
 #include "qplan/task_seeds.hpp"
@@ -62,7 +64,16 @@ struct BenchTask {
   std::string map_name;
   GridCell start, goal;
   double optimal = 0.0;  // octile, no corner cutting, map units
+  // The paper's three-action motion model can drive it at all (no corner
+  // cutting, from the heading toward the goal): the ceiling of the learned
+  // planners, which cannot turn in place.
+  bool drivable = false;
 };
+
+bool threeActionDrivable(const GridMap& map, GridCell start, GridCell goal) {
+  const GridPose pose{start.x, start.y, grid::headingToward(start, goal)};
+  return grid::motionModelMinSteps(map, pose, goal, CornerCutting::Forbid).has_value();
+}
 
 struct TaskSet {
   std::string name;
@@ -182,6 +193,7 @@ std::vector<TaskSet> readTaskSets(Params root, std::uint32_t seed) {
         const auto optimal = maps::octileShortestPath(e.map, t.start, t.goal);
         if (!optimal) continue;  // reachable under the motion model, not without corner cutting
         t.optimal = *optimal * e.map.resolution();
+        t.drivable = threeActionDrivable(e.map, t.start, t.goal);
         set.tasks.push_back(std::move(t));
       }
     } else if (s.has("map")) {
@@ -199,6 +211,7 @@ std::vector<TaskSet> readTaskSets(Params root, std::uint32_t seed) {
         t.start = row.start;
         t.goal = row.goal;
         t.optimal = row.optimal_length * map->resolution();
+        t.drivable = threeActionDrivable(*map, t.start, t.goal);
         set.tasks.push_back(std::move(t));
       }
     } else {
@@ -316,8 +329,9 @@ int runBench(const std::string& config_path, const std::string& out_dir,
 
   const std::string csv_path = out_dir + "/results.csv";
   std::ofstream csv(csv_path + ".partial");
-  csv << "task_set,task,map,start_x,start_y,goal_x,goal_y,planner,status,success,time_s,"
-         "path_length,optimal_length,length_ratio,simplified_length,collision_checks\n";
+  csv << "task_set,task,map,start_x,start_y,goal_x,goal_y,three_action_drivable,planner,status,"
+         "success,time_s,path_length,optimal_length,length_ratio,simplified_length,"
+         "collision_checks\n";
   EpisodeDumpFile dump(out_dir + "/paths.jsonl.gz");
 
   nlohmann::json summary;
@@ -328,6 +342,10 @@ int runBench(const std::string& config_path, const std::string& out_dir,
   table << "| task set | planner | tasks | success | path ratio | simplified ratio | "
            "median time (ms) | p95 time (ms) | median collision checks |\n"
         << "|---|---|---|---|---|---|---|---|---|\n";
+  std::ostringstream ceilings;  // the learned planners' motion-model ceiling
+  ceilings << "\nTasks the paper's three-action motion model can drive at all (no corner "
+              "cutting, from the heading toward the goal; the ceiling of the policy planners, "
+              "which cannot turn in place):\n\n";
   std::vector<std::string> logs;
   const auto t_start = std::chrono::steady_clock::now();
 
@@ -403,7 +421,8 @@ int runBench(const std::string& config_path, const std::string& out_dir,
             t.simplified_ratios.push_back(std::stod(simplified) / task.optimal);
         }
         csv << set.name << ',' << ti << ',' << task.map_name << ',' << task.start.x << ','
-            << task.start.y << ',' << task.goal.x << ',' << task.goal.y << ',' << name << ','
+            << task.start.y << ',' << task.goal.x << ',' << task.goal.y << ','
+            << (task.drivable ? 1 : 0) << ',' << name << ','
             << get("status ENUM") << ',' << (success ? 1 : 0) << ',' << get("time REAL") << ','
             << get("path length REAL") << ',' << get("optimal length REAL") << ','
             << get("length ratio REAL") << ',' << simplified << ','
@@ -440,6 +459,12 @@ int runBench(const std::string& config_path, const std::string& out_dir,
 
     nlohmann::json& js = summary["task_sets"][set.name];
     js["tasks"] = set.tasks.size();
+    long drivable = 0;
+    for (const auto& t : set.tasks) drivable += t.drivable ? 1 : 0;
+    js["three_action_drivable"] = drivable;
+    ceilings << "- " << set.name << ": " << drivable << " of " << set.tasks.size() << " ("
+             << fmt(100.0 * static_cast<double>(drivable) / static_cast<double>(set.tasks.size()), 1)
+             << "%)\n";
     for (const auto& spec : planners) {
       const PlannerTally& t = tally[spec.name];
       const double success = static_cast<double>(t.successes) / t.runs;
@@ -485,11 +510,11 @@ int runBench(const std::string& config_path, const std::string& out_dir,
   dump.commit();
   {
     std::ofstream md(out_dir + "/summary.md");
-    md << table.str();
+    md << table.str() << ceilings.str();
     std::ofstream js(out_dir + "/summary.json");
     js << summary.dump(2) << '\n';
   }
-  std::printf("%s", table.str().c_str());
+  std::printf("%s%s", table.str().c_str(), ceilings.str().c_str());
 
   // Planner Arena: the logs must convert into a database with one run row per
   // (task, planner).

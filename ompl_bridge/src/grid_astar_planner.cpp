@@ -16,6 +16,7 @@
 #include <ompl/util/Console.h>
 
 #include "qplan/bridge/ompl_adapters.hpp"
+#include "qplan/grid/shortest_path.hpp"
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
@@ -97,26 +98,17 @@ SearchResult search(const GridMap& map, const std::vector<GridCell>& starts,
       result.end = SearchEnd::Terminated;
       return result;
     }
-    const int x = static_cast<int>(at % width);
-    const int y = static_cast<int>(at / width);
     const double d = g[at];
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) {
-        if (dx == 0 && dy == 0) continue;
-        const int nx = x + dx, ny = y + dy;
-        if (map.occupied(nx, ny)) continue;
-        const bool diagonal = dx != 0 && dy != 0;
-        if (diagonal && rule == CornerCutting::Forbid &&
-            (map.occupied(x + dx, y) || map.occupied(x, y + dy)))
-          continue;
-        const double nd = d + (diagonal ? kSqrt2 : 1.0);
-        const std::size_t next = index(nx, ny);
-        if (!closed[next] && nd < g[next]) {
-          g[next] = nd;
-          parent[next] = static_cast<std::int64_t>(at);
-          open.push({nd + heuristic(nx, ny), -nd, next});
-        }
-      }
+    grid::forEachOctileStep(map, static_cast<int>(at % width), static_cast<int>(at / width), rule,
+                            [&, at = at](int nx, int ny, double cost) {
+                              const double nd = d + cost;
+                              const std::size_t next = index(nx, ny);
+                              if (!closed[next] && nd < g[next]) {
+                                g[next] = nd;
+                                parent[next] = static_cast<std::int64_t>(at);
+                                open.push({nd + heuristic(nx, ny), -nd, next});
+                              }
+                            });
   }
   result.end = SearchEnd::Exhausted;
   return result;

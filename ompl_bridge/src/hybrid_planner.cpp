@@ -14,6 +14,7 @@
 
 #include "qplan/bridge/local_policy_stepper.hpp"
 #include "qplan/bridge/ompl_adapters.hpp"
+#include "qplan/bridge/policy_step_core.hpp"
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
@@ -100,16 +101,11 @@ void HybridPlanner::clear() {
 ob::PlannerStatus HybridPlanner::solve(const ob::PlannerTerminationCondition& ptc) {
   checkValidity();
   report_ = {};
-  auto* goal = dynamic_cast<ob::GoalSampleableRegion*>(pdef_->getGoal().get());
-  if (goal == nullptr || !goal->canSample()) {
-    OMPL_ERROR("%s: the goal must be a sampleable region (e.g. GoalState)", getName().c_str());
-    return ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE;
-  }
-  const ob::State* start = pis_.nextStart();
-  if (start == nullptr) {
-    OMPL_ERROR("%s: no valid start state", getName().c_str());
-    return ob::PlannerStatus::INVALID_START;
-  }
+  ob::GoalSampleableRegion* goal = nullptr;
+  const ob::State* start = nullptr;
+  if (const auto status = detail::readQuery(pdef_, pis_, getName(), &goal, &start);
+      status != ob::PlannerStatus::UNKNOWN)
+    return status;
   const SpaceKind kind = detectSpaceKind(*si_->getStateSpace());
   ob::ScopedState<> goal_state(si_->getStateSpace());
   goal->sampleGoal(goal_state.get());

@@ -145,16 +145,11 @@ ob::PlannerStatus PolicyPlanner::solve(const ob::PlannerTerminationCondition& pt
   last_end_ = RolloutEnd::None;
   last_poses_.clear();
 
-  auto* goal = dynamic_cast<ob::GoalSampleableRegion*>(pdef_->getGoal().get());
-  if (goal == nullptr || !goal->canSample()) {
-    OMPL_ERROR("%s: the goal must be a sampleable region (e.g. GoalState)", getName().c_str());
-    return ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE;
-  }
-  const ob::State* start = pis_.nextStart();
-  if (start == nullptr) {
-    OMPL_ERROR("%s: no valid start state", getName().c_str());
-    return ob::PlannerStatus::INVALID_START;
-  }
+  ob::GoalSampleableRegion* goal = nullptr;
+  const ob::State* start = nullptr;
+  if (const auto status = detail::readQuery(pdef_, pis_, getName(), &goal, &start);
+      status != ob::PlannerStatus::UNKNOWN)
+    return status;
 
   const SpaceKind kind = detectSpaceKind(*si_->getStateSpace());
   const WorldQuery& world = worldQuery();

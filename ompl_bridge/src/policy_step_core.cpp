@@ -4,6 +4,9 @@
 #include <stdexcept>
 #include <utility>
 
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/util/Console.h>
+
 #include "qplan/bridge/fcl_world.hpp"
 #include "qplan/errors.hpp"
 #include "qplan/grid/local_features.hpp"
@@ -41,6 +44,22 @@ Pose2D worldPose(const PolicyPlannerConfig& c, const GridPose& p) {
 
 int nearestHeading(double yaw) {
   return grid::wrapHeading(static_cast<int>(std::lround(yaw / (M_PI / 4.0))));
+}
+
+ob::PlannerStatus::StatusType readQuery(const ob::ProblemDefinitionPtr& pdef,
+                                        ob::PlannerInputStates& pis, const std::string& planner,
+                                        ob::GoalSampleableRegion** goal, const ob::State** start) {
+  *goal = dynamic_cast<ob::GoalSampleableRegion*>(pdef->getGoal().get());
+  if (*goal == nullptr || !(*goal)->canSample()) {
+    OMPL_ERROR("%s: the goal must be a sampleable region (e.g. GoalState)", planner.c_str());
+    return ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE;
+  }
+  *start = pis.nextStart();
+  if (*start == nullptr) {
+    OMPL_ERROR("%s: no valid start state", planner.c_str());
+    return ob::PlannerStatus::INVALID_START;
+  }
+  return ob::PlannerStatus::UNKNOWN;
 }
 
 PolicyStepCore::PolicyStepCore() = default;

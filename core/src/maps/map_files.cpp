@@ -21,6 +21,7 @@
 #include <utility>
 
 #include "qplan/errors.hpp"
+#include "qplan/grid/shortest_path.hpp"
 
 namespace qplan::maps {
 namespace {
@@ -559,30 +560,20 @@ std::optional<double> octileShortestPath(const GridMap& map, GridCell start, Gri
   dist[index(start.x, start.y)] = 0.0;
   open.push({0.0, index(start.x, start.y)});
   const std::size_t target = index(goal.x, goal.y);
-  const double diagonal = std::sqrt(2.0);
   while (!open.empty()) {
     const auto [d, at] = open.top();
     open.pop();
     if (d > dist[at]) continue;
     if (at == target) return d;
-    const int x = static_cast<int>(at % width);
-    const int y = static_cast<int>(at / width);
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) {
-        if (dx == 0 && dy == 0) continue;
-        const int nx = x + dx, ny = y + dy;
-        if (map.occupied(nx, ny)) continue;
-        const bool is_diagonal = dx != 0 && dy != 0;
-        if (is_diagonal && rule == CornerCutting::Forbid &&
-            (map.occupied(x + dx, y) || map.occupied(x, y + dy)))
-          continue;
-        const double nd = d + (is_diagonal ? diagonal : 1.0);
-        const std::size_t next = index(nx, ny);
-        if (nd < dist[next]) {
-          dist[next] = nd;
-          open.push({nd, next});
-        }
-      }
+    grid::forEachOctileStep(map, static_cast<int>(at % width), static_cast<int>(at / width), rule,
+                            [&, d = d](int nx, int ny, double cost) {
+                              const double nd = d + cost;
+                              const std::size_t next = index(nx, ny);
+                              if (nd < dist[next]) {
+                                dist[next] = nd;
+                                open.push({nd, next});
+                              }
+                            });
   }
   return std::nullopt;
 }
