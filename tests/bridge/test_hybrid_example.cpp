@@ -20,7 +20,9 @@ struct Rate {
   int reached = 0, invalidated = 0, runs = 0;
 };
 
-Rate runScenario(const std::string& name, int rows, int new_obstacles) {
+// Every `stride`-th row: .scen files list rows by increasing length, so a
+// stride samples short and long rows alike.
+Rate runScenario(const std::string& name, int stride, int new_obstacles) {
   const std::string dir = QPLAN_SHARED_DATA_DIR "/movingai/";
   const GridMap map = maps::loadMovingAiMap(dir + name + ".map");
   const auto scen = maps::loadMovingAiScenario(dir + name + "-random-1.scen", map);
@@ -28,7 +30,7 @@ Rate runScenario(const std::string& name, int rows, int new_obstacles) {
   examples::HybridRunSettings settings;
   settings.new_obstacles = new_obstacles;
   Rate rate;
-  for (int r = 0; r < rows && r < static_cast<int>(scen.size()); ++r) {
+  for (int r = 0; r < static_cast<int>(scen.size()); r += stride) {
     const auto& row = scen[static_cast<std::size_t>(r)];
     const examples::HybridRun run =
         examples::runHybrid(map, local, {row.start, row.goal}, r + 1, settings);
@@ -46,14 +48,17 @@ Rate runScenario(const std::string& name, int rows, int new_obstacles) {
 TEST(HybridExample, RoomScenarioRowsWithNewObstacles) {
   ompl::RNG::setSeed(1);
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-  const Rate rate = runScenario("room-32-32-4", 40, 3);
+  const Rate rate = runScenario("room-32-32-4", 4, 3);  // 86 rows
   EXPECT_GE(rate.invalidated, rate.runs / 4);  // the new cells do block global plans
-  EXPECT_GE(rate.reached, 36);
+  // All 341 rows: 100.0% (qplan_example_hybrid, docs/ompl-bridge.md).
+  EXPECT_GE(rate.reached, 0.9 * rate.runs);
 }
 
 TEST(HybridExample, MazeScenarioRowsWithNewObstacles) {
   ompl::RNG::setSeed(1);
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-  const Rate rate = runScenario("maze-32-32-2", 40, 3);
-  EXPECT_GE(rate.reached, 36);
+  const Rate rate = runScenario("maze-32-32-2", 4, 3);  // 84 rows
+  EXPECT_GE(rate.invalidated, rate.runs / 2);
+  // All 333 rows: 97.6%.
+  EXPECT_GE(rate.reached, 0.9 * rate.runs);
 }
