@@ -422,11 +422,10 @@ int runBench(const std::string& config_path, const std::string& out_dir,
         }
         csv << set.name << ',' << ti << ',' << task.map_name << ',' << task.start.x << ','
             << task.start.y << ',' << task.goal.x << ',' << task.goal.y << ','
-            << (task.drivable ? 1 : 0) << ',' << name << ','
-            << get("status ENUM") << ',' << (success ? 1 : 0) << ',' << get("time REAL") << ','
-            << get("path length REAL") << ',' << get("optimal length REAL") << ','
-            << get("length ratio REAL") << ',' << simplified << ','
-            << get("solve collision checks INTEGER") << '\n';
+            << (task.drivable ? 1 : 0) << ',' << name << ',' << get("status ENUM") << ','
+            << (success ? 1 : 0) << ',' << get("time REAL") << ',' << get("path length REAL") << ','
+            << get("optimal length REAL") << ',' << get("length ratio REAL") << ',' << simplified
+            << ',' << get("solve collision checks INTEGER") << '\n';
       }
       // The dump: enough to replay every claimed success without qplan.
       for (std::size_t pi = 0; pi < planners.size(); ++pi) {
@@ -463,7 +462,8 @@ int runBench(const std::string& config_path, const std::string& out_dir,
     for (const auto& t : set.tasks) drivable += t.drivable ? 1 : 0;
     js["three_action_drivable"] = drivable;
     ceilings << "- " << set.name << ": " << drivable << " of " << set.tasks.size() << " ("
-             << fmt(100.0 * static_cast<double>(drivable) / static_cast<double>(set.tasks.size()), 1)
+             << fmt(100.0 * static_cast<double>(drivable) / static_cast<double>(set.tasks.size()),
+                    1)
              << "%)\n";
     for (const auto& spec : planners) {
       const PlannerTally& t = tally[spec.name];

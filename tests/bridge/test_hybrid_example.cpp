@@ -49,7 +49,7 @@ TEST(HybridExample, RoomScenarioRowsWithNewObstacles) {
   ompl::RNG::setSeed(1);
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   const Rate rate = runScenario("room-32-32-4", 4, 3);  // 86 rows
-  EXPECT_GE(rate.invalidated, rate.runs / 4);  // the new cells do block global plans
+  EXPECT_GE(rate.invalidated, rate.runs / 4);           // the new cells do block global plans
   // All 341 rows: 100.0% (qplan_example_hybrid, docs/ompl-bridge.md).
   EXPECT_GE(rate.reached, 0.9 * rate.runs);
 }

@@ -900,24 +900,23 @@ TEST(MovingAiScenario, ThreeActionModelCannotDriveManyRoomAndMazeRows) {
     const char* name;
     int rows, from_toward, from_best;
   };
-  for (const Expected& e : {Expected{"room-32-32-4", 341, 186, 271},
-                            Expected{"maze-32-32-2", 333, 170, 300},
-                            Expected{"random-32-32-10", 461, 432, 461},
-                            Expected{"empty-32-32", 512, 512, 512}}) {
+  for (const Expected& e :
+       {Expected{"room-32-32-4", 341, 186, 271}, Expected{"maze-32-32-2", 333, 170, 300},
+        Expected{"random-32-32-10", 461, 432, 461}, Expected{"empty-32-32", 512, 512, 512}}) {
     const std::string base = kData + "/movingai/" + e.name;
     const GridMap map = loadMovingAiMap(base + ".map");
     const auto rows = loadMovingAiScenario(base + "-random-1.scen", map);
     int toward = 0, best = 0;
     for (const auto& r : rows) {
       const int h = grid::headingToward(r.start, r.goal);
-      toward += grid::motionModelMinSteps(map, {r.start.x, r.start.y, h}, r.goal,
-                                          CornerCutting::Forbid)
-                    .has_value();
+      toward +=
+          grid::motionModelMinSteps(map, {r.start.x, r.start.y, h}, r.goal, CornerCutting::Forbid)
+              .has_value();
       bool any = false;
       for (int k = 0; k < grid::kHeadings && !any; ++k)
-        any = grid::motionModelMinSteps(map, {r.start.x, r.start.y, k}, r.goal,
-                                        CornerCutting::Forbid)
-                  .has_value();
+        any =
+            grid::motionModelMinSteps(map, {r.start.x, r.start.y, k}, r.goal, CornerCutting::Forbid)
+                .has_value();
       best += any;
     }
     EXPECT_EQ(static_cast<int>(rows.size()), e.rows) << e.name;
