@@ -77,8 +77,9 @@ HybridPlanner::HybridPlanner(const ob::SpaceInformationPtr& si, PolicyPlannerCon
   params_.declareParam<double>(
       "global_time", [this](double v) { settings_.global_time = v; },
       [this] { return settings_.global_time; });
-  // Fail on a bad policy config now, not at the first solve.
-  LocalPolicyStepper probe(si, local_);
+  // Loaded once, here, so that a bad policy config fails now, not at the
+  // first solve; solve() resets its per-run memory.
+  stepper_ = std::make_unique<LocalPolicyStepper>(si, local_);
 }
 
 HybridPlanner::~HybridPlanner() = default;
@@ -111,9 +112,8 @@ ob::PlannerStatus HybridPlanner::solve(const ob::PlannerTerminationCondition& pt
   goal->sampleGoal(goal_state.get());
   const double goal_threshold = goal->getThreshold();
 
-  // One stepper per solve: the true world's SpaceInformation may have been
-  // changed between solves; loading costs far less than a global plan.
-  LocalPolicyStepper stepper(si_, local_);
+  LocalPolicyStepper& stepper = *stepper_;
+  stepper.reset();
   stepper.setTurnInPlace(settings_.turn_in_place);
   ob::ScopedState<> current(si_->getStateSpace()), next(si_->getStateSpace());
   si_->copyState(current.get(), start);

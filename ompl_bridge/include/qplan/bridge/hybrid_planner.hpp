@@ -36,6 +36,8 @@
 
 namespace qplan::bridge {
 
+class LocalPolicyStepper;  // local_policy_stepper.hpp
+
 struct HybridSettings {
   double waypoint_spacing = 3.0;  ///< arc length between waypoints, cells
   /// Step budget per waypoint: spacing * budget_factor policy steps (the
@@ -103,6 +105,7 @@ class HybridPlanner : public ompl::base::Planner {
   GlobalPlannerAllocator global_alloc_;
   std::function<void(const ompl::geometric::PathGeometric&)> on_global_path_;
   ReplanWorld replan_world_;
+  std::unique_ptr<LocalPolicyStepper> stepper_;  // bound to si_
   Report report_;
 };
 
