@@ -1,12 +1,9 @@
-# libqplan_core: interfaces, value types, the plugin loader, configs and the
-# grid geometry every plugin and tool shares. Shared, so that interface
-# type_info is unique across plugins.
+# libqplan_core: the plugin ABI (interfaces, value types, the plugin loader,
+# configs, Rng, errors, weights files). Nothing grid specific: that is
+# libs/grid. Shared, so that interface type_info is unique across plugins.
 add_library(qplan_core SHARED
   src/config.cpp
-  src/grid/motion.cpp
-  src/grid/shortest_path.cpp
   src/interfaces.cpp
-  src/maps/map_files.cpp
   src/params.cpp
   src/plugin_loader.cpp
   src/rng.cpp

@@ -26,6 +26,7 @@
 #include "qplan/bridge/hybrid_planner.hpp"
 #include "qplan/bridge/ompl_adapters.hpp"
 #include "qplan/bridge/policy_planner.hpp"
+#include "qplan/grid/grid_map.hpp"
 #include "qplan/maps/map_files.hpp"
 #include "qplan/rng.hpp"
 #include "qplan/types.hpp"

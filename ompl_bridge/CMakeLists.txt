@@ -7,7 +7,7 @@
 if(TARGET fcl)
   add_library(qplan_fcl_world STATIC src/fcl_world.cpp)
   target_include_directories(qplan_fcl_world PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-  target_link_libraries(qplan_fcl_world PUBLIC qplan_core PRIVATE fcl qplan_warnings)
+  target_link_libraries(qplan_fcl_world PUBLIC qplan_core qplan::grid PRIVATE fcl qplan_warnings)
 else()
   message(STATUS "qplan: FCL not found; qplan_fcl_world and its tests are skipped")
 endif()
@@ -30,7 +30,7 @@ if(TARGET qplan_ompl_bridge)
   add_library(qplan_policy_planner STATIC src/policy_planner.cpp src/policy_step_core.cpp
                                        src/local_policy_stepper.cpp src/hybrid_planner.cpp)
   target_include_directories(qplan_policy_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-  target_link_libraries(qplan_policy_planner PUBLIC qplan_ompl_bridge qplan_core qplan::ompl
+  target_link_libraries(qplan_policy_planner PUBLIC qplan_ompl_bridge qplan_core qplan::grid qplan::ompl
                         PRIVATE qplan_warnings)
 endif()
 
@@ -40,6 +40,6 @@ endif()
 if(TARGET qplan_ompl_bridge)
   add_library(qplan_bench_support STATIC src/grid_astar_planner.cpp src/benchmark_log.cpp)
   target_include_directories(qplan_bench_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-  target_link_libraries(qplan_bench_support PUBLIC qplan_ompl_bridge qplan_core qplan::ompl
+  target_link_libraries(qplan_bench_support PUBLIC qplan_ompl_bridge qplan_core qplan::grid qplan::maps qplan::ompl
                         PRIVATE qplan_warnings)
 endif()

@@ -3,13 +3,13 @@
 add_library(qplan_runtime STATIC components.cpp curriculum.cpp episode_dump.cpp evaluation.cpp
                               process.cpp training.cpp)
 target_include_directories(qplan_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(qplan_runtime PUBLIC qplan_core PRIVATE nlohmann_json::nlohmann_json
+target_link_libraries(qplan_runtime PUBLIC qplan_core PRIVATE qplan::grid nlohmann_json::nlohmann_json
                                                                ZLIB::ZLIB qplan_warnings)
 
 # `qplan bench` (issue #4 §6): needs the OMPL bridge.
 if(TARGET qplan_bench_support)
   add_library(qplan_bench_app STATIC bench.cpp)
-  target_link_libraries(qplan_bench_app PUBLIC qplan_runtime PRIVATE qplan_bench_support
+  target_link_libraries(qplan_bench_app PUBLIC qplan_runtime PRIVATE qplan_bench_support qplan::maps
                         qplan_policy_planner nlohmann_json::nlohmann_json ZLIB::ZLIB qplan_warnings)
 endif()
 

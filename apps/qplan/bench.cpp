@@ -44,6 +44,7 @@
 #include "qplan/bridge/policy_planner.hpp"
 #include "qplan/config.hpp"
 #include "qplan/errors.hpp"
+#include "qplan/grid/grid_episode.hpp"
 #include "qplan/grid/motion.hpp"
 #include "qplan/grid/shortest_path.hpp"
 #include "qplan/maps/map_files.hpp"
@@ -177,14 +178,14 @@ std::vector<TaskSet> readTaskSets(Params root, std::uint32_t seed) {
       Params env_root = loadConfigFile(env_config);
       PluginLoader loader;
       auto env = makeEnvironment(loader, env_root.child("environment"));
-      if (!env->capabilities().grid_based)
+      if (!gridEpisodeSource(*env))
         s.fail("environment", "the environment of " + env_config + " is not grid based");
       // Test tasks in order, skipping the few that need corner cutting (the
       // generator checks reachability under its own rule), until `tasks`.
       for (std::uint32_t i = 0; static_cast<std::int64_t>(set.tasks.size()) < count; ++i) {
         if (i >= 10 * count) s.fail("tasks", "too few tasks are feasible without corner cutting");
         env->reset(taskSeed(TaskStream::Test, seed, i));
-        const GridEpisode& e = *env->gridEpisode();
+        const GridEpisode& e = gridEpisodeSource(*env)->gridEpisode();
         BenchTask t;
         t.map = std::make_shared<const GridMap>(e.map);
         t.map_name = name + "#" + std::to_string(i);

@@ -3,16 +3,19 @@
 #include <chrono>
 #include <nlohmann/json.hpp>
 
-#include "qplan/grid/motion.hpp"
-#include "qplan/grid/shortest_path.hpp"
+#include <cmath>
+
+#include "qplan/grid/grid_episode.hpp"
 #include "qplan/stats.hpp"
 
 namespace qplan::app {
 
 namespace {
 
-nlohmann::json episodeJson(const GridEpisode& e, std::uint64_t seed,
-                           const std::optional<double>& optimal) {
+// One dump line of a grid episode: everything scripts/verify_episodes.py
+// needs to replay it.
+nlohmann::json gridEpisodeJson(const GridEpisode& e, std::uint64_t seed,
+                               const EpisodeMetrics& metrics) {
   nlohmann::json poses = nlohmann::json::array();
   for (const auto& p : e.poses) poses.push_back({p.x, p.y, p.heading});
   nlohmann::json j;
@@ -24,8 +27,18 @@ nlohmann::json episodeJson(const GridEpisode& e, std::uint64_t seed,
   j["actions"] = e.actions;
   j["poses"] = poses;
   j["outcome"] = toString(e.outcome);
-  j["path_length"] = grid::pathLength(e.poses);
-  if (optimal) j["optimal_length"] = *optimal;
+  j["path_length"] = metrics.path_length;
+  if (!std::isnan(metrics.optimal_length)) j["optimal_length"] = metrics.optimal_length;
+  return j;
+}
+
+// One dump line of an episode that is not on a grid: only what core knows.
+nlohmann::json episodeJson(Outcome outcome, std::uint64_t seed, const EpisodeMetrics& metrics) {
+  nlohmann::json j;
+  j["seed"] = seed;
+  j["outcome"] = toString(outcome);
+  if (!std::isnan(metrics.path_length)) j["path_length"] = metrics.path_length;
+  if (!std::isnan(metrics.optimal_length)) j["optimal_length"] = metrics.optimal_length;
   return j;
 }
 
@@ -40,16 +53,19 @@ EvalReport evaluate(Environment& env, Policy& policy, TaskStream stream, std::ui
   double length_sum = 0.0;
   double steps_sum = 0.0;
   double steps_ratio_sum = 0.0;
+  long measured = 0;  // successes with a known path length (all of them on a grid)
   for (long i = 0; i < episodes; ++i) {
     const std::uint64_t seed = taskSeed(stream, run_seed, static_cast<std::uint32_t>(i));
     ResetResult start = env.reset(seed, ResetOptions{true});
     Outcome outcome = Outcome::Deadlock;  // a start with no legal action
+    long steps = 0;
     if (!start.mask.none()) {
       Eigen::VectorXd obs = std::move(start.observation);
       ActionMask mask = start.mask;
       for (;;) {
         const int action = policy.act(obs, mask, ActMode::Greedy, unused_rng);
         StepResult s = env.step(action);
+        ++steps;
         if (s.terminated || s.truncated) {
           outcome = s.outcome;
           break;
@@ -59,27 +75,20 @@ EvalReport evaluate(Environment& env, Policy& policy, TaskStream stream, std::ui
       }
     }
     ++r.episodes;
-    const GridEpisode* episode = env.gridEpisode();
-    std::optional<double> optimal;
-    if (episode && (path_metrics || dump))
-      optimal = grid::motionModelOptimalLength(episode->map, episode->start, episode->goal,
-                                               episode->corner_cutting);
+    const EpisodeMetrics metrics = env.episodeMetrics(path_metrics || dump);
     switch (outcome) {
       case Outcome::Success: {
         ++r.successes;
-        if (episode) {
-          const double length = grid::pathLength(episode->poses);
-          length_sum += length;
-          steps_sum += static_cast<double>(episode->actions.size());
-          if (path_metrics) {
-            const auto fewest = grid::motionModelMinSteps(episode->map, episode->start,
-                                                          episode->goal, episode->corner_cutting);
-            if (fewest && *fewest > 0)
-              steps_ratio_sum += static_cast<double>(episode->actions.size()) / *fewest;
-          }
-          if (optimal && *optimal > 0) {
-            ratio_sum += length / *optimal;
-            r.path_ratio_max = std::max(r.path_ratio_max, length / *optimal);
+        if (!std::isnan(metrics.path_length)) {
+          ++measured;
+          length_sum += metrics.path_length;
+          steps_sum += static_cast<double>(steps);
+          if (path_metrics && metrics.optimal_steps > 0)
+            steps_ratio_sum += static_cast<double>(steps) / metrics.optimal_steps;
+          if (metrics.optimal_length > 0) {
+            ratio_sum += metrics.path_length / metrics.optimal_length;
+            r.path_ratio_max =
+                std::max(r.path_ratio_max, metrics.path_length / metrics.optimal_length);
           }
         }
         break;
@@ -96,20 +105,24 @@ EvalReport evaluate(Environment& env, Policy& policy, TaskStream stream, std::ui
       case Outcome::Running:
         break;
     }
-    if (dump && episode) {
-      GridEpisode copy = *episode;
-      copy.outcome = outcome;
-      *dump << episodeJson(copy, seed, optimal).dump() << '\n';
+    if (dump) {
+      if (const GridEpisode* episode = gridEpisodeOf(env)) {
+        GridEpisode copy = *episode;
+        copy.outcome = outcome;
+        *dump << gridEpisodeJson(copy, seed, metrics).dump() << '\n';
+      } else {
+        *dump << episodeJson(outcome, seed, metrics).dump() << '\n';
+      }
     }
   }
   const double n = static_cast<double>(std::max(1L, r.episodes));
   r.success_rate = r.successes / n;
   r.success_ci95 = wilsonInterval95(r.successes, r.episodes);
-  if (r.successes > 0) {
-    r.path_length_mean = length_sum / r.successes;
-    r.path_steps_mean = steps_sum / r.successes;
-    r.path_ratio_mean = ratio_sum / r.successes;
-    r.path_steps_ratio_mean = steps_ratio_sum / r.successes;
+  if (measured > 0) {
+    r.path_length_mean = length_sum / measured;
+    r.path_steps_mean = steps_sum / measured;
+    r.path_ratio_mean = ratio_sum / measured;
+    r.path_steps_ratio_mean = steps_ratio_sum / measured;
   }
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;

@@ -13,6 +13,9 @@ PluginBase::~PluginBase() = default;
 WorldQuery::~WorldQuery() = default;
 Sensor::~Sensor() = default;
 Environment::~Environment() = default;
+EpisodeMetrics Environment::episodeMetrics(bool /*with_optimum*/) const {
+  return {};
+}
 Policy::~Policy() = default;
 ReplayBuffer::~ReplayBuffer() = default;
 }  // namespace qplan

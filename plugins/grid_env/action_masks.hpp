@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "qplan/action_mask.hpp"
+#include "qplan/grid/grid_map.hpp"
 #include "qplan/types.hpp"
 
 namespace qplan::plugins {

@@ -7,6 +7,7 @@
 #include "qplan/errors.hpp"
 #include "qplan/grid/local_features.hpp"
 #include "qplan/grid/motion.hpp"
+#include "qplan/grid/shortest_path.hpp"
 #include "qplan/normalize.hpp"
 
 #ifndef QPLAN_DEFAULT_RULES_FILE
@@ -260,6 +261,19 @@ StepResult GridEnv::step(int action) {
     episode_.outcome = result.outcome;
   }
   return result;
+}
+
+EpisodeMetrics GridEnv::episodeMetrics(bool with_optimum) const {
+  EpisodeMetrics m;
+  m.path_length = grid::pathLength(episode_.poses);
+  if (!with_optimum) return m;
+  if (const auto optimal = grid::motionModelOptimalLength(episode_.map, episode_.start,
+                                                          episode_.goal, episode_.corner_cutting))
+    m.optimal_length = *optimal;
+  if (const auto fewest = grid::motionModelMinSteps(episode_.map, episode_.start, episode_.goal,
+                                                    episode_.corner_cutting))
+    m.optimal_steps = static_cast<double>(*fewest);
+  return m;
 }
 
 }  // namespace qplan::plugins

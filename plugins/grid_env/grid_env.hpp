@@ -5,14 +5,16 @@
 
 #include "action_masks.hpp"
 #include "qplan/environment.hpp"
+#include "qplan/grid/grid_episode.hpp"
 #include "qplan/grid/grid_world.hpp"
 #include "reward.hpp"
 #include "task_generator.hpp"
 
 namespace qplan::plugins {
 
-/// The paper's grid world (notes §1-3).
-class GridEnv final : public Environment {
+/// The paper's grid world (notes §1-3). Its episodes are on a grid, so it is
+/// also a GridEpisodeSource (found by gridEpisodeOf()).
+class GridEnv final : public Environment, public GridEpisodeSource {
  public:
   GridEnv() = default;
   void configure(Params& params, PluginPtr<Sensor> sensor) override;
@@ -20,8 +22,11 @@ class GridEnv final : public Environment {
   DiscreteSpace actionSpace() const override { return {3, {"a1_left", "a2_forward", "a3_right"}}; }
   ResetResult reset(std::uint64_t seed, const ResetOptions& options) override;
   StepResult step(int action) override;
-  EnvironmentCapabilities capabilities() const override { return {true, true}; }
-  const GridEpisode* gridEpisode() const override { return &episode_; }
+  EnvironmentCapabilities capabilities() const override { return {true}; }
+  /// path_length: grid::pathLength of the poses so far; the optimum is the
+  /// motion-model optimum (grid::motionModelOptimalLength / MinSteps), in cells.
+  EpisodeMetrics episodeMetrics(bool with_optimum) const override;
+  const GridEpisode& gridEpisode() const override { return episode_; }
 
  private:
   void sense();  // raw_, obs_, mask_ for the current pose

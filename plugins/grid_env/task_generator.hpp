@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "qplan/grid/grid_map.hpp"
 #include "qplan/grid/shortest_path.hpp"
 #include "qplan/rng.hpp"
 #include "qplan/types.hpp"

@@ -1,5 +1,5 @@
 if(TARGET qplan_fcl_world)
-  qplan_test(test_fcl_world SOURCES test_fcl_world.cpp LIBS qplan_fcl_world qplan_sector3_impl)
+  qplan_test(test_fcl_world SOURCES test_fcl_world.cpp LIBS qplan_fcl_world qplan::maps qplan_sector3_impl)
 endif()
 if(TARGET qplan_ompl_bridge)
   qplan_test(test_ompl_adapters SOURCES test_ompl_adapters.cpp LIBS qplan_ompl_bridge)

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <vector>
 
+#include "qplan/grid/grid_map.hpp"
 #include "qplan/rng.hpp"
 #include "qplan/types.hpp"
 

@@ -51,8 +51,11 @@ find_package(Threads REQUIRED)
 qplan_test(test_plugin_loader SOURCES test_plugin_loader.cpp LIBS ${CMAKE_DL_LIBS} Threads::Threads)
 add_dependencies(test_plugin_loader qplan_test_plugins ${QPLAN_RUNTIME_TARGETS})
 
-qplan_test(test_conformance SOURCES test_conformance.cpp LIBS Threads::Threads)
+qplan_test(test_conformance SOURCES test_conformance.cpp LIBS qplan::grid Threads::Threads)
 add_dependencies(test_conformance ${QPLAN_RUNTIME_TARGETS})
+
+qplan_test(test_grid_episode_source SOURCES test_grid_episode_source.cpp LIBS qplan::grid)
+add_dependencies(test_grid_episode_source qplan_grid_env qplan_sector3)
 
 qplan_test(test_cli SOURCES test_cli.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_cli qplan_test_plugins ${QPLAN_RUNTIME_TARGETS})

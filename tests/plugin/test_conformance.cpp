@@ -22,6 +22,7 @@
 #include "qplan/config.hpp"
 #include "qplan/environment.hpp"
 #include "qplan/errors.hpp"
+#include "qplan/grid/grid_episode.hpp"
 #include "qplan/grid/grid_world.hpp"
 #include "qplan/grid/motion.hpp"
 #include "qplan/plugin_loader.hpp"
@@ -575,9 +576,8 @@ EpisodeRecord runEpisode(Environment& env, std::uint64_t seed, std::uint64_t act
   EXPECT_EQ(start.mask.size(), n) << "reset mask size";
   rec.first_observation = start.observation;
   rec.first_mask = start.mask;
-  const bool grid_based = env.capabilities().grid_based;
-  const GridEpisode* episode = env.gridEpisode();
-  EXPECT_EQ(episode != nullptr, grid_based) << "gridEpisode() non-null iff grid_based";
+  const GridEpisode* episode = gridEpisodeOf(env);
+  const bool grid_based = episode != nullptr;
   if (episode) {
     EXPECT_TRUE(episode->actions.empty());
     EXPECT_EQ(episode->poses.size(), 1u);
@@ -617,7 +617,7 @@ EpisodeRecord runEpisode(Environment& env, std::uint64_t seed, std::uint64_t act
     s.mask = r.mask;
     rec.steps.push_back(s);
     if (grid_based) {
-      EXPECT_EQ(env.gridEpisode(), episode) << "the episode record moved";
+      EXPECT_EQ(gridEpisodeOf(env), episode) << "the episode record moved";
       EXPECT_EQ(episode->poses.size(), episode->actions.size() + 1);
       EXPECT_EQ(episode->actions.size(), rec.steps.size());
       if (!episode->actions.empty()) {
@@ -685,7 +685,7 @@ TEST_P(EnvironmentConformance, SpacesAreConsistent) {
     EXPECT_EQ(static_cast<int>(obs.names.size()), obs.dim());
   }
   for (int k = 0; k < obs.dim(); ++k) EXPECT_LE(obs.low(k), obs.high(k)) << k;
-  if (env->capabilities().grid_based) {
+  if (gridEpisodeOf(*env) != nullptr) {
     EXPECT_EQ(actions.n, grid::kActions) << "grid episodes use the 3-action motion model";
   }
 }
@@ -719,10 +719,10 @@ TEST_P(EnvironmentConformance, ResetIsAPureFunctionOfTheSeed) {
     std::vector<std::string> rows_a;
     GridPose start_a;
     GridCell goal_a;
-    if (env->gridEpisode()) {
-      rows_a = env->gridEpisode()->map.toRows();
-      start_a = env->gridEpisode()->start;
-      goal_a = env->gridEpisode()->goal;
+    if (gridEpisodeOf(*env)) {
+      rows_a = gridEpisodeOf(*env)->map.toRows();
+      start_a = gridEpisodeOf(*env)->start;
+      goal_a = gridEpisodeOf(*env)->goal;
     }
     env->reset(seed + 1);  // something in between
     const ResetResult b = env->reset(seed);
@@ -732,10 +732,10 @@ TEST_P(EnvironmentConformance, ResetIsAPureFunctionOfTheSeed) {
       EXPECT_EQ(a.mask, r->mask) << seed;
     }
     for (const Environment* e : {env.get(), other.get()})
-      if (e->gridEpisode()) {
-        EXPECT_EQ(e->gridEpisode()->map.toRows(), rows_a) << seed;
-        EXPECT_EQ(e->gridEpisode()->start, start_a) << seed;
-        EXPECT_EQ(e->gridEpisode()->goal, goal_a) << seed;
+      if (gridEpisodeOf(*e)) {
+        EXPECT_EQ(gridEpisodeOf(*e)->map.toRows(), rows_a) << seed;
+        EXPECT_EQ(gridEpisodeOf(*e)->start, start_a) << seed;
+        EXPECT_EQ(gridEpisodeOf(*e)->goal, goal_a) << seed;
       }
   }
 }
@@ -774,7 +774,7 @@ TEST_P(EnvironmentConformance, StepBeforeAnyResetThrows) {
 
 TEST_P(EnvironmentConformance, DeadlockMeansARepeatedPoseOrADeadEnd) {
   const auto env = makeEnvironment(GetParam());
-  if (!env->capabilities().supports_deadlock || !env->capabilities().grid_based)
+  if (!env->capabilities().supports_deadlock || gridEpisodeOf(*env) == nullptr)
     GTEST_SKIP() << "needs deadlock support on a grid";
   int deadlocks = 0;
   for (std::uint64_t seed = 0; seed < 30; ++seed) {
@@ -793,7 +793,7 @@ TEST_P(EnvironmentConformance, DeadlockMeansARepeatedPoseOrADeadEnd) {
     ASSERT_NE(r.outcome, Outcome::Running);
     if (r.outcome != Outcome::Deadlock) continue;
     ++deadlocks;
-    const auto& poses = env->gridEpisode()->poses;
+    const auto& poses = gridEpisodeOf(*env)->poses;
     const bool repeated =
         std::find(poses.begin(), poses.end() - 1, poses.back()) != poses.end() - 1;
     EXPECT_TRUE(repeated || r.mask.none())

@@ -17,6 +17,7 @@
 #include "grid_env.hpp"
 #include "qplan/errors.hpp"
 #include "qplan/grid/motion.hpp"
+#include "qplan/grid/shortest_path.hpp"
 #include "qplan/params.hpp"
 #include "qplan/rng.hpp"
 #include "reward.hpp"
@@ -46,7 +47,7 @@ Params cornerParams() {
 std::uint64_t findSeed(GridEnv& env, const std::function<bool(const GridEpisode&)>& pred) {
   for (std::uint64_t seed = 0; seed < 10000; ++seed) {
     env.reset(seed, ResetOptions{});
-    if (pred(*env.gridEpisode())) return seed;
+    if (pred(env.gridEpisode())) return seed;
   }
   ADD_FAILURE() << "no seed found";
   return 0;
@@ -86,9 +87,9 @@ TEST(GridEnvReset, SameSeedSameTaskDifferentSeedsDiffer) {
   std::set<std::vector<int>> distinct;
   for (std::uint64_t seed = 100; seed < 130; ++seed) {
     const ResetResult ra = a->reset(seed, ResetOptions{});
-    const GridEpisode ea = *a->gridEpisode();
+    const GridEpisode ea = a->gridEpisode();
     const ResetResult rb = b->reset(seed, ResetOptions{});
-    const GridEpisode& eb = *b->gridEpisode();
+    const GridEpisode& eb = b->gridEpisode();
     EXPECT_EQ(ea.start, eb.start);
     EXPECT_EQ(ea.goal, eb.goal);
     EXPECT_EQ(ra.observation, rb.observation);
@@ -97,8 +98,8 @@ TEST(GridEnvReset, SameSeedSameTaskDifferentSeedsDiffer) {
     // Reset again on the same object after other seeds: still the same task.
     a->reset(seed + 1000, ResetOptions{});
     const ResetResult again = a->reset(seed, ResetOptions{});
-    EXPECT_EQ(a->gridEpisode()->start, ea.start);
-    EXPECT_EQ(a->gridEpisode()->goal, ea.goal);
+    EXPECT_EQ(a->gridEpisode().start, ea.start);
+    EXPECT_EQ(a->gridEpisode().goal, ea.goal);
     EXPECT_EQ(again.observation, ra.observation);
     distinct.insert({ea.start.x, ea.start.y, ea.start.heading, ea.goal.x, ea.goal.y});
   }
@@ -112,7 +113,7 @@ TEST(GridEnvReset, EpisodeStartsClean) {
   env->step(1);
   env->step(1);
   const ResetResult r = env->reset(4, ResetOptions{});
-  const GridEpisode& e = *env->gridEpisode();
+  const GridEpisode& e = env->gridEpisode();
   EXPECT_TRUE(e.actions.empty());
   ASSERT_EQ(e.poses.size(), 1u);
   EXPECT_EQ(e.poses[0], e.start);
@@ -123,15 +124,34 @@ TEST(GridEnvReset, EpisodeStartsClean) {
   EXPECT_EQ(r.observation.size(), 5);
   EXPECT_EQ(env->observationSpace().dim(), 5);
   EXPECT_EQ(env->actionSpace().n, 3);
-  EXPECT_TRUE(env->capabilities().grid_based);
+  EXPECT_EQ(gridEpisodeOf(*env), &env->gridEpisode());  // grid based: a GridEpisodeSource
   EXPECT_TRUE(env->capabilities().supports_deadlock);
+}
+
+TEST(GridEnvMetrics, EpisodeMetricsAreTheMotionModelOnes) {
+  auto env = makeEnv(Params("env"));
+  env->reset(5, ResetOptions{});
+  const GridEpisode& e = env->gridEpisode();
+  EpisodeMetrics m = env->episodeMetrics(false);
+  EXPECT_EQ(m.path_length, 0.0);
+  EXPECT_TRUE(std::isnan(m.optimal_length));
+  EXPECT_TRUE(std::isnan(m.optimal_steps));
+  for (int i = 0; i < 3; ++i)
+    if (env->step(1).terminated) break;
+  m = env->episodeMetrics(true);
+  EXPECT_EQ(m.path_length, grid::pathLength(e.poses));
+  const auto optimal = grid::motionModelOptimalLength(e.map, e.start, e.goal, CornerCutting::Allow);
+  const auto fewest = grid::motionModelMinSteps(e.map, e.start, e.goal, CornerCutting::Allow);
+  ASSERT_TRUE(optimal && fewest);
+  EXPECT_EQ(m.optimal_length, *optimal);
+  EXPECT_EQ(m.optimal_steps, static_cast<double>(*fewest));
 }
 
 TEST(GridEnvReset, StartHeadingPointsAtGoal) {
   auto env = makeEnv(Params("env"));
   for (std::uint64_t seed = 0; seed < 300; ++seed) {
     const ResetResult r = env->reset(seed, ResetOptions{});
-    const GridEpisode& e = *env->gridEpisode();
+    const GridEpisode& e = env->gridEpisode();
     // The nearest of the 8 headings: within 22.5° of the goal direction.
     const double alpha = std::atan2(e.goal.y - e.start.y, e.goal.x - e.start.x);
     const double diff = std::remainder(alpha - e.start.heading * M_PI / 4, 2 * M_PI);
@@ -149,7 +169,7 @@ TEST(GridEnvReset, RandomStartHeadingOption) {
   std::set<int> headings;
   for (std::uint64_t seed = 0; seed < 100; ++seed) {
     env->reset(seed, ResetOptions{});
-    headings.insert(env->gridEpisode()->start.heading);
+    headings.insert(env->gridEpisode().start.heading);
   }
   EXPECT_EQ(headings.size(), 8u);
 }
@@ -161,7 +181,7 @@ TEST(GridEnvReset, MinStartGoalDistanceHonoured) {
   double closest = 1e9;
   for (std::uint64_t seed = 0; seed < 500; ++seed) {
     const ResetResult r = env->reset(seed, ResetOptions{});
-    const GridEpisode& e = *env->gridEpisode();
+    const GridEpisode& e = env->gridEpisode();
     ASSERT_TRUE(e.map.inBounds(e.start.x, e.start.y));
     ASSERT_TRUE(e.map.inBounds(e.goal.x, e.goal.y));
     const double d = goalDistance(e.start, e.goal);
@@ -184,7 +204,7 @@ TEST(GridEnvReward, HandWorkedEpisodeToTheGoal) {
   auto env = makeEnv(p);
   const std::uint64_t seed = cornerSeed(*env);
   const ResetResult r0 = env->reset(seed, ResetOptions{});
-  ASSERT_EQ(env->gridEpisode()->start, (GridPose{0, 0, 1}));
+  ASSERT_EQ(env->gridEpisode().start, (GridPose{0, 0, 1}));
   // At (0,0) facing NE: left cells (0,1) (0,2) (0,3) (1,3) inside, (−1,3) off
   // at 3 steps; front all inside; right (3,−1) off at 3 steps.
   EXPECT_EQ(readings(r0.observation), (std::array<int, 3>{3, 0, 3}));
@@ -217,7 +237,7 @@ TEST(GridEnvReward, HandWorkedEpisodeToTheGoal) {
       EXPECT_FALSE(s.truncated);
     }
   }
-  const GridEpisode& e = *env->gridEpisode();
+  const GridEpisode& e = env->gridEpisode();
   EXPECT_EQ(e.outcome, Outcome::Success);
   EXPECT_EQ(e.actions, (std::vector<int>(6, 1)));
   ASSERT_EQ(e.poses.size(), 7u);
@@ -254,7 +274,7 @@ TEST(GridEnvReward, RandomWalksMatchEq8FromEpisodePoses) {
     Eigen::VectorXd obs = r.observation;
     for (int t = 0; t < 200; ++t) {
       const int action = static_cast<int>(rng.uniformIndex(3));
-      const GridEpisode& e = *env->gridEpisode();
+      const GridEpisode& e = env->gridEpisode();
       const GridPose before = e.poses.back();
       const StepResult s = env->step(action);
       if (s.outcome != Outcome::Running && s.outcome != Outcome::Truncated) {
@@ -297,7 +317,7 @@ TEST(GridEnvReward, CollisionIsTerminalWithRObstacle) {
   EXPECT_DOUBLE_EQ(s2.reward, -7.0);
   EXPECT_TRUE(s2.terminated);
   EXPECT_FALSE(s2.truncated);
-  EXPECT_EQ(env->gridEpisode()->outcome, Outcome::Collision);
+  EXPECT_EQ(env->gridEpisode().outcome, Outcome::Collision);
   EXPECT_THROW(env->step(0), std::logic_error);
 }
 
@@ -321,7 +341,7 @@ TEST(GridEnvReward, MaxStepsTruncatesWithoutTerminating) {
   EXPECT_FALSE(s2.terminated);
   EXPECT_EQ(s2.outcome, Outcome::Truncated);
   EXPECT_NEAR(s2.reward, 0.25, 1e-12);  // still the ordinary eq. 8 reward
-  EXPECT_EQ(env->gridEpisode()->outcome, Outcome::Truncated);
+  EXPECT_EQ(env->gridEpisode().outcome, Outcome::Truncated);
   EXPECT_THROW(env->step(1), std::logic_error);
 }
 
@@ -417,11 +437,11 @@ TEST(GridEnvDeadlock, RepeatedPoseIsDeadlockWhenDetecting) {
     ASSERT_EQ(s.outcome, Outcome::Running) << "step " << i;
   }
   const StepResult s = env->step(kLoop.back());
-  EXPECT_EQ(env->gridEpisode()->poses.back(), (GridPose{3, 3, 1}));
+  EXPECT_EQ(env->gridEpisode().poses.back(), (GridPose{3, 3, 1}));
   EXPECT_EQ(s.outcome, Outcome::Deadlock);
   EXPECT_TRUE(s.truncated);
   EXPECT_FALSE(s.terminated);
-  EXPECT_EQ(env->gridEpisode()->outcome, Outcome::Deadlock);
+  EXPECT_EQ(env->gridEpisode().outcome, Outcome::Deadlock);
 
   // Without detection the same walk just goes on.
   env->reset(seed, ResetOptions{false});
@@ -448,7 +468,7 @@ TEST(GridEnvDeadlock, StartPoseCountsAsVisitedAndResetForgets) {
     for (int i = 0; i < 7; ++i)
       ASSERT_EQ(env->step(grid::kTurnLeftAction).outcome, Outcome::Running) << i;
     const StepResult s = env->step(grid::kTurnLeftAction);
-    EXPECT_EQ(env->gridEpisode()->poses.back(), env->gridEpisode()->start);
+    EXPECT_EQ(env->gridEpisode().poses.back(), env->gridEpisode().start);
     EXPECT_EQ(s.outcome, Outcome::Deadlock);
     EXPECT_TRUE(s.truncated);
     EXPECT_FALSE(s.terminated);
@@ -510,7 +530,7 @@ TEST(GridEnvMemory, APoseRepeatsAsADeadlockOnlyWithoutNewCells) {
   ASSERT_LT(i, twice.size());
   EXPECT_EQ(s.outcome, Outcome::Deadlock);
   EXPECT_TRUE(s.truncated);
-  const auto& poses = env->gridEpisode()->poses;
+  const auto& poses = env->gridEpisode().poses;
   EXPECT_EQ(i, 16u);  // well past the first return to (3,3) NE at step 10
   EXPECT_EQ(poses.back(), poses[9]);
   EXPECT_EQ(poses[11], (GridPose{3, 3, 1}));
@@ -541,7 +561,7 @@ TEST_P(GridEnvNoLegalAction, IsReportedAsTerminalDeadlock) {
     ASSERT_FALSE(s.mask.none());
   }
   const StepResult s = env->step(kIntoCorner.back());
-  EXPECT_EQ(env->gridEpisode()->poses.back(), (GridPose{0, 0, 5}));
+  EXPECT_EQ(env->gridEpisode().poses.back(), (GridPose{0, 0, 5}));
   EXPECT_EQ(readings(s.observation), (std::array<int, 3>{1, 1, 1}));
   EXPECT_TRUE(s.mask.none());
   EXPECT_EQ(s.outcome, Outcome::Deadlock);
@@ -740,7 +760,7 @@ void walkMasks(
     Eigen::VectorXd obs = r.observation;
     ActionMask mask = r.mask;
     for (int t = 0; t < 80; ++t) {
-      check(*env.gridEpisode(), obs, mask);
+      check(env.gridEpisode(), obs, mask);
       if (mask.none()) break;
       const int a = mask.nth(static_cast<int>(rng.uniformIndex(mask.count())));
       const StepResult s = env.step(a);

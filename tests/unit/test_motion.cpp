@@ -10,6 +10,7 @@
 #include <optional>
 #include <vector>
 
+#include "qplan/grid/grid_map.hpp"
 #include "qplan/grid/motion.hpp"
 #include "qplan/grid/shortest_path.hpp"
 #include "qplan/rng.hpp"

@@ -2,7 +2,7 @@
 #include <Eigen/Core>
 
 #include <cstdint>
-#include <vector>
+#include <limits>
 
 #include "qplan/params.hpp"
 #include "qplan/plugin.hpp"
@@ -34,19 +34,20 @@ struct StepResult {
   ActionMask mask;  // legal actions in the new state
 };
 
-/// Recorded episode on a grid, for dumps, optimal-path yardsticks and pictures.
-struct GridEpisode {
-  GridMap map;
-  CornerCutting corner_cutting = CornerCutting::Allow;
-  GridPose start;
-  GridCell goal;
-  std::vector<int> actions;
-  std::vector<GridPose> poses;  // start included; poses.size() == actions.size() + 1
-  Outcome outcome = Outcome::Running;
+/// Path metrics of the current episode, for evaluation. Lengths are in map
+/// units (the world frame of qplan/types.hpp); NaN means "unknown".
+struct EpisodeMetrics {
+  /// Length of the path driven since reset() (0 right after it).
+  double path_length = std::numeric_limits<double>::quiet_NaN();
+  /// Length of a shortest path for this episode's task under the
+  /// environment's own motion model, from the start to the goal. NaN when
+  /// unknown, not asked for, or when the goal cannot be reached.
+  double optimal_length = std::numeric_limits<double>::quiet_NaN();
+  /// Fewest actions that reach the goal, or NaN (as for optimal_length).
+  double optimal_steps = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct EnvironmentCapabilities {
-  bool grid_based = false;  // gridEpisode() returns non-null
   bool supports_deadlock = false;
 };
 
@@ -68,8 +69,12 @@ class Environment : public PluginBase {
   virtual StepResult step(int action) = 0;
 
   virtual EnvironmentCapabilities capabilities() const { return {}; }
-  /// The current episode on a grid, or nullptr for non-grid environments.
-  virtual const GridEpisode* gridEpisode() const { return nullptr; }
+  /// Path metrics of the episode so far (precondition: reset() was called).
+  /// `with_optimum` asks for optimal_length and optimal_steps too, which may
+  /// cost a search; without it they are NaN. The default knows nothing and
+  /// returns all NaN. Grid environments also implement GridEpisodeSource
+  /// (qplan/grid/grid_episode.hpp, libqplan_grid), which core does not know.
+  virtual EpisodeMetrics episodeMetrics(bool with_optimum) const;
 };
 
 }  // namespace qplan

@@ -11,7 +11,7 @@ namespace qplan {
 /// Bumped whenever an interface header, a value type crossing the boundary or
 /// PluginDescriptor changes layout. The loader refuses plugins built against
 /// another value before touching anything but the descriptor's first field.
-inline constexpr std::uint32_t kPluginAbiVersion = 1;
+inline constexpr std::uint32_t kPluginAbiVersion = 2;
 
 /// Common root of every plugin interface. No data members; the key function
 /// (the out-of-line destructor) keeps its vtable and type_info in libqplan_core.

@@ -27,6 +27,7 @@
 #include <optional>
 #include <vector>
 
+#include "qplan/grid/grid_map.hpp"
 #include "qplan/types.hpp"
 #include "qplan/world.hpp"
 

@@ -54,6 +54,7 @@
 
 #include <ompl/base/Planner.h>
 
+#include "qplan/grid/grid_map.hpp"
 #include "qplan/types.hpp"
 
 namespace qplan::bridge {

@@ -68,6 +68,7 @@
 
 #include "qplan/bridge/ompl_adapters.hpp"
 #include "qplan/bridge/policy_planner.hpp"
+#include "qplan/grid/grid_map.hpp"
 #include "qplan/grid/local_features.hpp"
 #include "qplan/rng.hpp"
 #include "qplan/types.hpp"

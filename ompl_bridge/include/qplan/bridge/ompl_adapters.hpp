@@ -21,6 +21,7 @@
 #include <ompl/base/StateValidityChecker.h>
 
 #include "qplan/bridge/fcl_world.hpp"
+#include "qplan/grid/grid_map.hpp"
 #include "qplan/types.hpp"
 
 namespace qplan::bridge {

@@ -51,6 +51,7 @@
 #include <ompl/base/Planner.h>
 #include <ompl/base/StateValidityChecker.h>
 
+#include "qplan/grid/grid_map.hpp"
 #include "qplan/params.hpp"
 #include "qplan/plugin.hpp"
 #include "qplan/policy.hpp"

@@ -22,6 +22,7 @@
 
 #include "qplan/bridge/ompl_adapters.hpp"
 #include "qplan/bridge/policy_planner.hpp"
+#include "qplan/grid/grid_map.hpp"
 #include "qplan/plugin.hpp"
 #include "qplan/policy.hpp"
 #include "qplan/rng.hpp"

@@ -3,7 +3,7 @@
 // a1 = turn 45° left and step, a2 = step forward, a3 = turn 45° right and step.
 #include <cmath>
 
-#include "qplan/types.hpp"
+#include "qplan/grid/grid_map.hpp"
 
 namespace qplan::grid {
 

@@ -25,7 +25,7 @@
 #include <string>
 #include <vector>
 
-#include "qplan/types.hpp"
+#include "qplan/grid/grid_map.hpp"
 
 namespace qplan::maps {
 

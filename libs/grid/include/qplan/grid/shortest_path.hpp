@@ -6,7 +6,7 @@
 #include <optional>
 #include <vector>
 
-#include "qplan/types.hpp"
+#include "qplan/grid/grid_map.hpp"
 
 namespace qplan::grid {
 

@@ -14,6 +14,7 @@
 #include <unordered_map>
 
 #include "qplan/action_mask.hpp"
+#include "qplan/grid/grid_map.hpp"
 #include "qplan/grid/motion.hpp"
 #include "qplan/types.hpp"
 

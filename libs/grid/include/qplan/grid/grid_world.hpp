@@ -1,4 +1,5 @@
 #pragma once
+#include "qplan/grid/grid_map.hpp"
 #include "qplan/types.hpp"
 #include "qplan/world.hpp"
 

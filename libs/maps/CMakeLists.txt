@@ -1,0 +1,10 @@
+# libqplan_maps: map-file loaders (MovingAI .map/.scen, ROS map_server,
+# OMPL PPM mazes and text grids) producing GridMaps.
+add_library(qplan_maps SHARED src/map_files.cpp)
+add_library(qplan::maps ALIAS qplan_maps)
+target_include_directories(qplan_maps PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(qplan_maps PUBLIC qplan::grid PRIVATE yaml-cpp qplan_warnings)
+install(TARGETS qplan_maps LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/qplan DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
