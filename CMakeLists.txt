@@ -29,6 +29,7 @@ target_compile_options(qplan_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshado
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(QplanDependencies)
 include(QplanPlugin)
+include(QplanInterfaceHash)
 
 add_subdirectory(core)
 add_subdirectory(plugins)

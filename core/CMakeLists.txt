@@ -3,6 +3,7 @@
 # type_info is unique across plugins.
 add_library(qplan_core SHARED
   src/config.cpp
+  src/errors.cpp
   src/grid/motion.cpp
   src/grid/shortest_path.cpp
   src/interfaces.cpp
@@ -13,8 +14,13 @@ add_library(qplan_core SHARED
   src/types.cpp
   src/weights_file.cpp)
 add_library(qplan::core ALIAS qplan_core)
+# qplan/interface_hash.hpp: the hash of the interface headers, embedded in core
+# and in every plugin's descriptor (cmake/QplanInterfaceHash.cmake).
+qplan_write_interface_hash_header(${CMAKE_CURRENT_SOURCE_DIR}/include
+                                  ${CMAKE_CURRENT_BINARY_DIR}/include/qplan/interface_hash.hpp)
 target_include_directories(qplan_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(qplan_core PUBLIC Eigen3::Eigen PRIVATE yaml-cpp ${CMAKE_DL_LIBS} qplan_warnings)
 target_compile_definitions(qplan_core PRIVATE
@@ -22,3 +28,5 @@ target_compile_definitions(qplan_core PRIVATE
   QPLAN_INSTALL_PLUGIN_DIR="${QPLAN_INSTALL_PLUGIN_DIR}")
 install(TARGETS qplan_core LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/qplan DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/qplan/interface_hash.hpp
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/qplan)

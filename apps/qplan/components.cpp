@@ -1,5 +1,10 @@
 #include "components.hpp"
 
+#include <cstdio>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <set>
+
 namespace qplan::app {
 
 std::string pluginName(Params& section) {
@@ -27,34 +32,74 @@ auto withLocation(Params& section, Fn&& fn) {
     throw PluginError(message);
   }
 }
+/// Warns once per process and name when the file a name resolves to shadows
+/// other files of that name (typically QPLAN_PLUGIN_PATH over a built-in).
+void warnIfShadowing(const PluginLoader& loader, const std::string& name) {
+  const auto files = loader.filesNamed(name);
+  if (files.size() < 2) return;
+  static std::mutex mutex;
+  static std::set<std::string> warned;
+  std::lock_guard<std::mutex> lock(mutex);
+  if (!warned.insert(name + "\n" + files.front()).second) return;
+  std::string others;
+  for (std::size_t i = 1; i < files.size(); ++i) others += (i > 1 ? ", " : "") + files[i];
+  std::fprintf(stderr, "qplan: warning: plugin '%s' is loaded from %s, which shadows %s\n",
+               name.c_str(), files.front().c_str(), others.c_str());
+}
+
+/// Creates plugin `name` of `Interface` for config `section`, recording it.
+template <class Interface>
+PluginPtr<Interface> load(const PluginLoader& loader, Params& section, const std::string& name,
+                          const std::string& role, LoadedPlugins* loaded) {
+  auto object = withLocation(section, [&] { return loader.create<Interface>(name); });
+  warnIfShadowing(loader, name);
+  if (loaded)
+    if (auto info = PluginLoader::provenance(object)) loaded->push_back({role, std::move(*info)});
+  return object;
+}
+
 }  // namespace
 
-PluginPtr<Environment> makeEnvironment(const PluginLoader& loader, Params section) {
+PluginPtr<Environment> makeEnvironment(const PluginLoader& loader, Params section,
+                                       LoadedPlugins* loaded) {
   const std::string name = pluginName(section);
   Params sensor_section = section.child("sensor");
   const std::string sensor_name = pluginName(sensor_section);
-  auto sensor = withLocation(sensor_section, [&] { return loader.create<Sensor>(sensor_name); });
+  auto sensor = load<Sensor>(loader, sensor_section, sensor_name, "environment.sensor", loaded);
   configurePlugin(sensor_name, sensor_section, [&] { sensor->configure(sensor_section); });
-  auto env = withLocation(section, [&] { return loader.create<Environment>(name); });
+  auto env = load<Environment>(loader, section, name, "environment", loaded);
   configurePlugin(name, section, [&] { env->configure(section, std::move(sensor)); });
   return env;
 }
 
 PluginPtr<Policy> makePolicy(const PluginLoader& loader, Params section, const Environment& env,
-                             std::uint64_t seed) {
+                             std::uint64_t seed, LoadedPlugins* loaded) {
   const std::string name = pluginName(section);
-  auto policy = withLocation(section, [&] { return loader.create<Policy>(name); });
+  auto policy = load<Policy>(loader, section, name, "policy", loaded);
   const PolicyContext context{env.observationSpace(), env.actionSpace(), seed};
   configurePlugin(name, section, [&] { policy->configure(section, context); });
   return policy;
 }
 
-PluginPtr<ReplayBuffer> makeReplay(const PluginLoader& loader, Params section,
-                                   int observation_dim) {
+PluginPtr<ReplayBuffer> makeReplay(const PluginLoader& loader, Params section, int observation_dim,
+                                   LoadedPlugins* loaded) {
   const std::string name = pluginName(section);
-  auto replay = withLocation(section, [&] { return loader.create<ReplayBuffer>(name); });
+  auto replay = load<ReplayBuffer>(loader, section, name, "replay", loaded);
   configurePlugin(name, section, [&] { replay->configure(section, observation_dim); });
   return replay;
+}
+
+std::string toJson(const LoadedPlugins& loaded) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& p : loaded)
+    list.push_back({{"role", p.role},
+                    {"name", p.info.name},
+                    {"kind", p.info.kind},
+                    {"version", p.info.version},
+                    {"abi", p.info.abi_version},
+                    {"interface_hash", p.info.interface_hash},
+                    {"path", p.info.path}});
+  return list.dump();
 }
 
 }  // namespace qplan::app

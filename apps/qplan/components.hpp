@@ -11,11 +11,26 @@
 
 namespace qplan::app {
 
+/// Which file a plugin of a run came from, for the run's outputs.
+struct LoadedPlugin {
+  std::string role;  // config section: "environment", "environment.sensor", "policy", "replay"
+  PluginInfo info;   // name, kind, version, ABI, interface hash, resolved path
+};
+using LoadedPlugins = std::vector<LoadedPlugin>;
+
 /// Environment from `section` (its `sensor` sub-section gives the sensor).
-PluginPtr<Environment> makeEnvironment(const PluginLoader& loader, Params section);
+/// Each function appends what it loaded to `loaded` when given, and warns on
+/// stderr (once per name) when the file used shadows another of the same name.
+PluginPtr<Environment> makeEnvironment(const PluginLoader& loader, Params section,
+                                       LoadedPlugins* loaded = nullptr);
 PluginPtr<Policy> makePolicy(const PluginLoader& loader, Params section, const Environment& env,
-                             std::uint64_t seed);
-PluginPtr<ReplayBuffer> makeReplay(const PluginLoader& loader, Params section, int observation_dim);
+                             std::uint64_t seed, LoadedPlugins* loaded = nullptr);
+PluginPtr<ReplayBuffer> makeReplay(const PluginLoader& loader, Params section, int observation_dim,
+                                   LoadedPlugins* loaded = nullptr);
+
+/// `loaded` as a JSON array text: [{"role", "name", "kind", "version", "abi",
+/// "interface_hash", "path"}, ...].
+std::string toJson(const LoadedPlugins& loaded);
 
 /// Strips and returns `plugin`, failing with file:line when it is missing.
 std::string pluginName(Params& section);

@@ -145,10 +145,21 @@ int runCurriculum(const std::string& path, const app::CurriculumOptions& options
 
 int runPlugins() {
   PluginLoader loader;
+  const PluginScan scan = loader.scan();
   std::printf("%-16s %-14s %-8s %s\n", "name", "kind", "version", "path");
-  for (const auto& p : loader.list())
+  for (const auto& p : scan.plugins)
     std::printf("%-16s %-14s %-8s %s\n", p.name.c_str(), p.kind.c_str(), p.version.c_str(),
                 p.path.c_str());
+  if (!scan.shadowed.empty()) {
+    std::printf("shadowed (never loaded by name; the file above wins):\n");
+    for (const auto& s : scan.shadowed)
+      std::printf("  %-16s %s (shadowed by %s)\n", s.info.name.c_str(), s.info.path.c_str(),
+                  s.shadowed_by.c_str());
+  }
+  if (!scan.failures.empty()) {
+    std::printf("not loadable:\n");
+    for (const auto& f : scan.failures) std::printf("  %s: %s\n", f.path.c_str(), f.reason.c_str());
+  }
   std::string dirs;
   for (const auto& d : loader.searchPath()) dirs += (dirs.empty() ? "" : ":") + d;
   std::printf("search path: %s\n", dirs.c_str());
@@ -253,6 +264,9 @@ int main(int argc, char** argv) {
   } catch (const FileFormatError& e) {
     std::fprintf(stderr, "qplan: file error: %s\n", e.what());
     return 4;
+  } catch (const NonFiniteError& e) {
+    std::fprintf(stderr, "qplan: numerical error: %s\n", e.what());
+    return 6;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "qplan: error: %s\n", e.what());
     return 1;

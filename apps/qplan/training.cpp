@@ -1,6 +1,7 @@
 #include "training.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -47,12 +48,14 @@ std::string metricsCsv(const std::vector<RoundMetrics>& rounds) {
 
 struct TrainingSetup {
   std::uint32_t run_seed = 0;
+  std::string env_name, sensor_name, policy_name;  // for error messages
   TrainingSchedule schedule;
   PluginPtr<Environment> env;       // training tasks
   PluginPtr<Environment> eval_env;  // evaluation-curve and test tasks
   PluginPtr<Policy> policy;
   PluginPtr<ReplayBuffer> replay;  // null for online policies
   std::string init_from;
+  LoadedPlugins plugins;  // the training environment's, the policy's and the replay's files
 };
 
 /// Builds every component and reads every key; throws on any bad input.
@@ -67,12 +70,16 @@ TrainingSetup prepare(Params& config) {
   Params train_env_section = config.child("environment").clone();
   if (schedule_section.has("environment_overrides"))
     train_env_section.merge(schedule_section.child("environment_overrides"));
-  s.env = makeEnvironment(loader, train_env_section);
+  s.env_name = train_env_section.getString("plugin");
+  s.sensor_name = train_env_section.child("sensor").getString("plugin");
+  s.policy_name = config.child("policy").getString("plugin");
+  s.env = makeEnvironment(loader, train_env_section, &s.plugins);
   s.eval_env = makeEnvironment(loader, config.child("environment"));
-  s.policy =
-      makePolicy(loader, config.child("policy"), *s.env, deriveSeed(s.run_seed, kPolicyInit));
+  s.policy = makePolicy(loader, config.child("policy"), *s.env, deriveSeed(s.run_seed, kPolicyInit),
+                        &s.plugins);
   if (s.policy->specs().uses_replay) {
-    s.replay = makeReplay(loader, config.child("replay"), s.env->observationSpace().dim());
+    s.replay =
+        makeReplay(loader, config.child("replay"), s.env->observationSpace().dim(), &s.plugins);
   } else if (config.has("replay")) {
     config.fail("replay", "policy '" + config.child("policy").getString("plugin") +
                               "' learns online from the latest transition and uses no replay; "
@@ -82,6 +89,39 @@ TrainingSetup prepare(Params& config) {
     s.init_from = resolveConfigPath(config, config.getString("init_weights"));
   config.rejectUnusedKeys("qplan train");
   return s;
+}
+
+std::string formatValue(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char text[32];
+  std::snprintf(text, sizeof text, "%.17g", v);
+  return text;
+}
+
+/// Stops the run on a non-finite observation or reward: a sensor or
+/// environment emitting NaN/inf would otherwise train on garbage and exit 0.
+void requireFinite(const TrainingSetup& s, const Eigen::VectorXd& observation, double reward,
+                   bool has_reward, long round, long episode, long step) {
+  const auto where = [&] {
+    return " (round " + std::to_string(round) + ", training episode " + std::to_string(episode) +
+           ", step " + std::to_string(step) + ")";
+  };
+  const std::string source = "environment '" + s.env_name + "' with sensor '" + s.sensor_name + "'";
+  for (Eigen::Index i = 0; i < observation.size(); ++i)
+    if (!std::isfinite(observation(i))) {
+      const auto& names = s.env->observationSpace().names;
+      const std::string name = static_cast<std::size_t>(i) < names.size()
+                                   ? " '" + names[static_cast<std::size_t>(i)] + "'"
+                                   : std::string();
+      throw NonFiniteError("training stopped: " + source +
+                           " returned a non-finite observation: feature " + std::to_string(i) +
+                           name + " = " + formatValue(observation(i)) + where() +
+                           "; check the sensor with `qplan check-plugin " + s.sensor_name + "`");
+    }
+  if (has_reward && !std::isfinite(reward))
+    throw NonFiniteError("training stopped: " + source + " returned a non-finite reward " +
+                         formatValue(reward) + where() + "; check the reward section");
 }
 
 }  // namespace
@@ -154,6 +194,7 @@ TrainingResult train(Params config, const std::string& out_dir, const ProgressFn
     ++episodes_run;
     ResetResult start =
         env->reset(taskSeed(TaskStream::Training, run_seed, static_cast<std::uint32_t>(episode)));
+    requireFinite(setup, start.observation, 0.0, false, round + 1, episode, 0);
     if (start.mask.none()) continue;
     Eigen::VectorXd obs = std::move(start.observation);
     ActionMask mask = start.mask;
@@ -166,6 +207,7 @@ TrainingResult train(Params config, const std::string& out_dir, const ProgressFn
       }
       StepResult s = env->step(action);
       ++env_steps;
+      requireFinite(setup, s.observation, s.reward, true, round + 1, episode, env_steps);
       t.observation = obs;
       t.action = action;
       t.reward = s.reward;
@@ -191,6 +233,13 @@ TrainingResult train(Params config, const std::string& out_dir, const ProgressFn
           replay->sample(schedule.batch_size, replay_rng, batch);
         }
         const LearnResult lr = policy->learn(batch, td_errors);
+        if (!std::isfinite(lr.loss) || !td_errors.allFinite())
+          throw NonFiniteError(
+              "training stopped: policy '" + setup.policy_name + "' returned a non-finite " +
+              (std::isfinite(lr.loss) ? "TD error" : "loss " + formatValue(lr.loss)) +
+              " at learning call " + std::to_string(policy->learnCalls()) + " (round " +
+              std::to_string(round + 1) +
+              "): the run diverged; lower policy.lr or the reward scale (environment.reward)");
         if (!online) replay->updatePriorities(batch.indices, td_errors);
         loss_sum += lr.loss;
         ++loss_count;
@@ -265,6 +314,7 @@ TrainingResult train(Params config, const std::string& out_dir, const ProgressFn
   summary["test"] = nlohmann::json::parse(toJson(result.test));
   summary["test_seed"] = schedule.test_seed;
   summary["weights"] = weights_path;
+  summary["plugins"] = nlohmann::json::parse(toJson(setup.plugins));
   writeFileAtomically(out / "summary.json", summary.dump(2) + "\n");
   return result;
 }

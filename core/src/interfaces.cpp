@@ -16,3 +16,34 @@ Environment::~Environment() = default;
 Policy::~Policy() = default;
 ReplayBuffer::~ReplayBuffer() = default;
 }  // namespace qplan
+
+#include <string>
+
+#include "qplan/errors.hpp"
+
+namespace qplan {
+
+const std::vector<int>& requireFeatureRole(const SensorSpec& spec, const std::string& role,
+                                           int count, const std::string& consumer) {
+  const std::vector<int>& indices = spec.featuresWithRole(role);
+  const bool ok = count < 0 ? !indices.empty() : static_cast<int>(indices.size()) == count;
+  if (!ok) {
+    std::string declared;
+    for (const auto& [name, features] : spec.roles)
+      declared +=
+          (declared.empty() ? "" : ", ") + name + " (" + std::to_string(features.size()) + ")";
+    const std::string wanted =
+        count < 0 ? "at least one feature" : std::to_string(count) + " feature(s)";
+    throw ConfigError(consumer + " needs " + wanted + " with role '" + role +
+                      "', but the sensor declares " + std::to_string(indices.size()) +
+                      " (its roles: " + (declared.empty() ? "none" : declared) + ")");
+  }
+  for (int i : indices)
+    if (i < 0 || i >= spec.features.dim())
+      throw ConfigError(consumer + ": the sensor's role '" + role + "' names feature " +
+                        std::to_string(i) + ", outside its " + std::to_string(spec.features.dim()) +
+                        " features");
+  return indices;
+}
+
+}  // namespace qplan

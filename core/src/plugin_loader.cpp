@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <mutex>
 #include <set>
 #include <sstream>
@@ -24,10 +25,14 @@ class LibraryHandle {
   LibraryHandle& operator=(const LibraryHandle&) = delete;
   void* symbol(const char* name) const { return dlsym(handle_, name); }
   const std::string& path() const { return path_; }
+  /// Set once the descriptor has passed its checks (before any object exists).
+  void setInfo(PluginInfo info) const { info_ = std::move(info); }
+  const PluginInfo& info() const { return info_; }
 
  private:
   void* handle_;
   std::string path_;
+  mutable PluginInfo info_;
 };
 
 namespace {
@@ -66,14 +71,35 @@ const PluginDescriptor& descriptorOf(const LibraryHandle& lib) {
     throw PluginAbiError(lib.path() + " was built against qplan plugin ABI " +
                          std::to_string(d->abi_version) + ", but this qplan uses ABI " +
                          std::to_string(kPluginAbiVersion) + "; rebuild the plugin");
+  const std::string hash = d->interface_hash ? d->interface_hash : "";
+  if (hash != kInterfaceHash)
+    throw PluginAbiError(lib.path() + " was built against other qplan interface headers (hash " +
+                         (hash.empty() ? std::string("none") : hash) + ", this qplan's are " +
+                         kInterfaceHash + ") although both say plugin ABI " +
+                         std::to_string(kPluginAbiVersion) +
+                         "; rebuild the plugin against this qplan's installed headers");
   if (!d->kind || !d->name || !d->create)
     throw PluginSymbolError(lib.path() + ": incomplete plugin descriptor");
   return *d;
 }
 
 PluginInfo infoOf(const PluginDescriptor& d, const std::string& path) {
-  return {d.name, d.kind,       d.version ? d.version : "", d.description ? d.description : "",
-          path,   d.abi_version};
+  return {d.name,
+          d.kind,
+          d.version ? d.version : "",
+          d.description ? d.description : "",
+          path,
+          d.abi_version,
+          d.interface_hash ? d.interface_hash : ""};
+}
+
+/// qplan_<name>.so -> <name>; empty when the file name is not a plugin's.
+std::string nameOfFile(const fs::path& file) {
+  const std::string base = file.filename().string();
+  const std::size_t prefix = std::char_traits<char>::length(kFilePrefix);
+  const std::size_t suffix = std::char_traits<char>::length(kFileSuffix);
+  if (base.size() <= prefix + suffix) return {};
+  return base.substr(prefix, base.size() - prefix - suffix);
 }
 
 std::vector<std::string> defaultSearchPath() {
@@ -117,22 +143,49 @@ PluginInfo PluginLoader::inspect(const std::string& path) {
   return infoOf(descriptorOf(*lib), path);
 }
 
-std::vector<PluginInfo> PluginLoader::list() const {
-  std::vector<PluginInfo> out;
-  std::set<std::string> seen;
+std::optional<PluginInfo> PluginLoader::libraryInfo(const LibraryHandle* library) {
+  if (library == nullptr) return std::nullopt;
+  return library->info();
+}
+
+PluginScan PluginLoader::scan() const {
+  PluginScan out;
+  std::map<std::string, std::string> winner;  // plugin name (from the file name) -> file
   for (const auto& dir : search_path_)
     for (const auto& file : pluginFilesIn(dir)) {
+      const std::string name = nameOfFile(file);
+      const auto [it, first] = winner.try_emplace(name, file);
       try {
         PluginInfo info = inspect(file);
-        // Only names that create() can find: the file name decides the lookup.
-        const std::string expected = std::string(kFilePrefix) + info.name + kFileSuffix;
-        if (fs::path(file).filename() != expected) continue;
-        if (seen.insert(info.name).second) out.push_back(std::move(info));
-      } catch (const PluginError&) {
-        // Not loadable here; `qplan plugins` is a listing, open() reports why.
+        // The file name decides the lookup; a file declaring another name is unusable.
+        if (info.name != name)
+          throw PluginSymbolError("named '" + name + "' on disk but declares itself '" + info.name +
+                                  "'");
+        if (first)
+          out.plugins.push_back(std::move(info));
+        else
+          out.shadowed.push_back({std::move(info), it->second});
+      } catch (const PluginError& e) {
+        std::string reason = e.what();
+        if (!first) reason += " (shadowed by " + it->second + " anyway)";
+        out.failures.push_back({file, reason});
       }
     }
   return out;
+}
+
+std::vector<PluginInfo> PluginLoader::list() const {
+  return scan().plugins;
+}
+
+std::vector<std::string> PluginLoader::filesNamed(const std::string& name) const {
+  std::vector<std::string> files;
+  for (const auto& dir : search_path_) {
+    const fs::path candidate = fs::path(dir) / (kFilePrefix + name + kFileSuffix);
+    std::error_code ec;
+    if (fs::is_regular_file(candidate, ec)) files.push_back(candidate.string());
+  }
+  return files;
 }
 
 std::string PluginLoader::findFile(const std::string& name) const {
@@ -159,6 +212,7 @@ PluginLoader::Opened PluginLoader::open(const std::string& name, const std::stri
   auto lib = openLibrary(path);
   const PluginDescriptor& d = descriptorOf(*lib);
   PluginInfo info = infoOf(d, path);
+  lib->setInfo(info);
   if (info.name != name)
     throw PluginSymbolError(path + " is named '" + name + "' on disk but declares itself '" +
                             info.name + "'");

@@ -73,11 +73,11 @@ void PolicyStepCore::load(const PolicyPlannerConfig& config, const std::string& 
   auto sensor = loader.create<Sensor>(sensor_name);
   configurePlugin(sensor_name, sensor_section, [&] { sensor->configure(sensor_section); });
   SensorSpec spec = sensor->spec();
-  if (config.sensor_rule_mask && spec.action_features.size() != grid::kActions)
-    throw ConfigError(owner +
-                      ": mask sensor_rule needs a sensor that maps a sector to each "
-                      "action; sensor '" +
-                      sensor_name + "' declares none");
+  std::vector<int> action_features;
+  if (config.sensor_rule_mask)
+    action_features =
+        requireFeatureRole(spec, feature_role::kBlockedAction, grid::kActions,
+                           owner + ": mask sensor_rule (sensor '" + sensor_name + "')");
 
   Params policy_section = config.policy.clone();
   const std::string policy_name = pluginNameOf(policy_section);
@@ -104,6 +104,7 @@ void PolicyStepCore::load(const PolicyPlannerConfig& config, const std::string& 
   sensor_ = std::move(sensor);
   policy_ = std::move(policy);
   spec_ = std::move(spec);
+  action_features_ = std::move(action_features);
   sensor_dim_ = sensor_dim;
   memory_radius_ = config.memory_patch_radius;
   visited_.clear();
@@ -154,7 +155,7 @@ GreedyStep PolicyStepCore::step(const PolicyPlannerConfig& config, const ob::Spa
   ActionMask mask = ActionMask::all(grid::kActions);
   if (config.sensor_rule_mask)
     for (int a = 0; a < grid::kActions; ++a)
-      if (static_cast<int>(raw_(spec_.action_features[static_cast<std::size_t>(a)])) == 1)
+      if (static_cast<int>(raw_(action_features_[static_cast<std::size_t>(a)])) == 1)
         mask.set(a, false);
   if (config.motion_validator_mask)
     for (int a = 0; a < grid::kActions; ++a) {

@@ -27,9 +27,11 @@ void EgoPatchSensor::configure(Params& params) {
   f.high = Eigen::VectorXd::Ones(dim);
   f.low(4) = -M_PI;
   f.high.head(5) << range, range, range, goal_distance_max_, M_PI;
-  spec_.obstacle_features = {0, 1, 2};
+  spec_.roles[feature_role::kObstacleDistance] = {0, 1, 2};
   spec_.obstacle_range = range;
-  spec_.action_features = {0, 1, 2};
+  spec_.roles[feature_role::kBlockedAction] = {0, 1, 2};
+  spec_.roles[feature_role::kGoalDistance] = {3};
+  spec_.roles[feature_role::kGoalBearing] = {4};
 }
 
 int EgoPatchSensor::patchIndex(int u, int v) const {

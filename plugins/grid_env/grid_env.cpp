@@ -94,10 +94,14 @@ void GridEnv::configure(Params& params, PluginPtr<Sensor> sensor) {
   } catch (const std::invalid_argument& e) {
     params.fail("mask", e.what());
   }
-  if (masks_.needsReading() && spec_.action_features.size() != 3)
-    params.fail("mask",
-                "table1 and sensor_rule need a sensor that maps a sector to each action; "
-                "this sensor declares none");
+  if (masks_.needsReading()) {
+    try {
+      action_features_ =
+          requireFeatureRole(spec_, feature_role::kBlockedAction, 3, "mask table1 or sensor_rule");
+    } catch (const ConfigError& e) {
+      params.fail("mask", e.what());
+    }
+  }
   if (masks_.dead_end)
     dead_end_depth_ = static_cast<int>(params.getIntIn("dead_end_lookahead", 1, 8, 3));
   const std::string rules_file = params.getString("rules_file", QPLAN_DEFAULT_RULES_FILE);
@@ -109,9 +113,17 @@ void GridEnv::configure(Params& params, PluginPtr<Sensor> sensor) {
       params.fail("rules_file", e.what());
     }
   }
-  if (spec_.obstacle_features.empty())
-    throw ConfigError(params.location() +
-                      ": grid_env's reward needs a sensor with obstacle-distance features");
+  // The reward reads the goal distance (both shapings) and the obstacle
+  // distance (eq. 8) through the roles the sensor declares, never by position.
+  try {
+    goal_distance_feature_ =
+        requireFeatureRole(spec_, feature_role::kGoalDistance, 1, "grid_env's reward")[0];
+    if (reward_.shaping == ShapingForm::Eq8)
+      obstacle_features_ =
+          requireFeatureRole(spec_, feature_role::kObstacleDistance, -1, "grid_env's eq. 8 reward");
+  } catch (const ConfigError& e) {
+    throw ConfigError(params.location() + ": " + e.what());
+  }
   sensor_dim_ = spec_.features.dim();
   memory_radius_ = static_cast<int>(params.getIntIn("memory_patch_radius", 0, 8, 0));
   if (memory_radius_ > 0) grid::appendVisitedPatchFeatures(spec_.features, memory_radius_);
@@ -128,15 +140,14 @@ void GridEnv::markVisited(GridCell cell) {
 
 double GridEnv::obstacleDistance() const {
   double d = spec_.obstacle_range + 1.0;
-  for (int i : spec_.obstacle_features)
+  for (int i : obstacle_features_)
     if (raw_(i) > 0.0) d = std::min(d, raw_(i));
   return d;
 }
 
 std::array<int, 3> GridEnv::actionReadings() const {
-  return {static_cast<int>(raw_(spec_.action_features[0])),
-          static_cast<int>(raw_(spec_.action_features[1])),
-          static_cast<int>(raw_(spec_.action_features[2]))};
+  return {static_cast<int>(raw_(action_features_[0])), static_cast<int>(raw_(action_features_[1])),
+          static_cast<int>(raw_(action_features_[2]))};
 }
 
 void GridEnv::sense() {
@@ -205,7 +216,7 @@ StepResult GridEnv::step(int action) {
   episode_.poses.push_back(next);
   ++steps_;
 
-  const double goal_before = raw_(3);
+  const double goal_before = raw_(goal_distance_feature_);
   if (grid::stepCollides(episode_.map, pose_, action, corner_cutting_)) {
     result.reward = reward_.r_obstacle;
     result.terminated = true;
@@ -224,10 +235,10 @@ StepResult GridEnv::step(int action) {
       result.terminated = true;
       result.outcome = Outcome::Deadlock;
     } else {
-      result.reward =
-          reward_.shaping == ShapingForm::Eq8
-              ? shapingReward(reward_, goal_before, raw_(3), obstacle_before, obstacleDistance())
-              : potentialShaping(reward_, goal_before, raw_(3));
+      result.reward = reward_.shaping == ShapingForm::Eq8
+                          ? shapingReward(reward_, goal_before, raw_(goal_distance_feature_),
+                                          obstacle_before, obstacleDistance())
+                          : potentialShaping(reward_, goal_before, raw_(goal_distance_feature_));
       if (detect_deadlock_) {
         const auto index = static_cast<std::size_t>((pose_.y * episode_.map.width() + pose_.x) * 8 +
                                                     pose_.heading);

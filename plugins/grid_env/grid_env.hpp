@@ -31,6 +31,9 @@ class GridEnv final : public Environment {
 
   PluginPtr<Sensor> sensor_;
   SensorSpec spec_;
+  int goal_distance_feature_ = -1;      // feature_role::kGoalDistance
+  std::vector<int> obstacle_features_;  // feature_role::kObstacleDistance (eq. 8 only)
+  std::vector<int> action_features_;    // feature_role::kBlockedAction (masks that read them)
   TaskGenerator generator_;
   RewardConfig reward_;
   MaskModes masks_;

@@ -73,9 +73,11 @@ void SectorSensor::configure(Params& params) {
   spec_.features.low(4) = -M_PI;
   spec_.features.high.resize(5);
   spec_.features.high << range, range, range, goal_distance_max_, M_PI;
-  spec_.obstacle_features = {0, 1, 2};
+  spec_.roles[feature_role::kObstacleDistance] = {0, 1, 2};
   spec_.obstacle_range = range;
-  spec_.action_features = {0, 1, 2};  // a1 <-> left, a2 <-> front, a3 <-> right
+  spec_.roles[feature_role::kBlockedAction] = {0, 1, 2};
+  spec_.roles[feature_role::kGoalDistance] = {3};
+  spec_.roles[feature_role::kGoalBearing] = {4};  // a1 <-> left, a2 <-> front, a3 <-> right
 }
 
 void SectorSensor::measure(const WorldQuery& world, const Pose2D& pose, const Eigen::Vector2d& goal,

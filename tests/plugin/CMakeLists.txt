@@ -34,6 +34,21 @@ qplan_test_plugin(kind_lie SOURCES ${test_sensor}
   DEFINITIONS TEST_PLUGIN_NAME="kind_lie" TEST_KIND_LIE)
 qplan_test_plugin(null_descriptor SOURCES ${test_sensor}
   DEFINITIONS TEST_PLUGIN_NAME="null_descriptor" TEST_NULL_DESCRIPTOR)
+qplan_test_plugin(roleless_sensor SOURCES ${test_sensor} DEFINITIONS TEST_PLUGIN_NAME="roleless_sensor")
+qplan_test_plugin(nan_reading SOURCES ${test_sensor}
+  DEFINITIONS TEST_PLUGIN_NAME="nan_reading" TEST_SENSOR_ROLES TEST_SENSOR_NAN)
+# Interface-header drift: the same sensor compiled against a copy of core's
+# headers in which one interface header changed but kPluginAbiVersion did not.
+# Its descriptor carries the drifted headers' hash; the loader must refuse it.
+set(drifted_include ${CMAKE_CURRENT_BINARY_DIR}/drifted_include)
+file(COPY ${PROJECT_SOURCE_DIR}/core/include/qplan DESTINATION ${drifted_include})
+file(APPEND ${drifted_include}/qplan/sensor.hpp
+     "\n// drift: a field added to a boundary type without an ABI bump\n"
+     "namespace qplan { struct DriftedSensorExtra { int added_field = 0; }; }\n")
+qplan_write_interface_hash_header(${drifted_include} ${drifted_include}/qplan/interface_hash.hpp)
+qplan_test_plugin(drifted_headers SOURCES ${test_sensor}
+  DEFINITIONS TEST_PLUGIN_NAME="drifted_headers" TEST_SENSOR_ROLES)
+target_include_directories(qplan_test_plugin_drifted_headers BEFORE PRIVATE ${drifted_include})
 # Not a shared object at all: list() must skip it, create() must say why.
 file(MAKE_DIRECTORY ${QPLAN_TEST_PLUGIN_OUTPUT_DIR})
 file(WRITE ${QPLAN_TEST_PLUGIN_OUTPUT_DIR}/qplan_not_elf.so "this is not an ELF file\n")

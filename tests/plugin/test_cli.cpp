@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -167,6 +168,12 @@ std::string withoutWallSeconds(const std::string& csv) {
 
 class Cli : public ::testing::Test {
  protected:
+  /// The tiny config with its sensor section replaced by `plugin` alone.
+  std::string withSensor(const std::string& plugin) const {
+    std::string yaml = replaceLine(config_text_, "    plugin: sector3", "    plugin: " + plugin);
+    yaml = replaceLine(yaml, "    range:", std::nullopt);
+    return replaceLine(yaml, "    goal_distance_max:", std::nullopt);
+  }
   static void SetUpTestSuite() {
     unsetenv("QPLAN_PLUGIN_PATH");  // only the build tree's plugins
   }
@@ -257,15 +264,48 @@ TEST_F(Cli, PluginsListsTheRealPluginsWithKinds) {
   EXPECT_NOT_CONTAINS(r.out, "wrong_kind");
 }
 
-TEST_F(Cli, PluginsHonoursQplanPluginPathAndSkipsBrokenFiles) {
+TEST_F(Cli, PluginsHonoursQplanPluginPathAndReportsBrokenFiles) {
   const RunResult r =
       runQplan({"plugins"}, "QPLAN_PLUGIN_PATH=" + shellQuote(QPLAN_TEST_PLUGIN_DIR));
   ASSERT_EQ(r.exit_code, 0) << describe(r);
   EXPECT_CONTAINS(r.out, "wrong_kind");
   EXPECT_CONTAINS(r.out, "grid_env");
   EXPECT_CONTAINS(r.out, "search path: " + std::string(QPLAN_TEST_PLUGIN_DIR) + ":");
-  for (const char* broken : {"bad_abi", "no_symbol", "not_elf", "null_descriptor"})
-    EXPECT_NOT_CONTAINS(r.out, broken);
+  // Broken files are not in the table of usable plugins, but each is listed
+  // under "not loadable" with its reason: a listing never omits a file silently.
+  const std::string table = r.out.substr(0, r.out.find("not loadable:"));
+  ASSERT_NE(r.out.find("not loadable:"), std::string::npos) << describe(r);
+  const std::string broken_section = r.out.substr(r.out.find("not loadable:"));
+  for (const auto& [broken, reason] : std::vector<std::pair<std::string, std::string>>{
+           {"bad_abi", "ABI 999"},
+           {"no_symbol", "qplan_plugin_descriptor"},
+           {"not_elf", "cannot open"},
+           {"null_descriptor", "returned null"},
+           {"misnamed", "declares itself 'something_else'"},
+           {"drifted_headers", "interface headers"}}) {
+    EXPECT_NOT_CONTAINS(table, broken);
+    bool found = false;
+    for (const auto& line : splitLines(broken_section))
+      if (line.find("qplan_" + broken + ".so") != std::string::npos) {
+        found = true;
+        EXPECT_CONTAINS(line, reason);
+      }
+    EXPECT_TRUE(found) << broken << " is not reported\n" << describe(r);
+  }
+}
+
+TEST_F(Cli, PluginsReportsAShadowedBuiltIn) {
+  // A copy of sector3 first on QPLAN_PLUGIN_PATH wins the name; the built-in
+  // file it hides is listed as shadowed, not dropped.
+  const fs::path shadow_dir = dir_.file("shadow");
+  fs::create_directories(shadow_dir);
+  const std::string builtin = std::string(QPLAN_BUILD_PLUGIN_DIR) + "/qplan_sector3.so";
+  fs::copy_file(builtin, shadow_dir / "qplan_sector3.so");
+  const RunResult r = runQplan({"plugins"}, "QPLAN_PLUGIN_PATH=" + shellQuote(shadow_dir));
+  ASSERT_EQ(r.exit_code, 0) << describe(r);
+  EXPECT_CONTAINS(r.out, (shadow_dir / "qplan_sector3.so").string());
+  EXPECT_CONTAINS(r.out, "shadowed");
+  EXPECT_CONTAINS(r.out, builtin + " (shadowed by " + (shadow_dir / "qplan_sector3.so").string());
 }
 
 // ---- qplan train -------------------------------------------------------------
@@ -450,6 +490,98 @@ TEST_F(Cli, BrokenPluginsNameTheConfigLineAndTheDefect) {
                                                                 "    plugin: throws_in_configure"));
   const RunResult r_boom = expectTrainFails(boom, {boom, "throws_in_configure", "boom"}, {}, env);
   EXPECT_EQ(r_boom.exit_code, 3);
+}
+
+// A ConfigError thrown by a plugin built with hidden visibility (what
+// qplan_add_plugin sets) used to crash qplan (exit 139): the plugin's library
+// was unloaded while its exception still propagated.
+TEST_F(Cli, ConfigErrorFromAPluginIsReportedNotACrash) {
+  const std::string env = "QPLAN_PLUGIN_PATH=" + shellQuote(QPLAN_TEST_PLUGIN_DIR);
+  const std::string bad = writeConfig(
+      "config_error.yaml", replaceLine(config_text_, "    plugin: sector3",
+                                       "    plugin: throws_in_configure\n    config_error: true"));
+  const RunResult r = expectTrainFails(bad, {bad, "config_error: requested by the test"}, {}, env);
+  EXPECT_EQ(r.exit_code, 2) << describe(r);
+}
+
+TEST_F(Cli, SensorWithoutTheRolesTheRewardNeedsIsRefused) {
+  // grid_env's reward reads the goal distance by role, never "feature 3".
+  const std::string env = "QPLAN_PLUGIN_PATH=" + shellQuote(QPLAN_TEST_PLUGIN_DIR);
+  const std::string bad = writeConfig("roleless.yaml", withSensor("roleless_sensor"));
+  const RunResult r =
+      expectTrainFails(bad, {bad, "role 'goal_distance'", "its roles: none"}, {}, env);
+  EXPECT_EQ(r.exit_code, 2) << describe(r);
+}
+
+TEST_F(Cli, NonFiniteSensorReadingStopsTraining) {
+  const std::string env = "QPLAN_PLUGIN_PATH=" + shellQuote(QPLAN_TEST_PLUGIN_DIR);
+  const std::string bad = writeConfig("nan.yaml", withSensor("nan_reading"));
+  const std::string out = dir_.file("nan_run");
+  const RunResult r = runQplan({"train", bad, "--out", out, "--quiet"}, env);
+  EXPECT_EQ(r.exit_code, 6) << describe(r);
+  for (const char* needle :
+       {"non-finite observation", "nan_reading", "feature 1 'b' = nan", "round 1", "check-plugin"})
+    EXPECT_CONTAINS(r.err, needle) << describe(r);
+  EXPECT_FALSE(fs::exists(fs::path(out) / "weights.qpw"));
+  EXPECT_FALSE(fs::exists(fs::path(out) / "summary.json"));
+}
+
+TEST_F(Cli, DivergingTrainingStopsWithTheLoss) {
+  const std::string out = dir_.file("diverged");
+  const RunResult r = runQplan({"train", config_, "--out", out, "--quiet", "--set",
+                                "environment.reward.r_target=1e300", "--set", "policy.lr=10"});
+  EXPECT_EQ(r.exit_code, 6) << describe(r);
+  for (const char* needle : {"non-finite", "double_bp_q", "learning call", "diverged"})
+    EXPECT_CONTAINS(r.err, needle) << describe(r);
+  EXPECT_FALSE(fs::exists(fs::path(out) / "summary.json"));
+}
+
+TEST_F(Cli, PluginBuiltOnDriftedInterfaceHeadersIsRefused) {
+  const std::string env = "QPLAN_PLUGIN_PATH=" + shellQuote(QPLAN_TEST_PLUGIN_DIR);
+  const std::string bad = writeConfig("drift.yaml", withSensor("drifted_headers"));
+  const RunResult r = expectTrainFails(
+      bad, {bad, "drifted_headers", "other qplan interface headers", "rebuild"}, {}, env);
+  EXPECT_EQ(r.exit_code, 3) << describe(r);
+}
+
+TEST_F(Cli, SummaryRecordsEveryPluginsNameVersionAndFile) {
+  const std::string out = dir_.file("provenance");
+  trainInto(out);
+  const auto plugins = nlohmann::json::parse(readFile(out + "/summary.json")).at("plugins");
+  std::map<std::string, std::string> name_of;
+  for (const auto& p : plugins) {
+    name_of[p.at("role").get<std::string>()] = p.at("name").get<std::string>();
+    EXPECT_EQ(p.at("path").get<std::string>(), std::string(QPLAN_BUILD_PLUGIN_DIR) + "/qplan_" +
+                                                   p.at("name").get<std::string>() + ".so");
+    EXPECT_FALSE(p.at("version").get<std::string>().empty());
+    EXPECT_EQ(p.at("interface_hash").get<std::string>().size(), 16u);
+  }
+  EXPECT_EQ(name_of, (std::map<std::string, std::string>{{"environment", "grid_env"},
+                                                         {"environment.sensor", "sector3"},
+                                                         {"policy", "double_bp_q"},
+                                                         {"replay", "replay_per"}}));
+}
+
+TEST_F(Cli, AShadowingPluginIsWarnedAboutAndRecorded) {
+  const fs::path shadow_dir = dir_.file("shadow");
+  fs::create_directories(shadow_dir);
+  const std::string builtin = std::string(QPLAN_BUILD_PLUGIN_DIR) + "/qplan_sector3.so";
+  const std::string shadow = (shadow_dir / "qplan_sector3.so").string();
+  fs::copy_file(builtin, shadow);
+  const std::string out = dir_.file("shadowed_run");
+  const RunResult r = runQplan({"train", config_, "--out", out, "--quiet"},
+                               "QPLAN_PLUGIN_PATH=" + shellQuote(shadow_dir));
+  ASSERT_EQ(r.exit_code, 0) << describe(r);
+  EXPECT_CONTAINS(r.err,
+                  "plugin 'sector3' is loaded from " + shadow + ", which shadows " + builtin);
+  bool recorded = false;
+  const auto summary = nlohmann::json::parse(readFile(out + "/summary.json"));
+  for (const auto& p : summary.at("plugins"))
+    if (p.at("name") == "sector3") {
+      recorded = true;
+      EXPECT_EQ(p.at("path").get<std::string>(), shadow);
+    }
+  EXPECT_TRUE(recorded);
 }
 
 TEST_F(Cli, MissingRequiredKeyNamesTheSection) {

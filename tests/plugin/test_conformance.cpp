@@ -291,23 +291,26 @@ TEST_P(SensorConformance, SpecIsConsistent) {
     EXPECT_LT(spec.features.low(i), spec.features.high(i))
         << "feature " << i << ": normalisation divides by the width";
   }
-  std::set<int> obstacle(spec.obstacle_features.begin(), spec.obstacle_features.end());
-  EXPECT_EQ(obstacle.size(), spec.obstacle_features.size()) << "duplicate obstacle features";
-  for (int i : spec.obstacle_features) {
+  std::set<int> obstacle(spec.featuresWithRole(feature_role::kObstacleDistance).begin(),
+                         spec.featuresWithRole(feature_role::kObstacleDistance).end());
+  EXPECT_EQ(obstacle.size(), spec.featuresWithRole(feature_role::kObstacleDistance).size())
+      << "duplicate obstacle features";
+  for (int i : spec.featuresWithRole(feature_role::kObstacleDistance)) {
     EXPECT_GE(i, 0);
     EXPECT_LT(i, dim);
   }
-  if (!spec.obstacle_features.empty()) {
+  if (!spec.featuresWithRole(feature_role::kObstacleDistance).empty()) {
     EXPECT_GT(spec.obstacle_range, 0.0);
-    for (int i : spec.obstacle_features)
+    for (int i : spec.featuresWithRole(feature_role::kObstacleDistance))
       if (i >= 0 && i < dim) {
         EXPECT_LE(spec.features.low(i), 0.0) << "0 (nothing in range) must be a valid reading";
         EXPECT_GE(spec.features.high(i), spec.obstacle_range) << i;
       }
   }
-  if (!spec.action_features.empty()) {
-    EXPECT_EQ(spec.action_features.size(), static_cast<std::size_t>(grid::kActions));
-    for (int i : spec.action_features) {
+  if (!spec.featuresWithRole(feature_role::kBlockedAction).empty()) {
+    EXPECT_EQ(spec.featuresWithRole(feature_role::kBlockedAction).size(),
+              static_cast<std::size_t>(grid::kActions));
+    for (int i : spec.featuresWithRole(feature_role::kBlockedAction)) {
       EXPECT_GE(i, 0);
       EXPECT_LT(i, dim);
     }
@@ -334,7 +337,7 @@ TEST_P(SensorConformance, MeasureStaysWithinDeclaredBoundsOnRandomGridPoses) {
             << "feature " << k << " pose (" << scene.grid_poses[i].x << "," << scene.grid_poses[i].y
             << "," << scene.grid_poses[i].heading << ")";
       }
-      for (int k : spec.obstacle_features) {
+      for (int k : spec.featuresWithRole(feature_role::kObstacleDistance)) {
         // "in steps, where 0 means nothing within range"
         EXPECT_GE(out(k), 0.0);
         EXPECT_LE(out(k), spec.obstacle_range);
@@ -348,7 +351,8 @@ TEST_P(SensorConformance, MeasureStaysWithinDeclaredBoundsOnRandomGridPoses) {
 TEST_P(SensorConformance, ObstacleFeaturesReadZeroOnlyWhenNothingIsInRange) {
   const auto sensor = makeSensor(GetParam());
   const SensorSpec spec = sensor->spec();
-  if (spec.obstacle_features.empty()) GTEST_SKIP() << "no obstacle features";
+  if (spec.featuresWithRole(feature_role::kObstacleDistance).empty())
+    GTEST_SKIP() << "no obstacle features";
   Eigen::VectorXd out(spec.features.dim());
   // A big empty map: nothing within range anywhere in the middle.
   GridMap empty(41, 41);
@@ -362,9 +366,10 @@ TEST_P(SensorConformance, ObstacleFeaturesReadZeroOnlyWhenNothingIsInRange) {
     const Pose2D pose = grid::toWorld(empty, GridPose{20, 20, h});
     const Eigen::Vector2d goal = empty.cellCentre({25, 22});
     sensor->measure(empty_world, pose, goal, out);
-    for (int k : spec.obstacle_features) EXPECT_EQ(out(k), 0.0) << "heading " << h << " f" << k;
+    for (int k : spec.featuresWithRole(feature_role::kObstacleDistance))
+      EXPECT_EQ(out(k), 0.0) << "heading " << h << " f" << k;
     sensor->measure(full_world, pose, goal, out);
-    for (int k : spec.obstacle_features) {
+    for (int k : spec.featuresWithRole(feature_role::kObstacleDistance)) {
       EXPECT_GT(out(k), 0.0) << "heading " << h << " f" << k;
       EXPECT_LE(out(k), 1.0) << "an occupied neighbour is one step away; heading " << h;
     }
@@ -376,8 +381,10 @@ TEST_P(SensorConformance, ActionFeaturesReadOneExactlyWhenTheActionsTargetIsBloc
   // blocked". Checked against the grid motion model's targets.
   const auto sensor = makeSensor(GetParam());
   const SensorSpec spec = sensor->spec();
-  if (spec.action_features.empty()) GTEST_SKIP() << "declares no action features";
-  ASSERT_EQ(spec.action_features.size(), static_cast<std::size_t>(grid::kActions));
+  if (spec.featuresWithRole(feature_role::kBlockedAction).empty())
+    GTEST_SKIP() << "declares no action features";
+  ASSERT_EQ(spec.featuresWithRole(feature_role::kBlockedAction).size(),
+            static_cast<std::size_t>(grid::kActions));
   Eigen::VectorXd out(spec.features.dim());
   long blocked = 0;
   for (const auto& scene : sensorScenes()) {
@@ -388,7 +395,7 @@ TEST_P(SensorConformance, ActionFeaturesReadOneExactlyWhenTheActionsTargetIsBloc
         const GridPose target = grid::kinematicStep(scene.grid_poses[i], a);
         const bool occupied = scene.map.occupied(target.x, target.y);
         blocked += occupied;
-        EXPECT_EQ(out(spec.action_features[a]) == 1.0, occupied)
+        EXPECT_EQ(out(spec.featuresWithRole(feature_role::kBlockedAction)[a]) == 1.0, occupied)
             << "action " << a << " from (" << scene.grid_poses[i].x << "," << scene.grid_poses[i].y
             << "," << scene.grid_poses[i].heading << ")";
       }

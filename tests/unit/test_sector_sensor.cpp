@@ -389,9 +389,11 @@ TEST(SectorSensor, SpecDefaults) {
   high << 3, 3, 3, 30, M_PI;
   EXPECT_EQ(spec.features.low, low);
   EXPECT_EQ(spec.features.high, high);
-  EXPECT_EQ(spec.obstacle_features, (std::vector<int>{0, 1, 2}));
+  EXPECT_EQ(spec.featuresWithRole(feature_role::kObstacleDistance), (std::vector<int>{0, 1, 2}));
   EXPECT_DOUBLE_EQ(spec.obstacle_range, 3.0);
-  EXPECT_EQ(spec.action_features, (std::vector<int>{0, 1, 2}));
+  EXPECT_EQ(spec.featuresWithRole(feature_role::kBlockedAction), (std::vector<int>{0, 1, 2}));
+  EXPECT_EQ(spec.featuresWithRole(feature_role::kGoalDistance), (std::vector<int>{3}));
+  EXPECT_EQ(spec.featuresWithRole(feature_role::kGoalBearing), (std::vector<int>{4}));
 }
 
 TEST(SectorSensor, SpecFollowsParams) {

@@ -6,12 +6,15 @@
 #include <cstdint>
 #include <memory>
 
+#include "qplan/interface_hash.hpp"
+
 namespace qplan {
 
 /// Bumped whenever an interface header, a value type crossing the boundary or
 /// PluginDescriptor changes layout. The loader refuses plugins built against
 /// another value before touching anything but the descriptor's first field.
-inline constexpr std::uint32_t kPluginAbiVersion = 1;
+/// Drift that was not bumped is caught by PluginDescriptor::interface_hash.
+inline constexpr std::uint32_t kPluginAbiVersion = 2;
 
 /// Common root of every plugin interface. No data members; the key function
 /// (the out-of-line destructor) keeps its vtable and type_info in libqplan_core.
@@ -20,9 +23,13 @@ class PluginBase {
   virtual ~PluginBase();
 };
 
-/// Layout contract: `abi_version` is first and stays first in every ABI.
+/// Layout contract: `abi_version` is first and stays first in every ABI;
+/// `interface_hash` is second from ABI 2 on.
 struct PluginDescriptor {
   std::uint32_t abi_version;
+  /// kInterfaceHash of the headers the plugin was compiled against; the loader
+  /// refuses a plugin whose headers differ from core's (interface_hash.hpp).
+  const char* interface_hash;
   const char* kind;         // "environment", "sensor", "policy" or "replay_buffer"
   const char* name;         // the name configs use
   const char* version;      // the plugin's own version string
@@ -71,6 +78,9 @@ PluginPtr<T> adoptInProcess(std::unique_ptr<U> object) {
 #ifndef QPLAN_PLUGIN_ABI_VERSION
 #define QPLAN_PLUGIN_ABI_VERSION ::qplan::kPluginAbiVersion
 #endif
+#ifndef QPLAN_PLUGIN_INTERFACE_HASH
+#define QPLAN_PLUGIN_INTERFACE_HASH ::qplan::kInterfaceHash
+#endif
 
 /// Exports `Class` (default-constructible, derived from the interface whose
 /// kKind is used) under `name`. Use once per MODULE library.
@@ -79,6 +89,7 @@ PluginPtr<T> adoptInProcess(std::unique_ptr<U> object) {
   qplan_plugin_descriptor() {                                                                \
     static const ::qplan::PluginDescriptor descriptor{                                       \
         QPLAN_PLUGIN_ABI_VERSION,                                                            \
+        QPLAN_PLUGIN_INTERFACE_HASH,                                                         \
         Interface::kKind,                                                                    \
         name,                                                                                \
         version,                                                                             \

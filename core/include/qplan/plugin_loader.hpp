@@ -1,5 +1,6 @@
 #pragma once
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,8 +15,30 @@ struct PluginInfo {
   std::string kind;
   std::string version;
   std::string description;
-  std::string path;
+  std::string path;  // the file it was (or would be) loaded from
   std::uint32_t abi_version = 0;
+  std::string interface_hash;
+};
+
+/// Everything on a search path, for listings (`qplan plugins`).
+struct PluginScan {
+  /// For each name, the file create() uses: the first on the path. Sorted by
+  /// search order, then file name.
+  std::vector<PluginInfo> plugins;
+  /// Further files of a name already found: never loaded by name, and each
+  /// named in `shadowing` with the file that wins.
+  struct Shadowed {
+    PluginInfo info;
+    std::string shadowed_by;  // path of the file create() uses instead
+  };
+  std::vector<Shadowed> shadowed;
+  /// Files named qplan_*.so that cannot be used, with the reason. A broken
+  /// file still wins its name: create() of that name fails with this reason.
+  struct Failure {
+    std::string path;
+    std::string reason;
+  };
+  std::vector<Failure> failures;
 };
 
 /// Finds and opens plugins by name. Search order: each folder of
@@ -32,8 +55,14 @@ class PluginLoader {
 
   const std::vector<std::string>& searchPath() const { return search_path_; }
   /// Every loadable plugin on the path (first one wins for duplicate names);
-  /// files that fail to open are skipped.
+  /// files that fail to open are skipped (scan() reports them).
   std::vector<PluginInfo> list() const;
+  /// The plugins create() would use, the files they shadow and the files that
+  /// cannot be loaded, with reasons.
+  PluginScan scan() const;
+  /// Every file on the path named for plugin `name`, in search order; the
+  /// first is the one create() opens. Empty when there is none.
+  std::vector<std::string> filesNamed(const std::string& name) const;
 
   /// Opens plugin `name` and checks its ABI and kind; the object is not yet
   /// configured. Throws a PluginError subclass.
@@ -47,6 +76,14 @@ class PluginLoader {
     opened.object.release();
     return PluginPtr<Interface>(typed, PluginDeleter<Interface>(opened.library));
   }
+
+  /// Name, kind, version, ABI, interface hash and resolved path of the file
+  /// `object` was created from; nullopt for objects made in-process.
+  template <class T>
+  static std::optional<PluginInfo> provenance(const PluginPtr<T>& object) {
+    return libraryInfo(object.get_deleter().library().get());
+  }
+  static std::optional<PluginInfo> libraryInfo(const LibraryHandle* library);
 
   /// Reads a plugin file's descriptor without creating anything.
   static PluginInfo inspect(const std::string& path);
@@ -65,12 +102,14 @@ class PluginLoader {
 
 /// Runs `configure` and turns anything but a ConfigError into a
 /// PluginConfigureError naming the plugin; then rejects unused keys.
+/// A ConfigError is re-thrown as a copy made here, not the plugin's object: the
+/// caller may destroy the plugin (and unload its library) while it unwinds.
 template <class Fn>
 void configurePlugin(const std::string& plugin_name, Params& params, Fn&& configure) {
   try {
     configure();
-  } catch (const ConfigError&) {
-    throw;
+  } catch (const ConfigError& e) {
+    throw ConfigError(e.what());
   } catch (const std::exception& e) {
     throw PluginConfigureError(params.location() + ": plugin '" + plugin_name +
                                "' failed to configure: " + e.what());

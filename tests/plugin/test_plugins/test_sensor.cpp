@@ -5,7 +5,12 @@
 //                             ConfigError when the params hold `config_error: true`
 //   TEST_KIND_LIE             the descriptor says "policy" but the class is a Sensor
 //   TEST_NULL_DESCRIPTOR      qplan_plugin_descriptor() returns nullptr
+//   TEST_SENSOR_ROLES         declares the roles grid_env needs: feature 0 is an
+//                             obstacle distance (range 1), feature 1 the goal distance
+//   TEST_SENSOR_NAN           with TEST_SENSOR_ROLES: feature 1 reads NaN
+//                             (a broken sensor that must not train silently)
 // QPLAN_PLUGIN_ABI_VERSION may be defined on the command line (bad_abi).
+#include <limits>
 #include <stdexcept>
 
 #include "qplan/errors.hpp"
@@ -35,11 +40,19 @@ class ConstantSensor final : public qplan::Sensor {
     s.features.low = Eigen::VectorXd::Zero(2);
     s.features.high = Eigen::VectorXd::Ones(2);
     s.features.names = {"a", "b"};
+#ifdef TEST_SENSOR_ROLES
+    s.roles[qplan::feature_role::kObstacleDistance] = {0};
+    s.roles[qplan::feature_role::kGoalDistance] = {1};
+    s.obstacle_range = 1.0;
+#endif
     return s;
   }
   void measure(const qplan::WorldQuery&, const qplan::Pose2D&, const Eigen::Vector2d&,
                Eigen::Ref<Eigen::VectorXd> out) const override {
     out.setConstant(value_);
+#ifdef TEST_SENSOR_NAN
+    out(1) = std::numeric_limits<double>::quiet_NaN();
+#endif
   }
 
  private:

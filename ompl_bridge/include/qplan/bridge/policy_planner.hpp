@@ -25,7 +25,7 @@
 // The mask, as grid_env builds it (tests/bridge/test_dump_replay.cpp checks
 // that the rollout retraces grid_env's test episodes exactly):
 // - `sensor_rule`: an action whose sector reading is 1 is not allowed
-//   (SensorSpec::action_features give the reading indices);
+//   (the sensor's feature_role::kBlockedAction features give the readings);
 // - `motion_valid` (or PolicyPlannerConfig::motion_validator_mask): an action
 //   is allowed iff si->checkMotion of its step is true;
 // - `dead_end` (dead_end_lookahead): grid::deadEndFreeMask with each lattice

@@ -95,6 +95,7 @@ class PolicyStepCore {
   PluginPtr<Sensor> sensor_;
   PluginPtr<Policy> policy_;
   SensorSpec spec_;
+  std::vector<int> action_features_;  // feature_role::kBlockedAction, sensor_rule only
   int sensor_dim_ = 0;
   int memory_radius_ = 0;
   std::unordered_set<std::uint64_t> visited_;          // cells, memory patch only
