@@ -2,12 +2,14 @@
 # shortest paths, local grid features and the GridEpisodeSource side
 # interface. Shared, so that GridEpisodeSource's type_info is unique across
 # plugins (grid_env implements it, the runtime dynamic_casts to it).
-add_library(qplan_grid SHARED src/grid_episode.cpp src/grid_map.cpp src/motion.cpp
-                              src/shortest_path.cpp)
+add_library(qplan_grid SHARED src/action_masks.cpp src/grid_episode.cpp src/grid_map.cpp
+                              src/motion.cpp src/observation_model.cpp src/shortest_path.cpp)
 add_library(qplan::grid ALIAS qplan_grid)
 target_include_directories(qplan_grid PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(qplan_grid PUBLIC qplan::core PRIVATE qplan_warnings)
+target_compile_definitions(qplan_grid PRIVATE
+  QPLAN_DEFAULT_RULES_FILE="${PROJECT_SOURCE_DIR}/configs/rules/table1.csv")
 install(TARGETS qplan_grid LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/qplan DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

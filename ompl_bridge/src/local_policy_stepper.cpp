@@ -40,9 +40,6 @@ LocalPolicyStepper::LocalPolicyStepper(ob::SpaceInformationPtr si, PolicyPlanner
   if (!(config_.resolution > 0.0) || !std::isfinite(config_.resolution))
     throw std::invalid_argument("LocalPolicyStepper: the grid resolution must be > 0");
   core_->load(config_, kOwner);
-  turning_config_ = config_;
-  turning_config_.dead_end_lookahead = 0;
-  turning_config_.motion_validator_mask = true;
 }
 
 void LocalPolicyStepper::setTurnInPlace(bool on) {
@@ -128,8 +125,9 @@ StepOutcome LocalPolicyStepper::step(const ob::State* current, const Eigen::Vect
   }
   GridPose next_pose;
   const detail::GreedyStep result =
-      core_->step(turn_in_place_ ? turning_config_ : config_, *si_, kind_, world, pose, current,
-                  goal_point, rng_, next, &next_pose, &out.action);
+      core_->step(config_, *si_, kind_, world, pose, current, goal_point, rng_, next, &next_pose,
+                  &out.action, /*skip_dead_end=*/turn_in_place_,
+                  /*force_motion_validator_mask=*/turn_in_place_);
   if (result != detail::GreedyStep::Ok) {
     if (turn_in_place_) {
       if (spin_direction_ == 0) {

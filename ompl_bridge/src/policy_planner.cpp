@@ -56,26 +56,8 @@ PolicyPlannerConfig policyPlannerConfigFromFile(const std::string& config_path,
   c.resolution = resolution;
   c.policy = root.child("policy").clone();
   Params env = root.child("environment");
-  c.sensor = env.child("sensor").clone();
   c.max_steps = static_cast<int>(env.getIntIn("max_steps", 1, 100000000, 168));
-  c.memory_patch_radius = static_cast<int>(env.getIntIn("memory_patch_radius", 0, 8, 0));
-  for (const std::string& mode : env.getStringList("mask", {"none"})) {
-    if (mode == "none") continue;
-    if (mode == "sensor_rule") {
-      c.sensor_rule_mask = true;
-    } else if (mode == "motion_valid") {
-      c.motion_validator_mask = true;
-    } else if (mode == "dead_end") {
-      c.dead_end_lookahead = static_cast<int>(env.getIntIn("dead_end_lookahead", 1, 8, 3));
-    } else if (mode == "table1") {
-      env.fail("mask",
-               "the table1 mask needs grid_env's rules table, which the OMPL bridge does not "
-               "load; use sensor_rule (Table 1's rule on every reading)");
-    } else {
-      env.fail("mask", "unknown mask mode '" + mode +
-                           "' (expected none, sensor_rule, motion_valid, dead_end or a list)");
-    }
-  }
+  c.environment = env.clone();
   return c;
 }
 
@@ -121,6 +103,10 @@ void PolicyPlanner::setWeights(const std::string& path) {
 void PolicyPlanner::loadPlugins() {
   if (!core_) core_ = std::make_unique<detail::PolicyStepCore>();
   core_->load(config_, "PolicyPlanner");
+}
+
+const grid::ObservationModel& PolicyPlanner::observationModel() const {
+  return core_->observationModel();
 }
 
 void PolicyPlanner::setup() {

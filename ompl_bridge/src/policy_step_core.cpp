@@ -11,7 +11,6 @@
 #include "qplan/errors.hpp"
 #include "qplan/grid/local_features.hpp"
 #include "qplan/grid/motion.hpp"
-#include "qplan/normalize.hpp"
 #include "qplan/plugin_loader.hpp"
 
 namespace ob = ompl::base;
@@ -68,56 +67,26 @@ PolicyStepCore::~PolicyStepCore() = default;
 void PolicyStepCore::load(const PolicyPlannerConfig& config, const std::string& owner) {
   const PluginLoader loader =
       config.plugin_search_path.empty() ? PluginLoader() : PluginLoader(config.plugin_search_path);
-  Params sensor_section = config.sensor.clone();
+  if (config.weights_path.empty()) throw ConfigError(owner + ": no weights path given");
+  Params environment = config.environment.clone();
+  Params sensor_section = environment.child("sensor");
   const std::string sensor_name = pluginNameOf(sensor_section);
   auto sensor = loader.create<Sensor>(sensor_name);
   configurePlugin(sensor_name, sensor_section, [&] { sensor->configure(sensor_section); });
-  SensorSpec spec = sensor->spec();
-  std::vector<int> action_features;
-  if (config.sensor_rule_mask)
-    action_features =
-        requireFeatureRole(spec, feature_role::kBlockedAction, grid::kActions,
-                           owner + ": mask sensor_rule (sensor '" + sensor_name + "')");
+  // What the policy saw in training: the same model, from the same section.
+  grid::ObservationModel observation;
+  observation.configure(environment, std::move(sensor));
 
   Params policy_section = config.policy.clone();
   const std::string policy_name = pluginNameOf(policy_section);
   auto policy = loader.create<Policy>(policy_name);
-  DiscreteSpace actions;
-  actions.n = grid::kActions;
-  actions.names = {"turn_left", "forward", "turn_right"};
-  const int sensor_dim = spec.features.dim();
-  if (config.memory_patch_radius < 0 || config.memory_patch_radius > 8)
-    throw ConfigError(owner + ": memory_patch_radius must be in [0, 8], got " +
-                      std::to_string(config.memory_patch_radius));
-  if (config.dead_end_lookahead < 0 || config.dead_end_lookahead > 8)
-    throw ConfigError(owner + ": dead_end_lookahead must be in [0, 8], got " +
-                      std::to_string(config.dead_end_lookahead));
-  // The policy sees what grid_env gave it in training: the sensor's features,
-  // then the memory patch.
-  if (config.memory_patch_radius > 0)
-    grid::appendVisitedPatchFeatures(spec.features, config.memory_patch_radius);
-  const PolicyContext context{spec.features, actions, config.seed};
+  const PolicyContext context{
+      observation.observationSpace(), {grid::kActions, grid::actionNames()}, config.seed};
   configurePlugin(policy_name, policy_section, [&] { policy->configure(policy_section, context); });
-  if (config.weights_path.empty()) throw ConfigError(owner + ": no weights path given");
   policy->load(config.weights_path);
 
-  sensor_ = std::move(sensor);
+  observation_ = std::move(observation);
   policy_ = std::move(policy);
-  spec_ = std::move(spec);
-  action_features_ = std::move(action_features);
-  sensor_dim_ = sensor_dim;
-  memory_radius_ = config.memory_patch_radius;
-  visited_.clear();
-  raw_.resize(spec_.features.dim());
-  obs_.resize(spec_.features.dim());
-}
-
-void PolicyStepCore::resetMemory() {
-  visited_.clear();
-}
-
-void PolicyStepCore::markVisited(GridCell cell) {
-  if (memory_radius_ > 0) visited_.insert(grid::poseKey({cell.x, cell.y, 0}));
 }
 
 const WorldQuery& PolicyStepCore::worldQuery(const PolicyPlannerConfig& config,
@@ -142,49 +111,34 @@ const WorldQuery& PolicyStepCore::worldQuery(const PolicyPlannerConfig& config,
 GreedyStep PolicyStepCore::step(const PolicyPlannerConfig& config, const ob::SpaceInformation& si,
                                 SpaceKind kind, const WorldQuery& world, const GridPose& pose,
                                 const ob::State* current, const Eigen::Vector2d& goal_point,
-                                Rng& rng, ob::State* next, GridPose* next_pose, int* action_out) {
-  sensor_->measure(world, worldPose(config, pose), goal_point, raw_.head(sensor_dim_));
-  if (memory_radius_ > 0) {
-    markVisited(pose.cell());
-    const auto visited = [this](int x, int y) {
-      return visited_.count(grid::poseKey({x, y, 0})) != 0;
-    };
-    grid::writeVisitedPatch(pose, memory_radius_, visited, raw_.tail(raw_.size() - sensor_dim_));
-  }
-  normalizeInto(raw_, spec_.features, obs_);
-  ActionMask mask = ActionMask::all(grid::kActions);
-  if (config.sensor_rule_mask)
-    for (int a = 0; a < grid::kActions; ++a)
-      if (static_cast<int>(raw_(action_features_[static_cast<std::size_t>(a)])) == 1)
-        mask.set(a, false);
-  if (config.motion_validator_mask)
-    for (int a = 0; a < grid::kActions; ++a) {
-      if (!mask.allowed(a)) continue;
-      poseToState(kind, worldPose(config, grid::kinematicStep(pose, a)), next);
-      if (!si.checkMotion(current, next)) mask.set(a, false);
+                                Rng& rng, ob::State* next, GridPose* next_pose, int* action_out,
+                                bool skip_dead_end, bool force_motion_validator_mask) {
+  // One lattice step, decided by the motion validator. The lookahead
+  // revisits poses along its branches; each step is checked once per call
+  // (the world may change between calls).
+  step_free_.clear();
+  ob::State* from = si.allocState();
+  ob::State* to = si.allocState();
+  const auto step_free = [&](const GridPose& p, int a) {
+    const auto [it, inserted] = step_free_.try_emplace(grid::poseKey(p) * 3 + a, false);
+    if (inserted) {
+      poseToState(kind, worldPose(config, p), from);
+      poseToState(kind, worldPose(config, grid::kinematicStep(p, a)), to);
+      it->second = si.checkMotion(from, to);
     }
-  if (config.dead_end_lookahead > 0 && !mask.none()) {
-    // The lookahead revisits poses along its branches; each lattice step is
-    // checked once per call (the world may change between calls).
-    step_free_.clear();
-    ob::State* from = si.allocState();
-    ob::State* to = si.allocState();
-    const auto step_free = [&](const GridPose& p, int a) {
-      const auto [it, inserted] = step_free_.try_emplace(grid::poseKey(p) * 3 + a, false);
-      if (inserted) {
-        poseToState(kind, worldPose(config, p), from);
-        poseToState(kind, worldPose(config, grid::kinematicStep(p, a)), to);
-        it->second = si.checkMotion(from, to);
-      }
-      return it->second;
-    };
-    const GridCell goal_cell = cellOf(config, goal_point.x(), goal_point.y());
-    mask = mask & grid::deadEndFreeMask(pose, goal_cell, config.dead_end_lookahead, step_free);
-    si.freeState(from);
-    si.freeState(to);
-  }
+    return it->second;
+  };
+  const GridCell goal_cell = cellOf(config, goal_point.x(), goal_point.y());
+  observation_.observe(world, pose, worldPose(config, pose), goal_point, goal_cell, step_free,
+                       !skip_dead_end);
+  ActionMask mask = observation_.mask();
+  if (config.motion_validator_mask || force_motion_validator_mask)
+    for (int a = 0; a < grid::kActions; ++a)
+      if (mask.allowed(a) && !step_free(pose, a)) mask.set(a, false);
+  si.freeState(from);
+  si.freeState(to);
   if (mask.none()) return GreedyStep::MaskBlocked;
-  const int action = policy_->act(obs_, mask, ActMode::Greedy, rng);
+  const int action = policy_->act(observation_.observation(), mask, ActMode::Greedy, rng);
   if (action_out != nullptr) *action_out = action;
   *next_pose = grid::kinematicStep(pose, action);
   poseToState(kind, worldPose(config, *next_pose), next);

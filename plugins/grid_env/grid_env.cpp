@@ -8,11 +8,6 @@
 #include "qplan/grid/local_features.hpp"
 #include "qplan/grid/motion.hpp"
 #include "qplan/grid/shortest_path.hpp"
-#include "qplan/normalize.hpp"
-
-#ifndef QPLAN_DEFAULT_RULES_FILE
-#define QPLAN_DEFAULT_RULES_FILE ""
-#endif
 
 namespace qplan::plugins {
 
@@ -49,8 +44,6 @@ void readSpecialConfig(Params params, SpecialMapConfig& special) {
 
 void GridEnv::configure(Params& params, PluginPtr<Sensor> sensor) {
   if (!sensor) throw ConfigError(params.location() + ": grid_env needs a sensor");
-  sensor_ = std::move(sensor);
-  spec_ = sensor_->spec();
 
   TaskGeneratorConfig tasks;
   tasks.kind = params.getChoice("generator", {"empty", "sparse", "dense", "special"}, "empty");
@@ -90,88 +83,39 @@ void GridEnv::configure(Params& params, PluginPtr<Sensor> sensor) {
     reward_.potential_gamma = reward.getDoubleIn("potential_gamma", 0.0, 1.0, 0.95);
   }
 
-  try {
-    masks_ = MaskModes::parse(params.getStringList("mask", {"none"}));
-  } catch (const std::invalid_argument& e) {
-    params.fail("mask", e.what());
-  }
-  if (masks_.needsReading()) {
-    try {
-      action_features_ =
-          requireFeatureRole(spec_, feature_role::kBlockedAction, 3, "mask table1 or sensor_rule");
-    } catch (const ConfigError& e) {
-      params.fail("mask", e.what());
-    }
-  }
-  if (masks_.dead_end)
-    dead_end_depth_ = static_cast<int>(params.getIntIn("dead_end_lookahead", 1, 8, 3));
-  const std::string rules_file = params.getString("rules_file", QPLAN_DEFAULT_RULES_FILE);
-  if (masks_.table1) {
-    if (rules_file.empty()) params.fail("rules_file", "mask table1 needs a rules_file");
-    try {
-      rules_ = RulesTable::load(resolveConfigPath(params, rules_file));
-    } catch (const FileFormatError& e) {
-      params.fail("rules_file", e.what());
-    }
-  }
+  // What the policy observes — sensor, memory patch, normalisation, masks —
+  // is the shared grid::ObservationModel, configured from this same section
+  // (the OMPL bridge builds its own from a training config's section).
+  observation_.configure(params, std::move(sensor));
   // The reward reads the goal distance (both shapings) and the obstacle
   // distance (eq. 8) through the roles the sensor declares, never by position.
+  const SensorSpec& spec = observation_.sensorSpec();
   try {
     goal_distance_feature_ =
-        requireFeatureRole(spec_, feature_role::kGoalDistance, 1, "grid_env's reward")[0];
+        requireFeatureRole(spec, feature_role::kGoalDistance, 1, "grid_env's reward")[0];
     if (reward_.shaping == ShapingForm::Eq8)
       obstacle_features_ =
-          requireFeatureRole(spec_, feature_role::kObstacleDistance, -1, "grid_env's eq. 8 reward");
+          requireFeatureRole(spec, feature_role::kObstacleDistance, -1, "grid_env's eq. 8 reward");
   } catch (const ConfigError& e) {
     throw ConfigError(params.location() + ": " + e.what());
   }
-  sensor_dim_ = spec_.features.dim();
-  memory_radius_ = static_cast<int>(params.getIntIn("memory_patch_radius", 0, 8, 0));
-  if (memory_radius_ > 0) grid::appendVisitedPatchFeatures(spec_.features, memory_radius_);
-  raw_.resize(spec_.features.dim());
-  obs_.resize(spec_.features.dim());
-}
-
-void GridEnv::markVisited(GridCell cell) {
-  if (memory_radius_ == 0) return;
-  auto& seen = visited_cells_[static_cast<std::size_t>(cell.y * episode_.map.width() + cell.x)];
-  if (!seen) ++visited_cell_count_;
-  seen = 1;
+  obstacle_range_ = spec.obstacle_range;
 }
 
 double GridEnv::obstacleDistance() const {
-  double d = spec_.obstacle_range + 1.0;
+  const Eigen::VectorXd& raw = observation_.raw();
+  double d = obstacle_range_ + 1.0;
   for (int i : obstacle_features_)
-    if (raw_(i) > 0.0) d = std::min(d, raw_(i));
+    if (raw(i) > 0.0) d = std::min(d, raw(i));
   return d;
 }
 
-std::array<int, 3> GridEnv::actionReadings() const {
-  return {static_cast<int>(raw_(action_features_[0])), static_cast<int>(raw_(action_features_[1])),
-          static_cast<int>(raw_(action_features_[2]))};
-}
-
 void GridEnv::sense() {
-  sensor_->measure(world_, grid::toWorld(episode_.map, pose_),
-                   episode_.map.cellCentre(episode_.goal), raw_.head(sensor_dim_));
-  if (memory_radius_ > 0) {
-    const auto visited = [this](int x, int y) {
-      return episode_.map.inBounds(x, y) &&
-             visited_cells_[static_cast<std::size_t>(y * episode_.map.width() + x)] != 0;
-    };
-    grid::writeVisitedPatch(pose_, memory_radius_, visited, raw_.tail(raw_.size() - sensor_dim_));
-  }
-  normalizeInto(raw_, spec_.features, obs_);
-  mask_ = ActionMask::all(3);
-  if (masks_.needsReading()) {
-    const auto reading = actionReadings();
-    if (masks_.table1) mask_ = mask_ & rules_->allowed(reading);
-    if (masks_.sensor_rule) mask_ = mask_ & sensorRuleMask(reading);
-  }
-  if (masks_.motion_valid) mask_ = mask_ & motionValidMask(episode_.map, pose_, corner_cutting_);
-  if (masks_.dead_end)
-    mask_ = mask_ &
-            deadEndFreeMask(episode_.map, pose_, episode_.goal, corner_cutting_, dead_end_depth_);
+  observation_.observe(world_, pose_, grid::toWorld(episode_.map, pose_),
+                       episode_.map.cellCentre(episode_.goal), episode_.goal,
+                       [this](const GridPose& p, int action) {
+                         return !grid::stepCollides(episode_.map, p, action, corner_cutting_);
+                       });
 }
 
 ResetResult GridEnv::reset(std::uint64_t seed, const ResetOptions& options) {
@@ -189,22 +133,20 @@ ResetResult GridEnv::reset(std::uint64_t seed, const ResetOptions& options) {
   running_ = true;
   detect_deadlock_ = options.detect_deadlock;
   const auto cells = static_cast<std::size_t>(episode_.map.width()) * episode_.map.height();
-  if (memory_radius_ > 0) {
-    visited_cells_.assign(cells, 0);
-    visited_cell_count_ = 0;
-    markVisited(pose_.cell());
-  }
+  const bool memory = observation_.memoryPatchRadius() > 0;
+  observation_.resetEpisode(episode_.map.width(), episode_.map.height());
+  observation_.markVisited(pose_.cell());
   if (detect_deadlock_) {
     visited_.assign(cells * 8, 0);
     visited_[(pose_.y * episode_.map.width() + pose_.x) * 8 + pose_.heading] = 1;
-    if (memory_radius_ > 0) {
+    if (memory) {
       cells_seen_at_pose_.assign(cells * 8, -1);
       cells_seen_at_pose_[(pose_.y * episode_.map.width() + pose_.x) * 8 + pose_.heading] =
-          visited_cell_count_;
+          observation_.visitedCellCount();
     }
   }
   sense();
-  return {obs_, mask_};
+  return {observation_.observation(), observation_.mask()};
 }
 
 StepResult GridEnv::step(int action) {
@@ -217,7 +159,7 @@ StepResult GridEnv::step(int action) {
   episode_.poses.push_back(next);
   ++steps_;
 
-  const double goal_before = raw_(goal_distance_feature_);
+  const double goal_before = observation_.raw()(goal_distance_feature_);
   if (grid::stepCollides(episode_.map, pose_, action, corner_cutting_)) {
     result.reward = reward_.r_obstacle;
     result.terminated = true;
@@ -225,35 +167,36 @@ StepResult GridEnv::step(int action) {
   } else {
     const double obstacle_before = obstacleDistance();
     pose_ = next;
-    markVisited(pose_.cell());
-    sense();
+    sense();  // marks the new cell visited (memory patch)
     if (pose_.cell() == episode_.goal) {
       result.reward = reward_.r_target;
       result.terminated = true;
       result.outcome = Outcome::Success;
-    } else if (mask_.none()) {
+    } else if (observation_.mask().none()) {
       result.reward = reward_.r_dead_end;
       result.terminated = true;
       result.outcome = Outcome::Deadlock;
     } else {
-      result.reward = reward_.shaping == ShapingForm::Eq8
-                          ? shapingReward(reward_, goal_before, raw_(goal_distance_feature_),
-                                          obstacle_before, obstacleDistance())
-                          : potentialShaping(reward_, goal_before, raw_(goal_distance_feature_));
+      result.reward =
+          reward_.shaping == ShapingForm::Eq8
+              ? shapingReward(reward_, goal_before, observation_.raw()(goal_distance_feature_),
+                              obstacle_before, obstacleDistance())
+              : potentialShaping(reward_, goal_before, observation_.raw()(goal_distance_feature_));
       if (detect_deadlock_) {
         const auto index = static_cast<std::size_t>((pose_.y * episode_.map.width() + pose_.x) * 8 +
                                                     pose_.heading);
         // A deterministic policy of the pose alone loops forever once a pose
         // repeats. With the memory patch its state is the pose plus the visited
         // cells, which repeat only if no new cell was visited since.
-        const bool loop = memory_radius_ > 0 ? cells_seen_at_pose_[index] == visited_cell_count_
-                                             : visited_[index] != 0;
+        const bool memory = observation_.memoryPatchRadius() > 0;
+        const std::int64_t cells_seen = observation_.visitedCellCount();
+        const bool loop = memory ? cells_seen_at_pose_[index] == cells_seen : visited_[index] != 0;
         if (loop) {
           result.truncated = true;
           result.outcome = Outcome::Deadlock;
         }
         visited_[index] = 1;
-        if (memory_radius_ > 0) cells_seen_at_pose_[index] = visited_cell_count_;
+        if (memory) cells_seen_at_pose_[index] = cells_seen;
       }
       if (result.outcome == Outcome::Running && steps_ >= max_steps_) {
         result.truncated = true;
@@ -265,8 +208,8 @@ StepResult GridEnv::step(int action) {
     result.reward -= reward_.length_cost * grid::stepLength(next.heading);
   if (reward_.shaping == ShapingForm::Potential && result.terminated)
     result.reward += potentialShaping(reward_, goal_before, -1.0);
-  result.observation = obs_;
-  result.mask = mask_;
+  result.observation = observation_.observation();
+  result.mask = observation_.mask();
   if (result.terminated || result.truncated) {
     running_ = false;
     episode_.outcome = result.outcome;

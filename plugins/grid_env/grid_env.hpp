@@ -3,10 +3,11 @@
 #include <optional>
 #include <vector>
 
-#include "action_masks.hpp"
 #include "qplan/environment.hpp"
 #include "qplan/grid/grid_episode.hpp"
 #include "qplan/grid/grid_world.hpp"
+#include "qplan/grid/motion.hpp"
+#include "qplan/grid/observation_model.hpp"
 #include "reward.hpp"
 #include "task_generator.hpp"
 
@@ -18,8 +19,8 @@ class GridEnv final : public Environment, public GridEpisodeSource {
  public:
   GridEnv() = default;
   void configure(Params& params, PluginPtr<Sensor> sensor) override;
-  BoxSpace observationSpace() const override { return spec_.features; }
-  DiscreteSpace actionSpace() const override { return {3, {"a1_left", "a2_forward", "a3_right"}}; }
+  BoxSpace observationSpace() const override { return observation_.observationSpace(); }
+  DiscreteSpace actionSpace() const override { return {grid::kActions, grid::actionNames()}; }
   ResetResult reset(std::uint64_t seed, const ResetOptions& options) override;
   StepResult step(int action) override;
   EnvironmentCapabilities capabilities() const override { return {true}; }
@@ -29,22 +30,16 @@ class GridEnv final : public Environment, public GridEpisodeSource {
   const GridEpisode& gridEpisode() const override { return episode_; }
 
  private:
-  void sense();  // raw_, obs_, mask_ for the current pose
-  void markVisited(GridCell cell);
+  void sense();  // observation_ at the current pose
   double obstacleDistance() const;
-  std::array<int, 3> actionReadings() const;
 
-  PluginPtr<Sensor> sensor_;
-  SensorSpec spec_;
+  grid::ObservationModel observation_;  // sensor, memory patch, normalisation, masks
   int goal_distance_feature_ = -1;      // feature_role::kGoalDistance
   std::vector<int> obstacle_features_;  // feature_role::kObstacleDistance (eq. 8 only)
-  std::vector<int> action_features_;    // feature_role::kBlockedAction (masks that read them)
+  double obstacle_range_ = 0.0;
   TaskGenerator generator_;
   RewardConfig reward_;
-  MaskModes masks_;
-  std::optional<RulesTable> rules_;
   int max_steps_ = 0;
-  int dead_end_depth_ = 3;
   CornerCutting corner_cutting_ = CornerCutting::Allow;
 
   GridEpisode episode_;
@@ -53,17 +48,8 @@ class GridEnv final : public Environment, public GridEpisodeSource {
   int steps_ = 0;
   bool running_ = false;
   bool detect_deadlock_ = false;
-  std::vector<std::uint8_t> visited_;
-  // Memory feature (not in the paper): an egocentric patch of the cells this
-  // episode has visited, appended to the sensor's features.
-  int memory_radius_ = 0;
-  int sensor_dim_ = 0;
-  std::vector<std::uint8_t> visited_cells_;
-  int visited_cell_count_ = 0;
-  std::vector<int> cells_seen_at_pose_;  // visited_cell_count_ at the last visit of a pose
-  Eigen::VectorXd raw_;
-  Eigen::VectorXd obs_;
-  ActionMask mask_;
+  std::vector<std::uint8_t> visited_;             // poses seen, deadlock detection
+  std::vector<std::int64_t> cells_seen_at_pose_;  // visited-cell count at a pose's last visit
 };
 
 }  // namespace qplan::plugins

@@ -1,8 +1,10 @@
 // PolicyPlanner reproduces the curriculum's own test episodes: on the maps of
-// docs/results/curriculum's dense-stage test dumps, the OMPL rollout (FCL
-// world, motion validator, the bridge's memory patch and dead-end lookahead)
-// takes exactly the grid poses grid_env took, and ends the same way. This is
-// what makes obstacle-trained weights usable outside grid_env.
+// every committed test dump of docs/results/curriculum (both config sets, both
+// algorithms, all four stages), the OMPL rollout (FCL world, motion validator,
+// and grid::ObservationModel built from the stage's config: sensor, memory
+// patch, normalisation, Table 1 / sensor_rule / dead-end masks) takes exactly
+// the grid poses grid_env took, and ends the same way. This is what makes
+// obstacle-trained weights usable outside grid_env.
 #include <gtest/gtest.h>
 #include <zlib.h>
 
@@ -19,6 +21,8 @@
 #include "qplan/bridge/ompl_adapters.hpp"
 #include "qplan/bridge/policy_planner.hpp"
 #include "qplan/errors.hpp"
+#include "qplan/grid/local_features.hpp"
+#include "qplan/grid/observation_model.hpp"
 
 namespace ob = ompl::base;
 using namespace qplan;
@@ -57,9 +61,20 @@ struct ReplayStats {
   int episodes = 0, identical = 0, successes = 0;
 };
 
-ReplayStats replay(const std::string& stage_dir, std::size_t episodes) {
-  const PolicyPlannerConfig config =
+/// The stage's config as the bridge reads it. The committed config.yaml files
+/// name the rules table by the absolute path of the machine that ran them;
+/// this checkout's copy of the same table is used instead.
+PolicyPlannerConfig stageConfig(const std::string& stage_dir) {
+  PolicyPlannerConfig config =
       policyPlannerConfigFromFile(stage_dir + "/config.yaml", stage_dir + "/weights.qpw");
+  if (config.environment.has("rules_file"))
+    config.environment.set("rules_file",
+                           std::string(QPLAN_SOURCE_DIR) + "/configs/rules/table1.csv");
+  return config;
+}
+
+ReplayStats replay(const std::string& stage_dir, std::size_t episodes) {
+  const PolicyPlannerConfig config = stageConfig(stage_dir);
   ReplayStats stats;
   for (const nlohmann::json& e : readDump(stage_dir + "/test_episodes.jsonl.gz", episodes)) {
     EXPECT_EQ(e.at("corner_cutting"), "allow");  // a point robot's motion rule
@@ -106,42 +121,81 @@ ReplayStats replay(const std::string& stage_dir, std::size_t episodes) {
 
 }  // namespace
 
-TEST(DumpReplay, DoubleBpQWithMemoryAndDeadEndMaskMatchesGridEnv) {
-  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-  const ReplayStats stats = replay(kRun + "qplan/double_bp_q/dense", 200);
-  EXPECT_EQ(stats.identical, stats.episodes);
-  EXPECT_GE(stats.successes, 55);  // 99.7% over the stage's 1000 test maps
+struct DumpCase {
+  std::string run;  // <config set>/<algorithm>/<stage>
+  int successes;    // successes among the dump's first 200 episodes, as grid_env recorded them
+};
+void PrintTo(const DumpCase& c, std::ostream* os) {
+  *os << c.run;
 }
 
-TEST(DumpReplay, TabularWithDeadEndMaskMatchesGridEnv) {
+class DumpReplay : public ::testing::TestWithParam<DumpCase> {};
+
+TEST_P(DumpReplay, PolicyPlannerRetracesEveryEpisode) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-  const ReplayStats stats = replay(kRun + "qplan/double_q_tabular/dense", 200);
+  const ReplayStats stats = replay(kRun + GetParam().run, 200);
+  EXPECT_EQ(stats.episodes, 200);
   EXPECT_EQ(stats.identical, stats.episodes);
-  EXPECT_GE(stats.successes, 50);  // 93.8% over the stage's 1000 test maps
+  EXPECT_EQ(stats.successes, GetParam().successes);
 }
 
-TEST(DumpReplay, PaperDoubleBpQMatchesGridEnv) {
-  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-  const ReplayStats stats = replay(kRun + "paper/double_bp_q/dense", 200);
-  EXPECT_EQ(stats.identical, stats.episodes);
+// Every committed dump, the first 200 of its 1000 test episodes.
+INSTANTIATE_TEST_SUITE_P(EveryCommittedDump, DumpReplay,
+                         ::testing::Values(DumpCase{"qplan/double_bp_q/empty", 200},
+                                           DumpCase{"qplan/double_bp_q/sparse", 200},
+                                           DumpCase{"qplan/double_bp_q/dense", 200},
+                                           DumpCase{"qplan/double_bp_q/special", 200},
+                                           DumpCase{"qplan/double_q_tabular/empty", 197},
+                                           DumpCase{"qplan/double_q_tabular/sparse", 190},
+                                           DumpCase{"qplan/double_q_tabular/dense", 190},
+                                           DumpCase{"qplan/double_q_tabular/special", 191},
+                                           DumpCase{"paper/double_bp_q/empty", 139},
+                                           DumpCase{"paper/double_bp_q/sparse", 135},
+                                           DumpCase{"paper/double_bp_q/dense", 98},
+                                           DumpCase{"paper/double_bp_q/special", 111},
+                                           DumpCase{"paper/double_q_tabular/empty", 137},
+                                           DumpCase{"paper/double_q_tabular/sparse", 90},
+                                           DumpCase{"paper/double_q_tabular/dense", 102},
+                                           DumpCase{"paper/double_q_tabular/special", 132}),
+                         [](const ::testing::TestParamInfo<DumpCase>& param_info) {
+                           std::string name = param_info.param.run;
+                           for (char& c : name)
+                             if (c == '/') c = '_';
+                           return name;
+                         });
+
+TEST(DumpReplayConfig, Table1ConfigLoadsTheRulesTableThroughTheSharedModel) {
+  // Table 1 used to be refused by the bridge, whose own parser could not load
+  // grid_env's rules table; the shared observation model loads it.
+  const PolicyPlannerConfig c = stageConfig(kRun + "paper/double_bp_q/special");
+  auto si = makeSpaceInformation(GridMap(9, 9), RobotShape::point(), SpaceKind::SE2);
+  PolicyPlanner planner(si, c);
+  EXPECT_TRUE(planner.observationModel().maskModes().table1);
+  EXPECT_FALSE(planner.observationModel().maskModes().sensor_rule);
 }
 
-TEST(DumpReplay, Table1ConfigIsRejectedWithTheKey) {
+TEST(DumpReplayConfig, ReadsMemoryAndDeadEndSettingsThroughTheSharedModel) {
+  const PolicyPlannerConfig c = stageConfig(kRun + "qplan/double_bp_q/dense");
+  auto si = makeSpaceInformation(GridMap(9, 9), RobotShape::point(), SpaceKind::SE2);
+  PolicyPlanner planner(si, c);
+  const grid::ObservationModel& model = planner.observationModel();
+  EXPECT_EQ(model.memoryPatchRadius(), 3);
+  EXPECT_EQ(model.deadEndLookahead(), 6);
+  EXPECT_TRUE(model.maskModes().sensor_rule);
+  EXPECT_FALSE(model.maskModes().motion_valid);
+  EXPECT_FALSE(c.motion_validator_mask);
+  EXPECT_EQ(model.observationSpace().dim(), model.sensorDim() + grid::visitedPatchSize(3));
+}
+
+TEST(DumpReplayConfig, AnUnknownMaskIsAConfigErrorNamingTheKey) {
+  PolicyPlannerConfig c = stageConfig(kRun + "qplan/double_bp_q/dense");
+  c.environment.set("mask", std::string("bogus"));
+  auto si = makeSpaceInformation(GridMap(9, 9), RobotShape::point(), SpaceKind::SE2);
   try {
-    policyPlannerConfigFromFile(kRun + "paper/double_bp_q/special/config.yaml",
-                                kRun + "paper/double_bp_q/special/weights.qpw");
-    FAIL() << "table1 accepted";
+    PolicyPlanner planner(si, c);
+    FAIL() << "mask 'bogus' accepted";
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("mask"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("table1"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("bogus"), std::string::npos) << e.what();
   }
-}
-
-TEST(DumpReplay, ReadsMemoryAndDeadEndSettings) {
-  const PolicyPlannerConfig c = policyPlannerConfigFromFile(
-      kRun + "qplan/double_bp_q/dense/config.yaml", kRun + "qplan/double_bp_q/dense/weights.qpw");
-  EXPECT_EQ(c.memory_patch_radius, 3);
-  EXPECT_EQ(c.dead_end_lookahead, 6);
-  EXPECT_TRUE(c.sensor_rule_mask);
-  EXPECT_FALSE(c.motion_validator_mask);
 }

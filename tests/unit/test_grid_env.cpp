@@ -13,9 +13,9 @@
 #include <string>
 #include <vector>
 
-#include "action_masks.hpp"
 #include "grid_env.hpp"
 #include "qplan/errors.hpp"
+#include "qplan/grid/action_masks.hpp"
 #include "qplan/grid/motion.hpp"
 #include "qplan/grid/shortest_path.hpp"
 #include "qplan/params.hpp"
@@ -25,6 +25,12 @@
 
 namespace qplan::plugins {
 namespace {
+
+using grid::deadEndFreeMask;
+using grid::MaskModes;
+using grid::motionValidMask;
+using grid::RulesTable;
+using grid::sensorRuleMask;
 
 const double kSqrt2 = std::sqrt(2.0);
 const std::string kTable1 = QPLAN_SOURCE_DIR "/configs/rules/table1.csv";

@@ -129,7 +129,6 @@ class LocalPolicyStepper {
  private:
   ompl::base::SpaceInformationPtr si_;
   PolicyPlannerConfig config_;
-  PolicyPlannerConfig turning_config_;  // config_ for turning in place
   SpaceKind kind_;
   std::unique_ptr<detail::PolicyStepCore> core_;
   Rng rng_;

@@ -22,19 +22,12 @@
 //   termination condition fires (the same approximate path is added, but the
 //   status is TIMEOUT).
 //
-// The mask, as grid_env builds it (tests/bridge/test_dump_replay.cpp checks
-// that the rollout retraces grid_env's test episodes exactly):
-// - `sensor_rule`: an action whose sector reading is 1 is not allowed
-//   (the sensor's feature_role::kBlockedAction features give the readings);
-// - `motion_valid` (or PolicyPlannerConfig::motion_validator_mask): an action
-//   is allowed iff si->checkMotion of its step is true;
-// - `dead_end` (dead_end_lookahead): grid::deadEndFreeMask with each lattice
-//   step decided by si->checkMotion (memoised within one step);
-// - no mask ("none") is the paper's setting. `table1` is rejected: its rules
-//   table belongs to grid_env; sensor_rule applies Table 1's rule to every
-//   reading.
-// grid_env's memory patch (memory_patch_radius) is rebuilt from the cells the
-// rollout visited and appended to the sensor's features, as in training.
+// What the policy observes (sensor features, memory patch, normalisation and
+// the action mask) is grid::ObservationModel, configured from the training
+// config's `environment` section by the same code grid_env uses; its "step is
+// free" callable is si->checkMotion of the lattice step (memoised within one
+// step). tests/bridge/test_dump_replay.cpp checks that the rollout retraces
+// grid_env's test episodes exactly, for every committed curriculum dump.
 //
 // The world the sensor reads: PolicyPlannerConfig::world when set, else an
 // FclWorldQuery over the SpaceInformation's FclValidityChecker's world.
@@ -52,6 +45,7 @@
 #include <ompl/base/StateValidityChecker.h>
 
 #include "qplan/grid/grid_map.hpp"
+#include "qplan/grid/observation_model.hpp"
 #include "qplan/params.hpp"
 #include "qplan/plugin.hpp"
 #include "qplan/policy.hpp"
@@ -68,8 +62,12 @@ class PolicyStepCore;  // policy_step_core.hpp
 struct PolicyPlannerConfig {
   /// The training config's `policy` section (needs `plugin`).
   Params policy;
-  /// The training config's `environment.sensor` section (needs `plugin`).
-  Params sensor;
+  /// The training config's `environment` section: its `sensor` sub-section
+  /// (needs `plugin`) and the observation keys grid::ObservationModel reads
+  /// (`mask`, `dead_end_lookahead`, `rules_file`, `memory_patch_radius`), so
+  /// the policy observes exactly what it observed in training. Other keys
+  /// (the task generator's, the reward's) are ignored.
+  Params environment;
   /// Weights saved by the policy plugin (Policy::load).
   std::string weights_path;
   /// Path of the config the sections came from (reported by the
@@ -81,15 +79,10 @@ struct PolicyPlannerConfig {
   /// origin in the world frame.
   double resolution = 1.0;
   Eigen::Vector2d origin{0.0, 0.0};
-  /// Apply grid_env's sensor_rule mask.
-  bool sensor_rule_mask = false;
-  /// AND the motion-validator mask in.
+  /// AND the motion-validator mask in, on top of the training masks (a
+  /// planning-time safety net; `mask: motion_valid` in `environment` does the
+  /// same through the observation model).
   bool motion_validator_mask = false;
-  /// grid_env's dead_end mask with this lookahead (steps; 0 = off), its
-  /// steps checked with the SpaceInformation's motion validator.
-  int dead_end_lookahead = 0;
-  /// grid_env's memory patch of visited cells (radius in cells; 0 = off).
-  int memory_patch_radius = 0;
   /// The world the sensor reads; null = the SpaceInformation's FclValidityChecker's.
   std::shared_ptr<const WorldQuery> world;
   /// Plugin search path; empty = PluginLoader's default.
@@ -98,13 +91,11 @@ struct PolicyPlannerConfig {
   std::uint64_t seed = 0;
 };
 
-/// Reads a qplan training config (loadConfigFile): `policy`,
-/// `environment.sensor`, `environment.max_steps` (default 168) and
-/// `environment.mask` (none, sensor_rule, motion_valid, dead_end or a list:
-/// motion_valid is the motion-validator mask, dead_end reads
-/// `dead_end_lookahead`, default 3) and `environment.memory_patch_radius`.
-/// Throws ConfigError naming the file and key on table1 (its rules table
-/// belongs to grid_env) or an unknown mask.
+/// Reads a qplan training config (loadConfigFile): its `policy` and
+/// `environment` sections and `environment.max_steps` (default 168). The
+/// observation keys are validated when a planner loads the config, by the
+/// same grid::ObservationModel code as in training (ConfigError naming the
+/// file and key).
 PolicyPlannerConfig policyPlannerConfigFromFile(const std::string& config_path,
                                                 const std::string& weights_path,
                                                 double resolution = 1.0);
@@ -135,6 +126,9 @@ class PolicyPlanner : public ompl::base::Planner {
   int maxSteps() const { return config_.max_steps; }
   void setStepSize(double resolution) { config_.resolution = resolution; }
   double stepSize() const { return config_.resolution; }
+
+  /// The observation model loaded from the policy's config.
+  const grid::ObservationModel& observationModel() const;
 
   /// The last rollout: how it ended and its grid poses (snapped start first).
   RolloutEnd lastRolloutEnd() const { return last_end_; }

@@ -13,7 +13,6 @@
 #include <memory>
 #include <string>
 #include <unordered_map>
-#include <unordered_set>
 
 #include <ompl/base/Planner.h>
 #include <ompl/base/SpaceInformation.h>
@@ -23,6 +22,7 @@
 #include "qplan/bridge/ompl_adapters.hpp"
 #include "qplan/bridge/policy_planner.hpp"
 #include "qplan/grid/grid_map.hpp"
+#include "qplan/grid/observation_model.hpp"
 #include "qplan/plugin.hpp"
 #include "qplan/policy.hpp"
 #include "qplan/rng.hpp"
@@ -53,7 +53,8 @@ ompl::base::PlannerStatus::StatusType readQuery(const ompl::base::ProblemDefinit
 /// How one greedy step ended.
 enum class GreedyStep { Ok, MaskBlocked, InvalidMotion };
 
-/// The loaded sensor and policy plugins and the sensor's world query.
+/// The loaded observation model (with its sensor) and policy, and the
+/// sensor's world query.
 class PolicyStepCore {
  public:
   PolicyStepCore();
@@ -61,9 +62,13 @@ class PolicyStepCore {
   PolicyStepCore(const PolicyStepCore&) = delete;
   PolicyStepCore& operator=(const PolicyStepCore&) = delete;
 
-  /// Loads and configures the sensor and policy plugins and the weights
-  /// (replacing the loaded ones only on success). `owner` prefixes errors.
+  /// Loads and configures the sensor (config.environment.sensor), the
+  /// observation model (config.environment, the same code as grid_env) and
+  /// the policy with its weights, replacing the loaded ones only on success.
+  /// `owner` prefixes errors; throws ConfigError / PluginError / Error.
   void load(const PolicyPlannerConfig& config, const std::string& owner);
+
+  const grid::ObservationModel& observationModel() const { return observation_; }
 
   /// The world the sensor reads: config.world, else an FclWorldQuery over the
   /// SpaceInformation's FclValidityChecker's world (built on the first call,
@@ -72,36 +77,33 @@ class PolicyStepCore {
                                const ompl::base::SpaceInformation& si, const std::string& owner);
 
   /// Forgets the visited cells of the memory patch (a new rollout / run).
-  void resetMemory();
+  void resetMemory() { observation_.resetEpisode(); }
   /// Marks a cell visited (no-op without a memory patch). step() marks the
   /// pose it senses from; callers mark each pose they move to, so that the
   /// memory stamp of LoopDetector counts it.
-  void markVisited(GridCell cell);
+  void markVisited(GridCell cell) { observation_.markVisited(cell); }
   /// Cells visited since resetMemory() (0 without a memory patch).
-  std::int64_t visitedCellCount() const { return static_cast<std::int64_t>(visited_.size()); }
+  std::int64_t visitedCellCount() const { return observation_.visitedCellCount(); }
 
   /// One greedy step from `pose` (whose state is `current`) toward
-  /// `goal_point`: sense on `world`, normalize, mask (sensor_rule and/or the
-  /// motion-validator mask and/or the dead-end lookahead over
-  /// si.checkMotion, per config; plus the memory patch), act greedily, grid::kinematicStep and
+  /// `goal_point`: the observation model observes on `world` with
+  /// si.checkMotion deciding whether a lattice step is free (plus the
+  /// motion-validator mask when config.motion_validator_mask or
+  /// `force_motion_validator_mask`; the dead-end lookahead unless
+  /// `skip_dead_end`), the policy acts greedily, grid::kinematicStep and
   /// si.checkMotion(current, next). Writes the next pose and its state (on
   /// InvalidMotion `next` holds the rejected state; on MaskBlocked it is
   /// unspecified).
   GreedyStep step(const PolicyPlannerConfig& config, const ompl::base::SpaceInformation& si,
                   SpaceKind kind, const WorldQuery& world, const GridPose& pose,
                   const ompl::base::State* current, const Eigen::Vector2d& goal_point, Rng& rng,
-                  ompl::base::State* next, GridPose* next_pose, int* action = nullptr);
+                  ompl::base::State* next, GridPose* next_pose, int* action = nullptr,
+                  bool skip_dead_end = false, bool force_motion_validator_mask = false);
 
  private:
-  PluginPtr<Sensor> sensor_;
+  grid::ObservationModel observation_;
   PluginPtr<Policy> policy_;
-  SensorSpec spec_;
-  std::vector<int> action_features_;  // feature_role::kBlockedAction, sensor_rule only
-  int sensor_dim_ = 0;
-  int memory_radius_ = 0;
-  std::unordered_set<std::uint64_t> visited_;          // cells, memory patch only
   std::unordered_map<std::uint64_t, bool> step_free_;  // per step() call
-  Eigen::VectorXd raw_, obs_;
   std::shared_ptr<const WorldQuery> fcl_query_;
   std::shared_ptr<const ompl::base::StateValidityChecker> query_checker_;
 };

@@ -1,4 +1,4 @@
-#include "action_masks.hpp"
+#include "qplan/grid/action_masks.hpp"
 
 #include <fstream>
 #include <sstream>
@@ -8,7 +8,7 @@
 #include "qplan/grid/local_features.hpp"
 #include "qplan/grid/motion.hpp"
 
-namespace qplan::plugins {
+namespace qplan::grid {
 
 RulesTable RulesTable::load(const std::string& path) {
   std::ifstream in(path);
@@ -73,16 +73,16 @@ ActionMask sensorRuleMask(const std::array<int, 3>& reading) {
 }
 
 ActionMask motionValidMask(const GridMap& map, const GridPose& pose, CornerCutting rule) {
-  ActionMask m = ActionMask::all(grid::kActions);
-  for (int a = 0; a < grid::kActions; ++a)
-    if (grid::stepCollides(map, pose, a, rule)) m.set(a, false);
+  ActionMask m = ActionMask::all(kActions);
+  for (int a = 0; a < kActions; ++a)
+    if (stepCollides(map, pose, a, rule)) m.set(a, false);
   return m;
 }
 
 ActionMask deadEndFreeMask(const GridMap& map, const GridPose& pose, GridCell goal,
                            CornerCutting rule, int depth) {
   return grid::deadEndFreeMask(pose, goal, depth, [&](const GridPose& p, int action) {
-    return !grid::stepCollides(map, p, action, rule);
+    return !stepCollides(map, p, action, rule);
   });
 }
 
@@ -109,4 +109,4 @@ MaskModes MaskModes::parse(const std::vector<std::string>& modes) {
   return m;
 }
 
-}  // namespace qplan::plugins
+}  // namespace qplan::grid

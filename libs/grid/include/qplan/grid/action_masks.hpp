@@ -8,9 +8,8 @@
 
 #include "qplan/action_mask.hpp"
 #include "qplan/grid/grid_map.hpp"
-#include "qplan/types.hpp"
 
-namespace qplan::plugins {
+namespace qplan::grid {
 
 /// Paper Table 1 as data: reading (D_UL, D_U, D_UR) -> allowed action bits.
 class RulesTable {
@@ -51,4 +50,4 @@ struct MaskModes {
   static MaskModes parse(const std::vector<std::string>& modes);
 };
 
-}  // namespace qplan::plugins
+}  // namespace qplan::grid

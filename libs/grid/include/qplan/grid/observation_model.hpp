@@ -1,0 +1,136 @@
+#pragma once
+// The one observation model of qplan's grid policies: what a policy sees and
+// may do at a lattice pose. grid_env calls it in training and the OMPL bridge
+// (PolicyPlanner, LocalPolicyStepper) calls it in planning, both configured
+// from the same `environment` section of a training config, so a feature or
+// mask added here is seen by both (tests/bridge/test_dump_replay.cpp replays
+// training episodes through the bridge).
+//
+// One observation, in order:
+//   1. the sensor measures at the pose (world frame: cell centre, heading*45°)
+//      toward the goal point -> raw sensor features;
+//   2. augmenters append features: the memory patch of visited cells
+//      (`memory_patch_radius`, grid::writeVisitedPatch);
+//   3. normalizeInto(raw, observationSpace()) (paper eq. 4);
+//   4. the action mask, the intersection of the configured modes (`mask`):
+//      table1 (the rules table read from `rules_file`), sensor_rule (both on
+//      the sensor's feature_role::kBlockedAction readings), motion_valid and
+//      dead_end (`dead_end_lookahead`) over a "step is free" callable that
+//      the caller provides (grid_env: its GridMap; the bridge: OMPL's motion
+//      validator).
+//
+// Frames and units: lattice cells and the 8 headings of qplan/grid/motion.hpp.
+// Not thread safe: one instance per environment or planner.
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <unordered_set>
+#include <vector>
+
+#include "qplan/action_mask.hpp"
+#include "qplan/grid/action_masks.hpp"
+#include "qplan/grid/grid_map.hpp"
+#include "qplan/grid/local_features.hpp"
+#include "qplan/params.hpp"
+#include "qplan/plugin.hpp"
+#include "qplan/sensor.hpp"
+#include "qplan/world.hpp"
+
+namespace qplan::grid {
+
+/// The action names of the three-action motion model, in action order. The
+/// paper calls them a1, a2 and a3 (docs/paper-mapping.md).
+inline const std::vector<std::string>& actionNames() {
+  static const std::vector<std::string> names{"turn_left", "forward", "turn_right"};
+  return names;
+}
+
+class ObservationModel {
+ public:
+  ObservationModel() = default;
+  ObservationModel(const ObservationModel&) = delete;
+  ObservationModel& operator=(const ObservationModel&) = delete;
+  ObservationModel(ObservationModel&&) = default;
+  ObservationModel& operator=(ObservationModel&&) = default;
+
+  /// Reads the observation keys of an environment section — `mask` (none,
+  /// table1, sensor_rule, motion_valid, dead_end or a list: their
+  /// intersection), `dead_end_lookahead` (steps, 1..8, default 3, with
+  /// dead_end), `rules_file` (with table1; default the shipped Table 1),
+  /// `memory_patch_radius` (cells, 0..8, default 0 = off) — and takes the
+  /// configured sensor. Other keys of the section are left unread.
+  /// Throws ConfigError naming the key, e.g. when a mask needs a feature role
+  /// the sensor does not declare.
+  void configure(Params& environment, PluginPtr<Sensor> sensor);
+
+  /// Sensor features followed by the augmenters' features (raw bounds).
+  const BoxSpace& observationSpace() const { return space_; }
+  /// The sensor's own spec (roles index the first sensorDim() features).
+  const SensorSpec& sensorSpec() const { return sensor_spec_; }
+  int sensorDim() const { return sensor_spec_.features.dim(); }
+  const MaskModes& maskModes() const { return masks_; }
+  int memoryPatchRadius() const { return memory_radius_; }
+  int deadEndLookahead() const { return masks_.dead_end ? dead_end_depth_ : 0; }
+
+  /// Starts an episode: forgets the visited cells. With width, height > 0
+  /// the cells are those of a width x height grid (a flat table); otherwise
+  /// any lattice cell (a hash set), for worlds without grid bounds.
+  void resetEpisode(int width = 0, int height = 0);
+  /// Marks a cell visited (no-op without a memory patch). observe() marks the
+  /// pose it senses from.
+  void markVisited(GridCell cell);
+  /// Distinct cells visited since resetEpisode() (0 without a memory patch).
+  std::int64_t visitedCellCount() const { return visited_count_; }
+
+  /// Observes at `pose` (world-frame `world_pose`) toward `goal_point` (world
+  /// frame), whose cell is `goal_cell`; `step_free(const GridPose&, int
+  /// action) -> bool` says whether one lattice step is collision free. Marks
+  /// the pose's cell visited first. Results: raw(), observation(), mask().
+  /// `dead_end = false` leaves the dead-end lookahead out (the bridge's
+  /// turning-in-place mode, which can leave a pocket by turning).
+  template <class StepFree>
+  void observe(const WorldQuery& world, const GridPose& pose, const Pose2D& world_pose,
+               const Eigen::Vector2d& goal_point, GridCell goal_cell, StepFree&& step_free,
+               bool dead_end = true) {
+    senseAndNormalize(world, pose, world_pose, goal_point);
+    if (masks_.motion_valid)
+      for (int a = 0; a < kActions; ++a)
+        if (mask_.allowed(a) && !step_free(pose, a)) mask_.set(a, false);
+    if (dead_end && masks_.dead_end && !mask_.none())
+      mask_ = mask_ & deadEndFreeMask(pose, goal_cell, dead_end_depth_, step_free);
+  }
+
+  /// Raw values of the last observation (sensor features, then augmenters').
+  const Eigen::VectorXd& raw() const { return raw_; }
+  /// The last observation, normalised to [0, 1].
+  const Eigen::VectorXd& observation() const { return obs_; }
+  /// Legal actions at the last observed pose.
+  const ActionMask& mask() const { return mask_; }
+
+ private:
+  /// Steps 1-3 and the reading masks (table1, sensor_rule) of step 4.
+  void senseAndNormalize(const WorldQuery& world, const GridPose& pose, const Pose2D& world_pose,
+                         const Eigen::Vector2d& goal_point);
+  bool visited(int x, int y) const;
+
+  PluginPtr<Sensor> sensor_;
+  SensorSpec sensor_spec_;
+  BoxSpace space_;
+  MaskModes masks_;
+  std::optional<RulesTable> rules_;
+  std::vector<int> action_features_;  // feature_role::kBlockedAction, for table1/sensor_rule
+  int dead_end_depth_ = 3;
+  int memory_radius_ = 0;
+
+  int width_ = 0, height_ = 0;                     // > 0: visited_table_ is in use
+  std::vector<std::uint8_t> visited_table_;        // bounded grids
+  std::unordered_set<std::uint64_t> visited_set_;  // unbounded worlds
+  std::int64_t visited_count_ = 0;
+
+  Eigen::VectorXd raw_, obs_;
+  ActionMask mask_;
+};
+
+}  // namespace qplan::grid

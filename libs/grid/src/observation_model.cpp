@@ -1,0 +1,118 @@
+#include "qplan/grid/observation_model.hpp"
+
+#include <stdexcept>
+#include <utility>
+
+#include "qplan/config.hpp"
+#include "qplan/errors.hpp"
+#include "qplan/normalize.hpp"
+
+#ifndef QPLAN_DEFAULT_RULES_FILE
+#define QPLAN_DEFAULT_RULES_FILE ""
+#endif
+
+namespace qplan::grid {
+
+void ObservationModel::configure(Params& environment, PluginPtr<Sensor> sensor) {
+  if (!sensor) throw ConfigError(environment.location() + ": the observation model needs a sensor");
+  SensorSpec spec = sensor->spec();
+  MaskModes masks;
+  try {
+    masks = MaskModes::parse(environment.getStringList("mask", {"none"}));
+  } catch (const std::invalid_argument& e) {
+    environment.fail("mask", e.what());
+  }
+  std::vector<int> action_features;
+  if (masks.needsReading()) {
+    try {
+      action_features = requireFeatureRole(spec, feature_role::kBlockedAction, kActions,
+                                           "mask table1 or sensor_rule");
+    } catch (const ConfigError& e) {
+      environment.fail("mask", e.what());
+    }
+  }
+  int dead_end_depth = 3;
+  if (masks.dead_end)
+    dead_end_depth = static_cast<int>(environment.getIntIn("dead_end_lookahead", 1, 8, 3));
+  const std::string rules_file = environment.getString("rules_file", QPLAN_DEFAULT_RULES_FILE);
+  std::optional<RulesTable> rules;
+  if (masks.table1) {
+    if (rules_file.empty()) environment.fail("rules_file", "mask table1 needs a rules_file");
+    try {
+      rules = RulesTable::load(resolveConfigPath(environment, rules_file));
+    } catch (const FileFormatError& e) {
+      environment.fail("rules_file", e.what());
+    }
+  }
+  const int memory_radius = static_cast<int>(environment.getIntIn("memory_patch_radius", 0, 8, 0));
+
+  // Everything read: commit.
+  space_ = spec.features;
+  if (memory_radius > 0) appendVisitedPatchFeatures(space_, memory_radius);
+  sensor_ = std::move(sensor);
+  sensor_spec_ = std::move(spec);
+  masks_ = masks;
+  rules_ = std::move(rules);
+  action_features_ = std::move(action_features);
+  dead_end_depth_ = dead_end_depth;
+  memory_radius_ = memory_radius;
+  raw_.resize(space_.dim());
+  obs_.resize(space_.dim());
+  resetEpisode();
+}
+
+void ObservationModel::resetEpisode(int width, int height) {
+  visited_count_ = 0;
+  visited_set_.clear();
+  if (memory_radius_ > 0 && width > 0 && height > 0) {
+    width_ = width;
+    height_ = height;
+    visited_table_.assign(static_cast<std::size_t>(width) * static_cast<std::size_t>(height), 0);
+  } else {
+    width_ = height_ = 0;
+    visited_table_.clear();
+  }
+}
+
+void ObservationModel::markVisited(GridCell cell) {
+  if (memory_radius_ == 0) return;
+  if (width_ > 0) {
+    if (cell.x < 0 || cell.y < 0 || cell.x >= width_ || cell.y >= height_) return;
+    auto& seen = visited_table_[static_cast<std::size_t>(cell.y) * width_ + cell.x];
+    if (!seen) ++visited_count_;
+    seen = 1;
+  } else if (visited_set_.insert(poseKey({cell.x, cell.y, 0})).second) {
+    ++visited_count_;
+  }
+}
+
+bool ObservationModel::visited(int x, int y) const {
+  if (width_ > 0)
+    return x >= 0 && y >= 0 && x < width_ && y < height_ &&
+           visited_table_[static_cast<std::size_t>(y) * width_ + x] != 0;
+  return visited_set_.count(poseKey({x, y, 0})) != 0;
+}
+
+void ObservationModel::senseAndNormalize(const WorldQuery& world, const GridPose& pose,
+                                         const Pose2D& world_pose,
+                                         const Eigen::Vector2d& goal_point) {
+  const int sensor_dim = sensorDim();
+  sensor_->measure(world, world_pose, goal_point, raw_.head(sensor_dim));
+  if (memory_radius_ > 0) {
+    markVisited(pose.cell());
+    writeVisitedPatch(
+        pose, memory_radius_, [this](int x, int y) { return visited(x, y); },
+        raw_.tail(raw_.size() - sensor_dim));
+  }
+  normalizeInto(raw_, space_, obs_);
+  mask_ = ActionMask::all(kActions);
+  if (masks_.needsReading()) {
+    const std::array<int, 3> reading{static_cast<int>(raw_(action_features_[0])),
+                                     static_cast<int>(raw_(action_features_[1])),
+                                     static_cast<int>(raw_(action_features_[2]))};
+    if (masks_.table1) mask_ = mask_ & rules_->allowed(reading);
+    if (masks_.sensor_rule) mask_ = mask_ & sensorRuleMask(reading);
+  }
+}
+
+}  // namespace qplan::grid
