@@ -1,20 +1,16 @@
-# The runtime (trainer, evaluator, config -> plugins) as a library so tests
-# can drive it, and the `qplan` command on top.
-add_library(qplan_runtime STATIC components.cpp curriculum.cpp episode_dump.cpp evaluation.cpp
-                              process.cpp training.cpp)
-target_include_directories(qplan_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(qplan_runtime PUBLIC qplan_core PRIVATE qplan::grid nlohmann_json::nlohmann_json
-                                                               ZLIB::ZLIB qplan_warnings)
+# The `qplan` command: main.cpp over libqplan_runtime (runtime/), plus
+# `qplan bench` (bench.cpp), which stays an app part for now.
 
 # `qplan bench` (issue #4 §6): needs the OMPL bridge.
 if(TARGET qplan_bench_support)
   add_library(qplan_bench_app STATIC bench.cpp)
-  target_link_libraries(qplan_bench_app PUBLIC qplan_runtime PRIVATE qplan_bench_support qplan::maps
+  target_include_directories(qplan_bench_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(qplan_bench_app PUBLIC qplan::runtime PRIVATE qplan_bench_support qplan::maps
                         qplan_policy_planner nlohmann_json::nlohmann_json ZLIB::ZLIB qplan_warnings)
 endif()
 
 add_executable(qplan main.cpp)
-target_link_libraries(qplan PRIVATE qplan_runtime CLI11::CLI11 qplan_warnings)
+target_link_libraries(qplan PRIVATE qplan::runtime CLI11::CLI11 qplan_warnings)
 if(TARGET qplan_bench_app)
   target_link_libraries(qplan PRIVATE qplan_bench_app)
   target_compile_definitions(qplan PRIVATE QPLAN_HAVE_BENCH=1

@@ -34,9 +34,6 @@
 #include <ompl/util/RandomNumbers.h>
 #include <nlohmann/json.hpp>
 
-#include "components.hpp"
-#include "episode_dump.hpp"
-#include "process.hpp"
 #include "qplan/bridge/benchmark_log.hpp"
 #include "qplan/bridge/grid_astar_planner.hpp"
 #include "qplan/bridge/hybrid_planner.hpp"
@@ -48,6 +45,9 @@
 #include "qplan/grid/motion.hpp"
 #include "qplan/grid/shortest_path.hpp"
 #include "qplan/maps/map_files.hpp"
+#include "qplan/runtime/components.hpp"
+#include "qplan/runtime/episode_dump.hpp"
+#include "qplan/runtime/process.hpp"
 #include "qplan/stats.hpp"
 #include "qplan/task_seeds.hpp"
 

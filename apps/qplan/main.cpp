@@ -7,19 +7,19 @@
 #include <fstream>
 #include <iostream>
 
-#include "components.hpp"
+#include "qplan/runtime/components.hpp"
 #ifdef QPLAN_HAVE_BENCH
 #include "bench.hpp"
 #endif
-#include "curriculum.hpp"
-#include "episode_dump.hpp"
-#include "evaluation.hpp"
-#include "process.hpp"
 #include "qplan/config.hpp"
 #include "qplan/errors.hpp"
 #include "qplan/plugin_loader.hpp"
 #include "qplan/rng.hpp"
-#include "training.hpp"
+#include "qplan/runtime/curriculum.hpp"
+#include "qplan/runtime/episode_dump.hpp"
+#include "qplan/runtime/evaluation.hpp"
+#include "qplan/runtime/process.hpp"
+#include "qplan/runtime/training.hpp"
 
 namespace {
 

@@ -7,9 +7,9 @@
 
 #include <filesystem>
 
-#include "curriculum.hpp"
 #include "qplan/config.hpp"
-#include "training.hpp"
+#include "qplan/runtime/curriculum.hpp"
+#include "qplan/runtime/training.hpp"
 
 namespace qplan {
 namespace {

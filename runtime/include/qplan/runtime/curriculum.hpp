@@ -23,7 +23,7 @@
 #include <vector>
 
 #include "qplan/params.hpp"
-#include "training.hpp"
+#include "qplan/runtime/training.hpp"
 
 namespace qplan::app {
 

@@ -1,4 +1,4 @@
-#include "training.hpp"
+#include "qplan/runtime/training.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -7,11 +7,11 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "components.hpp"
-#include "episode_dump.hpp"
 #include "qplan/config.hpp"
 #include "qplan/errors.hpp"
 #include "qplan/rng.hpp"
+#include "qplan/runtime/components.hpp"
+#include "qplan/runtime/episode_dump.hpp"
 
 namespace qplan::app {
 

@@ -3,8 +3,8 @@
 #include <functional>
 #include <string>
 
-#include "evaluation.hpp"
 #include "qplan/params.hpp"
+#include "qplan/runtime/evaluation.hpp"
 
 namespace qplan::app {
 

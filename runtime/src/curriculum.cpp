@@ -1,4 +1,4 @@
-#include "curriculum.hpp"
+#include "qplan/runtime/curriculum.hpp"
 
 #include <algorithm>
 #include <chrono>

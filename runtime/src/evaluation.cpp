@@ -1,4 +1,4 @@
-#include "evaluation.hpp"
+#include "qplan/runtime/evaluation.hpp"
 
 #include <chrono>
 #include <nlohmann/json.hpp>

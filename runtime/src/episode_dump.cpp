@@ -1,4 +1,4 @@
-#include "episode_dump.hpp"
+#include "qplan/runtime/episode_dump.hpp"
 
 #include <zlib.h>
 

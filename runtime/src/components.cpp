@@ -1,4 +1,4 @@
-#include "components.hpp"
+#include "qplan/runtime/components.hpp"
 
 namespace qplan::app {
 

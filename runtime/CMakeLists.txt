@@ -1,0 +1,16 @@
+# libqplan_runtime: what `qplan` runs, as a library so that tests and other
+# front ends can drive it: config -> plugins (components), the trainer, the
+# evaluator, the curriculum, episode dumps and child processes. Talks to
+# plugins through core's interfaces only; libqplan_grid is used privately, for
+# the grid fields of episode dumps.
+add_library(qplan_runtime SHARED src/components.cpp src/curriculum.cpp src/episode_dump.cpp
+                                 src/evaluation.cpp src/process.cpp src/training.cpp)
+add_library(qplan::runtime ALIAS qplan_runtime)
+target_include_directories(qplan_runtime PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(qplan_runtime PUBLIC qplan::core
+                                    PRIVATE qplan::grid nlohmann_json::nlohmann_json ZLIB::ZLIB
+                                            qplan_warnings)
+install(TARGETS qplan_runtime LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/qplan DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
