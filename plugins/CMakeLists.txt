@@ -3,6 +3,7 @@
 add_subdirectory(sector3)
 add_subdirectory(ego_patch)
 add_subdirectory(grid_env)
+add_subdirectory(point_world)
 add_subdirectory(double_bp_q)
 add_subdirectory(double_q_tabular)
 add_subdirectory(replay_common)

@@ -21,6 +21,8 @@ add_subdirectory(unit)
 add_subdirectory(plugin)
 add_subdirectory(learning)
 add_subdirectory(bridge)
+# Plugins that keep their tests in their own folder.
+add_subdirectory(${PROJECT_SOURCE_DIR}/plugins/point_world/tests ${CMAKE_CURRENT_BINARY_DIR}/point_world)
 
 # The report script (matplotlib, Debian's /usr/bin/python3): stdlib unittest.
 find_program(QPLAN_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)

@@ -40,7 +40,7 @@ file(WRITE ${QPLAN_TEST_PLUGIN_OUTPUT_DIR}/qplan_not_elf.so "this is not an ELF 
 
 add_custom_target(qplan_test_plugins DEPENDS ${QPLAN_TEST_PLUGIN_TARGETS})
 # What the dlopen-based tests need built, though nothing links it.
-set(QPLAN_RUNTIME_TARGETS qplan qplan_sector3 qplan_ego_patch qplan_grid_env qplan_double_bp_q
+set(QPLAN_RUNTIME_TARGETS qplan qplan_sector3 qplan_ego_patch qplan_grid_env qplan_point_world qplan_double_bp_q
                           qplan_double_q_tabular qplan_replay_uniform)
 if(TARGET qplan_replay_per)
   list(APPEND QPLAN_RUNTIME_TARGETS qplan_replay_per)

@@ -77,6 +77,9 @@ const std::vector<EnvironmentCase> kEnvironmentCases = {
      "ego_patch",
      {"generator=special", "min_start_goal_distance=10", "mask=[sensor_rule,dead_end]",
       "memory_patch_radius=3"}},
+    // Not a grid: its own WorldQuery, no GridEpisodeSource.
+    {"point_world_sector3", "point_world", "sector3", {}},
+    {"point_world_truncating", "point_world", "sector3", {"max_steps=5", "obstacles=4"}},
 };
 void PrintTo(const EnvironmentCase& c, std::ostream* os) {
   *os << c.label;
