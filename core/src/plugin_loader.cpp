@@ -170,4 +170,22 @@ PluginLoader::Opened PluginLoader::open(const std::string& name, const std::stri
   return {std::move(lib), std::move(object), std::move(info)};
 }
 
+PluginInfo PluginLoader::find(const std::string& name) const {
+  return inspect(findFile(name));
+}
+
+PluginLoader::Opened PluginLoader::openFile(const std::string& path, const std::string& kind) {
+  // dlopen searches the system library path for a bare file name.
+  const std::string file = fs::absolute(path).string();
+  auto lib = openLibrary(file);
+  const PluginDescriptor& d = descriptorOf(*lib);
+  PluginInfo info = infoOf(d, file);
+  if (info.kind != kind)
+    throw PluginKindError("plugin '" + info.name + "' (" + file + ") is a " + info.kind +
+                          ", but a " + kind + " was asked for here");
+  std::unique_ptr<PluginBase> object = d.create();
+  if (!object) throw PluginError("plugin '" + info.name + "' (" + file + ") created no object");
+  return {std::move(lib), std::move(object), std::move(info)};
+}
+
 }  // namespace qplan

@@ -39,17 +39,22 @@ class PluginLoader {
   /// configured. Throws a PluginError subclass.
   template <class Interface>
   PluginPtr<Interface> create(const std::string& name) const {
-    auto opened = open(name, Interface::kKind);
-    auto* typed = dynamic_cast<Interface*>(opened.object.get());
-    if (typed == nullptr)
-      throw PluginKindError("plugin '" + name + "' (" + opened.info.path + ") says it is a " +
-                            Interface::kKind + " but does not implement that interface");
-    opened.object.release();
-    return PluginPtr<Interface>(typed, PluginDeleter<Interface>(opened.library));
+    return typed<Interface>(open(name, Interface::kKind));
+  }
+
+  /// Opens the plugin file at `path` directly, bypassing the search path (a
+  /// relative path is taken from the current directory), and checks its ABI
+  /// and kind; the declared name may be anything. Throws a PluginError subclass.
+  template <class Interface>
+  static PluginPtr<Interface> createFromFile(const std::string& path) {
+    return typed<Interface>(openFile(path, Interface::kKind));
   }
 
   /// Reads a plugin file's descriptor without creating anything.
   static PluginInfo inspect(const std::string& path);
+  /// Finds plugin `name` on the search path and reads its descriptor.
+  /// Throws PluginNotFoundError like create().
+  PluginInfo find(const std::string& name) const;
 
  private:
   struct Opened {
@@ -58,6 +63,17 @@ class PluginLoader {
     PluginInfo info;
   };
   Opened open(const std::string& name, const std::string& kind) const;
+  static Opened openFile(const std::string& path, const std::string& kind);
+  template <class Interface>
+  static PluginPtr<Interface> typed(Opened opened) {
+    auto* object = dynamic_cast<Interface*>(opened.object.get());
+    if (object == nullptr)
+      throw PluginKindError("plugin '" + opened.info.name + "' (" + opened.info.path +
+                            ") says it is a " + Interface::kKind +
+                            " but does not implement that interface");
+    opened.object.release();
+    return PluginPtr<Interface>(object, PluginDeleter<Interface>(opened.library));
+  }
   std::string findFile(const std::string& name) const;
 
   std::vector<std::string> search_path_;
