@@ -31,6 +31,7 @@ include(QplanDependencies)
 include(QplanPlugin)
 
 add_subdirectory(core)
+add_subdirectory(runtime/check)
 add_subdirectory(plugins)
 add_subdirectory(ompl_bridge)
 add_subdirectory(apps)

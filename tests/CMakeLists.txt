@@ -8,6 +8,7 @@ function(qplan_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE GTest::gtest_main qplan_core qplan_warnings ${ARG_LIBS})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
   target_compile_definitions(${name} PRIVATE
     QPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     QPLAN_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data/real_maps"

@@ -14,7 +14,7 @@ if(TARGET qplan_bench_support)
 endif()
 
 add_executable(qplan main.cpp)
-target_link_libraries(qplan PRIVATE qplan_runtime CLI11::CLI11 qplan_warnings)
+target_link_libraries(qplan PRIVATE qplan_runtime qplan_plugin_checks CLI11::CLI11 qplan_warnings)
 if(TARGET qplan_bench_app)
   target_link_libraries(qplan PRIVATE qplan_bench_app)
   target_compile_definitions(qplan PRIVATE QPLAN_HAVE_BENCH=1

@@ -2,6 +2,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -15,6 +16,7 @@
 #include "episode_dump.hpp"
 #include "evaluation.hpp"
 #include "process.hpp"
+#include "qplan/check/plugin_checks.hpp"
 #include "qplan/config.hpp"
 #include "qplan/errors.hpp"
 #include "qplan/plugin_loader.hpp"
@@ -155,6 +157,40 @@ int runPlugins() {
   return 0;
 }
 
+/// Exit code of `qplan check-plugin` when the plugin loads but fails a check.
+constexpr int kExitChecksFailed = 5;
+
+int runCheckPlugin(const std::string& plugin, const std::vector<std::string>& overrides) {
+  PluginLoader loader;
+  // A file is opened as given (relative to the current directory), never searched for.
+  const bool is_file = check::isPluginPath(plugin);
+  const std::string target_plugin = is_file ? std::filesystem::absolute(plugin).string() : plugin;
+  const PluginInfo info =
+      is_file ? PluginLoader::inspect(target_plugin) : loader.find(target_plugin);
+  const check::PluginUnderTest target{target_plugin, overrides, &loader};
+  std::vector<std::string> kinds = check::checkedKinds();
+  if (std::find(kinds.begin(), kinds.end(), info.kind) == kinds.end())
+    throw PluginError("plugin '" + info.name + "' (" + info.path + ") is a " + info.kind +
+                      "; check-plugin checks sensors, environments, policies and replay buffers");
+  // Loading or configuring errors keep their exit codes (3, 2): they are not check failures.
+  check::preflight(info.kind, target);
+  std::printf("checking %s '%s' %s (%s)\n", info.kind.c_str(), info.name.c_str(),
+              info.version.c_str(), info.path.c_str());
+  int passed = 0, failed = 0, skipped = 0;
+  for (const auto& c : check::checksFor(info.kind)) {
+    const check::CheckResult r = c.run(target);
+    std::printf("%s %s%s%s\n", check::toString(r.status), c.name.c_str(),
+                r.message.empty() ? "" : ": ", r.message.c_str());
+    std::fflush(stdout);
+    if (r.status == check::Status::Pass) ++passed;
+    if (r.status == check::Status::Fail) ++failed;
+    if (r.status == check::Status::Skip) ++skipped;
+  }
+  std::printf("%d passed, %d failed, %d skipped: %s %s\n", passed, failed, skipped,
+              info.name.c_str(), failed ? "FAILED its checks" : "passed its checks");
+  return failed ? kExitChecksFailed : 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -229,6 +265,18 @@ int main(int argc, char** argv) {
 #endif
   cli.add_subcommand("plugins", "List the plugins on the search path");
 
+  auto* check_plugin = cli.add_subcommand(
+      "check-plugin", "Run the conformance checks of its kind on a plugin (exit 5 if any fails)");
+  std::string check_target;
+  check_plugin
+      ->add_option("plugin", check_target,
+                   "Plugin name on the search path, or a path to a .so file (contains '/' or "
+                   "ends in .so)")
+      ->required();
+  check_plugin->add_option(
+      "--set", overrides,
+      "A parameter of the plugin: key=value (repeatable); environments: sensor.key=value");
+
   CLI11_PARSE(cli, argc, argv);
   try {
     if (*train) return runTrain(config_path, overrides, out_dir, quiet);
@@ -243,6 +291,7 @@ int main(int argc, char** argv) {
     if (*bench) return app::runBench(config_path, bench_out, bench_options);
 #endif
     if (*eval) return runEval(config_path, overrides, weights, episodes, seed, json, dump_path);
+    if (*check_plugin) return runCheckPlugin(check_target, overrides);
     return runPlugins();
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "qplan: config error: %s\n", e.what());

@@ -34,6 +34,8 @@ qplan_test_plugin(kind_lie SOURCES ${test_sensor}
   DEFINITIONS TEST_PLUGIN_NAME="kind_lie" TEST_KIND_LIE)
 qplan_test_plugin(null_descriptor SOURCES ${test_sensor}
   DEFINITIONS TEST_PLUGIN_NAME="null_descriptor" TEST_NULL_DESCRIPTOR)
+# A sensor that reads NaN on some poses: check-plugin must refuse it.
+qplan_test_plugin(nan_sensor SOURCES test_plugins/nan_sensor.cpp)
 # Not a shared object at all: list() must skip it, create() must say why.
 file(MAKE_DIRECTORY ${QPLAN_TEST_PLUGIN_OUTPUT_DIR})
 file(WRITE ${QPLAN_TEST_PLUGIN_OUTPUT_DIR}/qplan_not_elf.so "this is not an ELF file\n")
@@ -51,8 +53,49 @@ find_package(Threads REQUIRED)
 qplan_test(test_plugin_loader SOURCES test_plugin_loader.cpp LIBS ${CMAKE_DL_LIBS} Threads::Threads)
 add_dependencies(test_plugin_loader qplan_test_plugins ${QPLAN_RUNTIME_TARGETS})
 
-qplan_test(test_conformance SOURCES test_conformance.cpp LIBS Threads::Threads)
-add_dependencies(test_conformance ${QPLAN_RUNTIME_TARGETS})
+# ---- conformance: the checks of qplan_plugin_checks on every plugin the build
+# makes (cmake/QplanPlugin.cmake collects them in QPLAN_PLUGIN_TARGETS) with
+# its default params, plus configurations with overrides. Each case runs twice:
+# as a `qplan check-plugin` ctest (check_plugin.<label>, the command a plugin
+# author runs) and as GoogleTests of test_conformance, one per check.
+get_property(qplan_plugin_targets GLOBAL PROPERTY QPLAN_PLUGIN_TARGETS)
+set(conformance_cases_inc "")
+# qplan_conformance_case(<label> <plugin> [<key=value>...])
+macro(qplan_conformance_case label plugin)
+  set(check_args "")
+  set(cpp_overrides "")
+  foreach(assignment ${ARGN})
+    list(APPEND check_args --set "${assignment}")
+    string(APPEND cpp_overrides "\"${assignment}\", ")
+  endforeach()
+  add_test(NAME check_plugin.${label} COMMAND $<TARGET_FILE:qplan> check-plugin ${plugin} ${check_args})
+  set_tests_properties(check_plugin.${label} PROPERTIES TIMEOUT 300)
+  string(APPEND conformance_cases_inc "    {\"${label}\", \"${plugin}\", {${cpp_overrides}}},\n")
+endmacro()
+foreach(target IN LISTS qplan_plugin_targets)
+  string(REGEX REPLACE "^qplan_" "" plugin ${target})
+  qplan_conformance_case(${plugin} ${plugin})
+endforeach()
+# Configurations beyond the defaults (environments get sensor.* for their sensor).
+qplan_conformance_case(ego_patch_small_without_occupancy ego_patch patch_radius=1 occupancy_patch=false)
+qplan_conformance_case(grid_env_ego_patch grid_env sensor.plugin=ego_patch)
+qplan_conformance_case(grid_env_forbid_masked grid_env corner_cutting=forbid
+  "mask=[table1,motion_valid]" width=9 height=7 start_heading=random)
+# Short episodes, so that truncation (not only termination) is exercised.
+qplan_conformance_case(grid_env_truncating grid_env max_steps=6 mask=motion_valid)
+qplan_conformance_case(grid_env_sparse grid_env generator=sparse)
+qplan_conformance_case(grid_env_dense_table1 grid_env generator=dense mask=table1)
+qplan_conformance_case(grid_env_special_memory grid_env sensor.plugin=ego_patch generator=special
+  min_start_goal_distance=10 "mask=[sensor_rule,dead_end]" memory_patch_radius=3)
+qplan_conformance_case(double_bp_q_relu_two_layers double_bp_q activation=relu "hidden=[8,6]")
+qplan_conformance_case(per_rank replay_per variant=rank)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/conformance_cases.inc.new "${conformance_cases_inc}")
+configure_file(${CMAKE_CURRENT_BINARY_DIR}/conformance_cases.inc.new
+               ${CMAKE_CURRENT_BINARY_DIR}/conformance_cases.inc COPYONLY)
+
+qplan_test(test_conformance SOURCES test_conformance.cpp LIBS qplan_plugin_checks)
+target_include_directories(test_conformance PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+add_dependencies(test_conformance ${qplan_plugin_targets})
 
 qplan_test(test_cli SOURCES test_cli.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_cli qplan_test_plugins ${QPLAN_RUNTIME_TARGETS})

@@ -268,6 +268,94 @@ TEST_F(Cli, PluginsHonoursQplanPluginPathAndSkipsBrokenFiles) {
     EXPECT_NOT_CONTAINS(r.out, broken);
 }
 
+// ---- qplan check-plugin -------------------------------------------------------
+
+const std::string kTestPluginPath = "QPLAN_PLUGIN_PATH=" + shellQuote(QPLAN_TEST_PLUGIN_DIR);
+const std::string kNanSensorFile = std::string(QPLAN_TEST_PLUGIN_DIR) + "/qplan_nan_sensor.so";
+
+/// The line of `text` that starts with `prefix`, or "".
+std::string lineStartingWith(const std::string& text, const std::string& prefix) {
+  for (const auto& line : splitLines(text))
+    if (line.rfind(prefix, 0) == 0) return line;
+  return "";
+}
+
+TEST(CheckPlugin, AGoodPluginPassesEveryCheckWithOneLineEach) {
+  const RunResult r = runQplan({"check-plugin", "sector3"});
+  ASSERT_EQ(r.exit_code, 0) << describe(r);
+  const auto lines = splitLines(r.out);
+  ASSERT_GE(lines.size(), 3u) << describe(r);
+  EXPECT_CONTAINS(lines.front(), "checking sensor 'sector3'");
+  EXPECT_CONTAINS(lines.front(), std::string(QPLAN_BUILD_PLUGIN_DIR) + "/qplan_sector3.so");
+  for (std::size_t i = 1; i + 1 < lines.size(); ++i)
+    EXPECT_TRUE(lines[i].rfind("PASS ", 0) == 0 || lines[i].rfind("SKIP ", 0) == 0) << describe(r);
+  EXPECT_CONTAINS(r.out, "PASS RawReadingsAlongGridEnvEpisodesAreFiniteAndWithinBounds");
+  EXPECT_CONTAINS(lines.back(), "0 failed");
+  EXPECT_CONTAINS(lines.back(), "sector3 passed its checks");
+  EXPECT_EQ(r.err, "");
+}
+
+TEST(CheckPlugin, RefusesASensorThatReadsNanByNameAndByPath) {
+  for (const bool by_path : {false, true}) {
+    SCOPED_TRACE(by_path ? "by path" : "by name");
+    const RunResult r = by_path ? runQplan({"check-plugin", kNanSensorFile})
+                                : runQplan({"check-plugin", "nan_sensor"}, kTestPluginPath);
+    EXPECT_EQ(r.exit_code, 5) << describe(r);
+    EXPECT_CONTAINS(r.out, "checking sensor 'nan_sensor'");
+    EXPECT_CONTAINS(r.out, kNanSensorFile);
+    // The check, the feature and the value.
+    const std::string line =
+        lineStartingWith(r.out, "FAIL RawReadingsAlongGridEnvEpisodesAreFiniteAndWithinBounds: ");
+    EXPECT_CONTAINS(line, "feature 1 'goal_bearing' = nan") << describe(r);
+    EXPECT_CONTAINS(line, "grid_env") << describe(r);
+    EXPECT_CONTAINS(
+        lineStartingWith(r.out, "FAIL MeasureStaysWithinDeclaredBoundsOnRandomGridPoses"),
+        "feature 1 'goal_bearing' = nan")
+        << describe(r);
+    EXPECT_CONTAINS(r.out, "PASS SpecIsConsistent");
+    EXPECT_CONTAINS(splitLines(r.out).back(), "2 failed");
+    EXPECT_CONTAINS(splitLines(r.out).back(), "nan_sensor FAILED its checks");
+  }
+}
+
+TEST(CheckPlugin, RunsTheChecksOfEachKindWithOverrides) {
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"check-plugin", "grid_env", "--set", "sensor.plugin=ego_patch", "--set",
+        "generator=sparse"},
+       "checking environment 'grid_env'"},
+      {{"check-plugin", "double_q_tabular"}, "checking policy 'double_q_tabular'"},
+      {{"check-plugin", std::string(QPLAN_BUILD_PLUGIN_DIR) + "/qplan_replay_per.so", "--set",
+        "variant=rank"},
+       "checking replay_buffer 'replay_per'"},
+  };
+  for (const auto& [args, first_line] : cases) {
+    const RunResult r = runQplan(args);
+    EXPECT_EQ(r.exit_code, 0) << describe(r);
+    EXPECT_CONTAINS(r.out, first_line);
+    EXPECT_CONTAINS(r.out, "PASS RejectsUnknownParams");
+  }
+}
+
+TEST(CheckPlugin, LoadErrorsKeepExitCode3AndBadOverridesExitCode2) {
+  const RunResult missing = runQplan({"check-plugin", "no_such_plugin"});
+  EXPECT_EQ(missing.exit_code, 3) << describe(missing);
+  EXPECT_CONTAINS(missing.err, "no plugin named 'no_such_plugin'");
+  const RunResult abi =
+      runQplan({"check-plugin", std::string(QPLAN_TEST_PLUGIN_DIR) + "/qplan_bad_abi.so"});
+  EXPECT_EQ(abi.exit_code, 3) << describe(abi);
+  EXPECT_CONTAINS(abi.err, "rebuild the plugin");
+  const RunResult no_file = runQplan({"check-plugin", "/nonexistent/qplan_x.so"});
+  EXPECT_EQ(no_file.exit_code, 3) << describe(no_file);
+  EXPECT_CONTAINS(no_file.err, "/nonexistent/qplan_x.so");
+  const RunResult unknown_key = runQplan({"check-plugin", "sector3", "--set", "no_such_key=1"});
+  EXPECT_EQ(unknown_key.exit_code, 2) << describe(unknown_key);
+  EXPECT_CONTAINS(unknown_key.err, "no_such_key");
+  const RunResult bad_syntax = runQplan({"check-plugin", "sector3", "--set", "no_equals_sign"});
+  EXPECT_EQ(bad_syntax.exit_code, 2) << describe(bad_syntax);
+  for (const RunResult* r : {&missing, &abi, &no_file, &unknown_key, &bad_syntax})
+    EXPECT_EQ(r->out, "") << "no check ran\n" << describe(*r);
+}
+
 // ---- qplan train -------------------------------------------------------------
 
 TEST_F(Cli, TrainWritesWeightsConfigMetricsAndSummary) {

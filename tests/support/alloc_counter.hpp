@@ -1,34 +1,15 @@
 #pragma once
-// Counts heap allocations made while a scope is active. Link alloc_counter.cpp
-// into the test binary: it replaces the global operator new family and
-// interposes malloc/calloc/realloc (Eigen allocates through malloc, not new).
-#include <cstddef>
+// The unit tests' name for the allocation counter of qplan_plugin_checks
+// (qplan/check/allocation_counter.hpp). Link qplan_alloc_counter into the test
+// binary: it replaces the global operator new family and interposes
+// malloc/calloc/realloc (Eigen allocates through malloc, not new).
+#include "qplan/check/allocation_counter.hpp"
 
 namespace qplan::test {
 
-/// Sanitizers own malloc, so the counter cannot interpose it there; tests
-/// that count allocations skip themselves under a sanitizer build.
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-inline constexpr bool kCanCountAllocations = false;
-#else
-inline constexpr bool kCanCountAllocations = true;
-#endif
-
-/// Allocations counted so far (only while counting is on).
-std::size_t countedAllocations();
-void setCountingAllocations(bool on);
-
-/// Counts the allocations made during its lifetime.
-class AllocationScope {
- public:
-  AllocationScope() : start_(countedAllocations()) { setCountingAllocations(true); }
-  ~AllocationScope() { setCountingAllocations(false); }
-  AllocationScope(const AllocationScope&) = delete;
-  AllocationScope& operator=(const AllocationScope&) = delete;
-  std::size_t count() const { return countedAllocations() - start_; }
-
- private:
-  std::size_t start_;
-};
+using check::AllocationScope;
+using check::countedAllocations;
+using check::kCanCountAllocations;
+using check::setCountingAllocations;
 
 }  // namespace qplan::test

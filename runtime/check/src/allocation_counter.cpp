@@ -1,7 +1,7 @@
-// Replacement allocation functions for tests that assert "no heap allocation".
+// Replacement allocation functions for checks that assert "no heap allocation".
 // Only <cstddef>, <new> and <atomic> are included, so that the C library's
 // own malloc declarations do not clash with the interposed definitions.
-#include "alloc_counter.hpp"
+#include "qplan/check/allocation_counter.hpp"
 
 #include <atomic>
 #include <cstddef>
@@ -32,14 +32,14 @@ void* allocate(std::size_t size) {
 }
 }  // namespace
 
-namespace qplan::test {
+namespace qplan::check {
 std::size_t countedAllocations() {
   return g_count.load();
 }
 void setCountingAllocations(bool on) {
   g_counting.store(on);
 }
-}  // namespace qplan::test
+}  // namespace qplan::check
 
 extern "C" {
 void* malloc(std::size_t size) noexcept {
@@ -88,11 +88,11 @@ void operator delete[](void* ptr, std::size_t) noexcept {
 
 #else
 
-namespace qplan::test {
+namespace qplan::check {
 std::size_t countedAllocations() {
   return 0;
 }
 void setCountingAllocations(bool) {}
-}  // namespace qplan::test
+}  // namespace qplan::check
 
 #endif

@@ -1,0 +1,437 @@
+// Policy checks: masks, exploration, greedy determinism, learning, weights
+// files, seeds, allocation after warm-up, params. Policies are configured for
+// a 5-feature observation space in [0, 1] and 3 actions.
+#include <cmath>
+#include <filesystem>
+#include <set>
+
+#include "check_support.hpp"
+#include "qplan/check/allocation_counter.hpp"
+#include "qplan/policy.hpp"
+
+namespace qplan::check::detail {
+namespace {
+
+constexpr int kObsDim = 5;
+constexpr int kActionCount = 3;
+
+PolicyContext policyContext(std::uint64_t seed) {
+  PolicyContext c;
+  c.observation_space.low = Eigen::VectorXd::Zero(kObsDim);
+  c.observation_space.high = Eigen::VectorXd::Ones(kObsDim);
+  c.observation_space.names = {"o0", "o1", "o2", "o3", "o4"};
+  c.action_space = {kActionCount, {"left", "forward", "right"}};
+  c.seed = seed;
+  return c;
+}
+
+PluginPtr<Policy> makePolicy(const PluginUnderTest& p, std::uint64_t seed, Params& params) {
+  auto policy = createPlugin<Policy>(loaderOf(p), p.plugin);
+  const PolicyContext context = policyContext(seed);
+  configurePlugin(displayName(p.plugin), params, [&] { policy->configure(params, context); });
+  return policy;
+}
+PluginPtr<Policy> makePolicy(const PluginUnderTest& p, std::uint64_t seed) {
+  Params params = paramsFrom(p.overrides);
+  return makePolicy(p, seed, params);
+}
+
+/// Every non-empty mask over 3 actions.
+std::vector<ActionMask> allMasks() {
+  std::vector<ActionMask> masks;
+  for (std::uint64_t bits = 1; bits < (1u << kActionCount); ++bits)
+    masks.push_back(ActionMask::fromBits(kActionCount, bits));
+  return masks;
+}
+
+Eigen::VectorXd randomObservation(Rng& rng) {
+  Eigen::VectorXd o(kObsDim);
+  for (int k = 0; k < kObsDim; ++k) o(k) = rng.uniform01();
+  return o;
+}
+
+/// A random batch: terminal samples may have an empty next mask (dead ends).
+void randomBatch(Rng& rng, int size, bool weighted, Batch& b) {
+  b.resize(kObsDim, size);
+  for (int i = 0; i < size; ++i) {
+    b.observations.col(i) = randomObservation(rng);
+    b.next_observations.col(i) = randomObservation(rng);
+    b.actions(i) = rng.uniformInt(0, kActionCount - 1);
+    b.rewards(i) = rng.bernoulli(0.1) ? 10.0 * (rng.bernoulli(0.5) ? 1 : -1) : rng.normal();
+    b.terminated(i) = rng.bernoulli(0.2) ? 1.0 : 0.0;
+    const int lo = b.terminated(i) > 0 ? 0 : 1;
+    b.next_masks[static_cast<std::size_t>(i)] =
+        ActionMask::fromBits(kActionCount, static_cast<std::uint64_t>(rng.uniformInt(lo, 7)));
+    b.weights(i) = weighted ? 0.1 + 0.9 * rng.uniform01() : 1.0;
+    b.indices[static_cast<std::size_t>(i)] = static_cast<std::size_t>(i);
+  }
+}
+
+/// Greedy actions on a fixed probe set, for comparing two policies.
+std::vector<int> greedyProbe(Policy& policy) {
+  Rng obs_rng(777);
+  Rng unused(0);
+  std::vector<int> actions;
+  for (int i = 0; i < 100; ++i) {
+    const Eigen::VectorXd o = randomObservation(obs_rng);
+    for (const auto& m : allMasks()) actions.push_back(policy.act(o, m, ActMode::Greedy, unused));
+  }
+  return actions;
+}
+
+void learnSome(Policy& policy, int calls, std::uint64_t seed, int batch_size = 32) {
+  Rng rng(seed);
+  Batch batch;
+  Eigen::VectorXd td(batch_size);
+  for (int i = 0; i < calls; ++i) {
+    randomBatch(rng, batch_size, policy.specs().uses_importance_weights, batch);
+    policy.learn(batch, td);
+  }
+}
+
+void actReturnsOnlyAllowedActionsForEveryMask(Context& ctx, const PluginUnderTest& p) {
+  const auto policy = makePolicy(p, 11);
+  Rng obs_rng(1);
+  Rng act_rng(2);
+  for (int phase = 0; phase < 2; ++phase) {
+    for (int i = 0; i < 60; ++i) {
+      const Eigen::VectorXd o = randomObservation(obs_rng);
+      for (const auto& m : allMasks())
+        for (ActMode mode : {ActMode::Explore, ActMode::Greedy}) {
+          const int a = policy->act(o, m, mode, act_rng);
+          QC_ASSERT(m.allowed(a), "action " << a << " for mask bits " << m.bits() << ", mode "
+                                            << (mode == ActMode::Greedy ? "greedy" : "explore")
+                                            << (phase ? ", after learning" : ""));
+        }
+    }
+    if (policy->specs().learns) learnSome(*policy, 200, 3);  // then again, after learning
+  }
+}
+
+void exploreExploresWhenExploitationIsLow(Context& ctx, const PluginUnderTest& p) {
+  const auto policy = makePolicy(p, 11);
+  const double rate = policy->exploitationRate();
+  QC_EXPECT(rate >= 0.0, "exploitationRate() " << rate << " < 0");
+  QC_EXPECT(rate <= 1.0, "exploitationRate() " << rate << " > 1");
+  if (rate > 0.9) QC_SKIP("starts nearly greedy (exploitation rate " << rate << ")");
+  Rng act_rng(5);
+  const Eigen::VectorXd o = Eigen::VectorXd::Constant(kObsDim, 0.5);
+  std::set<int> chosen;
+  for (int i = 0; i < 300; ++i)
+    chosen.insert(policy->act(o, ActionMask::all(kActionCount), ActMode::Explore, act_rng));
+  QC_EXPECT(chosen.size() == static_cast<std::size_t>(kActionCount),
+            "300 explore calls at exploitation rate " << rate << " chose only " << chosen.size()
+                                                      << " of " << kActionCount << " actions");
+}
+
+void greedyIsDeterministicAndDrawsNothing(Context& ctx, const PluginUnderTest& p) {
+  const auto policy = makePolicy(p, 11);
+  if (policy->specs().learns) learnSome(*policy, 30, 4);
+  Rng obs_rng(9);
+  Rng rng(123);
+  for (int i = 0; i < 50; ++i) {
+    const Eigen::VectorXd o = randomObservation(obs_rng);
+    for (const auto& m : allMasks()) {
+      Rng before = rng;
+      const int a = policy->act(o, m, ActMode::Greedy, rng);
+      QC_EXPECT(rng.nextU64() == before.nextU64(), "Greedy drew from the rng");
+      for (int k = 0; k < 3; ++k)
+        QC_ASSERT(policy->act(o, m, ActMode::Greedy, rng) == a,
+                  "observation " << i << ", mask bits " << m.bits()
+                                 << ": greedy chose another action when asked again");
+    }
+  }
+}
+
+void learnReturnsFiniteLossAndWritesEveryTdError(Context& ctx, const PluginUnderTest& p) {
+  const auto policy = makePolicy(p, 11);
+  if (!policy->specs().learns) QC_SKIP("does not learn");
+  Rng rng(21);
+  for (int batch_size : {1, 7, 32, 7}) {
+    const Context::Trace trace(ctx, "batch size " + std::to_string(batch_size));
+    Batch batch;
+    randomBatch(rng, batch_size, policy->specs().uses_importance_weights, batch);
+    Eigen::VectorXd td = Eigen::VectorXd::Constant(batch_size, std::nan(""));
+    const std::int64_t calls = policy->learnCalls();
+    const LearnResult r = policy->learn(batch, td);
+    QC_EXPECT(policy->learnCalls() == calls + 1,
+              "learnCalls() went from " << calls << " to " << policy->learnCalls());
+    QC_ASSERT(std::isfinite(r.loss), "loss " << r.loss << " not finite");
+    QC_EXPECT(r.loss >= 0.0, "loss " << r.loss << " < 0");
+    double weighted = 0.0;
+    for (int i = 0; i < batch_size; ++i) {
+      QC_ASSERT(std::isfinite(td(i)), "td_errors(" << i << ") = " << td(i) << ", not written");
+      weighted += batch.weights(i) * td(i) * td(i);
+    }
+    // LearnResult: "weighted mean squared TD error of the batch".
+    QC_EXPECT(std::abs(r.loss - weighted / batch_size) <= 1e-9 * (1.0 + r.loss),
+              "loss " << r.loss << " is not the weighted mean squared TD error "
+                      << weighted / batch_size);
+    QC_EXPECT(policy->exploitationRate() >= 0.0,
+              "exploitationRate() " << policy->exploitationRate() << " < 0");
+    QC_EXPECT(policy->exploitationRate() <= 1.0,
+              "exploitationRate() " << policy->exploitationRate() << " > 1");
+  }
+}
+
+void learningChangesTheParameters(Context& ctx, const PluginUnderTest& p) {
+  const auto policy = makePolicy(p, 11);
+  if (!policy->specs().learns) QC_SKIP("does not learn");
+  const TempDir dir("qplan_check_policy");
+  const std::string before = dir.file("before.w"), after = dir.file("after.w");
+  policy->save(before);
+  learnSome(*policy, 20, 6);
+  policy->save(after);
+  QC_EXPECT(readFile(before) != readFile(after),
+            "20 learn() calls left the saved weights as they were");
+}
+
+void saveLoadRoundTripReproducesGreedyActions(Context& ctx, const PluginUnderTest& p) {
+  const TempDir dir("qplan_check_policy");
+  const auto trained = makePolicy(p, 11);
+  if (trained->specs().learns) learnSome(*trained, 293, 8);  // not a multiple of a target period
+  const std::string path = dir.file("weights.w");
+  trained->save(path);
+  QC_ASSERT(std::filesystem::is_regular_file(path), "save() wrote no file " << path);
+  const auto loaded = makePolicy(p, 99);  // other initial parameters
+  loaded->load(path);
+  QC_EXPECT(greedyProbe(*loaded) == greedyProbe(*trained),
+            "the loaded policy acts otherwise than the saved one");
+  // Saving the loaded parameters again and loading those gives the same policy.
+  const std::string again = dir.file("again.w");
+  loaded->save(again);
+  const auto third = makePolicy(p, 5);
+  third->load(again);
+  QC_EXPECT(greedyProbe(*third) == greedyProbe(*trained),
+            "save(load(weights)) loaded again acts otherwise than the saved policy");
+  // No temporary files left beside the weights.
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir.path())) {
+    (void)entry;
+    ++files;
+  }
+  QC_EXPECT(files == 2, files << " files beside two saved weights files: temporary files left");
+}
+
+void loadRejectsMissingCorruptAndMismatchedFiles(Context& ctx, const PluginUnderTest& p) {
+  const TempDir dir("qplan_check_policy");
+  const auto policy = makePolicy(p, 11);
+  const std::string good = dir.file("good.w");
+  policy->save(good);
+  const std::string bytes = readFile(good);
+  QC_ASSERT(bytes.size() > 16u, "the weights file has only " << bytes.size() << " bytes");
+  const auto expectError = [&](const std::string& file, const char* what) {
+    try {
+      policy->load(file);
+    } catch (const Error&) {
+      return;
+    } catch (const std::exception& e) {
+      QC_EXPECT(false, "loading a " << what << " file threw something else than a qplan::Error: "
+                                    << e.what());
+      return;
+    }
+    QC_EXPECT(false, "loading a " << what << " file did not throw");
+  };
+  expectError(dir.file("missing.w"), "missing");
+  const std::string truncated = dir.file("truncated.w");
+  writeFile(truncated, bytes.substr(0, bytes.size() / 2));
+  expectError(truncated, "truncated");
+  const std::string flipped = dir.file("flipped.w");
+  std::string f = bytes;
+  f[f.size() - 12] = static_cast<char>(f[f.size() - 12] ^ 0x5A);
+  writeFile(flipped, f);
+  expectError(flipped, "corrupt (one byte flipped)");
+  const std::string garbage = dir.file("garbage.w");
+  writeFile(garbage, "not a weights file at all\n");
+  expectError(garbage, "garbage");
+  // The message names the file.
+  try {
+    policy->load(truncated);
+  } catch (const std::exception& e) {
+    QC_EXPECT(contains(e.what(), truncated), "the error does not name the file: " << e.what());
+  }
+}
+
+void sameSeedGivesBitIdenticalLearning(Context& ctx, const PluginUnderTest& p) {
+  const TempDir dir("qplan_check_policy");
+  const auto a = makePolicy(p, 1234);
+  const auto b = makePolicy(p, 1234);
+  Rng batch_rng_a(77), batch_rng_b(77);
+  Rng act_rng_a(5), act_rng_b(5);
+  Rng obs_rng(6);
+  Batch batch_a, batch_b;
+  Eigen::VectorXd td_a(16), td_b(16);
+  for (int i = 0; i < 60; ++i) {
+    const Eigen::VectorXd o = randomObservation(obs_rng);
+    for (const auto& m : allMasks()) {
+      QC_ASSERT(
+          a->act(o, m, ActMode::Explore, act_rng_a) == b->act(o, m, ActMode::Explore, act_rng_b),
+          "call " << i << ": explore actions differ");
+      QC_ASSERT(
+          a->act(o, m, ActMode::Greedy, act_rng_a) == b->act(o, m, ActMode::Greedy, act_rng_b),
+          "call " << i << ": greedy actions differ");
+    }
+    if (!a->specs().learns) continue;
+    randomBatch(batch_rng_a, 16, a->specs().uses_importance_weights, batch_a);
+    randomBatch(batch_rng_b, 16, b->specs().uses_importance_weights, batch_b);
+    const LearnResult la = a->learn(batch_a, td_a);
+    const LearnResult lb = b->learn(batch_b, td_b);
+    QC_ASSERT(bitEqual(la.loss, lb.loss), "learn call " << i << ": losses differ");
+    QC_ASSERT(bitEqual(td_a, td_b), "learn call " << i << ": TD errors differ");
+    QC_ASSERT(bitEqual(a->exploitationRate(), b->exploitationRate()),
+              "learn call " << i << ": exploitation rates differ");
+  }
+  a->save(dir.file("a.w"));
+  b->save(dir.file("b.w"));
+  QC_EXPECT(readFile(dir.file("a.w")) == readFile(dir.file("b.w")), "the saved weights differ");
+}
+
+void theSeedSelectsTheInitialParameters(Context& ctx, const PluginUnderTest& p) {
+  const TempDir dir("qplan_check_policy");
+  const auto a = makePolicy(p, 1);
+  const auto b = makePolicy(p, 2);
+  if (!a->specs().learns) QC_SKIP("no learned parameters");
+  a->save(dir.file("a.w"));
+  b->save(dir.file("b.w"));
+  if (a->specs().random_initialisation) {
+    QC_EXPECT(readFile(dir.file("a.w")) != readFile(dir.file("b.w")),
+              "seeds 1 and 2 give the same initial weights, yet random_initialisation is set");
+    return;
+  }
+  // A constant start must really be constant, and the seed must still matter
+  // once learning draws from it.
+  QC_EXPECT(readFile(dir.file("a.w")) == readFile(dir.file("b.w")),
+            "seeds 1 and 2 give other initial weights, yet random_initialisation is false");
+  Rng rng(17);
+  Batch batch;
+  randomBatch(rng, 32, a->specs().uses_importance_weights, batch);
+  Eigen::VectorXd td(32);
+  for (int i = 0; i < 20; ++i) {
+    a->learn(batch, td);
+    b->learn(batch, td);
+  }
+  a->save(dir.file("a.w"));
+  b->save(dir.file("b.w"));
+  QC_EXPECT(readFile(dir.file("a.w")) != readFile(dir.file("b.w")),
+            "seeds 1 and 2 still give the same weights after 20 learn() calls");
+}
+
+void learnAndActDoNotAllocateOnceWarmedUp(Context& ctx, const PluginUnderTest& p) {
+  if (!kCanCountAllocations)
+    QC_SKIP("allocation counting unavailable (malloc is owned by a sanitizer)");
+  const auto policy = makePolicy(p, 11);
+  Rng rng(31);
+  Batch batch;
+  randomBatch(rng, 32, policy->specs().uses_importance_weights, batch);
+  Eigen::VectorXd td(32);
+  const Eigen::VectorXd o = randomObservation(rng);
+  Rng act_rng(1);
+  if (policy->specs().learns) policy->learn(batch, td);  // warm-up on this batch size
+  policy->act(o, ActionMask::all(kActionCount), ActMode::Greedy, act_rng);
+  std::size_t allocations = 0;
+  {
+    AllocationScope counter;
+    for (int i = 0; i < 10; ++i) {
+      if (policy->specs().learns) policy->learn(batch, td);
+      policy->act(o, ActionMask::all(kActionCount), ActMode::Explore, act_rng);
+      policy->act(o, ActionMask::fromBits(kActionCount, 5), ActMode::Greedy, act_rng);
+    }
+    allocations = counter.count();
+  }
+  QC_EXPECT(allocations == 0u,
+            "learn()/act() allocated " << allocations << " times in 10 rounds after warm-up");
+}
+
+void rejectsUnknownParams(Context& ctx, const PluginUnderTest& p) {
+  const std::string name = displayName(p.plugin);
+  auto policy = createPlugin<Policy>(loaderOf(p), p.plugin);
+  Params params("policy.yaml");
+  params.set("definitely_not_a_key", 0.5);
+  const PolicyContext context = policyContext(1);
+  const std::string msg = configErrorOf(
+      ctx, [&] { configurePlugin(name, params, [&] { policy->configure(params, context); }); });
+  QC_EXPECT(contains(msg, "definitely_not_a_key"),
+            "the error does not name the key 'definitely_not_a_key': " << msg);
+  QC_EXPECT(contains(msg, name), "the error does not name the plugin '" << name << "': " << msg);
+}
+
+void rejectsWronglyTypedParams(Context& ctx, const PluginUnderTest& p) {
+  Params effective = paramsFrom(p.overrides);
+  makePolicy(p, 1, effective);
+  for (const auto& key : typedScalars(effective)) {
+    const Context::Trace trace(ctx, key + "=not_a_number");
+    Params params = reparsed(effective);
+    params.applyOverride(key + "=not_a_number");
+    const std::string msg = configErrorOf(ctx, [&] { makePolicy(p, 1, params); });
+    QC_EXPECT(contains(msg, key), "the error does not name the key: " << msg);
+  }
+}
+
+void effectiveConfigReconfiguresIdentically(Context& ctx, const PluginUnderTest& p) {
+  const TempDir dir("qplan_check_policy");
+  Params effective = paramsFrom(p.overrides);
+  const auto a = makePolicy(p, 3, effective);
+  Params again = reparsed(effective);
+  PluginPtr<Policy> b;
+  try {
+    b = makePolicy(p, 3, again);
+  } catch (const std::exception& e) {
+    QC_ASSERT(false, "the effective configuration does not configure again: " << e.what()
+                                                                              << "; it is:\n"
+                                                                              << toYaml(effective));
+  }
+  a->save(dir.file("a.w"));
+  b->save(dir.file("b.w"));
+  QC_EXPECT(readFile(dir.file("a.w")) == readFile(dir.file("b.w")),
+            "the reconfigured policy saves other weights");
+}
+
+}  // namespace
+
+std::vector<Check> policyChecks() {
+  return {
+      makeCheck("ActReturnsOnlyAllowedActionsForEveryMask",
+                "explore and greedy respect every mask, before and after learning",
+                actReturnsOnlyAllowedActionsForEveryMask),
+      makeCheck("ExploreExploresWhenExploitationIsLow",
+                "explore tries every action while exploitation is low",
+                exploreExploresWhenExploitationIsLow),
+      makeCheck("GreedyIsDeterministicAndDrawsNothing",
+                "greedy repeats itself and draws nothing from the rng",
+                greedyIsDeterministicAndDrawsNothing),
+      makeCheck("LearnReturnsFiniteLossAndWritesEveryTdError",
+                "finite loss = weighted mean squared TD error, every TD error written",
+                learnReturnsFiniteLossAndWritesEveryTdError),
+      makeCheck("LearningChangesTheParameters", "learn() changes the saved weights",
+                learningChangesTheParameters),
+      makeCheck("SaveLoadRoundTripReproducesGreedyActions",
+                "save/load reproduces greedy actions and leaves no temporary files",
+                saveLoadRoundTripReproducesGreedyActions),
+      makeCheck("LoadRejectsMissingCorruptAndMismatchedFiles",
+                "missing, truncated, corrupt and foreign files are a qplan::Error naming the file",
+                loadRejectsMissingCorruptAndMismatchedFiles),
+      makeCheck("SameSeedGivesBitIdenticalLearning",
+                "same seed and data: bit-identical actions, losses and weights",
+                sameSeedGivesBitIdenticalLearning),
+      makeCheck("TheSeedSelectsTheInitialParameters",
+                "the seed selects the initial parameters (or learning, for a constant start)",
+                theSeedSelectsTheInitialParameters),
+      makeCheck("LearnAndActDoNotAllocateOnceWarmedUp",
+                "no heap allocation in learn()/act() after warm-up",
+                learnAndActDoNotAllocateOnceWarmedUp),
+      makeCheck("RejectsUnknownParams", "an unknown key is a ConfigError naming key and plugin",
+                rejectsUnknownParams),
+      makeCheck("RejectsWronglyTypedParams",
+                "every number or boolean given a string is a ConfigError naming the key",
+                rejectsWronglyTypedParams),
+      makeCheck("EffectiveConfigReconfiguresIdentically",
+                "the config as used configures identical weights",
+                effectiveConfigReconfiguresIdentically),
+  };
+}
+
+void preflightPolicy(const PluginUnderTest& p) {
+  makePolicy(p, 1);
+}
+
+}  // namespace qplan::check::detail
