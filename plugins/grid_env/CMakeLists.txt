@@ -4,3 +4,7 @@ target_link_libraries(qplan_grid_env_impl PUBLIC qplan_core PRIVATE qplan_warnin
 target_compile_definitions(qplan_grid_env_impl PRIVATE
   QPLAN_DEFAULT_RULES_FILE="${PROJECT_SOURCE_DIR}/configs/rules/table1.csv")
 qplan_add_plugin(NAME grid_env SOURCES register.cpp LIBS qplan_grid_env_impl)
+
+if(QPLAN_BUILD_TESTS)
+  add_subdirectory(test)
+endif()

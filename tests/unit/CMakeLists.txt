@@ -1,12 +1,5 @@
-qplan_test(test_mlp SOURCES test_mlp.cpp LIBS qplan_double_bp_q_impl)
+# Unit tests of core. Each plugin's unit tests live in plugins/<name>/test/.
 qplan_test(test_motion SOURCES test_motion.cpp)
 qplan_test(test_local_features SOURCES test_local_features.cpp)
-qplan_test(test_sector_sensor SOURCES test_sector_sensor.cpp LIBS qplan_sector3_impl)
-qplan_test(test_grid_env SOURCES test_grid_env.cpp LIBS qplan_grid_env_impl qplan_sector3_impl)
-qplan_test(test_double_bp_q SOURCES test_double_bp_q.cpp LIBS qplan_double_bp_q_impl qplan_alloc_counter)
-qplan_test(test_replay_uniform SOURCES test_replay_uniform.cpp LIBS qplan_replay_uniform_impl qplan_alloc_counter)
-qplan_test(test_replay_per SOURCES test_replay_per.cpp LIBS qplan_replay_per_impl qplan_alloc_counter)
 qplan_test(test_params_config SOURCES test_params_config.cpp)
-qplan_test(test_task_generator SOURCES test_task_generator.cpp LIBS qplan_grid_env_impl qplan_sector3_impl)
-qplan_test(test_double_q_tabular SOURCES test_double_q_tabular.cpp LIBS qplan_double_q_tabular_impl qplan_alloc_counter)
 qplan_test(test_map_files SOURCES test_map_files.cpp)

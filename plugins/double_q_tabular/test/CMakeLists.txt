@@ -1,0 +1,1 @@
+qplan_test(test_double_q_tabular SOURCES test_double_q_tabular.cpp LIBS qplan_double_q_tabular_impl qplan_alloc_counter)

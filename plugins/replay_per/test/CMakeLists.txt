@@ -1,0 +1,1 @@
+qplan_test(test_replay_per SOURCES test_replay_per.cpp LIBS qplan_replay_per_impl qplan_alloc_counter)

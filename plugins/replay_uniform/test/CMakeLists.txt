@@ -1,0 +1,1 @@
+qplan_test(test_replay_uniform SOURCES test_replay_uniform.cpp LIBS qplan_replay_uniform_impl qplan_alloc_counter)
