@@ -1,13 +1,14 @@
 #pragma once
-// Counts heap allocations made while a scope is active. Link alloc_counter.cpp
-// into the test binary: it replaces the global operator new family and
-// interposes malloc/calloc/realloc (Eigen allocates through malloc, not new).
+// Counts heap allocations made while counting is on. Linking the library
+// qplan_alloc_counter into an executable replaces the global operator new
+// family and interposes malloc/calloc/realloc for the whole process, plugins
+// included (Eigen allocates through malloc, not new). The cost while counting
+// is off is one relaxed atomic load per allocation.
 #include <cstddef>
 
-namespace qplan::test {
+namespace qplan::check {
 
-/// Sanitizers own malloc, so the counter cannot interpose it there; tests
-/// that count allocations skip themselves under a sanitizer build.
+/// Sanitizers own malloc, so the counter cannot interpose it there.
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
 inline constexpr bool kCanCountAllocations = false;
 #else
@@ -31,4 +32,4 @@ class AllocationScope {
   std::size_t start_;
 };
 
-}  // namespace qplan::test
+}  // namespace qplan::check
