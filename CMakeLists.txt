@@ -15,12 +15,21 @@ option(QPLAN_BUILD_BENCH "Build the Google Benchmark suite" ON)
 option(QPLAN_WERROR "Treat warnings as errors" OFF)
 
 include(GNUInstallDirs)
-# Every binary and plugin lands in one tree so the loader finds the build's plugins
-# without any environment variable.
+# The build tree has the installed layout: libqplan_core finds plugins in
+# <its folder>/qplan/plugins and data in <its folder>/${QPLAN_LIB_TO_DATA_DIR}
+# (qplan/data_files.hpp), with no absolute path compiled in.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
-set(QPLAN_BUILD_PLUGIN_DIR ${PROJECT_BINARY_DIR}/lib/qplan/plugins)
-set(QPLAN_INSTALL_PLUGIN_DIR ${CMAKE_INSTALL_FULL_LIBDIR}/qplan/plugins)
+set(QPLAN_BUILD_PLUGIN_DIR ${CMAKE_LIBRARY_OUTPUT_DIRECTORY}/qplan/plugins)
+file(RELATIVE_PATH QPLAN_LIB_TO_DATA_DIR ${CMAKE_INSTALL_FULL_LIBDIR}
+     ${CMAKE_INSTALL_FULL_DATADIR}/qplan)
+cmake_path(SET QPLAN_BUILD_DATA_DIR NORMALIZE
+           "${CMAKE_LIBRARY_OUTPUT_DIRECTORY}/${QPLAN_LIB_TO_DATA_DIR}")
+string(REGEX REPLACE "/$" "" QPLAN_BUILD_DATA_DIR "${QPLAN_BUILD_DATA_DIR}")
+
+# __FILE__ (assert messages, OMPL's log macros) relative to the source tree, so
+# that no built file names the folder it was built in (tests/install).
+add_compile_options("-fmacro-prefix-map=${PROJECT_SOURCE_DIR}/=")
 
 add_library(qplan_warnings INTERFACE)
 target_compile_options(qplan_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
@@ -29,6 +38,21 @@ target_compile_options(qplan_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshado
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(QplanDependencies)
 include(QplanPlugin)
+include(QplanInstall)
+include(QplanData)
+
+# Data found through qplan::findDataFile: copied into the build tree's data
+# folder at build time and installed into ${CMAKE_INSTALL_DATADIR}/qplan.
+qplan_data_file(configs/rules/table1.csv rules/table1.csv)
+qplan_data_file(scripts/report/make_report.py report/make_report.py PROGRAM)
+# OMPL's statistics script, when scripts/fetch-ompl-tools.sh has fetched it.
+if(EXISTS "${QPLAN_OMPL_BENCHMARK_STATISTICS}")
+  qplan_data_file(${QPLAN_OMPL_BENCHMARK_STATISTICS} tools/ompl_benchmark_statistics.py PROGRAM)
+else()
+  message(STATUS "qplan: ${QPLAN_OMPL_BENCHMARK_STATISTICS} not found (scripts/fetch-ompl-tools.sh); "
+                 "qplan bench will skip its Planner Arena database")
+endif()
+qplan_add_data_target()
 
 add_subdirectory(core)
 add_subdirectory(plugins)
@@ -42,3 +66,4 @@ endif()
 if(QPLAN_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+qplan_install_package()

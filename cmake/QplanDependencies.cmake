@@ -6,18 +6,13 @@ find_package(nlohmann_json 3 REQUIRED)   # target: nlohmann_json::nlohmann_json
 find_package(Threads REQUIRED)
 find_package(ZLIB REQUIRED)              # target: ZLIB::ZLIB (gzip episode dumps)
 
-# OMPL 1.5 on Debian ships a lowercase config that only sets variables; wrap it
-# in an imported target so consumers link one name. Its link line also needs the
-# Boost libraries that libompl-dev does not pull in.
+# OMPL 1.5 on Debian ships a lowercase config that only sets variables;
+# QplanOmplTarget.cmake wraps it in the imported target qplan::ompl (the
+# installed qplanConfig.cmake recreates it the same way).
 find_package(ompl QUIET)
 if(ompl_FOUND OR OMPL_FOUND)
   find_package(Boost REQUIRED COMPONENTS serialization filesystem system)
-  if(NOT TARGET qplan::ompl)
-    add_library(qplan::ompl INTERFACE IMPORTED)
-    set_target_properties(qplan::ompl PROPERTIES
-      INTERFACE_INCLUDE_DIRECTORIES "${OMPL_INCLUDE_DIRS}"
-      INTERFACE_LINK_LIBRARIES "${OMPL_LIBRARIES};Boost::serialization;Boost::filesystem;Boost::system")
-  endif()
+  include(QplanOmplTarget)
   set(QPLAN_HAVE_OMPL ON)
 else()
   set(QPLAN_HAVE_OMPL OFF)

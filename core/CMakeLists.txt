@@ -3,6 +3,7 @@
 # type_info is unique across plugins.
 add_library(qplan_core SHARED
   src/config.cpp
+  src/data_files.cpp
   src/grid/motion.cpp
   src/grid/shortest_path.cpp
   src/interfaces.cpp
@@ -12,13 +13,19 @@ add_library(qplan_core SHARED
   src/rng.cpp
   src/types.cpp
   src/weights_file.cpp)
-add_library(qplan::core ALIAS qplan_core)
+# qplan/version.hpp, generated from project(qplan VERSION ...).
+configure_file(version.hpp.in ${PROJECT_BINARY_DIR}/include/qplan/version.hpp @ONLY)
 target_include_directories(qplan_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(qplan_core PUBLIC Eigen3::Eigen PRIVATE yaml-cpp ${CMAKE_DL_LIBS} qplan_warnings)
-target_compile_definitions(qplan_core PRIVATE
-  QPLAN_BUILD_PLUGIN_DIR="${QPLAN_BUILD_PLUGIN_DIR}"
-  QPLAN_INSTALL_PLUGIN_DIR="${QPLAN_INSTALL_PLUGIN_DIR}")
-install(TARGETS qplan_core LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+# Plugins and data are found relative to the loaded library (data_files.hpp):
+# only a relative path is compiled in, so the build tree and any installed
+# prefix can be moved.
+target_compile_definitions(qplan_core PRIVATE QPLAN_LIB_TO_DATA_DIR="${QPLAN_LIB_TO_DATA_DIR}")
+add_dependencies(qplan_core qplan_data)
+qplan_install_library(qplan_core EXPORT_NAME core)
 install(DIRECTORY include/qplan DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${PROJECT_BINARY_DIR}/include/qplan/version.hpp
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/qplan)

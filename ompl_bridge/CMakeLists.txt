@@ -1,45 +1,45 @@
-# The OMPL bridge (issue #4). So far: the FCL world (qplan_fcl_world) and the
-# OMPL adapters over it (qplan_ompl_bridge), and PolicyPlanner
-# (qplan_policy_planner, which also holds LocalPolicyStepper, issue #4 §4).
-
-# qplan_fcl_world: a continuous 2D collision world over FCL. Its header does
-# not include FCL (pimpl), and core does not depend on it.
-if(TARGET fcl)
+# The OMPL bridge (issue #4): one shared library, libqplan_ompl_bridge
+# (qplan::ompl_bridge, installed with its headers), holding
+# - the FCL world (fcl_world.cpp): a continuous 2D collision world; its header
+#   does not include FCL (pimpl), so FCL is a private dependency;
+# - the OMPL adapters over it (ompl_adapters.cpp): StateValidityChecker /
+#   MotionValidator and a SpaceInformation factory (SE2 and RealVector(2));
+# - PolicyPlanner, an OMPL planner rolling out a learned qplan policy on the
+#   grid motion model (issue #4 §3), LocalPolicyStepper (§4) and HybridPlanner,
+#   sharing the greedy step (policy_step_core); they load plugins at run time;
+# - what `qplan bench` needs around OMPL's benchmarking: GridAStarPlanner (the
+#   octile A* yardstick as an OMPL planner) and MergedBenchmarkLog (one OMPL
+#   .log for an experiment over many tasks).
+# qplan_fcl_world, qplan_policy_planner and qplan_bench_support remain as
+# in-tree names for it (INTERFACE targets), so the tests, the bench and the
+# examples keep linking what they use.
+if(QPLAN_HAVE_OMPL AND TARGET fcl)
+  message(STATUS "qplan: OMPL found (${OMPL_VERSION}); building qplan_ompl_bridge")
+  add_library(qplan_ompl_bridge SHARED
+    src/benchmark_log.cpp
+    src/fcl_world.cpp
+    src/grid_astar_planner.cpp
+    src/hybrid_planner.cpp
+    src/local_policy_stepper.cpp
+    src/ompl_adapters.cpp
+    src/policy_planner.cpp
+    src/policy_step_core.cpp)
+  target_include_directories(qplan_ompl_bridge PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(qplan_ompl_bridge PUBLIC qplan_core qplan::ompl PRIVATE fcl qplan_warnings)
+  qplan_install_library(qplan_ompl_bridge EXPORT_NAME ompl_bridge)
+  install(DIRECTORY include/qplan/bridge DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/qplan)
+  foreach(name qplan_fcl_world qplan_policy_planner qplan_bench_support)
+    add_library(${name} INTERFACE)
+    target_link_libraries(${name} INTERFACE qplan_ompl_bridge)
+  endforeach()
+elseif(TARGET fcl)
+  # Without OMPL: the FCL world alone, for its tests; nothing is installed.
+  message(STATUS "qplan: OMPL not found; only qplan_fcl_world is built, the OMPL bridge is skipped")
   add_library(qplan_fcl_world STATIC src/fcl_world.cpp)
   target_include_directories(qplan_fcl_world PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
   target_link_libraries(qplan_fcl_world PUBLIC qplan_core PRIVATE fcl qplan_warnings)
 else()
-  message(STATUS "qplan: FCL not found; qplan_fcl_world and its tests are skipped")
-endif()
-
-# qplan_ompl_bridge: OMPL StateValidityChecker / MotionValidator over the FCL
-# world, and a SpaceInformation factory (SE2 and RealVector(2)).
-if(QPLAN_HAVE_OMPL AND TARGET qplan_fcl_world)
-  message(STATUS "qplan: OMPL found (${OMPL_VERSION}); building qplan_ompl_bridge")
-  add_library(qplan_ompl_bridge STATIC src/ompl_adapters.cpp)
-  target_include_directories(qplan_ompl_bridge PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-  target_link_libraries(qplan_ompl_bridge PUBLIC qplan_fcl_world qplan::ompl PRIVATE qplan_warnings)
-else()
-  message(STATUS "qplan: OMPL or FCL not found; qplan_ompl_bridge and its tests are skipped")
-endif()
-
-# qplan_policy_planner: PolicyPlanner, an OMPL planner rolling out a learned
-# qplan policy on the grid motion model (issue #4 §3), and LocalPolicyStepper
-# (§4), sharing the greedy step (policy_step_core). Loads plugins at run time.
-if(TARGET qplan_ompl_bridge)
-  add_library(qplan_policy_planner STATIC src/policy_planner.cpp src/policy_step_core.cpp
-                                       src/local_policy_stepper.cpp src/hybrid_planner.cpp)
-  target_include_directories(qplan_policy_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-  target_link_libraries(qplan_policy_planner PUBLIC qplan_ompl_bridge qplan_core qplan::ompl
-                        PRIVATE qplan_warnings)
-endif()
-
-# qplan_bench_support: what `qplan bench` needs around OMPL's benchmarking:
-# GridAStarPlanner (the octile A* yardstick as an OMPL planner) and
-# MergedBenchmarkLog (one OMPL .log for an experiment over many tasks).
-if(TARGET qplan_ompl_bridge)
-  add_library(qplan_bench_support STATIC src/grid_astar_planner.cpp src/benchmark_log.cpp)
-  target_include_directories(qplan_bench_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-  target_link_libraries(qplan_bench_support PUBLIC qplan_ompl_bridge qplan_core qplan::ompl
-                        PRIVATE qplan_warnings)
+  message(STATUS "qplan: FCL not found; the OMPL bridge and its tests are skipped")
 endif()

@@ -17,10 +17,7 @@ add_executable(qplan main.cpp)
 target_link_libraries(qplan PRIVATE qplan_runtime CLI11::CLI11 qplan_warnings)
 if(TARGET qplan_bench_app)
   target_link_libraries(qplan PRIVATE qplan_bench_app)
-  target_compile_definitions(qplan PRIVATE QPLAN_HAVE_BENCH=1
-    QPLAN_OMPL_BENCHMARK_STATISTICS="${QPLAN_OMPL_BENCHMARK_STATISTICS}")
+  target_compile_definitions(qplan PRIVATE QPLAN_HAVE_BENCH=1)
 endif()
-target_compile_definitions(
-  qplan PRIVATE QPLAN_REPORT_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/report/make_report.py")
 set_target_properties(qplan PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 install(TARGETS qplan RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -16,9 +17,11 @@
 #include "evaluation.hpp"
 #include "process.hpp"
 #include "qplan/config.hpp"
+#include "qplan/data_files.hpp"
 #include "qplan/errors.hpp"
 #include "qplan/plugin_loader.hpp"
 #include "qplan/rng.hpp"
+#include "qplan/version.hpp"
 #include "training.hpp"
 
 namespace {
@@ -99,10 +102,15 @@ int runEval(const std::string& config_path, const std::vector<std::string>& over
   return 0;
 }
 
-/// The report is drawn by a matplotlib script (scripts/report/make_report.py).
+/// The report is drawn by a matplotlib script (scripts/report/make_report.py,
+/// installed as <data folder>/report/make_report.py).
 std::string reportScript() {
   if (const char* env = std::getenv("QPLAN_REPORT_SCRIPT")) return env;
-  return QPLAN_REPORT_SCRIPT;
+  try {
+    return findDataFile("report/make_report.py");
+  } catch (const Error& e) {
+    throw Error(std::string(e.what()) + "; or set QPLAN_REPORT_SCRIPT");
+  }
 }
 
 int runReport(const std::vector<std::string>& dirs, const std::string& out) {
@@ -160,6 +168,8 @@ int runPlugins() {
 int main(int argc, char** argv) {
   CLI::App cli{"qplan: learned local path planning (Double BP Q-learning and friends)"};
   cli.require_subcommand(1);
+  cli.set_version_flag("--version", std::string("qplan ") + kVersion + " (plugin ABI " +
+                                        std::to_string(kPluginAbiVersion) + ")");
 
   std::string config_path, out_dir, weights, dump_path;
   bool quiet = false, json = false;
@@ -217,7 +227,12 @@ int main(int argc, char** argv) {
   auto* bench = cli.add_subcommand(
       "bench", "Learned planners, hybrid mode, OMPL planners and grid A* on the same tasks");
   app::BenchOptions bench_options;
-  bench_options.statistics_script = QPLAN_OMPL_BENCHMARK_STATISTICS;
+  // OMPL's script, fetched by scripts/fetch-ompl-tools.sh and copied into the
+  // data folder by the build; without it the bench skips bench.db.
+  if (const char* env = std::getenv("QPLAN_OMPL_BENCHMARK_STATISTICS"))
+    bench_options.statistics_script = env;
+  else
+    bench_options.statistics_script = tryFindDataFile("tools/ompl_benchmark_statistics.py");
   std::string bench_out = "runs/bench";
   bench->add_option("config", config_path, "Bench YAML (e.g. configs/bench/bench.yaml)")
       ->required()

@@ -9,6 +9,8 @@
 #include <set>
 #include <sstream>
 
+#include "qplan/data_files.hpp"
+
 namespace qplan {
 
 namespace fs = std::filesystem;
@@ -84,12 +86,8 @@ std::vector<std::string> defaultSearchPath() {
     while (std::getline(ss, dir, ':'))
       if (!dir.empty()) dirs.push_back(dir);
   }
-#ifdef QPLAN_BUILD_PLUGIN_DIR
-  dirs.emplace_back(QPLAN_BUILD_PLUGIN_DIR);
-#endif
-#ifdef QPLAN_INSTALL_PLUGIN_DIR
-  dirs.emplace_back(QPLAN_INSTALL_PLUGIN_DIR);
-#endif
+  // Beside the loaded libqplan_core, in the build tree and in any (moved) prefix.
+  dirs.push_back(pluginDirectory());
   return dirs;
 }
 

@@ -1,6 +1,4 @@
 add_library(qplan_grid_env_impl STATIC action_masks.cpp grid_env.cpp task_generator.cpp)
 target_include_directories(qplan_grid_env_impl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(qplan_grid_env_impl PUBLIC qplan_core PRIVATE qplan_warnings)
-target_compile_definitions(qplan_grid_env_impl PRIVATE
-  QPLAN_DEFAULT_RULES_FILE="${PROJECT_SOURCE_DIR}/configs/rules/table1.csv")
 qplan_add_plugin(NAME grid_env SOURCES register.cpp LIBS qplan_grid_env_impl)

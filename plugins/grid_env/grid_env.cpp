@@ -4,18 +4,18 @@
 #include <stdexcept>
 
 #include "qplan/config.hpp"
+#include "qplan/data_files.hpp"
 #include "qplan/errors.hpp"
 #include "qplan/grid/local_features.hpp"
 #include "qplan/grid/motion.hpp"
 #include "qplan/normalize.hpp"
 
-#ifndef QPLAN_DEFAULT_RULES_FILE
-#define QPLAN_DEFAULT_RULES_FILE ""
-#endif
-
 namespace qplan::plugins {
 
 namespace {
+
+/// The default rules_file: Table 1 in qplan's data folder (configs/rules/table1.csv).
+constexpr const char* kRulesDataFile = "rules/table1.csv";
 
 IntRange readRange(Params& params, const std::string& key, IntRange fallback, int lo, int hi) {
   const auto values = params.getIntList(key, {fallback.min, fallback.max});
@@ -100,9 +100,22 @@ void GridEnv::configure(Params& params, PluginPtr<Sensor> sensor) {
                 "this sensor declares none");
   if (masks_.dead_end)
     dead_end_depth_ = static_cast<int>(params.getIntIn("dead_end_lookahead", 1, 8, 3));
-  const std::string rules_file = params.getString("rules_file", QPLAN_DEFAULT_RULES_FILE);
+  // Default: Table 1 as installed with qplan (qplan/data_files.hpp), recorded
+  // in the config as used.
+  const bool rules_file_given = params.has("rules_file");
+  const std::string rules_file = params.getString("rules_file", tryFindDataFile(kRulesDataFile));
   if (masks_.table1) {
-    if (rules_file.empty()) params.fail("rules_file", "mask table1 needs a rules_file");
+    if (rules_file.empty()) {
+      std::string why = "mask table1 needs a rules_file";
+      if (!rules_file_given) {
+        try {
+          findDataFile(kRulesDataFile);
+        } catch (const Error& e) {
+          why += "; the default is missing: " + std::string(e.what());
+        }
+      }
+      params.fail("rules_file", why);
+    }
     try {
       rules_ = RulesTable::load(resolveConfigPath(params, rules_file));
     } catch (const FileFormatError& e) {

@@ -19,8 +19,9 @@ struct PluginInfo {
 };
 
 /// Finds and opens plugins by name. Search order: each folder of
-/// QPLAN_PLUGIN_PATH (colon-separated), then the build tree's plugin folder,
-/// then the install prefix's. The current directory is never searched
+/// QPLAN_PLUGIN_PATH (colon-separated), then pluginDirectory() (data_files.hpp:
+/// qplan/plugins beside the loaded libqplan_core, in the build tree as in an
+/// installed prefix). The current directory is never searched
 /// implicitly. Plugin files are named qplan_<name>.so.
 /// Thread safety: create() may be called concurrently.
 class PluginLoader {
