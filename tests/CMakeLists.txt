@@ -30,3 +30,14 @@ endif()
 add_test(NAME report.make_report
          COMMAND ${QPLAN_SYSTEM_PYTHON} -m unittest discover -s ${PROJECT_SOURCE_DIR}/tests/report)
 set_tests_properties(report.make_report PROPERTIES TIMEOUT 300)
+
+# The installed package (issue #9): install, move the prefix, build the two
+# out-of-tree example plugins with find_package(qplan), train/evaluate/plan
+# with them, and check no installed file names the source or build tree.
+if(TARGET qplan_ompl_bridge)
+  add_test(NAME install.out_of_tree
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/out_of_tree.sh
+                   ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} "${CMAKE_BUILD_TYPE}"
+                   "${CMAKE_CXX_FLAGS}")
+  set_tests_properties(install.out_of_tree PROPERTIES TIMEOUT 300 LABELS install)
+endif()

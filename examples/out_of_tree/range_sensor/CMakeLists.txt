@@ -1,0 +1,22 @@
+# An out-of-tree qplan sensor plugin, range8, built against an installed qplan:
+#   cmake -S . -B build -DCMAKE_PREFIX_PATH=<qplan prefix> && cmake --build build
+# gives build/qplan_range8.so (and build/plan_one_query when qplan has the
+# OMPL bridge).
+cmake_minimum_required(VERSION 3.22)
+project(qplan_range_sensor VERSION 1.0.0 LANGUAGES CXX)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+
+find_package(qplan 0.1 REQUIRED)
+
+# qplan_range8.so: linked against qplan::core, hidden visibility.
+qplan_add_plugin(NAME range8 SOURCES range_sensor.cpp register.cpp)
+target_compile_options(qplan_range8 PRIVATE -Wall -Wextra -Wpedantic)
+
+# One PolicyPlanner query with weights trained on range8.
+if(TARGET qplan::ompl_bridge)
+  add_executable(plan_one_query plan_one_query.cpp)
+  target_link_libraries(plan_one_query PRIVATE qplan::ompl_bridge)
+  target_compile_options(plan_one_query PRIVATE -Wall -Wextra -Wpedantic)
+endif()

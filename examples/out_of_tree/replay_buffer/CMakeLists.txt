@@ -1,0 +1,15 @@
+# An out-of-tree qplan replay-buffer plugin, replay_fifo, built against an
+# installed qplan:
+#   cmake -S . -B build -DCMAKE_PREFIX_PATH=<qplan prefix> && cmake --build build
+# gives build/qplan_replay_fifo.so.
+cmake_minimum_required(VERSION 3.22)
+project(qplan_replay_fifo VERSION 1.0.0 LANGUAGES CXX)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+
+find_package(qplan 0.1 REQUIRED)
+
+# qplan_replay_fifo.so: linked against qplan::core, hidden visibility.
+qplan_add_plugin(NAME replay_fifo SOURCES fifo_replay.cpp register.cpp)
+target_compile_options(qplan_replay_fifo PRIVATE -Wall -Wextra -Wpedantic)

@@ -1,0 +1,177 @@
+#!/usr/bin/env bash
+# install.out_of_tree: qplan as an installed, relocatable package.
+#
+#   out_of_tree.sh SOURCE_DIR BUILD_DIR [BUILD_TYPE [CXX_FLAGS]]
+#
+# BUILD_TYPE and CXX_FLAGS are the build's (the examples are built with the
+# same ones, so that e.g. the asan preset's sanitizer flags match). A build
+# with debug information is installed with --strip: its DWARF legitimately
+# names the source tree.
+#
+# 1. `cmake --install BUILD_DIR` into a temporary prefix, copy the prefix
+#    elsewhere (cp -a) and delete the original: everything below uses the copy;
+# 2. `qplan --version`; `qplan plugins` finds the copy's own plugins (relative
+#    to its libqplan_core) with no QPLAN_PLUGIN_PATH;
+# 3. builds examples/out_of_tree/range_sensor and replay_buffer with only
+#    find_package(qplan) (-DCMAKE_PREFIX_PATH=<copy>);
+# 4. `qplan plugins` with QPLAN_PLUGIN_PATH set to both build folders lists
+#    range8 and replay_fifo;
+# 5. trains and evaluates (`qplan eval --json`) a short run with each, and
+#    evaluates once with mask table1 (the default rules table comes from the
+#    copy's share/qplan);
+# 6. plans one PolicyPlanner query (qplan::ompl_bridge) with the range8 weights;
+# 7. no installed file contains the source or build folder's absolute path
+#    (`strings`).
+set -euo pipefail
+
+if [ $# -lt 2 ] || [ $# -gt 4 ]; then
+  echo "usage: $0 SOURCE_DIR BUILD_DIR [BUILD_TYPE [CXX_FLAGS]]" >&2
+  exit 2
+fi
+src="$(cd "$1" && pwd -P)"
+build="$(cd "$2" && pwd -P)"
+build_type="${3:-Release}"
+cxx_flags="${4:-}"
+install_args=()
+case "$build_type" in Debug | RelWithDebInfo) install_args=(--strip) ;; esac
+[[ " $cxx_flags " == *" -g"* ]] && install_args=(--strip)
+examples="$src/examples/out_of_tree"
+
+fail() {
+  echo "install.out_of_tree: FAIL: $*" >&2
+  exit 1
+}
+step() { echo "== $*"; }
+
+work="$(mktemp -d "${TMPDIR:-/tmp}/qplan-out-of-tree.XXXXXX")"
+trap 'rm -rf "$work"' EXIT
+case "$work" in "$src"/* | "$build"/*) fail "temporary folder $work is inside the source or build tree" ;; esac
+
+# 1. install, move.
+step "cmake --install $build --prefix $work/staging"
+cmake --install "$build" --prefix "$work/staging" "${install_args[@]}" >"$work/install.log" || {
+  cat "$work/install.log" >&2
+  fail "cmake --install failed"
+}
+copy="$work/moved/qplan"
+mkdir -p "$work/moved"
+cp -a "$work/staging" "$copy"
+rm -rf "$work/staging"
+qplan="$copy/bin/qplan"
+[ -x "$qplan" ] || fail "$qplan missing"
+for f in lib/cmake/qplan/qplanConfig.cmake lib/cmake/qplan/qplanConfigVersion.cmake \
+  lib/cmake/qplan/QplanPlugin.cmake share/qplan/rules/table1.csv \
+  share/qplan/report/make_report.py include/qplan/version.hpp include/qplan/bridge/policy_planner.hpp; do
+  [ -f "$copy/$f" ] || fail "$f not installed"
+done
+ls "$copy"/lib/libqplan_core.so.* >/dev/null 2>&1 || fail "no versioned libqplan_core.so.* installed"
+ls "$copy"/lib/libqplan_ompl_bridge.so.* >/dev/null 2>&1 || fail "no versioned libqplan_ompl_bridge.so.*"
+
+# 2. the moved prefix finds itself.
+step "qplan --version"
+version="$("$qplan" --version)"
+echo "$version"
+[[ "$version" =~ ^qplan\ [0-9]+\.[0-9]+\.[0-9]+\ \(plugin\ ABI\ [0-9]+\)$ ]] ||
+  fail "unexpected --version output: $version"
+step "qplan plugins (no QPLAN_PLUGIN_PATH)"
+own="$(env -u QPLAN_PLUGIN_PATH "$qplan" plugins)"
+echo "$own"
+grep -qE "^sector3 .* $copy/lib/qplan/plugins/qplan_sector3\.so$" <<<"$own" ||
+  fail "the moved prefix does not find its own sector3 plugin"
+grep -qx "search path: $copy/lib/qplan/plugins" <<<"$own" ||
+  fail "default search path is not the moved prefix's lib/qplan/plugins"
+
+# 3. both examples, with only find_package(qplan).
+for example in range_sensor replay_buffer; do
+  step "build examples/out_of_tree/$example against $copy"
+  cmake -S "$examples/$example" -B "$work/build-$example" -G Ninja -DCMAKE_BUILD_TYPE="$build_type" \
+    -DCMAKE_CXX_FLAGS="$cxx_flags" -DCMAKE_EXE_LINKER_FLAGS="$cxx_flags" \
+    -DCMAKE_MODULE_LINKER_FLAGS="$cxx_flags" -DCMAKE_PREFIX_PATH="$copy" \
+    >"$work/configure-$example.log" 2>&1 || {
+    cat "$work/configure-$example.log" >&2
+    fail "configuring $example failed"
+  }
+  cmake --build "$work/build-$example" >"$work/build-$example.log" 2>&1 || {
+    cat "$work/build-$example.log" >&2
+    fail "building $example failed"
+  }
+done
+range_dir="$work/build-range_sensor"
+replay_dir="$work/build-replay_buffer"
+[ -f "$range_dir/qplan_range8.so" ] || fail "qplan_range8.so not built"
+[ -f "$replay_dir/qplan_replay_fifo.so" ] || fail "qplan_replay_fifo.so not built"
+export QPLAN_PLUGIN_PATH="$range_dir:$replay_dir"
+
+# 4. listed beside the installed plugins.
+step "qplan plugins (QPLAN_PLUGIN_PATH=$QPLAN_PLUGIN_PATH)"
+listed="$("$qplan" plugins)"
+echo "$listed"
+grep -qE "^range8 +sensor .* $range_dir/qplan_range8\.so$" <<<"$listed" || fail "range8 not listed"
+grep -qE "^replay_fifo +replay_buffer .* $replay_dir/qplan_replay_fifo\.so$" <<<"$listed" ||
+  fail "replay_fifo not listed"
+grep -qE "^double_bp_q +policy .* $copy/lib/qplan/plugins/" <<<"$listed" ||
+  fail "installed double_bp_q not listed after QPLAN_PLUGIN_PATH"
+
+# ---- qplan check-plugin (issue #9, added on another branch). Active as soon as
+# ---- the installed qplan has the command; until then skipped. (Without the
+# ---- subcommand, CLI11 answers `check-plugin --help` with the main help and
+# ---- exit 0, so the guard also wants the subcommand's own usage line.)
+if check_help="$("$qplan" check-plugin --help 2>&1)" && grep -q "check-plugin" <<<"$check_help"; then
+  for so in "$range_dir/qplan_range8.so" "$replay_dir/qplan_replay_fifo.so"; do
+    step "qplan check-plugin $so"
+    "$qplan" check-plugin "$so" || fail "check-plugin $so failed"
+  done
+else
+  echo "(qplan check-plugin not available: skipped)"
+fi
+# ---- end of check-plugin
+
+# 5. train and evaluate with each plugin.
+check_eval() {  # JSON file -> prints success rate; fails unless it is a proper report
+  python3 - "$1" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+for key in ("success_rate", "episodes"):
+    if key not in r:
+        sys.exit(f"eval --json lacks {key}: {r}")
+if not (0.0 <= r["success_rate"] <= 1.0) or r["episodes"] <= 0:
+    sys.exit(f"eval --json out of range: {r}")
+print(f"success {r['success_rate']:.3f} on {r['episodes']} tasks")
+PY
+}
+for example in range_sensor replay_buffer; do
+  step "qplan train examples/out_of_tree/$example/train.yaml"
+  "$qplan" train "$examples/$example/train.yaml" --out "$work/run-$example" --quiet ||
+    fail "training with $example failed"
+  [ -f "$work/run-$example/weights.qpw" ] || fail "no weights from the $example run"
+  step "qplan eval --json ($example)"
+  "$qplan" eval "$examples/$example/train.yaml" --weights "$work/run-$example/weights.qpw" \
+    --episodes 50 --seed 3 --json >"$work/eval-$example.json" || fail "eval with $example failed"
+  check_eval "$work/eval-$example.json" || fail "bad eval output with $example"
+done
+step "qplan eval with mask table1 (the rules table from $copy/share/qplan)"
+"$qplan" eval "$examples/replay_buffer/train.yaml" --weights "$work/run-replay_buffer/weights.qpw" \
+  --episodes 5 --seed 3 --json --set environment.mask=table1 >"$work/eval-table1.json" ||
+  fail "eval with the installed table1.csv failed"
+check_eval "$work/eval-table1.json" || fail "bad eval output with table1"
+grep -q "rules_file: \"*$copy/share/qplan/rules/table1.csv" "$work/run-range_sensor/config.yaml" ||
+  fail "config.yaml does not record the moved prefix's table1.csv as the default rules_file"
+
+# 6. one PolicyPlanner query with the range8 weights.
+step "plan_one_query (qplan::ompl_bridge, range8 weights)"
+"$range_dir/plan_one_query" "$examples/range_sensor/train.yaml" \
+  "$work/run-range_sensor/weights.qpw" || fail "plan_one_query failed"
+
+# 7. no absolute source or build path in any installed file.
+step "strings: no $src or $build in $copy"
+leaks=0
+while IFS= read -r -d '' f; do
+  if strings -a "$f" | grep -qF -e "$src" -e "$build"; then
+    echo "  $f:" >&2
+    strings -a "$f" | grep -F -e "$src" -e "$build" | head -3 | sed 's/^/    /' >&2
+    leaks=$((leaks + 1))
+  fi
+done < <(find "$copy" -type f -print0)
+[ "$leaks" -eq 0 ] || fail "$leaks installed files name the source or build tree"
+
+echo "install.out_of_tree: OK"
