@@ -12,5 +12,5 @@ target_include_directories(qplan_runtime PUBLIC
 target_link_libraries(qplan_runtime PUBLIC qplan::core
                                     PRIVATE qplan::grid nlohmann_json::nlohmann_json ZLIB::ZLIB
                                             qplan_warnings)
-install(TARGETS qplan_runtime LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+qplan_install_library(qplan_runtime EXPORT_NAME runtime)
 install(DIRECTORY include/qplan DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

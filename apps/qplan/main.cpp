@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -14,6 +15,7 @@
 #endif
 #include "qplan/check/plugin_checks.hpp"
 #include "qplan/config.hpp"
+#include "qplan/data_files.hpp"
 #include "qplan/errors.hpp"
 #include "qplan/plugin_loader.hpp"
 #include "qplan/rng.hpp"
@@ -22,6 +24,7 @@
 #include "qplan/runtime/evaluation.hpp"
 #include "qplan/runtime/process.hpp"
 #include "qplan/runtime/training.hpp"
+#include "qplan/version.hpp"
 
 namespace {
 
@@ -101,10 +104,15 @@ int runEval(const std::string& config_path, const std::vector<std::string>& over
   return 0;
 }
 
-/// The report is drawn by a matplotlib script (scripts/report/make_report.py).
+/// The report is drawn by a matplotlib script (scripts/report/make_report.py,
+/// installed as <data folder>/report/make_report.py).
 std::string reportScript() {
   if (const char* env = std::getenv("QPLAN_REPORT_SCRIPT")) return env;
-  return QPLAN_REPORT_SCRIPT;
+  try {
+    return findDataFile("report/make_report.py");
+  } catch (const Error& e) {
+    throw Error(std::string(e.what()) + "; or set QPLAN_REPORT_SCRIPT");
+  }
 }
 
 int runReport(const std::vector<std::string>& dirs, const std::string& out) {
@@ -207,6 +215,8 @@ int runCheckPlugin(const std::string& plugin, const std::vector<std::string>& ov
 int main(int argc, char** argv) {
   CLI::App cli{"qplan: learned local path planning (Double BP Q-learning and friends)"};
   cli.require_subcommand(1);
+  cli.set_version_flag("--version", std::string("qplan ") + kVersion + " (plugin ABI " +
+                                        std::to_string(kPluginAbiVersion) + ")");
 
   std::string config_path, out_dir, weights, dump_path;
   bool quiet = false, json = false;
@@ -264,7 +274,12 @@ int main(int argc, char** argv) {
   auto* bench = cli.add_subcommand(
       "bench", "Learned planners, hybrid mode, OMPL planners and grid A* on the same tasks");
   app::BenchOptions bench_options;
-  bench_options.statistics_script = QPLAN_OMPL_BENCHMARK_STATISTICS;
+  // OMPL's script, fetched by scripts/fetch-ompl-tools.sh and copied into the
+  // data folder by the build; without it the bench skips bench.db.
+  if (const char* env = std::getenv("QPLAN_OMPL_BENCHMARK_STATISTICS"))
+    bench_options.statistics_script = env;
+  else
+    bench_options.statistics_script = tryFindDataFile("tools/ompl_benchmark_statistics.py");
   std::string bench_out = "runs/bench";
   bench->add_option("config", config_path, "Bench YAML (e.g. configs/bench/bench.yaml)")
       ->required()

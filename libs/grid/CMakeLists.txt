@@ -9,7 +9,5 @@ target_include_directories(qplan_grid PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(qplan_grid PUBLIC qplan::core PRIVATE qplan_warnings)
-target_compile_definitions(qplan_grid PRIVATE
-  QPLAN_DEFAULT_RULES_FILE="${PROJECT_SOURCE_DIR}/configs/rules/table1.csv")
-install(TARGETS qplan_grid LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+qplan_install_library(qplan_grid EXPORT_NAME grid)
 install(DIRECTORY include/qplan DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -7,5 +7,5 @@ target_include_directories(qplan_maps PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(qplan_maps PUBLIC qplan::grid PRIVATE yaml-cpp qplan_warnings)
-install(TARGETS qplan_maps LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+qplan_install_library(qplan_maps EXPORT_NAME maps)
 install(DIRECTORY include/qplan DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

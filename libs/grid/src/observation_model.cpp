@@ -4,14 +4,21 @@
 #include <utility>
 
 #include "qplan/config.hpp"
+#include "qplan/data_files.hpp"
 #include "qplan/errors.hpp"
 #include "qplan/normalize.hpp"
 
-#ifndef QPLAN_DEFAULT_RULES_FILE
-#define QPLAN_DEFAULT_RULES_FILE ""
-#endif
-
 namespace qplan::grid {
+
+namespace {
+/// The default rules_file: Table 1 in qplan's data folder (configs/rules/table1.csv).
+constexpr const char* kRulesDataFile = "rules/table1.csv";
+}  // namespace
+
+const std::vector<std::string>& actionNames() {
+  static const std::vector<std::string> names{"turn_left", "forward", "turn_right"};
+  return names;
+}
 
 void ObservationModel::configure(Params& environment, PluginPtr<Sensor> sensor) {
   if (!sensor) throw ConfigError(environment.location() + ": the observation model needs a sensor");
@@ -34,10 +41,24 @@ void ObservationModel::configure(Params& environment, PluginPtr<Sensor> sensor) 
   int dead_end_depth = 3;
   if (masks.dead_end)
     dead_end_depth = static_cast<int>(environment.getIntIn("dead_end_lookahead", 1, 8, 3));
-  const std::string rules_file = environment.getString("rules_file", QPLAN_DEFAULT_RULES_FILE);
+  // Default: Table 1 as installed with qplan (qplan/data_files.hpp), recorded
+  // in the config as used.
+  const bool rules_file_given = environment.has("rules_file");
+  const std::string rules_file =
+      environment.getString("rules_file", tryFindDataFile(kRulesDataFile));
   std::optional<RulesTable> rules;
   if (masks.table1) {
-    if (rules_file.empty()) environment.fail("rules_file", "mask table1 needs a rules_file");
+    if (rules_file.empty()) {
+      std::string why = "mask table1 needs a rules_file";
+      if (!rules_file_given) {
+        try {
+          findDataFile(kRulesDataFile);
+        } catch (const Error& e) {
+          why += "; the default is missing: " + std::string(e.what());
+        }
+      }
+      environment.fail("rules_file", why);
+    }
     try {
       rules = RulesTable::load(resolveConfigPath(environment, rules_file));
     } catch (const FileFormatError& e) {

@@ -40,12 +40,11 @@
 
 namespace qplan::grid {
 
-/// The action names of the three-action motion model, in action order. The
-/// paper calls them a1, a2 and a3 (docs/paper-mapping.md).
-inline const std::vector<std::string>& actionNames() {
-  static const std::vector<std::string> names{"turn_left", "forward", "turn_right"};
-  return names;
-}
+/// The action names of the three-action motion model, in action order:
+/// turn_left, forward, turn_right. The paper calls them a1, a2 and a3
+/// (docs/paper-mapping.md). Defined in libqplan_grid (not inline: an inline
+/// function-local static would be one per plugin).
+const std::vector<std::string>& actionNames();
 
 class ObservationModel {
  public:
