@@ -1,7 +1,9 @@
 #include "qplan/params.hpp"
 
+#include <atomic>
 #include <cerrno>
 #include <cmath>
+#include <cstddef>
 #include <cstdio>
 #include <cstdlib>
 #include <sstream>
@@ -110,12 +112,20 @@ std::shared_ptr<Node> makeScalar(const std::string& text, bool quoted) {
   return n;
 }
 
-void stampTree(Node& n, const std::string& source, const std::string& path) {
-  n.source = source;
+std::uint64_t nextLayer() {
+  static std::atomic<std::uint64_t> last{0};
+  return ++last;
+}
+
+/// Gives a subtree put into a map its path and layer; a node that already
+/// names the file it came from keeps it.
+void stampTree(Node& n, const std::string& source, const std::string& path, std::uint64_t layer) {
+  if (n.source.empty()) n.source = source;
   n.path = path;
-  for (auto& [key, child] : n.fields) stampTree(*child, source, joinPath(path, key));
+  n.layer = layer;
+  for (auto& [key, child] : n.fields) stampTree(*child, source, joinPath(path, key), layer);
   for (std::size_t i = 0; i < n.items.size(); ++i)
-    stampTree(*n.items[i], source, path + "[" + std::to_string(i) + "]");
+    stampTree(*n.items[i], source, path + "[" + std::to_string(i) + "]", layer);
 }
 
 void markUnread(Node& n) {
@@ -134,8 +144,9 @@ std::shared_ptr<Node> deepCopy(const Node& n) {
 }  // namespace
 
 namespace {
-void putField(Node& map, const std::string& key, std::shared_ptr<Node> value) {
-  stampTree(*value, map.source, joinPath(map.path, key));
+void putField(Node& map, const std::string& key, std::shared_ptr<Node> value,
+              std::uint64_t layer = nextLayer()) {
+  stampTree(*value, map.source, joinPath(map.path, key), layer);
   for (auto& [name, child] : map.fields)
     if (name == key) {
       child = std::move(value);
@@ -160,8 +171,45 @@ bool Params::has(const std::string& key) const {
 
 void Params::fail(const std::string& key, const std::string& what) const {
   const auto n = node_->find(key);
-  const std::string where = n ? n->location() : node_->location();
-  throw ConfigError(where + ": " + joinPath(node_->path, key) + ": " + what);
+  // n->path is the key as the user wrote it, an alias included.
+  if (n) throw ConfigError(n->location() + ": " + n->path + ": " + what);
+  throw ConfigError(node_->location() + ": " + joinPath(node_->path, key) + ": " + what);
+}
+
+void Params::declareAlias(const std::string& alias, const std::string& canonical) {
+  auto& fields = node_->fields;
+  auto index = [&](const std::string& key) {
+    for (std::size_t i = 0; i < fields.size(); ++i)
+      if (fields[i].first == key) return static_cast<std::ptrdiff_t>(i);
+    return std::ptrdiff_t{-1};
+  };
+  const auto a = index(alias);
+  if (a < 0) return;
+  const auto c = index(canonical);
+  if (c < 0) {  // the node keeps its path: errors name the spelling the user chose
+    fields[static_cast<std::size_t>(a)].first = canonical;
+    return;
+  }
+  const auto alias_node = fields[static_cast<std::size_t>(a)].second;
+  const auto canonical_node = fields[static_cast<std::size_t>(c)].second;
+  if (alias_node->layer == canonical_node->layer)
+    throw ConfigError(alias_node->location() + ": " + alias_node->path + " and " +
+                      canonical_node->location() + ": " + canonical_node->path +
+                      " are the same setting ('" + alias + "' is another name for '" + canonical +
+                      "'): give only one");
+  // Different layers: the later one overrides the earlier, which keeps its place.
+  const bool alias_is_later = alias_node->layer > canonical_node->layer;
+  const auto& earlier = alias_is_later ? canonical_node : alias_node;
+  const auto& later = alias_is_later ? alias_node : canonical_node;
+  std::shared_ptr<Node> result = later;
+  if (earlier->kind == Node::Kind::Map && later->kind == Node::Kind::Map) {
+    Params(earlier).merge(Params(later));
+    result = earlier;
+  }
+  const auto keep = alias_is_later ? c : a;
+  const auto drop = alias_is_later ? a : c;
+  fields[static_cast<std::size_t>(keep)] = {canonical, result};
+  fields.erase(fields.begin() + drop);
 }
 
 namespace {
@@ -378,6 +426,7 @@ void Params::erase(const std::string& key) {
 }
 
 void Params::merge(const Params& overrides) {
+  const std::uint64_t layer = nextLayer();  // one layer per level: keys given together share it
   overrides.node_->used = true;
   for (const auto& [key, incoming] : overrides.node_->fields) {
     incoming->used = true;
@@ -390,8 +439,7 @@ void Params::merge(const Params& overrides) {
       // The copy is unread: whoever consumes this map must still read it.
       auto copy = deepCopy(*incoming);
       markUnread(*copy);
-      putField(*node_, key, copy);
-      copy->source = incoming->source;
+      putField(*node_, key, copy, layer);
     }
   }
 }

@@ -750,5 +750,149 @@ TEST_F(BaseFiles, MissingBaseAndCyclesAreClearErrors) {
   }
 }
 
+// ---------------------------------------------------------------------------
+// Aliases: the paper's names beside qplan's self-explaining ones
+// ---------------------------------------------------------------------------
+
+TEST(ParamsAlias, AliasIsReadUnderItsCanonicalName) {
+  Params p = parseConfig(
+      "training:\n"        // 1
+      "  learn_step: 7\n"  // 2
+      "  episodes: 3\n",   // 3
+      "paper.yaml");
+  Params t = p.child("training");
+  t.declareAlias("learn_step", "learn_calls_per_round");
+  EXPECT_TRUE(t.has("learn_calls_per_round"));
+  EXPECT_FALSE(t.has("learn_step"));
+  EXPECT_EQ(t.getInt("learn_calls_per_round", 50), 7);
+  EXPECT_EQ(t.getInt("episodes"), 3);
+  // The alias counts as used, and the key order is kept.
+  EXPECT_NO_THROW(p.rejectUnusedKeys("test"));
+  EXPECT_EQ(t.keys(), (std::vector<std::string>{"learn_calls_per_round", "episodes"}));
+  // The config as used writes the canonical name.
+  const std::string yaml = toYaml(p);
+  EXPECT_CONTAINS(yaml, "learn_calls_per_round: 7");
+  EXPECT_EQ(yaml.find("learn_step"), std::string::npos) << yaml;
+}
+
+TEST(ParamsAlias, CanonicalNameAndNoKeyAtAllWorkAsBefore) {
+  Params p = parseConfig("learn_calls_per_round: 9\n", "qplan.yaml");
+  p.declareAlias("learn_step", "learn_calls_per_round");
+  EXPECT_EQ(p.getInt("learn_calls_per_round", 50), 9);
+  Params empty("code");
+  empty.declareAlias("learn_step", "learn_calls_per_round");
+  EXPECT_EQ(empty.getInt("learn_calls_per_round", 50), 50);
+  EXPECT_TRUE(empty.has("learn_calls_per_round"));
+  EXPECT_FALSE(empty.has("learn_step"));
+}
+
+TEST(ParamsAlias, ErrorsNameTheKeyTheUserWrote) {
+  Params p = parseConfig(
+      "policy:\n"               // 1
+      "  replace_size: zero\n"  // 2: the value is at column 17
+      "  epsilon: {end: 2}\n",  // 3
+      "paper.yaml");
+  Params policy = p.child("policy");
+  policy.declareAlias("replace_size", "target_update_period");
+  const std::string type_error = configError([&] { policy.getInt("target_update_period", 20); });
+  EXPECT_CONTAINS(type_error, "paper.yaml:2:17");
+  EXPECT_CONTAINS(type_error, "policy.replace_size");
+  EXPECT_EQ(type_error.find("target_update_period"), std::string::npos) << type_error;
+
+  policy.declareAlias("epsilon", "greedy_probability");
+  Params greedy = policy.child("greedy_probability");
+  const std::string range_error = configError([&] { greedy.getDoubleIn("end", 0.0, 1.0, 0.95); });
+  EXPECT_CONTAINS(range_error, "paper.yaml:3");
+  EXPECT_CONTAINS(range_error, "policy.epsilon.end");
+  EXPECT_EQ(greedy.path(), "policy.epsilon");
+
+  // An unknown key inside an aliased map names the user's spelling too, and
+  // the known keys are listed by their canonical names.
+  Params q = parseConfig("policy:\n  epsilon: {strat: 0.1}\n  replace_size: 3\n", "typo.yaml");
+  Params qp = q.child("policy");
+  qp.declareAlias("replace_size", "target_update_period");
+  qp.declareAlias("epsilon", "greedy_probability");
+  qp.getInt("target_update_period", 20);
+  qp.child("greedy_probability").getDouble("start", 0.0);
+  const std::string unknown = configError([&] { q.rejectUnusedKeys("test"); });
+  EXPECT_CONTAINS(unknown, "typo.yaml:2");
+  EXPECT_CONTAINS(unknown, "policy.epsilon.strat");
+  EXPECT_CONTAINS(unknown, "known keys here: start");
+}
+
+TEST(ParamsAlias, BothNamesInOneFileIsAnErrorNamingBothLines) {
+  Params p = parseConfig(
+      "training:\n"                     // 1
+      "  learn_step: 50\n"              // 2
+      "  episodes: 3\n"                 // 3
+      "  learn_calls_per_round: 50\n",  // 4
+      "both.yaml");
+  Params t = p.child("training");
+  const std::string message =
+      configError([&] { t.declareAlias("learn_step", "learn_calls_per_round"); });
+  EXPECT_CONTAINS(message, "both.yaml:2");
+  EXPECT_CONTAINS(message, "training.learn_step");
+  EXPECT_CONTAINS(message, "both.yaml:4");
+  EXPECT_CONTAINS(message, "training.learn_calls_per_round");
+  // Equal values are no excuse: the reader could not know which one is meant.
+}
+
+TEST(ParamsAlias, BothNamesInOneMergedFileIsAnError) {
+  Params base = parseConfig("training: {episodes: 3}\n", "base.yaml");
+  base.merge(parseConfig("training:\n  learn_step: 5\n  learn_calls_per_round: 6\n", "child.yaml"));
+  Params t = base.child("training");
+  const std::string message =
+      configError([&] { t.declareAlias("learn_step", "learn_calls_per_round"); });
+  EXPECT_CONTAINS(message, "child.yaml:2");
+  EXPECT_CONTAINS(message, "child.yaml:3");
+}
+
+TEST(ParamsAlias, ALaterLayerOverridesEitherSpelling) {
+  // A file over its base, in either direction: the later value wins.
+  for (const auto& [base_key, child_key] : std::vector<std::pair<std::string, std::string>>{
+           {"learn_step", "learn_calls_per_round"}, {"learn_calls_per_round", "learn_step"}}) {
+    SCOPED_TRACE(base_key + " in the base, " + child_key + " over it");
+    Params base = parseConfig("training:\n  " + base_key + ": 50\n  episodes: 3\n", "base.yaml");
+    base.merge(parseConfig("training:\n  " + child_key + ": 10\n", "child.yaml"));
+    Params t = base.child("training");
+    t.declareAlias("learn_step", "learn_calls_per_round");
+    EXPECT_EQ(t.keys(), (std::vector<std::string>{"learn_calls_per_round", "episodes"}));
+    EXPECT_EQ(t.getInt("learn_calls_per_round"), 10);
+    EXPECT_EQ(t.getInt("episodes"), 3);
+    EXPECT_NO_THROW(base.rejectUnusedKeys("test"));
+  }
+  // A --set override with the alias over the canonical name, and back.
+  Params p = parseConfig("training:\n  learn_calls_per_round: 50\n", "qplan.yaml");
+  p.applyOverride("training.learn_step=10");
+  Params t = p.child("training");
+  t.declareAlias("learn_step", "learn_calls_per_round");
+  EXPECT_EQ(t.getInt("learn_calls_per_round"), 10);
+  p.applyOverride("training.learn_step=12");  // after the first read, too
+  t.declareAlias("learn_step", "learn_calls_per_round");
+  EXPECT_EQ(t.getInt("learn_calls_per_round"), 12);
+  Params q = parseConfig("training:\n  learn_step: 50\n", "paper.yaml");
+  q.applyOverride("training.learn_calls_per_round=11");
+  q.child("training").declareAlias("learn_step", "learn_calls_per_round");
+  EXPECT_EQ(q.child("training").getInt("learn_calls_per_round"), 11);
+}
+
+TEST(ParamsAlias, MapsGivenInDifferentLayersDeepMerge) {
+  // The paper's special stage sets epsilon.increment over a base that may
+  // spell the section either way; the base's other keys stay.
+  Params base = parseConfig(
+      "policy:\n  greedy_probability: {start: 0.2, end: 0.9, increment_per_learn_call: 0.001}\n",
+      "base.yaml");
+  base.merge(parseConfig("policy:\n  epsilon: {increment: 0.002}\n", "special.yaml"));
+  Params policy = base.child("policy");
+  policy.declareAlias("epsilon", "greedy_probability");
+  Params greedy = policy.child("greedy_probability");
+  greedy.declareAlias("increment", "increment_per_learn_call");
+  EXPECT_EQ(greedy.keys(), (std::vector<std::string>{"start", "end", "increment_per_learn_call"}));
+  EXPECT_DOUBLE_EQ(greedy.getDouble("start"), 0.2);
+  EXPECT_DOUBLE_EQ(greedy.getDouble("end"), 0.9);
+  EXPECT_DOUBLE_EQ(greedy.getDouble("increment_per_learn_call"), 0.002);
+  EXPECT_NO_THROW(base.rejectUnusedKeys("test"));
+}
+
 }  // namespace
 }  // namespace qplan

@@ -4,6 +4,11 @@
 // so that an error can name the file, the line and the key. Getters that take
 // a default write the default back, so the tree ends up holding the effective
 // configuration ("config as used").
+//
+// A key may have aliases (declareAlias): the paper's terse names stay
+// accepted beside qplan's self-explaining ones. Reading resolves an alias to
+// its canonical key, so the config as used names the canonical key, while
+// errors still name the key and line the user wrote.
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -17,6 +22,18 @@ class Params {
   Params();
   /// An empty map whose errors name `source` (a file path or a description).
   explicit Params(std::string source);
+
+  // ---- aliases.
+  /// Makes `alias` another spelling of `canonical` in this map; call it before
+  /// reading `canonical`. An alias found here is renamed to `canonical`: the
+  /// getters read it, it counts as used for rejectUnusedKeys, toYaml writes
+  /// `canonical`, and errors keep naming the key and line the user wrote.
+  /// Both spellings given in the same file (or in the same override) is a
+  /// ConfigError naming both lines. When they come from different layers
+  /// (a base file and the file over it, or a config and a --set override),
+  /// the later one wins as an override of the same key would: a scalar
+  /// replaces, maps deep-merge.
+  void declareAlias(const std::string& alias, const std::string& canonical);
 
   // ---- reading: each throws ConfigError naming file:line, key and expectation.
   bool has(const std::string& key) const;
@@ -101,8 +118,13 @@ struct Params::Node {
   std::string source;  // file path
   int line = 0;        // 1-based, 0 when unknown
   int column = 0;
-  std::string path;  // dotted path from the document root
+  std::string path;  // dotted path from the document root, as the user spelt it
   mutable bool used = false;
+  /// Which write put this node here: 0 for a parsed document, a fresh number
+  /// for each set(), setChild(), applyOverride() and merge() level. Two
+  /// spellings of one key in the same layer were given together (an error);
+  /// in different layers the higher one is the later override.
+  std::uint64_t layer = 0;
 
   std::shared_ptr<Node> find(const std::string& key) const;
   std::string location() const;
