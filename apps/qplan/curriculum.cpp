@@ -11,6 +11,7 @@
 
 #include "qplan/config.hpp"
 #include "qplan/errors.hpp"
+#include "qplan/exploration.hpp"
 
 namespace qplan::app {
 
@@ -138,8 +139,10 @@ Params stageConfig(const Stage& stage, const Algorithm& algorithm, const Plan& p
   if (adapt.has("policy")) {
     Params policy = adapt.child("policy").clone();
     Params original = config.child("policy", true);
-    if (!policy.has("epsilon") && original.has("epsilon"))
-      policy.setChild("epsilon", original.child("epsilon").clone());
+    declareExploitationAliases(policy);  // either may use the paper's name, epsilon
+    declareExploitationAliases(original);
+    if (!policy.has(kGreedyProbabilityKey) && original.has(kGreedyProbabilityKey))
+      policy.setChild(kGreedyProbabilityKey, original.child(kGreedyProbabilityKey).clone());
     config.setChild("policy", policy);
   }
   if (adapt.has("replay")) {

@@ -133,11 +133,14 @@ void validateTrainingConfig(Params config) {
 TrainingSchedule readSchedule(Params& s) {
   TrainingSchedule t;
   t.episodes = s.getIntIn("episodes", 1, 100000000, t.episodes);
-  t.start_step = s.getIntIn("start_step", 0, 1000000000, t.start_step);
+  s.declareAlias("start_step", "roaming_steps");  // the paper's names (Table 2)
+  s.declareAlias("learn_step", "learn_calls_per_round");
+  t.roaming_steps = s.getIntIn("roaming_steps", 0, 1000000000, t.roaming_steps);
   t.count_roaming_episodes = s.getBool("count_roaming_episodes", t.count_roaming_episodes);
   t.batch_size = static_cast<int>(s.getIntIn("batch_size", 1, 65536, t.batch_size));
   t.learn_every = s.getIntIn("learn_every", 1, 1000000, t.learn_every);
-  t.learn_step = s.getIntIn("learn_step", 1, 100000000, t.learn_step);
+  t.learn_calls_per_round =
+      s.getIntIn("learn_calls_per_round", 1, 100000000, t.learn_calls_per_round);
   t.eval_episodes = s.getIntIn("eval_episodes", 1, 1000000, t.eval_episodes);
   t.test_episodes = s.getIntIn("test_episodes", 1, 10000000, t.test_episodes);
   t.test_seed = static_cast<std::uint32_t>(s.getIntIn("test_seed", 0, 0xFFFFFF, t.test_seed));
@@ -190,7 +193,7 @@ TrainingResult train(Params config, const std::string& out_dir, const ProgressFn
   long counted_episodes = 0;  // toward schedule.episodes
   long episodes_run = 0;
   for (long episode = 0; counted_episodes < schedule.episodes && !stop; ++episode) {
-    if (schedule.count_roaming_episodes || env_steps >= schedule.start_step) ++counted_episodes;
+    if (schedule.count_roaming_episodes || env_steps >= schedule.roaming_steps) ++counted_episodes;
     ++episodes_run;
     ResetResult start =
         env->reset(taskSeed(TaskStream::Training, run_seed, static_cast<std::uint32_t>(episode)));
@@ -200,7 +203,7 @@ TrainingResult train(Params config, const std::string& out_dir, const ProgressFn
     ActionMask mask = start.mask;
     for (;;) {
       int action;
-      if (env_steps < schedule.start_step) {
+      if (env_steps < schedule.roaming_steps) {
         action = mask.nth(static_cast<int>(explore_rng.uniformIndex(mask.count())));
       } else {
         action = policy->act(obs, mask, ActMode::Explore, explore_rng);
@@ -227,7 +230,7 @@ TrainingResult train(Params config, const std::string& out_dir, const ProgressFn
         replay->add(t);
       }
 
-      if (env_steps > schedule.start_step && env_steps % schedule.learn_every == 0) {
+      if (env_steps > schedule.roaming_steps && env_steps % schedule.learn_every == 0) {
         if (!online) {
           replay->setProgress(static_cast<double>(counted_episodes) / schedule.episodes);
           replay->sample(schedule.batch_size, replay_rng, batch);
@@ -243,7 +246,7 @@ TrainingResult train(Params config, const std::string& out_dir, const ProgressFn
         if (!online) replay->updatePriorities(batch.indices, td_errors);
         loss_sum += lr.loss;
         ++loss_count;
-        if (policy->learnCalls() % schedule.learn_step == 0) {
+        if (policy->learnCalls() % schedule.learn_calls_per_round == 0) {
           ++round;
           const EvalReport e = evaluate(*eval_env, *policy, TaskStream::EvaluationCurve, 0,
                                         schedule.eval_episodes, nullptr, schedule.keep_best);

@@ -10,15 +10,17 @@ namespace qplan::app {
 
 /// The learning schedule (notes §5; our reading is in docs/paper-mapping.md).
 struct TrainingSchedule {
-  long episodes = 600;     // training episodes, roaming ones included
-  long start_step = 3000;  // random roaming env steps before any learning
+  long episodes = 600;  // training episodes, roaming ones included
+  /// Random roaming env steps before any learning (the paper's start_step).
+  long roaming_steps = 3000;
   /// Whether episodes that start during roaming count toward `episodes`
   /// (open in the paper: with short collision episodes on dense maps, counting
   /// them can leave no episode for learning at all).
   bool count_roaming_episodes = true;
   int batch_size = 256;
-  long learn_every = 1;         // env steps between learning calls
-  long learn_step = 50;         // learning calls per round of parameter update (p_step)
+  long learn_every = 1;  // env steps between learning calls
+  /// Learning calls per round of parameter update, p_step (the paper's learn_step).
+  long learn_calls_per_round = 50;
   long eval_episodes = 100;     // fixed evaluation-curve set, greedy, after each round
   long test_episodes = 1000;    // final test set
   std::uint32_t test_seed = 0;  // selects the test set (disjoint seed stream)

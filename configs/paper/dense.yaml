@@ -6,11 +6,11 @@ environment:
   obstacle_density: 0.20      # open (notes §10: 15-25%); the reference run's value
 
 policy:
-  epsilon: {start: 0.2, end: 0.95, increment: 0.0005}  # Table 4: eps_0 0.2, eps_i 0.0005
+  epsilon: {start: 0.2, end: 0.95, increment: 0.0005}  # Table 4: eps_0 0.2, eps_i 0.0005 (qplan: greedy_probability)
 
 replay:
   capacity: 40000             # Table 4 m_size
 
 training:
   episodes: 2000              # Table 4
-  start_step: 10000           # Table 4
+  start_step: 10000           # Table 4 (qplan: roaming_steps)

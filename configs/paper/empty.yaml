@@ -2,7 +2,8 @@
 # Fixed by the paper: the 5-value state (sector3), the 5 -> 13 -> 3 MLP pair
 # with a Double-DQN target, PER, dynamic epsilon and every Table 2 number.
 # Open choices (notes §2-§6) are ours, each with its reason in
-# docs/paper-mapping.md.
+# docs/paper-mapping.md. Keys use the paper's names; qplan's names
+# (configs/qplan/) are accepted too, see docs/paper-mapping.md "Names".
 seed: 1
 
 environment:
@@ -31,8 +32,11 @@ policy:
   optimizer: adam             # open
   lr: 0.001                   # Table 2 l_r
   gamma: 0.95                 # Table 2
-  replace_size: 20            # Table 2
-  epsilon: {start: 0.0, end: 0.95, increment: 0.001}   # Table 2 eps_0, eps_end, eps_i
+  replace_size: 20            # Table 2 (qplan name: target_update_period)
+  # Table 2 eps_0, eps_end, eps_i. The paper's epsilon is the probability of the
+  # greedy action (notes §4); qplan name: greedy_probability:
+  # {start, end, increment_per_learn_call}.
+  epsilon: {start: 0.0, end: 0.95, increment: 0.001}
 
 replay:
   plugin: replay_per          # paper §4.3
@@ -42,11 +46,11 @@ replay:
 
 training:
   episodes: 600               # Table 2 episode
-  start_step: 3000            # Table 2 start_step
+  start_step: 3000            # Table 2 (qplan name: roaming_steps)
   count_roaming_episodes: false  # open: the episode budget counts from the end of roaming
   batch_size: 256             # Table 2
   learn_every: 1              # one learning call per env step after roaming
-  learn_step: 50              # learning calls per round of parameter update (p_step)
+  learn_step: 50              # learning calls per round, p_step (qplan name: learn_calls_per_round)
   eval_episodes: 100          # fixed evaluation-curve set, after every round
   keep_best: true             # keep the best evaluation round's weights
   test_episodes: 1000

@@ -8,11 +8,11 @@ environment:
   obstacle_density: 0.07      # open (notes §10: 5-10%); the reference run's value
 
 policy:
-  epsilon: {start: 0.2, end: 0.95, increment: 0.001}   # Table 3: eps_0 0.2
+  epsilon: {start: 0.2, end: 0.95, increment: 0.001}   # Table 3: eps_0 0.2 (qplan: greedy_probability)
 
 replay:
   capacity: 30000             # Table 3 m_size
 
 training:
   episodes: 800               # Table 3
-  start_step: 5000            # Table 3
+  start_step: 5000            # Table 3 (qplan: roaming_steps)

@@ -15,11 +15,11 @@ environment:
     wall_length: [5, 9]
 
 policy:
-  epsilon: {start: 0.0, end: 0.95, increment: 0.002}   # Table 5: eps_i 0.002
+  epsilon: {start: 0.0, end: 0.95, increment: 0.002}   # Table 5: eps_i 0.002 (qplan: greedy_probability)
 
 replay:
   capacity: 30000             # Table 5 m_size
 
 training:
   episodes: 800               # Table 5
-  start_step: 6000            # Table 5
+  start_step: 6000            # Table 5 (qplan: roaming_steps)

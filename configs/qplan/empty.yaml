@@ -44,8 +44,10 @@ policy:
   optimizer: adam
   lr: 0.001
   gamma: 0.95
-  replace_size: 20
-  epsilon: {start: 0.0, end: 0.95, increment: 0.001}
+  target_update_period: 20    # learning calls between target copies (paper: replace_size)
+  # Probability of the greedy action, rising per learning call (paper: epsilon,
+  # with increment for increment_per_learn_call; docs/paper-mapping.md "Names").
+  greedy_probability: {start: 0.0, end: 0.95, increment_per_learn_call: 0.001}
 
 replay:
   plugin: replay_uniform
@@ -53,10 +55,10 @@ replay:
 
 training:
   episodes: 1000
-  start_step: 3000
+  roaming_steps: 3000         # random actions, no learning (paper: start_step)
   batch_size: 256
   learn_every: 1
-  learn_step: 50
+  learn_calls_per_round: 50   # one evaluation round (paper: learn_step)
   eval_episodes: 200
   keep_best: true
   test_episodes: 1000

@@ -8,7 +8,7 @@ environment:
   obstacle_density: 0.07      # the same maps as configs/paper/sparse.yaml
 
 policy:
-  epsilon: {start: 0.2, end: 0.95, increment: 0.001}
+  greedy_probability: {start: 0.2, end: 0.95, increment_per_learn_call: 0.001}  # paper: epsilon
 
 training:
   episodes: 1500

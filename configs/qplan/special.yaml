@@ -12,7 +12,7 @@ environment:
     wall_length: [5, 9]
 
 policy:
-  epsilon: {start: 0.2, end: 0.95, increment: 0.001}
+  greedy_probability: {start: 0.2, end: 0.95, increment_per_learn_call: 0.001}  # paper: epsilon
 
 replay:
   capacity: 30000

@@ -40,7 +40,9 @@ void DoubleBpQ::configure(Params& params, const PolicyContext& context) {
   transfer_l2_ = params.getDoubleIn("transfer_l2", 0.0, 1e6, 0.0);
   anchor_.resize(0);
   gamma_ = params.getDoubleIn("gamma", 0.0, 1.0, 0.95);
-  replace_size_ = static_cast<int>(params.getIntIn("replace_size", 1, 100000000, 20));
+  params.declareAlias("replace_size", "target_update_period");  // the paper's name (Table 2)
+  target_update_period_ =
+      static_cast<int>(params.getIntIn("target_update_period", 1, 100000000, 20));
 
   schedule_ = readExploitationSchedule(params);
 
@@ -140,7 +142,7 @@ LearnResult DoubleBpQ::learn(const Batch& batch, Eigen::Ref<Eigen::VectorXd> td_
   optimizer_.step(eval_.parameters(), grad_);
 
   ++learn_calls_;
-  if (learn_calls_ % replace_size_ == 0) target_.parameters() = eval_.parameters();
+  if (learn_calls_ % target_update_period_ == 0) target_.parameters() = eval_.parameters();
   return {loss * scale};
 }
 

@@ -8,7 +8,8 @@ namespace qplan::plugins {
 
 /// The paper's Double BP Q learner: eval and target MLPs, Double-DQN target
 /// with masked argmax, importance-weighted squared TD loss, target copy every
-/// replace_size learning calls, dynamic epsilon.
+/// target_update_period learning calls (the paper's replace_size), dynamic
+/// epsilon (the greedy_probability schedule).
 class DoubleBpQ final : public Policy {
  public:
   void configure(Params& params, const PolicyContext& context) override;
@@ -40,7 +41,7 @@ class DoubleBpQ final : public Policy {
   Optimizer optimizer_;
   ExploitationSchedule schedule_;
   double gamma_ = 0.95;
-  int replace_size_ = 20;
+  int target_update_period_ = 20;  // learning calls between target copies
   int actions_ = 3;
   bool dueling_ = false;
   std::int64_t learn_calls_ = 0;

@@ -14,7 +14,7 @@
 //   A(s, a) += lr · w · (r + γ · (1 − terminated) · B(s', a*) − A(s, a))
 // and the mirror image for B. A next state that allows no action is treated
 // as terminal. Actions are ε-greedy on A + B with the same dynamic schedule
-// as double_bp_q (epsilon = probability of the greedy action, notes §4).
+// as double_bp_q (greedy_probability, the paper's epsilon, notes §4).
 #include <cstdint>
 #include <string>
 #include <vector>

@@ -349,8 +349,12 @@ TEST_F(Cli, TrainWritesWeightsConfigMetricsAndSummary) {
 
   // The config as used names the plugins and carries the defaults filled in.
   const std::string used = readFile(out + "/config.yaml");
-  for (const char* s : {"grid_env", "sector3", "double_bp_q", "replay:", "learn_step"})
+  for (const char* s : {"grid_env", "sector3", "double_bp_q", "replay:", "learn_calls_per_round"})
     EXPECT_CONTAINS(used, s);
+  // ... under the self-explaining names, not the paper's aliases the config used.
+  for (const char* paper_name :
+       {"learn_step", "start_step", "replace_size", " epsilon:", " increment:"})
+    EXPECT_EQ(used.find(paper_name), std::string::npos) << paper_name << " in\n" << used;
 }
 
 TEST_F(Cli, SummaryLearnCallsCountTheWholeRun) {
@@ -378,6 +382,52 @@ TEST_F(Cli, TrainTwiceWithTheSameSeedIsByteIdentical) {
   // ... and another seed trains something else.
   trainInto(dir_.file("c"), "", {"--set", "seed=2"});
   EXPECT_NE(readFile(dir_.file("a/weights.qpw")), readFile(dir_.file("c/weights.qpw")));
+}
+
+TEST_F(Cli, PaperNamesAndQplanNamesTrainBitIdentically) {
+  // configs/paper/ keeps the paper's names (replace_size, epsilon, start_step,
+  // learn_step); the same config under qplan's names trains the same run.
+  std::string qplan_names =
+      replaceLine(config_text_, "  replace_size:", "  target_update_period: 20");
+  qplan_names =
+      replaceLine(qplan_names, "  epsilon:",
+                  "  greedy_probability: {start: 0.0, end: 0.95, increment_per_learn_call: 0.001}");
+  qplan_names = replaceLine(qplan_names, "  start_step:", "  roaming_steps: 200");
+  qplan_names = replaceLine(qplan_names, "  learn_step:", "  learn_calls_per_round: 10");
+  trainInto(dir_.file("paper"));
+  trainInto(dir_.file("qplan"), writeConfig("qplan_names.yaml", qplan_names));
+  EXPECT_EQ(readFile(dir_.file("paper/weights.qpw")), readFile(dir_.file("qplan/weights.qpw")));
+  EXPECT_EQ(withoutWallSeconds(readFile(dir_.file("paper/metrics.csv"))),
+            withoutWallSeconds(readFile(dir_.file("qplan/metrics.csv"))));
+  // Both configs as used spell every key the same way.
+  EXPECT_EQ(readFile(dir_.file("paper/config.yaml")), readFile(dir_.file("qplan/config.yaml")));
+}
+
+TEST_F(Cli, OverridesWorkUnderEitherName) {
+  // --set with the paper's name over a config with qplan's name, and back.
+  const std::string qplan_names =
+      writeConfig("qplan_names.yaml",
+                  replaceLine(config_text_, "  learn_step:", "  learn_calls_per_round: 10"));
+  trainInto(dir_.file("alias_over_canonical"), qplan_names, {"--set", "training.learn_step=7"});
+  trainInto(dir_.file("canonical_over_alias"), "", {"--set", "training.learn_calls_per_round=7"});
+  const auto rows = readCsv(readFile(dir_.file("alias_over_canonical/metrics.csv")));
+  ASSERT_GE(rows.size(), 2u);
+  EXPECT_EQ(rows[1][1], "7") << "the first round ends after 7 learning calls";
+  EXPECT_EQ(readFile(dir_.file("alias_over_canonical/weights.qpw")),
+            readFile(dir_.file("canonical_over_alias/weights.qpw")));
+  EXPECT_EQ(withoutWallSeconds(readFile(dir_.file("alias_over_canonical/metrics.csv"))),
+            withoutWallSeconds(readFile(dir_.file("canonical_over_alias/metrics.csv"))));
+}
+
+TEST_F(Cli, APaperNameBesideItsQplanNameIsRejectedWithBothLines) {
+  const std::string text =
+      insertAfter(config_text_, "  learn_step:", "  learn_calls_per_round: 10");
+  const std::string both = writeConfig("both.yaml", text);
+  const RunResult r = expectTrainFails(
+      both, {both + ":" + std::to_string(lineOf(text, "  learn_step:")), "training.learn_step",
+             both + ":" + std::to_string(lineOf(text, "  learn_calls_per_round:")),
+             "training.learn_calls_per_round"});
+  EXPECT_EQ(r.exit_code, 2);
 }
 
 TEST_F(Cli, TheConfigAsUsedReproducesTheRun) {

@@ -180,10 +180,12 @@ TEST(DoubleBpQConfigure, DefaultArchitectureAndWrittenBackParams) {
   EXPECT_EQ(p.getString("optimizer"), "adam");
   EXPECT_DOUBLE_EQ(p.getDouble("lr"), 0.001);
   EXPECT_DOUBLE_EQ(p.getDouble("gamma"), 0.95);
-  EXPECT_EQ(p.getInt("replace_size"), 20);
-  EXPECT_DOUBLE_EQ(p.child("epsilon").getDouble("start"), 0.0);
-  EXPECT_DOUBLE_EQ(p.child("epsilon").getDouble("end"), 0.95);
-  EXPECT_DOUBLE_EQ(p.child("epsilon").getDouble("increment"), 0.001);
+  // Defaults are written back under the self-explaining names.
+  EXPECT_EQ(p.getInt("target_update_period"), 20);
+  EXPECT_DOUBLE_EQ(p.child("greedy_probability").getDouble("start"), 0.0);
+  EXPECT_DOUBLE_EQ(p.child("greedy_probability").getDouble("end"), 0.95);
+  EXPECT_DOUBLE_EQ(p.child("greedy_probability").getDouble("increment_per_learn_call"), 0.001);
+  EXPECT_FALSE(p.has("replace_size") || p.has("epsilon"));
   const PolicySpecs specs = policy->specs();
   EXPECT_TRUE(specs.learns && specs.uses_replay && specs.uses_importance_weights &&
               specs.supports_masks);
@@ -230,6 +232,7 @@ TEST(DoubleBpQConfigure, BadParams) {
   expectPolicyConfigError(Params("p").set("lr", 0.0), "lr");
   expectPolicyConfigError(Params("p").set("gamma", 1.5), "gamma");
   expectPolicyConfigError(Params("p").set("replace_size", 0), "replace_size");
+  expectPolicyConfigError(Params("p").set("target_update_period", 0), "target_update_period");
   expectPolicyConfigError(epsilonParams(0.5, 0.2, 0.001), "epsilon.end");
   expectPolicyConfigError(epsilonParams(-0.1, 0.9, 0.001), "epsilon.start");
 }
@@ -373,6 +376,33 @@ TEST(DoubleBpQLearn, TargetCopiedEveryReplaceSizeCalls) {
       EXPECT_EQ(target, call < 3 ? initial : copied);  // untouched between copies
     }
   }
+}
+
+TEST(DoubleBpQLearn, PaperAndQplanNamesTrainIdentically) {
+  // replace_size / target_update_period and epsilon / greedy_probability
+  // (with increment / increment_per_learn_call) are one setting each.
+  Params paper("paper");
+  paper.set("replace_size", 2);
+  paper.child("epsilon", true).set("start", 0.1).set("end", 0.7).set("increment", 0.05);
+  Params qplan("qplan");
+  qplan.set("target_update_period", 2);
+  qplan.child("greedy_probability", true)
+      .set("start", 0.1)
+      .set("end", 0.7)
+      .set("increment_per_learn_call", 0.05);
+  auto a = makePolicy(paper);
+  auto b = makePolicy(qplan);
+  const Batch batch = makeBatch(16, 2, false);
+  Eigen::VectorXd td_a(16), td_b(16);
+  for (int call = 1; call <= 5; ++call) {
+    a->learn(batch, td_a);
+    b->learn(batch, td_b);
+    EXPECT_EQ(a->targetNetwork().parameters(), b->targetNetwork().parameters()) << call;
+    EXPECT_EQ(a->exploitationRate(), b->exploitationRate()) << call;
+  }
+  EXPECT_DOUBLE_EQ(a->exploitationRate(), 0.35);
+  EXPECT_NO_THROW(paper.rejectUnusedKeys("double_bp_q"));
+  EXPECT_EQ(paper.getInt("target_update_period"), 2);
 }
 
 TEST(DoubleBpQLearn, TdErrorsAndLossMatchHandComputation) {

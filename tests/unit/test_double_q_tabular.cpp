@@ -236,9 +236,10 @@ TEST(DoubleQTabularConfigure, DefaultsAreWrittenBack) {
   EXPECT_DOUBLE_EQ(p.getDouble("lr"), 0.1);
   EXPECT_DOUBLE_EQ(p.getDouble("gamma"), 0.95);
   EXPECT_DOUBLE_EQ(p.getDouble("initial_q"), 0.0);
-  EXPECT_DOUBLE_EQ(p.child("epsilon").getDouble("start"), 0.0);
-  EXPECT_DOUBLE_EQ(p.child("epsilon").getDouble("end"), 0.95);
-  EXPECT_DOUBLE_EQ(p.child("epsilon").getDouble("increment"), 0.001);
+  EXPECT_DOUBLE_EQ(p.child("greedy_probability").getDouble("start"), 0.0);
+  EXPECT_DOUBLE_EQ(p.child("greedy_probability").getDouble("end"), 0.95);
+  EXPECT_DOUBLE_EQ(p.child("greedy_probability").getDouble("increment_per_learn_call"), 0.001);
+  EXPECT_FALSE(p.has("epsilon"));
   EXPECT_NO_THROW(p.rejectUnusedKeys("double_q_tabular"));
   EXPECT_EQ(policy->actionCount(), 3);
   EXPECT_EQ(policy->learnCalls(), 0);
@@ -313,6 +314,9 @@ TEST(DoubleQTabularConfigure, BadParamsAreRejectedNamingTheKey) {
   EXPECT_MESSAGE_HAS(configErrorOf(epsilonParams(0.5, 0.2, 0.001)), "epsilon.end");
   EXPECT_MESSAGE_HAS(configErrorOf(epsilonParams(-0.1, 0.9, 0.001)), "epsilon.start");
   EXPECT_MESSAGE_HAS(configErrorOf(epsilonParams(0.0, 0.9, -0.001)), "epsilon.increment");
+  Params qplan_names("p");
+  qplan_names.child("greedy_probability", true).set("increment_per_learn_call", -0.001);
+  EXPECT_MESSAGE_HAS(configErrorOf(qplan_names), "greedy_probability.increment_per_learn_call");
   // No actions at all.
   EXPECT_MESSAGE_HAS(configErrorOf(Params("p"), context(1, 5, 0)), "actions");
 }
