@@ -3,8 +3,8 @@
 
 Reads a JSON-lines dump (one episode per line) and, for every episode,
 re-simulates the recorded actions from `start` on `map` under the motion model
-of the paper notes (§1), written here from the notes alone, without any qplan
-code:
+of docs/paper-mapping.md §1, written here from that reading alone, without any
+qplan code:
 
   * a pose is a cell (x, y) and a heading h in 0..7, meaning h*45 degrees
     counter-clockwise from +x; map row 0 is y = 0; '.' is free, '@' occupied,

@@ -1,6 +1,6 @@
-# The paper's transfer curriculum (paper §4.4, Figure 5; notes §11), for
-# Double BP Q and for its tabular Double Q baseline (notes §7), with the
-# paper-faithful stage configs. Run: qplan curriculum configs/paper/curriculum.yaml --out DIR
+# The paper's transfer curriculum (paper §4.4, Figure 5; docs/paper-mapping.md
+# §11), for Double BP Q and for its tabular Double Q baseline (§7 there), with
+# the paper-faithful stage configs. Run: qplan curriculum configs/paper/curriculum.yaml --out DIR
 name: paper
 seed: 1
 
@@ -22,7 +22,7 @@ algorithms:
       bins: [4, 4, 4, 8, 8]   # d1 d2 d3 exact; goal distance and bearing in 8 bins
     replay: none
 
-paper:                        # notes §12
+paper:                        # docs/paper-mapping.md §12
   empty:
     double_bp_q: {success: 0.90, text: "> 90% late in training; path length 20"}
     double_q_tabular: {success: null, text: "unstable after ~40 rounds"}

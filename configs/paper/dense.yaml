@@ -3,7 +3,8 @@ base: empty.yaml
 
 environment:
   generator: dense
-  obstacle_density: 0.20      # open (notes §10: 15-25%); the reference run's value
+  # Open (docs/paper-mapping.md §10: 15-25%); the reference run's value.
+  obstacle_density: 0.20
 
 policy:
   epsilon: {start: 0.2, end: 0.95, increment: 0.0005}  # Table 4: eps_0 0.2, eps_i 0.0005 (qplan: greedy_probability)

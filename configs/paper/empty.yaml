@@ -1,9 +1,10 @@
 # Paper-faithful: obstacle-free 21x21 maps, Table 2 (paper §5.1), mask none.
 # Fixed by the paper: the 5-value state (sector3), the 5 -> 13 -> 3 MLP pair
 # with a Double-DQN target, PER, dynamic epsilon and every Table 2 number.
-# Open choices (notes §2-§6) are ours, each with its reason in
-# docs/paper-mapping.md. Keys use the paper's names; qplan's names
-# (configs/qplan/) are accepted too, see docs/paper-mapping.md "Names".
+# Open choices (docs/paper-mapping.md §2-§6) are ours, each with its reason
+# there. Keys use the paper's names; qplan's names (configs/qplan/) are
+# accepted too, see docs/paper-mapping.md "Names".
+# Sections cited as §N below are those of docs/paper-mapping.md.
 seed: 1
 
 environment:
@@ -13,9 +14,9 @@ environment:
   height: 21
   min_start_goal_distance: 5
   max_steps: 168              # 4 * (W + H)
-  corner_cutting: allow       # notes §1 default: the only rule the sensor can fully observe
-  mask: none                  # notes §9: paper configs use none outside the special stage
-  reward:                     # eq. 8; constants are open (notes §3)
+  corner_cutting: allow       # §1 default: the only rule the sensor can fully observe
+  mask: none                  # §9: paper configs use none outside the special stage
+  reward:                     # eq. 8; constants are open (§3)
     r_target: 30
     r_obstacle: -10
     mu: 0.1
@@ -34,7 +35,7 @@ policy:
   gamma: 0.95                 # Table 2
   replace_size: 20            # Table 2 (qplan name: target_update_period)
   # Table 2 eps_0, eps_end, eps_i. The paper's epsilon is the probability of the
-  # greedy action (notes §4); qplan name: greedy_probability:
+  # greedy action (§4); qplan name: greedy_probability:
   # {start, end, increment_per_learn_call}.
   epsilon: {start: 0.0, end: 0.95, increment: 0.001}
 

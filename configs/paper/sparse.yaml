@@ -5,7 +5,8 @@ base: empty.yaml
 
 environment:
   generator: sparse
-  obstacle_density: 0.07      # open (notes §10: 5-10%); the reference run's value
+  # Open (docs/paper-mapping.md §10: 5-10%); the reference run's value.
+  obstacle_density: 0.07
 
 policy:
   epsilon: {start: 0.2, end: 0.95, increment: 0.001}   # Table 3: eps_0 0.2 (qplan: greedy_probability)

@@ -1,6 +1,6 @@
 # Paper-faithful special stage (paper §5.4, Table 5): U traps opening toward
 # the robot and walls across the start-goal line, with the Table 1 rules
-# (notes §9: the paper configs use table1 here and nowhere else).
+# (docs/paper-mapping.md §9: the paper configs use table1 here and nowhere else).
 # Initialised from the empty stage.
 base: empty.yaml
 

@@ -1,6 +1,6 @@
-# The paper's transfer curriculum (paper §4.4, Figure 5; notes §11), for
-# Double BP Q and for its tabular Double Q baseline (notes §7), with the
-# qplan-recommended stage configs. Run: qplan curriculum configs/qplan/curriculum.yaml --out DIR
+# The paper's transfer curriculum (paper §4.4, Figure 5; docs/paper-mapping.md
+# §11), for Double BP Q and for its tabular Double Q baseline (§7 there), with
+# the qplan-recommended stage configs. Run: qplan curriculum configs/qplan/curriculum.yaml --out DIR
 name: qplan
 seed: 1
 
@@ -28,7 +28,7 @@ algorithms:
       - environment.sensor.occupancy_patch=~
       - environment.memory_patch_radius=~
 
-paper:                        # notes §12
+paper:                        # docs/paper-mapping.md §12
   empty:
     double_bp_q: {success: 0.90, text: "> 90% late in training; path length 20"}
     double_q_tabular: {success: null, text: "unstable after ~40 rounds"}

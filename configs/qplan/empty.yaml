@@ -46,7 +46,7 @@ policy:
   gamma: 0.95
   target_update_period: 20    # learning calls between target copies (paper: replace_size)
   # Probability of the greedy action, rising per learning call (paper: epsilon,
-  # with increment for increment_per_learn_call; docs/paper-mapping.md "Names").
+  # with increment for increment_per_learn_call; docs/paper-mapping.md §4).
   greedy_probability: {start: 0.0, end: 0.95, increment_per_learn_call: 0.001}
 
 replay:

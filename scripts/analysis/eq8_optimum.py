@@ -2,7 +2,7 @@
 """Exact optimum of the paper's reward on an empty map (no learning involved).
 
 Value iteration over the true state (x, y, heading) of the 21x21 grid world for
-one goal, with the eq. 8 reward (notes §3) and an optional path-length cost.
+one goal, with the eq. 8 reward (docs/paper-mapping.md §3) and an optional path-length cost.
 Then the greedy policy of that exact Q* is rolled out from every start at least
 5 cells away, heading toward the goal, and compared with the motion-model
 optimum (Dijkstra, Euclidean step lengths) -- in Euclidean length and in steps.
