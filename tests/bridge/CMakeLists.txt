@@ -36,6 +36,12 @@ if(TARGET qplan_bench_support)
     QPLAN_SYSTEM_PYTHON="${QPLAN_SYSTEM_PYTHON}")
 endif()
 if(TARGET qplan_policy_planner)
+  qplan_test(test_feature_augmenter SOURCES test_feature_augmenter.cpp
+             LIBS qplan_policy_planner qplan::runtime nlohmann_json::nlohmann_json ZLIB::ZLIB)
+  add_dependencies(test_feature_augmenter qplan_grid_env qplan_sector3 qplan_double_bp_q
+                   qplan_replay_per)
+endif()
+if(TARGET qplan_policy_planner)
   qplan_test(test_dump_replay SOURCES test_dump_replay.cpp
              LIBS qplan_policy_planner nlohmann_json::nlohmann_json ZLIB::ZLIB)
   add_dependencies(test_dump_replay qplan_sector3 qplan_ego_patch qplan_double_bp_q

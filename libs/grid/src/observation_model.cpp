@@ -66,10 +66,23 @@ void ObservationModel::configure(Params& environment, PluginPtr<Sensor> sensor) 
     }
   }
   const int memory_radius = static_cast<int>(environment.getIntIn("memory_patch_radius", 0, 8, 0));
+  const std::vector<std::string> augmenter_names = environment.getStringList("augmenters", {});
+  std::vector<std::shared_ptr<const FeatureAugmenter>> augmenters;
+  for (const auto& name : augmenter_names)
+    augmenters.push_back(makeFeatureAugmenter(name, environment));
 
   // Everything read: commit.
   space_ = spec.features;
   if (memory_radius > 0) appendVisitedPatchFeatures(space_, memory_radius);
+  for (const auto& augmenter : augmenters) {
+    const int before = space_.dim();
+    augmenter->appendFeatures(space_);
+    if (space_.dim() != before + augmenter->dim() ||
+        static_cast<int>(space_.names.size()) != space_.dim())
+      throw ConfigError(environment.location() + ": augmenters: an augmenter declared " +
+                        std::to_string(augmenter->dim()) + " features but appended " +
+                        std::to_string(space_.dim() - before) + " bounds");
+  }
   sensor_ = std::move(sensor);
   sensor_spec_ = std::move(spec);
   masks_ = masks;
@@ -77,6 +90,8 @@ void ObservationModel::configure(Params& environment, PluginPtr<Sensor> sensor) 
   action_features_ = std::move(action_features);
   dead_end_depth_ = dead_end_depth;
   memory_radius_ = memory_radius;
+  augmenter_names_ = augmenter_names;
+  augmenters_ = std::move(augmenters);
   raw_.resize(space_.dim());
   obs_.resize(space_.dim());
   resetEpisode();
@@ -116,14 +131,22 @@ bool ObservationModel::visited(int x, int y) const {
 
 void ObservationModel::senseAndNormalize(const WorldQuery& world, const GridPose& pose,
                                          const Pose2D& world_pose,
-                                         const Eigen::Vector2d& goal_point) {
+                                         const Eigen::Vector2d& goal_point, GridCell goal_cell) {
   const int sensor_dim = sensorDim();
   sensor_->measure(world, world_pose, goal_point, raw_.head(sensor_dim));
   if (memory_radius_ > 0) {
     markVisited(pose.cell());
     writeVisitedPatch(
         pose, memory_radius_, [this](int x, int y) { return visited(x, y); },
-        raw_.tail(raw_.size() - sensor_dim));
+        raw_.segment(sensor_dim, visitedPatchSize(memory_radius_)));
+  }
+  if (!augmenters_.empty()) {
+    const AugmenterInput input{pose, goal_cell, world_pose, goal_point, *this};
+    Eigen::Index offset = sensor_dim + (memory_radius_ > 0 ? visitedPatchSize(memory_radius_) : 0);
+    for (const auto& augmenter : augmenters_) {
+      augmenter->write(input, raw_.segment(offset, augmenter->dim()));
+      offset += augmenter->dim();
+    }
   }
   normalizeInto(raw_, space_, obs_);
   mask_ = ActionMask::all(kActions);

@@ -10,7 +10,9 @@
 //   1. the sensor measures at the pose (world frame: cell centre, heading*45°)
 //      toward the goal point -> raw sensor features;
 //   2. augmenters append features: the memory patch of visited cells
-//      (`memory_patch_radius`, grid::writeVisitedPatch);
+//      (`memory_patch_radius`, grid::writeVisitedPatch), then every feature
+//      augmenter listed in `augmenters` (qplan/grid/feature_augmenter.hpp),
+//      in list order;
 //   3. normalizeInto(raw, observationSpace()) (paper eq. 4);
 //   4. the action mask, the intersection of the configured modes (`mask`):
 //      table1 (the rules table read from `rules_file`), sensor_rule (both on
@@ -24,6 +26,7 @@
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <unordered_set>
@@ -31,6 +34,7 @@
 
 #include "qplan/action_mask.hpp"
 #include "qplan/grid/action_masks.hpp"
+#include "qplan/grid/feature_augmenter.hpp"
 #include "qplan/grid/grid_map.hpp"
 #include "qplan/grid/local_features.hpp"
 #include "qplan/params.hpp"
@@ -58,7 +62,8 @@ class ObservationModel {
   /// table1, sensor_rule, motion_valid, dead_end or a list: their
   /// intersection), `dead_end_lookahead` (steps, 1..8, default 3, with
   /// dead_end), `rules_file` (with table1; default the shipped Table 1),
-  /// `memory_patch_radius` (cells, 0..8, default 0 = off) — and takes the
+  /// `memory_patch_radius` (cells, 0..8, default 0 = off), `augmenters`
+  /// (registered feature augmenters, default none) — and takes the
   /// configured sensor. Other keys of the section are left unread.
   /// Throws ConfigError naming the key, e.g. when a mask needs a feature role
   /// the sensor does not declare.
@@ -82,6 +87,11 @@ class ObservationModel {
   void markVisited(GridCell cell);
   /// Distinct cells visited since resetEpisode() (0 without a memory patch).
   std::int64_t visitedCellCount() const { return visited_count_; }
+  /// Whether lattice cell (x, y) was visited this episode (always false
+  /// without a memory patch).
+  bool visited(int x, int y) const;
+  /// Names of the configured feature augmenters, in order.
+  const std::vector<std::string>& augmenterNames() const { return augmenter_names_; }
 
   /// Observes at `pose` (world-frame `world_pose`) toward `goal_point` (world
   /// frame), whose cell is `goal_cell`; `step_free(const GridPose&, int
@@ -93,7 +103,7 @@ class ObservationModel {
   void observe(const WorldQuery& world, const GridPose& pose, const Pose2D& world_pose,
                const Eigen::Vector2d& goal_point, GridCell goal_cell, StepFree&& step_free,
                bool dead_end = true) {
-    senseAndNormalize(world, pose, world_pose, goal_point);
+    senseAndNormalize(world, pose, world_pose, goal_point, goal_cell);
     if (masks_.motion_valid)
       for (int a = 0; a < kActions; ++a)
         if (mask_.allowed(a) && !step_free(pose, a)) mask_.set(a, false);
@@ -111,8 +121,7 @@ class ObservationModel {
  private:
   /// Steps 1-3 and the reading masks (table1, sensor_rule) of step 4.
   void senseAndNormalize(const WorldQuery& world, const GridPose& pose, const Pose2D& world_pose,
-                         const Eigen::Vector2d& goal_point);
-  bool visited(int x, int y) const;
+                         const Eigen::Vector2d& goal_point, GridCell goal_cell);
 
   PluginPtr<Sensor> sensor_;
   SensorSpec sensor_spec_;
@@ -122,6 +131,8 @@ class ObservationModel {
   std::vector<int> action_features_;  // feature_role::kBlockedAction, for table1/sensor_rule
   int dead_end_depth_ = 3;
   int memory_radius_ = 0;
+  std::vector<std::string> augmenter_names_;
+  std::vector<std::shared_ptr<const FeatureAugmenter>> augmenters_;  // immutable once built
 
   int width_ = 0, height_ = 0;                     // > 0: visited_table_ is in use
   std::vector<std::uint8_t> visited_table_;        // bounded grids

@@ -1,0 +1,135 @@
+// A feature augmenter added in one place — registered here, listed in one
+// config — is seen by training (grid_env, loaded as a plugin, inside
+// qplan::app::train) and by planning (PolicyPlanner built from the training
+// run's config.yaml): the policy is trained on it, and the planner's rollouts
+// retrace the run's greedy test episodes exactly, which they could not if the
+// planner observed anything else.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <string>
+
+#include <ompl/util/Console.h>
+
+#include "dump_replay.hpp"
+#include "qplan/config.hpp"
+#include "qplan/errors.hpp"
+#include "qplan/grid/feature_augmenter.hpp"
+#include "qplan/grid/observation_model.hpp"
+#include "qplan/runtime/training.hpp"
+
+using namespace qplan;
+using namespace qplan::bridge;
+using namespace qplan_test;
+namespace fs = std::filesystem;
+
+namespace {
+
+/// The robot's grid heading, one-hot: eight features in {0, 1}.
+class HeadingOneHot final : public grid::FeatureAugmenter {
+ public:
+  int dim() const override { return 8; }
+  void appendFeatures(BoxSpace& space) const override {
+    const auto n = space.low.size();
+    space.low.conservativeResize(n + 8);
+    space.high.conservativeResize(n + 8);
+    space.low.tail(8).setZero();
+    space.high.tail(8).setOnes();
+    for (int h = 0; h < 8; ++h) space.names.push_back("heading_is_" + std::to_string(h));
+  }
+  void write(const grid::AugmenterInput& input, Eigen::Ref<Eigen::VectorXd> out) const override {
+    out.setZero();
+    out(input.pose.heading) = 1.0;
+  }
+};
+
+const bool kRegistered = [] {
+  grid::registerFeatureAugmenter("test_heading_one_hot",
+                                 [](Params&) { return std::make_unique<HeadingOneHot>(); });
+  return true;
+}();
+
+/// configs/paper/empty.yaml with the augmenter and a small budget.
+Params augmentedConfig() {
+  Params config = loadConfigFile(std::string(QPLAN_SOURCE_DIR) + "/configs/paper/empty.yaml");
+  for (const char* o : {"environment.augmenters=[test_heading_one_hot]", "training.episodes=200",
+                        "training.learn_calls_per_round=100", "training.eval_episodes=20",
+                        "training.test_episodes=60"})
+    config.applyOverride(o);
+  return config;
+}
+
+}  // namespace
+
+TEST(FeatureAugmenter, TrainingAndPlanningBothSeeAnAugmenterAddedInOnePlace) {
+  ASSERT_TRUE(kRegistered);
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  const fs::path out =
+      fs::temp_directory_path() / ("qplan_feature_augmenter_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  app::TrainingOptions options;
+  options.test_dump_path = (out / "test_episodes.jsonl").string();
+  const app::TrainingResult result = app::train(augmentedConfig(), out.string(), {}, options);
+  ASSERT_EQ(result.test.episodes, 60);
+
+  // Training saw it: the config as used lists it, and the policy was built
+  // for 5 sensor features + 8 augmenter features.
+  const PolicyPlannerConfig planning =
+      policyPlannerConfigFromFile((out / "config.yaml").string(), result.weights_path);
+  Params environment = planning.environment.clone();
+  EXPECT_EQ(environment.getStringList("augmenters", {}),
+            (std::vector<std::string>{"test_heading_one_hot"}));
+  auto si = makeSpaceInformation(GridMap(9, 9), RobotShape::point(), SpaceKind::SE2);
+  PolicyPlanner planner(si, planning);  // loads the 13-input weights: dimensions must agree
+  const BoxSpace& space = planner.observationModel().observationSpace();
+  ASSERT_EQ(space.dim(), 13);
+  EXPECT_EQ(space.names[5], "heading_is_0");
+  EXPECT_EQ(space.names[12], "heading_is_7");
+
+  // Planning sees the same values: every greedy test episode is retraced.
+  const ReplayStats stats = replayDump(planning, options.test_dump_path, 60);
+  EXPECT_EQ(stats.episodes, 60);
+  EXPECT_EQ(stats.identical, stats.episodes);
+  EXPECT_GT(stats.successes, 0);
+  fs::remove_all(out);
+}
+
+TEST(FeatureAugmenter, WithoutTheAugmenterThePlannerCannotLoadTheWeights) {
+  // The planner builds its observation from the config: drop the augmenter
+  // and the 13-input weights no longer fit a 5-input policy.
+  const fs::path out =
+      fs::temp_directory_path() / ("qplan_feature_augmenter_b_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  const app::TrainingResult result = app::train(augmentedConfig(), out.string(), {});
+  PolicyPlannerConfig planning =
+      policyPlannerConfigFromFile((out / "config.yaml").string(), result.weights_path);
+  planning.environment.set("augmenters", std::vector<std::string>{});
+  auto si = makeSpaceInformation(GridMap(9, 9), RobotShape::point(), SpaceKind::SE2);
+  EXPECT_ANY_THROW(PolicyPlanner(si, planning));
+  fs::remove_all(out);
+}
+
+TEST(FeatureAugmenter, AnUnknownAugmenterIsAConfigErrorListingTheRegisteredOnes) {
+  ASSERT_TRUE(kRegistered);
+  Params config = augmentedConfig();
+  config.applyOverride("environment.augmenters=[no_such_augmenter]");
+  try {
+    app::validateTrainingConfig(config);
+    FAIL() << "accepted";
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("augmenters"), std::string::npos) << what;
+    EXPECT_NE(what.find("no_such_augmenter"), std::string::npos) << what;
+    EXPECT_NE(what.find("test_heading_one_hot"), std::string::npos) << what;
+  }
+}
+
+TEST(FeatureAugmenter, ANameIsRegisteredOnce) {
+  ASSERT_TRUE(kRegistered);
+  EXPECT_THROW(
+      grid::registerFeatureAugmenter("test_heading_one_hot",
+                                     [](Params&) { return std::make_unique<HeadingOneHot>(); }),
+      std::invalid_argument);
+}
