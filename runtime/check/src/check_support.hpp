@@ -119,6 +119,18 @@ std::vector<std::string> typedScalars(const Params& effective);
 /// failure and returns "").
 std::string configErrorOf(Context& ctx, const std::function<void()>& fn);
 
+/// Builds (creates and configures) the plugin under test from `params`.
+using ConfigureFn = std::function<void(Params& params)>;
+/// Every kind's "unknown key" rule: `params` plus a key nobody reads must be
+/// a ConfigError naming that key and the plugin `name`.
+void expectUnknownKeyRejected(Context& ctx, Params params, const std::string& name,
+                              const ConfigureFn& configure);
+/// Every kind's "wrong type" rule: each number or boolean of the effective
+/// config (what `configure` read, defaults filled in), given a string, must be
+/// a ConfigError naming its key. Fails when there is none to try.
+void expectWronglyTypedScalarsRejected(Context& ctx, const Params& effective,
+                                       const ConfigureFn& configure);
+
 /// A random grid map; borders and interior obstacles, about `density` full.
 GridMap randomMap(Rng& rng, int width, int height, double density);
 GridCell randomFreeCell(Rng& rng, const GridMap& map);

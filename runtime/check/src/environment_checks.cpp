@@ -398,16 +398,11 @@ void deadlockMeansARepeatedPoseOrADeadEnd(Context& ctx, const PluginUnderTest& p
 }
 
 void rejectsUnknownParams(Context& ctx, const PluginUnderTest& p) {
-  const std::string name = displayName(p.plugin);
-  Params params = environmentParams(p);
-  params.set("definitely_not_a_key", 1);
-  const std::string msg = configErrorOf(ctx, [&] { makeEnvironment(p, params); });
-  QC_EXPECT(contains(msg, "definitely_not_a_key"),
-            "the error does not name the key 'definitely_not_a_key': " << msg);
-  QC_EXPECT(contains(msg, name), "the error does not name the plugin '" << name << "': " << msg);
+  const auto configure = [&](Params& params) { makeEnvironment(p, params); };
+  expectUnknownKeyRejected(ctx, environmentParams(p), displayName(p.plugin), configure);
   Params nested = environmentParams(p);
   nested.applyOverride("no_such_section.key=1");
-  const std::string nested_msg = configErrorOf(ctx, [&] { makeEnvironment(p, nested); });
+  const std::string nested_msg = configErrorOf(ctx, [&] { configure(nested); });
   QC_EXPECT(contains(nested_msg, "no_such_section"),
             "the error does not name 'no_such_section': " << nested_msg);
 }
@@ -415,15 +410,8 @@ void rejectsUnknownParams(Context& ctx, const PluginUnderTest& p) {
 void rejectsWronglyTypedParams(Context& ctx, const PluginUnderTest& p) {
   Params effective = environmentParams(p);
   makeEnvironment(p, effective);
-  const auto keys = typedScalars(effective);
-  QC_EXPECT(!keys.empty(), "the effective configuration has no number or boolean to check");
-  for (const auto& key : keys) {
-    const Context::Trace trace(ctx, key + "=not_a_number");
-    Params params = reparsed(effective);
-    params.applyOverride(key + "=not_a_number");
-    const std::string msg = configErrorOf(ctx, [&] { makeEnvironment(p, params); });
-    QC_EXPECT(contains(msg, key), "the error does not name the key: " << msg);
-  }
+  expectWronglyTypedScalarsRejected(ctx, effective,
+                                    [&](Params& params) { makeEnvironment(p, params); });
 }
 
 void effectiveConfigReconfiguresIdentically(Context& ctx, const PluginUnderTest& p) {

@@ -167,6 +167,28 @@ std::string configErrorOf(Context& ctx, const std::function<void()>& fn) {
   return {};
 }
 
+void expectUnknownKeyRejected(Context& ctx, Params params, const std::string& name,
+                              const ConfigureFn& configure) {
+  params.set("definitely_not_a_key", 1);
+  const std::string msg = configErrorOf(ctx, [&] { configure(params); });
+  QC_EXPECT(contains(msg, "definitely_not_a_key"),
+            "the error does not name the key 'definitely_not_a_key': " << msg);
+  QC_EXPECT(contains(msg, name), "the error does not name the plugin '" << name << "': " << msg);
+}
+
+void expectWronglyTypedScalarsRejected(Context& ctx, const Params& effective,
+                                       const ConfigureFn& configure) {
+  const auto keys = typedScalars(effective);
+  QC_EXPECT(!keys.empty(), "the effective configuration has no number or boolean to check");
+  for (const auto& key : keys) {
+    const Context::Trace trace(ctx, key + "=not_a_number");
+    Params params = reparsed(effective);
+    params.applyOverride(key + "=not_a_number");
+    const std::string msg = configErrorOf(ctx, [&] { configure(params); });
+    QC_EXPECT(contains(msg, key), "the error does not name the key: " << msg);
+  }
+}
+
 GridMap randomMap(Rng& rng, int width, int height, double density) {
   GridMap map(width, height);
   for (int y = 0; y < height; ++y)

@@ -344,27 +344,18 @@ void learnAndActDoNotAllocateOnceWarmedUp(Context& ctx, const PluginUnderTest& p
 
 void rejectsUnknownParams(Context& ctx, const PluginUnderTest& p) {
   const std::string name = displayName(p.plugin);
-  auto policy = createPlugin<Policy>(loaderOf(p), p.plugin);
-  Params params("policy.yaml");
-  params.set("definitely_not_a_key", 0.5);
-  const PolicyContext context = policyContext(1);
-  const std::string msg = configErrorOf(
-      ctx, [&] { configurePlugin(name, params, [&] { policy->configure(params, context); }); });
-  QC_EXPECT(contains(msg, "definitely_not_a_key"),
-            "the error does not name the key 'definitely_not_a_key': " << msg);
-  QC_EXPECT(contains(msg, name), "the error does not name the plugin '" << name << "': " << msg);
+  expectUnknownKeyRejected(ctx, Params("policy.yaml"), name, [&](Params& params) {
+    auto policy = createPlugin<Policy>(loaderOf(p), p.plugin);
+    const PolicyContext context = policyContext(1);
+    configurePlugin(name, params, [&] { policy->configure(params, context); });
+  });
 }
 
 void rejectsWronglyTypedParams(Context& ctx, const PluginUnderTest& p) {
   Params effective = paramsFrom(p.overrides);
   makePolicy(p, 1, effective);
-  for (const auto& key : typedScalars(effective)) {
-    const Context::Trace trace(ctx, key + "=not_a_number");
-    Params params = reparsed(effective);
-    params.applyOverride(key + "=not_a_number");
-    const std::string msg = configErrorOf(ctx, [&] { makePolicy(p, 1, params); });
-    QC_EXPECT(contains(msg, key), "the error does not name the key: " << msg);
-  }
+  expectWronglyTypedScalarsRejected(ctx, effective,
+                                    [&](Params& params) { makePolicy(p, 1, params); });
 }
 
 void effectiveConfigReconfiguresIdentically(Context& ctx, const PluginUnderTest& p) {

@@ -231,27 +231,14 @@ void sampleDoesNotAllocateOnceTheBatchIsSized(Context& ctx, const PluginUnderTes
 }
 
 void rejectsUnknownParams(Context& ctx, const PluginUnderTest& p) {
-  const std::string name = displayName(p.plugin);
-  Params params = replayParams(p);
-  params.set("definitely_not_a_key", 1);
-  const std::string msg = configErrorOf(ctx, [&] { makeReplay(p, params); });
-  QC_EXPECT(contains(msg, "definitely_not_a_key"),
-            "the error does not name the key 'definitely_not_a_key': " << msg);
-  QC_EXPECT(contains(msg, name), "the error does not name the plugin '" << name << "': " << msg);
+  expectUnknownKeyRejected(ctx, replayParams(p), displayName(p.plugin),
+                           [&](Params& params) { makeReplay(p, params); });
 }
 
 void rejectsWronglyTypedAndOutOfRangeParams(Context& ctx, const PluginUnderTest& p) {
   Params effective = replayParams(p);
   makeReplay(p, effective);
-  const auto keys = typedScalars(effective);
-  QC_EXPECT(!keys.empty(), "the effective configuration has no number or boolean to check");
-  for (const auto& key : keys) {
-    const Context::Trace trace(ctx, key + "=not_a_number");
-    Params params = reparsed(effective);
-    params.applyOverride(key + "=not_a_number");
-    const std::string msg = configErrorOf(ctx, [&] { makeReplay(p, params); });
-    QC_EXPECT(contains(msg, key), "the error does not name the key: " << msg);
-  }
+  expectWronglyTypedScalarsRejected(ctx, effective, [&](Params& params) { makeReplay(p, params); });
   if (effective.has("capacity")) {
     for (const char* bad : {"capacity=0", "capacity=-5", "capacity=2.5"}) {
       const Context::Trace trace(ctx, bad);

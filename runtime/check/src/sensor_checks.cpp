@@ -293,29 +293,17 @@ void measureIsSafeToCallConcurrently(Context& ctx, const PluginUnderTest& p) {
 
 void rejectsUnknownParams(Context& ctx, const PluginUnderTest& p) {
   const std::string name = displayName(p.plugin);
-  auto sensor = createPlugin<Sensor>(loaderOf(p), p.plugin);
-  Params params("sensor.yaml");
-  params.set("definitely_not_a_key", 3);
-  const std::string msg = configErrorOf(
-      ctx, [&] { configurePlugin(name, params, [&] { sensor->configure(params); }); });
-  QC_EXPECT(contains(msg, "definitely_not_a_key"),
-            "the error does not name the key 'definitely_not_a_key': " << msg);
-  QC_EXPECT(contains(msg, name), "the error does not name the plugin '" << name << "': " << msg);
+  expectUnknownKeyRejected(ctx, Params("sensor.yaml"), name, [&](Params& params) {
+    auto sensor = createPlugin<Sensor>(loaderOf(p), p.plugin);
+    configurePlugin(name, params, [&] { sensor->configure(params); });
+  });
 }
 
 void rejectsWronglyTypedParams(Context& ctx, const PluginUnderTest& p) {
-  const std::string name = displayName(p.plugin);
   Params effective = paramsFrom(p.overrides);
   makeSensor(loaderOf(p), p.plugin, effective);
-  for (const auto& key : typedScalars(effective)) {
-    const Context::Trace trace(ctx, key + "=not_a_number");
-    Params params = reparsed(effective);
-    params.applyOverride(key + "=not_a_number");
-    auto sensor = createPlugin<Sensor>(loaderOf(p), p.plugin);
-    const std::string msg = configErrorOf(
-        ctx, [&] { configurePlugin(name, params, [&] { sensor->configure(params); }); });
-    QC_EXPECT(contains(msg, key), "the error does not name the key: " << msg);
-  }
+  expectWronglyTypedScalarsRejected(
+      ctx, effective, [&](Params& params) { makeSensor(loaderOf(p), p.plugin, params); });
 }
 
 void effectiveConfigReconfiguresIdentically(Context& ctx, const PluginUnderTest& p) {
