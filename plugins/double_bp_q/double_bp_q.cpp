@@ -136,7 +136,7 @@ LearnResult DoubleBpQ::learn(const Batch& batch, Eigen::Ref<Eigen::VectorXd> td_
     raw_grad.row(actions_) = column_sums.transpose();
   }
   eval_.backward(batch.observations, output_grad_.leftCols(n), n, eval_ws_, grad_);
-  // Notes §11: a Gaussian prior centred on the parent stage's weights.
+  // docs/paper-mapping.md §11: a Gaussian prior centred on the parent stage's weights.
   if (anchor_.size() == grad_.size())
     grad_ += (2.0 * transfer_l2_) * (eval_.parameters() - anchor_);
   optimizer_.step(eval_.parameters(), grad_);

@@ -1,5 +1,5 @@
 #pragma once
-// Double-DQN target (paper eq. 13, notes §6):
+// Double-DQN target (paper eq. 13, docs/paper-mapping.md §6):
 //   y = r + γ · Q_target(s', argmax_{a allowed} Q_eval(s', a)),  or y = r if s' is terminal.
 #include <Eigen/Core>
 

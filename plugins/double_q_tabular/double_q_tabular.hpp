@@ -1,5 +1,5 @@
 #pragma once
-// Tabular Double Q-learning (van Hasselt 2010): the paper's baseline (notes §7).
+// Tabular Double Q-learning (van Hasselt 2010): the paper's baseline (docs/paper-mapping.md §7).
 //
 // State: every observation dimension (already normalised to [0, 1] by the
 // environment, paper eq. 4) is cut into `bins[k]` equal bins,
@@ -14,7 +14,7 @@
 //   A(s, a) += lr · w · (r + γ · (1 − terminated) · B(s', a*) − A(s, a))
 // and the mirror image for B. A next state that allows no action is treated
 // as terminal. Actions are ε-greedy on A + B with the same dynamic schedule
-// as double_bp_q (greedy_probability, the paper's epsilon, notes §4).
+// as double_bp_q (greedy_probability, the paper's epsilon, docs/paper-mapping.md §4).
 #include <cstdint>
 #include <string>
 #include <vector>

@@ -13,7 +13,7 @@
 
 namespace qplan::plugins {
 
-/// The paper's grid world (notes §1-3). Its episodes are on a grid, so it is
+/// The paper's grid world (docs/paper-mapping.md §1-3). Its episodes are on a grid, so it is
 /// also a GridEpisodeSource (found by gridEpisodeOf()).
 class GridEnv final : public Environment, public GridEpisodeSource {
  public:

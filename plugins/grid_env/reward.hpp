@@ -1,5 +1,5 @@
 #pragma once
-// Paper eq. 8 (notes §3).
+// Paper eq. 8 (docs/paper-mapping.md §3).
 namespace qplan::plugins {
 
 /// eq8: the paper's shaping. potential: Ng et al.'s potential-based shaping

@@ -1,6 +1,6 @@
 #pragma once
 // Task generation: a map, a start pose and a goal cell as a pure function of a
-// seed (notes §10). Every task is checked solvable under the motion model by a
+// seed (docs/paper-mapping.md §10). Every task is checked solvable under the motion model by a
 // breadth-first search over (x, y, heading) before it is returned.
 #include <cstdint>
 #include <string>
@@ -25,7 +25,7 @@ struct IntRange {
   int max = 0;
 };
 
-/// The paper's "special" maps (§5): U-shaped traps whose opening faces the
+/// The paper's "special" maps (paper §5): U-shaped traps whose opening faces the
 /// robot and "—" walls across the start-goal line.
 enum class SpecialShape { UTrap, Wall, Mixed };
 
@@ -51,7 +51,7 @@ struct TaskGeneratorConfig {
   SpecialMapConfig special;
 };
 
-/// Default obstacle density of a map kind (notes §10 suggests 5-10% for
+/// Default obstacle density of a map kind (docs/paper-mapping.md §10 suggests 5-10% for
 /// sparse and 15-25% for dense; these match the reference run of §14).
 double defaultObstacleDensity(const std::string& kind);
 

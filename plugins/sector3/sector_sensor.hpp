@@ -1,5 +1,5 @@
 #pragma once
-// The paper's three-sector sensor (paper §2, notes §2). In the robot frame
+// The paper's three-sector sensor (paper §2, docs/paper-mapping.md §2). In the robot frame
 // forward is 90°; sectors are left [110°, 160°], front [70°, 110°] and right
 // [20°, 70°]. A sample point's distance is its Chebyshev distance in steps
 // from the robot; a sector reads the nearest occupied sample, or 0 for none.

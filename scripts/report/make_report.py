@@ -118,7 +118,7 @@ HEADING_DX = (1, 1, 0, -1, -1, -1, 0, 1)
 HEADING_DY = (0, 1, 1, 1, 0, -1, -1, -1)
 NEAR_LINE = 1.0  # cells: an obstacle centre this close to the straight segment counts
 
-# The paper's tables and figures for the stage names of its curriculum (§5).
+# The paper's tables and figures for the stage names of its curriculum (paper §5).
 PAPER_REFS = {
     "empty": {"table": "Table 2", "curve": "Figure 6", "paths": "Figure 7"},
     "sparse": {"table": "Table 3", "curve": "Figure 9", "paths": "Figure 10"},

@@ -1,4 +1,4 @@
-// The motion model (notes §1) and the motion-model optimum (notes §13).
+// The motion model and the motion-model optimum (docs/paper-mapping.md §1, §13).
 // Expected values are worked out by hand in the comments; two independent
 // oracles (exhaustive enumeration and Bellman-Ford relaxation) cross-check
 // the Dijkstra search on maps too large to solve by hand.

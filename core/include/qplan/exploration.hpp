@@ -1,5 +1,5 @@
 #pragma once
-// Dynamic epsilon-greedy (paper eq. 9, notes §4). As in the tutorial code the
+// Dynamic epsilon-greedy (paper eq. 9, docs/paper-mapping.md §4). As in the tutorial code the
 // paper's parameter names come from, the paper's "epsilon" is the probability
 // of the greedy action: it grows linearly per learning call from start to end.
 // qplan calls it greedy_probability; `epsilon` stays accepted as the paper's

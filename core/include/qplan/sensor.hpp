@@ -25,7 +25,7 @@ inline constexpr const char* kGoalDistance = "goal_distance";
 inline constexpr const char* kGoalBearing = "goal_bearing";
 /// Any number of features: distance to the nearest obstacle in a direction or
 /// sector, in steps in [0, SensorSpec::obstacle_range], where 0 means "nothing
-/// within range" (paper notes section 2).
+/// within range" (docs/paper-mapping.md §2).
 inline constexpr const char* kObstacleDistance = "obstacle_distance";
 /// One feature per action of the environment, in action order: reading 1 means
 /// that action's target is blocked (the paper's Table 1 columns).

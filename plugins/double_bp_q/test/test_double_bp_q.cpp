@@ -1,4 +1,4 @@
-// The Double BP Q learner (notes §4-6): masked argmax, Double-DQN targets,
+// The Double BP Q learner (docs/paper-mapping.md §4-6): masked argmax, Double-DQN targets,
 // the exploitation schedule, target copies, learning, allocation-free
 // learn(), and the weights file round trip and its failure modes.
 #include <unistd.h>
@@ -802,7 +802,7 @@ TEST_F(DoubleBpQFiles, TransferFromResetsLearnCallsAndCopiesEvalToTarget) {
   EXPECT_NEAR(b->exploitationRate(), 0.3, 1e-12);
 }
 
-// Notes §11: with transfer_l2 = λ, SGD adds 2λ(θ − θ_parent) to the gradient,
+// docs/paper-mapping.md §11: with transfer_l2 = λ, SGD adds 2λ(θ − θ_parent) to the gradient,
 // so a zero-weight batch (no TD gradient) still pulls θ toward the parent.
 TEST_F(DoubleBpQFiles, TransferL2PullsTowardTheParentWeights) {
   auto parent = trained();

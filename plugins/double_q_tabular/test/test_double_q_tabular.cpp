@@ -1,4 +1,4 @@
-// The tabular Double Q baseline (notes §7): discretisation, the van Hasselt
+// The tabular Double Q baseline (docs/paper-mapping.md §7): discretisation, the van Hasselt
 // update for both tables, masks, the exploitation schedule, the weights file
 // round trip and its failure modes, determinism, allocation-free learn()/act(),
 // and learning a small grid world.

@@ -1,4 +1,4 @@
-// GridEnv (notes §1-3, §9) driven directly, with the three-sector sensor.
+// GridEnv (docs/paper-mapping.md §1-3, §9) driven directly, with the three-sector sensor.
 //
 // Most hand-worked cases use a 7x7 map with min_start_goal_distance 8: only
 // opposite corners are that far apart (hypot(6,6) = 8.49, hypot(6,5) = 7.81),

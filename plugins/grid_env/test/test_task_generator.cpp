@@ -1,4 +1,4 @@
-// Map generators (notes §10): sparse, dense and special tasks are
+// Map generators (docs/paper-mapping.md §10): sparse, dense and special tasks are
 // deterministic by seed, solvable under the motion model, and shaped as
 // configured.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// The paper's three-sector sensor (notes §2). Sectors in the robot frame
+// The paper's three-sector sensor (docs/paper-mapping.md §2). Sectors in the robot frame
 // (forward = 90°): left [110°,160°], front [70°,110°), right [20°,70°). In
 // world terms, for heading angle φ a cell at absolute angle α is in
 //   left  when α − φ ∈ [20°, 70°],  front when α − φ ∈ [−20°, 20°),
@@ -219,7 +219,7 @@ TEST_P(SensorAllHeadings, SingleObstacleInEmptyMap) {
 
 TEST_P(SensorAllHeadings, EachActionTargetIsTheOnlyOneStepCellOfItsSector) {
   // Under corner_cutting allow, sector i reads 1 exactly when action i's
-  // target is occupied (notes §9).
+  // target is occupied (docs/paper-mapping.md §9).
   const int heading = GetParam();
   const SectorSensor sensor = makeSensor();
   const GridPose pose{5, 5, heading};

@@ -1,5 +1,5 @@
 #pragma once
-// The transfer curriculum (paper §4.4, Figure 5; notes §11): stages trained in
+// The transfer curriculum (paper §4.4, Figure 5; docs/paper-mapping.md §11): stages trained in
 // order, each initialised from its parent's weights, for every algorithm.
 //
 // A curriculum file names its stage configs (paths relative to itself) and,

@@ -8,7 +8,7 @@
 
 namespace qplan::app {
 
-/// The learning schedule (notes §5; our reading is in docs/paper-mapping.md).
+/// The learning schedule (docs/paper-mapping.md §5).
 struct TrainingSchedule {
   long episodes = 600;  // training episodes, roaming ones included
   /// Random roaming env steps before any learning (the paper's start_step).

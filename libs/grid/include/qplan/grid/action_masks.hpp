@@ -1,5 +1,5 @@
 #pragma once
-// Action masks (notes §9): none, table1, sensor_rule, motion_valid, and
+// Action masks (docs/paper-mapping.md §9): none, table1, sensor_rule, motion_valid, and
 // intersections of them; plus qplan's dead_end lookahead (not in the paper).
 #include <array>
 #include <map>

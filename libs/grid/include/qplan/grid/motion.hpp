@@ -1,5 +1,5 @@
 #pragma once
-// The paper's motion model (notes §1): three actions relative to the heading,
+// The paper's motion model (docs/paper-mapping.md §1): three actions relative to the heading,
 // a1 = turn 45° left and step, a2 = step forward, a3 = turn 45° right and step.
 #include <cmath>
 
