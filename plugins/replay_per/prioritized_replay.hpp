@@ -9,11 +9,10 @@
 //
 //  rank (eq. 11): p_i = 1 / rank(i), rank 1 = the largest priority (the same
 //      p_i as above, so the largest |δ|), P(i) = rank(i)^-α / Σ_{r=1..N} r^-α.
-//      The ranks are kept EXACT at all times (no periodic re-sort, unlike the
-//      approximate binary-heap scheme of Schaul et al.): RankOrder below is an
-//      order-statistics treap whose nodes are the buffer slots, ordered by
-//      priority, with ties broken in favour of the most recently inserted or
-//      updated slot. P depends on the rank only, so the cumulative mass
+//      The ranks are kept EXACT at all times (why: docs/paper-mapping.md §8):
+//      RankOrder below is an order-statistics treap whose nodes are the
+//      buffer slots, ordered by priority, with ties broken in favour of the
+//      most recently inserted or updated slot. P depends on the rank only, so the cumulative mass
 //      C(r) = Σ_{j<=r} j^-α is tabulated once per buffer size; a draw picks a
 //      rank by binary search of C (stratified into batch_size equal-mass
 //      segments exactly like the proportional variant) and the slot of that

@@ -1,13 +1,12 @@
 #pragma once
-// One OMPL benchmark .log for an experiment over many tasks.
+// One OMPL benchmark .log for an experiment over many tasks (why one is
+// needed: docs/ompl-bridge.md, "MergedBenchmarkLog").
 //
-// ompl::tools::Benchmark runs its planners on ONE SimpleSetup (one map, one
-// start and goal). A qplan benchmark is a set of tasks (e.g. "dense-21x21":
-// 1000 maps), so each task gets its own Benchmark, and MergedBenchmarkLog
-// collects their CompleteExperiments planner by planner into one experiment
-// in which each planner has runCount runs per task, in task order. The file is
-// then written by OMPL's own Benchmark::saveResultsToStream, so it is exactly
-// the format ompl_benchmark_statistics.py reads (one row in its experiments
+// MergedBenchmarkLog collects the CompleteExperiments of one
+// ompl::tools::Benchmark per task, planner by planner, into one experiment in
+// which each planner has runCount runs per task, in task order. The file is
+// written by OMPL's own Benchmark::saveResultsToStream, so it is exactly the
+// format ompl_benchmark_statistics.py reads (one row in its experiments
 // table, one row per run in runs, custom run properties such as a
 // PostRunEvent's "collision checks INTEGER" as columns).
 //
@@ -55,13 +54,9 @@
 // written as 19.8284). Record a full-precision value in a PostRunEvent
 // property when a ratio needs more.
 //
-// Why it is not itself an ompl::tools::Benchmark: a Benchmark needs a
-// SimpleSetup, and constructing one constructs an ompl::RNG (its
-// PathSimplifier's), which would fix OMPL's global seed before a caller's
-// ompl::RNG::setSeed. The merged data therefore lives in a Benchmark-derived
-// writer created at the first append (after that task's benchmark has
-// created its RNGs anyway), over a placeholder SimpleSetup that is never
-// planned on; saving calls OMPL's Benchmark::saveResultsToStream on it.
+// Seeding: constructing a MergedBenchmarkLog constructs no OMPL object (so no
+// ompl::RNG, and OMPL's global seed is not fixed by it); its OMPL writer is
+// created at the first append. Why: docs/ompl-bridge.md, "MergedBenchmarkLog".
 #include <cstddef>
 #include <iosfwd>
 #include <map>

@@ -1,26 +1,21 @@
 #pragma once
 // A continuous 2D collision world backed by FCL (issue #4 §1).
 //
-// The 2D world is embedded in the plane z = 0: every obstacle is an fcl::Box
-// of thickness kSlabThickness centred on z = 0, and the robot (a sphere or a
-// box of the same thickness) is centred on z = 0 too, so 3D intersection and
-// distance equal their 2D counterparts. The obstacles live in an FCL
-// DynamicAABBTreeCollisionManager. This header does not include FCL: the FCL
-// types are behind a pimpl, so consumers of this header need no FCL headers.
-//
 // Obstacles are CLOSED axis-aligned rectangles (a point on an edge is inside),
 // up to floating-point rounding of the edges. A grid cell's own rule is
 // half-open ([x, x+1)), so the FCL world and the grid may disagree on points
 // lying exactly on a cell edge; nowhere else.
 //
 // Outside of a bounded world (fromGrid, or fromBoxes with bounds) counts as
-// occupied: it is represented by four boundary boxes framing the bounds
-// (thickness = the larger side of the bounds + 1 map unit), plus an exact
-// "robot reference point inside the bounds" check, so that a robot far
-// outside the frame is still invalid.
+// occupied, however far outside the bounds the robot is.
 //
-// All queries are const, thread-compatible (several threads may query one
-// world concurrently; each query builds its own FCL query object) and never log.
+// This header does not include FCL (its types are behind a pimpl), so its
+// users need no FCL headers. All queries are const, thread-compatible (several
+// threads may query one world concurrently; each query builds its own FCL
+// query object) and never log.
+//
+// How the 2D world is represented in FCL (the z = 0 slab, the broadphase, the
+// boundary boxes): docs/ompl-bridge.md, "Collision checking".
 #include <Eigen/Core>
 
 #include <memory>

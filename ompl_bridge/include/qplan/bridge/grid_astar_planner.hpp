@@ -8,8 +8,8 @@
 // What it reads. The grid only: no state validity or motion check goes through
 // the SpaceInformation (collision-check counters stay untouched), so the
 // answer is exact for the grid model and says nothing about a robot shape the
-// grid does not express (a path of cell centres is valid for a circle robot of
-// radius < 0.5 cells under Forbid, see fcl_world.hpp).
+// grid does not express (which robots it holds for: docs/ompl-bridge.md,
+// "GridAStarPlanner").
 //
 // Start and goal. Every start state of the ProblemDefinition (SE2 or R2, see
 // ompl_adapters.hpp) is mapped to the cell containing its (x, y) through the
@@ -37,10 +37,9 @@
 //
 // Failures. The termination condition is checked every kTerminationCheckPeriod
 // expansions: TIMEOUT, no path added. An exhausted search (no 8-connected
-// grid path exists under the rule) is ABORT, no path added: OMPL 1.5.2 has no
-// INFEASIBLE status, and the grid's verdict is no proof for robots the grid
-// does not model, so provingSolutionNonExistence is false. Goals that are not
-// sampleable regions give UNRECOGNIZED_GOAL_TYPE.
+// grid path exists under the rule) is ABORT, no path added, with
+// provingSolutionNonExistence false (why: docs/ompl-bridge.md). Goals that are
+// not sampleable regions give UNRECOGNIZED_GOAL_TYPE.
 //
 // Expansions. The number of distinct cells expanded by the last solve (A*
 // never reopens a cell) is expansions(), and the planner progress property

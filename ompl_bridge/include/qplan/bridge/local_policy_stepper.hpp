@@ -29,23 +29,25 @@
 //   the mask allows no action or the chosen step's motion is invalid;
 //   ReachedSubgoal when the new pose is in the sub-goal cell; Deadlock when the
 //   new grid pose (cell and heading) was already visited since the last
-//   reset() (a greedy policy of the pose alone then loops forever; with a
-//   memory patch only if no new cell was visited since, grid::LoopDetector;
-//   `next` is still the valid new state); else Advanced.
+//   reset() (with a memory patch: and no new cell was visited since,
+//   grid::LoopDetector, grid_env's rule; `next` is still the valid new
+//   state); else Advanced.
 //
-// Turning in place (off by default; setTurnInPlace). The paper's three
-// actions all move forward, so the robot cannot turn on the spot: in a
-// 1-cell corridor or facing a wall it has no legal action. Under that motion
-// model only 55% of room-32-32-4's and 51% of maze-32-32-2's MovingAI rows are
-// feasible from the heading toward the goal (docs/ompl-bridge.md). With turning
-// in place on, a Blocked policy step becomes a 45° rotation on the spot
-// (Rotated; like Nav2's spin recovery), toward the sub-goal and then on in the
-// same direction until a policy step succeeds; a full turn without progress is
-// a Deadlock. SE2 rotations are checked with si->checkMotion (R2 states do
-// not change). A robot that can turn on the spot has no dead ends, so with
-// turning in place the config's dead_end lookahead is replaced by the
-// motion-validator mask (the lookahead models the three actions only; in
-// room-32-32-4's 3x3 rooms it masks every action at some poses).
+// Turning in place (off by default; setTurnInPlace). With it on, a step may
+// instead be a 45° rotation on the spot (status Rotated; Deadlock when the
+// rotated pose repeats, by the rule above):
+// - before the policy step, when the sub-goal lies 90° or more off the
+//   heading (2 to 6 of the 8 headings), one rotation toward it (left when it
+//   lies straight behind); not while a blocked-step rotation is in progress;
+// - a Blocked policy step becomes a rotation toward the sub-goal (the shorter
+//   way round, left on a tie), then on in the same direction until a policy
+//   step succeeds; a full turn without progress is a Deadlock;
+// - SE2 rotations are checked with si->checkMotion (a rotation that fails it
+//   is not taken); R2 states do not change;
+// - the config's dead_end lookahead is not applied and the motion-validator
+//   mask always is.
+// Why the robot needs it and what it changes: docs/ompl-bridge.md,
+// "LocalPolicyStepper and turning in place".
 //
 // So every state written to `next` with Advanced / Rotated / ReachedSubgoal /
 // Deadlock is valid and the motion current -> next passed si->checkMotion.

@@ -1,6 +1,9 @@
 #pragma once
 // PolicyPlanner (issue #4 §3): an ompl::base::Planner that rolls out a learned
-// qplan policy on the grid motion model (qplan/grid/motion.hpp).
+// qplan policy on the grid motion model (qplan/grid/motion.hpp). One query
+// step by step, and why it observes exactly what grid_env showed the policy in
+// training: docs/architecture.md ("One planning query") and docs/ompl-bridge.md
+// ("PolicyPlanner").
 //
 // The rollout, from the start state:
 // - the start pose (SE2, or R2 with the heading toward the goal) is snapped
@@ -9,25 +12,24 @@
 //   grid::headingToward(start cell, goal cell)). When the snapped pose differs
 //   from the start state, the path starts with the start state and the motion
 //   start -> snapped pose is checked with si->checkMotion like every step;
-// - each step: the sensor measures on the world (cell-centre pose, goal cell
-//   centre, as grid_env does), the observation is normalizeInto(raw,
-//   SensorSpec::features), the policy acts greedily under the mask, the next
-//   pose is grid::kinematicStep, and si->checkMotion(current, next) decides;
+// - each step: the observation model (below) observes at the cell-centre
+//   pose toward the goal cell's centre, as grid_env does, the policy acts
+//   greedily under its mask (narrowed by the motion-validator mask when
+//   PolicyPlannerConfig::motion_validator_mask), the next pose is
+//   grid::kinematicStep, and si->checkMotion(current, next) decides;
 // - it stops when the goal region is satisfied (EXACT_SOLUTION), on an
-//   invalid motion, an all-blocked mask, a repeated grid pose (deadlock: a
-//   greedy policy of the pose alone loops forever once a pose repeats; with
-//   the memory patch only when no new cell was visited since, as grid_env's
-//   rule, grid::LoopDetector), at max_steps (all APPROXIMATE_SOLUTION, the
-//   path prefix ending at the state closest to the goal), or when the
-//   termination condition fires (the same approximate path is added, but the
-//   status is TIMEOUT).
+//   invalid motion, an all-blocked mask, a repeated grid pose (deadlock; with
+//   the memory patch only when no new cell was visited since, grid_env's rule,
+//   grid::LoopDetector), at max_steps (all APPROXIMATE_SOLUTION, the path
+//   prefix ending at the state closest to the goal), or when the termination
+//   condition fires (the same approximate path is added, but the status is
+//   TIMEOUT).
 //
 // What the policy observes (sensor features, memory patch, normalisation and
 // the action mask) is grid::ObservationModel, configured from the training
 // config's `environment` section by the same code grid_env uses; its "step is
 // free" callable is si->checkMotion of the lattice step (memoised within one
-// step). tests/bridge/test_dump_replay.cpp checks that the rollout retraces
-// grid_env's test episodes exactly, for every committed curriculum dump.
+// step).
 //
 // The world the sensor reads: PolicyPlannerConfig::world when set, else an
 // FclWorldQuery over the SpaceInformation's FclValidityChecker's world.
