@@ -1,5 +1,7 @@
 // Google Benchmark micro-benchmarks of the OMPL bridge's hot paths (issue #4):
-// FCL motion checks of lattice steps, grid A*, and PolicyPlanner queries.
+// FCL motion checks of lattice steps, grid A*, PolicyPlanner queries, and the
+// cost of building a learned planner per task (loading its policy, or sharing
+// a LoadedPolicy).
 // Figures in docs/benchmarks.md.
 #include <benchmark/benchmark.h>
 
@@ -12,6 +14,8 @@
 
 #include "qplan/bridge/fcl_world.hpp"
 #include "qplan/bridge/grid_astar_planner.hpp"
+#include "qplan/bridge/hybrid_planner.hpp"
+#include "qplan/bridge/loaded_policy.hpp"
 #include "qplan/bridge/ompl_adapters.hpp"
 #include "qplan/bridge/policy_planner.hpp"
 #include "qplan/grid/motion.hpp"
@@ -100,6 +104,34 @@ void BM_PolicyPlannerRoomQuery(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_PolicyPlannerRoomQuery)->Unit(benchmark::kMicrosecond);
+
+// Building one task's learned planners, as `qplan bench` does per task:
+// a PolicyPlanner and a HybridPlanner with the dense-stage weights, either
+// each loading the plugins and weights (state.range(0) == 0, before) or both
+// over one LoadedPolicy loaded once outside the loop (1, after).
+void BM_LearnedPlannersPerTask(benchmark::State& state) {
+  const GridMap map = maps::loadMovingAiMap(kRoom + ".map");
+  auto si = makeSpaceInformation(map, RobotShape::circle(0.25), SpaceKind::R2);
+  const std::string stage = kSrc + "/docs/results/curriculum/qplan/double_bp_q/dense/";
+  const PolicyPlannerConfig config =
+      policyPlannerConfigFromFile(stage + "config.yaml", stage + "weights.qpw");
+  const bool shared = state.range(0) == 1;
+  const auto policy = LoadedPolicy::load(config);
+  for (auto _ : state) {
+    if (shared) {
+      auto planner = std::make_shared<PolicyPlanner>(si, policy, config);
+      auto hybrid = std::make_shared<HybridPlanner>(si, policy, config);
+      benchmark::DoNotOptimize(planner.get());
+      benchmark::DoNotOptimize(hybrid.get());
+    } else {
+      auto planner = std::make_shared<PolicyPlanner>(si, config);
+      auto hybrid = std::make_shared<HybridPlanner>(si, config);
+      benchmark::DoNotOptimize(planner.get());
+      benchmark::DoNotOptimize(hybrid.get());
+    }
+  }
+}
+BENCHMARK(BM_LearnedPlannersPerTask)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

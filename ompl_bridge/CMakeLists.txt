@@ -6,7 +6,8 @@
 #   MotionValidator and a SpaceInformation factory (SE2 and RealVector(2));
 # - PolicyPlanner, an OMPL planner rolling out a learned qplan policy on the
 #   grid motion model (issue #4 §3), LocalPolicyStepper (§4) and HybridPlanner,
-#   sharing the greedy step (policy_step_core); they load plugins at run time;
+#   sharing the greedy step (policy_step_core) and, when given one, a
+#   LoadedPolicy (loaded_policy.cpp: plugins and weights loaded once);
 # - what `qplan bench` needs around OMPL's benchmarking: GridAStarPlanner (the
 #   octile A* yardstick as an OMPL planner) and MergedBenchmarkLog (one OMPL
 #   .log for an experiment over many tasks).
@@ -20,6 +21,7 @@ if(QPLAN_HAVE_OMPL AND TARGET fcl)
     src/fcl_world.cpp
     src/grid_astar_planner.cpp
     src/hybrid_planner.cpp
+    src/loaded_policy.cpp
     src/local_policy_stepper.cpp
     src/ompl_adapters.cpp
     src/policy_planner.cpp

@@ -14,6 +14,8 @@
 #include <string>
 #include <utility>
 
+#include "qplan/errors.hpp"
+
 namespace qplan::bridge {
 
 // ------------------------------------------------------------------ merge --
@@ -81,12 +83,16 @@ void checkRobot(const RobotShape& robot) {
       return;
     case RobotShape::Kind::Circle:
       if (!(robot.radius > 0.0) || !finite(robot.radius))
-        throw std::invalid_argument("FclWorld: a circle robot needs a finite radius > 0");
+        throw ConfigError("FclWorld: robot radius: a circle robot needs a finite radius > 0, got " +
+                          std::to_string(robot.radius));
       return;
     case RobotShape::Kind::Box:
       if (!(robot.length > 0.0) || !(robot.width > 0.0) || !finite(robot.length) ||
           !finite(robot.width))
-        throw std::invalid_argument("FclWorld: a box robot needs finite length and width > 0");
+        throw ConfigError(
+            "FclWorld: robot length / width: a box robot needs finite values > 0, "
+            "got " +
+            std::to_string(robot.length) + " x " + std::to_string(robot.width));
       return;
   }
 }
@@ -353,7 +359,8 @@ Pose2D FclWorld::motionSample(const Pose2D& a, const Pose2D& b, int i, int n) {
 FclWorld::MotionSamples FclWorld::sampleMotion(const Pose2D& a, const Pose2D& b,
                                                double resolution) const {
   if (!(resolution > 0.0))
-    throw std::invalid_argument("FclWorld::isMotionValid: resolution must be > 0");
+    throw ConfigError("FclWorld::isMotionValid: resolution: expected > 0, got " +
+                      std::to_string(resolution));
   const double length = std::hypot(b.x - a.x, b.y - a.y);
   const double span = length > 0.0 ? length : std::fabs(std::remainder(b.yaw - a.yaw, 2.0 * M_PI));
   const double steps = std::ceil(span / resolution);

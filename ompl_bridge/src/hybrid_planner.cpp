@@ -15,6 +15,7 @@
 #include "qplan/bridge/local_policy_stepper.hpp"
 #include "qplan/bridge/ompl_adapters.hpp"
 #include "qplan/bridge/policy_step_core.hpp"
+#include "qplan/errors.hpp"
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
@@ -53,6 +54,23 @@ std::vector<Eigen::Vector2d> cutPath(const og::PathGeometric& path, double spaci
 
 HybridPlanner::HybridPlanner(const ob::SpaceInformationPtr& si, PolicyPlannerConfig local,
                              ob::SpaceInformationPtr global_si, HybridSettings settings)
+    : HybridPlanner(si, std::move(local), std::move(global_si), settings, 0) {
+  // Loaded once, here, so that a bad policy config fails now, not at the
+  // first solve; solve() resets its per-run memory.
+  stepper_ = std::make_unique<LocalPolicyStepper>(si, local_);
+}
+
+HybridPlanner::HybridPlanner(const ob::SpaceInformationPtr& si,
+                             std::shared_ptr<const LoadedPolicy> policy, PolicyPlannerConfig local,
+                             ob::SpaceInformationPtr global_si, HybridSettings settings)
+    : HybridPlanner(si, std::move(local), std::move(global_si), settings, 0) {
+  stepper_ = std::make_unique<LocalPolicyStepper>(si, std::move(policy), local_);
+  local_ = stepper_->config();
+}
+
+// The common part: everything but the stepper.
+HybridPlanner::HybridPlanner(const ob::SpaceInformationPtr& si, PolicyPlannerConfig local,
+                             ob::SpaceInformationPtr global_si, HybridSettings settings, int)
     : ob::Planner(si, "HybridPlanner"),
       global_si_(global_si ? std::move(global_si) : si),
       local_(std::move(local)),
@@ -77,9 +95,6 @@ HybridPlanner::HybridPlanner(const ob::SpaceInformationPtr& si, PolicyPlannerCon
   params_.declareParam<double>(
       "global_time", [this](double v) { settings_.global_time = v; },
       [this] { return settings_.global_time; });
-  // Loaded once, here, so that a bad policy config fails now, not at the
-  // first solve; solve() resets its per-run memory.
-  stepper_ = std::make_unique<LocalPolicyStepper>(si, local_);
 }
 
 HybridPlanner::~HybridPlanner() = default;
@@ -87,11 +102,16 @@ HybridPlanner::~HybridPlanner() = default;
 void HybridPlanner::setup() {
   ob::Planner::setup();
   if (!global_si_->isSetup()) global_si_->setup();
-  if (!(settings_.waypoint_spacing > 0.0) || !(settings_.budget_factor > 0.0) ||
-      settings_.goal_budget < 0 || settings_.max_replans < 0 || !(settings_.global_time > 0.0))
-    throw std::invalid_argument(
-        "HybridPlanner: waypoint_spacing, budget_factor and global_time must be > 0, "
-        "goal_budget and max_replans >= 0");
+  const auto fail = [](const char* key, const char* expected, double value) {
+    throw ConfigError(std::string("HybridPlanner: ") + key + ": expected " + expected + ", got " +
+                      std::to_string(value));
+  };
+  if (!(settings_.waypoint_spacing > 0.0))
+    fail("waypoint_spacing", "> 0 cells", settings_.waypoint_spacing);
+  if (!(settings_.budget_factor > 0.0)) fail("budget_factor", "> 0", settings_.budget_factor);
+  if (settings_.goal_budget < 0) fail("goal_budget", ">= 0 steps", settings_.goal_budget);
+  if (settings_.max_replans < 0) fail("max_replans", ">= 0", settings_.max_replans);
+  if (!(settings_.global_time > 0.0)) fail("global_time", "> 0 seconds", settings_.global_time);
 }
 
 void HybridPlanner::clear() {

@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "qplan/bridge/policy_step_core.hpp"
+#include "qplan/errors.hpp"
 #include "qplan/grid/motion.hpp"
 
 namespace ob = ompl::base;
@@ -13,6 +14,13 @@ namespace qplan::bridge {
 
 namespace {
 constexpr const char* kOwner = "LocalPolicyStepper";
+
+void checkResolution(const PolicyPlannerConfig& config) {
+  if (!(config.resolution > 0.0) || !std::isfinite(config.resolution))
+    throw ConfigError(std::string(kOwner) +
+                      ": resolution (the grid cell size): expected a finite value > 0, got " +
+                      std::to_string(config.resolution));
+}
 }  // namespace
 
 const char* toString(StepStatus status) {
@@ -37,9 +45,22 @@ LocalPolicyStepper::LocalPolicyStepper(ob::SpaceInformationPtr si, PolicyPlanner
       kind_(detectSpaceKind(*si_->getStateSpace())),
       core_(std::make_unique<detail::PolicyStepCore>()),
       rng_(config_.seed) {
-  if (!(config_.resolution > 0.0) || !std::isfinite(config_.resolution))
-    throw std::invalid_argument("LocalPolicyStepper: the grid resolution must be > 0");
+  checkResolution(config_);
   core_->load(config_, kOwner);
+}
+
+LocalPolicyStepper::LocalPolicyStepper(ob::SpaceInformationPtr si,
+                                       std::shared_ptr<const LoadedPolicy> policy,
+                                       PolicyPlannerConfig config)
+    : si_(std::move(si)),
+      config_(std::move(config)),
+      kind_(detectSpaceKind(*si_->getStateSpace())),
+      core_(std::make_unique<detail::PolicyStepCore>()),
+      rng_(config_.seed) {
+  checkResolution(config_);
+  if (!policy) throw std::invalid_argument("LocalPolicyStepper: null LoadedPolicy");
+  policy->describeIn(config_);
+  core_->use(std::move(policy));
 }
 
 void LocalPolicyStepper::setTurnInPlace(bool on) {

@@ -8,6 +8,8 @@
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/base/spaces/SE2StateSpace.h>
 
+#include "qplan/errors.hpp"
+
 namespace qplan::bridge {
 
 namespace ob = ompl::base;
@@ -98,8 +100,10 @@ FclMotionValidator::FclMotionValidator(const ob::SpaceInformationPtr& si,
       kind_(detectSpaceKind(spaceOf(si, "FclMotionValidator"))),
       resolution_(resolution) {
   if (!(resolution > 0.0) || !std::isfinite(resolution))
-    throw std::invalid_argument("FclMotionValidator: resolution must be > 0 and finite, got " +
-                                std::to_string(resolution));
+    throw ConfigError(
+        "FclMotionValidator: resolution (map units between motion samples): "
+        "expected a finite value > 0, got " +
+        std::to_string(resolution));
 }
 
 int FclMotionValidator::firstInvalidSample(const Pose2D& a, const Pose2D& b, int& n) const {

@@ -63,7 +63,22 @@ PolicyPlannerConfig policyPlannerConfigFromFile(const std::string& config_path,
 
 PolicyPlanner::PolicyPlanner(const ob::SpaceInformationPtr& si, PolicyPlannerConfig config)
     : ob::Planner(si, "PolicyPlanner"), config_(std::move(config)) {
-  detectSpaceKind(*si->getStateSpace());  // throws on an unsupported space
+  declareParams();
+  loadPlugins();
+}
+
+PolicyPlanner::PolicyPlanner(const ob::SpaceInformationPtr& si,
+                             std::shared_ptr<const LoadedPolicy> policy, PolicyPlannerConfig config)
+    : ob::Planner(si, "PolicyPlanner"), config_(std::move(config)) {
+  declareParams();
+  if (!policy) throw std::invalid_argument("PolicyPlanner: null LoadedPolicy");
+  policy->describeIn(config_);
+  core_ = std::make_unique<detail::PolicyStepCore>();
+  core_->use(std::move(policy));
+}
+
+void PolicyPlanner::declareParams() {
+  detectSpaceKind(*si_->getStateSpace());  // throws on an unsupported space
   specs_.approximateSolutions = true;
   specs_.optimizingPaths = false;
   specs_.multithreaded = false;
@@ -78,7 +93,6 @@ PolicyPlanner::PolicyPlanner(const ob::SpaceInformationPtr& si, PolicyPlannerCon
   declareParam<int>("max_steps", this, &PolicyPlanner::setMaxSteps, &PolicyPlanner::maxSteps,
                     "1:1:100000");
   declareParam<double>("step_size", this, &PolicyPlanner::setStepSize, &PolicyPlanner::stepSize);
-  loadPlugins();
 }
 
 PolicyPlanner::~PolicyPlanner() = default;
@@ -109,11 +123,20 @@ const grid::ObservationModel& PolicyPlanner::observationModel() const {
   return core_->observationModel();
 }
 
+const std::shared_ptr<const LoadedPolicy>& PolicyPlanner::loadedPolicy() const {
+  return core_->loadedPolicy();
+}
+
 void PolicyPlanner::setup() {
   ob::Planner::setup();
   if (!(config_.resolution > 0.0) || !std::isfinite(config_.resolution))
-    throw std::invalid_argument("PolicyPlanner: step_size (grid resolution) must be > 0");
-  if (config_.max_steps < 1) throw std::invalid_argument("PolicyPlanner: max_steps must be >= 1");
+    throw ConfigError(
+        "PolicyPlanner: step_size (the grid resolution): expected a finite value > 0, "
+        "got " +
+        std::to_string(config_.resolution));
+  if (config_.max_steps < 1)
+    throw ConfigError("PolicyPlanner: max_steps: expected >= 1, got " +
+                      std::to_string(config_.max_steps));
 }
 
 void PolicyPlanner::clear() {

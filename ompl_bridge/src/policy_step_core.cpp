@@ -11,21 +11,10 @@
 #include "qplan/errors.hpp"
 #include "qplan/grid/local_features.hpp"
 #include "qplan/grid/motion.hpp"
-#include "qplan/plugin_loader.hpp"
 
 namespace ob = ompl::base;
 
 namespace qplan::bridge::detail {
-
-namespace {
-
-std::string pluginNameOf(Params& section) {
-  const std::string name = section.getString("plugin");
-  if (name.empty()) section.fail("plugin", "expected a plugin name");
-  return name;
-}
-
-}  // namespace
 
 GridCell cellOf(const PolicyPlannerConfig& c, double x, double y) {
   return {static_cast<int>(std::floor((x - c.origin.x()) / c.resolution)),
@@ -65,27 +54,12 @@ PolicyStepCore::PolicyStepCore() = default;
 PolicyStepCore::~PolicyStepCore() = default;
 
 void PolicyStepCore::load(const PolicyPlannerConfig& config, const std::string& owner) {
-  const PluginLoader loader =
-      config.plugin_search_path.empty() ? PluginLoader() : PluginLoader(config.plugin_search_path);
-  if (config.weights_path.empty()) throw ConfigError(owner + ": no weights path given");
-  Params environment = config.environment.clone();
-  Params sensor_section = environment.child("sensor");
-  const std::string sensor_name = pluginNameOf(sensor_section);
-  auto sensor = loader.create<Sensor>(sensor_name);
-  configurePlugin(sensor_name, sensor_section, [&] { sensor->configure(sensor_section); });
-  // What the policy saw in training: the same model, from the same section.
-  grid::ObservationModel observation;
-  observation.configure(environment, std::move(sensor));
+  use(LoadedPolicy::load(config, owner));
+}
 
-  Params policy_section = config.policy.clone();
-  const std::string policy_name = pluginNameOf(policy_section);
-  auto policy = loader.create<Policy>(policy_name);
-  const PolicyContext context{
-      observation.observationSpace(), {grid::kActions, grid::actionNames()}, config.seed};
-  configurePlugin(policy_name, policy_section, [&] { policy->configure(policy_section, context); });
-  policy->load(config.weights_path);
-
-  observation_ = std::move(observation);
+void PolicyStepCore::use(std::shared_ptr<const LoadedPolicy> policy) {
+  if (!policy) throw std::invalid_argument("PolicyStepCore: null LoadedPolicy");
+  observation_ = policy->makeObservationModel();
   policy_ = std::move(policy);
 }
 
@@ -97,10 +71,9 @@ const WorldQuery& PolicyStepCore::worldQuery(const PolicyPlannerConfig& config,
     const auto checker =
         std::dynamic_pointer_cast<const FclValidityChecker>(si.getStateValidityChecker());
     if (!checker)
-      throw std::invalid_argument(
-          owner +
-          ": no world for the sensor: set PolicyPlannerConfig::world or use an "
-          "FclValidityChecker");
+      throw ConfigError(owner +
+                        ": world: no world for the sensor: set PolicyPlannerConfig::world or "
+                        "give the SpaceInformation an FclValidityChecker");
     // The checker owns a shared_ptr to the world; keep it alive with the adapter.
     query_checker_ = checker;
     fcl_query_ = std::make_shared<FclWorldQuery>(checker->world(), config.resolution);
@@ -138,7 +111,7 @@ GreedyStep PolicyStepCore::step(const PolicyPlannerConfig& config, const ob::Spa
   si.freeState(from);
   si.freeState(to);
   if (mask.none()) return GreedyStep::MaskBlocked;
-  const int action = policy_->act(observation_.observation(), mask, ActMode::Greedy, rng);
+  const int action = policy_->act(observation_.observation(), mask, rng);
   if (action_out != nullptr) *action_out = action;
   *next_pose = grid::kinematicStep(pose, action);
   poseToState(kind, worldPose(config, *next_pose), next);

@@ -11,6 +11,7 @@
 
 #include "grid_samples.hpp"
 #include "qplan/bridge/fcl_world.hpp"
+#include "qplan/errors.hpp"
 #include "qplan/grid/grid_world.hpp"
 #include "qplan/grid/motion.hpp"
 #include "qplan/maps/map_files.hpp"
@@ -182,7 +183,9 @@ TEST(FclWorldValidity, BoxRobotRotates) {
   EXPECT_FALSE(world.isValid({0.5, 0.0, M_PI / 4}));
   EXPECT_TRUE(world.isValid({0.5, 100.0, 0.0}));  // unbounded world, no walls there
   EXPECT_NEAR(world.clearance({0.5, 0.0, M_PI / 2}), 0.25, 1e-6);
-  EXPECT_THROW(FclWorld::fromBoxes(walls, RobotShape::box(0.0, 1.0)), std::invalid_argument);
+  // A robot shape is configuration (ConfigError); a malformed rectangle is data.
+  EXPECT_THROW(FclWorld::fromBoxes(walls, RobotShape::box(0.0, 1.0)), qplan::ConfigError);
+  EXPECT_THROW(FclWorld::fromGrid(GridMap(3, 3), RobotShape::circle(-1.0)), qplan::ConfigError);
   EXPECT_THROW(FclWorld::fromBoxes({{1.0, 0.0, 0.0, 1.0}}), std::invalid_argument);
 }
 
@@ -358,7 +361,7 @@ TEST(FclWorldMotion, CircleSweepCatchesAGrazeBetweenSamples) {
 
 TEST(FclWorldMotion, ValidatesItsResolution) {
   const FclWorld world = FclWorld::fromGrid(GridMap(3, 3));
-  EXPECT_THROW(world.isMotionValid({0.5, 0.5, 0.0}, {1.5, 0.5, 0.0}, 0.0), std::invalid_argument);
+  EXPECT_THROW(world.isMotionValid({0.5, 0.5, 0.0}, {1.5, 0.5, 0.0}, 0.0), qplan::ConfigError);
   EXPECT_TRUE(world.isMotionValid({0.5, 0.5, 0.0}, {0.5, 0.5, 3.0}, 0.1));
   EXPECT_FALSE(world.isMotionValid({0.5, 0.5, 0.0}, {3.5, 0.5, 0.0}, 0.1));
 }

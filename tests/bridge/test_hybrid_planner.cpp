@@ -12,6 +12,7 @@
 
 #include "qplan/bridge/hybrid_planner.hpp"
 #include "qplan/bridge/ompl_adapters.hpp"
+#include "qplan/errors.hpp"
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
@@ -137,7 +138,12 @@ TEST_F(HybridPlannerTest, InvalidStartAndBadSettingsAreReported) {
   HybridSettings bad;
   bad.waypoint_spacing = 0.0;
   HybridPlanner zero(si, localPolicy(), nullptr, bad);
-  EXPECT_THROW(zero.setup(), std::invalid_argument);
+  try {
+    zero.setup();
+    ADD_FAILURE() << "accepted waypoint_spacing 0";
+  } catch (const qplan::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("waypoint_spacing"), std::string::npos) << e.what();
+  }
   auto se2 = makeSpaceInformation(map, RobotShape::point(), SpaceKind::SE2);
   EXPECT_THROW(HybridPlanner(si, localPolicy(), se2), std::invalid_argument);
 }

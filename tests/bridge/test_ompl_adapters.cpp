@@ -21,6 +21,7 @@
 #include "grid_samples.hpp"
 #include "qplan/bridge/fcl_world.hpp"
 #include "qplan/bridge/ompl_adapters.hpp"
+#include "qplan/errors.hpp"
 #include "qplan/grid/grid_world.hpp"
 #include "qplan/grid/motion.hpp"
 #include "qplan/rng.hpp"
@@ -77,10 +78,16 @@ TEST(OmplAdapters, DetectsTheSpaceKindAndRejectsOthers) {
   auto si = std::make_shared<ob::SpaceInformation>(std::make_shared<ob::SE2StateSpace>());
   EXPECT_THROW(FclValidityChecker(si, nullptr), std::invalid_argument);
   EXPECT_THROW(FclMotionValidator(si, nullptr, 0.1), std::invalid_argument);
-  EXPECT_THROW(FclMotionValidator(si, world, 0.0), std::invalid_argument);
-  EXPECT_THROW(FclMotionValidator(si, world, -1.0), std::invalid_argument);
-  EXPECT_THROW(FclMotionValidator(si, world, INFINITY), std::invalid_argument);
-  EXPECT_THROW(makeSpaceInformation(world, SpaceKind::SE2, std::nan("")), std::invalid_argument);
+  // A bad resolution is configuration: ConfigError naming it.
+  EXPECT_THROW(FclMotionValidator(si, world, 0.0), qplan::ConfigError);
+  EXPECT_THROW(FclMotionValidator(si, world, -1.0), qplan::ConfigError);
+  EXPECT_THROW(FclMotionValidator(si, world, INFINITY), qplan::ConfigError);
+  EXPECT_THROW(makeSpaceInformation(world, SpaceKind::SE2, std::nan("")), qplan::ConfigError);
+  try {
+    FclMotionValidator(si, world, 0.0);
+  } catch (const qplan::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("resolution"), std::string::npos) << e.what();
+  }
   EXPECT_THROW(makeSpaceInformation(nullptr, SpaceKind::SE2, 0.1), std::invalid_argument);
   const auto unbounded = std::make_shared<const FclWorld>(FclWorld::fromBoxes({}));
   EXPECT_THROW(makeSpaceInformation(unbounded, SpaceKind::R2, 0.1), std::invalid_argument);

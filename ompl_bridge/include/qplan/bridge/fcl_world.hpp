@@ -84,7 +84,8 @@ class FclWorld {
   /// Obstacles from a list of rectangles (x0 <= x1, y0 <= y1 each; degenerate
   /// ones are allowed). With `bounds`, everything outside it is occupied;
   /// without, the world is unbounded. Throws std::invalid_argument on a
-  /// malformed rectangle or robot shape.
+  /// malformed rectangle, ConfigError on a robot shape without finite
+  /// dimensions > 0 (fromGrid too).
   static FclWorld fromBoxes(const std::vector<Rect>& boxes,
                             const RobotShape& robot = RobotShape::point(),
                             const std::optional<Rect>& bounds = std::nullopt);
@@ -116,8 +117,8 @@ class FclWorld {
   /// corners move further). A circle robot is also checked between samples:
   /// the disc swept from each sample to the next (a capsule) must be free, so
   /// its answer is exact, not sampled (first_invalid is then the first sample
-  /// whose pose or incoming sweep collides). Throws std::invalid_argument
-  /// unless resolution > 0.
+  /// whose pose or incoming sweep collides). Throws ConfigError unless
+  /// resolution > 0.
   ///
   /// Grid steps, centre to centre (tests/bridge/test_fcl_world.cpp):
   /// - point robot: an axis step meets only the start and target cells, so it

@@ -36,6 +36,7 @@
 
 namespace qplan::bridge {
 
+class LoadedPolicy;        // loaded_policy.hpp
 class LocalPolicyStepper;  // local_policy_stepper.hpp
 
 struct HybridSettings {
@@ -65,6 +66,12 @@ class HybridPlanner : public ompl::base::Planner {
   /// planner defaults to RRTConnect on `global_si` (null: `si`).
   HybridPlanner(const ompl::base::SpaceInformationPtr& si, PolicyPlannerConfig local,
                 ompl::base::SpaceInformationPtr global_si = nullptr, HybridSettings settings = {});
+  /// The same over an already loaded policy (loads nothing; shared under its
+  /// threading rule, loaded_policy.hpp); `local` gives the stepper's grid and
+  /// options as for LocalPolicyStepper's constructor of the same form.
+  HybridPlanner(const ompl::base::SpaceInformationPtr& si,
+                std::shared_ptr<const LoadedPolicy> policy, PolicyPlannerConfig local,
+                ompl::base::SpaceInformationPtr global_si = nullptr, HybridSettings settings = {});
   ~HybridPlanner() override;
 
   using ompl::base::Planner::solve;  // solve(double seconds) etc.
@@ -72,6 +79,9 @@ class HybridPlanner : public ompl::base::Planner {
   void clear() override;
   void setup() override;
 
+  /// setup() throws ConfigError naming the first bad setting: waypoint_spacing,
+  /// budget_factor and global_time must be > 0, goal_budget and max_replans
+  /// >= 0.
   void setGlobalPlanner(GlobalPlannerAllocator allocator) { global_alloc_ = std::move(allocator); }
   /// The robot's mapping layer: before each re-plan, returns the
   /// SpaceInformation to plan on, given the path driven so far (e.g. the
@@ -99,6 +109,8 @@ class HybridPlanner : public ompl::base::Planner {
   const Report& lastReport() const { return report_; }
 
  private:
+  HybridPlanner(const ompl::base::SpaceInformationPtr& si, PolicyPlannerConfig local,
+                ompl::base::SpaceInformationPtr global_si, HybridSettings settings, int);
   ompl::base::SpaceInformationPtr global_si_;
   PolicyPlannerConfig local_;
   HybridSettings settings_;

@@ -55,8 +55,9 @@
 // reset() also forgets the R2 heading and the memory patch's visited cells
 // (those persist across sub-goals: the trail behind the robot, as in training).
 //
-// Not thread safe: one stepper per thread (the policy and buffers are shared
-// state). The SpaceInformation must be set up (si->setup()).
+// Not thread safe: one stepper per thread (its buffers are per stepper; a
+// LoadedPolicy shared between steppers is used by one thread at a time,
+// loaded_policy.hpp). The SpaceInformation must be set up (si->setup()).
 #include <Eigen/Core>
 
 #include <cstdint>
@@ -75,6 +76,7 @@
 
 namespace qplan::bridge {
 
+class LoadedPolicy;  // loaded_policy.hpp
 namespace detail {
 class PolicyStepCore;  // policy_step_core.hpp
 }
@@ -99,10 +101,16 @@ struct StepOutcome {
 
 class LocalPolicyStepper {
  public:
-  /// Loads and configures the sensor and policy plugins and the weights.
-  /// Throws ConfigError / PluginError / qplan::Error, or std::invalid_argument
-  /// on an unsupported space or a non-positive resolution.
+  /// Loads and configures the sensor and policy plugins and the weights
+  /// (LoadedPolicy::load). Throws ConfigError (also for a resolution that is
+  /// not a finite value > 0) / PluginError / qplan::Error, or
+  /// std::invalid_argument on an unsupported space.
   LocalPolicyStepper(ompl::base::SpaceInformationPtr si, PolicyPlannerConfig config);
+  /// Uses an already loaded policy (loads nothing; see PolicyPlanner's
+  /// constructor of the same form for what `config` gives). Throws like the
+  /// above, or std::invalid_argument for a null `policy`.
+  LocalPolicyStepper(ompl::base::SpaceInformationPtr si, std::shared_ptr<const LoadedPolicy> policy,
+                     PolicyPlannerConfig config);
   ~LocalPolicyStepper();
   LocalPolicyStepper(const LocalPolicyStepper&) = delete;
   LocalPolicyStepper& operator=(const LocalPolicyStepper&) = delete;

@@ -97,9 +97,9 @@ class FclValidityChecker : public ompl::base::StateValidityChecker {
 class FclMotionValidator : public ompl::base::MotionValidator {
  public:
   /// `resolution` is the largest distance between consecutive samples, in
-  /// map units (e.g. defaultMotionResolution(map)). Throws
-  /// std::invalid_argument unless resolution > 0 and finite, on an
-  /// unsupported state space, or on a null world (or si).
+  /// map units (e.g. defaultMotionResolution(map)). Throws ConfigError
+  /// unless resolution > 0 and finite, std::invalid_argument on an
+  /// unsupported state space or a null world (or si).
   FclMotionValidator(const ompl::base::SpaceInformationPtr& si,
                      std::shared_ptr<const FclWorld> world, double resolution);
 
@@ -132,7 +132,8 @@ class FclMotionValidator : public ompl::base::MotionValidator {
 /// A SpaceInformation over a new SE2 or R2 state space whose (x, y) bounds are
 /// the world's bounds, with an FclValidityChecker and an FclMotionValidator at
 /// `motion_resolution` (map units), already setup(). Throws
-/// std::invalid_argument for a null or unbounded world, or a bad resolution.
+/// std::invalid_argument for a null or unbounded world, ConfigError for a bad
+/// resolution.
 /// SE2's yaw is SO2's [-pi, pi).
 ompl::base::SpaceInformationPtr makeSpaceInformation(std::shared_ptr<const FclWorld> world,
                                                      SpaceKind kind, double motion_resolution);

@@ -55,6 +55,7 @@
 
 namespace qplan::bridge {
 
+class LoadedPolicy;  // loaded_policy.hpp
 namespace detail {
 class PolicyStepCore;  // policy_step_core.hpp
 }
@@ -106,9 +107,18 @@ const char* toString(RolloutEnd end);
 
 class PolicyPlanner : public ompl::base::Planner {
  public:
-  /// Loads and configures the sensor and policy plugins and the weights.
-  /// Throws ConfigError / PluginError / qplan::Error on failure.
+  /// Loads and configures the sensor and policy plugins and the weights
+  /// (LoadedPolicy::load). Throws ConfigError / PluginError / qplan::Error on
+  /// failure.
   PolicyPlanner(const ompl::base::SpaceInformationPtr& si, PolicyPlannerConfig config);
+  /// Uses an already loaded policy (shared with other planners under its
+  /// threading rule, loaded_policy.hpp): loads nothing. `config` gives the
+  /// rollout (max_steps, resolution, origin, motion_validator_mask, world,
+  /// seed); its policy, environment, weights_path, policy_config_path and
+  /// plugin_search_path are replaced by the LoadedPolicy's. Throws
+  /// std::invalid_argument for a null `policy`.
+  PolicyPlanner(const ompl::base::SpaceInformationPtr& si,
+                std::shared_ptr<const LoadedPolicy> policy, PolicyPlannerConfig config);
   ~PolicyPlanner() override;
 
   using ompl::base::Planner::solve;  // solve(double seconds) etc.
@@ -117,7 +127,9 @@ class PolicyPlanner : public ompl::base::Planner {
   void setup() override;
 
   /// Params (also declared as OMPL params). Setting the config or weights
-  /// path reloads the plugins (throws on failure).
+  /// path loads a new LoadedPolicy for this planner alone (throws on
+  /// failure); setup() throws ConfigError naming step_size or max_steps when
+  /// step_size is not a finite value > 0 or max_steps < 1.
   void setPolicyConfig(const std::string& path);
   const std::string& policyConfig() const { return config_.policy_config_path; }
   void setWeights(const std::string& path);
@@ -127,14 +139,17 @@ class PolicyPlanner : public ompl::base::Planner {
   void setStepSize(double resolution) { config_.resolution = resolution; }
   double stepSize() const { return config_.resolution; }
 
-  /// The observation model loaded from the policy's config.
+  /// This planner's observation model (configured from the policy's config).
   const grid::ObservationModel& observationModel() const;
+  /// The loaded policy this planner acts with.
+  const std::shared_ptr<const LoadedPolicy>& loadedPolicy() const;
 
   /// The last rollout: how it ended and its grid poses (snapped start first).
   RolloutEnd lastRolloutEnd() const { return last_end_; }
   const std::vector<GridPose>& lastRollout() const { return last_poses_; }
 
  private:
+  void declareParams();
   void loadPlugins();
   const WorldQuery& worldQuery();
 

@@ -6,7 +6,8 @@
 // PolicyPlannerConfig::resolution map units with cell (0, 0)'s lower corner at
 // PolicyPlannerConfig::origin; headings are the 8 grid headings (k * 45°).
 //
-// Not thread safe (the sensor/observation buffers are reused).
+// Not thread safe (the observation buffers are reused; the policy is a
+// LoadedPolicy, shared under its threading rule, loaded_policy.hpp).
 #include <Eigen/Core>
 
 #include <cstdint>
@@ -19,6 +20,7 @@
 #include <ompl/base/StateValidityChecker.h>
 #include <ompl/base/goals/GoalSampleableRegion.h>
 
+#include "qplan/bridge/loaded_policy.hpp"
 #include "qplan/bridge/ompl_adapters.hpp"
 #include "qplan/bridge/policy_planner.hpp"
 #include "qplan/grid/grid_map.hpp"
@@ -53,7 +55,7 @@ ompl::base::PlannerStatus::StatusType readQuery(const ompl::base::ProblemDefinit
 /// How one greedy step ended.
 enum class GreedyStep { Ok, MaskBlocked, InvalidMotion };
 
-/// The loaded observation model (with its sensor) and policy, and the
+/// A planner's own observation model over a (shared) LoadedPolicy, and the
 /// sensor's world query.
 class PolicyStepCore {
  public:
@@ -62,11 +64,12 @@ class PolicyStepCore {
   PolicyStepCore(const PolicyStepCore&) = delete;
   PolicyStepCore& operator=(const PolicyStepCore&) = delete;
 
-  /// Loads and configures the sensor (config.environment.sensor), the
-  /// observation model (config.environment, the same code as grid_env) and
-  /// the policy with its weights, replacing the loaded ones only on success.
-  /// `owner` prefixes errors; throws ConfigError / PluginError / Error.
+  /// LoadedPolicy::load(config, owner), then use() it: replaces the loaded
+  /// policy only on success. Throws ConfigError / PluginError / Error.
   void load(const PolicyPlannerConfig& config, const std::string& owner);
+  /// Uses `policy` (non-null) and takes a fresh observation model from it.
+  void use(std::shared_ptr<const LoadedPolicy> policy);
+  const std::shared_ptr<const LoadedPolicy>& loadedPolicy() const { return policy_; }
 
   const grid::ObservationModel& observationModel() const { return observation_; }
 
@@ -101,8 +104,8 @@ class PolicyStepCore {
                   bool skip_dead_end = false, bool force_motion_validator_mask = false);
 
  private:
+  std::shared_ptr<const LoadedPolicy> policy_;
   grid::ObservationModel observation_;
-  PluginPtr<Policy> policy_;
   std::unordered_map<std::uint64_t, bool> step_free_;  // per step() call
   std::shared_ptr<const WorldQuery> fcl_query_;
   std::shared_ptr<const ompl::base::StateValidityChecker> query_checker_;

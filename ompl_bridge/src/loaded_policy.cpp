@@ -1,0 +1,106 @@
+#include "qplan/bridge/loaded_policy.hpp"
+
+#include <utility>
+
+#include "qplan/errors.hpp"
+#include "qplan/grid/local_features.hpp"
+
+namespace qplan::bridge {
+
+namespace {
+
+std::string pluginNameOf(Params& section) {
+  const std::string name = section.getString("plugin");
+  if (name.empty()) section.fail("plugin", "expected a plugin name");
+  return name;
+}
+
+/// The shared sensor as the Sensor an ObservationModel owns: measure() and
+/// spec() forward to it (both const; measure is re-entrant by contract).
+class SharedSensor final : public Sensor {
+ public:
+  explicit SharedSensor(std::shared_ptr<const Sensor> sensor) : sensor_(std::move(sensor)) {}
+  void configure(Params& /*params*/) override {}  // configured once, by LoadedPolicy::load
+  SensorSpec spec() const override { return sensor_->spec(); }
+  void measure(const WorldQuery& world, const Pose2D& pose, const Eigen::Vector2d& goal,
+               Eigen::Ref<Eigen::VectorXd> out) const override {
+    sensor_->measure(world, pose, goal, out);
+  }
+
+ private:
+  std::shared_ptr<const Sensor> sensor_;
+};
+
+PluginPtr<Sensor> shared(const std::shared_ptr<const Sensor>& sensor) {
+  return adoptInProcess<Sensor>(std::make_unique<SharedSensor>(sensor));
+}
+
+}  // namespace
+
+LoadedPolicy::~LoadedPolicy() = default;
+
+std::shared_ptr<const LoadedPolicy> LoadedPolicy::load(const PolicyPlannerConfig& config,
+                                                       const std::string& owner) {
+  const PluginLoader loader =
+      config.plugin_search_path.empty() ? PluginLoader() : PluginLoader(config.plugin_search_path);
+  if (config.weights_path.empty()) throw ConfigError(owner + ": no weights path given");
+  std::shared_ptr<LoadedPolicy> out(new LoadedPolicy());
+  Params environment = config.environment.clone();
+  Params sensor_section = environment.child("sensor");
+  const std::string sensor_name = pluginNameOf(sensor_section);
+  auto sensor = loader.create<Sensor>(sensor_name);
+  configurePlugin(sensor_name, sensor_section, [&] { sensor->configure(sensor_section); });
+  if (auto info = PluginLoader::provenance(sensor))
+    out->plugins_.push_back({"environment.sensor", std::move(*info)});
+  out->sensor_ = std::shared_ptr<const Sensor>(std::move(sensor));
+  // What the policy saw in training: the same model, from the same section.
+  out->prototype_.configure(environment, shared(out->sensor_));
+
+  Params policy_section = config.policy.clone();
+  const std::string policy_name = pluginNameOf(policy_section);
+  auto policy = loader.create<Policy>(policy_name);
+  const PolicyContext context{
+      out->prototype_.observationSpace(), {grid::kActions, grid::actionNames()}, config.seed};
+  configurePlugin(policy_name, policy_section, [&] { policy->configure(policy_section, context); });
+  try {
+    policy->load(config.weights_path);
+  } catch (const FileFormatError& e) {
+    throw FileFormatError(owner + ": weights " + config.weights_path + ": " + e.what());
+  } catch (const ConfigError& e) {
+    throw ConfigError(owner + ": weights " + config.weights_path + ": " + e.what());
+  } catch (const Error& e) {
+    throw Error(owner + ": weights " + config.weights_path + ": " + e.what());
+  }
+  if (auto info = PluginLoader::provenance(policy))
+    out->plugins_.push_back({"policy", std::move(*info)});
+
+  out->policy_ = std::move(policy);
+  out->policy_section_ = config.policy.clone();
+  out->environment_section_ = config.environment.clone();
+  out->weights_path_ = config.weights_path;
+  out->config_path_ = config.policy_config_path;
+  out->search_path_ = config.plugin_search_path;
+  return out;
+}
+
+grid::ObservationModel LoadedPolicy::makeObservationModel() const {
+  Params environment = environment_section_.clone();
+  grid::ObservationModel model;
+  model.configure(environment, shared(sensor_));
+  return model;
+}
+
+void LoadedPolicy::describeIn(PolicyPlannerConfig& config) const {
+  config.policy = policy_section_;
+  config.environment = environment_section_;
+  config.weights_path = weights_path_;
+  config.policy_config_path = config_path_;
+  config.plugin_search_path = search_path_;
+}
+
+int LoadedPolicy::act(const Eigen::Ref<const Eigen::VectorXd>& observation, const ActionMask& mask,
+                      Rng& rng) const {
+  return policy_->act(observation, mask, ActMode::Greedy, rng);
+}
+
+}  // namespace qplan::bridge
