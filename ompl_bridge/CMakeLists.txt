@@ -9,14 +9,16 @@
 #   sharing the greedy step (policy_step_core) and, when given one, a
 #   LoadedPolicy (loaded_policy.cpp: plugins and weights loaded once);
 # - what `qplan bench` needs around OMPL's benchmarking: GridAStarPlanner (the
-#   octile A* yardstick as an OMPL planner) and MergedBenchmarkLog (one OMPL
-#   .log for an experiment over many tasks).
+#   octile A* yardstick as an OMPL planner), MergedBenchmarkLog (one OMPL
+#   .log for an experiment over many tasks), BenchPlanner (one measured
+#   planner) and PlannerRegistry (config entry -> a planner per task).
 # qplan_fcl_world, qplan_policy_planner and qplan_bench_support remain as
 # in-tree names for it (INTERFACE targets), so the tests, the bench and the
 # examples keep linking what they use.
 if(QPLAN_HAVE_OMPL AND TARGET fcl)
   message(STATUS "qplan: OMPL found (${OMPL_VERSION}); building qplan_ompl_bridge")
   add_library(qplan_ompl_bridge SHARED
+    src/bench_planner.cpp
     src/benchmark_log.cpp
     src/fcl_world.cpp
     src/grid_astar_planner.cpp
@@ -24,6 +26,7 @@ if(QPLAN_HAVE_OMPL AND TARGET fcl)
     src/loaded_policy.cpp
     src/local_policy_stepper.cpp
     src/ompl_adapters.cpp
+    src/planner_registry.cpp
     src/policy_planner.cpp
     src/policy_step_core.cpp)
   target_include_directories(qplan_ompl_bridge PUBLIC

@@ -1,0 +1,134 @@
+// The planner registry: `qplan bench`'s planner entries as library API (read
+// once, a BenchPlanner per task), and its errors naming the key.
+#include <gtest/gtest.h>
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/ScopedState.h>
+#include <ompl/base/spaces/SE2StateSpace.h>
+#include <ompl/util/Console.h>
+
+#include "qplan/bridge/ompl_adapters.hpp"
+#include "qplan/bridge/planner_registry.hpp"
+#include "qplan/bridge/policy_planner.hpp"
+#include "qplan/config.hpp"
+#include "qplan/errors.hpp"
+#include "qplan/maps/map_files.hpp"
+
+namespace ob = ompl::base;
+using namespace qplan;
+using namespace qplan::bridge;
+
+namespace {
+
+const std::string kSrc = QPLAN_SOURCE_DIR;
+// The dense-stage qplan Double BP Q policy: ego_patch, memory patch, dead_end.
+const std::string kStage = kSrc + "/docs/results/curriculum/qplan/double_bp_q/dense/";
+const std::string kRoom = kSrc + "/tests/data/real_maps/movingai/room-32-32-4";
+
+ob::ProblemDefinitionPtr problem(const ob::SpaceInformationPtr& si, GridCell start, GridCell goal) {
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  ob::ScopedState<> s(si->getStateSpace()), g(si->getStateSpace());
+  poseToState(SpaceKind::R2, {start.x + 0.5, start.y + 0.5, 0.0}, s.get());
+  poseToState(SpaceKind::R2, {goal.x + 0.5, goal.y + 0.5, 0.0}, g.get());
+  pdef->setStartAndGoalStates(s, g, 0.49);
+  return pdef;
+}
+
+std::string errorOf(const std::function<void()>& fn) {
+  try {
+    fn();
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "(no ConfigError)";
+}
+
+Params section(const std::string& yaml) {
+  return parseConfig(yaml, kSrc + "/bench.yaml");
+}
+
+}  // namespace
+
+TEST(PlannerRegistry, ReadsEntriesAndMakesAPlannerPerTask) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
+  const PlannerRegistry registry;
+  EXPECT_EQ(registry.types(), (std::vector<std::string>{"ompl", "grid_astar", "policy", "hybrid"}));
+  const PlannerEntry astar = registry.read("A", section("type: grid_astar\n"), 0.5);
+  EXPECT_EQ(astar.type, "grid_astar");
+  EXPECT_EQ(astar.time_limit, 0.5);
+  EXPECT_EQ(astar.policy, nullptr);
+  const PlannerEntry rrt = registry.read("RRTConnect", section("type: ompl\ntime_limit: 2\n"), 1.0);
+  EXPECT_EQ(rrt.type, "ompl:RRTConnect");
+  EXPECT_EQ(rrt.time_limit, 2.0);
+  const PlannerEntry bpq =
+      registry.read("BPQ",
+                    section("type: policy\nconfig: " + kStage + "config.yaml\nweights: " + kStage +
+                            "weights.qpw\nmax_steps: 200\n"),
+                    1.0);
+  ASSERT_NE(bpq.policy, nullptr);
+
+  auto map = std::make_shared<const GridMap>(maps::loadMovingAiMap(kRoom + ".map"));
+  const auto rows = maps::loadMovingAiScenario(kRoom + "-random-1.scen", *map);
+  for (int task = 0; task < 2; ++task) {
+    auto si = makeSpaceInformation(*map, RobotShape::circle(0.25), SpaceKind::R2);
+    for (const PlannerEntry* entry : {&astar, &rrt, &bpq}) {
+      auto planner = entry->make(si, {map});
+      EXPECT_EQ(planner->getName(), entry->name);
+      planner->setProblemDefinition(problem(si, rows[task].start, rows[task].goal));
+      planner->setup();
+      planner->solve(ob::timedPlannerTerminationCondition(5.0));
+      if (entry == &bpq) {
+        EXPECT_EQ(planner->inner()->as<PolicyPlanner>()->loadedPolicy(), bpq.policy);
+        EXPECT_EQ(planner->inner()->as<PolicyPlanner>()->maxSteps(), 200);
+      } else {
+        EXPECT_TRUE(planner->exact()) << entry->name;
+      }
+      if (entry == &astar) {
+        EXPECT_NEAR(planner->pathLength(), rows[task].optimal_length, 1e-6);
+        EXPECT_EQ(planner->checks(), 0u);  // grid A* never asks the validator
+      }
+    }
+  }
+}
+
+TEST(PlannerRegistry, RejectsBadEntriesNamingTheKey) {
+  const PlannerRegistry registry;
+  EXPECT_NE(errorOf([&] { registry.read("X", section("time_limit: 1\n"), 1.0); }).find("type"),
+            std::string::npos);
+  EXPECT_NE(errorOf([&] { registry.read("X", section("type: astar\n"), 1.0); }).find("type"),
+            std::string::npos);
+  const std::string unknown =
+      errorOf([&] { registry.read("X", section("type: ompl\nplanner: RRTConect\n"), 1.0); });
+  EXPECT_NE(unknown.find("RRTConect"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("bench.yaml"), std::string::npos) << unknown;
+  EXPECT_NE(errorOf([&] {
+              registry.read("X", section("type: grid_astar\nplaner: A\n"), 1.0);
+            }).find("planer"),
+            std::string::npos);
+  EXPECT_NE(errorOf([&] {
+              registry.read("X",
+                            section("type: policy\nconfig: " + kStage + "config.yaml\nweights: " +
+                                    kStage + "weights.qpw\nmax_steps: 0\n"),
+                            1.0);
+            }).find("max_steps"),
+            std::string::npos);
+  auto si = std::make_shared<ob::SpaceInformation>(std::make_shared<ob::SE2StateSpace>());
+  EXPECT_NE(errorOf([&] { makeOmplGeometricPlanner("RRTConect", si); }).find("RRTConnect"),
+            std::string::npos);
+
+  // A type of one's own.
+  PlannerRegistry mine;
+  mine.add("rrt_twice", [](Params& p, PlannerEntry& entry) {
+    p.getIntIn("times", 1, 2, 2);
+    entry.make_inner = [](const ob::SpaceInformationPtr& s, const PlannerTask&) {
+      return makeOmplGeometricPlanner("RRT", s);
+    };
+  });
+  EXPECT_EQ(mine.types().back(), "rrt_twice");
+  EXPECT_EQ(mine.read("R", section("type: rrt_twice\ntimes: 1\n"), 1.0).type, "rrt_twice");
+}
