@@ -5,12 +5,17 @@
 //   - results.csv: one row per (task, planner) run;
 //   - summary.json and summary.md: per task set and planner, success rate,
 //     path-length ratio to the grid optimum, median / p95 time per query,
-//     median collision checks per query;
+//     median collision checks per query; summary.json's `plugins` also
+//     records, per learned planner, the sensor and policy plugin files it
+//     loaded (role, name, kind, version, ABI, interface hash, resolved path;
+//     the format of `qplan train`'s summary.json);
 //   - <task set>.log: OMPL's benchmark log (one experiment per task set, one
 //     run per task and planner), for ompl_benchmark_statistics / Planner Arena;
 //   - paths.jsonl.gz: every run's map, start, goal, robot radius, path and
 //     claimed outcome (scripts/verify_bench_paths.py replays the claims).
-// See docs/ompl-bridge.md for the config format.
+// The parts: bench_config (the YAML, validated), bench_runner (tasks x
+// planners), bench_report (the files). See docs/ompl-bridge.md for the config
+// format.
 #include <string>
 #include <vector>
 

@@ -57,6 +57,7 @@ if(TARGET qplan_bench_app)
   qplan_test(test_bench_app SOURCES test_bench_app.cpp LIBS qplan_bench_app nlohmann_json::nlohmann_json)
   target_compile_definitions(test_bench_app PRIVATE
     QPLAN_OMPL_BENCHMARK_STATISTICS="${QPLAN_OMPL_BENCHMARK_STATISTICS}"
-    QPLAN_SYSTEM_PYTHON="${QPLAN_SYSTEM_PYTHON}")
-  add_dependencies(test_bench_app qplan_grid_env qplan_ego_patch qplan_double_bp_q)
+    QPLAN_SYSTEM_PYTHON="${QPLAN_SYSTEM_PYTHON}"
+    QPLAN_BINARY="$<TARGET_FILE:qplan>")
+  add_dependencies(test_bench_app qplan qplan_grid_env qplan_ego_patch qplan_double_bp_q)
 endif()

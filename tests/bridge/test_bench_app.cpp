@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 
@@ -122,6 +123,27 @@ TEST(BenchApp, WritesEveryOutputAndTheDatabaseConverts) {
   EXPECT_EQ(summary["task_sets"]["dense"]["tasks"], 3);
   EXPECT_GE(summary["task_sets"]["room"]["planners"]["Hybrid"]["success_rate"].get<double>(), 0.75);
 
+  // Every learned planner records the plugin files it loaded, as `qplan
+  // train` does: role, name, kind, version, ABI, interface hash, path.
+  ASSERT_TRUE(summary.contains("plugins"));
+  EXPECT_FALSE(summary["plugins"].contains("GridAStar"));
+  for (const char* planner : {"BPQ", "Hybrid"}) {
+    const auto& plugins = summary["plugins"][planner];
+    ASSERT_EQ(plugins.size(), 2u) << planner;
+    EXPECT_EQ(plugins[0]["role"], "environment.sensor");
+    EXPECT_EQ(plugins[0]["name"], "ego_patch");
+    EXPECT_EQ(plugins[0]["kind"], "sensor");
+    EXPECT_EQ(plugins[1]["role"], "policy");
+    EXPECT_EQ(plugins[1]["name"], "double_bp_q");
+    EXPECT_EQ(plugins[1]["kind"], "policy");
+    for (const auto& p : plugins) {
+      EXPECT_FALSE(p["version"].get<std::string>().empty()) << p.dump();
+      EXPECT_TRUE(fs::exists(p["path"].get<std::string>())) << p.dump();
+      EXPECT_FALSE(p["interface_hash"].get<std::string>().empty()) << p.dump();
+      EXPECT_GT(p["abi"].get<int>(), 0) << p.dump();
+    }
+  }
+
   // The database has one run row per (task, planner).
   const std::string count =
       std::string(QPLAN_SYSTEM_PYTHON) +
@@ -194,5 +216,33 @@ TEST(BenchApp, RejectsBadConfigsBeforeWritingAnything) {
   expectError("    rows: 4\n", "    rows: 4\n    rowz: 2\n", "rowz");
   expectError("    scenario: ", "    scenarioo: ", "scenario");
   expectError("time_limit: 0.5", "time_limit: -1", "time_limit");
+  expectError("    type: policy\n", "    type: policy\n    max_steps: 0\n", "max_steps");
+  // A weights file that does not load fails before the first query too.
+  expectError("weights.qpw\n  Hybrid:", "config.yaml\n  Hybrid:", "weights");
+  fs::remove_all(dir);
+}
+
+TEST(BenchApp, CliExitsTwoNamingABadPlannerParameter) {
+  // A configuration problem is a ConfigError: `qplan` exits 2, names the
+  // file and the key on stderr, and writes nothing.
+  const fs::path dir = scratchDir("cli");
+  fs::remove_all(dir);
+  std::string text = smallConfig();
+  const std::string from = "  Hybrid:\n    type: hybrid\n";
+  const auto at = text.find(from);
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, from.size(), from + "    waypoint_spacing: 0\n");
+  const fs::path config = writeConfig(dir, text);
+  const fs::path out = dir / "out";
+  const fs::path err = dir / "stderr.txt";
+  const int rc =
+      runCommand("'" + std::string(QPLAN_BINARY) + "' bench '" + config.string() + "' --out '" +
+                 out.string() + "' --quiet > /dev/null 2> '" + err.string() + "'");
+  std::ifstream in(err);
+  const std::string message((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(rc, 2) << message;
+  EXPECT_NE(message.find("waypoint_spacing"), std::string::npos) << message;
+  EXPECT_NE(message.find("bench.yaml"), std::string::npos) << message;
+  EXPECT_FALSE(fs::exists(out));
   fs::remove_all(dir);
 }

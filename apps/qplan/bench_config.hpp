@@ -1,0 +1,48 @@
+#pragma once
+// `qplan bench`, part 1 of 3: the bench YAML as a plain struct. Reads and
+// validates everything (every key, map, scenario, generated task, plugin and
+// weights file) before anything is run or written; bench_runner.hpp runs it,
+// bench_report.hpp writes what it gives. The format: docs/ompl-bridge.md.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "qplan/bridge/planner_registry.hpp"
+#include "qplan/grid/grid_map.hpp"
+
+namespace qplan::app {
+
+/// One query: a start and goal cell on a map.
+struct BenchTask {
+  std::shared_ptr<const GridMap> map;
+  std::string map_name;
+  GridCell start, goal;
+  double optimal = 0.0;  // octile, no corner cutting, map units
+  // The paper's three-action motion model can drive it at all (no corner
+  // cutting, from the heading toward the goal): the ceiling of the learned
+  // planners, which cannot turn in place.
+  bool drivable = false;
+};
+
+struct TaskSet {
+  std::string name;
+  std::vector<BenchTask> tasks;
+};
+
+struct BenchConfig {
+  std::string path;                            ///< the bench YAML
+  std::uint32_t seed = 0;                      ///< `seed`: generated tasks and OMPL's sampler
+  double robot_radius = 0.25;                  ///< `robot_radius`, cells (0: a point robot)
+  double max_memory_mb = 4096;                 ///< `max_memory_mb`, the Benchmark request's
+  double max_time_limit = 0.0;                 ///< the largest planner time limit, seconds
+  std::vector<bridge::PlannerEntry> planners;  ///< `planners`, in file order
+  std::vector<TaskSet> task_sets;              ///< `task_sets`, in file order
+};
+
+/// Loads `config_path` with the `--set` overrides applied. Throws
+/// ConfigError / FileFormatError / PluginError naming the file and key.
+BenchConfig readBenchConfig(const std::string& config_path,
+                            const std::vector<std::string>& overrides);
+
+}  // namespace qplan::app

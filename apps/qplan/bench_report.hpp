@@ -1,0 +1,62 @@
+#pragma once
+// `qplan bench`, part 3 of 3: what a run writes into the output folder
+// (results.csv, paths.jsonl.gz, summary.md, summary.json, <task set>.log and
+// bench.db; the formats are listed in bench.hpp and docs/ompl-bridge.md).
+// Files are written under temporary names and renamed at finish().
+#include <cstddef>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <ompl/tools/benchmark/Benchmark.h>
+#include <nlohmann/json.hpp>
+
+#include "bench.hpp"
+#include "bench_config.hpp"
+#include "qplan/bridge/bench_planner.hpp"
+#include "qplan/bridge/benchmark_log.hpp"
+#include "qplan/runtime/episode_dump.hpp"
+
+namespace qplan::app {
+
+class BenchReport {
+ public:
+  /// Opens the outputs in `out_dir` (which must exist).
+  BenchReport(const BenchConfig& config, const std::string& out_dir);
+
+  /// One task's runs: the Benchmark's recorded experiment and the task's
+  /// planners, in config order.
+  void addTask(const TaskSet& set, std::size_t index,
+               const ompl::tools::Benchmark::CompleteExperiment& experiment,
+               const std::vector<std::shared_ptr<bridge::BenchPlanner>>& planners);
+  /// Ends a task set: saves its OMPL log and its summary rows.
+  void endTaskSet(const TaskSet& set, const bridge::MergedBenchmarkLog& log);
+  /// Commits results.csv and paths.jsonl.gz, writes summary.md and
+  /// summary.json (with `wall_time_s`) and prints the summary.
+  void finish(double wall_time_s);
+  /// Planner Arena: converts the logs into bench.db with
+  /// options.statistics_script when it exists and checks that its runs
+  /// table has one row per run. Returns the exit code (1 on a mismatch).
+  int writeDatabase(const BenchOptions& options) const;
+
+ private:
+  struct Tally {
+    int runs = 0, successes = 0;
+    std::vector<double> times, ratios, simplified_ratios, checks;
+  };
+
+  const BenchConfig& config_;
+  std::string out_dir_;
+  std::string csv_path_;
+  std::ofstream csv_;
+  EpisodeDumpFile dump_;
+  nlohmann::json summary_;
+  std::ostringstream table_, ceilings_;
+  std::map<std::string, Tally> tally_;  // the current task set's, by planner name
+  std::vector<std::string> logs_;
+};
+
+}  // namespace qplan::app

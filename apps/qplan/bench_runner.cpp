@@ -1,0 +1,100 @@
+#include "bench_runner.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <ompl/base/ScopedState.h>
+#include <ompl/geometric/SimpleSetup.h>
+#include <ompl/tools/benchmark/Benchmark.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include "qplan/bridge/benchmark_log.hpp"
+#include "qplan/bridge/ompl_adapters.hpp"
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+namespace ot = ompl::tools;
+
+namespace qplan::app {
+
+namespace {
+
+std::string real(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+/// The run properties the report and the OMPL log read, beyond OMPL's own.
+void recordRun(const bridge::BenchPlanner& p, long task, double optimal,
+               ot::Benchmark::RunProperties& run) {
+  const double length = p.pathLength();
+  run["task INTEGER"] = std::to_string(task);
+  run["exact INTEGER"] = p.exact() ? "1" : "0";
+  run["solve collision checks INTEGER"] = std::to_string(p.checks());
+  run["path length REAL"] = real(length);
+  run["optimal length REAL"] = real(optimal);
+  if (p.exact()) run["length ratio REAL"] = real(length / optimal);
+}
+
+/// One task: every planner once, under one Benchmark.
+void runTask(const BenchConfig& config, const TaskSet& set, std::size_t index, double max_time,
+             bridge::MergedBenchmarkLog& log, BenchReport& report) {
+  const BenchTask& task = set.tasks[index];
+  const GridMap& map = *task.map;
+  const double res = map.resolution();
+  auto si = bridge::makeSpaceInformation(map,
+                                         config.robot_radius > 0.0
+                                             ? bridge::RobotShape::circle(config.robot_radius * res)
+                                             : bridge::RobotShape::point(),
+                                         bridge::SpaceKind::R2);
+  og::SimpleSetup ss(si);
+  ob::ScopedState<> start(si->getStateSpace()), goal(si->getStateSpace());
+  const Eigen::Vector2d sc = map.cellCentre(task.start), gc = map.cellCentre(task.goal);
+  bridge::poseToState(bridge::SpaceKind::R2, {sc.x(), sc.y(), 0.0}, start.get());
+  bridge::poseToState(bridge::SpaceKind::R2, {gc.x(), gc.y(), 0.0}, goal.get());
+  ss.setStartAndGoalStates(start, goal, 0.49 * res);  // the goal cell's centre region
+  ot::Benchmark bench(ss, set.name);
+  std::vector<std::shared_ptr<bridge::BenchPlanner>> planners;
+  for (const auto& entry : config.planners) {
+    planners.push_back(entry.make(si, {task.map}));
+    bench.addPlanner(planners.back());
+  }
+  const auto task_index = static_cast<long>(index);
+  bench.setPostRunEvent([&](const ob::PlannerPtr& planner, ot::Benchmark::RunProperties& run) {
+    recordRun(*planner->as<bridge::BenchPlanner>(), task_index, task.optimal, run);
+  });
+  // Progress sampling every 0.05 s (OMPL's default): a longer period delays
+  // the end of every run of a planner with progress properties.
+  ot::Benchmark::Request request(max_time, config.max_memory_mb, 1, 0.05, false, false, true);
+  bench.benchmark(request);
+  const auto& experiment = bench.getRecordedExperimentData();
+  log.append(experiment);
+  report.addTask(set, index, experiment, planners);
+}
+
+}  // namespace
+
+void runBenchTasks(const BenchConfig& config, BenchReport& report, bool quiet) {
+  ompl::RNG::setSeed(config.seed + 1);  // OMPL's global sampler seed: before any sampler exists
+  ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
+  // Benchmark's own limit stays above every planner's (BenchPlanner enforces those).
+  const double max_time = config.max_time_limit + 1.0;
+  for (const TaskSet& set : config.task_sets) {
+    bridge::MergedBenchmarkLog log(set.name);
+    log.addExperimentParameter("robot radius cells", "REAL", std::to_string(config.robot_radius));
+    for (std::size_t ti = 0; ti < set.tasks.size(); ++ti) {
+      runTask(config, set, ti, max_time, log, report);
+      if (!quiet && (ti + 1) % 50 == 0)
+        std::fprintf(stderr, "bench: %s %zu/%zu tasks\n", set.name.c_str(), ti + 1,
+                     set.tasks.size());
+    }
+    report.endTaskSet(set, log);
+  }
+}
+
+}  // namespace qplan::app

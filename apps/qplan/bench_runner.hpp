@@ -1,0 +1,18 @@
+#pragma once
+// `qplan bench`, part 2 of 3: every task set's tasks × every planner under
+// ompl::tools::Benchmark, one SimpleSetup per task (R2, a circle robot of
+// robot_radius cells, goal region = the goal cell's centre ± 0.49 cells), one
+// run per planner, each planner made for the task from its config entry
+// (bridge::PlannerEntry::make: the learned ones reuse their loaded policy).
+// The results go to a BenchReport.
+#include "bench_config.hpp"
+#include "bench_report.hpp"
+
+namespace qplan::app {
+
+/// Runs `config` into `report` (task set by task set: addTask per task, then
+/// endTaskSet); progress on stderr every 50 tasks unless `quiet`. Seeds
+/// OMPL's global sampler with config.seed + 1 first.
+void runBenchTasks(const BenchConfig& config, BenchReport& report, bool quiet);
+
+}  // namespace qplan::app
