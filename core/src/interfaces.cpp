@@ -26,6 +26,12 @@ ReplayBuffer::~ReplayBuffer() = default;
 
 namespace qplan {
 
+const std::vector<int>& SensorSpec::featuresWithRole(const std::string& role) const {
+  static const std::vector<int> kNone;
+  const auto it = roles.find(role);
+  return it == roles.end() ? kNone : it->second;
+}
+
 const std::vector<int>& requireFeatureRole(const SensorSpec& spec, const std::string& role,
                                            int count, const std::string& consumer) {
   const std::vector<int>& indices = spec.featuresWithRole(role);

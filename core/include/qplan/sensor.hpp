@@ -43,12 +43,10 @@ struct SensorSpec {
   /// range + 1 in the paper's reward.
   double obstacle_range = 0.0;
 
-  /// The indices of `role`, or an empty list when the sensor does not declare it.
-  const std::vector<int>& featuresWithRole(const std::string& role) const {
-    static const std::vector<int> kNone;
-    const auto it = roles.find(role);
-    return it == roles.end() ? kNone : it->second;
-  }
+  /// The indices of `role`, or an empty list when the sensor does not declare
+  /// it. Defined in libqplan_core: an inline function-local static would be a
+  /// separate object in every plugin, destroyed when that plugin unloads.
+  const std::vector<int>& featuresWithRole(const std::string& role) const;
   bool hasRole(const std::string& role) const { return !featuresWithRole(role).empty(); }
 };
 
