@@ -61,6 +61,10 @@ std::string smallConfig() {
          "weights.qpw\n"
          "  Hybrid:\n"
          "    type: hybrid\n"
+         // Generous limits: its RRTConnect global plans must not fail because
+         // a loaded machine is slow (the success assertion is not about time).
+         "    time_limit: 30\n"
+         "    global_time: 10\n"
          "    config: " +
          stage +
          "config.yaml\n"
