@@ -12,10 +12,12 @@ add_library(qplan_core SHARED
   src/types.cpp
   src/weights_file.cpp)
 add_library(qplan::core ALIAS qplan_core)
-# qplan/interface_hash.hpp: the hash of the interface headers, embedded in core
+# qplan/interface_hash.hpp: the hash of the interface headers (core's and
+# libs/grid's, whose types plugins share with the runtime), embedded in core
 # and in every plugin's descriptor (cmake/QplanInterfaceHash.cmake).
-qplan_write_interface_hash_header(${CMAKE_CURRENT_SOURCE_DIR}/include
-                                  ${CMAKE_CURRENT_BINARY_DIR}/include/qplan/interface_hash.hpp)
+qplan_write_interface_hash_header(${CMAKE_CURRENT_BINARY_DIR}/include/qplan/interface_hash.hpp
+                                  ${CMAKE_CURRENT_SOURCE_DIR}/include/qplan
+                                  ${PROJECT_SOURCE_DIR}/libs/grid/include/qplan/grid)
 # qplan/version.hpp, generated from project(qplan VERSION ...).
 configure_file(version.hpp.in ${PROJECT_BINARY_DIR}/include/qplan/version.hpp @ONLY)
 target_include_directories(qplan_core PUBLIC

@@ -196,6 +196,21 @@ int runCheckPlugin(const std::string& plugin, const std::vector<std::string>& ov
   std::printf("checking %s '%s' %s (%s)\n", info.kind.c_str(), info.name.c_str(),
               info.version.c_str(), info.path.c_str());
   int passed = 0, failed = 0, skipped = 0;
+  if (is_file) {
+    // The loader finds a plugin by its file name: qplan_<declared name>.so.
+    const std::string expected = "qplan_" + info.name + ".so";
+    const std::string actual = std::filesystem::path(target_plugin).filename().string();
+    if (actual == expected) {
+      std::printf("PASS FileNameMatchesTheDeclaredName\n");
+      ++passed;
+    } else {
+      std::printf(
+          "FAIL FileNameMatchesTheDeclaredName: the file is %s but the plugin declares "
+          "itself '%s'; qplan finds it by name only as %s\n",
+          actual.c_str(), info.name.c_str(), expected.c_str());
+      ++failed;
+    }
+  }
   for (const auto& c : check::checksFor(info.kind)) {
     const check::CheckResult r = c.run(target);
     std::printf("%s %s%s%s\n", check::toString(r.status), c.name.c_str(),

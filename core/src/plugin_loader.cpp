@@ -232,6 +232,7 @@ PluginLoader::Opened PluginLoader::openFile(const std::string& path, const std::
   auto lib = openLibrary(file);
   const PluginDescriptor& d = descriptorOf(*lib);
   PluginInfo info = infoOf(d, file);
+  lib->setInfo(info);
   if (info.kind != kind)
     throw PluginKindError("plugin '" + info.name + "' (" + file + ") is a " + info.kind +
                           ", but a " + kind + " was asked for here");

@@ -68,6 +68,8 @@ std::shared_ptr<const LoadedPolicy> LoadedPolicy::load(const PolicyPlannerConfig
     throw FileFormatError(owner + ": weights " + config.weights_path + ": " + e.what());
   } catch (const ConfigError& e) {
     throw ConfigError(owner + ": weights " + config.weights_path + ": " + e.what());
+  } catch (const NonFiniteError& e) {
+    throw NonFiniteError(owner + ": weights " + config.weights_path + ": " + e.what());
   } catch (const Error& e) {
     throw Error(owner + ": weights " + config.weights_path + ": " + e.what());
   }

@@ -107,7 +107,14 @@ TEST(FeatureAugmenter, WithoutTheAugmenterThePlannerCannotLoadTheWeights) {
       policyPlannerConfigFromFile((out / "config.yaml").string(), result.weights_path);
   planning.environment.set("augmenters", std::vector<std::string>{});
   auto si = makeSpaceInformation(GridMap(9, 9), RobotShape::point(), SpaceKind::SE2);
-  EXPECT_ANY_THROW(PolicyPlanner(si, planning));
+  try {
+    PolicyPlanner planner(si, planning);
+    FAIL() << "13-input weights loaded into a 5-input policy";
+  } catch (const Error& e) {
+    // The weights file names the architecture it was saved for.
+    const std::string what = e.what();
+    EXPECT_NE(what.find(result.weights_path), std::string::npos) << what;
+  }
   fs::remove_all(out);
 }
 
@@ -126,8 +133,9 @@ TEST(FeatureAugmenter, AnUnknownAugmenterIsAConfigErrorListingTheRegisteredOnes)
   }
 }
 
-TEST(FeatureAugmenter, ANameIsRegisteredOnce) {
+TEST(FeatureAugmenter, ANameIsRegisteredOnceAndCanBeRemoved) {
   ASSERT_TRUE(kRegistered);
+  EXPECT_FALSE(grid::unregisterFeatureAugmenter("never_registered"));
   EXPECT_THROW(
       grid::registerFeatureAugmenter("test_heading_one_hot",
                                      [](Params&) { return std::make_unique<HeadingOneHot>(); }),

@@ -154,8 +154,16 @@ step "qplan eval with mask table1 (the rules table from $copy/share/qplan)"
   --episodes 5 --seed 3 --json --set environment.mask=table1 >"$work/eval-table1.json" ||
   fail "eval with the installed table1.csv failed"
 check_eval "$work/eval-table1.json" || fail "bad eval output with table1"
-grep -q "rules_file: \"*$copy/share/qplan/rules/table1.csv" "$work/run-range_sensor/config.yaml" ||
+step "qplan train with mask table1 records the moved prefix's rules table"
+"$qplan" train "$examples/replay_buffer/train.yaml" --out "$work/run-table1" --quiet \
+  --set environment.mask=table1 --set training.episodes=5 --set training.test_episodes=5 ||
+  fail "training with the installed table1.csv failed"
+grep -q "rules_file: \"*$copy/share/qplan/rules/table1.csv" "$work/run-table1/config.yaml" ||
   fail "config.yaml does not record the moved prefix's table1.csv as the default rules_file"
+# Without table1 the default is not recorded: such a config does not pin the prefix.
+if grep -q "rules_file" "$work/run-range_sensor/config.yaml"; then
+  fail "config.yaml of a run without table1 records a rules_file"
+fi
 
 # 6. one PolicyPlanner query with the range8 weights.
 step "plan_one_query (qplan::ompl_bridge, range8 weights)"

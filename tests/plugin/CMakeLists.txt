@@ -45,7 +45,9 @@ file(COPY ${PROJECT_SOURCE_DIR}/core/include/qplan DESTINATION ${drifted_include
 file(APPEND ${drifted_include}/qplan/sensor.hpp
      "\n// drift: a field added to a boundary type without an ABI bump\n"
      "namespace qplan { struct DriftedSensorExtra { int added_field = 0; }; }\n")
-qplan_write_interface_hash_header(${drifted_include} ${drifted_include}/qplan/interface_hash.hpp)
+qplan_write_interface_hash_header(${drifted_include}/qplan/interface_hash.hpp
+                                  ${drifted_include}/qplan
+                                  ${PROJECT_SOURCE_DIR}/libs/grid/include/qplan/grid)
 qplan_test_plugin(drifted_headers SOURCES ${test_sensor}
   DEFINITIONS TEST_PLUGIN_NAME="drifted_headers" TEST_SENSOR_ROLES)
 target_include_directories(qplan_test_plugin_drifted_headers BEFORE PRIVATE ${drifted_include})

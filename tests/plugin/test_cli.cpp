@@ -358,6 +358,22 @@ TEST(CheckPlugin, RefusesASensorThatReadsNanByNameAndByPath) {
   }
 }
 
+TEST(CheckPlugin, AFileNamedOtherThanItsDeclaredNameFails) {
+  // qplan finds plugins by file name; a file that declares another name can
+  // never be loaded by name, so checking it by path must not pass.
+  const std::string file = std::string(QPLAN_TEST_PLUGIN_DIR) + "/qplan_misnamed.so";
+  const RunResult r = runQplan({"check-plugin", file});
+  EXPECT_EQ(r.exit_code, 5) << describe(r);
+  EXPECT_CONTAINS(lineStartingWith(r.out, "FAIL FileNameMatchesTheDeclaredName"),
+                  "declares itself 'something_else'");
+  // A correctly named file passes that check.
+  const RunResult good =
+      runQplan({"check-plugin", std::string(QPLAN_BUILD_PLUGIN_DIR) + "/qplan_sector3.so"});
+  EXPECT_EQ(good.exit_code, 0) << describe(good);
+  EXPECT_EQ(lineStartingWith(good.out, "PASS FileNameMatchesTheDeclaredName"),
+            "PASS FileNameMatchesTheDeclaredName");
+}
+
 TEST(CheckPlugin, RunsTheChecksOfEachKindWithOverrides) {
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
       {{"check-plugin", "grid_env", "--set", "sensor.plugin=ego_patch", "--set",

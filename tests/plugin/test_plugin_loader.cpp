@@ -420,6 +420,24 @@ TEST(PluginLoader, PluginPtrKeepsItsLibraryLoaded) {
   EXPECT_FALSE(libraryLoaded(path)) << "every PluginPtr is gone: the library should be closed";
 }
 
+TEST(PluginLoader, ObjectsRecordTheFileTheyCameFromByNameAndByPath) {
+  const std::string path = testPluginFile("wrong_kind");
+  const PluginLoader loader = testLoader();
+  const auto by_name = loader.create<Sensor>("wrong_kind");
+  const auto by_path = PluginLoader::createFromFile<Sensor>(path);
+  for (const auto* object : {&by_name, &by_path}) {
+    const auto info = PluginLoader::provenance(*object);
+    ASSERT_TRUE(info.has_value());
+    EXPECT_EQ(info->name, "wrong_kind");
+    EXPECT_EQ(info->kind, "sensor");
+    EXPECT_EQ(fs::canonical(info->path), fs::canonical(path));
+    EXPECT_FALSE(info->version.empty());
+    EXPECT_EQ(info->interface_hash, kInterfaceHash);
+  }
+  // Objects made in-process have no file.
+  EXPECT_FALSE(PluginLoader::provenance(PluginPtr<Sensor>()).has_value());
+}
+
 TEST(PluginLoader, EveryObjectHoldsItsOwnReference) {
   const std::string path = testPluginFile("wrong_kind");
   const PluginLoader loader = testLoader();

@@ -33,6 +33,12 @@ void registerFeatureAugmenter(const std::string& name, FeatureAugmenterFactory f
     throw std::invalid_argument("registerFeatureAugmenter: '" + name + "' is already registered");
 }
 
+bool unregisterFeatureAugmenter(const std::string& name) {
+  Registry& r = registry();
+  std::lock_guard<std::mutex> lock(r.mutex);
+  return r.factories.erase(name) > 0;
+}
+
 std::vector<std::string> featureAugmenterNames() {
   Registry& r = registry();
   std::lock_guard<std::mutex> lock(r.mutex);

@@ -43,9 +43,13 @@ void ObservationModel::configure(Params& environment, PluginPtr<Sensor> sensor) 
     dead_end_depth = static_cast<int>(environment.getIntIn("dead_end_lookahead", 1, 8, 3));
   // Default: Table 1 as installed with qplan (qplan/data_files.hpp), recorded
   // in the config as used.
+  // Read (and so recorded in the config as used) only when given or when
+  // table1 needs it: an unused default would pin the config to this prefix.
   const bool rules_file_given = environment.has("rules_file");
   const std::string rules_file =
-      environment.getString("rules_file", tryFindDataFile(kRulesDataFile));
+      masks.table1 || rules_file_given
+          ? environment.getString("rules_file", tryFindDataFile(kRulesDataFile))
+          : std::string();
   std::optional<RulesTable> rules;
   if (masks.table1) {
     if (rules_file.empty()) {

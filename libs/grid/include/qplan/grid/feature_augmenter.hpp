@@ -6,9 +6,15 @@
 // an environment section then lists it (`augmenters: [name, ...]`) and both
 // grid_env and every PolicyPlanner built from that config see its features.
 //
-// Threading: registration is thread safe; create it before configuring the
+// Threading: registration is thread safe; register before configuring the
 // environments or planners that use it. An augmenter's write() must be
 // deterministic and must not allocate; one instance serves one model.
+//
+// Lifetime: the registry keeps the factory, and every model keeps the
+// augmenters it made, so the code that registers (the application or a
+// library it links) must outlive them. A dlopen'ed plugin must not register
+// augmenters: its code would be unloaded while the registry still points
+// into it. unregisterFeatureAugmenter() removes a name.
 #include <Eigen/Core>
 
 #include <functional>
@@ -52,6 +58,9 @@ using FeatureAugmenterFactory = std::function<std::unique_ptr<FeatureAugmenter>(
 /// Registers `factory` under `name` for `augmenters: [...]`. Throws
 /// std::invalid_argument when the name is taken or empty.
 void registerFeatureAugmenter(const std::string& name, FeatureAugmenterFactory factory);
+/// Removes `name` from the registry (models already built keep their
+/// augmenters). Returns whether it was registered.
+bool unregisterFeatureAugmenter(const std::string& name);
 /// The registered names, sorted.
 std::vector<std::string> featureAugmenterNames();
 /// Builds the augmenter `name`; throws ConfigError (naming `environment`'s
