@@ -91,6 +91,17 @@ TrainingSetup prepare(Params& config) {
   return s;
 }
 
+/// Consecutive training tasks without a legal first action, before any step
+/// was taken, after which the run stops: the masks allow nothing.
+constexpr long kMaxBlockedStartsBeforeAnyStep = 1000;
+
+std::string noLegalActionMessage(const Params& config, long tasks) {
+  return config.child("environment").location() + ": environment.mask: no legal action at the " +
+         "start of " + std::to_string(tasks) +
+         " training tasks and not one step taken: the masks allow no action (check "
+         "environment.mask and, for table1, its rules_file)";
+}
+
 std::string formatValue(double v) {
   if (std::isnan(v)) return "nan";
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
@@ -192,13 +203,20 @@ TrainingResult train(Params config, const std::string& out_dir, const ProgressFn
 
   long counted_episodes = 0;  // toward schedule.episodes
   long episodes_run = 0;
+  long blocked_starts = 0;  // tasks with no legal action at the start, before any step
   for (long episode = 0; counted_episodes < schedule.episodes && !stop; ++episode) {
     if (schedule.count_roaming_episodes || env_steps >= schedule.roaming_steps) ++counted_episodes;
     ++episodes_run;
     ResetResult start =
         env->reset(taskSeed(TaskStream::Training, run_seed, static_cast<std::uint32_t>(episode)));
     requireFinite(setup, start.observation, 0.0, false, round + 1, episode, 0);
-    if (start.mask.none()) continue;
+    if (start.mask.none()) {
+      // A task whose start allows no action ends at once. If no task ever
+      // allows one, roaming never advances and the loop would never end.
+      if (env_steps == 0 && ++blocked_starts >= kMaxBlockedStartsBeforeAnyStep)
+        throw ConfigError(noLegalActionMessage(config, blocked_starts));
+      continue;
+    }
     Eigen::VectorXd obs = std::move(start.observation);
     ActionMask mask = start.mask;
     for (;;) {
@@ -286,6 +304,7 @@ TrainingResult train(Params config, const std::string& out_dir, const ProgressFn
       mask = s.mask;
     }
   }
+  if (env_steps == 0) throw ConfigError(noLegalActionMessage(config, blocked_starts));
   const std::int64_t total_learn_calls = policy->learnCalls();
   if (schedule.keep_best && result.best_round > 0) {
     policy->load(best_path);

@@ -738,6 +738,30 @@ TEST_F(Cli, AShadowingPluginIsWarnedAboutAndRecorded) {
   EXPECT_TRUE(recorded);
 }
 
+// Issue #10: a rules table that allows no action in any state used to make
+// `qplan train` spin for ever (roaming never advanced), or, with no roaming,
+// exit 0 after 0 steps.
+TEST_F(Cli, MasksThatAllowNoActionStopTrainingWithAConfigError) {
+  std::string table = "D_UL,D_U,D_UR,a1,a2,a3\n";
+  for (int l = 0; l <= 3; ++l)
+    for (int f = 0; f <= 3; ++f)
+      for (int r = 0; r <= 3; ++r)
+        table += std::to_string(l) + "," + std::to_string(f) + "," + std::to_string(r) + ",0,0,0\n";
+  const std::string rules = dir_.file("nothing_allowed.csv");
+  writeFile(rules, table);
+  for (const char* roaming : {"200", "0"}) {
+    const std::string out = dir_.file(std::string("blocked_") + roaming);
+    const RunResult r =
+        runQplan({"train", config_, "--out", out, "--quiet", "--set", "environment.mask=table1",
+                  "--set", "environment.rules_file=" + rules, "--set",
+                  std::string("training.start_step=") + roaming});
+    EXPECT_EQ(r.exit_code, 2) << describe(r);
+    EXPECT_CONTAINS(r.err, "environment.mask: no legal action") << describe(r);
+    EXPECT_FALSE(fs::exists(fs::path(out) / "weights.qpw")) << describe(r);
+    EXPECT_FALSE(fs::exists(fs::path(out) / "summary.json")) << describe(r);
+  }
+}
+
 TEST_F(Cli, MissingRequiredKeyNamesTheSection) {
   const std::string bad =
       writeConfig("no_env_plugin.yaml", replaceLine(config_text_, "  plugin: grid_env", {}));
