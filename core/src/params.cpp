@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
 #include <sstream>
 
 #include "qplan/errors.hpp"
@@ -476,16 +477,23 @@ void Params::rejectUnusedKeys(const std::string& owner) const {
   std::vector<Unused> unused;
   collectUnused(*node_, unused);
   if (unused.empty()) return;
+  // Linear in the config's size: each parent's known keys are listed once,
+  // and only the first kMaxReported unknown keys are named.
+  constexpr std::size_t kMaxReported = 20;
+  std::map<const Node*, std::string> known_keys;
   std::ostringstream msg;
-  for (std::size_t i = 0; i < unused.size(); ++i) {
+  for (std::size_t i = 0; i < unused.size() && i < kMaxReported; ++i) {
     if (i) msg << "\n";
     msg << unused[i].node->location() << ": " << unused[i].node->path << ": unknown key for "
         << owner;
-    std::string known;
-    for (const auto& [key, child] : unused[i].parent->fields)
-      if (child->used) known += (known.empty() ? "" : ", ") + key;
-    if (!known.empty()) msg << " (known keys here: " << known << ")";
+    auto [it, inserted] = known_keys.try_emplace(unused[i].parent);
+    if (inserted)
+      for (const auto& [key, child] : unused[i].parent->fields)
+        if (child->used) it->second += (it->second.empty() ? "" : ", ") + key;
+    if (!it->second.empty()) msg << " (known keys here: " << it->second << ")";
   }
+  if (unused.size() > kMaxReported)
+    msg << "\n... and " << unused.size() - kMaxReported << " more unknown keys";
   throw ConfigError(msg.str());
 }
 

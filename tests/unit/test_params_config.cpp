@@ -181,6 +181,22 @@ TEST(Params, RejectUnusedKeysNamesKeyAndLine) {
   EXPECT_NO_THROW(p.rejectUnusedKeys("qplan run"));
 }
 
+TEST(Params, ManyUnknownKeysAreReportedInBoundedSpace) {
+  // Issue #10: 100k unknown keys took over a minute (each reported line
+  // rescanned every key of its map) and made a message of every key. The
+  // first 20 are named, the rest counted.
+  std::string text = "a: 1\n";
+  for (int i = 0; i < 20000; ++i) text += "junk_" + std::to_string(i) + ": 1\n";
+  Params p = parseConfig(text, "many.yaml");
+  p.getInt("a");
+  const std::string msg = configError([&] { p.rejectUnusedKeys("test"); });
+  EXPECT_CONTAINS(msg, "many.yaml:2:9: junk_0: unknown key for test (known keys here: a)");
+  EXPECT_CONTAINS(msg, "junk_19: unknown key");
+  EXPECT_EQ(msg.find("junk_20:"), std::string::npos);
+  EXPECT_CONTAINS(msg, "... and 19980 more unknown keys");
+  EXPECT_LT(msg.size(), 4000u);
+}
+
 TEST(Params, UnreadNestedMapIsReportedAsOneKey) {
   Params p = parseConfig("a: 1\nopt:\n  x: 1\n  y: 2\n", "n.yaml");
   p.getInt("a");
