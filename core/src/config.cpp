@@ -2,6 +2,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cstdint>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -95,7 +97,23 @@ Params parseConfig(const std::string& yaml_text, const std::string& source) {
 }
 
 namespace {
+/// Config files are regular files of at most this size: a FIFO, a device
+/// (/dev/zero) or a huge file would block or exhaust memory before parsing.
+constexpr std::uintmax_t kMaxConfigFileBytes = 16u << 20;
+
 Params loadConfigFile(const std::string& path, int depth) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (!ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
+    throw ConfigError(path +
+                      ": not a regular file (a directory, FIFO or device); configs are "
+                      "read from regular files only");
+  if (!ec && std::filesystem::is_regular_file(status)) {
+    const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
+    if (!ec && bytes > kMaxConfigFileBytes)
+      throw ConfigError(path + ": " + std::to_string(bytes) + " bytes, over the " +
+                        std::to_string(kMaxConfigFileBytes >> 20) + " MiB limit for config files");
+  }
   std::ifstream in(path);
   if (!in) throw ConfigError(path + ": cannot open config file");
   std::ostringstream text;

@@ -1,6 +1,7 @@
 // The `qplan` command as a user runs it: real binary, real plugins, configs
 // in a temporary folder (configs/paper/empty.yaml with a tiny budget).
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 
 #include <cstdio>
@@ -760,6 +761,24 @@ TEST_F(Cli, MasksThatAllowNoActionStopTrainingWithAConfigError) {
     EXPECT_FALSE(fs::exists(fs::path(out) / "weights.qpw")) << describe(r);
     EXPECT_FALSE(fs::exists(fs::path(out) / "summary.json")) << describe(r);
   }
+}
+
+// Issue #10: a FIFO given as config (or as its base) blocked for ever, and
+// /dev/zero was read until memory ran out.
+TEST_F(Cli, SpecialFilesAsConfigOrBaseAreRefusedWithTheirPath) {
+  const std::string fifo = dir_.file("config.fifo");
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  const RunResult direct = runQplan({"train", fifo, "--out", dir_.file("fifo_run"), "--quiet"});
+  EXPECT_EQ(direct.exit_code, 2) << describe(direct);
+  EXPECT_CONTAINS(direct.err, fifo + ": not a regular file") << describe(direct);
+  const std::string with_base = writeConfig("with_base.yaml", "base: config.fifo\nseed: 1\n");
+  const RunResult base = runQplan({"train", with_base, "--out", dir_.file("base_run"), "--quiet"});
+  EXPECT_EQ(base.exit_code, 2) << describe(base);
+  EXPECT_CONTAINS(base.err, fifo + ": not a regular file") << describe(base);
+  const RunResult zero =
+      runQplan({"eval", "/dev/zero", "--weights", "w.qpw", "--episodes", "1", "--json"});
+  EXPECT_EQ(zero.exit_code, 2) << describe(zero);
+  EXPECT_CONTAINS(zero.err, "/dev/zero: not a regular file") << describe(zero);
 }
 
 TEST_F(Cli, MissingRequiredKeyNamesTheSection) {
