@@ -89,12 +89,18 @@ GreedyStep PolicyStepCore::step(const PolicyPlannerConfig& config, const ob::Spa
   // One lattice step, decided by the motion validator. The lookahead
   // revisits poses along its branches; each step is checked once per call
   // (the world may change between calls).
+  // The two scratch states are allocated on the first check only: without
+  // motion_valid, dead_end or the motion-validator mask there is none.
   step_free_.clear();
-  ob::State* from = si.allocState();
-  ob::State* to = si.allocState();
+  ob::State* from = nullptr;
+  ob::State* to = nullptr;
   const auto step_free = [&](const GridPose& p, int a) {
     const auto [it, inserted] = step_free_.try_emplace(grid::poseKey(p) * 3 + a, false);
     if (inserted) {
+      if (from == nullptr) {
+        from = si.allocState();
+        to = si.allocState();
+      }
       poseToState(kind, worldPose(config, p), from);
       poseToState(kind, worldPose(config, grid::kinematicStep(p, a)), to);
       it->second = si.checkMotion(from, to);
@@ -108,8 +114,10 @@ GreedyStep PolicyStepCore::step(const PolicyPlannerConfig& config, const ob::Spa
   if (config.motion_validator_mask || force_motion_validator_mask)
     for (int a = 0; a < grid::kActions; ++a)
       if (mask.allowed(a) && !step_free(pose, a)) mask.set(a, false);
-  si.freeState(from);
-  si.freeState(to);
+  if (from != nullptr) {
+    si.freeState(from);
+    si.freeState(to);
+  }
   if (mask.none()) return GreedyStep::MaskBlocked;
   const int action = policy_->act(observation_.observation(), mask, rng);
   if (action_out != nullptr) *action_out = action;

@@ -114,6 +114,8 @@ std::string formatValue(double v) {
 /// environment emitting NaN/inf would otherwise train on garbage and exit 0.
 void requireFinite(const TrainingSetup& s, const Eigen::VectorXd& observation, double reward,
                    bool has_reward, long round, long episode, long step) {
+  // Called on every step: the messages are built only when something is wrong.
+  if (observation.allFinite() && (!has_reward || std::isfinite(reward))) return;
   const auto where = [&] {
     return " (round " + std::to_string(round) + ", training episode " + std::to_string(episode) +
            ", step " + std::to_string(step) + ")";
