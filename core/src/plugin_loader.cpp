@@ -241,4 +241,10 @@ PluginLoader::Opened PluginLoader::openFile(const std::string& path, const std::
   return {std::move(lib), std::move(object), std::move(info)};
 }
 
+std::string pluginNameOf(Params& section) {
+  const std::string name = section.getString("plugin");
+  if (name.empty()) section.fail("plugin", "expected a plugin name");
+  return name;
+}
+
 }  // namespace qplan

@@ -9,12 +9,6 @@ namespace qplan::bridge {
 
 namespace {
 
-std::string pluginNameOf(Params& section) {
-  const std::string name = section.getString("plugin");
-  if (name.empty()) section.fail("plugin", "expected a plugin name");
-  return name;
-}
-
 /// The shared sensor as the Sensor an ObservationModel owns: measure() and
 /// spec() forward to it (both const; measure is re-entrant by contract).
 class SharedSensor final : public Sensor {

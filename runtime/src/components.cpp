@@ -7,12 +7,6 @@
 
 namespace qplan::app {
 
-std::string pluginName(Params& section) {
-  const std::string name = section.getString("plugin");
-  if (name.empty()) section.fail("plugin", "expected a plugin name");
-  return name;
-}
-
 namespace {
 /// Prefixes load errors with the config location that named the plugin.
 template <class Fn>
@@ -62,9 +56,9 @@ PluginPtr<Interface> load(const PluginLoader& loader, Params& section, const std
 
 PluginPtr<Environment> makeEnvironment(const PluginLoader& loader, Params section,
                                        LoadedPlugins* loaded) {
-  const std::string name = pluginName(section);
+  const std::string name = pluginNameOf(section);
   Params sensor_section = section.child("sensor");
-  const std::string sensor_name = pluginName(sensor_section);
+  const std::string sensor_name = pluginNameOf(sensor_section);
   auto sensor = load<Sensor>(loader, sensor_section, sensor_name, "environment.sensor", loaded);
   configurePlugin(sensor_name, sensor_section, [&] { sensor->configure(sensor_section); });
   auto env = load<Environment>(loader, section, name, "environment", loaded);
@@ -74,7 +68,7 @@ PluginPtr<Environment> makeEnvironment(const PluginLoader& loader, Params sectio
 
 PluginPtr<Policy> makePolicy(const PluginLoader& loader, Params section, const Environment& env,
                              std::uint64_t seed, LoadedPlugins* loaded) {
-  const std::string name = pluginName(section);
+  const std::string name = pluginNameOf(section);
   auto policy = load<Policy>(loader, section, name, "policy", loaded);
   const PolicyContext context{env.observationSpace(), env.actionSpace(), seed};
   configurePlugin(name, section, [&] { policy->configure(section, context); });
@@ -83,7 +77,7 @@ PluginPtr<Policy> makePolicy(const PluginLoader& loader, Params section, const E
 
 PluginPtr<ReplayBuffer> makeReplay(const PluginLoader& loader, Params section, int observation_dim,
                                    LoadedPlugins* loaded) {
-  const std::string name = pluginName(section);
+  const std::string name = pluginNameOf(section);
   auto replay = load<ReplayBuffer>(loader, section, name, "replay", loaded);
   configurePlugin(name, section, [&] { replay->configure(section, observation_dim); });
   return replay;

@@ -117,6 +117,10 @@ class PluginLoader {
   std::vector<std::string> search_path_;
 };
 
+/// Reads a config section's `plugin` key (the plugin's name), failing with
+/// file:line when it is missing or empty.
+std::string pluginNameOf(Params& section);
+
 /// Runs `configure` and turns anything but a ConfigError into a
 /// PluginConfigureError naming the plugin; then rejects unused keys.
 /// A ConfigError is re-thrown as a copy made here, not the plugin's object: the

@@ -32,7 +32,4 @@ PluginPtr<ReplayBuffer> makeReplay(const PluginLoader& loader, Params section, i
 /// "interface_hash", "path"}, ...].
 std::string toJson(const LoadedPlugins& loaded);
 
-/// Strips and returns `plugin`, failing with file:line when it is missing.
-std::string pluginName(Params& section);
-
 }  // namespace qplan::app
