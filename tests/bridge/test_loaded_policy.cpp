@@ -12,6 +12,7 @@
 #include <ompl/base/spaces/SE2StateSpace.h>
 #include <ompl/util/Console.h>
 
+#include "planner_test_support.hpp"
 #include "qplan/bridge/hybrid_planner.hpp"
 #include "qplan/bridge/loaded_policy.hpp"
 #include "qplan/bridge/local_policy_stepper.hpp"
@@ -23,25 +24,12 @@
 namespace ob = ompl::base;
 using namespace qplan;
 using namespace qplan::bridge;
+using namespace qplan_test;
 
 namespace {
 
-const std::string kSrc = QPLAN_SOURCE_DIR;
-// The dense-stage qplan Double BP Q policy: ego_patch, memory patch, dead_end.
-const std::string kStage = kSrc + "/docs/results/curriculum/qplan/double_bp_q/dense/";
-const std::string kRoom = kSrc + "/tests/data/real_maps/movingai/room-32-32-4";
-
 PolicyPlannerConfig stageConfig() {
   return policyPlannerConfigFromFile(kStage + "config.yaml", kStage + "weights.qpw");
-}
-
-ob::ProblemDefinitionPtr problem(const ob::SpaceInformationPtr& si, GridCell start, GridCell goal) {
-  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
-  ob::ScopedState<> s(si->getStateSpace()), g(si->getStateSpace());
-  poseToState(SpaceKind::R2, {start.x + 0.5, start.y + 0.5, 0.0}, s.get());
-  poseToState(SpaceKind::R2, {goal.x + 0.5, goal.y + 0.5, 0.0}, g.get());
-  pdef->setStartAndGoalStates(s, g, 0.49);
-  return pdef;
 }
 
 struct Rollout {
@@ -55,15 +43,6 @@ Rollout solve(PolicyPlanner& planner, const ob::SpaceInformationPtr& si, GridCel
   planner.setProblemDefinition(problem(si, start, goal));
   const auto status = planner.solve(ob::timedPlannerTerminationCondition(10.0));
   return {status, planner.lastRollout()};
-}
-
-std::string errorOf(const std::function<void()>& fn) {
-  try {
-    fn();
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "(no ConfigError)";
 }
 
 }  // namespace
