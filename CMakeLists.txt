@@ -13,6 +13,13 @@ endif()
 option(QPLAN_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(QPLAN_BUILD_BENCH "Build the Google Benchmark suite" ON)
 option(QPLAN_WERROR "Treat warnings as errors" OFF)
+# The fuzz preset (clang + libFuzzer): builds only the parsers' libraries
+# (core, libs/grid, libs/maps) and the targets in fuzz/; see docs/reliability.md.
+option(QPLAN_FUZZ "Build only the libFuzzer targets of fuzz/ and the libraries they need" OFF)
+if(QPLAN_FUZZ)
+  set(QPLAN_BUILD_TESTS OFF CACHE BOOL "" FORCE)
+  set(QPLAN_BUILD_BENCH OFF CACHE BOOL "" FORCE)
+endif()
 
 include(GNUInstallDirs)
 # The build tree has the installed layout: libqplan_core finds plugins in
@@ -61,6 +68,11 @@ qplan_add_data_target()
 
 add_subdirectory(core)
 add_subdirectory(libs)
+if(QPLAN_FUZZ)
+  enable_testing()
+  add_subdirectory(fuzz)
+  return()
+endif()
 add_subdirectory(runtime/check)
 add_subdirectory(plugins)
 add_subdirectory(ompl_bridge)

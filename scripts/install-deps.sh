@@ -12,6 +12,7 @@ packages=(
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev zlib1g-dev
   python3-matplotlib
   libgtest-dev libgmock-dev libbenchmark-dev
+  clang-14 libclang-rt-14-dev   # the fuzz preset: clang++-14 and libFuzzer
 )
 
 missing=()

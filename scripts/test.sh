@@ -1,8 +1,14 @@
 #!/usr/bin/env bash
 # The full test suite: install, build, run every test through ctest.
-# Usage: scripts/test.sh [PRESET]   (release, debug or asan)
+# Usage: scripts/test.sh [PRESET]   (release, debug, asan or tsan)
+# With the default preset (release) the fuzz preset follows: every libFuzzer
+# target of fuzz/ runs for a short fixed time (docs/reliability.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 preset=${1:-release}
 ./scripts/build.sh "$preset"
 ctest --preset "$preset" -j2
+if [ "$preset" = release ]; then
+  ./scripts/build.sh fuzz
+  ctest --preset fuzz -j2
+fi
