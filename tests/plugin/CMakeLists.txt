@@ -154,3 +154,7 @@ if(Python3_Interpreter_FOUND)
 else()
   message(WARNING "python3 not found: verify_episodes tests are not registered")
 endif()
+
+# ---- the APIs documented as thread safe, from several threads (run under tsan too).
+qplan_test(test_thread_safety SOURCES test_thread_safety.cpp LIBS qplan::grid Threads::Threads)
+add_dependencies(test_thread_safety qplan_sector3 qplan_ego_patch)
