@@ -43,6 +43,14 @@ std::shared_ptr<Node> convert(const YAML::Node& y, const std::string& source,
     case YAML::NodeType::Map:
       n->kind = Node::Kind::Map;
       for (const auto& kv : y) {
+        // `? [a, b]: 1` and `{x: 1}: 2` are valid YAML, but a config key is a
+        // name: yaml-cpp's as<std::string>() would throw its own BadConversion.
+        if (kv.first.IsSequence() || kv.first.IsMap())
+          throw ConfigError(source + ":" + std::to_string(kv.first.Mark().line + 1) + ":" +
+                            std::to_string(kv.first.Mark().column + 1) + ": " +
+                            (path.empty() ? std::string("a key") : "a key of '" + path + "'") +
+                            " must be a plain name, got a " +
+                            (kv.first.IsSequence() ? "sequence" : "map"));
         const std::string key = kv.first.as<std::string>();
         if (n->find(key))
           throw ConfigError(source + ":" + std::to_string(kv.first.Mark().line + 1) +
