@@ -15,8 +15,18 @@ using Node = Params::Node;
 
 namespace {
 
+/// Values one config may expand to beyond one per byte of its text. Without
+/// aliases every value takes at least one byte; yaml-cpp shares an aliased
+/// node, but Params copies it at every alias, so ten lines of nested aliases
+/// ("billion laughs") would otherwise become 10^9 values.
+constexpr std::size_t kMaxAliasExpansion = std::size_t{1} << 16;
+
 std::shared_ptr<Node> convert(const YAML::Node& y, const std::string& source,
-                              const std::string& path) {
+                              const std::string& path, std::size_t& nodes_left) {
+  if (nodes_left-- == 0)
+    throw ConfigError(source + ": YAML aliases expand to more than " +
+                      std::to_string(kMaxAliasExpansion) +
+                      " values beyond one per byte of the file (at '" + path + "')");
   auto n = std::make_shared<Node>();
   n->source = source;
   n->path = path;
@@ -38,7 +48,7 @@ std::shared_ptr<Node> convert(const YAML::Node& y, const std::string& source,
     case YAML::NodeType::Sequence:
       n->kind = Node::Kind::Sequence;
       for (std::size_t i = 0; i < y.size(); ++i)
-        n->items.push_back(convert(y[i], source, path + "[" + std::to_string(i) + "]"));
+        n->items.push_back(convert(y[i], source, path + "[" + std::to_string(i) + "]", nodes_left));
       break;
     case YAML::NodeType::Map:
       n->kind = Node::Kind::Map;
@@ -55,8 +65,8 @@ std::shared_ptr<Node> convert(const YAML::Node& y, const std::string& source,
         if (n->find(key))
           throw ConfigError(source + ":" + std::to_string(kv.first.Mark().line + 1) +
                             ": duplicate key '" + key + "'");
-        n->fields.emplace_back(key,
-                               convert(kv.second, source, path.empty() ? key : path + "." + key));
+        n->fields.emplace_back(
+            key, convert(kv.second, source, path.empty() ? key : path + "." + key, nodes_left));
       }
       break;
   }
@@ -101,7 +111,8 @@ Params parseConfig(const std::string& yaml_text, const std::string& source) {
                       std::to_string(e.mark.column + 1) + ": YAML syntax error: " + e.msg);
   }
   if (!root.IsMap()) throw ConfigError(source + ": expected a YAML map at the top level");
-  return Params(convert(root, source, ""));
+  std::size_t nodes_left = yaml_text.size() + kMaxAliasExpansion;
+  return Params(convert(root, source, "", nodes_left));
 }
 
 namespace {

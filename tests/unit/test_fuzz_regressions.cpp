@@ -41,5 +41,23 @@ TEST(FuzzRegression, ConfigComplexKeyIsAConfigError) {
                   "k.yaml:2:3: a key of 'm' must be a plain name, got a map");
 }
 
+// fuzz_config: nested aliases ("billion laughs") expanded without bound into
+// Params nodes: 8 lines of 10 aliases each, 10^8 values, ran out of time and
+// memory. Now refused once the expansion passes the documented bound.
+TEST(FuzzRegression, ConfigAliasExpansionIsBounded) {
+  std::string yaml = "a0: &a0 [x, x, x, x, x, x, x, x, x, x]\n";
+  for (int i = 1; i < 8; ++i) {
+    const std::string prev = "*a" + std::to_string(i - 1);
+    yaml += "a" + std::to_string(i) + ": &a" + std::to_string(i) + " [" + prev;
+    for (int k = 1; k < 10; ++k) yaml += ", " + prev;
+    yaml += "]\n";
+  }
+  EXPECT_CONTAINS(errorOf<ConfigError>([&] { parseConfig(yaml, "laughs.yaml"); }),
+                  "laughs.yaml: YAML aliases expand to more than");
+  // Aliases within the bound still work, as copies.
+  const Params ok = parseConfig("a: &m {x: 1, y: [1, 2]}\nb: *m\n", "ok.yaml");
+  EXPECT_EQ(ok.child("b").getIntList("y").size(), 2u);
+}
+
 }  // namespace
 }  // namespace qplan
