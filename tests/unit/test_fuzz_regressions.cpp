@@ -5,10 +5,16 @@
 // type or exhausting memory. docs/reliability.md lists them.
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "qplan/config.hpp"
 #include "qplan/errors.hpp"
+#include "qplan/maps/map_files.hpp"
 
 namespace qplan {
 namespace {
@@ -57,6 +63,35 @@ TEST(FuzzRegression, ConfigAliasExpansionIsBounded) {
   // Aliases within the bound still work, as copies.
   const Params ok = parseConfig("a: &m {x: 1, y: [1, 2]}\nb: *m\n", "ok.yaml");
   EXPECT_EQ(ok.child("b").getIntList("y").size(), 2u);
+}
+
+/// Writes `text` to a per-process file in the temp folder and returns its path.
+std::string tempFile(const std::string& name, const std::string& text) {
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("qplan-fuzz-regression-" + std::to_string(getpid()) + "-" + name);
+  std::ofstream(path, std::ios::binary) << text;
+  return path.string();
+}
+
+/// Peak resident set size of this process so far, in MiB.
+long peakRssMiB() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_maxrss / 1024;
+}
+
+// fuzz_movingai_map: a header claiming 16384x16384 (the cell limit) and no
+// rows allocated and zeroed 256 MB before reading the first row (12 s under
+// the fuzz preset's sanitizers: a timeout). The loader must refuse the file
+// without memory in proportion to the header's claim.
+TEST(FuzzRegression, MovingAiMapHeaderAloneAllocatesNothingLarge) {
+  const std::string path =
+      tempFile("big.map", "type octile\nheight 16384\nwidth 16384\nmap\n...\n");
+  const long before = peakRssMiB();
+  const std::string message = errorOf<FileFormatError>([&] { maps::loadMovingAiMap(path); });
+  EXPECT_CONTAINS(message, path + ":5: expected a map row of 16384 characters");
+  EXPECT_LT(peakRssMiB() - before, 64) << "MiB of peak RSS for a 46-byte file";
+  std::filesystem::remove(path);
 }
 
 }  // namespace

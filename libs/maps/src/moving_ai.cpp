@@ -64,7 +64,9 @@ GridMap loadMovingAiMap(const std::string& path) {
   }
 
   // Rows, file row 0 (the top) first; checked completely before the GridMap exists.
-  std::vector<std::uint8_t> blocked(static_cast<std::size_t>(width * height));
+  // Grown row by row, never sized from the header: a 60-byte file claiming
+  // 16384x16384 must not allocate (and zero) 256 MB before its rows are read.
+  std::vector<std::uint8_t> blocked;
   for (long long r = 0; r < height; ++r) {
     const std::size_t index = static_cast<std::size_t>(4 + r);
     const long long line = static_cast<long long>(index) + 1;
@@ -90,7 +92,7 @@ GridMap loadMovingAiMap(const std::string& path) {
              "column " + std::to_string(c) + ": expected a terrain character (free \"" +
                  kMovingAiFree + "\", blocked \"" + kMovingAiBlocked + "\"), found " +
                  showChar(ch));
-      blocked[static_cast<std::size_t>(r * width + c)] = is_blocked ? 1 : 0;
+      blocked.push_back(is_blocked ? 1 : 0);  // index r * width + c
     }
   }
   for (std::size_t index = static_cast<std::size_t>(4 + height); index < lines.size(); ++index)
