@@ -94,5 +94,17 @@ TEST(FuzzRegression, MovingAiMapHeaderAloneAllocatesNothingLarge) {
   std::filesystem::remove(path);
 }
 
+// fuzz_ompl_text_grid: the same for OMPL's text grid, whose header
+// "discretization(cells): 16384 16384" sized a 256 MB buffer up front.
+TEST(FuzzRegression, OmplTextGridHeaderAloneAllocatesNothingLarge) {
+  const std::string path =
+      tempFile("big.txt", "discretization(cells): 16384 16384\nenvironment:\n0 1\n");
+  const long before = peakRssMiB();
+  const std::string message = errorOf<FileFormatError>([&] { maps::loadOmplTextGrid(path); });
+  EXPECT_CONTAINS(message, path + ":3: expected 16384 values");
+  EXPECT_LT(peakRssMiB() - before, 64) << "MiB of peak RSS for a 50-byte file";
+  std::filesystem::remove(path);
+}
+
 }  // namespace
 }  // namespace qplan

@@ -108,7 +108,10 @@ OmplTextGrid loadOmplTextGrid(const std::string& path) {
   }
 
   // Line i of the grid holds x = i, value j of it y = j (OMPL's grid[x][y]).
-  std::vector<std::uint8_t> blocked(static_cast<std::size_t>(width * height));
+  // Stored in file order (index x * height + y) and grown line by line, never
+  // sized from the header: a short file claiming a huge grid must not
+  // allocate (and zero) memory for cells it does not hold.
+  std::vector<std::uint8_t> blocked;
   long long x = 0;
   for (; index < lines.size() && x < width; ++index) {
     const long long line = static_cast<long long>(index) + 1;
@@ -128,7 +131,7 @@ OmplTextGrid loadOmplTextGrid(const std::string& path) {
              "value " + std::to_string(y + 1) + " of " + std::to_string(height) + " (cell (" +
                  std::to_string(x) + ", " + std::to_string(y) +
                  ")): expected 0 (free) or 1 (obstacle), found " + show(v));
-      blocked[static_cast<std::size_t>(y * width + x)] = v == "1" ? 1 : 0;
+      blocked.push_back(v == "1" ? 1 : 0);
     }
     ++x;
   }
@@ -148,7 +151,7 @@ OmplTextGrid loadOmplTextGrid(const std::string& path) {
   out.map = GridMap(static_cast<int>(width), static_cast<int>(height));
   for (int y = 0; y < out.map.height(); ++y)
     for (int cx = 0; cx < out.map.width(); ++cx)
-      if (blocked[static_cast<std::size_t>(y) * out.map.width() + cx])
+      if (blocked[static_cast<std::size_t>(cx) * out.map.height() + y])
         out.map.setOccupied(cx, y, true);
   if (start_line) out.start = GridCell{static_cast<int>(start[0]), static_cast<int>(start[1])};
   if (goal_line) out.goal = GridCell{static_cast<int>(goal[0]), static_cast<int>(goal[1])};
