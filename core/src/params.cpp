@@ -1,5 +1,6 @@
 #include "qplan/params.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cmath>
@@ -382,6 +383,12 @@ void Params::applyOverride(const std::string& assignment) {
     throw ConfigError("override '" + assignment + "': expected key.path=value");
   const std::string dotted = assignment.substr(0, eq);
   const std::string value = assignment.substr(eq + 1);
+  // Every level stores its whole dotted path, so a path of n keys costs n^2
+  // bytes: 30000 keys in one 60 KB argument took a gigabyte.
+  constexpr std::size_t kMaxOverrideKeys = 64;
+  if (static_cast<std::size_t>(std::count(dotted.begin(), dotted.end(), '.')) >= kMaxOverrideKeys)
+    throw ConfigError("override '" + dotted.substr(0, 80) + (dotted.size() > 80 ? "..." : "") +
+                      "=...': more than " + std::to_string(kMaxOverrideKeys) + " keys in the path");
   Params map = *this;
   std::size_t start = 0;
   for (;;) {

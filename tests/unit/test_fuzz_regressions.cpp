@@ -15,6 +15,7 @@
 #include "qplan/config.hpp"
 #include "qplan/errors.hpp"
 #include "qplan/maps/map_files.hpp"
+#include "qplan/params.hpp"
 
 namespace qplan {
 namespace {
@@ -63,6 +64,24 @@ TEST(FuzzRegression, ConfigAliasExpansionIsBounded) {
   // Aliases within the bound still work, as copies.
   const Params ok = parseConfig("a: &m {x: 1, y: [1, 2]}\nb: *m\n", "ok.yaml");
   EXPECT_EQ(ok.child("b").getIntList("y").size(), 2u);
+}
+
+// fuzz_override: every level of a --set path stores its whole dotted path, so
+// one 60 KB assignment of 30000 keys needed a gigabyte (a timeout under the
+// fuzz preset). Paths are limited to 64 keys; 64 still work.
+TEST(FuzzRegression, OverridePathDepthIsBounded) {
+  std::string deep = "b";
+  for (int i = 1; i < 30000; ++i) deep += ".b";
+  Params params = parseConfig("a: 1\n", "o.yaml");
+  EXPECT_CONTAINS(errorOf<ConfigError>([&] { params.applyOverride(deep + "=1"); }),
+                  "more than 64 keys in the path");
+  EXPECT_FALSE(params.has("b"));
+  std::string ok = "c";
+  for (int i = 1; i < 64; ++i) ok += ".c";
+  params.applyOverride(ok + "=2");
+  Params leaf = params;
+  for (int i = 1; i < 64; ++i) leaf = leaf.child("c");
+  EXPECT_EQ(leaf.getInt("c"), 2);
 }
 
 /// Writes `text` to a per-process file in the temp folder and returns its path.
