@@ -5,6 +5,7 @@ add_library(qplan_core SHARED
   src/config.cpp
   src/data_files.cpp
   src/errors.cpp
+  src/file_io.cpp
   src/interfaces.cpp
   src/params.cpp
   src/plugin_loader.cpp

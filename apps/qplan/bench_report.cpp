@@ -56,8 +56,8 @@ nlohmann::json pluginsOf(const bridge::LoadedPolicy& policy) {
 BenchReport::BenchReport(const BenchConfig& config, const std::string& out_dir)
     : config_(config),
       out_dir_(out_dir),
-      csv_path_(out_dir + "/results.csv"),
-      csv_(csv_path_ + ".partial"),
+      csv_file_(out_dir + "/results.csv"),
+      csv_(csv_file_.stream()),
       dump_(out_dir + "/paths.jsonl.gz") {
   csv_ << "task_set,task,map,start_x,start_y,goal_x,goal_y,three_action_drivable,planner,status,"
           "success,time_s,path_length,optimal_length,length_ratio,simplified_length,"
@@ -174,16 +174,10 @@ void BenchReport::endTaskSet(const TaskSet& set, const bridge::MergedBenchmarkLo
 
 void BenchReport::finish(double wall_time_s) {
   summary_["wall_time_s"] = wall_time_s;
-  csv_.close();
-  if (!csv_) throw Error("cannot write " + csv_path_);
-  fs::rename(csv_path_ + ".partial", csv_path_);
+  csv_file_.commit();
   dump_.commit();
-  {
-    std::ofstream md(out_dir_ + "/summary.md");
-    md << table_.str() << ceilings_.str();
-    std::ofstream js(out_dir_ + "/summary.json");
-    js << summary_.dump(2) << '\n';
-  }
+  writeFileAtomically(out_dir_ + "/summary.md", table_.str() + ceilings_.str());
+  writeFileAtomically(out_dir_ + "/summary.json", summary_.dump(2) + "\n");
   std::printf("%s%s", table_.str().c_str(), ceilings_.str().c_str());
 }
 

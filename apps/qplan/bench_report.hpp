@@ -18,6 +18,7 @@
 #include "bench_config.hpp"
 #include "qplan/bridge/bench_planner.hpp"
 #include "qplan/bridge/benchmark_log.hpp"
+#include "qplan/file_io.hpp"
 #include "qplan/runtime/episode_dump.hpp"
 
 namespace qplan::app {
@@ -50,8 +51,8 @@ class BenchReport {
 
   const BenchConfig& config_;
   std::string out_dir_;
-  std::string csv_path_;
-  std::ofstream csv_;
+  AtomicOutputFile csv_file_;
+  std::ostream& csv_;
   EpisodeDumpFile dump_;
   nlohmann::json summary_;
   std::ostringstream table_, ceilings_;

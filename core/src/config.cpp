@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "qplan/errors.hpp"
+#include "qplan/file_io.hpp"
 
 namespace qplan {
 
@@ -97,42 +98,26 @@ Params parseConfig(const std::string& yaml_text, const std::string& source) {
 }
 
 namespace {
-/// Config files are regular files of at most this size: a FIFO, a device
-/// (/dev/zero) or a huge file would block or exhaust memory before parsing.
-constexpr std::uintmax_t kMaxConfigFileBytes = 16u << 20;
-
-Params loadConfigFile(const std::string& path, int depth) {
-  std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
-  if (!ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
-    throw ConfigError(path +
-                      ": not a regular file (a directory, FIFO or device); configs are "
-                      "read from regular files only");
-  if (!ec && std::filesystem::is_regular_file(status)) {
-    const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
-    if (!ec && bytes > kMaxConfigFileBytes)
-      throw ConfigError(path + ": " + std::to_string(bytes) + " bytes, over the " +
-                        std::to_string(kMaxConfigFileBytes >> 20) + " MiB limit for config files");
+/// `including` is the config whose `base:` names `path` (null at the top):
+/// a base file that cannot be read is reported at that `base:` key.
+Params loadConfigFile(const std::string& path, int depth, const Params* including) {
+  // A regular file of at most kMaxConfigFileBytes: a FIFO, a device
+  // (/dev/zero) or a huge file would block or exhaust memory before parsing.
+  std::string text;
+  try {
+    text = readInputFile(path, "config file", InputKind::Config, kMaxConfigFileBytes);
+  } catch (const ConfigError& e) {
+    if (including) including->fail("base", e.what());
+    throw;
   }
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path + ": cannot open config file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  Params config = parseConfig(text.str(), path);
+  Params config = parseConfig(text, path);
   if (!config.has("base")) return config;
   constexpr int kMaxBaseDepth = 8;
   if (depth >= kMaxBaseDepth)
     config.fail("base",
                 "more than " + std::to_string(kMaxBaseDepth) + " levels of base files (a cycle?)");
   const std::string base_path = resolveConfigPath(config, config.getString("base"));
-  Params base = [&] {
-    try {
-      return loadConfigFile(base_path, depth + 1);
-    } catch (const ConfigError& e) {
-      if (std::string(e.what()).find("cannot open config file") == std::string::npos) throw;
-      config.fail("base", std::string("cannot open ") + base_path);
-    }
-  }();
+  Params base = loadConfigFile(base_path, depth + 1, &config);
   config.erase("base");
   base.merge(config);
   return base;
@@ -140,7 +125,7 @@ Params loadConfigFile(const std::string& path, int depth) {
 }  // namespace
 
 Params loadConfigFile(const std::string& path) {
-  return loadConfigFile(path, 0);
+  return loadConfigFile(path, 0, nullptr);
 }
 
 std::string toYaml(const Params& params) {

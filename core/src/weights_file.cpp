@@ -1,11 +1,11 @@
 #include "qplan/weights_file.hpp"
 
+#include <cmath>
 #include <cstring>
-#include <filesystem>
-#include <fstream>
 #include <sstream>
 
 #include "qplan/errors.hpp"
+#include "qplan/file_io.hpp"
 
 namespace qplan {
 
@@ -57,24 +57,12 @@ void writeWeightsFile(const std::string& path, const WeightsFile& file) {
   }
   putLE<std::uint64_t>(bytes, fnv1a(bytes));
 
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error(path + ": cannot open for writing");
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    if (!out) throw Error(path + ": write failed");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw Error(path + ": cannot move finished file into place: " + ec.message());
+  writeFileAtomically(path, bytes);
 }
 
-WeightsFile readWeightsFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw FileFormatError(path + ": cannot open weights file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  const std::string bytes = ss.str();
+WeightsFile readWeightsFile(const std::string& path, NonFiniteValues non_finite) {
+  const std::string bytes =
+      readInputFile(path, "weights file", InputKind::DataFile, kMaxDataFileBytes);
   auto bad = [&](const std::string& what) {
     return FileFormatError(path + ": not a valid qplan weights file: " + what);
   };
@@ -112,6 +100,13 @@ WeightsFile readWeightsFile(const std::string& path) {
   for (std::uint64_t i = 0; i < count; ++i) {
     const auto bits = getLE<std::uint64_t>(bytes, pos + i * 8);
     std::memcpy(&file.values[i], &bits, sizeof bits);
+    if (non_finite == NonFiniteValues::Refuse && !std::isfinite(file.values[i]))
+      throw NonFiniteError(path + ": parameter " + std::to_string(i) + " of " +
+                           std::to_string(count) + " is " +
+                           (std::isnan(file.values[i]) ? "nan"
+                            : file.values[i] > 0       ? "inf"
+                                                       : "-inf") +
+                           "; weights must be finite");
   }
   if (!file.metadata.count("plugin")) throw bad("metadata has no 'plugin' entry");
   return file;

@@ -14,6 +14,9 @@
 #include <ompl/geometric/SimpleSetup.h>
 #include <ompl/util/Console.h>
 
+#include "qplan/errors.hpp"
+#include "qplan/file_io.hpp"
+
 namespace ot = ompl::tools;
 
 namespace qplan::bridge {
@@ -99,14 +102,17 @@ bool MergedBenchmarkLog::saveResultsToStream(std::ostream& out) const {
 
 bool MergedBenchmarkLog::saveResultsToFile(const std::string& path) const {
   if (!writer_) return saveResultsToStream(std::cout);  // warns, writes nothing
-  std::ofstream out(path, std::ios::trunc);
-  if (!out) {
-    OMPL_ERROR("MergedBenchmarkLog: cannot open '%s' for writing", path.c_str());
+  // Written to a partial file and renamed: a full disk never leaves a
+  // truncated log under its final name.
+  try {
+    AtomicOutputFile out(path);
+    if (!writer_->saveResultsToStream(out.stream())) return false;
+    out.commit();
+    return true;
+  } catch (const Error& e) {
+    OMPL_ERROR("MergedBenchmarkLog: %s", e.what());
     return false;
   }
-  const bool ok = writer_->saveResultsToStream(out);
-  out.close();
-  return ok && !out.fail();
 }
 
 void MergedBenchmarkLog::append(const CompleteExperiment& task) {

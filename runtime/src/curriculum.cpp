@@ -12,6 +12,7 @@
 #include "qplan/config.hpp"
 #include "qplan/errors.hpp"
 #include "qplan/exploration.hpp"
+#include "qplan/file_io.hpp"
 
 namespace qplan::app {
 
@@ -161,14 +162,7 @@ Params stageConfig(const Stage& stage, const Algorithm& algorithm, const Plan& p
 }
 
 void writeJsonAtomically(const fs::path& path, const nlohmann::json& j) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    if (!out) throw Error(path.string() + ": cannot open for writing");
-    out << j.dump(2) << "\n";
-    if (!out) throw Error(path.string() + ": write failed");
-  }
-  fs::rename(tmp, path);
+  writeFileAtomically(path.string(), j.dump(2) + "\n");
 }
 
 }  // namespace

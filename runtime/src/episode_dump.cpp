@@ -9,6 +9,7 @@
 #include <streambuf>
 
 #include "qplan/errors.hpp"
+#include "qplan/file_io.hpp"
 
 namespace qplan::app {
 
@@ -103,9 +104,13 @@ void EpisodeDumpFile::commit() {
     impl_->plain.close();
     ok = ok && !impl_->plain.fail();
   }
-  if (!ok) throw Error(path_ + ": write failed");
-  std::filesystem::rename(impl_->partial, path_);
-  impl_->committed = true;
+  impl_->committed = true;  // from here on commitPartialFile() owns the partial file
+  if (!ok) {
+    std::error_code ignored;
+    std::filesystem::remove(impl_->partial, ignored);
+    throw Error(path_ + ": write failed");
+  }
+  commitPartialFile(impl_->partial, path_);
 }
 
 }  // namespace qplan::app

@@ -10,6 +10,7 @@
 
 #include "qplan/config.hpp"
 #include "qplan/errors.hpp"
+#include "qplan/file_io.hpp"
 #include "qplan/rng.hpp"
 #include "qplan/runtime/components.hpp"
 #include "qplan/runtime/episode_dump.hpp"
@@ -21,17 +22,6 @@ namespace fs = std::filesystem;
 namespace {
 
 enum SeedStream : std::uint64_t { kPolicyInit = 1, kExploration = 2, kReplaySampling = 3 };
-
-void writeFileAtomically(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    if (!out) throw Error(path.string() + ": cannot open for writing");
-    out << text;
-    if (!out) throw Error(path.string() + ": write failed");
-  }
-  fs::rename(tmp, path);
-}
 
 std::string metricsCsv(const std::vector<RoundMetrics>& rounds) {
   std::ostringstream csv;
@@ -184,7 +174,7 @@ TrainingResult train(Params config, const std::string& out_dir, const ProgressFn
   const fs::path out(out_dir);
   const std::string weights_path = (out / "weights.qpw").string();
   const std::string best_path = (out / "best.qpw.partial").string();
-  writeFileAtomically(out / "config.yaml", toYaml(config));
+  writeFileAtomically((out / "config.yaml").string(), toYaml(config));
 
   Rng explore_rng(deriveSeed(run_seed, kExploration));
   Rng replay_rng(deriveSeed(run_seed, kReplaySampling));
@@ -315,7 +305,7 @@ TrainingResult train(Params config, const std::string& out_dir, const ProgressFn
   result.train_wall_seconds = elapsed();
   policy->save(weights_path);
   result.weights_path = weights_path;
-  writeFileAtomically(out / "metrics.csv", metricsCsv(result.rounds));
+  writeFileAtomically((out / "metrics.csv").string(), metricsCsv(result.rounds));
 
   if (progress) progress(1.0, "testing on " + std::to_string(schedule.test_episodes) + " tasks");
   std::unique_ptr<EpisodeDumpFile> dump;
@@ -339,7 +329,7 @@ TrainingResult train(Params config, const std::string& out_dir, const ProgressFn
   summary["test_seed"] = schedule.test_seed;
   summary["weights"] = weights_path;
   summary["plugins"] = nlohmann::json::parse(toJson(setup.plugins));
-  writeFileAtomically(out / "summary.json", summary.dump(2) + "\n");
+  writeFileAtomically((out / "summary.json").string(), summary.dump(2) + "\n");
   return result;
 }
 

@@ -418,7 +418,7 @@ TEST_F(ConfigFiles, WeightsFileRoundTripIsBitExact) {
   const std::string path = (dir_ / "w.qw").string();
   writeWeightsFile(path, wf);
   EXPECT_FALSE(fs::exists(path + ".tmp"));  // written to a temporary and renamed
-  const WeightsFile back = readWeightsFile(path);
+  const WeightsFile back = readWeightsFile(path, NonFiniteValues::Keep);
   EXPECT_EQ(back.metadata, wf.metadata);
   ASSERT_EQ(back.values.size(), wf.values.size());
   EXPECT_EQ(std::memcmp(back.values.data(), wf.values.data(), wf.values.size() * sizeof(double)),
@@ -428,6 +428,28 @@ TEST_F(ConfigFiles, WeightsFileRoundTripIsBitExact) {
   wf.values.clear();
   writeWeightsFile(path, wf);
   EXPECT_TRUE(readWeightsFile(path).values.empty());
+}
+
+// Issue #10: a file with a valid checksum but NaN or inf parameters loaded,
+// and `qplan eval` exited 0.
+TEST_F(ConfigFiles, WeightsWithNonFiniteValuesAreRefusedByDefault) {
+  const std::string path = (dir_ / "nan.qpw").string();
+  for (const double bad :
+       {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
+        -std::numeric_limits<double>::infinity()}) {
+    WeightsFile wf;
+    wf.metadata = {{"plugin", "x"}};
+    wf.values = {0.5, -1.0, bad, 2.0};
+    writeWeightsFile(path, wf);
+    try {
+      readWeightsFile(path);
+      ADD_FAILURE() << "a non-finite parameter " << bad << " was accepted";
+    } catch (const NonFiniteError& e) {
+      EXPECT_CONTAINS(e.what(), path + ": parameter 2 of 4 is ");
+      EXPECT_CONTAINS(e.what(), std::isnan(bad) ? "nan" : bad > 0 ? "inf" : "-inf");
+    }
+    EXPECT_EQ(readWeightsFile(path, NonFiniteValues::Keep).values.size(), 4u);
+  }
 }
 
 TEST_F(ConfigFiles, WeightsFileHasTheDocumentedLayout) {

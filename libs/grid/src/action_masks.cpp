@@ -5,17 +5,14 @@
 #include <stdexcept>
 
 #include "qplan/errors.hpp"
+#include "qplan/file_io.hpp"
 #include "qplan/grid/local_features.hpp"
 #include "qplan/grid/motion.hpp"
 
 namespace qplan::grid {
 
 RulesTable RulesTable::load(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw FileFormatError(path + ": cannot open rules table");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse(text.str(), path);
+  return parse(readInputFile(path, "rules table", InputKind::DataFile, kMaxDataFileBytes), path);
 }
 
 RulesTable RulesTable::parse(const std::string& text, const std::string& source) {

@@ -10,6 +10,7 @@
 #include <system_error>
 
 #include "qplan/errors.hpp"
+#include "qplan/file_io.hpp"
 
 namespace qplan::maps::detail {
 
@@ -64,16 +65,8 @@ std::string sizeText(long long w, long long h) {
 
 // ------------------------------------------------------------ text input --
 
-std::string readWholeFile(const std::string& path) {
-  std::error_code ec;
-  const fs::file_status status = fs::status(path, ec);
-  if (!fs::exists(status)) fail(path, 0, "cannot open: no such file");
-  if (fs::is_directory(status)) fail(path, 0, "cannot open: expected a file, found a directory");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail(path, 0, std::string("cannot open: ") + std::strerror(errno));
-  std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) fail(path, 0, "read error");
-  return data;
+std::string readWholeFile(const std::string& path, const std::string& what) {
+  return readInputFile(path, what, InputKind::DataFile, kMaxDataFileBytes);
 }
 
 // Lines without their '\n' (and without a trailing '\r'); a final '\n' does

@@ -30,7 +30,7 @@ std::string sizeText(long long w, long long h);
 // ------------------------------------------------------------ text input --
 
 // The whole file; fails (FileFormatError) when it is missing, a directory or unreadable.
-std::string readWholeFile(const std::string& path);
+std::string readWholeFile(const std::string& path, const std::string& what);
 // Lines without their '\n' (and without a trailing '\r'); a final '\n' does
 // not start another line. Element i is line i + 1.
 std::vector<std::string_view> splitLines(const std::string& data);

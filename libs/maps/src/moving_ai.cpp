@@ -21,7 +21,7 @@ using namespace detail;
 // --------------------------------------------------------------- MovingAI --
 
 GridMap loadMovingAiMap(const std::string& path) {
-  const std::string data = readWholeFile(path);
+  const std::string data = readWholeFile(path, "MovingAI map");
   const std::vector<std::string_view> lines = splitLines(data);
 
   // Header line `index` (0-based) must be "<keyword>" or "<keyword> <value>".
@@ -112,7 +112,7 @@ GridMap loadMovingAiMap(const std::string& path) {
 namespace {
 
 std::vector<ScenarioEntry> parseScenario(const std::string& path, const GridMap* map) {
-  const std::string data = readWholeFile(path);
+  const std::string data = readWholeFile(path, "MovingAI scenario");
   const std::vector<std::string_view> lines = splitLines(data);
   if (lines.empty()) fail(path, 1, "expected \"version 1\", found end of file");
   {

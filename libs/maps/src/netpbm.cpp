@@ -10,7 +10,7 @@ namespace qplan::maps::detail {
 // (binary samples, big-endian when maxval > 255). The whole raster is checked
 // (size, every sample <= maxval) before anything is returned.
 Pnm readPnm(const std::string& path, const char* kind, char plain, char raw, int channels) {
-  const std::string data = readWholeFile(path);
+  const std::string data = readWholeFile(path, std::string(kind) + " image");
   const std::string_view view(data);
   const std::string magics = std::string("\"P") + plain + "\" or \"P" + raw + "\"";
   if (data.size() < 2 || data[0] != 'P' || (data[1] != plain && data[1] != raw)) {

@@ -33,7 +33,7 @@ PpmMaze loadOmplPpm(const std::string& path) {
 }
 
 OmplTextGrid loadOmplTextGrid(const std::string& path) {
-  const std::string data = readWholeFile(path);
+  const std::string data = readWholeFile(path, "OMPL text grid");
   const std::vector<std::string_view> lines = splitLines(data);
   const std::string keys =
       "\"discretization(cells):\", \"start(cells):\", \"end(cells):\" or \"environment:\"";

@@ -45,7 +45,7 @@ std::string yamlKind(const YAML::Node& node) {
 // ---------------------------------------------------------- ROS map_server --
 
 RosMapYaml loadRosMapYaml(const std::string& yaml_path) {
-  const std::string text = readWholeFile(yaml_path);
+  const std::string text = readWholeFile(yaml_path, "ROS map yaml");
   YAML::Node root;
   try {
     root = YAML::Load(text);

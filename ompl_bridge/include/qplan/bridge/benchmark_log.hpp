@@ -103,7 +103,8 @@ class MergedBenchmarkLog {
   /// OMPL's Benchmark::saveResultsToStream on the merged experiment; false
   /// (and nothing written) before the first append or on a bad stream.
   bool saveResultsToStream(std::ostream& out) const;
-  /// The same into `path` (truncated); false when it cannot be written.
+  /// The same into `path`, atomically (qplan/file_io.hpp): false, with
+  /// `path` untouched, when it cannot be written.
   bool saveResultsToFile(const std::string& path) const;
 
  private:
