@@ -10,9 +10,15 @@
 //   random start/goal pairs when no scenario is given, and prints each run and
 //   the success rate. The robot is a circle of 0.25 cells (the grid's
 //   no-corner-cutting rule, as MovingAI's optimal lengths assume).
+//   N is 0..1000000, K is 1..1000000, CELLS is 1..10000.
+// Exit codes: 0 done, 1 an error (the message names the file), 2 a usage
+// error (the message names the argument and its range).
+#include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,17 +26,45 @@
 #include <ompl/util/RandomNumbers.h>
 
 #include "hybrid_mode.hpp"
+#include "qplan/errors.hpp"
 #include "qplan/maps/map_files.hpp"
 
 namespace {
 
-int usage(const char* argv0) {
+constexpr int kExitUsage = 2;
+
+int usage(const char* argv0, const std::string& problem = {}) {
+  if (!problem.empty()) std::fprintf(stderr, "%s: %s\n", argv0, problem.c_str());
   std::fprintf(stderr,
                "usage: %s MAP.map [SCEN.scen] [--new-obstacles N] [--rows K] [--spacing CELLS] "
                "[--no-turning]\n",
                argv0);
-  return 2;
+  return kExitUsage;
 }
+
+/// The whole of `text` as an integer in [lo, hi], or nothing (overflow,
+/// trailing characters, out of range).
+std::optional<long> integerIn(const char* text, long lo, long hi) {
+  errno = 0;
+  char* end = nullptr;
+  const long v = std::strtol(text, &end, 10);
+  if (end == text || *end != '\0' || errno == ERANGE || v < lo || v > hi) return std::nullopt;
+  return v;
+}
+
+/// The whole of `text` as a finite number in [lo, hi], or nothing.
+std::optional<double> numberIn(const char* text, double lo, double hi) {
+  errno = 0;
+  char* end = nullptr;
+  const double v = std::strtod(text, &end);
+  if (end == text || *end != '\0' || errno == ERANGE || !std::isfinite(v) || v < lo || v > hi)
+    return std::nullopt;
+  return v;
+}
+
+/// Random tasks: draws per wanted task before giving up (a map whose free
+/// cells are not connected in pairs would otherwise be drawn from for ever).
+constexpr int kDrawsPerRandomTask = 1000;
 
 }  // namespace
 
@@ -45,21 +79,28 @@ int main(int argc, char** argv) {
       if (arg == "--no-turning") {
         settings.planner.turn_in_place = false;
       } else if (arg == "--spacing" && i + 1 < argc) {
-        char* end = nullptr;
-        settings.planner.waypoint_spacing = std::strtod(argv[++i], &end);
-        if (*end != '\0' || !(settings.planner.waypoint_spacing > 0.0)) return usage(argv[0]);
+        const auto v = numberIn(argv[++i], 1.0, 10000.0);
+        if (!v)
+          return usage(argv[0], "--spacing " + std::string(argv[i]) +
+                                    ": expected a number of cells in [1, 10000]");
+        settings.planner.waypoint_spacing = *v;
       } else if ((arg == "--new-obstacles" || arg == "--rows") && i + 1 < argc) {
-        char* end = nullptr;
-        const long v = std::strtol(argv[++i], &end, 10);
-        if (*end != '\0' || v < 0) return usage(argv[0]);
-        (arg == "--rows" ? max_rows : settings.new_obstacles) = static_cast<int>(v);
+        const long lo = arg == "--rows" ? 1 : 0;
+        const auto v = integerIn(argv[++i], lo, 1000000);
+        if (!v)
+          return usage(argv[0], arg + " " + argv[i] + ": expected a whole number in [" +
+                                    std::to_string(lo) + ", 1000000]");
+        (arg == "--rows" ? max_rows : settings.new_obstacles) = static_cast<int>(*v);
+      } else if (arg == "--spacing" || arg == "--new-obstacles" || arg == "--rows") {
+        return usage(argv[0], arg + ": expected a value");
       } else if (!arg.empty() && arg[0] == '-') {
-        return usage(argv[0]);
+        return usage(argv[0], "unknown option " + arg);
       } else {
         positional.push_back(arg);
       }
     }
-    if (positional.empty() || positional.size() > 2) return usage(argv[0]);
+    if (positional.empty()) return usage(argv[0], "expected a MovingAI map");
+    if (positional.size() > 2) return usage(argv[0], "unexpected argument " + positional[2]);
     // OMPL's sampler seed is global and must be set before any sampler
     // exists; with it and the per-run seeds the whole output is reproducible.
     ompl::RNG::setSeed(1);
@@ -72,7 +113,13 @@ int main(int argc, char** argv) {
         tasks.push_back({row.start, row.goal});
     } else {
       Rng rng(1);
-      while (tasks.size() < 100) {
+      constexpr std::size_t kRandomTasks = 100;
+      for (long draws = 0; tasks.size() < kRandomTasks; ++draws) {
+        if (draws == kDrawsPerRandomTask * static_cast<long>(kRandomTasks))
+          throw Error(positional[0] + ": no " + std::to_string(kRandomTasks) +
+                      " random start/goal pairs of distinct connected free cells in " +
+                      std::to_string(draws) + " draws (found " + std::to_string(tasks.size()) +
+                      "); give a scenario file");
         const GridCell s{rng.uniformInt(0, map.width() - 1), rng.uniformInt(0, map.height() - 1)};
         const GridCell g{rng.uniformInt(0, map.width() - 1), rng.uniformInt(0, map.height() - 1)};
         if (!map.occupied(s) && !map.occupied(g) && !(s == g) &&

@@ -187,12 +187,23 @@ int BenchReport::writeDatabase(const BenchOptions& options) const {
         "(ompl_benchmark_statistics.py not found: no bench.db; run scripts/install-deps.sh)\n");
     return 0;
   }
+  // The script writes the database in place: it is built under a partial
+  // name and moved into place complete, or removed.
   const std::string db = out_dir_ + "/bench.db";
+  const std::string partial = db + ".partial";
   fs::remove(db);
+  fs::remove(partial);
+  struct RemoveOnExit {
+    std::string path;
+    ~RemoveOnExit() {
+      std::error_code ignored;
+      fs::remove(path, ignored);
+    }
+  } remove_partial{partial};
   std::vector<std::string> args{options.python, options.statistics_script};
   args.insert(args.end(), logs_.begin(), logs_.end());
   args.push_back("-d");
-  args.push_back(db);
+  args.push_back(partial);
   const std::string log_out = out_dir_ + "/ompl_benchmark_statistics.txt";
   if (runProcess(args, log_out) != 0)
     throw Error("ompl_benchmark_statistics failed; see " + log_out);
@@ -203,11 +214,13 @@ int BenchReport::writeDatabase(const BenchOptions& options) const {
                              "import sqlite3, sys\n"
                              "print(sqlite3.connect(sys.argv[1]).execute("
                              "'SELECT COUNT(*) FROM runs').fetchone()[0])",
-                             db},
+                             partial},
                             count_out);
   long rows = -1;
   if (rc == 0) std::ifstream(count_out) >> rows;
   fs::remove(count_out);
+  if (rc != 0) throw Error(db + ": cannot count the runs of the new database");
+  commitPartialFile(partial, db);
   std::printf("Planner Arena database %s: %ld run rows (expected %zu)\n", db.c_str(), rows,
               expected);
   return rows == static_cast<long>(expected) ? 0 : 1;

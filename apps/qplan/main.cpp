@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -178,6 +179,42 @@ int runPlugins() {
 
 /// Exit code of `qplan check-plugin` when the plugin loads but fails a check.
 constexpr int kExitChecksFailed = 5;
+/// Exit code of every command-line usage error (unknown subcommand or
+/// option, missing or malformed argument): sysexits.h's EX_USAGE.
+constexpr int kExitUsage = 64;
+
+/// Parses the command line. Returns -1 to go on, or the exit code: 0 after
+/// --help or --version, kExitUsage after a usage error (printed on stderr
+/// with the usage of the subcommand concerned), whatever code CLI11 uses.
+int parseCommandLine(CLI::App& cli, int argc, char** argv) {
+  // CLI11 reports an unknown first word only as "A subcommand is required".
+  if (argc >= 2 && argv[1][0] != '-') {
+    const std::string word = argv[1];
+    std::string names;
+    bool known = false;
+    for (const CLI::App* sub : cli.get_subcommands({})) {
+      names += (names.empty() ? "" : ", ") + sub->get_name();
+      known = known || sub->get_name() == word;
+    }
+    if (!known) {
+      std::fprintf(stderr,
+                   "qplan: unknown subcommand '%s'; the subcommands are: %s (see qplan --help)\n",
+                   word.c_str(), names.c_str());
+      return kExitUsage;
+    }
+  }
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return cli.exit(e);  // --help, --version: printed, exit 0
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "qplan: usage error: ");
+    std::fflush(stderr);
+    cli.exit(e);
+    return kExitUsage;
+  }
+  return -1;
+}
 
 int runCheckPlugin(const std::string& plugin, const std::vector<std::string>& overrides) {
   PluginLoader loader;
@@ -228,11 +265,21 @@ int runCheckPlugin(const std::string& plugin, const std::vector<std::string>& ov
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Under a file-size limit (ulimit -f), a write past it fails with EFBIG
+  // and is reported as a write error, instead of SIGXFSZ killing the process.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App cli{"qplan: learned local path planning (Double BP Q-learning and friends)"};
   cli.require_subcommand(1);
   cli.set_version_flag("--version", std::string("qplan ") + kVersion + " (plugin ABI " +
                                         std::to_string(kPluginAbiVersion) + ")");
 
+  // An empty path would otherwise reach the file system as "Invalid argument []".
+  const CLI::Validator non_empty(
+      [](std::string& value) {
+        return value.empty() ? std::string("an empty path; give a file or folder name")
+                             : std::string();
+      },
+      "PATH", "non-empty");
   std::string config_path, out_dir, weights, dump_path;
   bool quiet = false, json = false;
   long episodes = 1000;
@@ -240,14 +287,14 @@ int main(int argc, char** argv) {
   std::vector<std::string> overrides;
 
   auto* train = cli.add_subcommand("train", "Train a policy from a YAML config");
-  train->add_option("config", config_path, "YAML config")->required()->check(CLI::ExistingFile);
-  train->add_option("--out", out_dir, "Output folder")->required();
+  train->add_option("config", config_path, "YAML config")->required();
+  train->add_option("--out", out_dir, "Output folder")->required()->check(non_empty);
   train->add_flag("--quiet", quiet, "No progress on stderr");
   train->add_option("--set", overrides, "Override a config value: key.path=value (repeatable)");
 
   auto* eval = cli.add_subcommand("eval", "Evaluate saved weights greedily on test tasks");
-  eval->add_option("config", config_path, "YAML config")->required()->check(CLI::ExistingFile);
-  eval->add_option("--weights", weights, "Weights file (.qpw)")->required();
+  eval->add_option("config", config_path, "YAML config")->required();
+  eval->add_option("--weights", weights, "Weights file (.qpw)")->required()->check(non_empty);
   eval->add_option("--episodes", episodes, "Number of test tasks")
       ->check(CLI::Range(1L, 100000000L));
   eval->add_option("--seed", seed, "Test-set seed (a stream disjoint from training)")
@@ -255,16 +302,15 @@ int main(int argc, char** argv) {
   eval->add_flag("--json", json, "Print one JSON object");
   eval->add_option("--set", overrides, "Override a config value: key.path=value (repeatable)");
   eval->add_option("--dump-episodes", dump_path,
-                   "Write one JSON line per episode (gzip-compressed if the name ends in .gz)");
+                   "Write one JSON line per episode (gzip-compressed if the name ends in .gz)")
+      ->check(non_empty);
 
   auto* curriculum = cli.add_subcommand(
       "curriculum", "Train every stage of a transfer curriculum for every algorithm, then report");
   app::CurriculumOptions curriculum_options;
   bool no_report = false;
-  curriculum->add_option("config", config_path, "Curriculum YAML")
-      ->required()
-      ->check(CLI::ExistingFile);
-  curriculum->add_option("--out", out_dir, "Output folder")->required();
+  curriculum->add_option("config", config_path, "Curriculum YAML")->required();
+  curriculum->add_option("--out", out_dir, "Output folder")->required()->check(non_empty);
   curriculum->add_option("--algorithm", curriculum_options.algorithms,
                          "Only this algorithm (repeatable)");
   curriculum->add_option("--set", overrides,
@@ -283,7 +329,8 @@ int main(int argc, char** argv) {
   report->add_option("dirs", report_dirs, "Curriculum output folders")
       ->required()
       ->check(CLI::ExistingDirectory);
-  report->add_option("--out", report_out, "Report folder (default: the first folder)");
+  report->add_option("--out", report_out, "Report folder (default: the first folder)")
+      ->check(non_empty);
 
 #ifdef QPLAN_HAVE_BENCH
   auto* bench = cli.add_subcommand(
@@ -297,9 +344,8 @@ int main(int argc, char** argv) {
     bench_options.statistics_script = tryFindDataFile("tools/ompl_benchmark_statistics.py");
   std::string bench_out = "runs/bench";
   bench->add_option("config", config_path, "Bench YAML (e.g. configs/bench/bench.yaml)")
-      ->required()
-      ->check(CLI::ExistingFile);
-  bench->add_option("--out", bench_out, "Output folder (default runs/bench)");
+      ->required();
+  bench->add_option("--out", bench_out, "Output folder (default runs/bench)")->check(non_empty);
   bench->add_option("--set", bench_options.overrides,
                     "Override a config value: key.path=value (repeatable)");
   bench->add_flag("--quiet", bench_options.quiet, "No progress on stderr");
@@ -318,7 +364,7 @@ int main(int argc, char** argv) {
       "--set", overrides,
       "A parameter of the plugin: key=value (repeatable); environments: sensor.key=value");
 
-  CLI11_PARSE(cli, argc, argv);
+  if (const int rc = parseCommandLine(cli, argc, argv); rc >= 0) return rc;
   try {
     if (*train) return runTrain(config_path, overrides, out_dir, quiet);
     if (*curriculum) {

@@ -4,11 +4,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 
 #include "qplan/errors.hpp"
+#include "qplan/file_io.hpp"
 
 namespace qplan::app {
 
@@ -18,23 +20,40 @@ int runProcess(const std::vector<std::string>& args, const std::string& output_p
   std::vector<char*> argv;
   for (auto& a : copy) argv.push_back(a.data());
   argv.push_back(nullptr);
+  // The output is collected through a pipe and written atomically once the
+  // child has exited: a full disk never leaves a cut log under its name.
+  int pipe_fds[2] = {-1, -1};
+  if (!output_path.empty() && pipe(pipe_fds) != 0) throw Error("cannot start " + args[0]);
   std::fflush(nullptr);
   const pid_t child = fork();
   if (child < 0) throw Error("cannot start " + args[0]);
   if (child == 0) {
     if (!output_path.empty()) {
-      const int fd = open(output_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      if (fd < 0) _exit(127);
-      dup2(fd, STDOUT_FILENO);
-      dup2(fd, STDERR_FILENO);
-      close(fd);
+      dup2(pipe_fds[1], STDOUT_FILENO);
+      dup2(pipe_fds[1], STDERR_FILENO);
+      close(pipe_fds[0]);
+      close(pipe_fds[1]);
     }
     execvp(argv[0], argv.data());
     std::fprintf(stderr, "qplan: cannot run %s\n", argv[0]);
     _exit(127);
   }
+  std::string output;
+  if (!output_path.empty()) {
+    close(pipe_fds[1]);
+    char buffer[1 << 14];
+    for (;;) {
+      const ssize_t n = read(pipe_fds[0], buffer, sizeof buffer);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) break;
+      output.append(buffer, static_cast<std::size_t>(n));
+    }
+    close(pipe_fds[0]);
+  }
   int status = 0;
-  if (waitpid(child, &status, 0) < 0) throw Error("waiting for " + args[0] + " failed");
+  while (waitpid(child, &status, 0) < 0)
+    if (errno != EINTR) throw Error("waiting for " + args[0] + " failed");
+  if (!output_path.empty()) writeFileAtomically(output_path, output);
   if (WIFEXITED(status)) return WEXITSTATUS(status);
   return WIFSIGNALED(status) ? 128 + WTERMSIG(status) : 1;
 }

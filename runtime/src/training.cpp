@@ -174,6 +174,15 @@ TrainingResult train(Params config, const std::string& out_dir, const ProgressFn
   const fs::path out(out_dir);
   const std::string weights_path = (out / "weights.qpw").string();
   const std::string best_path = (out / "best.qpw.partial").string();
+  // The best round's weights are a working file: a run that stops on an
+  // error (a failed write, a diverged loss) must not leave it behind.
+  struct RemoveOnExit {
+    std::string path;
+    ~RemoveOnExit() {
+      std::error_code ignored;
+      fs::remove(path, ignored);
+    }
+  } remove_best{best_path};
   writeFileAtomically((out / "config.yaml").string(), toYaml(config));
 
   Rng explore_rng(deriveSeed(run_seed, kExploration));

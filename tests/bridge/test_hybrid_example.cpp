@@ -3,8 +3,16 @@
 // driving between the waypoints on the true world.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
+#include <vector>
 
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
@@ -62,3 +70,78 @@ TEST(HybridExample, MazeScenarioRowsWithNewObstacles) {
   // All 333 rows: 97.6%.
   EXPECT_GE(rate.reached, 0.9 * rate.runs);
 }
+
+#ifdef QPLAN_EXAMPLE_HYBRID
+namespace {
+
+struct ExampleRun {
+  int exit_code = -1;
+  std::string err;
+};
+
+// Runs the example with a time limit: the reproducers of issue #10 hung.
+ExampleRun runExample(const std::string& args) {
+  const std::string err = std::filesystem::temp_directory_path() /
+                          ("qplan_hybrid_example_" + std::to_string(getpid()) + ".err");
+  const std::string cmd = "timeout 60 '" + std::string(QPLAN_EXAMPLE_HYBRID) + "' " + args +
+                          " >/dev/null 2>'" + err + "' </dev/null";
+  const int status = std::system(cmd.c_str());
+  ExampleRun r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  std::ifstream in(err);
+  r.err.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  std::filesystem::remove(err);
+  return r;
+}
+
+}  // namespace
+
+// Issue #10: `--new-obstacles 3000000000` ran with -1294967296 obstacles,
+// `--rows 4294967297` ran 1 row, `--spacing 1e400` was infinity and
+// `--spacing 1e-300` allocated 2 GB. Each is now a usage error (exit 2)
+// naming the argument and its range.
+TEST(HybridExampleCli, OutOfRangeArgumentsAreUsageErrors) {
+  const std::string map = QPLAN_SHARED_DATA_DIR "/movingai/room-32-32-4.map";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--new-obstacles 3000000000", "--new-obstacles 3000000000: expected a whole number"},
+      {"--new-obstacles -1", "--new-obstacles -1: expected a whole number"},
+      {"--rows 4294967297", "--rows 4294967297: expected a whole number in [1, 1000000]"},
+      {"--rows 0", "--rows 0: expected a whole number in [1, 1000000]"},
+      {"--rows 3x", "--rows 3x"},
+      {"--spacing 1e400", "--spacing 1e400: expected a number of cells in [1, 10000]"},
+      {"--spacing 1e-300", "--spacing 1e-300: expected a number of cells in [1, 10000]"},
+      {"--spacing nan", "--spacing nan"},
+      {"--spacing", "--spacing: expected a value"},
+      {"--frobnicate", "unknown option --frobnicate"},
+  };
+  for (const auto& [args, message] : cases) {
+    const ExampleRun r = runExample("'" + map + "' " + args);
+    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << args << "\n" << r.err;
+  }
+}
+
+// Issue #10: with no scenario, on a map without two connected free cells
+// (all blocked, or 1x1), drawing 100 random tasks never ended.
+TEST(HybridExampleCli, MapWithoutTwoConnectedFreeCellsFailsNamingTheMap) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("qplan_hybrid_maps_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const auto write = [&](const std::string& name, int w, int h, const std::string& rows) {
+    const std::string path = (dir / name).string();
+    std::ofstream(path) << "type octile\nheight " << h << "\nwidth " << w << "\nmap\n" << rows;
+    return path;
+  };
+  const std::vector<std::string> maps = {
+      write("one_cell.map", 1, 1, ".\n"),
+      write("all_blocked.map", 4, 3, "@@@@\n@@@@\n@@@@\n"),
+      write("isolated.map", 3, 3, ".@.\n@@@\n.@.\n"),
+  };
+  for (const auto& map : maps) {
+    const ExampleRun r = runExample("'" + map + "'");
+    EXPECT_EQ(r.exit_code, 1) << map << "\n" << r.err;
+    EXPECT_NE(r.err.find(map + ": no 100 random start/goal pairs"), std::string::npos) << r.err;
+  }
+  std::filesystem::remove_all(dir);
+}
+#endif

@@ -122,6 +122,12 @@ qplan_test(test_cli SOURCES test_cli.cpp LIBS nlohmann_json::nlohmann_json)
 qplan_test(test_cli_plugins SOURCES test_cli_plugins.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_cli_plugins qplan_test_plugins ${QPLAN_RUNTIME_TARGETS})
 add_dependencies(test_cli qplan_test_plugins ${QPLAN_RUNTIME_TARGETS})
+qplan_test(test_cli_faults SOURCES test_cli_faults.cpp
+           LIBS nlohmann_json::nlohmann_json qplan::core ZLIB::ZLIB)
+add_dependencies(test_cli_faults ${QPLAN_RUNTIME_TARGETS})
+if(TARGET qplan_bench_app)
+  target_compile_definitions(test_cli_faults PRIVATE QPLAN_TEST_BENCH=1)
+endif()
 
 # ---- scripts/verify_episodes.py: an independent replay of `qplan eval --dump-episodes`.
 find_package(Python3 COMPONENTS Interpreter)

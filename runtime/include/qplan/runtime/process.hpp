@@ -7,9 +7,11 @@
 namespace qplan::app {
 
 /// Runs args[0] (looked up on PATH) with `args` and waits for it. With
-/// `output_path`, its stdout and stderr go to that file (truncated); else they
-/// are inherited. Returns its exit code; 127 when it could not be started, 128
-/// + the signal when a signal ended it. Throws Error when fork or wait fail.
+/// `output_path`, its stdout and stderr are collected and written to that
+/// file atomically (qplan/file_io.hpp) after it exits; else they are
+/// inherited. Returns its exit code; 127 when it could not be started, 128
+/// + the signal when a signal ended it. Throws Error when fork or wait fail or
+/// the output cannot be written.
 int runProcess(const std::vector<std::string>& args, const std::string& output_path = "");
 
 /// Debian's python3 (QPLAN_PYTHON overrides): its packages (python3-matplotlib)
