@@ -92,6 +92,19 @@ std::string noLegalActionMessage(const Params& config, long tasks) {
          "environment.mask and, for table1, its rules_file)";
 }
 
+/// Before any output is written: some of the first training tasks must
+/// allow an action at their start, or the masks allow nothing. Resets are
+/// seeded (Environment::reset), so probing them changes no result.
+void requireALegalStart(TrainingSetup& s, const Params& config) {
+  for (long episode = 0; episode < kMaxBlockedStartsBeforeAnyStep; ++episode)
+    if (!s.env
+             ->reset(
+                 taskSeed(TaskStream::Training, s.run_seed, static_cast<std::uint32_t>(episode)))
+             .mask.none())
+      return;
+  throw ConfigError(noLegalActionMessage(config, kMaxBlockedStartsBeforeAnyStep));
+}
+
 std::string formatValue(double v) {
   if (std::isnan(v)) return "nan";
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
@@ -169,6 +182,7 @@ TrainingResult train(Params config, const std::string& out_dir, const ProgressFn
   const int obs_dim = env->observationSpace().dim();
   const bool online = !replay;
   if (!setup.init_from.empty()) policy->transferFrom(setup.init_from);
+  requireALegalStart(setup, config);
 
   fs::create_directories(out_dir);
   const fs::path out(out_dir);

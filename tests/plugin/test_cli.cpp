@@ -243,8 +243,7 @@ TEST_F(Cli, MasksThatAllowNoActionStopTrainingWithAConfigError) {
                   std::string("training.start_step=") + roaming});
     EXPECT_EQ(r.exit_code, 2) << describe(r);
     EXPECT_CONTAINS(r.err, "environment.mask: no legal action") << describe(r);
-    EXPECT_FALSE(fs::exists(fs::path(out) / "weights.qpw")) << describe(r);
-    EXPECT_FALSE(fs::exists(fs::path(out) / "summary.json")) << describe(r);
+    EXPECT_FALSE(fs::exists(out)) << "a config error wrote output: " << describe(r);
   }
 }
 
