@@ -10,6 +10,7 @@
 
 #include "qplan/config.hpp"
 #include "qplan/errors.hpp"
+#include "qplan/file_io.hpp"
 #include "qplan/rng.hpp"
 #include "qplan/runtime/components.hpp"
 #include "qplan/runtime/episode_dump.hpp"
@@ -21,17 +22,6 @@ namespace fs = std::filesystem;
 namespace {
 
 enum SeedStream : std::uint64_t { kPolicyInit = 1, kExploration = 2, kReplaySampling = 3 };
-
-void writeFileAtomically(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    if (!out) throw Error(path.string() + ": cannot open for writing");
-    out << text;
-    if (!out) throw Error(path.string() + ": write failed");
-  }
-  fs::rename(tmp, path);
-}
 
 std::string metricsCsv(const std::vector<RoundMetrics>& rounds) {
   std::ostringstream csv;
@@ -100,6 +90,19 @@ std::string noLegalActionMessage(const Params& config, long tasks) {
          "start of " + std::to_string(tasks) +
          " training tasks and not one step taken: the masks allow no action (check "
          "environment.mask and, for table1, its rules_file)";
+}
+
+/// Before any output is written: some of the first training tasks must
+/// allow an action at their start, or the masks allow nothing. Resets are
+/// seeded (Environment::reset), so probing them changes no result.
+void requireALegalStart(TrainingSetup& s, const Params& config) {
+  for (long episode = 0; episode < kMaxBlockedStartsBeforeAnyStep; ++episode)
+    if (!s.env
+             ->reset(
+                 taskSeed(TaskStream::Training, s.run_seed, static_cast<std::uint32_t>(episode)))
+             .mask.none())
+      return;
+  throw ConfigError(noLegalActionMessage(config, kMaxBlockedStartsBeforeAnyStep));
 }
 
 std::string formatValue(double v) {
@@ -179,12 +182,22 @@ TrainingResult train(Params config, const std::string& out_dir, const ProgressFn
   const int obs_dim = env->observationSpace().dim();
   const bool online = !replay;
   if (!setup.init_from.empty()) policy->transferFrom(setup.init_from);
+  requireALegalStart(setup, config);
 
   fs::create_directories(out_dir);
   const fs::path out(out_dir);
   const std::string weights_path = (out / "weights.qpw").string();
   const std::string best_path = (out / "best.qpw.partial").string();
-  writeFileAtomically(out / "config.yaml", toYaml(config));
+  // The best round's weights are a working file: a run that stops on an
+  // error (a failed write, a diverged loss) must not leave it behind.
+  struct RemoveOnExit {
+    std::string path;
+    ~RemoveOnExit() {
+      std::error_code ignored;
+      fs::remove(path, ignored);
+    }
+  } remove_best{best_path};
+  writeFileAtomically((out / "config.yaml").string(), toYaml(config));
 
   Rng explore_rng(deriveSeed(run_seed, kExploration));
   Rng replay_rng(deriveSeed(run_seed, kReplaySampling));
@@ -315,7 +328,7 @@ TrainingResult train(Params config, const std::string& out_dir, const ProgressFn
   result.train_wall_seconds = elapsed();
   policy->save(weights_path);
   result.weights_path = weights_path;
-  writeFileAtomically(out / "metrics.csv", metricsCsv(result.rounds));
+  writeFileAtomically((out / "metrics.csv").string(), metricsCsv(result.rounds));
 
   if (progress) progress(1.0, "testing on " + std::to_string(schedule.test_episodes) + " tasks");
   std::unique_ptr<EpisodeDumpFile> dump;
@@ -339,7 +352,7 @@ TrainingResult train(Params config, const std::string& out_dir, const ProgressFn
   summary["test_seed"] = schedule.test_seed;
   summary["weights"] = weights_path;
   summary["plugins"] = nlohmann::json::parse(toJson(setup.plugins));
-  writeFileAtomically(out / "summary.json", summary.dump(2) + "\n");
+  writeFileAtomically((out / "summary.json").string(), summary.dump(2) + "\n");
   return result;
 }
 
