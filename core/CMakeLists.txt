@@ -10,6 +10,7 @@ add_library(qplan_core SHARED
   src/params.cpp
   src/plugin_loader.cpp
   src/rng.cpp
+  src/state_file.cpp
   src/types.cpp
   src/weights_file.cpp)
 add_library(qplan::core ALIAS qplan_core)

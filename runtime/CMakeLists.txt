@@ -4,7 +4,8 @@
 # plugins through core's interfaces only; libqplan_grid is used privately, for
 # the grid fields of episode dumps.
 add_library(qplan_runtime SHARED src/components.cpp src/curriculum.cpp src/episode_dump.cpp
-                                 src/evaluation.cpp src/process.cpp src/training.cpp)
+                                 src/evaluation.cpp src/process.cpp src/run_folder.cpp src/training.cpp
+                                 src/training_checkpoint.cpp)
 add_library(qplan::runtime ALIAS qplan_runtime)
 target_include_directories(qplan_runtime PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

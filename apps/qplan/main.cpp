@@ -22,6 +22,7 @@
 #include "qplan/runtime/curriculum.hpp"
 #include "qplan/runtime/episode_dump.hpp"
 #include "qplan/runtime/evaluation.hpp"
+#include "qplan/runtime/exit_codes.hpp"
 #include "qplan/runtime/process.hpp"
 #include "qplan/runtime/training.hpp"
 #include "qplan/version.hpp"
@@ -62,11 +63,11 @@ Params loadWithOverrides(const std::string& path, const std::vector<std::string>
 }
 
 int runTrain(const std::string& config_path, const std::vector<std::string>& overrides,
-             const std::string& out_dir, bool quiet) {
+             const std::string& out_dir, bool quiet, const app::TrainingOptions& options) {
   Params config = loadWithOverrides(config_path, overrides);
   Progress progress;
-  const auto result =
-      app::train(config, out_dir, quiet ? app::ProgressFn() : app::ProgressFn(std::ref(progress)));
+  const auto result = app::train(
+      config, out_dir, quiet ? app::ProgressFn() : app::ProgressFn(std::ref(progress)), options);
   const auto& t = result.test;
   std::printf("trained %zu rounds in %.1f s; weights: %s\n", result.rounds.size(),
               result.train_wall_seconds, result.weights_path.c_str());
@@ -244,6 +245,14 @@ int main(int argc, char** argv) {
   train->add_option("--out", out_dir, "Output folder")->required();
   train->add_flag("--quiet", quiet, "No progress on stderr");
   train->add_option("--set", overrides, "Override a config value: key.path=value (repeatable)");
+  bool resume = false, overwrite = false;
+  auto* train_resume = train->add_flag(
+      "--resume", resume,
+      "Continue the run in --out from its last checkpoint (same config and plugins)");
+  train
+      ->add_flag("--overwrite", overwrite,
+                 "Replace the qplan run in --out (removes qplan's outputs there only)")
+      ->excludes(train_resume);
 
   auto* eval = cli.add_subcommand("eval", "Evaluate saved weights greedily on test tasks");
   eval->add_option("config", config_path, "YAML config")->required()->check(CLI::ExistingFile);
@@ -275,6 +284,13 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0L, 0xFFFFFFL));
   curriculum->add_flag("--no-report", no_report, "Skip the report");
   curriculum->add_flag("--quiet", quiet, "No progress on stderr");
+  auto* curriculum_resume = curriculum->add_flag(
+      "--resume", resume,
+      "Skip the complete stages in --out and continue the interrupted one from its checkpoint");
+  curriculum
+      ->add_flag("--overwrite", overwrite,
+                 "Replace the qplan curriculum in --out (removes qplan's outputs there only)")
+      ->excludes(curriculum_resume);
 
   auto* report = cli.add_subcommand(
       "report", "Write report.md and figures from one or more curriculum output folders");
@@ -319,12 +335,22 @@ int main(int argc, char** argv) {
       "A parameter of the plugin: key=value (repeatable); environments: sensor.key=value");
 
   CLI11_PARSE(cli, argc, argv);
+  std::string command_line;
+  for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
+  const app::FolderMode folder = resume      ? app::FolderMode::Resume
+                                 : overwrite ? app::FolderMode::Overwrite
+                                             : app::FolderMode::Fresh;
   try {
-    if (*train) return runTrain(config_path, overrides, out_dir, quiet);
+    if (*train) {
+      app::TrainingOptions options;
+      options.command_line = command_line;
+      options.folder = folder;
+      return runTrain(config_path, overrides, out_dir, quiet, options);
+    }
     if (*curriculum) {
       curriculum_options.overrides = overrides;
-      for (int i = 0; i < argc; ++i)
-        curriculum_options.command_line += (i ? " " : "") + std::string(argv[i]);
+      curriculum_options.command_line = command_line;
+      curriculum_options.folder = folder;
       return runCurriculum(config_path, curriculum_options, out_dir, quiet, !no_report);
     }
     if (*report) return runReport(report_dirs, report_out);
@@ -334,20 +360,8 @@ int main(int argc, char** argv) {
     if (*eval) return runEval(config_path, overrides, weights, episodes, seed, json, dump_path);
     if (*check_plugin) return runCheckPlugin(check_target, overrides);
     return runPlugins();
-  } catch (const ConfigError& e) {
-    std::fprintf(stderr, "qplan: config error: %s\n", e.what());
-    return 2;
-  } catch (const PluginError& e) {
-    std::fprintf(stderr, "qplan: plugin error: %s\n", e.what());
-    return 3;
-  } catch (const FileFormatError& e) {
-    std::fprintf(stderr, "qplan: file error: %s\n", e.what());
-    return 4;
-  } catch (const NonFiniteError& e) {
-    std::fprintf(stderr, "qplan: numerical error: %s\n", e.what());
-    return 6;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "qplan: error: %s\n", e.what());
-    return 1;
+    std::fprintf(stderr, "qplan: %s: %s\n", app::errorLabelOf(e), e.what());
+    return app::exitCodeOf(e);
   }
 }

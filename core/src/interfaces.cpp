@@ -2,6 +2,7 @@
 // type_info in libqplan_core only, so dynamic_cast works across dlopen'ed
 // plugins loaded with RTLD_LOCAL.
 #include "qplan/environment.hpp"
+#include "qplan/errors.hpp"
 #include "qplan/plugin.hpp"
 #include "qplan/policy.hpp"
 #include "qplan/replay_buffer.hpp"
@@ -17,7 +18,23 @@ EpisodeMetrics Environment::episodeMetrics(bool /*with_optimum*/) const {
   return {};
 }
 Policy::~Policy() = default;
+void Policy::saveCheckpoint(const std::string& /*path*/) const {
+  throw PluginError(
+      "this policy plugin does not support checkpoints (its specs() are not resumable)");
+}
+void Policy::loadCheckpoint(const std::string& /*path*/) {
+  throw PluginError(
+      "this policy plugin does not support checkpoints (its specs() are not resumable)");
+}
 ReplayBuffer::~ReplayBuffer() = default;
+void ReplayBuffer::saveCheckpoint(const std::string& /*path*/) const {
+  throw PluginError(
+      "this replay_buffer plugin does not support checkpoints (its specs() are not resumable)");
+}
+void ReplayBuffer::loadCheckpoint(const std::string& /*path*/) {
+  throw PluginError(
+      "this replay_buffer plugin does not support checkpoints (its specs() are not resumable)");
+}
 }  // namespace qplan
 
 #include <string>

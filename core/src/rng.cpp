@@ -1,6 +1,7 @@
 #include "qplan/rng.hpp"
 
 #include <cmath>
+#include <stdexcept>
 
 namespace qplan {
 
@@ -13,6 +14,12 @@ std::uint64_t deriveSeed(std::uint64_t seed, std::uint64_t stream) {
 void Rng::reseed(std::uint64_t seed) {
   std::uint64_t state = seed;
   for (auto& word : s_) word = splitmix64(state);
+}
+
+void Rng::setState(const State& state) {
+  if (state[0] == 0 && state[1] == 0 && state[2] == 0 && state[3] == 0)
+    throw std::invalid_argument("Rng::setState: the all-zero state is not a valid xoshiro state");
+  for (int i = 0; i < 4; ++i) s_[i] = state[static_cast<std::size_t>(i)];
 }
 
 namespace {

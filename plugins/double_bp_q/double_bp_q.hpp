@@ -13,7 +13,7 @@ namespace qplan::plugins {
 class DoubleBpQ final : public Policy {
  public:
   void configure(Params& params, const PolicyContext& context) override;
-  PolicySpecs specs() const override { return {true, true, true, true}; }
+  PolicySpecs specs() const override { return {true, true, true, true, true, true}; }
   int act(const Eigen::Ref<const Eigen::VectorXd>& observation, const ActionMask& mask,
           ActMode mode, Rng& rng) override;
   LearnResult learn(const Batch& batch, Eigen::Ref<Eigen::VectorXd> td_errors) override;
@@ -22,6 +22,11 @@ class DoubleBpQ final : public Policy {
   void save(const std::string& path) const override;
   void load(const std::string& path) override;
   void transferFrom(const std::string& path) override;
+  /// Both networks, the optimiser's moments and step count, the learn-call
+  /// counter (ε schedule, target copies) and the transfer anchor
+  /// (checkpoint.cpp).
+  void saveCheckpoint(const std::string& path) const override;
+  void loadCheckpoint(const std::string& path) override;
 
   /// Greedy Q values of one observation (for tests and tools).
   Eigen::VectorXd qValues(const Eigen::Ref<const Eigen::VectorXd>& observation);

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "qplan/errors.hpp"
+
 namespace qplan::plugins {
 
 OptimizerKind parseOptimizer(const std::string& name) {
@@ -33,6 +35,26 @@ void Optimizer::reset() {
   m_.setZero();
   v_.setZero();
   steps_ = 0;
+}
+
+void Optimizer::saveState(StateWriter& out, const std::string& prefix) const {
+  out.putString(prefix + "kind", toString(config_.kind));
+  out.putInt(prefix + "steps", steps_);
+  out.putArray(prefix + "m", m_.data(), static_cast<std::size_t>(m_.size()));
+  out.putArray(prefix + "v", v_.data(), static_cast<std::size_t>(v_.size()));
+}
+
+void Optimizer::loadState(const StateReader& in, const std::string& prefix) {
+  const std::string kind = in.getString(prefix + "kind");
+  if (kind != toString(config_.kind))
+    throw FileFormatError(in.path() + ": checkpoint of optimizer " + kind + ", this policy uses " +
+                          toString(config_.kind));
+  const std::int64_t steps = in.getInt(prefix + "steps");
+  const auto m = in.getArray(prefix + "m", static_cast<std::size_t>(m_.size()));
+  const auto v = in.getArray(prefix + "v", static_cast<std::size_t>(v_.size()));
+  m_ = Eigen::Map<const Eigen::VectorXd>(m.data(), m_.size());
+  v_ = Eigen::Map<const Eigen::VectorXd>(v.data(), v_.size());
+  steps_ = static_cast<long>(steps);
 }
 
 void Optimizer::step(Eigen::Ref<Eigen::VectorXd> params, Eigen::Ref<Eigen::VectorXd> grad) {

@@ -5,6 +5,8 @@
 
 #include <string>
 
+#include "qplan/state_file.hpp"
+
 namespace qplan::plugins {
 
 enum class OptimizerKind { Sgd, RmsProp, Adam };
@@ -29,6 +31,11 @@ class Optimizer {
   void step(Eigen::Ref<Eigen::VectorXd> params, Eigen::Ref<Eigen::VectorXd> grad);
   void reset();
   const OptimizerConfig& config() const { return config_; }
+
+  /// The complete state (moments, step count) for checkpoints, under `prefix`.
+  void saveState(StateWriter& out, const std::string& prefix) const;
+  /// Throws FileFormatError (changing nothing) when the stored state does not fit.
+  void loadState(const StateReader& in, const std::string& prefix);
 
  private:
   OptimizerConfig config_;

@@ -33,7 +33,7 @@ class DoubleQTabular final : public Policy {
 
   void configure(Params& params, const PolicyContext& context) override;
   /// Learns online from the latest transition (batches of one), not from replay.
-  PolicySpecs specs() const override { return {true, false, true, true, false}; }
+  PolicySpecs specs() const override { return {true, false, true, true, false, true}; }
   int act(const Eigen::Ref<const Eigen::VectorXd>& observation, const ActionMask& mask,
           ActMode mode, Rng& rng) override;
   LearnResult learn(const Batch& batch, Eigen::Ref<Eigen::VectorXd> td_errors) override;
@@ -42,6 +42,10 @@ class DoubleQTabular final : public Policy {
   void save(const std::string& path) const override;
   void load(const std::string& path) override;
   void transferFrom(const std::string& path) override;
+  /// Both tables, the learn-call counter (ε schedule) and the table coin's
+  /// RNG state (checkpoint.cpp).
+  void saveCheckpoint(const std::string& path) const override;
+  void loadCheckpoint(const std::string& path) override;
 
   // ---- inspection (tests and tools)
   /// The bin of one normalised value x among `bins` equal bins of [0, 1].

@@ -1,4 +1,4 @@
-add_library(qplan_replay_per_impl STATIC prioritized_replay.cpp)
+add_library(qplan_replay_per_impl STATIC prioritized_replay.cpp checkpoint.cpp)
 target_include_directories(qplan_replay_per_impl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(qplan_replay_per_impl PUBLIC qplan_core qplan_replay_common PRIVATE qplan_warnings)
 qplan_add_plugin(NAME replay_per SOURCES register.cpp LIBS qplan_replay_per_impl)

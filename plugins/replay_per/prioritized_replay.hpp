@@ -63,6 +63,10 @@ class RankOrder {
   /// The slot of 1-based rank `rank`, in [1, size()].
   std::size_t slotAt(std::size_t rank) const;
   double priority(std::size_t slot) const;
+  /// Every node (links, counts, priorities, stamps) and the clock, for
+  /// checkpoints; loadState() restores the identical treap.
+  void saveState(StateWriter& out) const;
+  void loadState(const StateReader& in);
 
  private:
   static constexpr std::uint32_t kNil = 0xFFFFFFFFu;
@@ -104,7 +108,7 @@ class PrioritizedReplay final : public ReplayBuffer {
   enum class Variant { Proportional, Rank };
 
   void configure(Params& params, int observation_dim) override;
-  ReplaySpecs specs() const override { return {true}; }
+  ReplaySpecs specs() const override { return {true, true}; }
   void add(const Transition& transition) override;
   void sample(int batch_size, Rng& rng, Batch& out) override;
   /// Throws (changing nothing) on a size mismatch, an index >= size() or a
@@ -114,6 +118,10 @@ class PrioritizedReplay final : public ReplayBuffer {
   std::size_t size() const override { return ring_.size(); }
   std::size_t capacity() const override { return ring_.capacity(); }
   void setProgress(double fraction) override;
+  /// Ring, priorities (sum tree leaves or rank order), max priority, β and
+  /// the rank masses (checkpoint.cpp).
+  void saveCheckpoint(const std::string& path) const override;
+  void loadCheckpoint(const std::string& path) override;
 
   Variant variant() const { return variant_; }
   /// P(slot) as sample() draws it; 0 for a slot that holds nothing.

@@ -18,4 +18,14 @@ void UniformReplay::sample(int batch_size, Rng& rng, Batch& out) {
   }
 }
 
+void UniformReplay::saveCheckpoint(const std::string& path) const {
+  StateWriter out("replay_uniform");
+  ring_.saveState(out);
+  out.write(path);
+}
+
+void UniformReplay::loadCheckpoint(const std::string& path) {
+  ring_.loadState(StateReader(path, "replay_uniform"));
+}
+
 }  // namespace qplan::plugins

@@ -13,6 +13,8 @@
 #include "qplan/errors.hpp"
 #include "qplan/exploration.hpp"
 #include "qplan/file_io.hpp"
+#include "run_folder.hpp"
+#include "training_checkpoint.hpp"
 
 namespace qplan::app {
 
@@ -165,6 +167,50 @@ void writeJsonAtomically(const fs::path& path, const nlohmann::json& j) {
   writeFileAtomically(path.string(), j.dump(2) + "\n");
 }
 
+/// The result of a stage that a resumed curriculum skips, from its outputs.
+TrainingResult completedStage(const fs::path& dir) {
+  const fs::path path = dir / "summary.json";
+  TrainingResult r;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(
+        readInputFile(path.string(), "stage summary", InputKind::DataFile, kMaxConfigFileBytes));
+    const nlohmann::json& t = j.at("test");
+    EvalReport& e = r.test;
+    e.episodes = t.at("episodes").get<long>();
+    const double n = static_cast<double>(std::max(1L, e.episodes));
+    e.success_rate = t.at("success_rate").get<double>();
+    e.successes = std::lround(e.success_rate * n);
+    e.success_ci95 = {t.at("success_ci95").at(0).get<double>(),
+                      t.at("success_ci95").at(1).get<double>()};
+    e.collisions = std::lround(t.at("collision_rate").get<double>() * n);
+    e.truncations = std::lround(t.at("truncation_rate").get<double>() * n);
+    e.deadlocks = std::lround(t.at("deadlock_rate").get<double>() * n);
+    e.path_length_mean = t.at("path_length_mean").get<double>();
+    e.path_steps_mean = t.at("path_steps_mean").get<double>();
+    e.path_ratio_mean = t.at("path_ratio_mean").get<double>();
+    e.path_ratio_max = t.at("path_ratio_max").get<double>();
+    e.path_steps_ratio_mean = t.at("path_steps_ratio_mean").get<double>();
+    e.wall_seconds = t.at("wall_seconds").get<double>();
+    r.train_wall_seconds = j.at("train_wall_seconds").get<double>();
+    r.best_round = j.at("best_round").get<long>();
+    r.weights_path = j.at("weights").get<std::string>();
+  } catch (const nlohmann::json::exception& e) {
+    throw FileFormatError(path.string() + ": not the summary of a complete stage: " + e.what());
+  }
+  return r;
+}
+
+/// Whether a resumed curriculum may skip the stage in `dir`: its run.json
+/// says complete, for this stage config.
+bool stageComplete(const fs::path& dir, const Params& config) {
+  const nlohmann::json manifest = readManifest(dir.string());
+  if (manifest.is_null() || manifest["state"] != "complete") return false;
+  return manifest.value("config_hash", "") == trainingConfigHash(config);
+}
+
+/// What the curriculum writes at the top of its folder (for --overwrite).
+const std::vector<std::string> kCurriculumOutputs{"run.json", "curriculum.json"};
+
 }  // namespace
 
 std::vector<CurriculumRun> runCurriculum(const std::string& curriculum_path,
@@ -174,15 +220,38 @@ std::vector<CurriculumRun> runCurriculum(const std::string& curriculum_path,
   Params file = loadConfigFile(curriculum_path);
   const Plan plan = readPlan(file, options);
   // Check every stage of every algorithm before the first (long) training run.
+  std::string all_configs = toYaml(file);
   for (const auto& algorithm : plan.algorithms)
     for (const auto& stage : plan.stages) {
       try {
-        validateTrainingConfig(stageConfig(stage, algorithm, plan, options));
+        const Params config = stageConfig(stage, algorithm, plan, options);
+        all_configs += "--- " + algorithm.name + "/" + stage.name + "\n" + toYaml(config);
+        validateTrainingConfig(config);
       } catch (const ConfigError& e) {
         throw ConfigError(std::string(e.what()) + " (curriculum " + curriculum_path + ", stage " +
                           stage.name + ", algorithm " + algorithm.name + ")");
       }
     }
+  nlohmann::json fields;
+  fields["kind"] = "curriculum";
+  fields["command"] = options.command_line;
+  fields["config_hash"] = hashText(all_configs);
+  fields["plugins"] = nlohmann::json::array();  // each stage's run.json lists its own
+  const bool resuming = prepareRunFolder(out_dir, options.folder, kCurriculumOutputs);
+  if (resuming) {
+    const nlohmann::json manifest = readManifest(out_dir);
+    requireSameRun(out_dir, manifest, fields);
+  }
+  if (options.folder == FolderMode::Overwrite)
+    for (const auto& algorithm : plan.algorithms)
+      for (const auto& stage : plan.stages) {
+        const fs::path stage_dir = fs::path(out_dir) / algorithm.name / stage.name;
+        if (!fs::is_directory(stage_dir)) continue;
+        removeOutputs(stage_dir.string(), trainingOutputs());
+        std::error_code ec;
+        fs::remove(stage_dir, ec);  // only when empty: never a user's files
+        fs::remove(stage_dir.parent_path(), ec);
+      }
 
   nlohmann::json record;
   record["name"] = plan.name;
@@ -203,36 +272,51 @@ std::vector<CurriculumRun> runCurriculum(const std::string& curriculum_path,
 
   std::vector<CurriculumRun> runs;
   fs::create_directories(out_dir);
-  for (const auto& algorithm : plan.algorithms) {
-    double total = 0.0;
-    std::map<std::string, std::string> weights_of;
-    for (const auto& stage : plan.stages) {
-      Params config = stageConfig(stage, algorithm, plan, options);
-      if (!stage.parent.empty())
-        config.set("init_weights", fs::absolute(weights_of.at(stage.parent)).string());
-      const std::string dir = algorithm.name + "/" + stage.name;
-      const fs::path stage_dir = fs::path(out_dir) / dir;
-      const std::string label = algorithm.name + "/" + stage.name;
-      ProgressFn stage_progress;
-      if (progress)
-        stage_progress = [&](double f, const std::string& line) {
-          progress(f, label + ": " + line);
-        };
-      TrainingOptions training_options;
-      training_options.test_dump_path = (stage_dir / "test_episodes.jsonl.gz").string();
-      TrainingResult result = train(config, stage_dir.string(), stage_progress, training_options);
-      weights_of[stage.name] = result.weights_path;
-      total += result.train_wall_seconds;
-      record["runs"].push_back({{"algorithm", algorithm.name},
-                                {"stage", stage.name},
-                                {"dir", dir},
-                                {"train_wall_seconds", result.train_wall_seconds},
-                                {"test_success_rate", result.test.success_rate}});
-      record["total_wall_seconds"][algorithm.name] = total;
-      writeJsonAtomically(fs::path(out_dir) / "curriculum.json", record);
-      runs.push_back({algorithm.name, stage.name, dir, std::move(result)});
+  RunManifest manifest(out_dir, fields);
+  manifest.running();
+  try {
+    for (const auto& algorithm : plan.algorithms) {
+      double total = 0.0;
+      std::map<std::string, std::string> weights_of;
+      for (const auto& stage : plan.stages) {
+        Params config = stageConfig(stage, algorithm, plan, options);
+        if (!stage.parent.empty())
+          config.set("init_weights", fs::absolute(weights_of.at(stage.parent)).string());
+        const std::string dir = algorithm.name + "/" + stage.name;
+        const fs::path stage_dir = fs::path(out_dir) / dir;
+        const std::string label = algorithm.name + "/" + stage.name;
+        ProgressFn stage_progress;
+        if (progress)
+          stage_progress = [&](double f, const std::string& line) {
+            progress(f, label + ": " + line);
+          };
+        TrainingOptions training_options;
+        training_options.test_dump_path = (stage_dir / "test_episodes.jsonl.gz").string();
+        training_options.command_line = options.command_line;
+        training_options.folder = resuming ? FolderMode::Resume : FolderMode::Fresh;
+        TrainingResult result;
+        if (resuming && stageComplete(stage_dir, config)) {
+          result = completedStage(stage_dir);
+        } else {
+          result = train(config, stage_dir.string(), stage_progress, training_options);
+        }
+        weights_of[stage.name] = result.weights_path;
+        total += result.train_wall_seconds;
+        record["runs"].push_back({{"algorithm", algorithm.name},
+                                  {"stage", stage.name},
+                                  {"dir", dir},
+                                  {"train_wall_seconds", result.train_wall_seconds},
+                                  {"test_success_rate", result.test.success_rate}});
+        record["total_wall_seconds"][algorithm.name] = total;
+        writeJsonAtomically(fs::path(out_dir) / "curriculum.json", record);
+        runs.push_back({algorithm.name, stage.name, dir, std::move(result)});
+      }
     }
+  } catch (const std::exception& e) {
+    manifest.failed(e);
+    throw;
   }
+  manifest.complete();
   return runs;
 }
 

@@ -14,6 +14,8 @@
 #include "qplan/rng.hpp"
 #include "qplan/runtime/components.hpp"
 #include "qplan/runtime/episode_dump.hpp"
+#include "run_folder.hpp"
+#include "training_checkpoint.hpp"
 
 namespace qplan::app {
 
@@ -48,6 +50,26 @@ struct TrainingSetup {
   LoadedPlugins plugins;  // the training environment's, the policy's and the replay's files
 };
 
+/// Checkpoints need resumable plugins. Asked for explicitly, a plugin
+/// without the capability is a ConfigError naming it; by default such a run
+/// simply does not checkpoint (and records checkpoint_every: 0).
+void requireResumable(TrainingSetup& s, const Params& config, Params& schedule_section) {
+  if (s.schedule.checkpoint_every == 0) return;
+  std::string missing;
+  if (!s.policy->specs().resumable)
+    missing = "policy '" + s.policy_name + "'";
+  else if (s.replay && !s.replay->specs().resumable)
+    missing = "replay buffer '" + config.child("replay").getString("plugin") + "'";
+  if (missing.empty()) return;
+  if (s.schedule.checkpoint_every_given)
+    schedule_section.fail("checkpoint_every",
+                          missing +
+                              " does not support checkpoints (its specs() are not "
+                              "resumable); set training.checkpoint_every: 0");
+  s.schedule.checkpoint_every = 0;
+  schedule_section.set("checkpoint_every", std::int64_t{0});
+}
+
 /// Builds every component and reads every key; throws on any bad input.
 TrainingSetup prepare(Params& config) {
   TrainingSetup s;
@@ -77,6 +99,7 @@ TrainingSetup prepare(Params& config) {
   }
   if (config.has("init_weights"))
     s.init_from = resolveConfigPath(config, config.getString("init_weights"));
+  requireResumable(s, config, schedule_section);
   config.rejectUnusedKeys("qplan train");
   return s;
 }
@@ -127,39 +150,13 @@ void requireFinite(const TrainingSetup& s, const Eigen::VectorXd& observation, d
                          formatValue(reward) + where() + "; check the reward section");
 }
 
-}  // namespace
-
-void validateTrainingConfig(Params config) {
-  prepare(config);
-}
-
-TrainingSchedule readSchedule(Params& s) {
-  TrainingSchedule t;
-  t.episodes = s.getIntIn("episodes", 1, 100000000, t.episodes);
-  s.declareAlias("start_step", "roaming_steps");  // the paper's names (Table 2)
-  s.declareAlias("learn_step", "learn_calls_per_round");
-  t.roaming_steps = s.getIntIn("roaming_steps", 0, 1000000000, t.roaming_steps);
-  t.count_roaming_episodes = s.getBool("count_roaming_episodes", t.count_roaming_episodes);
-  t.batch_size = static_cast<int>(s.getIntIn("batch_size", 1, 65536, t.batch_size));
-  t.learn_every = s.getIntIn("learn_every", 1, 1000000, t.learn_every);
-  t.learn_calls_per_round =
-      s.getIntIn("learn_calls_per_round", 1, 100000000, t.learn_calls_per_round);
-  t.eval_episodes = s.getIntIn("eval_episodes", 1, 1000000, t.eval_episodes);
-  t.test_episodes = s.getIntIn("test_episodes", 1, 10000000, t.test_episodes);
-  t.test_seed = static_cast<std::uint32_t>(s.getIntIn("test_seed", 0, 0xFFFFFF, t.test_seed));
-  t.keep_best = s.getBool("keep_best", t.keep_best);
-  t.target_success = s.getDoubleIn("stop_at_success", 0.0, 1.1, t.target_success);
-  return t;
-}
-
-TrainingResult train(Params config, const std::string& out_dir, const ProgressFn& progress,
-                     const TrainingOptions& options) {
-  const auto t0 = std::chrono::steady_clock::now();
-  auto elapsed = [&] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  };
-  // ---- everything that can fail on bad input happens before any output.
-  TrainingSetup setup = prepare(config);
+/// The run proper, into a folder that holds the run's manifest (and, when
+/// `resuming`, maybe a checkpoint).
+template <class Elapsed>
+TrainingResult trainInto(TrainingSetup& setup, const Params& config, const std::string& config_yaml,
+                         const std::string& out_dir, const ProgressFn& progress,
+                         const TrainingOptions& options, bool resuming, double& wall_before,
+                         const Elapsed& elapsed) {
   const auto run_seed = setup.run_seed;
   const TrainingSchedule& schedule = setup.schedule;
   auto& env = setup.env;
@@ -168,13 +165,13 @@ TrainingResult train(Params config, const std::string& out_dir, const ProgressFn
   auto& replay = setup.replay;
   const int obs_dim = env->observationSpace().dim();
   const bool online = !replay;
+  // A resumed run's checkpoint replaces the transferred state below.
   if (!setup.init_from.empty()) policy->transferFrom(setup.init_from);
 
-  fs::create_directories(out_dir);
   const fs::path out(out_dir);
   const std::string weights_path = (out / "weights.qpw").string();
   const std::string best_path = (out / "best.qpw.partial").string();
-  writeFileAtomically((out / "config.yaml").string(), toYaml(config));
+  writeFileAtomically((out / "config.yaml").string(), config_yaml);
 
   Rng explore_rng(deriveSeed(run_seed, kExploration));
   Rng replay_rng(deriveSeed(run_seed, kReplaySampling));
@@ -184,19 +181,41 @@ TrainingResult train(Params config, const std::string& out_dir, const ProgressFn
   Eigen::VectorXd td_errors(batch_size);
 
   TrainingResult result;
-  long env_steps = 0;
-  long round = 0;
-  double loss_sum = 0.0;
-  long loss_count = 0;
-  double best_success = -1.0;
-  double best_ratio = 0.0;
+  LoopState st;
+  const CheckpointParts parts{&explore_rng, &replay_rng, policy.get(), replay.get(), best_path};
+  if (resuming && readCheckpoint(out, st, parts)) {
+    wall_before = st.wall_seconds;
+    result.rounds = st.rounds;
+    result.best_round = st.best_round;
+  } else if (resuming) {
+    // Killed before its first checkpoint: the run starts again from scratch.
+    fs::remove(best_path);
+  }
+  long& env_steps = st.env_steps;
+  long& round = st.round;
+  double& loss_sum = st.loss_sum;
+  long& loss_count = st.loss_count;
+  double& best_success = st.best_success;
+  double& best_ratio = st.best_ratio;
   bool stop = false;
   Transition t;
 
-  long counted_episodes = 0;  // toward schedule.episodes
-  long episodes_run = 0;
-  long blocked_starts = 0;  // tasks with no legal action at the start, before any step
-  for (long episode = 0; counted_episodes < schedule.episodes && !stop; ++episode) {
+  long& counted_episodes = st.counted_episodes;  // toward schedule.episodes
+  long& episodes_run = st.episodes_run;
+  long& blocked_starts =
+      st.blocked_starts;  // tasks with no legal action at the start, before any step
+  long last_checkpoint_round = round;
+  for (long episode = st.episode; counted_episodes < schedule.episodes && !stop; ++episode) {
+    if (schedule.checkpoint_every > 0 &&
+        round >= last_checkpoint_round + schedule.checkpoint_every) {
+      // At an episode boundary: nothing of the environment carries over.
+      st.episode = episode;
+      st.best_round = result.best_round;
+      st.rounds = result.rounds;
+      st.wall_seconds = elapsed();
+      writeCheckpoint(out, st, parts);
+      last_checkpoint_round = round;
+    }
     if (schedule.count_roaming_episodes || env_steps >= schedule.roaming_steps) ++counted_episodes;
     ++episodes_run;
     ResetResult start =
@@ -298,10 +317,7 @@ TrainingResult train(Params config, const std::string& out_dir, const ProgressFn
   }
   if (env_steps == 0) throw ConfigError(noLegalActionMessage(config, blocked_starts));
   const std::int64_t total_learn_calls = policy->learnCalls();
-  if (schedule.keep_best && result.best_round > 0) {
-    policy->load(best_path);
-    fs::remove(best_path);
-  }
+  if (schedule.keep_best && result.best_round > 0) policy->load(best_path);
   result.train_wall_seconds = elapsed();
   policy->save(weights_path);
   result.weights_path = weights_path;
@@ -330,7 +346,83 @@ TrainingResult train(Params config, const std::string& out_dir, const ProgressFn
   summary["weights"] = weights_path;
   summary["plugins"] = nlohmann::json::parse(toJson(setup.plugins));
   writeFileAtomically((out / "summary.json").string(), summary.dump(2) + "\n");
+  // Kept until here: a kill during the final test resumes from the checkpoint.
+  fs::remove(best_path);
+  removeCheckpoints(out);
   return result;
+}
+
+}  // namespace
+
+void validateTrainingConfig(Params config) {
+  prepare(config);
+}
+
+std::string trainingConfigHash(Params config) {
+  prepare(config);
+  return hashText(toYaml(config));
+}
+
+TrainingSchedule readSchedule(Params& s) {
+  TrainingSchedule t;
+  t.episodes = s.getIntIn("episodes", 1, 100000000, t.episodes);
+  s.declareAlias("start_step", "roaming_steps");  // the paper's names (Table 2)
+  s.declareAlias("learn_step", "learn_calls_per_round");
+  t.roaming_steps = s.getIntIn("roaming_steps", 0, 1000000000, t.roaming_steps);
+  t.count_roaming_episodes = s.getBool("count_roaming_episodes", t.count_roaming_episodes);
+  t.batch_size = static_cast<int>(s.getIntIn("batch_size", 1, 65536, t.batch_size));
+  t.learn_every = s.getIntIn("learn_every", 1, 1000000, t.learn_every);
+  t.learn_calls_per_round =
+      s.getIntIn("learn_calls_per_round", 1, 100000000, t.learn_calls_per_round);
+  t.eval_episodes = s.getIntIn("eval_episodes", 1, 1000000, t.eval_episodes);
+  t.test_episodes = s.getIntIn("test_episodes", 1, 10000000, t.test_episodes);
+  t.test_seed = static_cast<std::uint32_t>(s.getIntIn("test_seed", 0, 0xFFFFFF, t.test_seed));
+  t.keep_best = s.getBool("keep_best", t.keep_best);
+  t.target_success = s.getDoubleIn("stop_at_success", 0.0, 1.1, t.target_success);
+  t.checkpoint_every_given = s.has("checkpoint_every");
+  t.checkpoint_every = s.getIntIn("checkpoint_every", 0, 100000000, t.checkpoint_every);
+  return t;
+}
+
+TrainingResult train(Params config, const std::string& out_dir, const ProgressFn& progress,
+                     const TrainingOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  double wall_before = 0.0;  // training time of the run before a resume
+  auto elapsed = [&] {
+    return wall_before +
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  // ---- everything that can fail on bad input happens before any output.
+  TrainingSetup setup = prepare(config);
+  const std::string config_yaml = toYaml(config);
+  nlohmann::json fields;
+  fields["kind"] = "train";
+  fields["command"] = options.command_line;
+  fields["config_hash"] = hashText(config_yaml);
+  fields["plugins"] = nlohmann::json::parse(toJson(setup.plugins));
+  fields["checkpoint_every"] = setup.schedule.checkpoint_every;
+  bool resuming = false;
+  if (prepareRunFolder(out_dir, options.folder, trainingOutputs())) {
+    const nlohmann::json manifest = readManifest(out_dir);
+    requireSameRun(out_dir, manifest, fields);
+    if (manifest["state"] == "complete")
+      throw ConfigError("--resume " + out_dir +
+                        ": the run there is already complete (run.json state complete); "
+                        "nothing to resume (use --overwrite to train it again)");
+    resuming = true;
+  }
+  fs::create_directories(out_dir);
+  RunManifest manifest(out_dir, fields);
+  manifest.running();
+  try {
+    TrainingResult result = trainInto(setup, config, config_yaml, out_dir, progress, options,
+                                      resuming, wall_before, elapsed);
+    manifest.complete();
+    return result;
+  } catch (const std::exception& e) {
+    manifest.failed(e);
+    throw;
+  }
 }
 
 }  // namespace qplan::app

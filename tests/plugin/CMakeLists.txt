@@ -151,6 +151,35 @@ if(Python3_Interpreter_FOUND)
               -- ${Python3_EXECUTABLE} ${verify_script} ${data}/tampered_${tampered}.jsonl)
   endforeach()
   set_tests_properties(verify_episodes.trained_dump PROPERTIES TIMEOUT 120)
+
+  # Exact resume (docs/reliability.md): kill -9 at seeded moments, resume,
+  # byte-identical outputs. Tiny budgets derived from the committed configs.
+  set(resume_check ${CMAKE_CURRENT_SOURCE_DIR}/resume_check.py)
+  set(tiny --set training.episodes=80 --set training.start_step=200 --set training.batch_size=32
+           --set training.learn_step=20 --set training.eval_episodes=5
+           --set training.test_episodes=20 --set training.checkpoint_every=1)
+  add_test(NAME resume.double_bp_q_per
+    COMMAND ${Python3_EXECUTABLE} ${resume_check} --qplan $<TARGET_FILE:qplan> --seed 1
+            --config ${PROJECT_SOURCE_DIR}/configs/paper/empty.yaml --work ${work}/../resume/per
+            ${tiny} --set replay.capacity=2000)
+  add_test(NAME resume.double_bp_q_uniform
+    COMMAND ${Python3_EXECUTABLE} ${resume_check} --qplan $<TARGET_FILE:qplan> --seed 2
+            --config ${PROJECT_SOURCE_DIR}/tests/plugin/data/uniform_empty.yaml
+            --work ${work}/../resume/uniform ${tiny} --set replay.capacity=2000)
+  add_test(NAME resume.double_q_tabular
+    COMMAND ${Python3_EXECUTABLE} ${resume_check} --qplan $<TARGET_FILE:qplan> --seed 3
+            --config ${PROJECT_SOURCE_DIR}/tests/plugin/data/tabular_empty.yaml
+            --work ${work}/../resume/tabular ${tiny} --set training.episodes=200)
+  add_test(NAME resume.curriculum
+    COMMAND ${Python3_EXECUTABLE} ${resume_check} --qplan $<TARGET_FILE:qplan> --seed 4
+            --mode curriculum --config ${PROJECT_SOURCE_DIR}/configs/paper/curriculum.yaml
+            --work ${work}/../resume/curriculum ${tiny} --set training.episodes=20 --stage sparse)
+  add_test(NAME run_folder.rules
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_folder_check.py
+            --qplan $<TARGET_FILE:qplan> --config ${PROJECT_SOURCE_DIR}/configs/paper/empty.yaml
+            --work ${work}/../run_folder ${tiny})
+  set_tests_properties(resume.double_bp_q_per resume.double_bp_q_uniform resume.double_q_tabular
+                       resume.curriculum run_folder.rules PROPERTIES TIMEOUT 300)
 else()
   message(WARNING "python3 not found: verify_episodes tests are not registered")
 endif()

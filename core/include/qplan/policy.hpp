@@ -23,6 +23,11 @@ struct PolicySpecs {
   /// policies that start from a constant (tabular Q); their seed drives
   /// learning only.
   bool random_initialisation = true;
+  /// saveCheckpoint()/loadCheckpoint() hold the complete learning state, so a
+  /// run resumed from a checkpoint continues bit for bit (`qplan train
+  /// --resume`). False (the default for plugins that predate it): the run
+  /// cannot checkpoint or resume.
+  bool resumable = false;
 };
 
 /// What a policy is configured against.
@@ -65,6 +70,17 @@ class Policy : public PluginBase {
   /// Initialises from another stage's parameters (transfer). Optimiser state
   /// and schedules start afresh; by default that is load().
   virtual void transferFrom(const std::string& path) { load(path); }
+
+  /// Resumable policies (specs().resumable): the complete learning state
+  /// (parameters, optimiser state, step and learn-call counters, schedules,
+  /// own RNG streams), e.g. as a qplan/state_file.hpp file. loadCheckpoint()
+  /// on an object configured with the same parameters restores it exactly:
+  /// every later act()/learn() gives the same results as the saved object's.
+  /// The defaults throw PluginError: the plugin does not support it.
+  virtual void saveCheckpoint(const std::string& path) const;
+  /// Throws FileFormatError naming the file on a file it did not write or
+  /// that does not fit its configuration, changing nothing.
+  virtual void loadCheckpoint(const std::string& path);
 };
 
 }  // namespace qplan

@@ -1,5 +1,6 @@
 #pragma once
 #include <cstddef>
+#include <string>
 
 #include "qplan/params.hpp"
 #include "qplan/plugin.hpp"
@@ -10,6 +11,9 @@ namespace qplan {
 
 struct ReplaySpecs {
   bool prioritised = false;  // update_priorities() changes sampling
+  /// saveCheckpoint()/loadCheckpoint() hold the complete state (contents,
+  /// ring position, priorities, schedules); see Policy::saveCheckpoint.
+  bool resumable = false;
 };
 
 /// Experience memory. Not thread safe.
@@ -34,6 +38,15 @@ class ReplayBuffer : public PluginBase {
   virtual std::size_t capacity() const = 0;
   /// Training progress in [0, 1], for schedules such as PER's beta annealing.
   virtual void setProgress(double /*fraction*/) {}
+
+  /// Resumable buffers (specs().resumable): everything that affects later
+  /// sample() results (stored transitions, ring position, priorities and
+  /// their structures, annealing progress). loadCheckpoint() on a buffer
+  /// configured with the same parameters restores it exactly. The defaults
+  /// throw PluginError.
+  virtual void saveCheckpoint(const std::string& path) const;
+  /// Throws FileFormatError naming the file, changing nothing.
+  virtual void loadCheckpoint(const std::string& path);
 };
 
 }  // namespace qplan

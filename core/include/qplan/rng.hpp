@@ -4,6 +4,7 @@
 // distributions are implementation-defined: results must be bit-identical for
 // a seed on any standard library, and plugins on either side of the .so
 // boundary must draw the same numbers.
+#include <array>
 #include <cstdint>
 
 namespace qplan {
@@ -38,6 +39,14 @@ class Rng {
   /// Standard normal (Box-Muller, no cached second value, so state is simple).
   double normal();
   bool bernoulli(double p) { return uniform01() < p; }
+
+  /// The complete generator state, for checkpoints: an Rng given this state
+  /// by setState() draws the same numbers from then on.
+  using State = std::array<std::uint64_t, 4>;
+  State state() const { return {s_[0], s_[1], s_[2], s_[3]}; }
+  /// Throws std::invalid_argument on the all-zero state (xoshiro's only
+  /// invalid one; reseed() never produces it).
+  void setState(const State& state);
 
  private:
   std::uint64_t s_[4];

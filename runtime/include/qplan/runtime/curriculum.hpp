@@ -39,7 +39,11 @@ struct CurriculumOptions {
   std::vector<std::string> stages;      // empty: all; else these and their ancestors
   std::vector<std::string> overrides;   // applied to every stage config of every algorithm
   long seed = -1;                       // >= 0: replaces the curriculum's seed
-  std::string command_line;             // recorded in curriculum.json
+  std::string command_line;             // recorded in curriculum.json and run.json
+  /// Fresh: refuse a non-empty --out; Overwrite: replace qplan's outputs;
+  /// Resume: skip stages whose run.json is complete (same config hash) and
+  /// continue the interrupted one from its checkpoint.
+  FolderMode folder = FolderMode::Fresh;
 };
 
 /// Checks every stage config of every algorithm before training anything,

@@ -26,6 +26,10 @@ struct TrainingSchedule {
   std::uint32_t test_seed = 0;  // selects the test set (disjoint seed stream)
   bool keep_best = false;  // keep the best evaluation round's weights (success, then path ratio)
   double target_success = 1.1;  // stop early once an evaluation round reaches it (>1: never)
+  /// Rounds between checkpoints (0: none). Checkpoints never change a number
+  /// of the run; they let `--resume` continue it exactly (docs/reliability.md).
+  long checkpoint_every = 10;
+  bool checkpoint_every_given = false;  // set in the config (else: default)
 };
 
 struct RoundMetrics {
@@ -50,14 +54,29 @@ struct TrainingResult {
 /// Progress callback: (fraction done, one-line status).
 using ProgressFn = std::function<void(double, const std::string&)>;
 
+/// What to do with an output folder that already holds files.
+enum class FolderMode {
+  Fresh,      // refuse a non-empty folder (ConfigError naming it and what is in it)
+  Overwrite,  // remove qplan's own outputs first; refuse a folder without run.json
+  Resume      // continue the run recorded in its run.json (same config hash and plugins)
+};
+
 struct TrainingOptions {
   /// Where the final test's episodes go (JSON lines; gzip for ".gz"), or empty.
   std::string test_dump_path;
+  std::string command_line;  // recorded in run.json
+  FolderMode folder = FolderMode::Fresh;
 };
 
 /// Runs a whole training job from a parsed config and writes weights,
-/// config.yaml (as used), metrics.csv and summary.json into `out_dir`.
-/// Throws ConfigError/PluginError before anything is written when the config is bad.
+/// config.yaml (as used), metrics.csv, summary.json and the manifest run.json
+/// into `out_dir`, and checkpoints every schedule.checkpoint_every rounds.
+/// Throws ConfigError/PluginError before anything is written (the folder is
+/// not even created) when the config is bad, and ConfigError when
+/// options.folder refuses `out_dir`. With FolderMode::Resume it continues
+/// from the folder's last checkpoint (from the start when there is none) and
+/// gives the same outputs as an uninterrupted run; an empty or missing folder
+/// starts a new run.
 ///
 /// A policy whose specs() say it uses no replay (tabular Double Q) learns
 /// online: one learning call per `learn_every` steps on the latest transition

@@ -1,0 +1,64 @@
+#pragma once
+// Run folders that cannot lie (docs/reliability.md, "Run folders and exact
+// resume"): `--out` into a folder holding anything is refused unless the run
+// overwrites qplan's own outputs there or resumes the same run, and every run
+// folder holds a manifest, run.json, whose `state` says whether the run is
+// running (or was killed), complete or failed.
+// Private to libqplan_runtime (training.cpp, curriculum.cpp).
+#include <exception>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "qplan/runtime/exit_codes.hpp"
+#include "qplan/runtime/training.hpp"
+
+namespace qplan::app {
+
+/// FNV-1a 64 of `text` as 16 hex digits (the manifests' config_hash).
+std::string hashText(const std::string& text);
+
+/// The manifest of `dir` (dir/run.json), or a null json when there is none.
+/// Throws FileFormatError naming the file when it is not valid JSON.
+nlohmann::json readManifest(const std::string& dir);
+
+/// Applies `mode` to `dir` before anything is written there. `outputs` are
+/// the names (files or folders) qplan writes into it; Overwrite removes those
+/// only. Throws ConfigError naming the folder when it is not a folder, is
+/// refused as non-empty, or (Overwrite) has no run.json. Resume is checked by
+/// the caller against the manifest; here it only requires a manifest in a
+/// non-empty folder. Returns whether the folder holds a manifest.
+bool prepareRunFolder(const std::string& dir, FolderMode mode,
+                      const std::vector<std::string>& outputs);
+
+/// Removes `outputs` (and their ".partial" files) from `dir`, nothing else.
+void removeOutputs(const std::string& dir, const std::vector<std::string>& outputs);
+
+/// Writes dir/run.json atomically at each state transition.
+class RunManifest {
+ public:
+  /// `fields`: kind, command, config_hash, plugins and anything else recorded;
+  /// qplan_version, plugin_abi and state are added here.
+  RunManifest(std::string dir, const nlohmann::json& fields);
+  ~RunManifest();
+  RunManifest(const RunManifest&) = delete;
+  RunManifest& operator=(const RunManifest&) = delete;
+  void running();
+  void complete();
+  /// state failed, with the error message and the exit code it gives.
+  void failed(const std::exception& e);
+
+ private:
+  void write(const char* state);
+  std::string dir_;
+  struct Impl;
+  Impl* impl_;
+};
+
+/// Checks that a manifest read back for --resume records the same run:
+/// kind, config hash and plugins (names, versions, paths). Throws ConfigError
+/// naming the folder and the difference.
+void requireSameRun(const std::string& dir, const nlohmann::json& manifest,
+                    const nlohmann::json& expected);
+
+}  // namespace qplan::app

@@ -1,0 +1,153 @@
+#include "training_checkpoint.hpp"
+
+#include <cstdio>
+#include <cstring>
+#include <nlohmann/json.hpp>
+
+#include "qplan/errors.hpp"
+#include "qplan/file_io.hpp"
+
+namespace qplan::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kIndex = "checkpoint.json";
+constexpr const char* kFolder = "checkpoints";
+constexpr int kFormat = 1;
+
+// Doubles as their bit patterns: exact whatever the JSON library prints.
+std::uint64_t bits(double v) {
+  std::uint64_t b = 0;
+  std::memcpy(&b, &v, sizeof b);
+  return b;
+}
+double unbits(std::uint64_t b) {
+  double v = 0;
+  std::memcpy(&v, &b, sizeof v);
+  return v;
+}
+
+nlohmann::json rngJson(const Rng& rng) {
+  const auto s = rng.state();
+  return nlohmann::json::array({s[0], s[1], s[2], s[3]});
+}
+
+}  // namespace
+
+const std::vector<std::string>& trainingOutputs() {
+  static const std::vector<std::string> names{
+      "run.json", "config.yaml", "weights.qpw", "metrics.csv",      "summary.json",
+      "best.qpw", kIndex,        kFolder,       "best.qpw.partial", "test_episodes.jsonl.gz"};
+  return names;
+}
+
+void writeCheckpoint(const fs::path& out, const LoopState& s, const CheckpointParts& parts) {
+  char name[32];
+  std::snprintf(name, sizeof name, "round-%06ld", s.round);
+  const fs::path rel = fs::path(kFolder) / name;
+  const fs::path dir = out / rel;
+  fs::remove_all(dir);  // a half-written one from an interrupted attempt
+  fs::create_directories(dir);
+  parts.policy->saveCheckpoint((dir / "policy.state").string());
+  if (parts.replay) parts.replay->saveCheckpoint((dir / "replay.state").string());
+  const bool has_best = s.best_round > 0 && fs::exists(parts.best_path);
+  if (has_best)
+    writeFileAtomically(
+        (dir / "best.qpw").string(),
+        readInputFile(parts.best_path, "best weights", InputKind::DataFile, kMaxDataFileBytes));
+
+  nlohmann::json j;
+  j["format"] = kFormat;
+  j["dir"] = rel.string();
+  j["episode"] = s.episode;
+  j["env_steps"] = s.env_steps;
+  j["round"] = s.round;
+  j["counted_episodes"] = s.counted_episodes;
+  j["episodes_run"] = s.episodes_run;
+  j["blocked_starts"] = s.blocked_starts;
+  j["loss_sum_bits"] = bits(s.loss_sum);
+  j["loss_count"] = s.loss_count;
+  j["best_success_bits"] = bits(s.best_success);
+  j["best_ratio_bits"] = bits(s.best_ratio);
+  j["best_round"] = s.best_round;
+  j["has_best"] = has_best;
+  j["wall_seconds"] = s.wall_seconds;
+  j["explore_rng"] = rngJson(*parts.explore_rng);
+  j["replay_rng"] = rngJson(*parts.replay_rng);
+  nlohmann::json rounds = nlohmann::json::array();
+  for (const auto& m : s.rounds)
+    rounds.push_back({m.round, m.learn_calls, m.env_steps, m.episodes, bits(m.exploitation),
+                      bits(m.eval_success), bits(m.mean_loss), bits(m.wall_seconds)});
+  j["rounds"] = rounds;
+  writeFileAtomically((out / kIndex).string(), j.dump() + "\n");  // the commit point
+  for (const auto& entry : fs::directory_iterator(out / kFolder))
+    if (entry.path().filename() != name) fs::remove_all(entry.path());
+}
+
+bool readCheckpoint(const fs::path& out, LoopState& s, const CheckpointParts& parts) {
+  const fs::path index = out / kIndex;
+  if (!fs::exists(index)) return false;
+  const std::string text =
+      readInputFile(index.string(), "checkpoint index", InputKind::DataFile, kMaxDataFileBytes);
+  LoopState r;
+  fs::path dir;
+  bool has_best = false;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(text);
+    if (j.at("format").get<int>() != kFormat)
+      throw FileFormatError(index.string() + ": checkpoint format " + j.at("format").dump() +
+                            ", this qplan reads " + std::to_string(kFormat));
+    dir = out / j.at("dir").get<std::string>();
+    r.episode = j.at("episode").get<long>();
+    r.env_steps = j.at("env_steps").get<long>();
+    r.round = j.at("round").get<long>();
+    r.counted_episodes = j.at("counted_episodes").get<long>();
+    r.episodes_run = j.at("episodes_run").get<long>();
+    r.blocked_starts = j.at("blocked_starts").get<long>();
+    r.loss_sum = unbits(j.at("loss_sum_bits").get<std::uint64_t>());
+    r.loss_count = j.at("loss_count").get<long>();
+    r.best_success = unbits(j.at("best_success_bits").get<std::uint64_t>());
+    r.best_ratio = unbits(j.at("best_ratio_bits").get<std::uint64_t>());
+    r.best_round = j.at("best_round").get<long>();
+    has_best = j.at("has_best").get<bool>();
+    r.wall_seconds = j.at("wall_seconds").get<double>();
+    for (const auto& m : j.at("rounds"))
+      r.rounds.push_back({m.at(0).get<long>(), m.at(1).get<std::int64_t>(), m.at(2).get<long>(),
+                          m.at(3).get<long>(), unbits(m.at(4).get<std::uint64_t>()),
+                          unbits(m.at(5).get<std::uint64_t>()),
+                          unbits(m.at(6).get<std::uint64_t>()),
+                          unbits(m.at(7).get<std::uint64_t>())});
+    Rng::State e{}, p{};
+    for (std::size_t i = 0; i < 4; ++i) {
+      e[i] = j.at("explore_rng").at(i).get<std::uint64_t>();
+      p[i] = j.at("replay_rng").at(i).get<std::uint64_t>();
+    }
+    if (r.episode < 0 || r.env_steps < 0 || r.round < 0 ||
+        static_cast<std::size_t>(r.round) != r.rounds.size())
+      throw FileFormatError(index.string() + ": inconsistent checkpoint counters");
+    // Plugins first: each changes nothing when its file is bad.
+    parts.policy->loadCheckpoint((dir / "policy.state").string());
+    if (parts.replay) parts.replay->loadCheckpoint((dir / "replay.state").string());
+    parts.explore_rng->setState(e);
+    parts.replay_rng->setState(p);
+  } catch (const nlohmann::json::exception& e) {
+    throw FileFormatError(index.string() + ": damaged checkpoint index: " + e.what());
+  } catch (const std::invalid_argument& e) {
+    throw FileFormatError(index.string() + ": " + e.what());
+  }
+  if (has_best)
+    writeFileAtomically(parts.best_path,
+                        readInputFile((dir / "best.qpw").string(), "checkpointed best weights",
+                                      InputKind::DataFile, kMaxDataFileBytes));
+  s = std::move(r);
+  return true;
+}
+
+void removeCheckpoints(const fs::path& out) {
+  fs::remove_all(out / kFolder);
+  fs::remove(out / kIndex);
+}
+
+}  // namespace qplan::app
