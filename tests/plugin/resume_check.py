@@ -74,6 +74,18 @@ def normalised(folder):
     return out
 
 
+def checkpoint_marks(root, mode):
+    """The checkpoint.json contents of the run folders (changes at each checkpoint)."""
+    marks = []
+    for folder in run_folders(root, mode):
+        try:
+            with open(os.path.join(folder, "checkpoint.json"), encoding="utf-8") as f:
+                marks.append(f.read())
+        except OSError:
+            pass
+    return marks
+
+
 def state_of(root, mode):
     states = []
     for folder in run_folders(root, mode):
@@ -111,14 +123,19 @@ def main():
     resumed_from_checkpoint = 0
     for k in range(args.kills):
         cmd = command(args, resume=k > 0)
+        before = checkpoint_marks(args.out, args.mode)
         proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=env())
-        delay = rng.uniform(0.15, 0.85) * duration
+        # Wait for this attempt's first new checkpoint, so that every kill can
+        # make progress, then kill after a seeded random extra delay.
+        while proc.poll() is None and checkpoint_marks(args.out, args.mode) == before:
+            time.sleep(0.005)
+        delay = rng.uniform(0.0, 0.3) * duration
         try:
             proc.wait(timeout=delay)
             err = proc.stderr.read().decode()
             if proc.returncode != 0:
                 sys.exit("resume_check: %s exited %d\n%s" % (" ".join(cmd), proc.returncode, err))
-            print("kill %d: the run completed within %.2f s" % (k + 1, delay))
+            print("kill %d: the run completed first" % (k + 1))
             break
         except subprocess.TimeoutExpired:
             had_checkpoint = any(os.path.exists(os.path.join(f, "checkpoint.json"))
@@ -127,7 +144,7 @@ def main():
             proc.wait()
             proc.stderr.close()
             states = state_of(args.out, args.mode)
-            print("kill %d after %.2f s: states %s, checkpoint %s" % (k + 1, delay, states, had_checkpoint))
+            print("kill %d, %.2f s after a checkpoint: states %s" % (k + 1, delay, states))
             if "running" in states:
                 interrupted += 1
                 resumed_from_checkpoint += had_checkpoint

@@ -16,9 +16,10 @@ FAILURES = []
 
 
 def qplan(args, *extra):
-    cmd = [args.qplan, "train", args.config, "--quiet"] + list(extra)
+    cmd = [args.qplan, "train", args.config, "--quiet"]
     for s in args.set:
         cmd += ["--set", s]
+    cmd += list(extra)  # after the tiny budget, so that its --set wins
     e = dict(os.environ)
     e.pop("QPLAN_PLUGIN_PATH", None)
     r = subprocess.run(cmd, capture_output=True, text=True, env=e)
