@@ -68,6 +68,7 @@ void requireResumable(TrainingSetup& s, const Params& config, Params& schedule_s
                               "resumable); set training.checkpoint_every: 0");
   s.schedule.checkpoint_every = 0;
   schedule_section.set("checkpoint_every", std::int64_t{0});
+  schedule_section.getInt("checkpoint_every", 0);  // marks the recorded value as read
 }
 
 /// Builds every component and reads every key; throws on any bad input.
