@@ -4,6 +4,7 @@
 
 #include "double_q_target.hpp"
 #include "qplan/errors.hpp"
+#include "qplan/memory_budget.hpp"
 #include "qplan/weights_file.hpp"
 
 namespace qplan::plugins {
@@ -45,6 +46,22 @@ void DoubleBpQ::configure(Params& params, const PolicyContext& context) {
       static_cast<int>(params.getIntIn("target_update_period", 1, 100000000, 20));
 
   schedule_ = readExploitationSchedule(params);
+
+  // Parameters of the online and target networks, the gradient and the
+  // optimiser's moments (Adam 2, RMSProp 1, SGD 0 per parameter), plus the
+  // activations of one observation; the learning batch's are sized at the
+  // first learn() (training.batch_size is not known here).
+  double parameters = 0.0, widths = 0.0;
+  for (std::size_t i = 0; i + 1 < sizes.size(); ++i) {
+    parameters += (static_cast<double>(sizes[i]) + 1.0) * static_cast<double>(sizes[i + 1]);
+    widths += static_cast<double>(sizes[i + 1]);
+  }
+  const double moments = opt.kind == OptimizerKind::Adam      ? 2.0
+                         : opt.kind == OptimizerKind::RmsProp ? 1.0
+                                                              : 0.0;
+  requireMemory(params, "hidden", sizeof(double) * ((3.0 + moments) * parameters + 3.0 * widths),
+                "a network of " + std::to_string(static_cast<long long>(parameters)) +
+                    " parameters (two copies, gradient and " + toString(opt.kind) + " state)");
 
   eval_ = Mlp(sizes, activation);
   Rng init(context.seed);

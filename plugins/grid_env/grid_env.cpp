@@ -5,6 +5,7 @@
 
 #include "qplan/config.hpp"
 #include "qplan/errors.hpp"
+#include "qplan/memory_budget.hpp"
 #include "qplan/grid/local_features.hpp"
 #include "qplan/grid/motion.hpp"
 #include "qplan/grid/shortest_path.hpp"
@@ -12,6 +13,11 @@
 namespace qplan::plugins {
 
 namespace {
+
+/// What a map costs per cell: the map itself twice while a task is generated,
+/// the generator's cell order (4) and solvability bits (1), the deadlock bits
+/// (1) and the memory patch's visited cells (1).
+constexpr double kBytesPerCell = 9.0;
 
 IntRange readRange(Params& params, const std::string& key, IntRange fallback, int lo, int hi) {
   const auto values = params.getIntList(key, {fallback.min, fallback.max});
@@ -57,13 +63,31 @@ void GridEnv::configure(Params& params, PluginPtr<Sensor> sensor) {
   tasks.random_start_heading =
       params.getChoice("start_heading", {"toward_goal", "random"}, "toward_goal") == "random";
   if (tasks.kind == "sparse" || tasks.kind == "dense")
-    tasks.obstacle_density =
-        params.getDoubleIn("obstacle_density", 0.0, 0.9, defaultObstacleDensity(tasks.kind));
+    tasks.obstacle_density = params.getDoubleIn("obstacle_density", 0.0, kMaxObstacleDensity,
+                                                defaultObstacleDensity(tasks.kind));
   if (tasks.kind == "special") readSpecialConfig(params.child("special", true), tasks.special);
   try {
     generator_ = TaskGenerator(tasks);
   } catch (const ConfigError& e) {
     params.fail("min_start_goal_distance", e.what());
+  }
+  requireMemory(params, "width", kBytesPerCell * tasks.width * tasks.height,
+                "a " + std::to_string(tasks.width) + "x" + std::to_string(tasks.height) + " map");
+  // A config the generator cannot satisfy (obstacles that wall start and goal
+  // apart, a special shape that covers them, a distance no free pair has)
+  // fails here, naming the key, before anything is written; not at the first
+  // reset. The generator is a pure function of the seed, so this probe
+  // changes no later task.
+  try {
+    generator_.generate(0);
+  } catch (const ConfigError&) {
+    throw;
+  } catch (const Error& e) {
+    const std::string key = tasks.kind == "special"  ? "special"
+                            : tasks.kind == "empty" ? "min_start_goal_distance"
+                                                    : "obstacle_density";
+    params.fail(key, std::string(e.what()) + "; this generator cannot satisfy the config (lower " +
+                         "obstacle_density or min_start_goal_distance, or use a bigger map)");
   }
   max_steps_ = static_cast<int>(
       params.getIntIn("max_steps", 1, 100000000, 4 * (tasks.width + tasks.height)));
@@ -132,18 +156,18 @@ ResetResult GridEnv::reset(std::uint64_t seed, const ResetOptions& options) {
   steps_ = 0;
   running_ = true;
   detect_deadlock_ = options.detect_deadlock;
-  const auto cells = static_cast<std::size_t>(episode_.map.width()) * episode_.map.height();
-  const bool memory = observation_.memoryPatchRadius() > 0;
   observation_.resetEpisode(episode_.map.width(), episode_.map.height());
   observation_.markVisited(pose_.cell());
   if (detect_deadlock_) {
-    visited_.assign(cells * 8, 0);
-    visited_[(pose_.y * episode_.map.width() + pose_.x) * 8 + pose_.heading] = 1;
-    if (memory) {
-      cells_seen_at_pose_.assign(cells * 8, -1);
-      cells_seen_at_pose_[(pose_.y * episode_.map.width() + pose_.x) * 8 + pose_.heading] =
-          observation_.visitedCellCount();
+    const std::size_t poses = static_cast<std::size_t>(episode_.map.width()) *
+                              static_cast<std::size_t>(episode_.map.height()) * grid::kHeadings;
+    if (pose_bits_.size() != (poses + 63) / 64) {
+      pose_bits_.assign((poses + 63) / 64, 0);
+      poses_set_.clear();
     }
+    forgetPoses();
+    seen_count_ = observation_.visitedCellCount();
+    rememberPose(pose_);
   }
   sense();
   return {observation_.observation(), observation_.mask()};
@@ -183,20 +207,19 @@ StepResult GridEnv::step(int action) {
                               obstacle_before, obstacleDistance())
               : potentialShaping(reward_, goal_before, observation_.raw()(goal_distance_feature_));
       if (detect_deadlock_) {
-        const auto index = static_cast<std::size_t>((pose_.y * episode_.map.width() + pose_.x) * 8 +
-                                                    pose_.heading);
         // A deterministic policy of the pose alone loops forever once a pose
         // repeats. With the memory patch its state is the pose plus the visited
         // cells, which repeat only if no new cell was visited since.
-        const bool memory = observation_.memoryPatchRadius() > 0;
-        const std::int64_t cells_seen = observation_.visitedCellCount();
-        const bool loop = memory ? cells_seen_at_pose_[index] == cells_seen : visited_[index] != 0;
-        if (loop) {
+        if (observation_.memoryPatchRadius() > 0 &&
+            observation_.visitedCellCount() != seen_count_) {
+          forgetPoses();
+          seen_count_ = observation_.visitedCellCount();
+        }
+        if (poseRemembered(pose_)) {
           result.truncated = true;
           result.outcome = Outcome::Deadlock;
         }
-        visited_[index] = 1;
-        if (memory) cells_seen_at_pose_[index] = cells_seen;
+        rememberPose(pose_);
       }
       if (result.outcome == Outcome::Running && steps_ >= max_steps_) {
         result.truncated = true;
@@ -217,15 +240,41 @@ StepResult GridEnv::step(int action) {
   return result;
 }
 
+std::size_t GridEnv::poseIndex(const GridPose& pose) const {
+  return (static_cast<std::size_t>(pose.y) * static_cast<std::size_t>(episode_.map.width()) +
+          static_cast<std::size_t>(pose.x)) *
+             grid::kHeadings +
+         static_cast<std::size_t>(pose.heading);
+}
+
+void GridEnv::rememberPose(const GridPose& pose) {
+  const std::size_t i = poseIndex(pose);
+  std::uint64_t& word = pose_bits_[i / 64];
+  const std::uint64_t bit = std::uint64_t{1} << (i % 64);
+  if (word & bit) return;
+  word |= bit;
+  poses_set_.push_back(i);
+}
+
+bool GridEnv::poseRemembered(const GridPose& pose) const {
+  const std::size_t i = poseIndex(pose);
+  return (pose_bits_[i / 64] >> (i % 64)) & 1U;
+}
+
+void GridEnv::forgetPoses() {
+  for (const std::size_t i : poses_set_) pose_bits_[i / 64] = 0;
+  poses_set_.clear();
+}
+
 EpisodeMetrics GridEnv::episodeMetrics(bool with_optimum) const {
   EpisodeMetrics m;
   m.path_length = grid::pathLength(episode_.poses);
   if (!with_optimum) return m;
-  if (const auto optimal = grid::motionModelOptimalLength(episode_.map, episode_.start,
-                                                          episode_.goal, episode_.corner_cutting))
+  if (const auto optimal = search_.optimalLength(episode_.map, episode_.start, episode_.goal,
+                                                 episode_.corner_cutting))
     m.optimal_length = *optimal;
-  if (const auto fewest = grid::motionModelMinSteps(episode_.map, episode_.start, episode_.goal,
-                                                    episode_.corner_cutting))
+  if (const auto fewest =
+          search_.minSteps(episode_.map, episode_.start, episode_.goal, episode_.corner_cutting))
     m.optimal_steps = static_cast<double>(*fewest);
   return m;
 }

@@ -8,6 +8,7 @@
 #include "qplan/grid/grid_world.hpp"
 #include "qplan/grid/motion.hpp"
 #include "qplan/grid/observation_model.hpp"
+#include "qplan/grid/shortest_path.hpp"
 #include "reward.hpp"
 #include "task_generator.hpp"
 
@@ -48,8 +49,19 @@ class GridEnv final : public Environment, public GridEpisodeSource {
   int steps_ = 0;
   bool running_ = false;
   bool detect_deadlock_ = false;
-  std::vector<std::uint8_t> visited_;             // poses seen, deadlock detection
-  std::vector<std::int64_t> cells_seen_at_pose_;  // visited-cell count at a pose's last visit
+  // Deadlock detection: the poses a deterministic policy would repeat. One
+  // bit per pose (1 byte per cell), cleared through the list of set poses,
+  // so a reset costs the previous episode's length, not the map's size.
+  // Without the memory patch: every pose of the episode. With it: the poses
+  // visited since the visited-cell count last grew (to seen_count_).
+  void rememberPose(const GridPose& pose);
+  bool poseRemembered(const GridPose& pose) const;
+  void forgetPoses();
+  std::size_t poseIndex(const GridPose& pose) const;
+  std::vector<std::uint64_t> pose_bits_;
+  std::vector<std::size_t> poses_set_;
+  std::int64_t seen_count_ = 0;
+  mutable grid::MotionModelSearch search_;  // the optimum of episodeMetrics()
 };
 
 }  // namespace qplan::plugins

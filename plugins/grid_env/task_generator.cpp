@@ -142,7 +142,6 @@ GridTask TaskGenerator::generate(std::uint64_t seed) {
   Rng rng(deriveSeed(seed, 0x7A5C));
   constexpr int kMaxDraws = 10000;
   for (int draw = 0; draw < kMaxDraws; ++draw) {
-    GridTask task{GridMap(config_.width, config_.height), {}, {}};
     const GridCell start{rng.uniformInt(0, config_.width - 1),
                          rng.uniformInt(0, config_.height - 1)};
     const GridCell goal{rng.uniformInt(0, config_.width - 1),
@@ -150,6 +149,7 @@ GridTask TaskGenerator::generate(std::uint64_t seed) {
     if (start == goal ||
         std::hypot(goal.x - start.x, goal.y - start.y) < config_.min_start_goal_distance)
       continue;
+    GridTask task{GridMap(config_.width, config_.height), {}, {}};
     const int heading = config_.random_start_heading ? rng.uniformInt(0, grid::kHeadings - 1)
                                                      : grid::headingToward(start, goal);
     task.start = {start.x, start.y, heading};

@@ -1,7 +1,8 @@
 #pragma once
 // Task generation: a map, a start pose and a goal cell as a pure function of a
 // seed (docs/paper-mapping.md §10). Every task is checked solvable under the motion model by a
-// breadth-first search over (x, y, heading) before it is returned.
+// search over (x, y, heading) toward the goal (grid::MotionModelSearch::reachable) before it
+// is returned.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -55,6 +56,11 @@ struct TaskGeneratorConfig {
 /// sparse and 15-25% for dense; these match the reference run of §14).
 double defaultObstacleDensity(const std::string& kind);
 
+/// The largest `obstacle_density` grid_env accepts: above it, random
+/// single-cell obstacles wall the motion model's paths off on big maps, and
+/// every draw of a task fails (docs/reliability.md, "Sizes that fit").
+inline constexpr double kMaxObstacleDensity = 0.45;
+
 /// Places the obstacles of one special map: `shape` centred on the start-goal
 /// line. Exposed for tests; cells outside the map are skipped.
 void placeSpecialObstacles(GridMap& map, GridCell start, GridCell goal, SpecialShape shape,
@@ -74,7 +80,7 @@ class TaskGenerator {
   void placeObstacles(GridTask& task, Rng& rng);
 
   TaskGeneratorConfig config_;
-  grid::ReachabilityChecker reachability_;
+  grid::MotionModelSearch reachability_;
   std::vector<int> cell_order_;
 };
 

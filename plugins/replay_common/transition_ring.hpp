@@ -10,6 +10,11 @@ namespace qplan::plugins {
 
 class TransitionRing {
  public:
+  /// Bytes reset() allocates per transition of `observation_dim` values.
+  static double bytesPerTransition(int observation_dim) {
+    return 2.0 * sizeof(double) * observation_dim + sizeof(int) + 2.0 * sizeof(double) +
+           sizeof(ActionMask);
+  }
   void reset(std::size_t capacity, int observation_dim) {
     if (capacity == 0) throw std::invalid_argument("replay: capacity must be positive");
     if (observation_dim <= 0) throw std::invalid_argument("replay: observation_dim <= 0");

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "qplan/memory_budget.hpp"
 #include "qplan/rng.hpp"
 
 namespace qplan::plugins {
@@ -140,6 +141,15 @@ void PrioritizedReplay::configure(Params& params, int observation_dim) {
   if (clip > 0.0 && clip < epsilon)
     params.fail("priority_clip",
                 "must be 0 (no clip) or at least priority_epsilon, or every priority is the clip");
+  // The ring, plus the SumTree's sums and minima (2 x 2 x leaves, leaves <
+  // 2 x capacity) or the rank order's nodes and cumulative masses.
+  const double per_slot =
+      variant == "rank" ? RankOrder::bytesPerSlot() + sizeof(double) : 8.0 * sizeof(double);
+  requireMemory(params, "capacity",
+                static_cast<double>(capacity) *
+                    (TransitionRing::bytesPerTransition(observation_dim) + per_slot),
+                "a buffer of " + std::to_string(capacity) + " transitions of " +
+                    std::to_string(observation_dim) + " features");
   // Everything is valid: only now change state.
   ring_.reset(capacity, observation_dim);
   variant_ = variant == "rank" ? Variant::Rank : Variant::Proportional;

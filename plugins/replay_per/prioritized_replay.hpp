@@ -51,6 +51,8 @@ inline double importanceWeight(double p, double p_min, double beta);
 class RankOrder {
  public:
   void reset(std::size_t capacity);
+  /// Bytes reset() allocates per slot.
+  static constexpr std::size_t bytesPerSlot() { return sizeof(Node); }
   std::size_t capacity() const { return nodes_.size(); }
   std::size_t size() const { return count(root_); }
   bool contains(std::size_t slot) const { return slot < nodes_.size() && nodes_[slot].linked; }

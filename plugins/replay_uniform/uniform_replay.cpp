@@ -2,11 +2,17 @@
 
 #include <stdexcept>
 
+#include "qplan/memory_budget.hpp"
+
 namespace qplan::plugins {
 
 void UniformReplay::configure(Params& params, int observation_dim) {
-  ring_.reset(static_cast<std::size_t>(params.getIntIn("capacity", 1, 100000000, 20000)),
-              observation_dim);
+  const auto capacity = static_cast<std::size_t>(params.getIntIn("capacity", 1, 100000000, 20000));
+  requireMemory(params, "capacity",
+                static_cast<double>(capacity) * TransitionRing::bytesPerTransition(observation_dim),
+                "a buffer of " + std::to_string(capacity) + " transitions of " +
+                    std::to_string(observation_dim) + " features");
+  ring_.reset(capacity, observation_dim);
 }
 
 void UniformReplay::sample(int batch_size, Rng& rng, Batch& out) {

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <mutex>
+#include <new>
 #include <nlohmann/json.hpp>
 #include <set>
 
@@ -52,6 +53,22 @@ PluginPtr<Interface> load(const PluginLoader& loader, Params& section, const std
   return object;
 }
 
+/// configurePlugin, with a std::bad_alloc (a size the plugin did not check
+/// against qplan::memoryLimitBytes()) reported as a ConfigError naming the
+/// section, not as a plugin error.
+template <class Fn>
+void configureSection(const std::string& name, Params& section, Fn&& configure) {
+  configurePlugin(name, section, [&] {
+    try {
+      configure();
+    } catch (const std::bad_alloc&) {
+      throw ConfigError(section.location() + ": " + section.path() + ": plugin '" + name +
+                        "' could not allocate the memory these settings need (std::bad_alloc); "
+                        "reduce the sizes in this section");
+    }
+  });
+}
+
 }  // namespace
 
 PluginPtr<Environment> makeEnvironment(const PluginLoader& loader, Params section,
@@ -60,9 +77,9 @@ PluginPtr<Environment> makeEnvironment(const PluginLoader& loader, Params sectio
   Params sensor_section = section.child("sensor");
   const std::string sensor_name = pluginNameOf(sensor_section);
   auto sensor = load<Sensor>(loader, sensor_section, sensor_name, "environment.sensor", loaded);
-  configurePlugin(sensor_name, sensor_section, [&] { sensor->configure(sensor_section); });
+  configureSection(sensor_name, sensor_section, [&] { sensor->configure(sensor_section); });
   auto env = load<Environment>(loader, section, name, "environment", loaded);
-  configurePlugin(name, section, [&] { env->configure(section, std::move(sensor)); });
+  configureSection(name, section, [&] { env->configure(section, std::move(sensor)); });
   return env;
 }
 
@@ -71,7 +88,7 @@ PluginPtr<Policy> makePolicy(const PluginLoader& loader, Params section, const E
   const std::string name = pluginNameOf(section);
   auto policy = load<Policy>(loader, section, name, "policy", loaded);
   const PolicyContext context{env.observationSpace(), env.actionSpace(), seed};
-  configurePlugin(name, section, [&] { policy->configure(section, context); });
+  configureSection(name, section, [&] { policy->configure(section, context); });
   return policy;
 }
 
@@ -79,7 +96,7 @@ PluginPtr<ReplayBuffer> makeReplay(const PluginLoader& loader, Params section, i
                                    LoadedPlugins* loaded) {
   const std::string name = pluginNameOf(section);
   auto replay = load<ReplayBuffer>(loader, section, name, "replay", loaded);
-  configurePlugin(name, section, [&] { replay->configure(section, observation_dim); });
+  configureSection(name, section, [&] { replay->configure(section, observation_dim); });
   return replay;
 }
 

@@ -1,5 +1,6 @@
 # Unit tests of core and libs/. Each plugin's unit tests live in plugins/<name>/test/.
 qplan_test(test_motion SOURCES test_motion.cpp LIBS qplan::grid)
+qplan_test(test_motion_search_big SOURCES test_motion_search_big.cpp LIBS qplan::grid)
 qplan_test(test_local_features SOURCES test_local_features.cpp LIBS qplan::grid)
 qplan_test(test_params_config SOURCES test_params_config.cpp)
 qplan_test(test_map_files SOURCES test_map_files.cpp LIBS qplan::maps)
