@@ -128,6 +128,8 @@ add_dependencies(test_cli_faults ${QPLAN_RUNTIME_TARGETS})
 if(TARGET qplan_bench_app)
   target_compile_definitions(test_cli_faults PRIVATE QPLAN_TEST_BENCH=1)
 endif()
+qplan_test(test_cli_sizes SOURCES test_cli_sizes.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(test_cli_sizes ${QPLAN_RUNTIME_TARGETS})
 
 # ---- scripts/verify_episodes.py: an independent replay of `qplan eval --dump-episodes`.
 find_package(Python3 COMPONENTS Interpreter)
