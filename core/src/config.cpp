@@ -1,5 +1,6 @@
 #include "qplan/config.hpp"
 
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cstdint>
@@ -16,10 +17,39 @@ using Node = Params::Node;
 
 namespace {
 
-std::shared_ptr<Node> convert(const YAML::Node& y, const std::string& source,
-                              const std::string& path) {
+/// Bounds on what one document may expand to (docs/reliability.md). yaml-cpp
+/// shares an aliased node instead of copying it, so a 10-line "billion laughs"
+/// document loads quickly; the expansion happens here, node by node, and stops
+/// at these bounds instead of exhausting memory.
+constexpr std::size_t kMaxConfigNodes = std::size_t{1} << 18;
+constexpr std::size_t kMaxConfigBytes = std::size_t{64} << 20;
+
+struct Conversion {
+  const std::string& source;
+  std::size_t nodes = 0;
+  std::size_t bytes = 0;
+
+  [[noreturn]] void fail(const YAML::Mark& mark, const std::string& what) const {
+    throw ConfigError(source + (mark.line >= 0 ? ":" + std::to_string(mark.line + 1) : "") + ": " +
+                      what);
+  }
+  void count(const YAML::Node& y, std::size_t bytes_added) {
+    bytes += bytes_added;
+    if (++nodes > kMaxConfigNodes)
+      fail(y.Mark(), "the document expands to more than " + std::to_string(kMaxConfigNodes) +
+                         " values (aliases expanding exponentially?)");
+    if (bytes > kMaxConfigBytes)
+      fail(y.Mark(), "the document expands to more than " + std::to_string(kMaxConfigBytes >> 20) +
+                         " MiB of keys and values (aliases expanding exponentially?)");
+  }
+};
+
+std::shared_ptr<Node> convert(const YAML::Node& y, const std::string& path, int depth,
+                              Conversion& c) {
+  if (depth > kMaxConfigDepth)
+    c.fail(y.Mark(), "nesting deeper than " + std::to_string(kMaxConfigDepth) + " levels");
   auto n = std::make_shared<Node>();
-  n->source = source;
+  n->source = c.source;
   n->path = path;
   const YAML::Mark mark = y.Mark();
   if (mark.line >= 0) {
@@ -39,20 +69,25 @@ std::shared_ptr<Node> convert(const YAML::Node& y, const std::string& source,
     case YAML::NodeType::Sequence:
       n->kind = Node::Kind::Sequence;
       for (std::size_t i = 0; i < y.size(); ++i)
-        n->items.push_back(convert(y[i], source, path + "[" + std::to_string(i) + "]"));
+        n->items.push_back(convert(y[i], path + "[" + std::to_string(i) + "]", depth + 1, c));
       break;
     case YAML::NodeType::Map:
       n->kind = Node::Kind::Map;
       for (const auto& kv : y) {
-        const std::string key = kv.first.as<std::string>();
-        if (n->find(key))
-          throw ConfigError(source + ":" + std::to_string(kv.first.Mark().line + 1) +
-                            ": duplicate key '" + key + "'");
-        n->fields.emplace_back(key,
-                               convert(kv.second, source, path.empty() ? key : path + "." + key));
+        if (!kv.first.IsScalar())
+          c.fail(kv.first.Mark(), (path.empty() ? std::string("top level") : path) +
+                                      ": keys must be plain scalars, found " +
+                                      (kv.first.IsMap()        ? "a map"
+                                       : kv.first.IsSequence() ? "a list"
+                                                               : "null") +
+                                      " as a key");
+        const std::string& key = kv.first.Scalar();
+        if (n->find(key)) c.fail(kv.first.Mark(), "duplicate key '" + key + "'");
+        n->addField(key, convert(kv.second, path.empty() ? key : path + "." + key, depth + 1, c));
       }
       break;
   }
+  c.count(y, n->scalar.size() + n->path.size());
   return n;
 }
 
@@ -89,12 +124,16 @@ Params parseConfig(const std::string& yaml_text, const std::string& source) {
   YAML::Node root;
   try {
     root = YAML::Load(yaml_text);
+  } catch (const YAML::DeepRecursion& e) {  // yaml-cpp's own guard, "bad file"
+    throw ConfigError(source + ":" + std::to_string(e.mark.line + 1) + ": nesting deeper than " +
+                      std::to_string(kMaxConfigDepth) + " levels");
   } catch (const YAML::Exception& e) {
     throw ConfigError(source + ":" + std::to_string(e.mark.line + 1) + ":" +
                       std::to_string(e.mark.column + 1) + ": YAML syntax error: " + e.msg);
   }
   if (!root.IsMap()) throw ConfigError(source + ": expected a YAML map at the top level");
-  return Params(convert(root, source, ""));
+  Conversion conversion{source};
+  return Params(convert(root, "", 0, conversion));
 }
 
 namespace {

@@ -15,10 +15,47 @@ namespace qplan {
 
 using Node = Params::Node;
 
+std::size_t Node::indexOf(const std::string& key) const {
+  if (fields.size() > kIndexFrom) {
+    const auto it = index_.find(key);
+    return it == index_.end() ? kNoField : it->second;
+  }
+  for (std::size_t i = 0; i < fields.size(); ++i)
+    if (fields[i].first == key) return i;
+  return kNoField;
+}
+
 std::shared_ptr<Node> Node::find(const std::string& key) const {
-  for (const auto& [name, child] : fields)
-    if (name == key) return child;
-  return nullptr;
+  const std::size_t i = indexOf(key);
+  return i == kNoField ? nullptr : fields[i].second;
+}
+
+void Node::rebuildIndex() {
+  index_.clear();
+  if (fields.size() <= kIndexFrom) return;
+  index_.reserve(fields.size());
+  for (std::size_t i = 0; i < fields.size(); ++i) index_.emplace(fields[i].first, i);
+}
+
+void Node::addField(std::string key, std::shared_ptr<Node> value) {
+  fields.emplace_back(std::move(key), std::move(value));
+  if (fields.size() == kIndexFrom + 1)
+    rebuildIndex();
+  else if (fields.size() > kIndexFrom + 1)
+    index_.emplace(fields.back().first, fields.size() - 1);
+}
+
+void Node::eraseField(std::size_t position) {
+  fields.erase(fields.begin() + static_cast<std::ptrdiff_t>(position));
+  rebuildIndex();
+}
+
+void Node::renameField(std::size_t position, std::string key) {
+  if (fields.size() > kIndexFrom) {
+    index_.erase(fields[position].first);
+    index_.emplace(key, position);
+  }
+  fields[position].first = std::move(key);
 }
 
 std::string Node::location() const {
@@ -148,12 +185,11 @@ namespace {
 void putField(Node& map, const std::string& key, std::shared_ptr<Node> value,
               std::uint64_t layer = nextLayer()) {
   stampTree(*value, map.source, joinPath(map.path, key), layer);
-  for (auto& [name, child] : map.fields)
-    if (name == key) {
-      child = std::move(value);
-      return;
-    }
-  map.fields.emplace_back(key, std::move(value));
+  const std::size_t i = map.indexOf(key);
+  if (i != Node::kNoField)
+    map.fields[i].second = std::move(value);
+  else
+    map.addField(key, std::move(value));
 }
 }  // namespace
 
@@ -178,21 +214,16 @@ void Params::fail(const std::string& key, const std::string& what) const {
 }
 
 void Params::declareAlias(const std::string& alias, const std::string& canonical) {
-  auto& fields = node_->fields;
-  auto index = [&](const std::string& key) {
-    for (std::size_t i = 0; i < fields.size(); ++i)
-      if (fields[i].first == key) return static_cast<std::ptrdiff_t>(i);
-    return std::ptrdiff_t{-1};
-  };
-  const auto a = index(alias);
-  if (a < 0) return;
-  const auto c = index(canonical);
-  if (c < 0) {  // the node keeps its path: errors name the spelling the user chose
-    fields[static_cast<std::size_t>(a)].first = canonical;
+  Node& map = *node_;
+  const std::size_t a = map.indexOf(alias);
+  if (a == Node::kNoField) return;
+  const std::size_t c = map.indexOf(canonical);
+  if (c == Node::kNoField) {  // the node keeps its path: errors name the spelling the user chose
+    map.renameField(a, canonical);
     return;
   }
-  const auto alias_node = fields[static_cast<std::size_t>(a)].second;
-  const auto canonical_node = fields[static_cast<std::size_t>(c)].second;
+  const auto alias_node = map.fields[a].second;
+  const auto canonical_node = map.fields[c].second;
   if (alias_node->layer == canonical_node->layer)
     throw ConfigError(alias_node->location() + ": " + alias_node->path + " and " +
                       canonical_node->location() + ": " + canonical_node->path +
@@ -209,8 +240,10 @@ void Params::declareAlias(const std::string& alias, const std::string& canonical
   }
   const auto keep = alias_is_later ? c : a;
   const auto drop = alias_is_later ? a : c;
-  fields[static_cast<std::size_t>(keep)] = {canonical, result};
-  fields.erase(fields.begin() + drop);
+  map.fields[keep].second = result;
+  map.eraseField(drop);  // first: `keep` cannot take the canonical name while `drop` holds it
+  const std::size_t kept = keep > drop ? keep - 1 : keep;
+  if (map.fields[kept].first != canonical) map.renameField(kept, canonical);
 }
 
 namespace {
@@ -418,12 +451,8 @@ void Params::applyOverride(const std::string& assignment) {
 }
 
 void Params::erase(const std::string& key) {
-  auto& f = node_->fields;
-  for (auto it = f.begin(); it != f.end(); ++it)
-    if (it->first == key) {
-      f.erase(it);
-      return;
-    }
+  const std::size_t i = node_->indexOf(key);
+  if (i != Node::kNoField) node_->eraseField(i);
 }
 
 void Params::merge(const Params& overrides) {

@@ -6,8 +6,14 @@
 
 namespace qplan {
 
+/// Maps and lists nest at most this deep in a config (yaml-cpp's own parser
+/// guard stops at 2000).
+inline constexpr int kMaxConfigDepth = 100;
+
 /// Parses a YAML file into Params. Throws ConfigError naming file and line on
-/// a missing file or a YAML syntax error.
+/// a missing file, a YAML syntax error, a key that is not a plain scalar
+/// (`? [a, b]: 1`), nesting deeper than kMaxConfigDepth, or a document whose
+/// aliases expand to more than 2^18 values or 64 MiB (docs/reliability.md).
 ///
 /// A top-level `base: other.yaml` (relative to this file) loads that file
 /// first and deep-merges this one over it: maps merge key by key, anything

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 namespace qplan {
@@ -114,6 +115,9 @@ struct Params::Node {
   std::string scalar;
   bool quoted = false;
   std::vector<std::shared_ptr<Node>> items;
+  /// A map's keys and values in insertion order. Read it and replace values
+  /// freely; add, remove or rename keys only through addField, eraseField
+  /// and renameField, which keep the key index in step.
   std::vector<std::pair<std::string, std::shared_ptr<Node>>> fields;
   std::string source;  // file path
   int line = 0;        // 1-based, 0 when unknown
@@ -126,8 +130,26 @@ struct Params::Node {
   /// in different layers the higher one is the later override.
   std::uint64_t layer = 0;
 
+  /// The value of `key`, or null. O(1) on average: maps of more than a few
+  /// keys keep a hash index beside `fields` (a config with 100k keys parses
+  /// in linear time).
   std::shared_ptr<Node> find(const std::string& key) const;
+  /// Position of `key` in fields, or kNoField.
+  static constexpr std::size_t kNoField = static_cast<std::size_t>(-1);
+  std::size_t indexOf(const std::string& key) const;
+  /// Appends a key that is not in the map yet.
+  void addField(std::string key, std::shared_ptr<Node> value);
+  void eraseField(std::size_t position);
+  /// Renames the key at `position` to one that is not in the map yet.
+  void renameField(std::size_t position, std::string key);
   std::string location() const;
+
+ private:
+  void rebuildIndex();
+  /// key -> position in fields; empty while the map has at most kIndexFrom
+  /// keys (a linear scan is faster there and costs no memory).
+  static constexpr std::size_t kIndexFrom = 8;
+  std::unordered_map<std::string, std::size_t> index_;
 };
 
 }  // namespace qplan

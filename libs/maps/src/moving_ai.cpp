@@ -3,6 +3,7 @@
 #include "qplan/maps/map_files.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <functional>
 #include <limits>
@@ -111,7 +112,32 @@ GridMap loadMovingAiMap(const std::string& path) {
 
 namespace {
 
-std::vector<ScenarioEntry> parseScenario(const std::string& path, const GridMap* map) {
+/// The row's stated optimal length against the map's octile shortest path;
+/// an empty string when they agree.
+std::string lengthProblem(const ScenarioEntry& e, const GridMap& map) {
+  if (e.start == e.goal)
+    return "start and goal are the same cell: a scenario row needs two distinct cells";
+  const auto actual = octileShortestPath(map, e.start, e.goal);
+  char stated[64];
+  std::snprintf(stated, sizeof stated, "%.8f", e.optimal_length);
+  if (!actual)
+    return std::string(
+               "the goal cannot be reached from the start on this map (no corner "
+               "cutting), but the row states an optimal length of ") +
+           stated + "; is the row written for another map of the same size?";
+  if (std::fabs(*actual - e.optimal_length) <= kScenarioLengthTolerance) return {};
+  char computed[64];
+  std::snprintf(computed, sizeof computed, "%.8f", *actual);
+  return std::string("field 9 (optimal length) is ") + stated +
+         ", but the shortest path on this map (8-connected, diagonals sqrt(2), no corner "
+         "cutting) is " +
+         computed +
+         "; fix the length (or the map), or set the bench's scenario_check: warn to "
+         "skip such rows";
+}
+
+std::vector<ScenarioEntry> parseScenario(const std::string& path, const GridMap* map,
+                                         ScenarioCheck check, std::vector<std::string>* warnings) {
   const std::string data = readWholeFile(path, "MovingAI scenario");
   const std::vector<std::string_view> lines = splitLines(data);
   if (lines.empty()) fail(path, 1, "expected \"version 1\", found end of file");
@@ -189,6 +215,12 @@ std::vector<ScenarioEntry> parseScenario(const std::string& path, const GridMap*
                    ", " + std::to_string(cell.y) +
                    ")) is an obstacle on the map, expected a free cell");
       }
+      const std::string problem = lengthProblem(e, *map);
+      if (!problem.empty()) {
+        if (check == ScenarioCheck::Error || !warnings) fail(path, line, problem);
+        warnings->push_back(path + ":" + std::to_string(line) + ": " + problem);
+        continue;
+      }
     }
     entries.push_back(std::move(e));
   }
@@ -198,11 +230,13 @@ std::vector<ScenarioEntry> parseScenario(const std::string& path, const GridMap*
 }  // namespace
 
 std::vector<ScenarioEntry> loadMovingAiScenario(const std::string& path) {
-  return parseScenario(path, nullptr);
+  return parseScenario(path, nullptr, ScenarioCheck::Error, nullptr);
 }
 
-std::vector<ScenarioEntry> loadMovingAiScenario(const std::string& path, const GridMap& map) {
-  return parseScenario(path, &map);
+std::vector<ScenarioEntry> loadMovingAiScenario(const std::string& path, const GridMap& map,
+                                                ScenarioCheck check,
+                                                std::vector<std::string>* warnings) {
+  return parseScenario(path, &map, check, warnings);
 }
 
 std::optional<double> octileShortestPath(const GridMap& map, GridCell start, GridCell goal,

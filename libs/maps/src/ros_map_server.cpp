@@ -1,6 +1,7 @@
 // ROS map_server maps: the YAML metadata and its PGM image.
 #include "qplan/maps/map_files.hpp"
 
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -49,6 +50,10 @@ RosMapYaml loadRosMapYaml(const std::string& yaml_path) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
+  } catch (const YAML::DeepRecursion& e) {  // yaml-cpp's guard reports only "bad file"
+    fail(yaml_path, e.mark.line >= 0 ? e.mark.line + 1 : 0,
+         "expected YAML, found nesting " + std::to_string(e.depth()) +
+             " levels deep, over the parser's limit");
   } catch (const YAML::ParserException& e) {
     fail(yaml_path, e.mark.line >= 0 ? e.mark.line + 1 : 0, "expected YAML, " + e.msg);
   } catch (const YAML::Exception& e) {

@@ -82,9 +82,28 @@ struct ScenarioEntry {
 /// enforced).
 std::vector<ScenarioEntry> loadMovingAiScenario(const std::string& path);
 
+/// What loadMovingAiScenario(path, map, ...) does with a row whose optimal
+/// length disagrees with the map: stop (FileFormatError), or report it in
+/// `warnings` and drop the row.
+enum class ScenarioCheck { Error, Warn };
+
+/// Tolerance of the length check: MovingAI prints lengths with 8 decimals;
+/// two different octile lengths a + b·√2 on maps below ~5000 cells a side
+/// differ by far more.
+inline constexpr double kScenarioLengthTolerance = 1e-4;
+
 /// As above, and also checks every row against `map`: the row's width and
-/// height must equal the map's, and start and goal must be free cells.
-std::vector<ScenarioEntry> loadMovingAiScenario(const std::string& path, const GridMap& map);
+/// height must equal the map's, start and goal must be free cells (these
+/// always throw), and the row's optimal length must equal
+/// octileShortestPath(map, start, goal) (no corner cutting) within
+/// kScenarioLengthTolerance; a start equal to its goal and an unreachable
+/// goal fail that check too. A row failing the length check throws a
+/// FileFormatError naming the file, the line, both lengths and the fix under
+/// ScenarioCheck::Error; under ScenarioCheck::Warn it is left out of the
+/// result and its message ("path:line: ...") appended to `*warnings`.
+std::vector<ScenarioEntry> loadMovingAiScenario(const std::string& path, const GridMap& map,
+                                                ScenarioCheck check = ScenarioCheck::Error,
+                                                std::vector<std::string>* warnings = nullptr);
 
 /// Length of the shortest 8-connected path from `start` to `goal` with step
 /// costs 1 (axis) and √2 (diagonal) — the metric of MovingAI's optimal
