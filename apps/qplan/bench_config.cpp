@@ -1,6 +1,7 @@
 #include "bench_config.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 
 #include "qplan/config.hpp"
@@ -50,12 +51,26 @@ void readGeneratedTasks(Params& s, std::uint32_t seed, TaskSet& set) {
   }
 }
 
-/// `map` + `scenario` (+ `rows`, 0 = all): MovingAI scenario rows.
+/// `map` + `scenario` (+ `rows`, 0 = all): MovingAI scenario rows, each
+/// checked against the map. `scenario_check: error` (default) stops at a row
+/// whose optimal length is wrong; `warn` prints one line per such row (the
+/// first kMaxScenarioWarnings, then a count) and leaves the rows out.
 void readScenarioTasks(Params& s, TaskSet& set) {
   const std::string map_path = resolveConfigPath(s, s.getString("map"));
   auto map = std::make_shared<const GridMap>(maps::loadMovingAiMap(map_path));
   if (!s.has("scenario")) s.fail("scenario", "a map task set needs a MovingAI .scen file");
-  const auto rows = maps::loadMovingAiScenario(resolveConfigPath(s, s.getString("scenario")), *map);
+  const std::string scenario_path = resolveConfigPath(s, s.getString("scenario"));
+  const auto check = s.getChoice("scenario_check", {"error", "warn"}, "error") == "warn"
+                         ? maps::ScenarioCheck::Warn
+                         : maps::ScenarioCheck::Error;
+  std::vector<std::string> warnings;
+  const auto rows = maps::loadMovingAiScenario(scenario_path, *map, check, &warnings);
+  constexpr std::size_t kMaxScenarioWarnings = 20;
+  for (std::size_t i = 0; i < warnings.size() && i < kMaxScenarioWarnings; ++i)
+    std::fprintf(stderr, "qplan bench: warning: %s (row skipped)\n", warnings[i].c_str());
+  if (warnings.size() > kMaxScenarioWarnings)
+    std::fprintf(stderr, "qplan bench: warning: %s: %zu more rows skipped for the same reasons\n",
+                 scenario_path.c_str(), warnings.size() - kMaxScenarioWarnings);
   const auto limit = s.getIntIn("rows", 0, 1000000, 0);
   for (const auto& row : rows) {
     if (limit > 0 && static_cast<std::int64_t>(set.tasks.size()) >= limit) break;

@@ -3,6 +3,7 @@
 #include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -20,12 +21,15 @@ namespace {
 /// Bounds on what one document may expand to (docs/reliability.md). yaml-cpp
 /// shares an aliased node instead of copying it, so a 10-line "billion laughs"
 /// document loads quickly; the expansion happens here, node by node, and stops
-/// at these bounds instead of exhausting memory.
-constexpr std::size_t kMaxConfigNodes = std::size_t{1} << 18;
+/// at these bounds instead of exhausting memory. Without aliases a document
+/// cannot hold more values than half its bytes, so the value bound is the
+/// larger of kMinConfigNodes and that.
+constexpr std::size_t kMinConfigNodes = std::size_t{1} << 16;
 constexpr std::size_t kMaxConfigBytes = std::size_t{64} << 20;
 
 struct Conversion {
   const std::string& source;
+  std::size_t max_nodes;
   std::size_t nodes = 0;
   std::size_t bytes = 0;
 
@@ -35,8 +39,8 @@ struct Conversion {
   }
   void count(const YAML::Node& y, std::size_t bytes_added) {
     bytes += bytes_added;
-    if (++nodes > kMaxConfigNodes)
-      fail(y.Mark(), "the document expands to more than " + std::to_string(kMaxConfigNodes) +
+    if (++nodes > max_nodes)
+      fail(y.Mark(), "the document expands to more than " + std::to_string(max_nodes) +
                          " values (aliases expanding exponentially?)");
     if (bytes > kMaxConfigBytes)
       fail(y.Mark(), "the document expands to more than " + std::to_string(kMaxConfigBytes >> 20) +
@@ -132,7 +136,7 @@ Params parseConfig(const std::string& yaml_text, const std::string& source) {
                       std::to_string(e.mark.column + 1) + ": YAML syntax error: " + e.msg);
   }
   if (!root.IsMap()) throw ConfigError(source + ": expected a YAML map at the top level");
-  Conversion conversion{source};
+  Conversion conversion{source, std::max(kMinConfigNodes, yaml_text.size() / 2)};
   return Params(convert(root, "", 0, conversion));
 }
 

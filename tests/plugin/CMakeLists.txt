@@ -122,6 +122,8 @@ qplan_test(test_cli SOURCES test_cli.cpp LIBS nlohmann_json::nlohmann_json)
 qplan_test(test_cli_plugins SOURCES test_cli_plugins.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_cli_plugins qplan_test_plugins ${QPLAN_RUNTIME_TARGETS})
 add_dependencies(test_cli qplan_test_plugins ${QPLAN_RUNTIME_TARGETS})
+qplan_test(test_cli_inputs SOURCES test_cli_inputs.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(test_cli_inputs ${QPLAN_RUNTIME_TARGETS})
 
 # ---- scripts/verify_episodes.py: an independent replay of `qplan eval --dump-episodes`.
 find_package(Python3 COMPONENTS Interpreter)

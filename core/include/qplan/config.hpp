@@ -13,7 +13,8 @@ inline constexpr int kMaxConfigDepth = 100;
 /// Parses a YAML file into Params. Throws ConfigError naming file and line on
 /// a missing file, a YAML syntax error, a key that is not a plain scalar
 /// (`? [a, b]: 1`), nesting deeper than kMaxConfigDepth, or a document whose
-/// aliases expand to more than 2^18 values or 64 MiB (docs/reliability.md).
+/// aliases expand to more than max(2^16, its bytes / 2) values or 64 MiB
+/// (docs/reliability.md).
 ///
 /// A top-level `base: other.yaml` (relative to this file) loads that file
 /// first and deep-merges this one over it: maps merge key by key, anything

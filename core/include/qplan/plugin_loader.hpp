@@ -121,9 +121,10 @@ class PluginLoader {
 /// file:line when it is missing or empty.
 std::string pluginNameOf(Params& section);
 
-/// Runs `configure` and turns anything but a ConfigError into a
+/// Runs `configure` and turns anything but a ConfigError or a FileFormatError
+/// (a data file the plugin reads, e.g. a rules table: exit 4) into a
 /// PluginConfigureError naming the plugin; then rejects unused keys.
-/// A ConfigError is re-thrown as a copy made here, not the plugin's object: the
+/// Those two are re-thrown as copies made here, not the plugin's objects: the
 /// caller may destroy the plugin (and unload its library) while it unwinds.
 template <class Fn>
 void configurePlugin(const std::string& plugin_name, Params& params, Fn&& configure) {
@@ -131,6 +132,8 @@ void configurePlugin(const std::string& plugin_name, Params& params, Fn&& config
     configure();
   } catch (const ConfigError& e) {
     throw ConfigError(e.what());
+  } catch (const FileFormatError& e) {
+    throw FileFormatError(e.what());
   } catch (const std::exception& e) {
     throw PluginConfigureError(params.location() + ": plugin '" + plugin_name +
                                "' failed to configure: " + e.what());

@@ -1,5 +1,6 @@
 #include "qplan/grid/observation_model.hpp"
 
+#include <filesystem>
 #include <stdexcept>
 #include <utility>
 
@@ -63,10 +64,21 @@ void ObservationModel::configure(Params& environment, PluginPtr<Sensor> sensor) 
       }
       environment.fail("rules_file", why);
     }
+    const std::string rules_path = resolveConfigPath(environment, rules_file);
+    // A path to nothing is a config error (exit 2); a table that is there but
+    // defective, or not a regular file, is a data-file error (exit 4).
+    std::error_code ec;
+    if (!std::filesystem::exists(rules_path, ec))
+      environment.fail("rules_file", rules_path + ": no such file");
     try {
-      rules = RulesTable::load(resolveConfigPath(environment, rules_file));
+      rules = RulesTable::load(rules_path);
     } catch (const FileFormatError& e) {
-      environment.fail("rules_file", e.what());
+      // Reported at the key that chose the file.
+      try {
+        environment.fail("rules_file", e.what());
+      } catch (const ConfigError& located) {
+        throw FileFormatError(located.what());
+      }
     }
   }
   const int memory_radius = static_cast<int>(environment.getIntIn("memory_patch_radius", 0, 8, 0));
