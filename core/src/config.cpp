@@ -1,7 +1,9 @@
 #include "qplan/config.hpp"
 
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -16,20 +18,42 @@ using Node = Params::Node;
 
 namespace {
 
-/// Values one config may expand to beyond one per byte of its text. Without
-/// aliases every value takes at least one byte; yaml-cpp shares an aliased
-/// node, but Params copies it at every alias, so ten lines of nested aliases
-/// ("billion laughs") would otherwise become 10^9 values.
-constexpr std::size_t kMaxAliasExpansion = std::size_t{1} << 16;
+/// Bounds on what one document may expand to (docs/reliability.md). yaml-cpp
+/// shares an aliased node instead of copying it, so a 10-line "billion laughs"
+/// document loads quickly; the expansion happens here, node by node, and stops
+/// at these bounds instead of exhausting memory. Without aliases a document
+/// cannot hold more values than half its bytes, so the value bound is the
+/// larger of kMinConfigNodes and that.
+constexpr std::size_t kMinConfigNodes = std::size_t{1} << 16;
+constexpr std::size_t kMaxConfigBytes = std::size_t{64} << 20;
 
-std::shared_ptr<Node> convert(const YAML::Node& y, const std::string& source,
-                              const std::string& path, std::size_t& nodes_left) {
-  if (nodes_left-- == 0)
-    throw ConfigError(source + ": YAML aliases expand to more than " +
-                      std::to_string(kMaxAliasExpansion) +
-                      " values beyond one per byte of the file (at '" + path + "')");
+struct Conversion {
+  const std::string& source;
+  std::size_t max_nodes;
+  std::size_t nodes = 0;
+  std::size_t bytes = 0;
+
+  [[noreturn]] void fail(const YAML::Mark& mark, const std::string& what) const {
+    throw ConfigError(source + (mark.line >= 0 ? ":" + std::to_string(mark.line + 1) : "") + ": " +
+                      what);
+  }
+  void count(const YAML::Node& y, std::size_t bytes_added) {
+    bytes += bytes_added;
+    if (++nodes > max_nodes)
+      fail(y.Mark(), "the document expands to more than " + std::to_string(max_nodes) +
+                         " values (aliases expanding exponentially?)");
+    if (bytes > kMaxConfigBytes)
+      fail(y.Mark(), "the document expands to more than " + std::to_string(kMaxConfigBytes >> 20) +
+                         " MiB of keys and values (aliases expanding exponentially?)");
+  }
+};
+
+std::shared_ptr<Node> convert(const YAML::Node& y, const std::string& path, int depth,
+                              Conversion& c) {
+  if (depth > kMaxConfigDepth)
+    c.fail(y.Mark(), "nesting deeper than " + std::to_string(kMaxConfigDepth) + " levels");
   auto n = std::make_shared<Node>();
-  n->source = source;
+  n->source = c.source;
   n->path = path;
   const YAML::Mark mark = y.Mark();
   if (mark.line >= 0) {
@@ -49,28 +73,25 @@ std::shared_ptr<Node> convert(const YAML::Node& y, const std::string& source,
     case YAML::NodeType::Sequence:
       n->kind = Node::Kind::Sequence;
       for (std::size_t i = 0; i < y.size(); ++i)
-        n->items.push_back(convert(y[i], source, path + "[" + std::to_string(i) + "]", nodes_left));
+        n->items.push_back(convert(y[i], path + "[" + std::to_string(i) + "]", depth + 1, c));
       break;
     case YAML::NodeType::Map:
       n->kind = Node::Kind::Map;
       for (const auto& kv : y) {
-        // `? [a, b]: 1` and `{x: 1}: 2` are valid YAML, but a config key is a
-        // name: yaml-cpp's as<std::string>() would throw its own BadConversion.
-        if (kv.first.IsSequence() || kv.first.IsMap())
-          throw ConfigError(source + ":" + std::to_string(kv.first.Mark().line + 1) + ":" +
-                            std::to_string(kv.first.Mark().column + 1) + ": " +
-                            (path.empty() ? std::string("a key") : "a key of '" + path + "'") +
-                            " must be a plain name, got a " +
-                            (kv.first.IsSequence() ? "sequence" : "map"));
-        const std::string key = kv.first.as<std::string>();
-        if (n->find(key))
-          throw ConfigError(source + ":" + std::to_string(kv.first.Mark().line + 1) +
-                            ": duplicate key '" + key + "'");
-        n->fields.emplace_back(
-            key, convert(kv.second, source, path.empty() ? key : path + "." + key, nodes_left));
+        if (!kv.first.IsScalar())
+          c.fail(kv.first.Mark(), (path.empty() ? std::string("top level") : path) +
+                                      ": keys must be plain scalars, found " +
+                                      (kv.first.IsMap()        ? "a map"
+                                       : kv.first.IsSequence() ? "a list"
+                                                               : "null") +
+                                      " as a key");
+        const std::string& key = kv.first.Scalar();
+        if (n->find(key)) c.fail(kv.first.Mark(), "duplicate key '" + key + "'");
+        n->addField(key, convert(kv.second, path.empty() ? key : path + "." + key, depth + 1, c));
       }
       break;
   }
+  c.count(y, n->scalar.size() + n->path.size());
   return n;
 }
 
@@ -107,13 +128,16 @@ Params parseConfig(const std::string& yaml_text, const std::string& source) {
   YAML::Node root;
   try {
     root = YAML::Load(yaml_text);
+  } catch (const YAML::DeepRecursion& e) {  // yaml-cpp's own guard, "bad file"
+    throw ConfigError(source + ":" + std::to_string(e.mark.line + 1) + ": nesting deeper than " +
+                      std::to_string(kMaxConfigDepth) + " levels");
   } catch (const YAML::Exception& e) {
     throw ConfigError(source + ":" + std::to_string(e.mark.line + 1) + ":" +
                       std::to_string(e.mark.column + 1) + ": YAML syntax error: " + e.msg);
   }
   if (!root.IsMap()) throw ConfigError(source + ": expected a YAML map at the top level");
-  std::size_t nodes_left = yaml_text.size() + kMaxAliasExpansion;
-  return Params(convert(root, source, "", nodes_left));
+  Conversion conversion{source, std::max(kMinConfigNodes, yaml_text.size() / 2)};
+  return Params(convert(root, "", 0, conversion));
 }
 
 namespace {

@@ -179,8 +179,6 @@ TrainingResult trainInto(TrainingSetup& setup, const Params& config, const std::
   auto& replay = setup.replay;
   const int obs_dim = env->observationSpace().dim();
   const bool online = !replay;
-  // A resumed run's checkpoint replaces the transferred state below.
-  if (!setup.init_from.empty()) policy->transferFrom(setup.init_from);
 
   const fs::path out(out_dir);
   const std::string weights_path = (out / "weights.qpw").string();
@@ -417,6 +415,9 @@ TrainingResult train(Params config, const std::string& out_dir, const ProgressFn
   };
   // ---- everything that can fail on bad input happens before any output.
   TrainingSetup setup = prepare(config);
+  // Transfer reads a weights file: a bad one fails here, before any output.
+  // A resumed run's checkpoint later replaces the transferred state.
+  if (!setup.init_from.empty()) setup.policy->transferFrom(setup.init_from);
   requireALegalStart(setup, config);
   const std::string config_yaml = toYaml(config);
   nlohmann::json fields;

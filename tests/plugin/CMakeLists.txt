@@ -130,6 +130,8 @@ if(TARGET qplan_bench_app)
 endif()
 qplan_test(test_cli_sizes SOURCES test_cli_sizes.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_cli_sizes ${QPLAN_RUNTIME_TARGETS})
+qplan_test(test_cli_inputs SOURCES test_cli_inputs.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(test_cli_inputs ${QPLAN_RUNTIME_TARGETS})
 
 # ---- scripts/verify_episodes.py: an independent replay of `qplan eval --dump-episodes`.
 find_package(Python3 COMPONENTS Interpreter)

@@ -43,9 +43,9 @@ std::string errorOf(F&& f) {
 // a sequence or a map (valid YAML, no config key).
 TEST(FuzzRegression, ConfigComplexKeyIsAConfigError) {
   EXPECT_CONTAINS(errorOf<ConfigError>([] { parseConfig("? [a, b]\n: 1\n", "k.yaml"); }),
-                  "k.yaml:1:3: a key must be a plain name, got a sequence");
+                  "k.yaml:1: top level: keys must be plain scalars, found a list as a key");
   EXPECT_CONTAINS(errorOf<ConfigError>([] { parseConfig("m:\n  {x: 1}: 2\n", "k.yaml"); }),
-                  "k.yaml:2:3: a key of 'm' must be a plain name, got a map");
+                  "k.yaml:2: m: keys must be plain scalars, found a map as a key");
 }
 
 // fuzz_config: nested aliases ("billion laughs") expanded without bound into
@@ -60,7 +60,7 @@ TEST(FuzzRegression, ConfigAliasExpansionIsBounded) {
     yaml += "]\n";
   }
   EXPECT_CONTAINS(errorOf<ConfigError>([&] { parseConfig(yaml, "laughs.yaml"); }),
-                  "laughs.yaml: YAML aliases expand to more than");
+                  "laughs.yaml:1: the document expands to more than");
   // Aliases within the bound still work, as copies.
   const Params ok = parseConfig("a: &m {x: 1, y: [1, 2]}\nb: *m\n", "ok.yaml");
   EXPECT_EQ(ok.child("b").getIntList("y").size(), 2u);
