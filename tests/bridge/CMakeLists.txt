@@ -71,4 +71,8 @@ if(TARGET qplan_bench_app)
     QPLAN_SYSTEM_PYTHON="${QPLAN_SYSTEM_PYTHON}"
     QPLAN_BINARY="$<TARGET_FILE:qplan>")
   add_dependencies(test_bench_app qplan qplan_grid_env qplan_ego_patch qplan_double_bp_q)
+  qplan_test(test_bench_scenario_check SOURCES test_bench_scenario_check.cpp
+             LIBS qplan_bench_app qplan_policy_planner)
+  target_compile_definitions(test_bench_scenario_check PRIVATE QPLAN_BINARY="$<TARGET_FILE:qplan>")
+  add_dependencies(test_bench_scenario_check qplan)
 endif()
