@@ -50,6 +50,11 @@ TEST_F(Cli, AReplayCapacityLargerThanMemoryIsAConfigErrorNamingCapacity) {
 // memory) is a config error naming the section, not "plugin error ...
 // std::bad_alloc". 1e8 transitions of 5 features need about 11 GB.
 TEST_F(Cli, AFailedAllocationInConfigureIsAConfigErrorNamingTheSection) {
+#if defined(__SANITIZE_ADDRESS__)
+  // AddressSanitizer reserves terabytes of address space for its shadow
+  // memory, so a process under an address-space limit cannot start at all.
+  GTEST_SKIP() << "prlimit --as cannot run an AddressSanitizer build";
+#endif
   const std::string out = dir_.file("limited");
   const RunResult r =
       runQplan({"train", config_, "--out", out, "--quiet", "--set", "replay.plugin=replay_uniform",
