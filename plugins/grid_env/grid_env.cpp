@@ -5,10 +5,10 @@
 
 #include "qplan/config.hpp"
 #include "qplan/errors.hpp"
-#include "qplan/memory_budget.hpp"
 #include "qplan/grid/local_features.hpp"
 #include "qplan/grid/motion.hpp"
 #include "qplan/grid/shortest_path.hpp"
+#include "qplan/memory_budget.hpp"
 
 namespace qplan::plugins {
 
@@ -83,7 +83,7 @@ void GridEnv::configure(Params& params, PluginPtr<Sensor> sensor) {
   } catch (const ConfigError&) {
     throw;
   } catch (const Error& e) {
-    const std::string key = tasks.kind == "special"  ? "special"
+    const std::string key = tasks.kind == "special" ? "special"
                             : tasks.kind == "empty" ? "min_start_goal_distance"
                                                     : "obstacle_density";
     params.fail(key, std::string(e.what()) + "; this generator cannot satisfy the config (lower " +
