@@ -14,7 +14,8 @@ if(NOT QPLAN_SYSTEM_PYTHON)
 endif()
 add_test(NAME report.make_report
          COMMAND ${QPLAN_SYSTEM_PYTHON} -m unittest discover -s ${PROJECT_SOURCE_DIR}/tests/report)
-set_tests_properties(report.make_report PROPERTIES TIMEOUT 300)
+qplan_test_timeout(timeout 300)
+set_tests_properties(report.make_report PROPERTIES TIMEOUT ${timeout})
 
 # The installed package (issue #9): install, move the prefix, build the two
 # out-of-tree example plugins with find_package(qplan), train/evaluate/plan
@@ -24,5 +25,5 @@ if(TARGET qplan_ompl_bridge)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/out_of_tree.sh
                    ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} "${CMAKE_BUILD_TYPE}"
                    "${CMAKE_CXX_FLAGS}")
-  set_tests_properties(install.out_of_tree PROPERTIES TIMEOUT 300 LABELS install)
+  set_tests_properties(install.out_of_tree PROPERTIES TIMEOUT ${timeout} LABELS install)
 endif()

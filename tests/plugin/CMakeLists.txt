@@ -86,7 +86,8 @@ macro(qplan_conformance_case label plugin)
     string(APPEND cpp_overrides "\"${assignment}\", ")
   endforeach()
   add_test(NAME check_plugin.${label} COMMAND $<TARGET_FILE:qplan> check-plugin ${plugin} ${check_args})
-  set_tests_properties(check_plugin.${label} PROPERTIES TIMEOUT 300)
+  qplan_test_timeout(check_timeout 300)
+  set_tests_properties(check_plugin.${label} PROPERTIES TIMEOUT ${check_timeout})
   string(APPEND conformance_cases_inc "    {\"${label}\", \"${plugin}\", {${cpp_overrides}}},\n")
 endmacro()
 foreach(target IN LISTS qplan_plugin_targets)
@@ -160,7 +161,8 @@ if(Python3_Interpreter_FOUND)
               --stdout "^1 episodes, 0 successes verified, 1 failed$"
               -- ${Python3_EXECUTABLE} ${verify_script} ${data}/tampered_${tampered}.jsonl)
   endforeach()
-  set_tests_properties(verify_episodes.trained_dump PROPERTIES TIMEOUT 120)
+  qplan_test_timeout(timeout 120)
+  set_tests_properties(verify_episodes.trained_dump PROPERTIES TIMEOUT ${timeout})
 
   # Exact resume (docs/reliability.md): kill -9 at seeded moments, resume,
   # byte-identical outputs. Tiny budgets derived from the committed configs.
@@ -188,8 +190,9 @@ if(Python3_Interpreter_FOUND)
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_folder_check.py
             --qplan $<TARGET_FILE:qplan> --config ${PROJECT_SOURCE_DIR}/configs/paper/empty.yaml
             --work ${work}/../run_folder ${tiny})
+  qplan_test_timeout(timeout 300)
   set_tests_properties(resume.double_bp_q_per resume.double_bp_q_uniform resume.double_q_tabular
-                       resume.curriculum run_folder.rules PROPERTIES TIMEOUT 300)
+                       resume.curriculum run_folder.rules PROPERTIES TIMEOUT ${timeout})
 else()
   message(WARNING "python3 not found: verify_episodes tests are not registered")
 endif()
