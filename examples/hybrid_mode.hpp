@@ -26,9 +26,8 @@
 #include "qplan/bridge/hybrid_planner.hpp"
 #include "qplan/bridge/ompl_adapters.hpp"
 #include "qplan/bridge/policy_planner.hpp"
+#include "qplan/bridge/unknown_obstacles.hpp"
 #include "qplan/grid/grid_map.hpp"
-#include "qplan/maps/map_files.hpp"
-#include "qplan/rng.hpp"
 #include "qplan/types.hpp"
 
 namespace qplan::examples {
@@ -79,37 +78,22 @@ inline HybridRun runHybrid(const GridMap& known_map, const bridge::PolicyPlanner
                          ? bridge::RobotShape::circle(settings.robot_radius_cells * res)
                          : bridge::RobotShape::point();
 
-  // The true world: new cells on the optimal path, not next to start or goal.
-  GridMap true_map = known_map;
-  const auto optimal = bridge::octileAStar(known_map, task.start, task.goal);
-  std::vector<GridCell> path_cells;
-  if (optimal) path_cells = optimal->cells;
-  const auto nearEnd = [&](GridCell c) {
-    return std::max(std::abs(c.x - task.start.x), std::abs(c.y - task.start.y)) <= 1 ||
-           std::max(std::abs(c.x - task.goal.x), std::abs(c.y - task.goal.y)) <= 1;
-  };
-  path_cells.erase(std::remove_if(path_cells.begin(), path_cells.end(), nearEnd), path_cells.end());
-  Rng rng(seed);
-  // Only cells that leave a local detour: the true world's optimum stays
-  // within `max_detour_cells` of the known one. Closing a 1-cell door would
-  // make the task one for a new global plan with the obstacle mapped, not for
-  // the local policy.
-  while (run.new_obstacles < settings.new_obstacles && !path_cells.empty()) {
-    const auto i =
-        static_cast<std::size_t>(rng.uniformInt(0, static_cast<int>(path_cells.size()) - 1));
-    const GridCell c = path_cells[i];
-    path_cells.erase(path_cells.begin() + static_cast<std::ptrdiff_t>(i));
-    true_map.setOccupied(c.x, c.y, true);
-    const auto detour = maps::octileShortestPath(true_map, task.start, task.goal);
-    if (!optimal || !detour || *detour > optimal->length + settings.max_detour_cells) {
-      true_map.setOccupied(c.x, c.y, false);
-      continue;
-    }
-    ++run.new_obstacles;
-  }
+  // The true world: new cells on the optimal path, not next to start or goal,
+  // that leave a local detour: the true world's optimum stays within
+  // `max_detour_cells` of the known one. Closing a 1-cell door would make the
+  // task one for a new global plan with the obstacle mapped, not for the
+  // local policy.
+  bridge::NewObstacleSettings placement;
+  placement.count = settings.new_obstacles;
+  placement.placement = bridge::NewObstacleSettings::Placement::OnPath;
+  placement.max_detour_cells = settings.max_detour_cells;
+  placement.seed = seed;
+  bridge::TrueWorld world = bridge::placeNewObstacles(known_map, task.start, task.goal, placement);
+  run.new_obstacles = static_cast<int>(world.added.size());
+  auto true_map = std::make_shared<const GridMap>(std::move(world.map));
 
   auto known_si = bridge::makeSpaceInformation(known_map, robot, SpaceKind::R2);
-  auto true_si = bridge::makeSpaceInformation(true_map, robot, SpaceKind::R2);
+  auto true_si = bridge::makeSpaceInformation(*true_map, robot, SpaceKind::R2);
   bridge::HybridPlanner planner(true_si, local, known_si, settings.planner);
   bool first_plan = true;
   planner.setGlobalPathCallback([&](const og::PathGeometric& global_path) {
@@ -122,21 +106,14 @@ inline HybridRun runHybrid(const GridMap& known_map, const bridge::PolicyPlanner
   // The mapping layer: a re-plan knows the new cells the robot has passed
   // within its sensor's range (the ego patch's 3 cells).
   planner.setReplanWorld([&](const og::PathGeometric& driven) {
-    GridMap seen = known_map;
-    for (int y = 0; y < true_map.height(); ++y)
-      for (int x = 0; x < true_map.width(); ++x) {
-        if (!true_map.occupied({x, y}) || known_map.occupied({x, y})) continue;
-        const Eigen::Vector2d c = true_map.cellCentre({x, y});
-        for (std::size_t i = 0; i < driven.getStateCount(); ++i) {
-          const Pose2D p = bridge::stateToPose(SpaceKind::R2, driven.getState(i));
-          if (std::max(std::abs(p.x - c.x()), std::abs(p.y - c.y())) <=
-              settings.sensor_range_cells * res + 1e-9) {
-            seen.setOccupied(x, y, true);
-            break;
-          }
-        }
-      }
-    return bridge::makeSpaceInformation(seen, robot, SpaceKind::R2);
+    bridge::SensedMap sensed(known_map, true_map, settings.sensor_range_cells);
+    for (std::size_t i = 0; i < driven.getStateCount(); ++i) {
+      const Pose2D p = bridge::stateToPose(SpaceKind::R2, driven.getState(i));
+      sensed.sense({p.x, p.y});
+    }
+    auto belief = std::make_shared<const GridMap>(sensed.belief());
+    return bridge::PlanningWorld{bridge::makeSpaceInformation(*belief, robot, SpaceKind::R2),
+                                 belief};
   });
   planner.setup();
 

@@ -23,12 +23,14 @@ if(QPLAN_HAVE_OMPL AND TARGET fcl)
     src/fcl_world.cpp
     src/grid_astar_planner.cpp
     src/hybrid_planner.cpp
+    src/known_map_planners.cpp
     src/loaded_policy.cpp
     src/local_policy_stepper.cpp
     src/ompl_adapters.cpp
     src/planner_registry.cpp
     src/policy_planner.cpp
-    src/policy_step_core.cpp)
+    src/policy_step_core.cpp
+    src/unknown_obstacles.cpp)
   target_include_directories(qplan_ompl_bridge PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "qplan/bridge/unknown_obstacles.hpp"
 #include "qplan/config.hpp"
 #include "qplan/grid/grid_episode.hpp"
 #include "qplan/grid/motion.hpp"
@@ -85,7 +86,56 @@ void readScenarioTasks(Params& s, TaskSet& set) {
   }
 }
 
-std::vector<TaskSet> readTaskSets(Params root, std::uint32_t seed) {
+/// `new_obstacles: {count, placement, max_detour, seed}`: each task's true
+/// world (bridge::placeNewObstacles), seeded by `seed` and the task's index.
+/// Tasks where fewer than `count` cells could be placed keep the ones placed
+/// (summary.json counts them).
+void addNewObstacles(Params& s, TaskSet& set) {
+  Params n = s.child("new_obstacles");
+  bridge::NewObstacleSettings settings;
+  settings.count = static_cast<int>(n.getIntIn("count", 1, 10000, settings.count));
+  settings.placement = n.getChoice("placement", {"on_path", "random"}, "on_path") == "random"
+                           ? bridge::NewObstacleSettings::Placement::Random
+                           : bridge::NewObstacleSettings::Placement::OnPath;
+  if (n.has("max_detour") && n.getString("max_detour") == "none")
+    settings.max_detour_cells.reset();
+  else
+    settings.max_detour_cells = n.getDoubleIn("max_detour", 0.0, 1e6, *settings.max_detour_cells);
+  const auto seed = static_cast<std::uint64_t>(n.getIntIn("seed", 0, 0xFFFFFFFF, 0));
+  n.rejectUnusedKeys("new_obstacles of task set '" + set.name + "'");
+  for (std::size_t i = 0; i < set.tasks.size(); ++i) {
+    BenchTask& t = set.tasks[i];
+    settings.seed = (seed << 32) | i;
+    bridge::TrueWorld world = bridge::placeNewObstacles(*t.map, t.start, t.goal, settings);
+    t.new_obstacles = std::move(world.added);
+    t.optimal = world.optimal_cells * t.map->resolution();
+    t.drivable = threeActionDrivable(world.map, t.start, t.goal);
+    t.true_map = std::make_shared<const GridMap>(std::move(world.map));
+  }
+}
+
+/// `planners: [names]`: the planners of this set, by name, in file order.
+std::vector<std::size_t> readSetPlanners(Params& s, const std::vector<bridge::PlannerEntry>& all) {
+  std::vector<std::size_t> out;
+  if (!s.has("planners")) {
+    for (std::size_t i = 0; i < all.size(); ++i) out.push_back(i);
+    return out;
+  }
+  const auto names = s.getStringList("planners", {});
+  if (names.empty()) s.fail("planners", "expected at least one planner name");
+  for (std::size_t i = 0; i < all.size(); ++i)
+    if (std::find(names.begin(), names.end(), all[i].name) != names.end()) out.push_back(i);
+  for (const auto& name : names) {
+    const bool known = std::any_of(all.begin(), all.end(),
+                                   [&](const bridge::PlannerEntry& e) { return e.name == name; });
+    if (!known) s.fail("planners", "no planner named '" + name + "' in `planners`");
+  }
+  if (out.size() != names.size()) s.fail("planners", "a planner is named twice");
+  return out;
+}
+
+std::vector<TaskSet> readTaskSets(Params root, std::uint32_t seed,
+                                  const std::vector<bridge::PlannerEntry>& planners) {
   Params sets = root.child("task_sets");
   if (sets.keys().empty()) sets.fail("task_sets", "expected at least one task set");
   std::vector<TaskSet> out;
@@ -100,20 +150,23 @@ std::vector<TaskSet> readTaskSets(Params root, std::uint32_t seed) {
     else
       s.fail("environment",
              "a task set needs `environment` (a training config) or `map` + `scenario`");
-    s.rejectUnusedKeys("task set '" + name + "'");
     if (set.tasks.empty()) s.fail("tasks", "no tasks");
+    if (s.has("new_obstacles")) addNewObstacles(s, set);
+    set.planners = readSetPlanners(s, planners);
+    s.rejectUnusedKeys("task set '" + name + "'");
     out.push_back(std::move(set));
   }
   return out;
 }
 
-std::vector<bridge::PlannerEntry> readPlanners(Params root, double default_time) {
+std::vector<bridge::PlannerEntry> readPlanners(Params root, double default_time,
+                                               double default_simplify) {
   Params planners = root.child("planners");
   if (planners.keys().empty()) planners.fail("planners", "expected at least one planner");
   const bridge::PlannerRegistry registry;
   std::vector<bridge::PlannerEntry> out;
   for (const std::string& name : planners.keys())
-    out.push_back(registry.read(name, planners.child(name), default_time));
+    out.push_back(registry.read(name, planners.child(name), default_time, default_simplify));
   return out;
 }
 
@@ -129,8 +182,10 @@ BenchConfig readBenchConfig(const std::string& config_path,
   c.robot_radius = root.getDoubleIn("robot_radius", 0.0, 0.49, 0.25);
   const double default_time = root.getDoubleIn("time_limit", 1e-3, 3600.0, 1.0);
   c.max_memory_mb = root.getDoubleIn("max_memory_mb", 64.0, 1e6, 4096.0);
-  c.planners = readPlanners(root, default_time);
-  c.task_sets = readTaskSets(root, c.seed);
+  c.simplify_time = root.getDoubleIn("simplify_time", 0.0, 60.0, 0.0);
+  c.progress_every = root.getDoubleIn("progress_every", 0.1, 86400.0, 10.0);
+  c.planners = readPlanners(root, default_time, c.simplify_time);
+  c.task_sets = readTaskSets(root, c.seed, c.planners);
   root.rejectUnusedKeys("bench config");
   for (const auto& p : c.planners) c.max_time_limit = std::max(c.max_time_limit, p.time_limit);
   return c;

@@ -15,10 +15,14 @@ namespace qplan::app {
 
 /// One query: a start and goal cell on a map.
 struct BenchTask {
-  std::shared_ptr<const GridMap> map;
+  std::shared_ptr<const GridMap> map;  ///< the map the planners know
+  /// With `new_obstacles`: the true world the planners execute in (`map`
+  /// plus `new_obstacles`); null otherwise.
+  std::shared_ptr<const GridMap> true_map;
+  std::vector<GridCell> new_obstacles;
   std::string map_name;
   GridCell start, goal;
-  double optimal = 0.0;  // octile, no corner cutting, map units
+  double optimal = 0.0;  // octile, no corner cutting, map units, in the true world
   // The paper's three-action motion model can drive it at all (no corner
   // cutting, from the heading toward the goal): the ceiling of the learned
   // planners, which cannot turn in place.
@@ -28,6 +32,9 @@ struct BenchTask {
 struct TaskSet {
   std::string name;
   std::vector<BenchTask> tasks;
+  /// `planners`: the indices into BenchConfig::planners run on this set
+  /// (default: all, in file order).
+  std::vector<std::size_t> planners;
 };
 
 struct BenchConfig {
@@ -36,6 +43,8 @@ struct BenchConfig {
   double robot_radius = 0.25;                  ///< `robot_radius`, cells (0: a point robot)
   double max_memory_mb = 4096;                 ///< `max_memory_mb`, the Benchmark request's
   double max_time_limit = 0.0;                 ///< the largest planner time limit, seconds
+  double simplify_time = 0.0;                  ///< `simplify_time`, seconds (0: off)
+  double progress_every = 10.0;                ///< `progress_every`, seconds between progress lines
   std::vector<bridge::PlannerEntry> planners;  ///< `planners`, in file order
   std::vector<TaskSet> task_sets;              ///< `task_sets`, in file order
 };

@@ -61,15 +61,17 @@ BenchReport::BenchReport(const BenchConfig& config, const std::string& out_dir)
       dump_(out_dir + "/paths.jsonl.gz") {
   csv_ << "task_set,task,map,start_x,start_y,goal_x,goal_y,three_action_drivable,planner,status,"
           "success,time_s,path_length,optimal_length,length_ratio,simplified_length,"
-          "collision_checks\n";
+          "collision_checks,new_obstacles,global_plans,replans,global_planning_time_s,"
+          "execution_time_s\n";
   summary_["config"] = config.path;
   summary_["seed"] = config.seed;
   summary_["robot_radius_cells"] = config.robot_radius;
   for (const auto& p : config.planners)
     if (p.policy) summary_["plugins"][p.name] = pluginsOf(*p.policy);
   table_ << "| task set | planner | tasks | success | path ratio | simplified ratio | "
-            "median time (ms) | p95 time (ms) | median collision checks |\n"
-         << "|---|---|---|---|---|---|---|---|---|\n";
+            "median time (ms) | p95 time (ms) | median collision checks | mean re-plans | "
+            "global planning share |\n"
+         << "|---|---|---|---|---|---|---|---|---|---|---|\n";
   // The learned planners' motion-model ceiling.
   ceilings_ << "\nTasks the paper's three-action motion model can drive at all (no corner "
                "cutting, from the heading toward the goal; the ceiling of the policy planners, "
@@ -90,11 +92,15 @@ void BenchReport::addTask(const TaskSet& set, std::size_t index,
     const bool success = get("exact INTEGER") == "1";
     const double time = std::stod(get("time REAL"));
     const double length = std::stod(get("path length REAL"));
-    const std::string simplified = get("simplified solution length REAL");
+    const std::string simplified = get("simplified length REAL");
     Tally& t = tally_[name];
     ++t.runs;
     t.times.push_back(time);
     t.checks.push_back(std::stod(get("solve collision checks INTEGER")));
+    if (const std::string replans = get("replans INTEGER"); !replans.empty()) {
+      t.replans.push_back(std::stod(replans));
+      t.global_times.push_back(std::stod(get("global planning time REAL")));
+    }
     if (success) {
       ++t.successes;
       t.ratios.push_back(length / task.optimal);
@@ -105,10 +111,13 @@ void BenchReport::addTask(const TaskSet& set, std::size_t index,
          << (task.drivable ? 1 : 0) << ',' << name << ',' << get("status ENUM") << ','
          << (success ? 1 : 0) << ',' << get("time REAL") << ',' << get("path length REAL") << ','
          << get("optimal length REAL") << ',' << get("length ratio REAL") << ',' << simplified
-         << ',' << get("solve collision checks INTEGER") << '\n';
+         << ',' << get("solve collision checks INTEGER") << ',' << task.new_obstacles.size() << ','
+         << get("global plans INTEGER") << ',' << get("replans INTEGER") << ','
+         << get("global planning time REAL") << ',' << get("execution time REAL") << '\n';
   }
-  // The dump: enough to replay every claimed success without qplan.
-  const GridMap& map = *task.map;
+  // The dump: enough to replay every claimed success without qplan, in the
+  // world the planners moved in (the true one when obstacles were added).
+  const GridMap& map = task.true_map ? *task.true_map : *task.map;
   const double res = map.resolution();
   const Eigen::Vector2d sc = map.cellCentre(task.start), gc = map.cellCentre(task.goal);
   for (std::size_t pi = 0; pi < planners.size(); ++pi) {
@@ -116,8 +125,13 @@ void BenchReport::addTask(const TaskSet& set, std::size_t index,
     nlohmann::json j;
     j["task_set"] = set.name;
     j["task"] = index;
-    j["planner"] = config_.planners[pi].name;
+    j["planner"] = config_.planners[set.planners[pi]].name;
     j["map"] = map.toRows();
+    if (task.true_map) {
+      nlohmann::json added = nlohmann::json::array();
+      for (const GridCell& c : task.new_obstacles) added.push_back({c.x, c.y});
+      j["new_obstacles"] = std::move(added);  // cells of `map` the planners did not know
+    }
     j["resolution"] = res;
     j["origin"] = {map.origin().x(), map.origin().y()};
     j["robot_radius"] = config_.robot_radius * res;
@@ -146,7 +160,13 @@ void BenchReport::endTaskSet(const TaskSet& set, const bridge::MergedBenchmarkLo
   ceilings_ << "- " << set.name << ": " << drivable << " of " << set.tasks.size() << " ("
             << fmt(100.0 * static_cast<double>(drivable) / static_cast<double>(set.tasks.size()), 1)
             << "%)\n";
-  for (const auto& entry : config_.planners) {
+  if (!set.tasks.empty() && set.tasks.front().true_map) {
+    double added = 0.0;
+    for (const auto& t : set.tasks) added += static_cast<double>(t.new_obstacles.size());
+    js["mean_new_obstacles"] = added / static_cast<double>(set.tasks.size());
+  }
+  for (const std::size_t pi : set.planners) {
+    const bridge::PlannerEntry& entry = config_.planners[pi];
     const Tally& t = tally_[entry.name];
     const double success = static_cast<double>(t.successes) / t.runs;
     const auto [lo, hi] = wilsonInterval95(t.successes, t.runs);
@@ -165,9 +185,17 @@ void BenchReport::endTaskSet(const TaskSet& set, const bridge::MergedBenchmarkLo
     jp["median_time_ms"] = median_ms;
     jp["p95_time_ms"] = p95_ms;
     jp["median_collision_checks"] = checks;
+    double global_total = 0.0, time_total = 0.0;
+    for (double g : t.global_times) global_total += g;
+    for (double x : t.times) time_total += x;
+    const double replans = mean(t.replans);
+    const double global_share = t.global_times.empty() ? std::nan("") : global_total / time_total;
+    jp["mean_replans"] = finiteOrNull(replans);
+    jp["global_planning_time_share"] = finiteOrNull(global_share);
     table_ << "| " << set.name << " | " << entry.name << " | " << t.runs << " | "
            << fmt(100.0 * success, 1) << "% | " << fmt(ratio, 3) << " | " << fmt(sratio, 3) << " | "
-           << fmt(median_ms, 2) << " | " << fmt(p95_ms, 2) << " | " << fmt(checks, 0) << " |\n";
+           << fmt(median_ms, 2) << " | " << fmt(p95_ms, 2) << " | " << fmt(checks, 0) << " | "
+           << fmt(replans, 2) << " | " << fmt(global_share, 2) << " |\n";
   }
   tally_.clear();
 }
@@ -208,7 +236,7 @@ int BenchReport::writeDatabase(const BenchOptions& options) const {
   if (runProcess(args, log_out) != 0)
     throw Error("ompl_benchmark_statistics failed; see " + log_out);
   std::size_t expected = 0;
-  for (const auto& s : config_.task_sets) expected += s.tasks.size() * config_.planners.size();
+  for (const auto& s : config_.task_sets) expected += s.tasks.size() * s.planners.size();
   const std::string count_out = out_dir_ + "/bench.db.runs";
   const int rc = runProcess({options.python, "-c",
                              "import sqlite3, sys\n"

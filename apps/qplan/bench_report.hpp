@@ -47,6 +47,7 @@ class BenchReport {
   struct Tally {
     int runs = 0, successes = 0;
     std::vector<double> times, ratios, simplified_ratios, checks;
+    std::vector<double> replans, global_times;  // planners that report ExecutionStats
   };
 
   const BenchConfig& config_;

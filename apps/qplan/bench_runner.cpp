@@ -1,5 +1,7 @@
 #include "bench_runner.hpp"
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -39,6 +41,14 @@ void recordRun(const bridge::BenchPlanner& p, long task, double optimal,
   run["path length REAL"] = real(length);
   run["optimal length REAL"] = real(optimal);
   if (p.exact()) run["length ratio REAL"] = real(length / optimal);
+  if (std::isfinite(p.simplifiedLength()))
+    run["simplified length REAL"] = real(p.simplifiedLength());
+  if (const auto& e = p.executionStats()) {
+    run["global plans INTEGER"] = std::to_string(e->global_plans);
+    run["replans INTEGER"] = std::to_string(std::max(0, e->global_plans - 1));
+    run["global planning time REAL"] = real(e->global_seconds);
+    run["execution time REAL"] = real(e->local_seconds);
+  }
 }
 
 /// One task: every planner once, under one Benchmark.
@@ -47,11 +57,14 @@ void runTask(const BenchConfig& config, const TaskSet& set, std::size_t index, d
   const BenchTask& task = set.tasks[index];
   const GridMap& map = *task.map;
   const double res = map.resolution();
-  auto si = bridge::makeSpaceInformation(map,
-                                         config.robot_radius > 0.0
-                                             ? bridge::RobotShape::circle(config.robot_radius * res)
-                                             : bridge::RobotShape::point(),
-                                         bridge::SpaceKind::R2);
+  const auto robot = config.robot_radius > 0.0
+                         ? bridge::RobotShape::circle(config.robot_radius * res)
+                         : bridge::RobotShape::point();
+  const auto world_of = [robot](const GridMap& grid) {
+    return bridge::makeSpaceInformation(grid, robot, bridge::SpaceKind::R2);
+  };
+  // The world the planners execute in: the true one when it differs.
+  auto si = world_of(task.true_map ? *task.true_map : map);
   og::SimpleSetup ss(si);
   ob::ScopedState<> start(si->getStateSpace()), goal(si->getStateSpace());
   const Eigen::Vector2d sc = map.cellCentre(task.start), gc = map.cellCentre(task.goal);
@@ -60,8 +73,8 @@ void runTask(const BenchConfig& config, const TaskSet& set, std::size_t index, d
   ss.setStartAndGoalStates(start, goal, 0.49 * res);  // the goal cell's centre region
   ot::Benchmark bench(ss, set.name);
   std::vector<std::shared_ptr<bridge::BenchPlanner>> planners;
-  for (const auto& entry : config.planners) {
-    planners.push_back(entry.make(si, {task.map}));
+  for (const std::size_t pi : set.planners) {
+    planners.push_back(config.planners[pi].make(si, {task.map, task.true_map, world_of}));
     bench.addPlanner(planners.back());
   }
   const auto task_index = static_cast<long>(index);
@@ -69,8 +82,10 @@ void runTask(const BenchConfig& config, const TaskSet& set, std::size_t index, d
     recordRun(*planner->as<bridge::BenchPlanner>(), task_index, task.optimal, run);
   });
   // Progress sampling every 0.05 s (OMPL's default): a longer period delays
-  // the end of every run of a planner with progress properties.
-  ot::Benchmark::Request request(max_time, config.max_memory_mb, 1, 0.05, false, false, true);
+  // the end of every run of a planner with progress properties. OMPL's own
+  // simplification is off: it has no time limit and is not timed;
+  // BenchPlanner simplifies within its solve when `simplify_time` > 0.
+  ot::Benchmark::Request request(max_time, config.max_memory_mb, 1, 0.05, false, false, false);
   bench.benchmark(request);
   const auto& experiment = bench.getRecordedExperimentData();
   log.append(experiment);
@@ -84,14 +99,22 @@ void runBenchTasks(const BenchConfig& config, BenchReport& report, bool quiet) {
   ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
   // Benchmark's own limit stays above every planner's (BenchPlanner enforces those).
   const double max_time = config.max_time_limit + 1.0;
+  // Progress: every 50 tasks, and at least every `progress_every` seconds.
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  auto last = t0;
   for (const TaskSet& set : config.task_sets) {
     bridge::MergedBenchmarkLog log(set.name);
     log.addExperimentParameter("robot radius cells", "REAL", std::to_string(config.robot_radius));
     for (std::size_t ti = 0; ti < set.tasks.size(); ++ti) {
       runTask(config, set, ti, max_time, log, report);
-      if (!quiet && (ti + 1) % 50 == 0)
-        std::fprintf(stderr, "bench: %s %zu/%zu tasks\n", set.name.c_str(), ti + 1,
-                     set.tasks.size());
+      const auto now = Clock::now();
+      if (!quiet && ((ti + 1) % 50 == 0 ||
+                     std::chrono::duration<double>(now - last).count() >= config.progress_every)) {
+        std::fprintf(stderr, "bench: %s %zu/%zu tasks (%.0f s)\n", set.name.c_str(), ti + 1,
+                     set.tasks.size(), std::chrono::duration<double>(now - t0).count());
+        last = now;
+      }
     }
     report.endTaskSet(set, log);
   }

@@ -1,11 +1,13 @@
 #include "qplan/bridge/bench_planner.hpp"
 
+#include <cmath>
 #include <stdexcept>
 #include <utility>
 
 #include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/PathSimplifier.h>
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
@@ -13,14 +15,17 @@ namespace og = ompl::geometric;
 namespace qplan::bridge {
 
 BenchPlanner::BenchPlanner(const ob::SpaceInformationPtr& si, const std::string& name,
-                           ob::PlannerPtr inner, double time_limit)
+                           ob::PlannerPtr inner, double time_limit, double simplify_time)
     : ob::Planner(si, name),
       inner_(std::move(inner)),
       time_limit_(time_limit),
+      simplify_time_(simplify_time),
       kind_(detectSpaceKind(*si->getStateSpace())) {
   if (!inner_) throw std::invalid_argument("BenchPlanner '" + name + "': null inner planner");
   if (!(time_limit_ > 0.0))
     throw std::invalid_argument("BenchPlanner '" + name + "': time_limit must be > 0");
+  if (!(simplify_time_ >= 0.0))
+    throw std::invalid_argument("BenchPlanner '" + name + "': simplify_time must be >= 0");
   specs_ = inner_->getSpecs();
 }
 
@@ -44,8 +49,14 @@ ob::PlannerStatus BenchPlanner::solve(const ob::PlannerTerminationCondition& ptc
   status_ = inner_->solve(
       ob::plannerOrTerminationCondition(ptc, ob::timedPlannerTerminationCondition(time_limit_)));
   checks_ = collisionChecks(*si_);
+  execution_.reset();
+  if (const auto* reporting = dynamic_cast<const ReportsExecution*>(inner_.get())) {
+    execution_ = reporting->executionStats();
+    checks_ += execution_->other_world_checks;
+  }
   path_.clear();
   exact_ = false;
+  simplified_length_ = std::nan("");
   if (pdef_->hasSolution()) {
     const auto* path = pdef_->getSolutionPath()->as<og::PathGeometric>();
     for (std::size_t i = 0; i < path->getStateCount(); ++i) {
@@ -53,6 +64,20 @@ ob::PlannerStatus BenchPlanner::solve(const ob::PlannerTerminationCondition& ptc
       path_.emplace_back(p.x, p.y);
     }
     exact_ = status_ == ob::PlannerStatus::EXACT_SOLUTION && !pdef_->hasApproximateSolution();
+    if (exact_ && simplify_time_ > 0.0) {
+      og::PathGeometric simplified(*path);
+      og::PathSimplifier(si_).simplify(
+          simplified,
+          ob::plannerOrTerminationCondition(ptc,
+                                            ob::timedPlannerTerminationCondition(simplify_time_)),
+          false);
+      simplified_length_ = 0.0;
+      for (std::size_t i = 1; i < simplified.getStateCount(); ++i) {
+        const Pose2D a = stateToPose(kind_, simplified.getState(i - 1));
+        const Pose2D b = stateToPose(kind_, simplified.getState(i));
+        simplified_length_ += std::hypot(b.x - a.x, b.y - a.y);
+      }
+    }
   }
   return status_;
 }

@@ -1,5 +1,6 @@
 #include "qplan/bridge/hybrid_planner.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -23,6 +24,12 @@ namespace og = ompl::geometric;
 namespace qplan::bridge {
 
 namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double secondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 Eigen::Vector2d xyOf(SpaceKind kind, const ob::State* s) {
   const Pose2D p = stateToPose(kind, s);
@@ -75,8 +82,8 @@ HybridPlanner::HybridPlanner(const ob::SpaceInformationPtr& si, PolicyPlannerCon
       global_si_(global_si ? std::move(global_si) : si),
       local_(std::move(local)),
       settings_(settings),
-      global_alloc_([](const ob::SpaceInformationPtr& gsi) -> ob::PlannerPtr {
-        return std::make_shared<og::RRTConnect>(gsi);
+      global_alloc_([](const PlanningWorld& world) -> ob::PlannerPtr {
+        return std::make_shared<og::RRTConnect>(world.si);
       }) {
   const SpaceKind kind = detectSpaceKind(*si->getStateSpace());
   if (detectSpaceKind(*global_si_->getStateSpace()) != kind)
@@ -112,6 +119,8 @@ void HybridPlanner::setup() {
   if (settings_.goal_budget < 0) fail("goal_budget", ">= 0 steps", settings_.goal_budget);
   if (settings_.max_replans < 0) fail("max_replans", ">= 0", settings_.max_replans);
   if (!(settings_.global_time > 0.0)) fail("global_time", "> 0 seconds", settings_.global_time);
+  if (!(settings_.simplify_time >= 0.0))
+    fail("simplify_time", ">= 0 seconds", settings_.simplify_time);
 }
 
 void HybridPlanner::clear() {
@@ -155,30 +164,53 @@ ob::PlannerStatus HybridPlanner::solve(const ob::PlannerTerminationCondition& pt
     }
     // (1) The global plan on the known map, from where the robot stands;
     // re-plans on what the mapping layer has learnt since.
-    const ob::SpaceInformationPtr plan_si =
-        plan > 0 && replan_world_ ? replan_world_(*driven) : global_si_;
+    const auto global_start = Clock::now();
+    const PlanningWorld world =
+        plan > 0 && replan_world_ ? replan_world_(*driven) : PlanningWorld{global_si_, known_map_};
+    const ob::SpaceInformationPtr& plan_si = world.si;
     if (!plan_si->isSetup()) plan_si->setup();
+    // Counted apart unless the global world is the planner's own.
+    const bool other_world = plan_si != si_;
+    const std::uint64_t checks_before = other_world ? collisionChecks(*plan_si) : 0;
     auto gpdef = std::make_shared<ob::ProblemDefinition>(plan_si);
     gpdef->addStartState(current.get());
     auto ggoal = std::make_shared<ob::GoalState>(plan_si);
     ggoal->setState(goal_state.get());
     ggoal->setThreshold(goal_threshold);
     gpdef->setGoal(ggoal);
-    ob::PlannerPtr global = global_alloc_(plan_si);
+    ob::PlannerPtr global = global_alloc_(world);
     global->setProblemDefinition(gpdef);
     global->setup();
     ++report_.global_plans;
     global_status = global->solve(ob::plannerOrTerminationCondition(
         ptc, ob::timedPlannerTerminationCondition(settings_.global_time)));
-    if (global_status != ob::PlannerStatus::EXACT_SOLUTION) break;
+    const auto endGlobal = [&] {
+      report_.global_seconds += secondsSince(global_start);
+      if (other_world) report_.global_checks += collisionChecks(*plan_si) - checks_before;
+    };
+    if (global_status != ob::PlannerStatus::EXACT_SOLUTION) {
+      endGlobal();
+      break;
+    }
     og::PathGeometric path = *gpdef->getSolutionPath()->as<og::PathGeometric>();
-    if (settings_.simplify_global) og::PathSimplifier(plan_si).simplifyMax(path);
+    if (settings_.simplify_global) {
+      og::PathSimplifier simplifier(plan_si);
+      if (settings_.simplify_time > 0.0)
+        simplifier.simplify(path,
+                            ob::plannerOrTerminationCondition(
+                                ptc, ob::timedPlannerTerminationCondition(settings_.simplify_time)),
+                            false);
+      else
+        simplifier.simplifyMax(path);
+    }
+    endGlobal();
     if (on_global_path_) on_global_path_(path);
     path.interpolate();  // dense states, so the cuts follow the path closely
     const std::vector<Eigen::Vector2d> waypoints = cutPath(path, settings_.waypoint_spacing * cell);
     report_.waypoints += static_cast<int>(waypoints.size());
 
     // (2) Drive from waypoint to waypoint on the true world.
+    const auto local_start = Clock::now();
     for (std::size_t w = 0; w < waypoints.size() && !reached && !timed_out; ++w) {
       const bool last = w + 1 == waypoints.size();
       poseToState(kind, {waypoints[w].x(), waypoints[w].y(), 0.0}, next.get());
@@ -217,6 +249,7 @@ ob::PlannerStatus HybridPlanner::solve(const ob::PlannerTerminationCondition& pt
         if (out.status == StepStatus::Deadlock) break;
       }
     }
+    report_.local_seconds += secondsSince(local_start);
   }
 
   if (reached) {

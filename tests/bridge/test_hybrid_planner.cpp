@@ -103,7 +103,7 @@ TEST_F(HybridPlannerTest, ReplansOnWhatTheMappingLayerLearnt) {
     HybridPlanner planner(true_si, localPolicy(), known_si, settings);
     planner.setReplanWorld([&](const og::PathGeometric& driven) {
       EXPECT_GE(driven.getStateCount(), 1u);
-      return true_si;
+      return PlanningWorld{true_si, nullptr};
     });
     planner.setGlobalPathCallback([&](const og::PathGeometric&) { ++plans; });
     planner.setup();

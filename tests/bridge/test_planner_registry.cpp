@@ -36,7 +36,8 @@ Params section(const std::string& yaml) {
 TEST(PlannerRegistry, ReadsEntriesAndMakesAPlannerPerTask) {
   ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
   const PlannerRegistry registry;
-  EXPECT_EQ(registry.types(), (std::vector<std::string>{"ompl", "grid_astar", "policy", "hybrid"}));
+  EXPECT_EQ(registry.types(), (std::vector<std::string>{"ompl", "grid_astar", "policy", "hybrid",
+                                                        "grid_astar_replanning"}));
   const PlannerEntry astar = registry.read("A", section("type: grid_astar\n"), 0.5);
   EXPECT_EQ(astar.type, "grid_astar");
   EXPECT_EQ(astar.time_limit, 0.5);
@@ -56,7 +57,7 @@ TEST(PlannerRegistry, ReadsEntriesAndMakesAPlannerPerTask) {
   for (int task = 0; task < 2; ++task) {
     auto si = makeSpaceInformation(*map, RobotShape::circle(0.25), SpaceKind::R2);
     for (const PlannerEntry* entry : {&astar, &rrt, &bpq}) {
-      auto planner = entry->make(si, {map});
+      auto planner = entry->make(si, {map, nullptr, {}});
       EXPECT_EQ(planner->getName(), entry->name);
       planner->setProblemDefinition(problem(si, rows[task].start, rows[task].goal));
       planner->setup();

@@ -13,18 +13,29 @@
 //   Benchmark simplifies it, and whether it is exact: EXACT_SOLUTION and the
 //   ProblemDefinition holds no approximate solution.
 //
+// - optional path simplification (`simplify_time` > 0): an exact solution
+//   is shortcut by OMPL's PathSimplifier for at most that many seconds (a
+//   step that has started is finished), inside solve(), so its time counts in
+//   the time Benchmark measures; simplifiedLength() gives the result, the
+//   ProblemDefinition keeps the raw path;
+// - the inner planner's ExecutionStats (execution_stats.hpp), when it
+//   reports them, and its collision checks on other worlds added to checks().
+//
 // Everything else (setup, clear, planner data, specs) forwards to the inner
 // planner. The state space must be SE2 or RealVector(2) (ompl_adapters.hpp).
 // Not thread safe, like the planners it wraps.
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <ompl/base/Planner.h>
 #include <ompl/base/PlannerData.h>
 
+#include "qplan/bridge/execution_stats.hpp"
 #include "qplan/bridge/ompl_adapters.hpp"
 
 namespace qplan::bridge {
@@ -35,7 +46,7 @@ class BenchPlanner : public ompl::base::Planner {
   /// (> 0). Throws std::invalid_argument otherwise, or on an unsupported
   /// state space.
   BenchPlanner(const ompl::base::SpaceInformationPtr& si, const std::string& name,
-               ompl::base::PlannerPtr inner, double time_limit);
+               ompl::base::PlannerPtr inner, double time_limit, double simplify_time = 0.0);
 
   void setProblemDefinition(const ompl::base::ProblemDefinitionPtr& pdef) override;
   void setup() override;
@@ -55,10 +66,18 @@ class BenchPlanner : public ompl::base::Planner {
   const std::vector<Eigen::Vector2d>& path() const { return path_; }
   /// The (x, y) length of path(), map units.
   double pathLength() const;
+  /// The (x, y) length of the simplified exact path; NaN when simplification
+  /// is off or the solve was not exact.
+  double simplifiedLength() const { return simplified_length_; }
+  /// The inner planner's statistics; nullopt when it does not report them.
+  const std::optional<ExecutionStats>& executionStats() const { return execution_; }
 
  private:
   ompl::base::PlannerPtr inner_;
   double time_limit_;
+  double simplify_time_;
+  double simplified_length_ = std::numeric_limits<double>::quiet_NaN();
+  std::optional<ExecutionStats> execution_;
   SpaceKind kind_;
   ompl::base::PlannerStatus status_;
   std::uint64_t checks_ = 0;

@@ -11,6 +11,9 @@
 //     Both must be the same kind of space (SE2 or RealVector(2)) with the same
 //     bounds and frame.
 //
+// The global planner is RRTConnect unless setGlobalPlanner names another (any
+// OMPL geometric planner, or a grid planner such as GridAStarPlanner, which
+// reads the PlanningWorld's map: setKnownMap gives the grid of `global_si`).
 // When the local policy gives up on a waypoint (blocked, deadlock, step
 // budget) it goes for the next one; when the last waypoint fails, the global
 // planner is asked again from where the robot stands, up to `max_replans`
@@ -24,6 +27,7 @@
 // cells of the local policy's resolution. Not thread safe.
 #include <Eigen/Core>
 
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <vector>
@@ -32,7 +36,9 @@
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/geometric/PathGeometric.h>
 
+#include "qplan/bridge/execution_stats.hpp"
 #include "qplan/bridge/policy_planner.hpp"
+#include "qplan/grid/grid_map.hpp"
 
 namespace qplan::bridge {
 
@@ -48,6 +54,9 @@ struct HybridSettings {
   int max_replans = 3;          ///< global re-plans from the robot's pose
   double global_time = 1.0;     ///< time limit of each global plan, seconds
   bool simplify_global = true;  ///< shortcut the global path before cutting
+  /// Time limit of that simplification, seconds (0: none). One simplification
+  /// step that has started is finished (OMPL's PathSimplifier).
+  double simplify_time = 0.1;
   /// LocalPolicyStepper::setTurnInPlace: rotate on the spot when blocked
   /// (the paper's motion model cannot; see local_policy_stepper.hpp).
   bool turn_in_place = true;
@@ -57,10 +66,16 @@ struct HybridSettings {
 /// xy plane), ending with its last state's position.
 std::vector<Eigen::Vector2d> cutPath(const ompl::geometric::PathGeometric& path, double spacing);
 
-class HybridPlanner : public ompl::base::Planner {
+/// A world to plan on: its SpaceInformation and, when it is a grid, the grid
+/// (null otherwise; grid planners need it).
+struct PlanningWorld {
+  ompl::base::SpaceInformationPtr si;
+  std::shared_ptr<const GridMap> map;
+};
+
+class HybridPlanner : public ompl::base::Planner, public ReportsExecution {
  public:
-  using GlobalPlannerAllocator =
-      std::function<ompl::base::PlannerPtr(const ompl::base::SpaceInformationPtr&)>;
+  using GlobalPlannerAllocator = std::function<ompl::base::PlannerPtr(const PlanningWorld&)>;
 
   /// Loads the local policy (throws like LocalPolicyStepper). The global
   /// planner defaults to RRTConnect on `global_si` (null: `si`).
@@ -80,14 +95,17 @@ class HybridPlanner : public ompl::base::Planner {
   void setup() override;
 
   /// setup() throws ConfigError naming the first bad setting: waypoint_spacing,
-  /// budget_factor and global_time must be > 0, goal_budget and max_replans
-  /// >= 0.
+  /// budget_factor and global_time must be > 0, goal_budget, max_replans and
+  /// simplify_time >= 0.
   void setGlobalPlanner(GlobalPlannerAllocator allocator) { global_alloc_ = std::move(allocator); }
-  /// The robot's mapping layer: before each re-plan, returns the
-  /// SpaceInformation to plan on, given the path driven so far (e.g. the
-  /// known map plus the obstacles seen from that path). Default: global_si.
-  using ReplanWorld =
-      std::function<ompl::base::SpaceInformationPtr(const ompl::geometric::PathGeometric& driven)>;
+  /// The grid of `global_si`, passed to the global planner with it (default:
+  /// none). Must describe the same world.
+  void setKnownMap(std::shared_ptr<const GridMap> map) { known_map_ = std::move(map); }
+  /// The robot's mapping layer: before each re-plan, returns the world to
+  /// plan on, given the path driven so far (e.g. the known map plus the
+  /// obstacles seen from that path, SensedMap). Default: global_si and the
+  /// known map.
+  using ReplanWorld = std::function<PlanningWorld(const ompl::geometric::PathGeometric& driven)>;
   void setReplanWorld(ReplanWorld provider) { replan_world_ = std::move(provider); }
   /// Called with each global path (simplified, before it is cut), e.g. to
   /// record or check it; must not keep references to its states.
@@ -102,11 +120,18 @@ class HybridPlanner : public ompl::base::Planner {
     int global_plans = 0;  ///< global planner calls (1 + re-plans)
     int waypoints = 0;     ///< waypoints cut, over all global plans
     int waypoints_reached = 0;
-    int waypoints_skipped = 0;  ///< inside an obstacle of the true world
-    int policy_steps = 0;       ///< motions driven by the local policy
-    int rotations = 0;          ///< turn-in-place recoveries
+    int waypoints_skipped = 0;        ///< inside an obstacle of the true world
+    int policy_steps = 0;             ///< motions driven by the local policy
+    int rotations = 0;                ///< turn-in-place recoveries
+    double global_seconds = 0.0;      ///< in global planning and simplification
+    double local_seconds = 0.0;       ///< in local policy steps
+    std::uint64_t global_checks = 0;  ///< collision checks of the global plans' worlds
   };
   const Report& lastReport() const { return report_; }
+  ExecutionStats executionStats() const override {
+    return {report_.global_plans, report_.global_seconds, report_.local_seconds,
+            report_.global_checks};
+  }
 
  private:
   HybridPlanner(const ompl::base::SpaceInformationPtr& si, PolicyPlannerConfig local,
@@ -115,6 +140,7 @@ class HybridPlanner : public ompl::base::Planner {
   PolicyPlannerConfig local_;
   HybridSettings settings_;
   GlobalPlannerAllocator global_alloc_;
+  std::shared_ptr<const GridMap> known_map_;
   std::function<void(const ompl::geometric::PathGeometric&)> on_global_path_;
   ReplanWorld replan_world_;
   std::unique_ptr<LocalPolicyStepper> stepper_;  // bound to si_

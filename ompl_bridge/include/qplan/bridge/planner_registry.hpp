@@ -13,19 +13,34 @@
 //     ...
 //   }
 //
-// Built-in types and their keys (besides `type` and `time_limit`), each
-// value range-checked by Params (ConfigError naming file, line and key):
+// Built-in types and their keys (besides `type`, `time_limit` and
+// `simplify_time`: seconds of OMPL path simplification after an exact solve,
+// counted in the planner's time, 0 = off, default the bench's), each value
+// range-checked by Params (ConfigError naming file, line and key):
 //   grid_astar  GridAStarPlanner on the task's map, CornerCutting::Forbid;
 //   ompl        `planner`: one of omplGeometricPlannerNames() (default: the
-//               entry's name), with OMPL's default parameters;
+//               entry's name); `params`: a map of OMPL planner parameters
+//               (ParamSet names, e.g. {range: 2.0}), checked at read time;
 //   policy      PolicyPlanner: `config` (a training config) and `weights`
 //               (paths relative to the section's file), `max_steps`
 //               (1..1000000, default 300), `motion_validator_mask` (default
 //               false);
-//   hybrid      HybridPlanner (RRTConnect globally on the same world): the
-//               policy keys, `waypoint_spacing` (cells, 0.5..100, default 3),
+//   hybrid      HybridPlanner: the policy keys, `global_planner` (grid_astar
+//               or an OMPL planner name, default RRTConnect), `global_params`
+//               (as `params`), `simplify_global` (default true),
+//               `global_simplify_time` (seconds, 0..60, default 0.1),
+//               `waypoint_spacing` (cells, 0.5..100, default 3),
 //               `max_replans` (0..100, default 3), `global_time` (seconds,
-//               0.001..60, default 0.5), `turn_in_place` (default true).
+//               0.001..60, default 0.5), `turn_in_place` (default true),
+//               `sensor_range` (cells, 0..100, default 3: what a re-plan
+//               knows of obstacles the known map lacks);
+//   grid_astar_replanning  ReplanningGridAStar (known_map_planners.hpp):
+//               `sensor_range` (cells, 0..100, default 3).
+// With unknown obstacles (PlannerTask::true_map set), the global-only types
+// (grid_astar, ompl) plan on the known map and execute blind
+// (BlindExecution); policy runs in the true world, which its sensor sees;
+// hybrid plans globally on the known map, re-plans on a SensedMap and drives
+// in the true world; grid_astar_replanning senses and re-plans.
 // The learned types load their policy in read(), once (LoadedPolicy, shared by
 // every planner the entry makes, under its threading rule), so a bad plugin
 // or weights file fails there, before any query; their grid resolution and
@@ -35,6 +50,7 @@
 // planners of one learned entry share a policy: use them from one thread at a
 // time (loaded_policy.hpp).
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -51,24 +67,36 @@ namespace qplan::bridge {
 
 /// What a planner needs of a task beyond its SpaceInformation.
 struct PlannerTask {
-  /// The task's grid (required by every built-in type): grid_astar searches
-  /// it; the learned planners take their resolution and origin from it.
+  /// The task's grid as the robot knows it (required by every built-in
+  /// type): grid_astar searches it; the learned planners take their
+  /// resolution and origin from it.
   std::shared_ptr<const GridMap> map;
+  /// Unknown obstacles: the true world, which the SpaceInformation given to
+  /// make() is built on; null when the known map is the world.
+  std::shared_ptr<const GridMap> true_map;
+  /// A SpaceInformation of a grid with the task's robot and space kind
+  /// (required with true_map: the known map's and a belief's are built so).
+  std::function<ompl::base::SpaceInformationPtr(const GridMap&)> world_of;
 };
 
 /// One planner entry of a config, ready to make a planner per task.
 struct PlannerEntry {
   using InnerFactory = std::function<ompl::base::PlannerPtr(const ompl::base::SpaceInformationPtr&,
                                                             const PlannerTask&)>;
-  std::string name;         ///< the config key, and the name of its planners
-  std::string type;         ///< "grid_astar", "ompl:<class>", "policy", "hybrid", ...
-  double time_limit = 1.0;  ///< seconds per solve
+  std::string name;            ///< the config key, and the name of its planners
+  std::string type;            ///< "grid_astar", "ompl:<class>", "policy", "hybrid", ...
+  double time_limit = 1.0;     ///< seconds per solve
+  double simplify_time = 0.0;  ///< seconds of path simplification, 0 = off
+  /// Plans without sensing: with unknown obstacles, make() builds the inner
+  /// planner on the known map and executes its plan blind (BlindExecution).
+  bool global_only = false;
   /// The learned types' policy, loaded once; null for the other types.
   std::shared_ptr<const LoadedPolicy> policy;
   /// The inner planner for one task, on `si`.
   InnerFactory make_inner;
 
-  /// make_inner(si, task) in a BenchPlanner named `name` limited to
+  /// make_inner(si, task) (global-only types with task.true_map: on the
+  /// known map's world, in a BlindExecution on si) in a BenchPlanner named `name` limited to
   /// `time_limit`. Throws what make_inner throws.
   std::shared_ptr<BenchPlanner> make(const ompl::base::SpaceInformationPtr& si,
                                      const PlannerTask& task) const;
@@ -81,7 +109,8 @@ class PlannerRegistry {
   /// Throws ConfigError (e.g. through Params::fail) on a bad key.
   using Reader = std::function<void(Params& section, PlannerEntry& entry)>;
 
-  /// The built-in types, in this order: ompl, grid_astar, policy, hybrid.
+  /// The built-in types, in this order: ompl, grid_astar, policy, hybrid,
+  /// grid_astar_replanning.
   PlannerRegistry();
   /// Adds `type` (appended to types()) or replaces its reader.
   void add(const std::string& type, Reader reader);
@@ -90,10 +119,12 @@ class PlannerRegistry {
 
   /// Reads entry `name` from its `section`: `type` (required, one of
   /// types()), `time_limit` (seconds, 0.001..3600, default
-  /// `default_time_limit`), the type's keys; then rejects unused keys.
+  /// `default_time_limit`), `simplify_time` (seconds, 0..60, default
+  /// `default_simplify_time`), the type's keys; then rejects unused keys.
   /// Throws ConfigError naming file, line and key; PluginError /
   /// FileFormatError / Error from a learned type's plugins or weights.
-  PlannerEntry read(const std::string& name, Params section, double default_time_limit) const;
+  PlannerEntry read(const std::string& name, Params section, double default_time_limit,
+                    double default_simplify_time = 0.0) const;
 
  private:
   std::vector<std::string> types_;
@@ -103,9 +134,13 @@ class PlannerRegistry {
 /// OMPL's geometric planners the `ompl` type builds, by class name:
 /// RRTConnect, RRT, RRTstar, PRM, PRMstar, LazyPRM, BITstar, KPIECE1.
 const std::vector<std::string>& omplGeometricPlannerNames();
-/// A new planner of class `name` (one of the above) on `si`, OMPL's default
-/// parameters. Throws ConfigError naming the planner and the known ones.
+/// OMPL planner parameters by ParamSet name, as strings.
+using OmplParams = std::map<std::string, std::string>;
+/// A new planner of class `name` (one of the above) on `si` with `params`
+/// set over OMPL's defaults. Throws ConfigError naming the planner and the
+/// known ones, or the parameter OMPL does not know or refuses.
 ompl::base::PlannerPtr makeOmplGeometricPlanner(const std::string& name,
-                                                const ompl::base::SpaceInformationPtr& si);
+                                                const ompl::base::SpaceInformationPtr& si,
+                                                const OmplParams& params = {});
 
 }  // namespace qplan::bridge
