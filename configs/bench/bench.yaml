@@ -21,9 +21,27 @@ task_sets:
   maze-32-32-2:
     map: ../../tests/data/real_maps/movingai/maze-32-32-2.map
     scenario: ../../tests/data/real_maps/movingai/maze-32-32-2-random-1.scen
+  # The known map is wrong: 5 cells of each task's optimal path are obstacles
+  # in the true world (each leaving a detour of at most 4 cells), which the
+  # planners execute in. Global-only planners execute their plan blind.
+  room-32-32-4-new5:
+    map: ../../tests/data/real_maps/movingai/room-32-32-4.map
+    scenario: ../../tests/data/real_maps/movingai/room-32-32-4-random-1.scen
+    new_obstacles: {count: 5, placement: on_path, max_detour: 4, seed: 1}
+    planners: &unknown_obstacle_planners
+      [GridAStar, RRTConnect, GridAStar-replanning, DoubleBPQ-qplan, Hybrid-qplan, Hybrid-astar-qplan]
+  maze-32-32-2-new5:
+    map: ../../tests/data/real_maps/movingai/maze-32-32-2.map
+    scenario: ../../tests/data/real_maps/movingai/maze-32-32-2-random-1.scen
+    new_obstacles: {count: 5, placement: on_path, max_detour: 4, seed: 1}
+    planners: *unknown_obstacle_planners
 
 planners:
   GridAStar: {type: grid_astar}      # the optimal yardstick
+  # Grid A* that senses 3 cells around the robot (the qplan policies' view)
+  # and re-plans when its path is blocked: the classical baseline when the
+  # known map is wrong; grid A* itself where it is right.
+  GridAStar-replanning: {type: grid_astar_replanning, sensor_range: 3}
   RRTConnect: {type: ompl}
   LazyPRM: {type: ompl, time_limit: 0.5}
   KPIECE1: {type: ompl}
@@ -65,5 +83,13 @@ planners:
   # RRTConnect's global path, driven by the qplan Double BP Q policy.
   Hybrid-qplan:
     type: hybrid
+    config: ../../docs/results/curriculum/qplan/double_bp_q/dense/config.yaml
+    weights: ../../docs/results/curriculum/qplan/double_bp_q/dense/weights.qpw
+  # Grid A*'s global path, driven by the same policy; waypoints every 2 cells
+  # (tuned on generated dense maps of seed 99, never on these task sets).
+  Hybrid-astar-qplan:
+    type: hybrid
+    global_planner: grid_astar
+    waypoint_spacing: 2
     config: ../../docs/results/curriculum/qplan/double_bp_q/dense/config.yaml
     weights: ../../docs/results/curriculum/qplan/double_bp_q/dense/weights.qpw

@@ -173,7 +173,10 @@ void readHybrid(Params& p, PlannerEntry& entry) {
   s.max_replans = static_cast<int>(p.getIntIn("max_replans", 0, 100, 3));
   s.global_time = p.getDoubleIn("global_time", 1e-3, 60.0, 0.5);
   s.turn_in_place = p.getBool("turn_in_place", true);
-  s.simplify_global = p.getBool("simplify_global", s.simplify_global);
+  // A grid A* path is optimal on the grid already; shortcutting it only
+  // pulls it toward corners (docs/ompl-bridge.md, "qplan bench").
+  const bool grid_global = p.getString("global_planner", "RRTConnect") == "grid_astar";
+  s.simplify_global = p.getBool("simplify_global", !grid_global);
   s.simplify_time = p.getDoubleIn("global_simplify_time", 0.0, 60.0, s.simplify_time);
   const double range = readSensorRange(p);
   const auto global = readGlobalPlanner(p);

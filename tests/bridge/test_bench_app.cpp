@@ -165,6 +165,78 @@ TEST(BenchApp, WritesEveryOutputAndTheDatabaseConverts) {
   fs::remove_all(dir);
 }
 
+TEST(BenchApp, UnknownObstaclesRunInTheTrueWorldAndEverySuccessReplaysThere) {
+  const fs::path dir = scratchDir("unknown");
+  fs::remove_all(dir);
+  const std::string maps = kSrc + "/tests/data/real_maps/movingai/";
+  const fs::path config =
+      writeConfig(dir,
+                  "task_sets:\n"
+                  "  room:\n"
+                  "    map: " +
+                      maps +
+                      "room-32-32-4.map\n"
+                      "    scenario: " +
+                      maps +
+                      "room-32-32-4-random-1.scen\n"
+                      "    rows: 12\n"
+                      "    new_obstacles: {count: 5, placement: on_path, max_detour: 4, seed: 3}\n"
+                      "    planners: [GridAStar, Replanning]\n"
+                      "  room-known:\n"
+                      "    map: " +
+                      maps +
+                      "room-32-32-4.map\n"
+                      "    scenario: " +
+                      maps +
+                      "room-32-32-4-random-1.scen\n"
+                      "    rows: 12\n"
+                      "planners:\n"
+                      "  GridAStar: {type: grid_astar}\n"
+                      "  Replanning: {type: grid_astar_replanning, sensor_range: 3}\n"
+                      "  RRTConnect: {type: ompl, time_limit: 30, simplify_time: 0.05}\n");
+  const fs::path out = dir / "out";
+  app::BenchOptions o = options();
+  o.statistics_script.clear();  // no bench.db needed here
+  ASSERT_EQ(app::runBench(config.string(), out.string(), o), 0);
+  EXPECT_EQ(countLines(out / "results.csv"), 1 + 12 * 2 + 12 * 3);
+
+  std::ifstream js(out / "summary.json");
+  const nlohmann::json summary = nlohmann::json::parse(js);
+  const auto& set = summary["task_sets"]["room"];
+  EXPECT_GT(set["mean_new_obstacles"].get<double>(), 2.0);
+  EXPECT_FALSE(set["planners"].contains("RRTConnect"));  // not in the set's `planners`
+  // Blind grid A* follows the known optimum into the new cells; the
+  // re-planning one senses them and always arrives.
+  EXPECT_LT(set["planners"]["GridAStar"]["success_rate"].get<double>(), 0.5);
+  EXPECT_EQ(set["planners"]["Replanning"]["success_rate"].get<double>(), 1.0);
+  EXPECT_GT(set["planners"]["Replanning"]["mean_replans"].get<double>(), 0.0);
+  // Without new obstacles it is grid A*: one plan, the optimum.
+  const auto& known = summary["task_sets"]["room-known"]["planners"];
+  EXPECT_EQ(known["Replanning"]["mean_replans"].get<double>(), 0.0);
+  EXPECT_NEAR(known["Replanning"]["mean_length_ratio"].get<double>(), 1.0, 1e-6);
+  // simplify_time: the simplified ratio is reported, and no longer.
+  EXPECT_LE(known["RRTConnect"]["mean_simplified_length_ratio"].get<double>(),
+            known["RRTConnect"]["mean_length_ratio"].get<double>());
+
+  // The dump holds the true world and the new cells; every claimed success
+  // replays in it, and a blind run's path stops short of the goal.
+  const std::string verify = std::string(QPLAN_SYSTEM_PYTHON) + " " + kSrc +
+                             "/scripts/verify_bench_paths.py '" +
+                             (out / "paths.jsonl.gz").string() + "' > /dev/null";
+  EXPECT_EQ(runCommand(verify), 0);
+  const std::string check_dump =
+      std::string(QPLAN_SYSTEM_PYTHON) +
+      " -c \"import gzip,json,sys\n"
+      "runs=[json.loads(l) for l in gzip.open(sys.argv[1],'rt')]\n"
+      "obst=[r for r in runs if r['task_set']=='room']\n"
+      "ok=all(r['map'][y][x]=='@' for r in obst for x,y in r['new_obstacles'])\n"
+      "ok=ok and all('new_obstacles' not in r for r in runs if r['task_set']=='room-known')\n"
+      "sys.exit(0 if ok and len(obst)==24 else 1)\" '" +
+      (out / "paths.jsonl.gz").string() + "'";
+  EXPECT_EQ(runCommand(check_dump), 0);
+  fs::remove_all(dir);
+}
+
 TEST(BenchApp, VerifierRejectsATamperedPath) {
   // A claimed success whose path crosses a wall must not replay.
   const fs::path dir = scratchDir("tamper");

@@ -88,9 +88,12 @@ TEST(LoadedPolicy, SharedPlannersRollOutLikeSelfLoadedOnes) {
   LocalPolicyStepper stepper(si, policy, local);
   EXPECT_EQ(stepper.config().weights_path, kStage + "weights.qpw");
   HybridPlanner hybrid(si, policy, local);
+  // Limits far above what the solve needs (it ends at the goal): sanitizer
+  // builds under load are many times slower than Release.
+  hybrid.settings().global_time = 30.0;
   hybrid.setup();
   hybrid.setProblemDefinition(problem(si, rows[0].start, rows[0].goal));
-  EXPECT_EQ(hybrid.solve(5.0), ob::PlannerStatus::EXACT_SOLUTION);
+  EXPECT_EQ(hybrid.solve(120.0), ob::PlannerStatus::EXACT_SOLUTION);
   EXPECT_THROW(PolicyPlanner(si, nullptr, local), std::invalid_argument);
 }
 

@@ -42,9 +42,12 @@ TEST(PlannerRegistry, ReadsEntriesAndMakesAPlannerPerTask) {
   EXPECT_EQ(astar.type, "grid_astar");
   EXPECT_EQ(astar.time_limit, 0.5);
   EXPECT_EQ(astar.policy, nullptr);
-  const PlannerEntry rrt = registry.read("RRTConnect", section("type: ompl\ntime_limit: 2\n"), 1.0);
+  // A limit far above what RRTConnect needs here (it stops at its first
+  // solution): sanitizer builds under load are many times slower.
+  const PlannerEntry rrt =
+      registry.read("RRTConnect", section("type: ompl\ntime_limit: 30\n"), 1.0);
   EXPECT_EQ(rrt.type, "ompl:RRTConnect");
-  EXPECT_EQ(rrt.time_limit, 2.0);
+  EXPECT_EQ(rrt.time_limit, 30.0);
   const PlannerEntry bpq =
       registry.read("BPQ",
                     section("type: policy\nconfig: " + kStage + "config.yaml\nweights: " + kStage +
@@ -61,7 +64,7 @@ TEST(PlannerRegistry, ReadsEntriesAndMakesAPlannerPerTask) {
       EXPECT_EQ(planner->getName(), entry->name);
       planner->setProblemDefinition(problem(si, rows[task].start, rows[task].goal));
       planner->setup();
-      planner->solve(ob::timedPlannerTerminationCondition(5.0));
+      planner->solve(ob::timedPlannerTerminationCondition(60.0));
       if (entry == &bpq) {
         EXPECT_EQ(planner->inner()->as<PolicyPlanner>()->loadedPolicy(), bpq.policy);
         EXPECT_EQ(planner->inner()->as<PolicyPlanner>()->maxSteps(), 200);

@@ -191,7 +191,9 @@ TEST(UnknownObstacleRegistry, EveryTypeExecutesInTheTrueWorld) {
   ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
   const PlannerRegistry registry;
   const auto read = [&](const std::string& name, const std::string& yaml) {
-    return registry.read(name, parseConfig(yaml, kSrc + "/bench.yaml"), 1.0);
+    // Limits far above what the solves need: sanitizer builds under load are
+    // many times slower than Release.
+    return registry.read(name, parseConfig(yaml, kSrc + "/bench.yaml"), 60.0);
   };
   const std::string policy =
       "config: " + kStage + "config.yaml\nweights: " + kStage + "weights.qpw\n";
@@ -216,7 +218,7 @@ TEST(UnknownObstacleRegistry, EveryTypeExecutesInTheTrueWorld) {
       auto pdef = problem(si, rows[r].start, rows[r].goal);
       planner->setProblemDefinition(pdef);
       planner->setup();
-      planner->solve(ob::timedPlannerTerminationCondition(5.0));
+      planner->solve(ob::timedPlannerTerminationCondition(120.0));
       if (pdef->hasSolution()) {
         EXPECT_TRUE(solutionValidIn(si, pdef)) << entries[e].name;
       }

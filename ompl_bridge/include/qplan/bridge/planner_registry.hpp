@@ -27,7 +27,8 @@
 //               false);
 //   hybrid      HybridPlanner: the policy keys, `global_planner` (grid_astar
 //               or an OMPL planner name, default RRTConnect), `global_params`
-//               (as `params`), `simplify_global` (default true),
+//               (as `params`), `simplify_global` (default true, false
+//               for grid_astar),
 //               `global_simplify_time` (seconds, 0..60, default 0.1),
 //               `waypoint_spacing` (cells, 0.5..100, default 3),
 //               `max_replans` (0..100, default 3), `global_time` (seconds,
