@@ -5,20 +5,8 @@
 #include <cstring>
 
 #include "fuzz_support.hpp"
+#include "qplan/checksum.hpp"
 #include "qplan/weights_file.hpp"
-
-namespace {
-// The checksum of weights_file.hpp's layout (FNV-1a 64 over every byte before
-// it, stored little endian); core keeps its copy private.
-std::uint64_t fnv1a(std::string_view bytes) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (unsigned char c : bytes) {
-    h ^= c;
-    h *= 0x100000001b3ULL;
-  }
-  return h;
-}
-}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace qplan::fuzz;
@@ -27,7 +15,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   expectOnlyQplanErrors([&] { (void)qplan::readWeightsFile(path); });
   if (raw.size() < 8) return 0;
   std::string fixed = raw;
-  const std::uint64_t sum = fnv1a(std::string_view(fixed).substr(0, fixed.size() - 8));
+  // The layout: FNV-1a 64 over every byte before it, little endian.
+  const std::uint64_t sum = qplan::fnv1a64(std::string_view(fixed).substr(0, fixed.size() - 8));
   for (int i = 0; i < 8; ++i)
     fixed[fixed.size() - 8 + i] = static_cast<char>((sum >> (8 * i)) & 0xFF);
   writeScratch("input.qpw", fixed);

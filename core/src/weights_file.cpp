@@ -4,6 +4,7 @@
 #include <cstring>
 #include <sstream>
 
+#include "qplan/checksum.hpp"
 #include "qplan/errors.hpp"
 #include "qplan/file_io.hpp"
 
@@ -12,15 +13,6 @@ namespace qplan {
 namespace {
 
 constexpr char kMagic[8] = {'Q', 'P', 'L', 'A', 'N', 'W', 'T', '1'};
-
-std::uint64_t fnv1a(const std::string& bytes) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (unsigned char c : bytes) {
-    h ^= c;
-    h *= 0x100000001b3ULL;
-  }
-  return h;
-}
 
 template <class T>
 void putLE(std::string& out, T value) {
@@ -55,7 +47,7 @@ void writeWeightsFile(const std::string& path, const WeightsFile& file) {
     std::memcpy(&bits, &v, sizeof bits);
     putLE<std::uint64_t>(bytes, bits);
   }
-  putLE<std::uint64_t>(bytes, fnv1a(bytes));
+  putLE<std::uint64_t>(bytes, fnv1a64(bytes));
 
   writeFileAtomically(path, bytes);
 }
@@ -85,7 +77,7 @@ WeightsFile readWeightsFile(const std::string& path, NonFiniteValues non_finite)
     throw bad("truncated or oversized parameter block (file has " + std::to_string(bytes.size()) +
               " bytes)");
   const auto stored = getLE<std::uint64_t>(bytes, bytes.size() - 8);
-  if (stored != fnv1a(bytes.substr(0, bytes.size() - 8)))
+  if (stored != fnv1a64(std::string_view(bytes).substr(0, bytes.size() - 8)))
     throw bad("checksum mismatch (the file is corrupt)");
 
   WeightsFile file;

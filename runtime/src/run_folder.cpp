@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "qplan/checksum.hpp"
 #include "qplan/errors.hpp"
 #include "qplan/file_io.hpp"
 #include "qplan/plugin.hpp"
@@ -42,11 +43,7 @@ const char* errorLabelOf(const std::exception& e) {
 }
 
 std::string hashText(const std::string& text) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 0x100000001b3ULL;
-  }
+  const std::uint64_t h = fnv1a64(text);
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
   return hex;
