@@ -120,7 +120,12 @@ TEST(FuzzRegression, OmplTextGridHeaderAloneAllocatesNothingLarge) {
       tempFile("big.txt", "discretization(cells): 16384 16384\nenvironment:\n0 1\n");
   const long before = peakRssMiB();
   const std::string message = errorOf<FileFormatError>([&] { maps::loadOmplTextGrid(path); });
-  EXPECT_CONTAINS(message, path + ":3: expected 16384 values");
+  // Values are read in stream order (OMPL's): the error comes at the end of
+  // the file, after the two values it holds.
+  EXPECT_CONTAINS(message,
+                  path +
+                      ":4: expected 268435456 grid values (discretization width 16384 x height "
+                      "16384, read in stream order as OMPL does), found end of file after 2");
   EXPECT_LT(peakRssMiB() - before, 64) << "MiB of peak RSS for a 50-byte file";
   std::filesystem::remove(path);
 }

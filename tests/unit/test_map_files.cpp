@@ -313,7 +313,7 @@ TEST(RosMap, TenByTen) {
 }
 
 TEST(RosMap, RealMapsCellByCell) {
-  for (const char* name : {"ros/TenByTen", "ros/turtlebot3/map"}) {
+  for (const char* name : {"ros/TenByTen", "ros/turtlebot3/map", "ros/map_circular"}) {
     SCOPED_TRACE(name);
     const std::string yaml_path = kData + "/" + name + ".yaml";
     const RawImage raw = readRawImage(kData + "/" + name + ".pgm");
@@ -358,6 +358,24 @@ TEST(RosMap, Turtlebot3) {
   // World (0, 0) is cell (200, 200), PGM row 183, gray 205: unknown space.
   EXPECT_TRUE(map.occupied(map.cellAt({0.0, 0.0})));
   EXPECT_FALSE(optimistic.occupied(optimistic.cellAt({0.0, 0.0})));
+}
+
+// navigation2's map_circular.yaml carries nav2_map_server's `map_type` key
+// (issue #11). The YAML is navigation2's; its image is a generated stand-in
+// (tests/data/real_maps/README.md).
+TEST(RosMap, Nav2MapCircularWithMapTypeOccupancy) {
+  const std::string yaml_path = kData + "/ros/map_circular.yaml";
+  const RosMapYaml yaml = loadRosMapYaml(yaml_path);
+  EXPECT_EQ(yaml.image, "map_circular.pgm");
+  EXPECT_EQ(yaml.resolution, 0.05);
+  EXPECT_EQ(yaml.origin_x, -10.0);
+  EXPECT_EQ(yaml.origin_y, -10.0);
+  const GridMap map = loadMapFile(yaml_path);
+  ASSERT_EQ(map.width(), 384);
+  ASSERT_EQ(map.height(), 384);
+  // The stand-in's room: world (0, 0) is inside its centre pillar, (2, 2) free.
+  EXPECT_TRUE(map.occupied(map.cellAt({0.0, 0.0})));
+  EXPECT_FALSE(map.occupied(map.cellAt({2.0, 2.0})));
 }
 
 // ---------------------------------------------------------------------------
@@ -429,6 +447,46 @@ TEST(OmplTextGrid, Env1) {
   EXPECT_FALSE(env.map.occupied(11, 6));
   // OMPL's own start/goal are joined on the loaded map.
   EXPECT_TRUE(octileShortestPath(env.map, *env.start, *env.goal).has_value());
+}
+
+// OMPL's own env2.txt: discretization 100 x 1200, written as 1200 lines of
+// 100 values, read in stream order as OMPL does (issue #11).
+TEST(OmplTextGrid, Env2IsReadInStreamOrder) {
+  const std::string path = kData + "/ompl/env2.txt";
+  const OmplTextGrid env = loadOmplTextGrid(path);
+  ASSERT_EQ(env.map.width(), 100);
+  ASSERT_EQ(env.map.height(), 1200);
+  EXPECT_EQ(env.start, (GridCell{0, 0}));
+  EXPECT_EQ(env.goal, (GridCell{99, 999}));
+
+  // Raw: the values after "environment:", in stream order; value k is OMPL's
+  // grid[k / 1200][k % 1200], cell (x = k / 1200, y = k % 1200).
+  const std::vector<std::string> lines = readLines(path);
+  ASSERT_EQ(lines.size(), 4u + 1200u);
+  EXPECT_EQ(lines[3], "environment:");
+  std::vector<int> values;
+  for (std::size_t i = 4; i < lines.size(); ++i) {
+    std::istringstream in(lines[i]);
+    for (int v; in >> v;) values.push_back(v);
+  }
+  ASSERT_EQ(values.size(), 120000u);
+  int ones = 0, mismatches = 0;
+  for (std::size_t k = 0; k < values.size(); ++k) {
+    ones += values[k] == 1;
+    mismatches += env.map.occupied(static_cast<int>(k / 1200), static_cast<int>(k % 1200)) !=
+                  (values[k] == 1);
+  }
+  EXPECT_EQ(mismatches, 0);
+  EXPECT_EQ(env.map.occupiedCount(), ones);
+  EXPECT_FALSE(env.map.occupied(*env.start));
+  EXPECT_FALSE(env.map.occupied(*env.goal));
+  // File line 5 (the first grid line) holds values 0..99: x = 0, y = 0..99;
+  // its "1 1" at positions 6, 7 are cells (0, 6) and (0, 7).
+  EXPECT_TRUE(env.map.occupied(0, 6));
+  // The transposed reading would differ: cell (6, 0) is value 7200 (grid
+  // line 73, position 0), which is free.
+  EXPECT_FALSE(env.map.occupied(6, 0));
+  EXPECT_EQ(loadMapFile(path).occupiedCount(), ones);
 }
 
 // ---------------------------------------------------------------------------
@@ -735,6 +793,12 @@ TEST_F(MapFiles, RosYamlMalformed) {
        ":4: ", "\"raw\" is not supported"},
       {"mode", "image: a.pgm\nresolution: 1\norigin: [0,0,0]\nmode: fancy\n" + good_tail,
        ":4: ", "\"fancy\""},
+      {"map_type",
+       "image: a.pgm\nresolution: 1\norigin: [0,0,0]\n" + good_tail + "map_type: octomap\n",
+       ":7: ", "'map_type': expected \"occupancy\""},
+      {"map_type_list",
+       "image: a.pgm\nresolution: 1\norigin: [0,0,0]\n" + good_tail + "map_type: [occupancy]\n",
+       ":7: ", "found a sequence"},
       {"no_image", "image: nope.pgm\nresolution: 1\norigin: [0,0,0]\n" + good_tail,
        ":1: ", "no such file"},
       {"image_list", "image: [a]\nresolution: 1\norigin: [0,0,0]\n" + good_tail,
@@ -858,6 +922,21 @@ TEST_F(MapFiles, OmplTextGridIsIndexedByLineThenValue) {
   EXPECT_FALSE(g.goal.has_value());
 }
 
+TEST_F(MapFiles, OmplTextGridIgnoresLineBreaks) {
+  // W = 3, H = 2: the six values in any line layout give the same grid
+  // (OMPL's stream order), value k = cell (k / 2, k % 2).
+  const std::string head = "discretization(cells): 3 2\nenvironment:\n";
+  const GridMap by_lines = loadOmplTextGrid(write("l.txt", head + "0 1\n0 0\n1 0\n")).map;
+  const GridMap one_line = loadOmplTextGrid(write("o.txt", head + "0 1 0 0 1 0\n")).map;
+  const GridMap ragged = loadOmplTextGrid(write("r.txt", head + "0\n1 0 0\n\n1\n0\n")).map;
+  for (const GridMap* m : {&one_line, &ragged}) {
+    EXPECT_EQ(m->toRows(), by_lines.toRows());
+    EXPECT_TRUE(m->occupied(0, 1));
+    EXPECT_TRUE(m->occupied(2, 0));
+    EXPECT_EQ(m->occupiedCount(), 2);
+  }
+}
+
 TEST_F(MapFiles, OmplTextGridMalformed) {
   const std::string head = "discretization(cells): 2 3\nstart(cells): 0 0\nend(cells): 1 2\n";
   struct Case {
@@ -877,10 +956,11 @@ TEST_F(MapFiles, OmplTextGridMalformed) {
        ":2: ", "start (2, 0) is outside the 2x3 grid"},
       {"goal_out", "discretization(cells): 2 3\nend(cells): 0 3\nenvironment:\n", ":2: ", "end"},
       {"env_extra", head + "environment: 0\n", ":4: ", "alone"},
-      {"count", head + "environment:\n0 0 0\n0 0\n", ":6: ", "found 2"},
-      {"value", head + "environment:\n0 0 0\n0 2 0\n", ":6: ", "value 2"},
-      {"few", head + "environment:\n0 0 0\n", ":6: ", "found end of file after 1"},
+      {"count", head + "environment:\n0 0 0\n0 0\n", ":7: ", "found end of file after 5"},
+      {"value", head + "environment:\n0 0 0\n0 2 0\n", ":6: ", "grid value 5 of 6 (cell (1, 1))"},
+      {"few", head + "environment:\n0 0 0\n", ":6: ", "found end of file after 3"},
       {"extra", head + "environment:\n0 0 0\n0 0 0\n1\n", ":7: ", "end of the file"},
+      {"extra_same_line", head + "environment:\n0 0 0 0 0 0 1\n", ":5: ", "found \"1\""},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.name);

@@ -107,45 +107,37 @@ OmplTextGrid loadOmplTextGrid(const std::string& path) {
                std::to_string(p[1]) + ") is outside the " + sizeText(width, height) + " grid");
   }
 
-  // Line i of the grid holds x = i, value j of it y = j (OMPL's grid[x][y]).
-  // Stored in file order (index x * height + y) and grown line by line, never
-  // sized from the header: a short file claiming a huge grid must not
-  // allocate (and zero) memory for cells it does not hold.
+  // OMPL reads the W x H values in stream order, whatever the line breaks:
+  // value k (0-based) is grid[k / H][k % H], i.e. cell (x = k / H, y = k % H).
+  // Stored in that order and grown value by value, never sized from the
+  // header: a short file claiming a huge grid must not allocate (and zero)
+  // memory for cells it does not hold.
+  const long long total = width * height;
+  const auto cellText = [height](long long k) {
+    return "(" + std::to_string(k / height) + ", " + std::to_string(k % height) + ")";
+  };
   std::vector<std::uint8_t> blocked;
-  long long x = 0;
-  for (; index < lines.size() && x < width; ++index) {
+  for (; index < lines.size(); ++index) {
     const long long line = static_cast<long long>(index) + 1;
-    const auto tokens = splitWhitespace(lines[index]);
-    if (tokens.empty()) continue;
-    if (static_cast<long long>(tokens.size()) != height)
-      fail(path, line,
-           "expected " + std::to_string(height) +
-               " values (the discretization height) on grid "
-               "line " +
-               std::to_string(x + 1) + " of " + std::to_string(width) + ", found " +
-               std::to_string(tokens.size()));
-    for (long long y = 0; y < height; ++y) {
-      const std::string_view v = tokens[static_cast<std::size_t>(y)];
+    for (const std::string_view v : splitWhitespace(lines[index])) {
+      const long long k = static_cast<long long>(blocked.size());
+      if (k == total)
+        fail(path, line,
+             "expected the end of the file after the " + std::to_string(total) +
+                 " grid values (discretization width x height), found " + show(v));
       if (v != "0" && v != "1")
         fail(path, line,
-             "value " + std::to_string(y + 1) + " of " + std::to_string(height) + " (cell (" +
-                 std::to_string(x) + ", " + std::to_string(y) +
-                 ")): expected 0 (free) or 1 (obstacle), found " + show(v));
+             "grid value " + std::to_string(k + 1) + " of " + std::to_string(total) + " (cell " +
+                 cellText(k) + "): expected 0 (free) or 1 (obstacle), found " + show(v));
       blocked.push_back(v == "1" ? 1 : 0);
     }
-    ++x;
   }
-  if (x < width)
+  if (static_cast<long long>(blocked.size()) < total)
     fail(path, static_cast<long long>(lines.size()) + 1,
-         "expected " + std::to_string(width) +
-             " grid lines (the discretization width), found end "
-             "of file after " +
-             std::to_string(x));
-  for (; index < lines.size(); ++index)
-    if (!trim(lines[index]).empty())
-      fail(path, static_cast<long long>(index) + 1,
-           "expected the end of the file after the " + std::to_string(width) +
-               " grid lines, found " + show(lines[index]));
+         "expected " + std::to_string(total) + " grid values (discretization width " +
+             std::to_string(width) + " x height " + std::to_string(height) +
+             ", read in stream order as OMPL does), found end of file after " +
+             std::to_string(blocked.size()));
 
   OmplTextGrid out;
   out.map = GridMap(static_cast<int>(width), static_cast<int>(height));

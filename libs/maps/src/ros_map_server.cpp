@@ -62,7 +62,8 @@ RosMapYaml loadRosMapYaml(const std::string& yaml_path) {
   static const char* kRequired[] = {"image",  "resolution",      "origin",
                                     "negate", "occupied_thresh", "free_thresh"};
   const std::string key_list =
-      "image, resolution, origin, negate, occupied_thresh, free_thresh and optionally mode";
+      "image, resolution, origin, negate, occupied_thresh, free_thresh and optionally mode and "
+      "map_type";
   if (!root.IsMap())
     fail(yaml_path, root.IsDefined() && !root.IsNull() ? yamlLine(root, 1) : 1,
          "expected a mapping with the map_server keys (" + key_list + "), found " + yamlKind(root));
@@ -76,9 +77,10 @@ RosMapYaml loadRosMapYaml(const std::string& yaml_path) {
       if (!kv.first.IsScalar())
         fail(yaml_path, key_line, "expected a key name, found " + yamlKind(kv.first));
       const std::string key = kv.first.Scalar();
-      const bool known = key == "mode" || std::find_if(std::begin(kRequired), std::end(kRequired),
-                                                       [&](const char* k) { return key == k; }) !=
-                                              std::end(kRequired);
+      const bool known =
+          key == "mode" || key == "map_type" ||
+          std::find_if(std::begin(kRequired), std::end(kRequired),
+                       [&](const char* k) { return key == k; }) != std::end(kRequired);
       if (!known)
         fail(yaml_path, key_line, "unknown key " + show(key) + ", expected one of " + key_list);
       for (std::size_t i = 0; i < values.size(); ++i)
@@ -198,6 +200,19 @@ RosMapYaml loadRosMapYaml(const std::string& yaml_path) {
       else
         fail(yaml_path, line,
              "'mode': expected \"trinary\" or \"scale\", found " + yamlKind(*mode));
+    }
+    // nav2_map_server's map_type: "occupancy" (its occupancy-grid loader, the
+    // only type with an image of free and occupied pixels). Other types (3-D,
+    // elevation or point-cloud maps of nav2's experimental loaders) are no
+    // occupancy grid, so they are refused rather than read as one.
+    if (const YAML::Node* map_type = find("map_type", line)) {
+      const std::string v =
+          map_type->IsScalar() ? std::string(trim(map_type->Scalar())) : std::string();
+      if (v != "occupancy")
+        fail(yaml_path, line,
+             "'map_type': expected \"occupancy\" (an occupancy-grid image, the only map type "
+             "qplan reads), found " +
+                 yamlKind(*map_type));
     }
   } catch (const YAML::Exception& e) {
     fail(yaml_path, e.mark.line >= 0 ? e.mark.line + 1 : 0, std::string("invalid YAML: ") + e.msg);

@@ -136,7 +136,9 @@ struct RosMapYaml {
 /// true or false), occupied_thresh and free_thresh (in [0, 1], free_thresh <=
 /// occupied_thresh). Optional: mode, "trinary" (default) or "scale"; "raw" is
 /// rejected (its pixels are occupancy values, not colours, which a binary grid
-/// has no use for). Unknown or duplicate keys are errors.
+/// has no use for); map_type (nav2_map_server's), "occupancy" only: any other
+/// type (nav2's 3-D, elevation or point-cloud maps) is no occupancy image and
+/// is rejected naming the line. Unknown or duplicate keys are errors.
 RosMapYaml loadRosMapYaml(const std::string& yaml_path);
 
 /// Free / occupied / unknown, map_server's rule: p = (maxval - v) / maxval
@@ -189,14 +191,18 @@ struct OmplTextGrid {
 ///   start(cells): X Y          (optional)
 ///   end(cells): X Y            (optional)
 ///   environment:
-/// followed by W lines of H values, 0 = free and 1 = obstacle. OMPL stores
-/// line i, value j as grid[i][j] and its validity checker tests grid[x][y], so
-/// the LINE index is x and the position in the line is y. qplan keeps OMPL's
-/// coordinates: GridMap width W, height H, cell (x = i, y = j) = line i value
-/// j, and start/end unchanged. (Printed with GridMap::toRows(), the map is the
-/// transpose of the file's text.) The header lines may come in any order
-/// before "environment:", each at most once; start and end must lie on the
-/// map. Values other than 0 and 1 are errors. Resolution 1, origin (0, 0).
+/// followed by W x H values, 0 = free and 1 = obstacle, read in stream order
+/// whatever the line breaks (as OMPL's `>>` loop reads them): value k is
+/// OMPL's grid[k / H][k % H]. env1.txt writes W lines of H values; OMPL's
+/// env2.txt (W = 100, H = 1200) writes 1200 lines of 100, and both read alike.
+/// OMPL's validity checker tests grid[x][y], so qplan keeps OMPL's
+/// coordinates: GridMap width W, height H, cell (x = k / H, y = k % H) (for
+/// env1's layout: line i value j is cell (i, j)), and start/end unchanged.
+/// (Printed with GridMap::toRows(), env1's map is the transpose of the file's
+/// text.) The header lines may come in any order before "environment:", each
+/// at most once; start and end must lie on the map. Values other than 0 and 1,
+/// fewer or more than W x H values are errors naming the line and the value's
+/// index and cell. Resolution 1, origin (0, 0).
 OmplTextGrid loadOmplTextGrid(const std::string& path);
 
 // ---------------------------------------------------------------- dispatch --
