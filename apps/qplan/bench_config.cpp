@@ -8,6 +8,7 @@
 #include "qplan/grid/grid_episode.hpp"
 #include "qplan/grid/motion.hpp"
 #include "qplan/grid/shortest_path.hpp"
+#include "qplan/maps/drawn_tasks.hpp"
 #include "qplan/maps/map_files.hpp"
 #include "qplan/runtime/components.hpp"
 #include "qplan/task_seeds.hpp"
@@ -54,11 +55,16 @@ void readGeneratedTasks(Params& s, std::uint32_t seed, TaskSet& set) {
 /// `map` + `scenario` (+ `rows`, 0 = all): MovingAI scenario rows, each
 /// checked against the map. `scenario_check: error` (default) stops at a row
 /// whose optimal length is wrong; `warn` prints one line per such row (the
-/// first kMaxScenarioWarnings, then a count) and leaves the rows out.
-void readScenarioTasks(Params& s, TaskSet& set) {
-  const std::string map_path = resolveConfigPath(s, s.getString("map"));
-  auto map = std::make_shared<const GridMap>(maps::loadMovingAiMap(map_path));
-  if (!s.has("scenario")) s.fail("scenario", "a map task set needs a MovingAI .scen file");
+/// first kMaxScenarioWarnings, then a count) and leaves the rows out. A .scen
+/// pairs with a MovingAI .map only.
+void readScenarioTasks(Params& s, const std::string& map_path, TaskSet& set) {
+  const maps::MapFormat format = maps::mapFormatOf(map_path);
+  if (format != maps::MapFormat::MovingAi)
+    s.fail("scenario", "a MovingAI .scen is read only with a MovingAI .map; " + map_path +
+                           " is a " + maps::toString(format) +
+                           " (only MovingAI maps are read with `scenario`); draw tasks on it "
+                           "with `tasks: {count: N, seed: S, min_distance: D}` instead");
+  auto map = std::make_shared<const GridMap>(maps::loadMapFile(map_path));
   const std::string scenario_path = resolveConfigPath(s, s.getString("scenario"));
   const auto check = s.getChoice("scenario_check", {"error", "warn"}, "error") == "warn"
                          ? maps::ScenarioCheck::Warn
@@ -85,7 +91,45 @@ void readScenarioTasks(Params& s, TaskSet& set) {
   }
 }
 
-std::vector<TaskSet> readTaskSets(Params root, std::uint32_t seed) {
+/// `map` (any format loadMapFile reads) + `tasks: {count, seed, min_distance}`:
+/// maps::drawReachableTasks for the bench's robot radius (drawn_tasks.hpp:
+/// uniform start and goal among the cells free for the robot, min_distance in
+/// cells between the centres, each pair joined by grid A* without corner
+/// cutting). ROS maps' unknown cells count as occupied. Fails naming the file
+/// and key when the map yields fewer tasks than asked for within the bounded
+/// number of draws.
+void readDrawnTasks(Params& s, const std::string& map_path, double robot_radius, TaskSet& set) {
+  Params spec_params = s.child("tasks");
+  maps::TaskDrawSpec spec;
+  spec.count = spec_params.getIntIn("count", 1, 100000, 1);
+  spec.seed = static_cast<std::uint64_t>(spec_params.getIntIn("seed", 0, 0x7FFFFFFF, 0));
+  spec.min_distance = spec_params.getDoubleIn("min_distance", 0.0, 1e6, 0.0);
+  spec.robot_radius = robot_radius;
+  spec_params.rejectUnusedKeys("task set '" + set.name + "' tasks");
+  auto map = std::make_shared<const GridMap>(maps::loadMapFile(map_path));
+  const maps::TaskDraw draw = maps::drawReachableTasks(*map, spec);
+  if (static_cast<std::int64_t>(draw.tasks.size()) < spec.count)
+    s.fail("tasks", map_path + ": drew " + std::to_string(draw.tasks.size()) + " of " +
+                        std::to_string(spec.count) + " tasks in " + std::to_string(draw.draws) +
+                        " candidate pairs (the limit is " + std::to_string(draw.max_draws) + "; " +
+                        std::to_string(draw.free_cells) + " cells are free for robot_radius " +
+                        std::to_string(robot_radius) +
+                        "): too few pairs of connected free cells at least min_distance " +
+                        std::to_string(spec.min_distance) +
+                        " cells apart; lower count or min_distance");
+  for (const maps::DrawnTask& d : draw.tasks) {
+    BenchTask t;
+    t.map = map;
+    t.map_name = fs::path(map_path).filename().string();
+    t.start = d.start;
+    t.goal = d.goal;
+    t.optimal = d.optimal_cells * map->resolution();
+    t.drivable = threeActionDrivable(*map, t.start, t.goal);
+    set.tasks.push_back(std::move(t));
+  }
+}
+
+std::vector<TaskSet> readTaskSets(Params root, std::uint32_t seed, double robot_radius) {
   Params sets = root.child("task_sets");
   if (sets.keys().empty()) sets.fail("task_sets", "expected at least one task set");
   std::vector<TaskSet> out;
@@ -93,13 +137,23 @@ std::vector<TaskSet> readTaskSets(Params root, std::uint32_t seed) {
     Params s = sets.child(name);
     TaskSet set;
     set.name = name;
-    if (s.has("environment"))
+    if (s.has("environment")) {
       readGeneratedTasks(s, seed, set);
-    else if (s.has("map"))
-      readScenarioTasks(s, set);
-    else
+    } else if (s.has("map")) {
+      const std::string map_path = resolveConfigPath(s, s.getString("map"));
+      if (s.has("scenario"))
+        readScenarioTasks(s, map_path, set);
+      else if (s.has("tasks"))
+        readDrawnTasks(s, map_path, robot_radius, set);
+      else
+        s.fail("map",
+               "a map task set needs `scenario` (a MovingAI .scen for a MovingAI .map) or "
+               "`tasks: {count: N, seed: S, min_distance: D}` (tasks drawn on any map)");
+    } else {
       s.fail("environment",
-             "a task set needs `environment` (a training config) or `map` + `scenario`");
+             "a task set needs `environment` (a training config), `map` + `scenario` or `map` + "
+             "`tasks: {count, seed, min_distance}`");
+    }
     s.rejectUnusedKeys("task set '" + name + "'");
     if (set.tasks.empty()) s.fail("tasks", "no tasks");
     out.push_back(std::move(set));
@@ -130,7 +184,7 @@ BenchConfig readBenchConfig(const std::string& config_path,
   const double default_time = root.getDoubleIn("time_limit", 1e-3, 3600.0, 1.0);
   c.max_memory_mb = root.getDoubleIn("max_memory_mb", 64.0, 1e6, 4096.0);
   c.planners = readPlanners(root, default_time);
-  c.task_sets = readTaskSets(root, c.seed);
+  c.task_sets = readTaskSets(root, c.seed, c.robot_radius);
   root.rejectUnusedKeys("bench config");
   for (const auto& p : c.planners) c.max_time_limit = std::max(c.max_time_limit, p.time_limit);
   return c;

@@ -21,6 +21,18 @@ task_sets:
   maze-32-32-2:
     map: ../../tests/data/real_maps/movingai/maze-32-32-2.map
     scenario: ../../tests/data/real_maps/movingai/maze-32-32-2-random-1.scen
+  # Maps without a .scen: start/goal pairs drawn by seed among the cells free
+  # for the robot, each joined by grid A* without corner cutting
+  # (maps::drawReachableTasks); min_distance in cells between the centres.
+  turtlebot3:                          # ROS map_server, 384x384 cells of 0.05 m, unknown = occupied
+    map: ../../tests/data/real_maps/ros/turtlebot3/map.yaml
+    tasks: {count: 50, seed: 1, min_distance: 20}
+  ompl-thin-maze:                      # OMPL's maze image, 450x450
+    map: ../../tests/data/real_maps/ompl/thin.ppm
+    tasks: {count: 20, seed: 1, min_distance: 40}
+  arena:                               # MovingAI Dragon Age map, 49x49, every .scen row
+    map: ../../tests/data/real_maps/movingai/arena.map
+    scenario: ../../tests/data/real_maps/movingai/arena.map.scen
 
 planners:
   GridAStar: {type: grid_astar}      # the optimal yardstick

@@ -1,6 +1,6 @@
 # libqplan_maps: map-file loaders (MovingAI .map/.scen, ROS map_server,
 # OMPL PPM mazes and text grids) producing GridMaps.
-add_library(qplan_maps SHARED src/map_file_common.cpp src/map_files.cpp src/moving_ai.cpp
+add_library(qplan_maps SHARED src/map_file_common.cpp src/drawn_tasks.cpp src/map_files.cpp src/moving_ai.cpp
                               src/netpbm.cpp src/ompl_maps.cpp src/ros_map_server.cpp)
 add_library(qplan::maps ALIAS qplan_maps)
 target_include_directories(qplan_maps PUBLIC

@@ -15,14 +15,28 @@ namespace fs = std::filesystem;
 
 // ---------------------------------------------------------------- dispatch --
 
-GridMap loadMapFile(const std::string& path, bool unknown_is_occupied) {
+const char* toString(MapFormat format) {
+  switch (format) {
+    case MapFormat::MovingAi:
+      return "MovingAI .map";
+    case MapFormat::RosMapServer:
+      return "ROS map_server YAML";
+    case MapFormat::OmplPpm:
+      return "OMPL maze PPM";
+    case MapFormat::OmplTextGrid:
+      return "OMPL text grid";
+  }
+  return "unknown map format";
+}
+
+MapFormat mapFormatOf(const std::string& path) {
   std::string ext = fs::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  if (ext == ".map") return loadMovingAiMap(path);
-  if (ext == ".yaml" || ext == ".yml") return loadRosMap(path, unknown_is_occupied);
-  if (ext == ".ppm") return loadOmplPpm(path).map;
-  if (ext == ".txt") return loadOmplTextGrid(path).map;
+  if (ext == ".map") return MapFormat::MovingAi;
+  if (ext == ".yaml" || ext == ".yml") return MapFormat::RosMapServer;
+  if (ext == ".ppm") return MapFormat::OmplPpm;
+  if (ext == ".txt") return MapFormat::OmplTextGrid;
   std::string hint;
   if (ext == ".pgm")
     hint =
@@ -34,6 +48,20 @@ GridMap loadMapFile(const std::string& path, bool unknown_is_occupied) {
        "expected a map file ending in .map (MovingAI), .yaml/.yml (ROS map_server), .ppm (OMPL "
        "maze) or .txt (OMPL text grid), found " +
            (ext.empty() ? std::string("no extension") : show(ext)) + hint);
+}
+
+GridMap loadMapFile(const std::string& path, bool unknown_is_occupied) {
+  switch (mapFormatOf(path)) {
+    case MapFormat::MovingAi:
+      return loadMovingAiMap(path);
+    case MapFormat::RosMapServer:
+      return loadRosMap(path, unknown_is_occupied);
+    case MapFormat::OmplPpm:
+      return loadOmplPpm(path).map;
+    case MapFormat::OmplTextGrid:
+      return loadOmplTextGrid(path).map;
+  }
+  fail(path, 0, "unknown map format");
 }
 
 }  // namespace qplan::maps

@@ -207,7 +207,17 @@ OmplTextGrid loadOmplTextGrid(const std::string& path);
 
 // ---------------------------------------------------------------- dispatch --
 
-/// By extension (case-insensitive): .map → loadMovingAiMap, .yaml/.yml →
+/// The map formats loadMapFile reads, told apart by the file's extension.
+enum class MapFormat { MovingAi, RosMapServer, OmplPpm, OmplTextGrid };
+/// "MovingAI .map", "ROS map_server YAML", "OMPL maze PPM", "OMPL text grid".
+const char* toString(MapFormat format);
+/// By extension (case-insensitive): .map MovingAi, .yaml/.yml RosMapServer,
+/// .ppm OmplPpm, .txt OmplTextGrid. Anything else is loadMapFile's
+/// FileFormatError (naming the supported extensions, with a hint for .pgm
+/// and .scen). Reads nothing.
+MapFormat mapFormatOf(const std::string& path);
+
+/// By extension (mapFormatOf): .map → loadMovingAiMap, .yaml/.yml →
 /// loadRosMap(path, unknown_is_occupied), .ppm → loadOmplPpm(path).map,
 /// .txt → loadOmplTextGrid(path).map. Anything else (including a bare .pgm,
 /// which needs its YAML, and a .scen) is a FileFormatError naming the
