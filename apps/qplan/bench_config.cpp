@@ -24,6 +24,26 @@ bool threeActionDrivable(const GridMap& map, GridCell start, GridCell goal) {
   return grid::motionModelMinSteps(map, pose, goal, CornerCutting::Forbid).has_value();
 }
 
+/// A task of a map task set (scenario rows and drawn tasks alike); the
+/// optimal length is given in cells and stored in map units.
+BenchTask mapTask(const std::shared_ptr<const GridMap>& map, const std::string& map_path,
+                  GridCell start, GridCell goal, double optimal_cells) {
+  BenchTask t;
+  t.map = map;
+  t.map_name = fs::path(map_path).filename().string();
+  t.start = start;
+  t.goal = goal;
+  t.optimal = optimal_cells * map->resolution();
+  t.drivable = threeActionDrivable(*map, t.start, t.goal);
+  return t;
+}
+
+std::string shortNumber(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
 /// `environment: <training config>` + `tasks`: the curriculum's test tasks in
 /// order, skipping the few that need corner cutting (the generator checks
 /// reachability under its own rule), until `tasks` are kept.
@@ -58,13 +78,15 @@ void readGeneratedTasks(Params& s, std::uint32_t seed, TaskSet& set) {
 /// first kMaxScenarioWarnings, then a count) and leaves the rows out. A .scen
 /// pairs with a MovingAI .map only.
 void readScenarioTasks(Params& s, const std::string& map_path, TaskSet& set) {
-  const maps::MapFormat format = maps::mapFormatOf(map_path);
-  if (format != maps::MapFormat::MovingAi)
+  // A map of another known format is refused by name; any other file is
+  // read as a MovingAI map, whose loader says what it expected.
+  const auto format = maps::mapFormatByExtension(map_path);
+  if (format && *format != maps::MapFormat::MovingAi)
     s.fail("scenario", "a MovingAI .scen is read only with a MovingAI .map; " + map_path +
-                           " is a " + maps::toString(format) +
+                           " is a " + maps::toString(*format) +
                            " (only MovingAI maps are read with `scenario`); draw tasks on it "
                            "with `tasks: {count: N, seed: S, min_distance: D}` instead");
-  auto map = std::make_shared<const GridMap>(maps::loadMapFile(map_path));
+  auto map = std::make_shared<const GridMap>(maps::loadMovingAiMap(map_path));
   const std::string scenario_path = resolveConfigPath(s, s.getString("scenario"));
   const auto check = s.getChoice("scenario_check", {"error", "warn"}, "error") == "warn"
                          ? maps::ScenarioCheck::Warn
@@ -80,14 +102,7 @@ void readScenarioTasks(Params& s, const std::string& map_path, TaskSet& set) {
   const auto limit = s.getIntIn("rows", 0, 1000000, 0);
   for (const auto& row : rows) {
     if (limit > 0 && static_cast<std::int64_t>(set.tasks.size()) >= limit) break;
-    BenchTask t;
-    t.map = map;
-    t.map_name = fs::path(map_path).filename().string();
-    t.start = row.start;
-    t.goal = row.goal;
-    t.optimal = row.optimal_length * map->resolution();
-    t.drivable = threeActionDrivable(*map, t.start, t.goal);
-    set.tasks.push_back(std::move(t));
+    set.tasks.push_back(mapTask(map, map_path, row.start, row.goal, row.optimal_length));
   }
 }
 
@@ -101,6 +116,7 @@ void readScenarioTasks(Params& s, const std::string& map_path, TaskSet& set) {
 void readDrawnTasks(Params& s, const std::string& map_path, double robot_radius, TaskSet& set) {
   Params spec_params = s.child("tasks");
   maps::TaskDrawSpec spec;
+  if (!spec_params.has("count")) spec_params.fail("count", "expected the number of tasks to draw");
   spec.count = spec_params.getIntIn("count", 1, 100000, 1);
   spec.seed = static_cast<std::uint64_t>(spec_params.getIntIn("seed", 0, 0x7FFFFFFF, 0));
   spec.min_distance = spec_params.getDoubleIn("min_distance", 0.0, 1e6, 0.0);
@@ -113,19 +129,12 @@ void readDrawnTasks(Params& s, const std::string& map_path, double robot_radius,
                         std::to_string(spec.count) + " tasks in " + std::to_string(draw.draws) +
                         " candidate pairs (the limit is " + std::to_string(draw.max_draws) + "; " +
                         std::to_string(draw.free_cells) + " cells are free for robot_radius " +
-                        std::to_string(robot_radius) +
+                        shortNumber(robot_radius) +
                         "): too few pairs of connected free cells at least min_distance " +
-                        std::to_string(spec.min_distance) +
+                        shortNumber(spec.min_distance) +
                         " cells apart; lower count or min_distance");
   for (const maps::DrawnTask& d : draw.tasks) {
-    BenchTask t;
-    t.map = map;
-    t.map_name = fs::path(map_path).filename().string();
-    t.start = d.start;
-    t.goal = d.goal;
-    t.optimal = d.optimal_cells * map->resolution();
-    t.drivable = threeActionDrivable(*map, t.start, t.goal);
-    set.tasks.push_back(std::move(t));
+    set.tasks.push_back(mapTask(map, map_path, d.start, d.goal, d.optimal_cells));
   }
 }
 

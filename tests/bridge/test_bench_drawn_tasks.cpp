@@ -14,6 +14,7 @@
 
 #include "bench.hpp"
 #include "bench_config.hpp"
+#include "bench_scratch.hpp"
 #include "qplan/errors.hpp"
 #include "qplan/maps/map_files.hpp"
 
@@ -25,17 +26,8 @@ namespace {
 const std::string kSrc = QPLAN_SOURCE_DIR;
 const std::string kData = kSrc + "/tests/data/real_maps";
 
-struct Scratch {
-  fs::path dir = fs::temp_directory_path() / ("qplan-bench-drawn-" + std::to_string(getpid()));
-  Scratch() {
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
-  ~Scratch() { fs::remove_all(dir); }
-  std::string write(const std::string& name, const std::string& text) const {
-    std::ofstream(dir / name) << text;
-    return (dir / name).string();
-  }
+struct Scratch : qplan_test::BenchScratch {
+  Scratch() : BenchScratch("drawn") {}
 };
 
 std::string config(const std::string& task_sets) {

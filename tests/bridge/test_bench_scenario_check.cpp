@@ -14,6 +14,7 @@
 #include <string>
 
 #include "bench_config.hpp"
+#include "bench_scratch.hpp"
 
 namespace fs = std::filesystem;
 
@@ -21,17 +22,9 @@ namespace {
 
 const std::string kMaps = std::string(QPLAN_SOURCE_DIR) + "/tests/data/real_maps/movingai/";
 
-struct Scratch {
-  fs::path dir = fs::temp_directory_path() / ("qplan-bench-scen-" + std::to_string(getpid()));
-  Scratch() {
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
-  ~Scratch() { fs::remove_all(dir); }
-  std::string write(const std::string& name, const std::string& text) const {
-    std::ofstream(dir / name) << text;
-    return (dir / name).string();
-  }
+/// A scratch folder of this test file.
+struct Scratch : qplan_test::BenchScratch {
+  Scratch() : BenchScratch("scen") {}
 };
 
 /// The first `rows` rows of the committed empty-16-16 scenario, then `extra`.

@@ -125,6 +125,8 @@ TEST(MapFormat, IsTheExtensionLoadMapFileDispatchesOn) {
   EXPECT_EQ(mapFormatOf("env2.txt"), MapFormat::OmplTextGrid);
   EXPECT_STREQ(toString(MapFormat::RosMapServer), "ROS map_server YAML");
   EXPECT_THROW(mapFormatOf("map.pgm"), FileFormatError);
+  EXPECT_FALSE(mapFormatByExtension("in.fifo").has_value());
+  EXPECT_EQ(mapFormatByExtension("a.Map"), MapFormat::MovingAi);
 }
 
 }  // namespace

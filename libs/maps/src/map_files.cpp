@@ -29,14 +29,29 @@ const char* toString(MapFormat format) {
   return "unknown map format";
 }
 
-MapFormat mapFormatOf(const std::string& path) {
+namespace {
+
+std::string lowerExtension(const std::string& path) {
   std::string ext = fs::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+}  // namespace
+
+std::optional<MapFormat> mapFormatByExtension(const std::string& path) {
+  const std::string ext = lowerExtension(path);
   if (ext == ".map") return MapFormat::MovingAi;
   if (ext == ".yaml" || ext == ".yml") return MapFormat::RosMapServer;
   if (ext == ".ppm") return MapFormat::OmplPpm;
   if (ext == ".txt") return MapFormat::OmplTextGrid;
+  return std::nullopt;
+}
+
+MapFormat mapFormatOf(const std::string& path) {
+  if (const auto format = mapFormatByExtension(path)) return *format;
+  const std::string ext = lowerExtension(path);
   std::string hint;
   if (ext == ".pgm")
     hint =

@@ -212,9 +212,10 @@ enum class MapFormat { MovingAi, RosMapServer, OmplPpm, OmplTextGrid };
 /// "MovingAI .map", "ROS map_server YAML", "OMPL maze PPM", "OMPL text grid".
 const char* toString(MapFormat format);
 /// By extension (case-insensitive): .map MovingAi, .yaml/.yml RosMapServer,
-/// .ppm OmplPpm, .txt OmplTextGrid. Anything else is loadMapFile's
-/// FileFormatError (naming the supported extensions, with a hint for .pgm
-/// and .scen). Reads nothing.
+/// .ppm OmplPpm, .txt OmplTextGrid; nullopt for anything else. Reads nothing.
+std::optional<MapFormat> mapFormatByExtension(const std::string& path);
+/// mapFormatByExtension, or loadMapFile's FileFormatError for any other
+/// extension (naming the supported ones, with a hint for .pgm and .scen).
 MapFormat mapFormatOf(const std::string& path);
 
 /// By extension (mapFormatOf): .map → loadMovingAiMap, .yaml/.yml →
