@@ -10,6 +10,7 @@ packages=(
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   libfcl-dev libccd-dev
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev zlib1g-dev
+  libpng-dev                    # qplan plan's picture
   python3-matplotlib
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-14 libclang-rt-14-dev   # the fuzz preset: clang++-14 and libFuzzer

@@ -2,6 +2,11 @@
 """Replays every claimed success of a `qplan bench` path dump, without qplan.
 
 Usage: verify_bench_paths.py runs/bench/paths.jsonl.gz [--quiet]
+       verify_bench_paths.py runs/plan/path.json [--quiet]
+
+A `.jsonl` / `.jsonl.gz` file holds one run per line (qplan bench); a `.json`
+file holds one run as a single JSON object (qplan plan's path.json, which has
+the same fields and more).
 
 Each line holds one run: the map (rows, row 0 = y 0, '@' occupied), its
 resolution and origin, the robot radius, start, goal, goal tolerance, the
@@ -91,8 +96,8 @@ def main(argv):
     claimed = valid = 0
     per_planner = {}
     with opener(argv[1], "rt") as f:
-        for n, line in enumerate(f, 1):
-            run = json.loads(line)
+        runs = [json.load(f)] if argv[1].endswith(".json") else (json.loads(line) for line in f)
+        for n, run in enumerate(runs, 1):
             if not run["success"]:
                 continue
             claimed += 1

@@ -132,6 +132,13 @@ qplan_test(test_cli_sizes SOURCES test_cli_sizes.cpp LIBS nlohmann_json::nlohman
 add_dependencies(test_cli_sizes ${QPLAN_RUNTIME_TARGETS})
 qplan_test(test_cli_inputs SOURCES test_cli_inputs.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_cli_inputs ${QPLAN_RUNTIME_TARGETS})
+if(TARGET qplan_bench_app)
+  # `qplan plan`; the test decodes its PNG with libpng.
+  find_package(PNG REQUIRED)
+  qplan_test(test_cli_plan SOURCES test_cli_plan.cpp LIBS nlohmann_json::nlohmann_json PNG::PNG)
+  target_compile_definitions(test_cli_plan PRIVATE QPLAN_SYSTEM_PYTHON="${QPLAN_SYSTEM_PYTHON}")
+  add_dependencies(test_cli_plan ${QPLAN_RUNTIME_TARGETS})
+endif()
 
 # ---- scripts/verify_episodes.py: an independent replay of `qplan eval --dump-episodes`.
 find_package(Python3 COMPONENTS Interpreter)

@@ -1,0 +1,77 @@
+#pragma once
+// `qplan plan MAP --start x,y[,yaw] --goal x,y --planner NAME --out DIR`
+// (issue #11 §4): one query on a map of any format loadMapFile reads, with
+// any planner `qplan bench` runs (bridge::PlannerRegistry), written as
+// DIR/path.json and DIR/path.png. docs/plan.md has the commands.
+//
+// Coordinates. By default --start and --goal are world coordinates in the
+// map's frame and units (x right, y up; metres for a ROS map, whose YAML
+// origin is the lower-left corner of the image; cells for MovingAI, PPM and
+// text-grid maps, whose lower-left corner is (0, 0)). With --cells they are
+// integer cell indices the way the map file counts them: column and row with
+// row 0 the file's first (top) row for MovingAI .map (as .scen files count),
+// PPM and ROS PGM images; OMPL's own (x, y) for OMPL text grids (as their
+// start(cells)/end(cells) lines). Either way the query runs between the
+// centres of the two cells, as `qplan bench` tasks do (goal region: the goal
+// centre ± 0.49 cells); path.json records both the given and the used points.
+// The optional yaw (radians, CCW from +x) plans in SE2 from that heading;
+// without it the space is R2 (the learned planners then start facing the goal).
+//
+// Errors. A malformed or non-finite point, an unknown --planner (without
+// --bench-config) or a learned planner without --config/--weights is a usage
+// error of the CLI parser (exit 64, main.cpp). A point off the map or in a
+// cell not free for the robot (maps::robotFreeCells), a name missing from
+// --bench-config and a refused --out are ConfigError (2); bad map, config or
+// weights files keep their loaders' errors (4, 2, 3). Everything is loaded
+// and checked, and the query solved, before anything is written; both
+// outputs are written atomically (file_io.hpp). A query that finds no path is
+// no error: outcome "failed", exit 0.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace qplan::app {
+
+/// A parsed --start / --goal.
+struct PlanPoint {
+  double x = 0.0;
+  double y = 0.0;
+  bool has_yaw = false;
+  double yaw = 0.0;  ///< radians
+};
+
+/// Parses "x,y", or "x,y,yaw" when `with_yaw`: finite decimal numbers
+/// separated by commas (blanks around them allowed). Returns "" on success,
+/// else what is wrong (for the CLI parser's message).
+std::string parsePlanPoint(const std::string& text, bool with_yaw, PlanPoint* out);
+
+/// --planner names accepted without --bench-config: grid_astar, policy,
+/// hybrid and bridge::omplGeometricPlannerNames().
+std::vector<std::string> planPlannerNames();
+/// policy and hybrid: they need --config and --weights.
+bool planPlannerNeedsPolicy(const std::string& name);
+
+struct PlanOptions {
+  std::string map_path;
+  PlanPoint start, goal;
+  bool cells = false;  ///< --cells: integer cell indices as the file counts them
+  std::string planner;
+  std::string config, weights;  ///< --config, --weights (policy, hybrid)
+  std::string bench_config;     ///< --bench-config: --planner names an entry of its `planners`
+  double robot_radius = 0.25;   ///< cells (0: a point robot), as qplan bench
+  bool robot_radius_given = false;
+  double time_limit = 1.0;  ///< seconds, unless the bench entry sets its own
+  bool time_limit_given = false;
+  std::uint32_t seed = 0;  ///< OMPL's sampler seed is seed + 1, as in qplan bench
+  std::string out_dir;
+  bool overwrite = false;  ///< replace an earlier plan's path.json / path.png in out_dir
+  std::string command_line;
+  // Room for the unknown-obstacle placement of issue #11 §2 (--new-obstacles):
+  // obstacles added to the true world the planner executes in.
+};
+
+/// Runs the query and writes out_dir/path.json and out_dir/path.png; prints
+/// one summary line. Returns 0; throws the errors listed above.
+int runPlan(const PlanOptions& options);
+
+}  // namespace qplan::app

@@ -1,0 +1,272 @@
+// `qplan plan` (issue #11 §4), through the qplan binary: one query on a map of
+// each format, its path.json (replayed by scripts/verify_bench_paths.py) and
+// its PNG (decoded with libpng), the coordinate conventions, and the errors
+// and exit codes of bad input, with nothing written.
+#include <png.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "cli_support.hpp"
+
+namespace {
+
+using namespace qplan_cli_test;
+
+const std::string kSrc = QPLAN_SOURCE_DIR;
+const std::string kData = kSrc + "/tests/data/real_maps";
+const std::string kRoom = kData + "/movingai/room-32-32-4.map";
+const std::string kStage = kSrc + "/docs/results/curriculum/qplan/double_bp_q/dense/";
+
+nlohmann::json readJson(const std::string& path) {
+  return nlohmann::json::parse(readFile(path));
+}
+
+/// Runs the repository's verifier on a path.json; returns its exit code and output.
+std::pair<int, std::string> verify(const std::string& path_json) {
+  const TempDir tmp("qplan_plan_verify");
+  const std::string out = tmp.file("out.txt");
+  const int status = std::system((std::string(QPLAN_SYSTEM_PYTHON) + " " +
+                                  shellQuote(kSrc + "/scripts/verify_bench_paths.py") + " " +
+                                  shellQuote(path_json) + " > " + shellQuote(out) + " 2>&1")
+                                     .c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, readFile(out)};
+}
+
+struct Image {
+  int width = 0, height = 0;
+  std::vector<unsigned char> rgb;
+  std::array<int, 3> at(double x, double y) const {
+    const std::size_t i = 3 * (static_cast<std::size_t>(y) * width + static_cast<std::size_t>(x));
+    return {rgb[i], rgb[i + 1], rgb[i + 2]};
+  }
+};
+
+/// Decodes a PNG file with libpng's simplified API; fails the test if invalid.
+Image decodePng(const std::string& path) {
+  const std::string bytes = readFile(path);
+  png_image image{};
+  image.version = PNG_IMAGE_VERSION;
+  Image out;
+  if (!png_image_begin_read_from_memory(&image, bytes.data(), bytes.size())) {
+    ADD_FAILURE() << path << ": not a PNG: " << image.message;
+    return out;
+  }
+  image.format = PNG_FORMAT_RGB;
+  out.width = static_cast<int>(image.width);
+  out.height = static_cast<int>(image.height);
+  out.rgb.resize(PNG_IMAGE_SIZE(image));
+  if (!png_image_finish_read(&image, nullptr, out.rgb.data(), 0, nullptr))
+    ADD_FAILURE() << path << ": PNG does not decode: " << image.message;
+  return out;
+}
+
+struct Query {
+  std::string name, map;
+  std::vector<std::string> args;
+  std::string format;
+  int map_width, map_height, pixels_per_cell;
+};
+
+TEST(CliPlan, WorksOnAMapOfEachFormatAndTheVerifierReplaysIt) {
+  const std::vector<Query> queries = {
+      {"movingai",
+       kRoom,
+       {"--start", "1.5,1.5", "--goal", "30.5,30.5", "--planner", "grid_astar"},
+       "MovingAI .map",
+       32,
+       32,
+       16},
+      {"ros",
+       kData + "/ros/turtlebot3/map.yaml",
+       {"--start", "-2.0,-0.5", "--goal", "1.5,1.0", "--planner", "hybrid", "--config",
+        kStage + "config.yaml", "--weights", kStage + "weights.qpw", "--time-limit", "30"},
+       "ROS map_server YAML",
+       384,
+       384,
+       2},
+      {"ppm",
+       kData + "/ompl/thin.ppm",
+       {"--cells", "--start", "167,282", "--goal", "52,52", "--planner", "grid_astar"},
+       "OMPL maze PPM",
+       450,
+       450,
+       1},
+      {"text",
+       kData + "/ompl/env1.txt",
+       {"--cells", "--start", "0,0", "--goal", "14,14", "--planner", "RRTConnect", "--time-limit",
+        "30"},
+       "OMPL text grid",
+       15,
+       15,
+       16},
+  };
+  for (const Query& q : queries) {
+    SCOPED_TRACE(q.name);
+    const TempDir tmp("qplan_plan");
+    const std::string out = tmp.file("out");
+    std::vector<std::string> args{"plan", q.map, "--out", out};
+    args.insert(args.end(), q.args.begin(), q.args.end());
+    const RunResult r = runQplan(args);
+    ASSERT_EQ(r.exit_code, 0) << describe(r);
+    EXPECT_NE(r.out.find("plan: exact"), std::string::npos) << describe(r);
+    const nlohmann::json j = readJson(out + "/path.json");
+    EXPECT_EQ(j["outcome"], "exact");
+    EXPECT_TRUE(j["success"].get<bool>());
+    EXPECT_EQ(j["map_format"], q.format);
+    EXPECT_EQ(j["map_size_cells"], nlohmann::json({q.map_width, q.map_height}));
+    ASSERT_GE(j["path"].size(), 2u);
+    EXPECT_EQ(j["path"].front(), j["start"]);
+    const auto& end = j["path"].back();
+    EXPECT_LE(std::hypot(end[0].get<double>() - j["goal"][0].get<double>(),
+                         end[1].get<double>() - j["goal"][1].get<double>()),
+              j["goal_tolerance"].get<double>());
+    EXPECT_GE(j["length"].get<double>(), j["optimal_length"].get<double>() * (1 - 1e-9));
+    const auto [code, text] = verify(out + "/path.json");
+    EXPECT_EQ(code, 0) << text;
+    EXPECT_NE(text.find("1 of 1 claimed successes replay"), std::string::npos) << text;
+    const Image png = decodePng(out + "/path.png");
+    EXPECT_EQ(png.width, q.map_width * q.pixels_per_cell);
+    EXPECT_EQ(png.height, q.map_height * q.pixels_per_cell);
+    EXPECT_EQ(j["picture"]["width"], png.width);
+    EXPECT_EQ(j["picture"]["height"], png.height);
+    EXPECT_FALSE(fs::exists(out + "/path.json.partial"));
+  }
+}
+
+TEST(CliPlan, PictureShowsMapStartAndGoal) {
+  const TempDir tmp("qplan_plan_png");
+  const std::string out = tmp.file("out");
+  const RunResult r = runQplan({"plan", kRoom, "--start", "1.5,1.5", "--goal", "30.5,30.5",
+                                "--planner", "grid_astar", "--out", out});
+  ASSERT_EQ(r.exit_code, 0) << describe(r);
+  const Image png = decodePng(out + "/path.png");
+  ASSERT_EQ(png.width, 512);
+  // Cell (x, y) spans pixels [16x, 16x+16) x [16(31-y), 16(31-y)+16).
+  EXPECT_EQ(png.at(16 * 1.5, 16 * (32 - 1.5)), (std::array<int, 3>{20, 170, 60}));    // start
+  EXPECT_EQ(png.at(16 * 30.5, 16 * (32 - 30.5)), (std::array<int, 3>{220, 40, 40}));  // goal
+  // Cell (0, 3) is a wall of room-32-32-4; cell (1, 30) is free and off the path.
+  EXPECT_EQ(png.at(8, 16 * (31 - 3) + 8), (std::array<int, 3>{64, 64, 64}));
+  EXPECT_EQ(png.at(16 + 8, 16 * (31 - 30) + 8), (std::array<int, 3>{255, 255, 255}));
+}
+
+TEST(CliPlan, CellsCountRowsTheWayTheFileDoes) {
+  // The first row of the MovingAI scenario, in .scen coordinates (row 0 at
+  // the top): the path is MovingAI's optimal length.
+  std::ifstream scen(kData + "/movingai/room-32-32-4-random-1.scen");
+  std::string header, line;
+  std::getline(scen, header);
+  std::getline(scen, line);
+  std::istringstream fields(line);
+  std::string bucket, map;
+  int w = 0, h = 0, sx = 0, sy = 0, gx = 0, gy = 0;
+  double optimal = 0;
+  fields >> bucket >> map >> w >> h >> sx >> sy >> gx >> gy >> optimal;
+  const TempDir tmp("qplan_plan_cells");
+  const std::string out = tmp.file("out");
+  const RunResult r = runQplan(
+      {"plan", kRoom, "--cells", "--start", std::to_string(sx) + "," + std::to_string(sy), "--goal",
+       std::to_string(gx) + "," + std::to_string(gy), "--planner", "grid_astar", "--out", out});
+  ASSERT_EQ(r.exit_code, 0) << describe(r);
+  const nlohmann::json j = readJson(out + "/path.json");
+  EXPECT_EQ(j["coordinates"], "cells");
+  EXPECT_EQ(j["start_cell"], nlohmann::json({sx, h - 1 - sy}));
+  EXPECT_EQ(j["goal_cell"], nlohmann::json({gx, h - 1 - gy}));
+  EXPECT_NEAR(j["length"].get<double>(), optimal, 1e-6);
+  EXPECT_NEAR(j["optimal_length"].get<double>(), optimal, 1e-6);
+}
+
+TEST(CliPlan, AYawPlansInSe2AndTheSeedMakesRunsRepeat) {
+  const TempDir tmp("qplan_plan_se2");
+  std::vector<nlohmann::json> paths;
+  for (const char* name : {"a", "b"}) {
+    const std::string out = tmp.file(name);
+    const RunResult r =
+        runQplan({"plan", kRoom, "--start", "1.5,1.5,1.2", "--goal", "30.5,30.5", "--planner",
+                  "RRTConnect", "--time-limit", "30", "--seed", "4", "--out", out});
+    ASSERT_EQ(r.exit_code, 0) << describe(r);
+    const nlohmann::json j = readJson(out + "/path.json");
+    EXPECT_EQ(j["space"], "SE2");
+    EXPECT_EQ(j["start_yaw"], 1.2);
+    EXPECT_EQ(j["seed"], 4);
+    EXPECT_EQ(j["outcome"], "exact");
+    paths.push_back(j["path"]);
+  }
+  EXPECT_EQ(paths[0], paths[1]);
+}
+
+TEST(CliPlan, BadInputIsAClearErrorAndWritesNothing) {
+  const TempDir tmp("qplan_plan_bad");
+  const std::string out = tmp.file("out");
+  struct Case {
+    std::vector<std::string> args;
+    int code;
+    std::string needle;
+  };
+  const std::vector<Case> cases = {
+      {{"--start", "1.5", "--goal", "3.5,3.5", "--planner", "grid_astar"}, 64, "expected x,y"},
+      {{"--start", "nan,1", "--goal", "3.5,3.5", "--planner", "grid_astar"}, 64, "not a finite"},
+      {{"--start", "1,x", "--goal", "3.5,3.5", "--planner", "grid_astar"}, 64, "found 'x'"},
+      {{"--start", "1,1", "--goal", "3,3,1", "--planner", "grid_astar"}, 64, "--goal"},
+      {{"--start", "1,1", "--goal", "3,3", "--planner", "astar"}, 64, "unknown planner"},
+      {{"--start", "1,1", "--goal", "3,3", "--planner", "policy"},
+       64,
+       "needs --config and --weights"},
+      {{"--start", "40,1", "--goal", "3.5,3.5", "--planner", "grid_astar"},
+       2,
+       "--start 40,1: off the map"},
+      {{"--start", "1.5,1.5", "--goal", "0.5,3.5", "--planner", "grid_astar"},
+       2,
+       "--goal: cell (0, 3) (centre 0.5, 3.5) of " + kRoom + " is occupied"},
+      {{"--cells", "--start", "1,32", "--goal", "3,3", "--planner", "grid_astar"},
+       2,
+       "off the map"},
+      {{"--cells", "--start", "1.5,3", "--goal", "3,3", "--planner", "grid_astar"},
+       2,
+       "integer cell indices"},
+      {{"--start", "1.5,1.5", "--goal", "3.5,3.5", "--planner", "Nope", "--bench-config",
+        kSrc + "/configs/bench/bench.yaml"},
+       2,
+       "no planner named 'Nope'"},
+      {{"--start", "1.5,1.5", "--goal", "3.5,3.5", "--planner", "policy", "--config",
+        kStage + "config.yaml", "--weights", tmp.file("missing.qpw")},
+       4,
+       "missing.qpw"},
+  };
+  for (const Case& c : cases) {
+    std::vector<std::string> args{"plan", kRoom, "--out", out};
+    args.insert(args.end(), c.args.begin(), c.args.end());
+    const RunResult r = runQplan(args);
+    EXPECT_EQ(r.exit_code, c.code) << describe(r);
+    EXPECT_NE(r.err.find(c.needle), std::string::npos) << describe(r);
+    EXPECT_FALSE(fs::exists(out)) << describe(r);
+  }
+  const RunResult pgm = runQplan({"plan", kData + "/ros/TenByTen.pgm", "--start", "1,1", "--goal",
+                                  "3,3", "--planner", "grid_astar", "--out", out});
+  EXPECT_EQ(pgm.exit_code, 4) << describe(pgm);
+  EXPECT_NE(pgm.err.find("pass the .yaml"), std::string::npos) << describe(pgm);
+}
+
+TEST(CliPlan, OutMustBeEmptyUnlessOverwritingAnEarlierPlan) {
+  const TempDir tmp("qplan_plan_out");
+  const std::string out = tmp.file("out");
+  const std::vector<std::string> args{"plan",    kRoom,       "--start",    "1.5,1.5", "--goal",
+                                      "3.5,1.5", "--planner", "grid_astar", "--out",   out};
+  ASSERT_EQ(runQplan(args).exit_code, 0);
+  const std::string first = readFile(out + "/path.json");
+  const RunResult again = runQplan(args);
+  EXPECT_EQ(again.exit_code, 2) << describe(again);
+  EXPECT_NE(again.err.find("not empty"), std::string::npos) << describe(again);
+  std::vector<std::string> overwrite = args;
+  overwrite.push_back("--overwrite");
+  EXPECT_EQ(runQplan(overwrite).exit_code, 0);
+  writeFile(out + "/notes.txt", "mine");
+  const RunResult refused = runQplan(overwrite);
+  EXPECT_EQ(refused.exit_code, 2) << describe(refused);
+  EXPECT_NE(refused.err.find("notes.txt"), std::string::npos) << describe(refused);
+  EXPECT_EQ(readFile(out + "/notes.txt"), "mine");
+  EXPECT_TRUE(fs::exists(out + "/path.json"));
+  EXPECT_EQ(readJson(out + "/path.json")["path"], nlohmann::json::parse(first)["path"]);
+}
+
+}  // namespace
