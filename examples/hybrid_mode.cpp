@@ -106,6 +106,11 @@ int main(int argc, char** argv) {
     ompl::RNG::setSeed(1);
     ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
 
+    if (const auto format = maps::mapFormatByExtension(positional[0]);
+        format && *format != maps::MapFormat::MovingAi)
+      return usage(argv[0], positional[0] + " is a " + maps::toString(*format) +
+                                "; this example reads only MovingAI maps (qplan plan and qplan "
+                                "bench read every format)");
     const GridMap map = maps::loadMovingAiMap(positional[0]);
     std::vector<examples::HybridTask> tasks;
     if (positional.size() == 2) {

@@ -10,6 +10,7 @@
 
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/ScopedState.h>
+#include <ompl/base/goals/GoalSampleableRegion.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 #include <nlohmann/json.hpp>
@@ -154,6 +155,27 @@ nlohmann::json pointJson(const Eigen::Vector2d& p) {
   return {p.x(), p.y()};
 }
 
+/// The goal of an SE2 query: within `tolerance` of the goal's (x, y), any
+/// heading (OMPL's GoalState would also count the yaw difference, which no
+/// planner here is asked to reach). Sampled as the goal state itself.
+class PlanarGoal : public ob::GoalSampleableRegion {
+ public:
+  PlanarGoal(const ob::SpaceInformationPtr& si, const ob::State* goal, double tolerance)
+      : ob::GoalSampleableRegion(si), goal_(si->getStateSpace(), goal) {
+    setThreshold(tolerance);
+  }
+  double distanceGoal(const ob::State* st) const override {
+    const Pose2D a = bridge::stateToPose(bridge::SpaceKind::SE2, st);
+    const Pose2D b = bridge::stateToPose(bridge::SpaceKind::SE2, goal_.get());
+    return std::hypot(a.x - b.x, a.y - b.y);
+  }
+  void sampleGoal(ob::State* st) const override { si_->copyState(st, goal_.get()); }
+  unsigned int maxSampleCount() const override { return 1; }
+
+ private:
+  ob::ScopedState<> goal_;
+};
+
 }  // namespace
 
 std::string parsePlanPoint(const std::string& text, bool with_yaw, PlanPoint* out) {
@@ -227,7 +249,12 @@ int runPlan(const PlanOptions& options) {
   bridge::poseToState(kind, {sc.x(), sc.y(), options.start.yaw}, s.get());
   bridge::poseToState(kind, {gc.x(), gc.y(), 0.0}, g.get());
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
-  pdef->setStartAndGoalStates(s, g, kGoalToleranceCells * res);
+  if (kind == bridge::SpaceKind::SE2) {
+    pdef->addStartState(s);
+    pdef->setGoal(std::make_shared<PlanarGoal>(si, g.get(), kGoalToleranceCells * res));
+  } else {
+    pdef->setStartAndGoalStates(s, g, kGoalToleranceCells * res);  // as qplan bench
+  }
   auto planner = entry.make(si, {map});
   planner->setProblemDefinition(pdef);
   planner->setup();

@@ -14,8 +14,9 @@
 // start(cells)/end(cells) lines). Either way the query runs between the
 // centres of the two cells, as `qplan bench` tasks do (goal region: the goal
 // centre ± 0.49 cells); path.json records both the given and the used points.
-// The optional yaw (radians, CCW from +x) plans in SE2 from that heading;
-// without it the space is R2 (the learned planners then start facing the goal).
+// The optional yaw (radians, CCW from +x) plans in SE2 from that heading,
+// to the goal centre at any heading; without it the space is R2 (the learned
+// planners then start facing the goal).
 //
 // Errors. A malformed or non-finite point, an unknown --planner (without
 // --bench-config) or a learned planner without --config/--weights is a usage

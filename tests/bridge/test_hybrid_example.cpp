@@ -121,6 +121,16 @@ TEST(HybridExampleCli, OutOfRangeArgumentsAreUsageErrors) {
   }
 }
 
+// Issue #11: a map of another format is refused saying that only MovingAI
+// maps are read here, not with the MovingAI loader's "type octile".
+TEST(HybridExampleCli, AMapOfAnotherFormatSaysOnlyMovingAiMapsAreRead) {
+  const ExampleRun r = runExample("'" QPLAN_SHARED_DATA_DIR "/ros/turtlebot3/map.yaml'");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("map.yaml is a ROS map_server YAML; this example reads only MovingAI maps"),
+            std::string::npos)
+      << r.err;
+}
+
 // Issue #10: with no scenario, on a map without two connected free cells
 // (all blocked, or 1x1), drawing 100 random tasks never ended.
 TEST(HybridExampleCli, MapWithoutTwoConnectedFreeCellsFailsNamingTheMap) {

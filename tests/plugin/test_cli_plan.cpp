@@ -193,6 +193,18 @@ TEST(CliPlan, AYawPlansInSe2AndTheSeedMakesRunsRepeat) {
     paths.push_back(j["path"]);
   }
   EXPECT_EQ(paths[0], paths[1]);
+  // The goal region ignores the heading: the policy, starting backwards,
+  // arrives at whatever heading its last step has and the query is exact.
+  const std::string out = tmp.file("policy");
+  const RunResult r =
+      runQplan({"plan", kData + "/movingai/empty-32-32.map", "--start", "1.5,1.5,3.14", "--goal",
+                "20.5,10.5", "--planner", "policy", "--config", kStage + "config.yaml", "--weights",
+                kStage + "weights.qpw", "--out", out});
+  ASSERT_EQ(r.exit_code, 0) << describe(r);
+  const nlohmann::json j = readJson(out + "/path.json");
+  EXPECT_EQ(j["space"], "SE2");
+  EXPECT_EQ(j["outcome"], "exact");
+  EXPECT_EQ(verify(out + "/path.json").first, 0);
 }
 
 TEST(CliPlan, BadInputIsAClearErrorAndWritesNothing) {
