@@ -13,7 +13,7 @@
 #include "qplan/runtime/components.hpp"
 #ifdef QPLAN_HAVE_BENCH
 #include "bench.hpp"
-#include "plan_command.hpp"
+#include "plan_cli.hpp"
 #endif
 #include "qplan/check/plugin_checks.hpp"
 #include "qplan/config.hpp"
@@ -367,69 +367,7 @@ int main(int argc, char** argv) {
                     "Override a config value: key.path=value (repeatable)");
   bench->add_flag("--quiet", bench_options.quiet, "No progress on stderr");
 
-  auto* plan = cli.add_subcommand(
-      "plan",
-      "One query on a map of any format with any bench planner; writes path.json, path.png");
-  app::PlanOptions plan_options;
-  const auto point_check = [](bool with_yaw) {
-    return CLI::Validator(
-        [with_yaw](std::string& value) {
-          app::PlanPoint ignored;
-          return app::parsePlanPoint(value, with_yaw, &ignored);
-        },
-        with_yaw ? "X,Y[,YAW]" : "X,Y");
-  };
-  std::string plan_start, plan_goal;
-  plan->add_option("map", plan_options.map_path,
-                   "Map: MovingAI .map, ROS map_server .yaml, OMPL maze .ppm or text grid .txt")
-      ->required()
-      ->check(non_empty);
-  plan->add_option("--start", plan_start,
-                   "Start: world coordinates in map units (metres for ROS maps), or cell indices "
-                   "with --cells; optional yaw in radians")
-      ->required()
-      ->check(point_check(true));
-  plan->add_option("--goal", plan_goal, "Goal, like --start without yaw")
-      ->required()
-      ->check(point_check(false));
-  plan->add_flag("--cells", plan_options.cells,
-                 "--start/--goal are integer cell indices as the map file counts them (row 0 = "
-                 "its top row; OMPL text grids: OMPL's x, y)");
-  const std::vector<std::string> plan_planners = app::planPlannerNames();
-  plan->add_option(
-          "--planner", plan_options.planner,
-          "grid_astar, policy, hybrid, an OMPL planner (" +
-              [&] {
-                std::string names;
-                for (std::size_t i = 3; i < plan_planners.size(); ++i)
-                  names += (i > 3 ? ", " : "") + plan_planners[i];
-                return names;
-              }() +
-              "), or with --bench-config a name from its `planners`")
-      ->required();
-  plan->add_option("--config", plan_options.config,
-                   "Training config of the policy (--planner policy or hybrid)")
-      ->check(non_empty);
-  plan->add_option("--weights", plan_options.weights, "Weights file (.qpw) of the policy")
-      ->check(non_empty);
-  plan->add_option("--bench-config", plan_options.bench_config,
-                   "A qplan bench YAML: --planner names one of its planners (and its "
-                   "robot_radius and time_limit apply)")
-      ->check(non_empty);
-  auto* plan_radius =
-      plan->add_option("--robot-radius", plan_options.robot_radius,
-                       "Robot radius in cells, 0..0.49 (default 0.25, or the bench config's)")
-          ->check(CLI::Range(0.0, 0.49));
-  auto* plan_time = plan->add_option("--time-limit", plan_options.time_limit,
-                                     "Seconds per query (default 1, or the bench config's)")
-                        ->check(CLI::Range(1e-3, 3600.0));
-  plan->add_option("--seed", plan_options.seed, "OMPL sampler seed (seed + 1, as qplan bench)")
-      ->check(CLI::Range(0u, 0xFFFFFFu));
-  plan->add_option("--out", plan_options.out_dir, "Output folder (must be empty or new)")
-      ->required()
-      ->check(non_empty);
-  plan->add_flag("--overwrite", plan_options.overwrite,
-                 "Replace an earlier plan's path.json and path.png in --out");
+  app::PlanCommand plan_command(cli, non_empty);
 #endif
   cli.add_subcommand("plugins", "List the plugins on the search path");
 
@@ -447,33 +385,14 @@ int main(int argc, char** argv) {
 
   if (const int rc = parseCommandLine(cli, argc, argv); rc >= 0) return rc;
 #ifdef QPLAN_HAVE_BENCH
-  if (*plan) {
+  if (plan_command.selected()) {
     // Checks across options, reported like the parser's usage errors.
-    std::string usage;
-    const bool named = std::find(plan_planners.begin(), plan_planners.end(),
-                                 plan_options.planner) != plan_planners.end();
-    if (plan_options.bench_config.empty() && !named) {
-      std::string names;
-      for (const auto& n : plan_planners) names += (names.empty() ? "" : ", ") + n;
-      usage = "--planner " + plan_options.planner + ": unknown planner; expected one of " + names +
-              " (or a name from --bench-config)";
-    } else if (plan_options.bench_config.empty() &&
-               app::planPlannerNeedsPolicy(plan_options.planner) &&
-               (plan_options.config.empty() || plan_options.weights.empty())) {
-      usage = "--planner " + plan_options.planner + " needs --config and --weights";
-    } else if (!plan_options.bench_config.empty() &&
-               (!plan_options.config.empty() || !plan_options.weights.empty())) {
-      usage = "--config/--weights come from the --bench-config entry; give one or the other";
-    }
+    const std::string usage = plan_command.finishParsing();
     if (!usage.empty()) {
       std::fprintf(stderr, "qplan: usage error: plan: %s\nRun with --help for more information.\n",
                    usage.c_str());
       return kExitUsage;
     }
-    app::parsePlanPoint(plan_start, true, &plan_options.start);
-    app::parsePlanPoint(plan_goal, false, &plan_options.goal);
-    plan_options.robot_radius_given = plan_radius->count() > 0;
-    plan_options.time_limit_given = plan_time->count() > 0;
   }
 #endif
   std::string command_line;
@@ -497,10 +416,7 @@ int main(int argc, char** argv) {
     if (*report) return runReport(report_dirs, report_out);
 #ifdef QPLAN_HAVE_BENCH
     if (*bench) return app::runBench(config_path, bench_out, bench_options);
-    if (*plan) {
-      plan_options.command_line = command_line;
-      return app::runPlan(plan_options);
-    }
+    if (plan_command.selected()) return plan_command.run(command_line);
 #endif
     if (*eval) return runEval(config_path, overrides, weights, episodes, seed, json, dump_path);
     if (*check_plugin) return runCheckPlugin(check_target, overrides);
