@@ -106,7 +106,9 @@ bridge::PlannerEntry readEntry(const PlanOptions& options, double* robot_radius)
     if (!planners.has(options.planner))
       throw ConfigError(options.bench_config + ": no planner named '" + options.planner +
                         "' under `planners` (it has " + joined(planners.keys()) + ")");
-    return registry.read(options.planner, planners.child(options.planner), default_time);
+    const double default_simplify = root.getDoubleIn("simplify_time", 0.0, 60.0, 0.0);
+    return registry.read(options.planner, planners.child(options.planner), default_time,
+                         default_simplify);
   }
   Params section("--planner " + options.planner);
   const auto& ompl_names = bridge::omplGeometricPlannerNames();
@@ -255,7 +257,9 @@ int runPlan(const PlanOptions& options) {
   } else {
     pdef->setStartAndGoalStates(s, g, kGoalToleranceCells * res);  // as qplan bench
   }
-  auto planner = entry.make(si, {map});
+  bridge::PlannerTask task;
+  task.map = map;  // the known map is the world (no unknown obstacles)
+  auto planner = entry.make(si, task);
   planner->setProblemDefinition(pdef);
   planner->setup();
   const auto t0 = std::chrono::steady_clock::now();

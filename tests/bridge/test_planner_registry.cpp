@@ -36,14 +36,18 @@ Params section(const std::string& yaml) {
 TEST(PlannerRegistry, ReadsEntriesAndMakesAPlannerPerTask) {
   ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
   const PlannerRegistry registry;
-  EXPECT_EQ(registry.types(), (std::vector<std::string>{"ompl", "grid_astar", "policy", "hybrid"}));
+  EXPECT_EQ(registry.types(), (std::vector<std::string>{"ompl", "grid_astar", "policy", "hybrid",
+                                                        "grid_astar_replanning"}));
   const PlannerEntry astar = registry.read("A", section("type: grid_astar\n"), 0.5);
   EXPECT_EQ(astar.type, "grid_astar");
   EXPECT_EQ(astar.time_limit, 0.5);
   EXPECT_EQ(astar.policy, nullptr);
-  const PlannerEntry rrt = registry.read("RRTConnect", section("type: ompl\ntime_limit: 2\n"), 1.0);
+  // A limit far above what RRTConnect needs here (it stops at its first
+  // solution): sanitizer builds under load are many times slower.
+  const PlannerEntry rrt =
+      registry.read("RRTConnect", section("type: ompl\ntime_limit: 30\n"), 1.0);
   EXPECT_EQ(rrt.type, "ompl:RRTConnect");
-  EXPECT_EQ(rrt.time_limit, 2.0);
+  EXPECT_EQ(rrt.time_limit, 30.0);
   const PlannerEntry bpq =
       registry.read("BPQ",
                     section("type: policy\nconfig: " + kStage + "config.yaml\nweights: " + kStage +
@@ -56,11 +60,11 @@ TEST(PlannerRegistry, ReadsEntriesAndMakesAPlannerPerTask) {
   for (int task = 0; task < 2; ++task) {
     auto si = makeSpaceInformation(*map, RobotShape::circle(0.25), SpaceKind::R2);
     for (const PlannerEntry* entry : {&astar, &rrt, &bpq}) {
-      auto planner = entry->make(si, {map});
+      auto planner = entry->make(si, {map, nullptr, {}});
       EXPECT_EQ(planner->getName(), entry->name);
       planner->setProblemDefinition(problem(si, rows[task].start, rows[task].goal));
       planner->setup();
-      planner->solve(ob::timedPlannerTerminationCondition(5.0));
+      planner->solve(ob::timedPlannerTerminationCondition(60.0));
       if (entry == &bpq) {
         EXPECT_EQ(planner->inner()->as<PolicyPlanner>()->loadedPolicy(), bpq.policy);
         EXPECT_EQ(planner->inner()->as<PolicyPlanner>()->maxSteps(), 200);
