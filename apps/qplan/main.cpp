@@ -13,6 +13,7 @@
 #include "qplan/runtime/components.hpp"
 #ifdef QPLAN_HAVE_BENCH
 #include "bench.hpp"
+#include "plan_cli.hpp"
 #endif
 #include "qplan/check/plugin_checks.hpp"
 #include "qplan/config.hpp"
@@ -365,6 +366,8 @@ int main(int argc, char** argv) {
   bench->add_option("--set", bench_options.overrides,
                     "Override a config value: key.path=value (repeatable)");
   bench->add_flag("--quiet", bench_options.quiet, "No progress on stderr");
+
+  app::PlanCommand plan_command(cli, non_empty);
 #endif
   cli.add_subcommand("plugins", "List the plugins on the search path");
 
@@ -381,6 +384,17 @@ int main(int argc, char** argv) {
       "A parameter of the plugin: key=value (repeatable); environments: sensor.key=value");
 
   if (const int rc = parseCommandLine(cli, argc, argv); rc >= 0) return rc;
+#ifdef QPLAN_HAVE_BENCH
+  if (plan_command.selected()) {
+    // Checks across options, reported like the parser's usage errors.
+    const std::string usage = plan_command.finishParsing();
+    if (!usage.empty()) {
+      std::fprintf(stderr, "qplan: usage error: plan: %s\nRun with --help for more information.\n",
+                   usage.c_str());
+      return kExitUsage;
+    }
+  }
+#endif
   std::string command_line;
   for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
   const app::FolderMode folder = resume      ? app::FolderMode::Resume
@@ -402,6 +416,7 @@ int main(int argc, char** argv) {
     if (*report) return runReport(report_dirs, report_out);
 #ifdef QPLAN_HAVE_BENCH
     if (*bench) return app::runBench(config_path, bench_out, bench_options);
+    if (plan_command.selected()) return plan_command.run(command_line);
 #endif
     if (*eval) return runEval(config_path, overrides, weights, episodes, seed, json, dump_path);
     if (*check_plugin) return runCheckPlugin(check_target, overrides);
