@@ -41,7 +41,8 @@ int main(int argc, char** argv) {
   Params sensor_params;
   sensor.configure(sensor_params);
   const BoxSpace bounds = sensor.spec().features;
-  TaskGenerator generator{TaskGeneratorConfig{}};
+  const TaskGeneratorConfig task_config;
+  TaskGenerator generator{task_config};
   Eigen::VectorXd raw(5), obs(5);
 
   std::vector<Eigen::VectorXd> inputs;

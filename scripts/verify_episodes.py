@@ -12,6 +12,10 @@ qplan code:
   * action 0 (a1) turns to h+1 and steps, action 1 (a2) steps along h,
     action 2 (a3) turns to h-1 and steps; a step moves one cell along the new
     heading (diagonals move (+-1, +-1));
+  * with "action_set": "paper3_plus_spin" (absent means "paper3", the three
+    actions above) also action 3, which turns to h+2 in place, and action 4,
+    which turns to h-2 in place; a turn in place moves nothing, has length 0
+    and never collides;
   * a step collides when its target cell is occupied; with corner_cutting
     "forbid" a diagonal step also collides when either orthogonal neighbour it
     passes ((x+dx, y) or (x, y+dy)) is occupied.
@@ -68,9 +72,14 @@ class Grid:
         return self.rows[y][x] == "@"
 
 
+ACTION_SETS = {"paper3": (0, 1, 2), "paper3_plus_spin": (0, 1, 2, 3, 4)}
+
+
 def step(grid, pose, action, forbid):
     """Returns (next pose, collides) for one action from pose (x, y, h)."""
     x, y, h = pose
+    if action in (3, 4):  # turn 90 degrees in place, left (3) or right (4)
+        return (x, y, (h + (2 if action == 3 else -2)) % 8), False
     nh = (h + 1 - action) % 8
     dx, dy = HEADING_DX[nh], HEADING_DY[nh]
     nxt = (x + dx, y + dy, nh)
@@ -80,8 +89,9 @@ def step(grid, pose, action, forbid):
     return nxt, collides
 
 
-def optimal_length(grid, start, goal, forbid):
-    """Dijkstra over (x, y, h), step cost = Euclidean step length; None if unreachable."""
+def optimal_length(grid, start, goal, forbid, actions=(0, 1, 2)):
+    """Dijkstra over (x, y, h), step cost = Euclidean step length (0 for a turn
+    in place); None if unreachable."""
     dist = {start: 0.0}
     queue = [(0.0, start)]
     while queue:
@@ -90,11 +100,14 @@ def optimal_length(grid, start, goal, forbid):
             continue
         if (pose[0], pose[1]) == goal:
             return d
-        for action in (0, 1, 2):
+        for action in actions:
             nxt, collides = step(grid, pose, action, forbid)
             if collides:
                 continue
-            nd = d + (math.sqrt(2.0) if nxt[2] % 2 == 1 else 1.0)
+            if action in (3, 4):
+                nd = d
+            else:
+                nd = d + (math.sqrt(2.0) if nxt[2] % 2 == 1 else 1.0)
             if nd < dist.get(nxt, math.inf) - 1e-12:
                 dist[nxt] = nd
                 heapq.heappush(queue, (nd, nxt))
@@ -118,6 +131,10 @@ def check_episode(episode, check_optimal=True):
     if rule not in ("allow", "forbid"):
         raise ValueError("corner_cutting must be allow or forbid, got %r" % (rule,))
     forbid = rule == "forbid"
+    action_set = episode.get("action_set", "paper3")
+    if action_set not in ACTION_SETS:
+        raise ValueError("action_set must be paper3 or paper3_plus_spin, got %r" % (action_set,))
+    allowed_actions = ACTION_SETS[action_set]
     start = as_pose(episode["start"], "start")
     goal = episode["goal"]
     if not isinstance(goal, list) or len(goal) != 2:
@@ -129,8 +146,8 @@ def check_episode(episode, check_optimal=True):
     if outcome not in OUTCOMES:
         problems.append("unknown outcome %r" % (outcome,))
         return problems
-    if any(a not in (0, 1, 2) or isinstance(a, bool) for a in actions):
-        problems.append("actions must be 0, 1 or 2")
+    if any(a not in allowed_actions or isinstance(a, bool) for a in actions):
+        problems.append("actions must be %s" % ", ".join(str(a) for a in allowed_actions))
         return problems
     if len(poses) != len(actions) + 1:
         problems.append("%d poses for %d actions (expected actions + 1)" % (len(poses), len(actions)))
@@ -196,7 +213,7 @@ def check_episode(episode, check_optimal=True):
             problems.append("path_length %s, but the poses measure %.9g"
                             % (episode["path_length"], length))
     if check_optimal:
-        optimum = optimal_length(grid, start, goal, forbid)
+        optimum = optimal_length(grid, start, goal, forbid, allowed_actions)
         if "optimal_length" in episode:
             claimed = float(episode["optimal_length"])
             if optimum is None:

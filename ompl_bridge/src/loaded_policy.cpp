@@ -53,8 +53,11 @@ std::shared_ptr<const LoadedPolicy> LoadedPolicy::load(const PolicyPlannerConfig
   Params policy_section = config.policy.clone();
   const std::string policy_name = pluginNameOf(policy_section);
   auto policy = loader.create<Policy>(policy_name);
+  // The action set (`actions`, e.g. turning in place) is the training config's too.
   const PolicyContext context{
-      out->prototype_.observationSpace(), {grid::kActions, grid::actionNames()}, config.seed};
+      out->prototype_.observationSpace(),
+      {out->prototype_.actionCount(), grid::actionNames(out->prototype_.actionSet())},
+      config.seed};
   configurePlugin(policy_name, policy_section, [&] { policy->configure(policy_section, context); });
   try {
     policy->load(config.weights_path);

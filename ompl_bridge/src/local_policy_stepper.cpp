@@ -177,7 +177,10 @@ StepOutcome LocalPolicyStepper::step(const ob::State* current, const Eigen::Vect
   out.pose = next_pose;
   last_pose_ = next_pose;
   core_->markVisited(next_pose.cell());
-  if (next_pose.cell() == goal_cell)
+  if (grid::isSpin(out.action))  // weights trained with actions: paper3_plus_spin
+    out.status = seen_.repeats(next_pose, core_->visitedCellCount()) ? StepStatus::Deadlock
+                                                                     : StepStatus::Rotated;
+  else if (next_pose.cell() == goal_cell)
     out.status = StepStatus::ReachedSubgoal;
   else if (seen_.repeats(next_pose, core_->visitedCellCount()))
     out.status = StepStatus::Deadlock;

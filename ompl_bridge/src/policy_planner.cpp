@@ -239,7 +239,8 @@ ob::PlannerStatus PolicyPlanner::solve(const ob::PlannerTerminationCondition& pt
       end = RolloutEnd::InvalidMotion;
       break;
     }
-    path->append(next);
+    // A turn in place on R2 (no yaw) leaves the state as it was: not appended twice.
+    if (si_->distance(current, next) > 0.0) path->append(next);
     std::swap(current, next);
     pose = next_pose;
     last_poses_.push_back(pose);

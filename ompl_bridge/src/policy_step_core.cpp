@@ -95,7 +95,8 @@ GreedyStep PolicyStepCore::step(const PolicyPlannerConfig& config, const ob::Spa
   ob::State* from = nullptr;
   ob::State* to = nullptr;
   const auto step_free = [&](const GridPose& p, int a) {
-    const auto [it, inserted] = step_free_.try_emplace(grid::poseKey(p) * 3 + a, false);
+    const auto [it, inserted] =
+        step_free_.try_emplace(grid::poseKey(p) * grid::kMaxGridActions + a, false);
     if (inserted) {
       if (from == nullptr) {
         from = si.allocState();
@@ -112,7 +113,7 @@ GreedyStep PolicyStepCore::step(const PolicyPlannerConfig& config, const ob::Spa
                        !skip_dead_end);
   ActionMask mask = observation_.mask();
   if (config.motion_validator_mask || force_motion_validator_mask)
-    for (int a = 0; a < grid::kActions; ++a)
+    for (int a = 0; a < observation_.actionCount(); ++a)
       if (mask.allowed(a) && !step_free(pose, a)) mask.set(a, false);
   if (from != nullptr) {
     si.freeState(from);

@@ -46,13 +46,41 @@ void readSpecialConfig(Params params, SpecialMapConfig& special) {
   special.wall_length = readRange(params, "wall_length", special.wall_length, 1, 256);
 }
 
+void readRoomsConfig(Params params, RoomsConfig& rooms) {
+  rooms.room_size = readRange(params, "room_size", rooms.room_size, 1, 256);
+  rooms.door_width = readRange(params, "door_width", rooms.door_width, 1, 256);
+  rooms.extra_door_probability =
+      params.getDoubleIn("extra_door_probability", 0.0, 1.0, rooms.extra_door_probability);
+}
+
+void readMazeConfig(Params params, MazeConfig& maze) {
+  maze.corridor_width = readRange(params, "corridor_width", maze.corridor_width, 1, 64);
+  maze.loop_probability = params.getDoubleIn("loop_probability", 0.0, 1.0, maze.loop_probability);
+}
+
+void readCorridorsConfig(Params params, CorridorsConfig& corridors) {
+  corridors.corridor_width = readRange(params, "corridor_width", corridors.corridor_width, 1, 64);
+  corridors.corridor_count = readRange(params, "corridor_count", corridors.corridor_count, 1, 1000);
+  corridors.corridor_length =
+      readRange(params, "corridor_length", corridors.corridor_length, 1, 100000);
+}
+
+/// Whether `kind` is generated: the generator itself, or one of mixed's kinds.
+bool generates(const TaskGeneratorConfig& tasks, const std::string& kind) {
+  return tasks.kind == kind ||
+         (tasks.kind == "mixed" && std::find(tasks.mixed_kinds.begin(), tasks.mixed_kinds.end(),
+                                             kind) != tasks.mixed_kinds.end());
+}
+
 }  // namespace
 
 void GridEnv::configure(Params& params, PluginPtr<Sensor> sensor) {
   if (!sensor) throw ConfigError(params.location() + ": grid_env needs a sensor");
 
   TaskGeneratorConfig tasks;
-  tasks.kind = params.getChoice("generator", {"empty", "sparse", "dense", "special"}, "empty");
+  tasks.kind = params.getChoice("generator", mapKinds(), "empty");
+  // Turning in place is part of the motion model the tasks are checked with.
+  tasks.actions = grid::readActionSet(params);
   tasks.width = static_cast<int>(params.getIntIn("width", 2, 4096, 21));
   tasks.height = static_cast<int>(params.getIntIn("height", 2, 4096, 21));
   tasks.min_start_goal_distance = params.getDoubleIn("min_start_goal_distance", 1.0, 1e6, 5.0);
@@ -65,7 +93,22 @@ void GridEnv::configure(Params& params, PluginPtr<Sensor> sensor) {
   if (tasks.kind == "sparse" || tasks.kind == "dense")
     tasks.obstacle_density = params.getDoubleIn("obstacle_density", 0.0, kMaxObstacleDensity,
                                                 defaultObstacleDensity(tasks.kind));
-  if (tasks.kind == "special") readSpecialConfig(params.child("special", true), tasks.special);
+  if (tasks.kind == "mixed") {
+    Params mixed = params.child("mixed", true);
+    tasks.mixed_kinds = mixed.getStringList("kinds", tasks.mixed_kinds);
+    for (const auto& kind : tasks.mixed_kinds)
+      if (kind == "mixed" ||
+          std::find(mapKinds().begin(), mapKinds().end(), kind) == mapKinds().end())
+        mixed.fail("kinds", "unknown map kind '" + kind +
+                                "' (expected empty, sparse, dense, special, rooms, maze or "
+                                "corridors)");
+    if (tasks.mixed_kinds.empty()) mixed.fail("kinds", "expected at least one map kind");
+  }
+  if (generates(tasks, "special")) readSpecialConfig(params.child("special", true), tasks.special);
+  if (generates(tasks, "rooms")) readRoomsConfig(params.child("rooms", true), tasks.rooms);
+  if (generates(tasks, "maze")) readMazeConfig(params.child("maze", true), tasks.maze);
+  if (generates(tasks, "corridors"))
+    readCorridorsConfig(params.child("corridors", true), tasks.corridors);
   try {
     generator_ = TaskGenerator(tasks);
   } catch (const ConfigError& e) {
@@ -83,9 +126,10 @@ void GridEnv::configure(Params& params, PluginPtr<Sensor> sensor) {
   } catch (const ConfigError&) {
     throw;
   } catch (const Error& e) {
-    const std::string key = tasks.kind == "special" ? "special"
+    const std::string key = tasks.kind == "special"                           ? "special"
+                            : tasks.kind == "sparse" || tasks.kind == "dense" ? "obstacle_density"
                             : tasks.kind == "empty" ? "min_start_goal_distance"
-                                                    : "obstacle_density";
+                                                    : "generator";
     params.fail(key, std::string(e.what()) + "; this generator cannot satisfy the config (lower " +
                          "obstacle_density or min_start_goal_distance, or use a bigger map)");
   }
@@ -111,6 +155,12 @@ void GridEnv::configure(Params& params, PluginPtr<Sensor> sensor) {
   // is the shared grid::ObservationModel, configured from this same section
   // (the OMPL bridge builds its own from a training config's section).
   observation_.configure(params, std::move(sensor));
+  actions_ = observation_.actionSet();
+  // Read only with turning in place, so a three-action config as used is unchanged.
+  if (actions_ == ActionSet::Paper3PlusSpin) {
+    reward_.spin_cost = reward.getDoubleIn("spin_cost", 0.0, 1e9, reward_.spin_cost);
+    reward_.revisit_cost = reward.getDoubleIn("revisit_cost", 0.0, 1e9, reward_.revisit_cost);
+  }
   // The reward reads the goal distance (both shapings) and the obstacle
   // distance (eq. 8) through the roles the sensor declares, never by position.
   const SensorSpec& spec = observation_.sensorSpec();
@@ -147,6 +197,7 @@ ResetResult GridEnv::reset(std::uint64_t seed, const ResetOptions& options) {
   episode_.map = std::move(task.map);
   world_.rebind(episode_.map);
   episode_.corner_cutting = corner_cutting_;
+  episode_.action_set = actions_;
   episode_.start = task.start;
   episode_.goal = task.goal;
   episode_.actions.clear();
@@ -175,8 +226,10 @@ ResetResult GridEnv::reset(std::uint64_t seed, const ResetOptions& options) {
 
 StepResult GridEnv::step(int action) {
   if (!running_) throw std::logic_error("grid_env: step() called without a running episode");
-  if (action < 0 || action >= 3)
-    throw std::out_of_range("grid_env: action " + std::to_string(action) + " is not in {0, 1, 2}");
+  const int action_count = grid::actionCount(actions_);
+  if (action < 0 || action >= action_count)
+    throw std::out_of_range("grid_env: action " + std::to_string(action) + " is not in 0.." +
+                            std::to_string(action_count - 1));
   StepResult result;
   const GridPose next = grid::kinematicStep(pose_, action);
   episode_.actions.push_back(action);
@@ -184,12 +237,16 @@ StepResult GridEnv::step(int action) {
   ++steps_;
 
   const double goal_before = observation_.raw()(goal_distance_feature_);
+  bool revisit = false;
   if (grid::stepCollides(episode_.map, pose_, action, corner_cutting_)) {
     result.reward = reward_.r_obstacle;
     result.terminated = true;
     result.outcome = Outcome::Collision;
   } else {
     const double obstacle_before = obstacleDistance();
+    // Before sense() marks it: was the cell entered visited already?
+    revisit =
+        reward_.revisit_cost > 0.0 && !grid::isSpin(action) && observation_.visited(next.x, next.y);
     pose_ = next;
     sense();  // marks the new cell visited (memory patch)
     if (pose_.cell() == episode_.goal) {
@@ -227,8 +284,13 @@ StepResult GridEnv::step(int action) {
       }
     }
   }
-  if (result.outcome != Outcome::Collision)
-    result.reward -= reward_.length_cost * grid::stepLength(next.heading);
+  if (result.outcome != Outcome::Collision) {
+    if (grid::isSpin(action))
+      result.reward -= reward_.spin_cost;
+    else
+      result.reward -= reward_.length_cost * grid::stepLength(next.heading);
+    if (revisit) result.reward -= reward_.revisit_cost;
+  }
   if (reward_.shaping == ShapingForm::Potential && result.terminated)
     result.reward += potentialShaping(reward_, goal_before, -1.0);
   result.observation = observation_.observation();
@@ -271,10 +333,10 @@ EpisodeMetrics GridEnv::episodeMetrics(bool with_optimum) const {
   m.path_length = grid::pathLength(episode_.poses);
   if (!with_optimum) return m;
   if (const auto optimal = search_.optimalLength(episode_.map, episode_.start, episode_.goal,
-                                                 episode_.corner_cutting))
+                                                 episode_.corner_cutting, actions_))
     m.optimal_length = *optimal;
-  if (const auto fewest =
-          search_.minSteps(episode_.map, episode_.start, episode_.goal, episode_.corner_cutting))
+  if (const auto fewest = search_.minSteps(episode_.map, episode_.start, episode_.goal,
+                                           episode_.corner_cutting, actions_))
     m.optimal_steps = static_cast<double>(*fewest);
   return m;
 }

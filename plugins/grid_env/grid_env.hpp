@@ -21,7 +21,9 @@ class GridEnv final : public Environment, public GridEpisodeSource {
   GridEnv() = default;
   void configure(Params& params, PluginPtr<Sensor> sensor) override;
   BoxSpace observationSpace() const override { return observation_.observationSpace(); }
-  DiscreteSpace actionSpace() const override { return {grid::kActions, grid::actionNames()}; }
+  DiscreteSpace actionSpace() const override {
+    return {grid::actionCount(actions_), grid::actionNames(actions_)};
+  }
   ResetResult reset(std::uint64_t seed, const ResetOptions& options) override;
   StepResult step(int action) override;
   EnvironmentCapabilities capabilities() const override { return {true}; }
@@ -42,6 +44,7 @@ class GridEnv final : public Environment, public GridEpisodeSource {
   RewardConfig reward_;
   int max_steps_ = 0;
   CornerCutting corner_cutting_ = CornerCutting::Allow;
+  ActionSet actions_ = ActionSet::Paper3;  // environment key `actions`
 
   GridEpisode episode_;
   grid::GridWorld world_{episode_.map};

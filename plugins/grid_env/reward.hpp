@@ -16,6 +16,14 @@ struct RewardConfig {
   /// Not in the paper: a cost per unit of path length on every move, which
   /// makes the Euclidean-shortest path the return-maximising one (0 = eq. 8).
   double length_cost = 0.0;
+  /// Not in the paper: the cost of one turn in place (actions:
+  /// paper3_plus_spin), which moves nothing, so length_cost does not charge
+  /// it; without a cost a greedy policy may spin instead of driving.
+  double spin_cost = 0.5;
+  /// Not in the paper: the cost of stepping into a cell visited before in
+  /// the episode (actions: paper3_plus_spin only; default 0), against the
+  /// loops a purely local policy falls into in rooms and mazes.
+  double revisit_cost = 0.0;
   ShapingForm shaping = ShapingForm::Eq8;
   double potential_scale = 1.0;
   double potential_gamma = 0.95;  // must equal the learner's discount

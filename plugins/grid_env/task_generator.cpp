@@ -15,6 +15,10 @@ int drawIn(Rng& rng, IntRange range) {
   return rng.uniformInt(range.min, range.max);
 }
 
+bool isStructured(const std::string& kind) {
+  return kind == "rooms" || kind == "maze" || kind == "corridors";
+}
+
 /// The axis direction closest to from -> to, and its left perpendicular.
 struct AxisFrame {
   int ux, uy;  // along the start-goal line
@@ -101,25 +105,37 @@ TaskGenerator::TaskGenerator(TaskGeneratorConfig config) : config_(std::move(con
   if (config_.min_start_goal_distance > diagonal)
     throw ConfigError("min_start_goal_distance " + std::to_string(config_.min_start_goal_distance) +
                       " exceeds the map diagonal " + std::to_string(diagonal));
-  if (config_.kind != "empty" && config_.kind != "sparse" && config_.kind != "dense" &&
-      config_.kind != "special")
+  const auto& kinds = mapKinds();
+  if (std::find(kinds.begin(), kinds.end(), config_.kind) == kinds.end())
     throw ConfigError("unknown map kind '" + config_.kind +
-                      "' (expected empty, sparse, dense or special)");
+                      "' (expected empty, sparse, dense, special, rooms, maze, corridors or "
+                      "mixed)");
+  if (config_.kind == "mixed") {
+    if (config_.mixed_kinds.empty()) throw ConfigError("mixed maps need at least one kind");
+    for (const auto& kind : config_.mixed_kinds)
+      if (kind == "mixed" || std::find(kinds.begin(), kinds.end(), kind) == kinds.end())
+        throw ConfigError("mixed: unknown map kind '" + kind +
+                          "' (expected empty, sparse, dense, special, rooms, maze or corridors)");
+  }
+  if (isStructured(config_.kind) && (config_.width < 3 || config_.height < 3))
+    throw ConfigError(config_.kind + " maps need at least 3x3 cells");
   if (config_.obstacle_density < 0.0 || config_.obstacle_density > 0.9)
     throw ConfigError("obstacle_density must be in [0, 0.9]");
   if (config_.kind == "special" && config_.special.shapes.empty())
     throw ConfigError("special maps need at least one shape");
 }
 
-void TaskGenerator::placeObstacles(GridTask& task, Rng& rng) {
-  if (config_.kind == "special") {
+void TaskGenerator::placeObstacles(const std::string& kind, GridTask& task, Rng& rng) {
+  if (kind == "special") {
     const auto& shapes = config_.special.shapes;
     const SpecialShape shape = shapes[rng.uniformIndex(shapes.size())];
     placeSpecialObstacles(task.map, task.start.cell(), task.goal, shape, config_.special, rng);
     return;
   }
   const int cells = config_.width * config_.height;
-  const int count = static_cast<int>(std::lround(config_.obstacle_density * cells));
+  const double density =
+      kind == config_.kind ? config_.obstacle_density : defaultObstacleDensity(kind);
+  const int count = static_cast<int>(std::lround(density * cells));
   if (count == 0) return;
   // A partial Fisher-Yates shuffle: `count` distinct cells, start and goal excluded.
   cell_order_.resize(static_cast<std::size_t>(cells));
@@ -138,26 +154,61 @@ void TaskGenerator::placeObstacles(GridTask& task, Rng& rng) {
   }
 }
 
-GridTask TaskGenerator::generate(std::uint64_t seed) {
-  Rng rng(deriveSeed(seed, 0x7A5C));
-  constexpr int kMaxDraws = 10000;
-  for (int draw = 0; draw < kMaxDraws; ++draw) {
-    const GridCell start{rng.uniformInt(0, config_.width - 1),
-                         rng.uniformInt(0, config_.height - 1)};
-    const GridCell goal{rng.uniformInt(0, config_.width - 1),
-                        rng.uniformInt(0, config_.height - 1)};
+bool TaskGenerator::drawTask(const std::string& kind, Rng& rng, GridTask& task) {
+  if (isStructured(kind)) return drawOnStructuredMap(kind, rng, task);
+  const GridCell start{rng.uniformInt(0, config_.width - 1), rng.uniformInt(0, config_.height - 1)};
+  const GridCell goal{rng.uniformInt(0, config_.width - 1), rng.uniformInt(0, config_.height - 1)};
+  if (start == goal ||
+      std::hypot(goal.x - start.x, goal.y - start.y) < config_.min_start_goal_distance)
+    return false;
+  task = GridTask{GridMap(config_.width, config_.height), {}, {}};
+  const int heading = config_.random_start_heading ? rng.uniformInt(0, grid::kHeadings - 1)
+                                                   : grid::headingToward(start, goal);
+  task.start = {start.x, start.y, heading};
+  task.goal = goal;
+  placeObstacles(kind, task, rng);
+  if (task.map.occupied(start) || task.map.occupied(goal)) return false;
+  return reachability_.reachable(task.map, task.start, goal, config_.corner_cutting,
+                                 config_.actions);
+}
+
+bool TaskGenerator::drawOnStructuredMap(const std::string& kind, Rng& rng, GridTask& task) {
+  task = GridTask{GridMap(config_.width, config_.height), {}, {}};
+  if (kind == "rooms") buildRooms(task.map, config_.rooms, rng);
+  if (kind == "maze") buildMaze(task.map, config_.maze, rng);
+  if (kind == "corridors") buildCorridors(task.map, config_.corridors, rng);
+  free_cells_.clear();
+  for (int y = 0; y < config_.height; ++y)
+    for (int x = 0; x < config_.width; ++x)
+      if (!task.map.occupied(x, y)) free_cells_.push_back({x, y});
+  if (free_cells_.size() < 2) return false;
+  constexpr int kPairsPerMap = 20;
+  for (int pair = 0; pair < kPairsPerMap; ++pair) {
+    const GridCell start = free_cells_[rng.uniformIndex(free_cells_.size())];
+    const GridCell goal = free_cells_[rng.uniformIndex(free_cells_.size())];
     if (start == goal ||
         std::hypot(goal.x - start.x, goal.y - start.y) < config_.min_start_goal_distance)
       continue;
-    GridTask task{GridMap(config_.width, config_.height), {}, {}};
     const int heading = config_.random_start_heading ? rng.uniformInt(0, grid::kHeadings - 1)
                                                      : grid::headingToward(start, goal);
     task.start = {start.x, start.y, heading};
     task.goal = goal;
-    placeObstacles(task, rng);
-    if (task.map.occupied(start) || task.map.occupied(goal)) continue;
-    if (!reachability_.reachable(task.map, task.start, goal, config_.corner_cutting)) continue;
-    return task;
+    if (reachability_.reachable(task.map, task.start, goal, config_.corner_cutting,
+                                config_.actions))
+      return true;
+  }
+  return false;
+}
+
+GridTask TaskGenerator::generate(std::uint64_t seed) {
+  Rng rng(deriveSeed(seed, 0x7A5C));
+  constexpr int kMaxDraws = 10000;
+  GridTask task;
+  for (int draw = 0; draw < kMaxDraws; ++draw) {
+    const std::string& kind =
+        config_.kind == "mixed" ? config_.mixed_kinds[rng.uniformIndex(config_.mixed_kinds.size())]
+                                : config_.kind;
+    if (drawTask(kind, rng, task)) return task;
   }
   throw Error("task generator '" + config_.kind + "': no solvable task in " +
               std::to_string(kMaxDraws) + " draws for seed " + std::to_string(seed));

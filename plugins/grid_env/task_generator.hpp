@@ -11,6 +11,7 @@
 #include "qplan/grid/shortest_path.hpp"
 #include "qplan/rng.hpp"
 #include "qplan/types.hpp"
+#include "structured_maps.hpp"
 
 namespace qplan::plugins {
 
@@ -18,12 +19,6 @@ struct GridTask {
   GridMap map;
   GridPose start;
   GridCell goal;
-};
-
-/// An inclusive integer range drawn uniformly.
-struct IntRange {
-  int min = 0;
-  int max = 0;
 };
 
 /// The paper's "special" maps (paper §5): U-shaped traps whose opening faces the
@@ -37,8 +32,15 @@ struct SpecialMapConfig {
   IntRange wall_length{5, 9};  // cells
 };
 
+/// The map kinds grid_env generates (`generator`).
+inline const std::vector<std::string>& mapKinds() {
+  static const std::vector<std::string> kinds{"empty", "sparse", "dense",     "special",
+                                              "rooms", "maze",   "corridors", "mixed"};
+  return kinds;
+}
+
 struct TaskGeneratorConfig {
-  /// empty | sparse | dense | special
+  /// empty | sparse | dense | special | rooms | maze | corridors | mixed
   std::string kind = "empty";
   int width = 21;
   int height = 21;
@@ -50,6 +52,14 @@ struct TaskGeneratorConfig {
   /// sparse and dense: the fraction of cells holding a single-cell obstacle.
   double obstacle_density = 0.0;
   SpecialMapConfig special;
+  RoomsConfig rooms;
+  MazeConfig maze;
+  CorridorsConfig corridors;
+  /// mixed: each draw picks one of these kinds uniformly (any kind but mixed;
+  /// sparse and dense with their default densities).
+  std::vector<std::string> mixed_kinds{"rooms", "maze", "corridors", "dense"};
+  /// The motion model the reachability check searches with.
+  ActionSet actions = ActionSet::Paper3;
 };
 
 /// Default obstacle density of a map kind (docs/paper-mapping.md §10 suggests 5-10% for
@@ -77,11 +87,15 @@ class TaskGenerator {
   const TaskGeneratorConfig& config() const { return config_; }
 
  private:
-  void placeObstacles(GridTask& task, Rng& rng);
+  void placeObstacles(const std::string& kind, GridTask& task, Rng& rng);
+  /// One draw of a task of `kind`; false when it is unusable.
+  bool drawTask(const std::string& kind, Rng& rng, GridTask& task);
+  bool drawOnStructuredMap(const std::string& kind, Rng& rng, GridTask& task);
 
   TaskGeneratorConfig config_;
   grid::MotionModelSearch reachability_;
   std::vector<int> cell_order_;
+  std::vector<GridCell> free_cells_;
 };
 
 }  // namespace qplan::plugins

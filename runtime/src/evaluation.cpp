@@ -22,6 +22,8 @@ nlohmann::json gridEpisodeJson(const GridEpisode& e, std::uint64_t seed,
   j["seed"] = seed;
   j["map"] = e.map.toRows();
   j["corner_cutting"] = toString(e.corner_cutting);
+  // Only with turning in place, so three-action dumps stay as they were.
+  if (e.action_set != ActionSet::Paper3) j["action_set"] = toString(e.action_set);
   j["start"] = {e.start.x, e.start.y, e.start.heading};
   j["goal"] = {e.goal.x, e.goal.y};
   j["actions"] = e.actions;

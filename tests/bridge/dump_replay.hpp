@@ -58,9 +58,13 @@ inline ReplayStats replayDump(const PolicyPlannerConfig& config, const std::stri
                               std::size_t episodes) {
   ReplayStats stats;
   for (const nlohmann::json& e : readDump(dump, episodes)) {
-    EXPECT_EQ(e.at("corner_cutting"), "allow");  // a point robot's motion rule
+    // A point robot moves like corner_cutting: allow, a circle of radius
+    // 0 < r < 0.5 cells like forbid (docs/ompl-bridge.md, "Collision checking").
+    const std::string rule = e.at("corner_cutting");
+    EXPECT_TRUE(rule == "allow" || rule == "forbid") << rule;
     const GridMap map = GridMap::fromRows(e.at("map").get<std::vector<std::string>>());
-    auto si = makeSpaceInformation(map, RobotShape::point(), SpaceKind::SE2);
+    auto si = makeSpaceInformation(
+        map, rule == "allow" ? RobotShape::point() : RobotShape::circle(0.25), SpaceKind::SE2);
     PolicyPlanner planner(si, config);
     planner.setup();
     auto pdef = std::make_shared<ob::ProblemDefinition>(si);

@@ -10,6 +10,10 @@ const char* toString(CornerCutting corner_cutting) {
   return corner_cutting == CornerCutting::Allow ? "allow" : "forbid";
 }
 
+const char* toString(ActionSet actions) {
+  return actions == ActionSet::Paper3 ? "paper3" : "paper3_plus_spin";
+}
+
 GridMap::GridMap(int width, int height, double resolution, Eigen::Vector2d origin)
     : width_(width), height_(height), resolution_(resolution), origin_(std::move(origin)) {
   if (width <= 0 || height <= 0)

@@ -7,6 +7,7 @@
 namespace qplan::grid {
 
 bool stepCollides(const GridMap& map, const GridPose& pose, int action, CornerCutting rule) {
+  if (isSpin(action)) return map.occupied(pose.x, pose.y);
   const GridPose next = kinematicStep(pose, action);
   if (map.occupied(next.x, next.y)) return true;
   if (rule == CornerCutting::Forbid && isDiagonal(next.heading)) {

@@ -21,6 +21,19 @@ const std::vector<std::string>& actionNames() {
   return names;
 }
 
+const std::vector<std::string>& actionNames(ActionSet set) {
+  static const std::vector<std::string> with_spin{"turn_left", "forward", "turn_right", "spin_left",
+                                                  "spin_right"};
+  return set == ActionSet::Paper3 ? actionNames() : with_spin;
+}
+
+ActionSet readActionSet(Params& environment) {
+  if (!environment.has("actions")) return ActionSet::Paper3;
+  return environment.getChoice("actions", {"paper3", "paper3_plus_spin"}, "paper3") == "paper3"
+             ? ActionSet::Paper3
+             : ActionSet::Paper3PlusSpin;
+}
+
 void ObservationModel::configure(Params& environment, PluginPtr<Sensor> sensor) {
   if (!sensor) throw ConfigError(environment.location() + ": the observation model needs a sensor");
   SensorSpec spec = sensor->spec();
@@ -30,6 +43,11 @@ void ObservationModel::configure(Params& environment, PluginPtr<Sensor> sensor) 
   } catch (const std::invalid_argument& e) {
     environment.fail("mask", e.what());
   }
+  const ActionSet actions = readActionSet(environment);
+  if (actions != ActionSet::Paper3 && masks.dead_end)
+    environment.fail("mask",
+                     "dead_end models the three forward-moving actions; with actions: "
+                     "paper3_plus_spin no pose is a dead end (use motion_valid instead)");
   std::vector<int> action_features;
   if (masks.needsReading()) {
     try {
@@ -102,6 +120,7 @@ void ObservationModel::configure(Params& environment, PluginPtr<Sensor> sensor) 
   sensor_ = std::move(sensor);
   sensor_spec_ = std::move(spec);
   masks_ = masks;
+  actions_ = actions;
   rules_ = std::move(rules);
   action_features_ = std::move(action_features);
   dead_end_depth_ = dead_end_depth;
@@ -165,13 +184,17 @@ void ObservationModel::senseAndNormalize(const WorldQuery& world, const GridPose
     }
   }
   normalizeInto(raw_, space_, obs_);
-  mask_ = ActionMask::all(kActions);
+  mask_ = ActionMask::all(actionCount());
   if (masks_.needsReading()) {
     const std::array<int, 3> reading{static_cast<int>(raw_(action_features_[0])),
                                      static_cast<int>(raw_(action_features_[1])),
                                      static_cast<int>(raw_(action_features_[2]))};
-    if (masks_.table1) mask_ = mask_ & rules_->allowed(reading);
-    if (masks_.sensor_rule) mask_ = mask_ & sensorRuleMask(reading);
+    // The readings are of the three moving actions' target cells; spins stay allowed.
+    ActionMask moves = ActionMask::all(kActions);
+    if (masks_.table1) moves = moves & rules_->allowed(reading);
+    if (masks_.sensor_rule) moves = moves & sensorRuleMask(reading);
+    for (int a = 0; a < kActions; ++a)
+      if (!moves.allowed(a)) mask_.set(a, false);
   }
 }
 

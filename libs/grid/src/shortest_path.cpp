@@ -73,7 +73,9 @@ double MotionModelSearch::storedCost(int x, int y, int heading) const {
 }
 
 std::optional<GridPose> MotionModelSearch::search(const GridMap& map, const GridPose& start,
-                                                  GridCell goal, CornerCutting rule, Cost kind) {
+                                                  GridCell goal, CornerCutting rule, Cost kind,
+                                                  ActionSet actions) {
+  const int action_count = actionCount(actions);
   beginTiles(map);
   open_.clear();
   if (map.occupied(start.x, start.y) || map.occupied(goal)) return std::nullopt;
@@ -113,10 +115,10 @@ std::optional<GridPose> MotionModelSearch::search(const GridMap& map, const Grid
                         static_cast<int>((e.state / kHeadings) / w),
                         static_cast<int>(e.state % kHeadings)};
     if (e.g > cost(pose.x, pose.y, pose.heading)) continue;  // superseded
-    for (int a = 0; a < kActions; ++a) {
+    for (int a = 0; a < action_count; ++a) {
       if (stepCollides(map, pose, a, rule)) continue;
       const GridPose next = kinematicStep(pose, a);
-      const double nd = e.g + (steps ? 1.0 : stepLength(next.heading));
+      const double nd = e.g + (steps ? 1.0 : moveLength(pose, a));  // a spin: length 0
       double& stored = cost(next.x, next.y, next.heading);
       if (!(nd < stored)) continue;
       stored = nd;
@@ -135,15 +137,16 @@ std::optional<GridPose> MotionModelSearch::search(const GridMap& map, const Grid
 }
 
 std::optional<double> MotionModelSearch::optimalLength(const GridMap& map, const GridPose& start,
-                                                       GridCell goal, CornerCutting rule) {
-  const auto end = search(map, start, goal, rule, Cost::Length);
+                                                       GridCell goal, CornerCutting rule,
+                                                       ActionSet actions) {
+  const auto end = search(map, start, goal, rule, Cost::Length, actions);
   if (!end) return std::nullopt;
   return storedCost(end->x, end->y, end->heading);
 }
 
 std::optional<OptimalPath> MotionModelSearch::optimum(const GridMap& map, const GridPose& start,
                                                       GridCell goal, CornerCutting rule) {
-  const auto end = search(map, start, goal, rule, Cost::Length);
+  const auto end = search(map, start, goal, rule, Cost::Length, ActionSet::Paper3);
   if (!end) return std::nullopt;
   GridPose pose = *end;
   OptimalPath path;
@@ -170,14 +173,16 @@ std::optional<OptimalPath> MotionModelSearch::optimum(const GridMap& map, const 
 }
 
 std::optional<int> MotionModelSearch::minSteps(const GridMap& map, const GridPose& start,
-                                               GridCell goal, CornerCutting rule) {
-  const auto end = search(map, start, goal, rule, Cost::Steps);
+                                               GridCell goal, CornerCutting rule,
+                                               ActionSet actions) {
+  const auto end = search(map, start, goal, rule, Cost::Steps, actions);
   if (!end) return std::nullopt;
   return static_cast<int>(storedCost(end->x, end->y, end->heading));
 }
 
 bool MotionModelSearch::reachable(const GridMap& map, const GridPose& start, GridCell goal,
-                                  CornerCutting rule) {
+                                  CornerCutting rule, ActionSet actions) {
+  const int action_count = actionCount(actions);
   if (map.occupied(start.x, start.y) || map.occupied(goal)) return false;
   if (start.cell() == goal) return true;
   const auto w = static_cast<std::uint64_t>(map.width());
@@ -210,7 +215,7 @@ bool MotionModelSearch::reachable(const GridMap& map, const GridPose& start, Gri
     const GridPose pose{static_cast<int>((state / kHeadings) % w),
                         static_cast<int>((state / kHeadings) / w),
                         static_cast<int>(state % kHeadings)};
-    for (int a = 0; a < kActions; ++a) {
+    for (int a = 0; a < action_count; ++a) {
       if (stepCollides(map, pose, a, rule)) continue;
       const GridPose next = kinematicStep(pose, a);
       if (next.cell() == goal) return true;
@@ -223,8 +228,9 @@ bool MotionModelSearch::reachable(const GridMap& map, const GridPose& start, Gri
 }
 
 std::optional<double> motionModelOptimalLength(const GridMap& map, const GridPose& start,
-                                               GridCell goal, CornerCutting rule) {
-  return MotionModelSearch().optimalLength(map, start, goal, rule);
+                                               GridCell goal, CornerCutting rule,
+                                               ActionSet actions) {
+  return MotionModelSearch().optimalLength(map, start, goal, rule, actions);
 }
 
 std::optional<OptimalPath> motionModelOptimum(const GridMap& map, const GridPose& start,
@@ -233,8 +239,8 @@ std::optional<OptimalPath> motionModelOptimum(const GridMap& map, const GridPose
 }
 
 std::optional<int> motionModelMinSteps(const GridMap& map, const GridPose& start, GridCell goal,
-                                       CornerCutting rule) {
-  return MotionModelSearch().minSteps(map, start, goal, rule);
+                                       CornerCutting rule, ActionSet actions) {
+  return MotionModelSearch().minSteps(map, start, goal, rule, actions);
 }
 
 std::vector<double> costToGoal(const GridMap& map, GridCell goal, CornerCutting rule) {

@@ -902,7 +902,8 @@ TEST(GridEnvConfig, BadParamsNameTheKey) {
   expectEnvConfigError(Params("env.yaml").set("min_start_goal_distance", 0.5),
                        "min_start_goal_distance");
   expectEnvConfigError(Params("env.yaml").set("max_steps", 0), "max_steps");
-  expectEnvConfigError(Params("env.yaml").set("generator", "maze"), "generator");
+  expectEnvConfigError(Params("env.yaml").set("generator", "castle"),
+                       "generator");  // maze is a kind since issue #11
   expectEnvConfigError(Params("env.yaml").set("start_heading", "north"), "start_heading");
   Params reward("env.yaml");
   reward.child("reward", true).set("mu", 0.0);

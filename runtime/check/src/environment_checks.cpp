@@ -253,9 +253,12 @@ void spacesAreConsistent(Context& ctx, const PluginUnderTest& p) {
   for (int k = 0; k < obs.dim() && k < obs.high.size(); ++k)
     QC_EXPECT(obs.low(k) <= obs.high(k),
               "feature " << k << ": low " << obs.low(k) << " > high " << obs.high(k));
-  if ((gridEpisodeOf(*env) != nullptr)) {
-    QC_EXPECT(actions.n == grid::kActions,
-              actions.n << " actions, but grid episodes use the 3-action motion model");
+  if (const GridEpisode* episode = gridEpisodeOf(*env)) {
+    env->reset(1, ResetOptions{});  // the episode records its action set
+    const int expected = grid::actionCount(episode->action_set);
+    QC_EXPECT(actions.n == expected, actions.n << " actions, but the grid episodes' motion model ("
+                                               << toString(episode->action_set) << ") has "
+                                               << expected);
   }
 }
 

@@ -21,6 +21,7 @@ namespace qplan {
 struct GridEpisode {
   GridMap map;
   CornerCutting corner_cutting = CornerCutting::Allow;
+  ActionSet action_set = ActionSet::Paper3;  // actions 3, 4 turn in place (qplan/grid/motion.hpp)
   GridPose start;
   GridCell goal;
   std::vector<int> actions;

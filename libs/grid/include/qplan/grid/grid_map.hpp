@@ -32,6 +32,14 @@ struct GridPose {
 enum class CornerCutting { Allow, Forbid };
 const char* toString(CornerCutting corner_cutting);
 
+/// The actions of a grid robot (qplan/grid/motion.hpp): `Paper3`, the paper's
+/// three forward-moving actions (turn left and step, step, turn right and
+/// step); `Paper3PlusSpin`, those plus turning 90° in place to either side
+/// (not in the paper; docs/beyond-the-paper.md, "Turning in place").
+enum class ActionSet { Paper3, Paper3PlusSpin };
+/// "paper3" or "paper3_plus_spin", the config spelling (environment key `actions`).
+const char* toString(ActionSet actions);
+
 /// Occupancy grid. Cell (x, y) covers [x, x+1) x [y, y+1) in cell units; its
 /// world-frame extent is that scaled by `resolution` and shifted by `origin`.
 /// Everything outside the map counts as occupied.

@@ -1,6 +1,9 @@
 #pragma once
 // The paper's motion model (docs/paper-mapping.md §1): three actions relative to the heading,
 // a1 = turn 45° left and step, a2 = step forward, a3 = turn 45° right and step.
+// ActionSet::Paper3PlusSpin adds two actions that do not move: 3 = turn 90° left
+// in place, 4 = turn 90° right in place (docs/beyond-the-paper.md, "Turning in
+// place"). Actions 0..2 mean the same in both sets.
 #include <cmath>
 
 #include "qplan/grid/grid_map.hpp"
@@ -12,6 +15,18 @@ inline constexpr int kActions = 3;
 inline constexpr int kTurnLeftAction = 0;   // a1
 inline constexpr int kForwardAction = 1;    // a2
 inline constexpr int kTurnRightAction = 2;  // a3
+inline constexpr int kSpinLeftAction = 3;   // turn 90° left in place (Paper3PlusSpin)
+inline constexpr int kSpinRightAction = 4;  // turn 90° right in place (Paper3PlusSpin)
+inline constexpr int kMaxGridActions = 5;   // the largest action set's size
+
+/// Number of actions of a set: 3 (Paper3) or 5 (Paper3PlusSpin).
+inline constexpr int actionCount(ActionSet set) {
+  return set == ActionSet::Paper3 ? kActions : kMaxGridActions;
+}
+/// True for the actions that turn in place (they never leave the cell).
+inline constexpr bool isSpin(int action) {
+  return action >= kSpinLeftAction;
+}
 
 /// Unit cell offset of heading h (h*45° CCW from +x).
 inline constexpr int kHeadingDx[kHeadings] = {1, 1, 0, -1, -1, -1, 0, 1};
@@ -51,19 +66,29 @@ inline void canonicalOffset(int dx, int dy, int quarter_turns, int& u, int& v) {
   }
 }
 
-/// Heading after taking `action` from `heading`.
+/// Heading after taking `action` (0..4) from `heading`.
 inline int headingAfter(int heading, int action) {
+  if (action == kSpinLeftAction) return wrapHeading(heading + 2);
+  if (action == kSpinRightAction) return wrapHeading(heading - 2);
   return wrapHeading(heading + 1 - action);
 }
 
-/// Pose reached by `action` ignoring obstacles.
+/// Pose reached by `action` (0..4) ignoring obstacles; a spin keeps the cell.
 inline GridPose kinematicStep(const GridPose& pose, int action) {
   const int h = headingAfter(pose.heading, action);
+  if (isSpin(action)) return {pose.x, pose.y, h};
   return {pose.x + kHeadingDx[h], pose.y + kHeadingDy[h], h};
 }
 
+/// Euclidean length the robot travels with `action` from `pose`: 1 or sqrt(2)
+/// cells for a step, 0 for a spin.
+inline double moveLength(const GridPose& pose, int action) {
+  return isSpin(action) ? 0.0 : stepLength(headingAfter(pose.heading, action));
+}
+
 /// True when the step collides: its target is occupied or off the map, or
-/// (Forbid) a diagonal step passes an occupied orthogonal neighbour.
+/// (Forbid) a diagonal step passes an occupied orthogonal neighbour. A spin
+/// collides only where the robot already is in an occupied cell.
 bool stepCollides(const GridMap& map, const GridPose& pose, int action, CornerCutting rule);
 
 /// The nearest of the 8 headings pointing from `from` toward `to`

@@ -49,6 +49,14 @@ namespace qplan::grid {
 /// (docs/paper-mapping.md). Defined in libqplan_grid (not inline: an inline
 /// function-local static would be one per plugin).
 const std::vector<std::string>& actionNames();
+/// The action names of a set: actionNames(), then for Paper3PlusSpin
+/// spin_left and spin_right (qplan/grid/motion.hpp).
+const std::vector<std::string>& actionNames(ActionSet set);
+
+/// The `actions` key of an environment section (paper3 | paper3_plus_spin,
+/// default paper3), read only when present, so that a config as used without
+/// it stays as it was. Throws ConfigError naming the key on another value.
+ActionSet readActionSet(Params& environment);
 
 class ObservationModel {
  public:
@@ -58,7 +66,9 @@ class ObservationModel {
   ObservationModel(ObservationModel&&) = default;
   ObservationModel& operator=(ObservationModel&&) = default;
 
-  /// Reads the observation keys of an environment section — `mask` (none,
+  /// Reads the observation keys of an environment section — `actions`
+  /// (paper3 or paper3_plus_spin, default paper3; read only when given, so
+  /// the config as used of a three-action run does not change), `mask` (none,
   /// table1, sensor_rule, motion_valid, dead_end or a list: their
   /// intersection), `dead_end_lookahead` (steps, 1..8, default 3, with
   /// dead_end), `rules_file` (with table1; default the shipped Table 1),
@@ -66,7 +76,12 @@ class ObservationModel {
   /// (registered feature augmenters, default none) — and takes the
   /// configured sensor. Other keys of the section are left unread.
   /// Throws ConfigError naming the key, e.g. when a mask needs a feature role
-  /// the sensor does not declare.
+  /// the sensor does not declare, or `dead_end` with paper3_plus_spin (a
+  /// robot that turns in place has no dead ends; the lookahead models the
+  /// three forward-moving actions).
+  /// Masks with spins: table1 and sensor_rule narrow the three moving actions
+  /// only (a spin enters no new cell); motion_valid asks "step is free" for
+  /// every action, spins included.
   void configure(Params& environment, PluginPtr<Sensor> sensor);
 
   /// Sensor features followed by the augmenters' features (raw bounds).
@@ -75,6 +90,9 @@ class ObservationModel {
   const SensorSpec& sensorSpec() const { return sensor_spec_; }
   int sensorDim() const { return sensor_spec_.features.dim(); }
   const MaskModes& maskModes() const { return masks_; }
+  /// The action set (`actions`) and its size: the policy's action count.
+  ActionSet actionSet() const { return actions_; }
+  int actionCount() const { return grid::actionCount(actions_); }
   int memoryPatchRadius() const { return memory_radius_; }
   int deadEndLookahead() const { return masks_.dead_end ? dead_end_depth_ : 0; }
 
@@ -105,7 +123,7 @@ class ObservationModel {
                bool dead_end = true) {
     senseAndNormalize(world, pose, world_pose, goal_point, goal_cell);
     if (masks_.motion_valid)
-      for (int a = 0; a < kActions; ++a)
+      for (int a = 0; a < actionCount(); ++a)
         if (mask_.allowed(a) && !step_free(pose, a)) mask_.set(a, false);
     if (dead_end && masks_.dead_end && !mask_.none())
       mask_ = mask_ & deadEndFreeMask(pose, goal_cell, dead_end_depth_, step_free);
@@ -127,6 +145,7 @@ class ObservationModel {
   SensorSpec sensor_spec_;
   BoxSpace space_;
   MaskModes masks_;
+  ActionSet actions_ = ActionSet::Paper3;
   std::optional<RulesTable> rules_;
   std::vector<int> action_features_;  // feature_role::kBlockedAction, for table1/sensor_rule
   int dead_end_depth_ = 3;

@@ -1,6 +1,7 @@
 #pragma once
 // The motion-model optimum: the shortest path over (x, y, heading) with the
-// three actions, step cost = Euclidean step length. Every evaluation's
+// three actions (or, where an ActionSet is taken, with that set's actions: a
+// spin costs length 0 and one step), step cost = Euclidean step length. Every evaluation's
 // yardstick. The searches are A* toward the goal (octile or Chebyshev
 // heuristic) and stop once the goal's cost is settled, so their work grows
 // with the part of the map between start and goal, not with the map.
@@ -20,19 +21,20 @@ struct OptimalPath {
 };
 
 /// Shortest path from `start` to any heading on `goal`, or nullopt when the
-/// goal cannot be reached under the motion model. The free functions use a
-/// temporary MotionModelSearch.
+/// goal cannot be reached under the motion model (the three actions only).
+/// The free functions use a temporary MotionModelSearch.
 std::optional<OptimalPath> motionModelOptimum(const GridMap& map, const GridPose& start,
                                               GridCell goal, CornerCutting rule);
 
 /// Only the length; cheaper (no path reconstruction).
 std::optional<double> motionModelOptimalLength(const GridMap& map, const GridPose& start,
-                                               GridCell goal, CornerCutting rule);
+                                               GridCell goal, CornerCutting rule,
+                                               ActionSet actions = ActionSet::Paper3);
 
 /// Fewest actions from `start` to `goal` (the paper counts path length in
 /// steps), or nullopt when unreachable.
 std::optional<int> motionModelMinSteps(const GridMap& map, const GridPose& start, GridCell goal,
-                                       CornerCutting rule);
+                                       CornerCutting rule, ActionSet actions = ActionSet::Paper3);
 
 /// Calls visit(nx, ny, cost) for each 8-connected step out of cell (x, y)
 /// that may be taken: into a free in-bounds cell, and for a diagonal under
@@ -58,6 +60,7 @@ void forEachOctileStep(const GridMap& map, int x, int y, CornerCutting rule, Vis
 /// Euclidean cost-to-go to `goal` from every pose, indexed
 /// (y * width + x) * kHeadings + heading; infinity where the goal cannot be
 /// reached. One reverse Dijkstra: the optimal actions of every pose at once.
+/// The three actions only.
 std::vector<double> costToGoal(const GridMap& map, GridCell goal, CornerCutting rule);
 
 /// The motion-model searches with their buffers, reused across calls (task
@@ -73,13 +76,15 @@ std::vector<double> costToGoal(const GridMap& map, GridCell goal, CornerCutting 
 class MotionModelSearch {
  public:
   /// Whether `goal` can be reached from `start` (greedy best-first search).
-  bool reachable(const GridMap& map, const GridPose& start, GridCell goal, CornerCutting rule);
+  bool reachable(const GridMap& map, const GridPose& start, GridCell goal, CornerCutting rule,
+                 ActionSet actions = ActionSet::Paper3);
   std::optional<double> optimalLength(const GridMap& map, const GridPose& start, GridCell goal,
-                                      CornerCutting rule);
+                                      CornerCutting rule, ActionSet actions = ActionSet::Paper3);
+  /// The three actions only.
   std::optional<OptimalPath> optimum(const GridMap& map, const GridPose& start, GridCell goal,
                                      CornerCutting rule);
   std::optional<int> minSteps(const GridMap& map, const GridPose& start, GridCell goal,
-                              CornerCutting rule);
+                              CornerCutting rule, ActionSet actions = ActionSet::Paper3);
   /// Cells whose costs the last optimalLength/optimum/minSteps stored (tiles
   /// touched x 64); for tests and benchmarks of the search's reach.
   std::size_t touchedCells() const { return touched_.size() * kTileCells; }
@@ -94,7 +99,7 @@ class MotionModelSearch {
   enum class Cost { Length, Steps };
   /// A* from start; returns the goal pose reached at the smallest cost.
   std::optional<GridPose> search(const GridMap& map, const GridPose& start, GridCell goal,
-                                 CornerCutting rule, Cost cost);
+                                 CornerCutting rule, Cost cost, ActionSet actions);
   void beginTiles(const GridMap& map);
   double& cost(int x, int y, int heading);             // allocates the tile
   double storedCost(int x, int y, int heading) const;  // infinity outside stored tiles
