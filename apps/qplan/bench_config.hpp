@@ -21,7 +21,8 @@ struct BenchTask {
   double optimal = 0.0;  // octile, no corner cutting, map units
   // The paper's three-action motion model can drive it at all (no corner
   // cutting, from the heading toward the goal): the ceiling of the learned
-  // planners, which cannot turn in place.
+  // planners trained with the three actions (turning in place drives every
+  // task grid A* solves).
   bool drivable = false;
 };
 

@@ -72,8 +72,9 @@ BenchReport::BenchReport(const BenchConfig& config, const std::string& out_dir)
          << "|---|---|---|---|---|---|---|---|---|\n";
   // The learned planners' motion-model ceiling.
   ceilings_ << "\nTasks the paper's three-action motion model can drive at all (no corner "
-               "cutting, from the heading toward the goal; the ceiling of the policy planners, "
-               "which cannot turn in place):\n\n";
+               "cutting, from the heading toward the goal; the ceiling of the policy planners "
+               "trained with the three actions; weights trained with turning in place, "
+               "actions: paper3_plus_spin, can drive every task grid A* solves):\n\n";
 }
 
 void BenchReport::addTask(const TaskSet& set, std::size_t index,

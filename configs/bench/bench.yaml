@@ -67,3 +67,11 @@ planners:
     type: hybrid
     config: ../../docs/results/curriculum/qplan/double_bp_q/dense/config.yaml
     weights: ../../docs/results/curriculum/qplan/double_bp_q/dense/weights.qpw
+  # Issue #11 §5: a purely local policy with turning in place
+  # (environment.actions: paper3_plus_spin in its config), trained by
+  # configs/qplan/curriculum_rooms.yaml on generated rooms, mazes, corridors
+  # and random maps (corner_cutting: forbid), never on these task sets.
+  DoubleBPQ-qplan-rooms:
+    type: policy
+    config: ../../docs/results/curriculum/rooms/double_bp_q/mixed/config.yaml
+    weights: ../../docs/results/curriculum/rooms/double_bp_q/mixed/weights.qpw

@@ -1,6 +1,7 @@
 // PolicyPlanner reproduces the curriculum's own test episodes: on the maps of
 // every committed test dump of docs/results/curriculum (both config sets, both
-// algorithms, all four stages), the OMPL rollout (FCL world, motion validator,
+// algorithms, all four stages; and the rooms set's three stages, which turn in
+// place), the OMPL rollout (FCL world, motion validator,
 // and grid::ObservationModel built from the stage's config: sensor, memory
 // patch, normalisation, Table 1 / sensor_rule / dead-end masks) takes exactly
 // the grid poses grid_env took, and ends the same way. This is what makes
@@ -59,29 +60,30 @@ TEST_P(DumpReplay, PolicyPlannerRetracesEveryEpisode) {
 }
 
 // Every committed dump, the first 200 of its 1000 test episodes.
-INSTANTIATE_TEST_SUITE_P(EveryCommittedDump, DumpReplay,
-                         ::testing::Values(DumpCase{"qplan/double_bp_q/empty", 200},
-                                           DumpCase{"qplan/double_bp_q/sparse", 200},
-                                           DumpCase{"qplan/double_bp_q/dense", 200},
-                                           DumpCase{"qplan/double_bp_q/special", 200},
-                                           DumpCase{"qplan/double_q_tabular/empty", 197},
-                                           DumpCase{"qplan/double_q_tabular/sparse", 190},
-                                           DumpCase{"qplan/double_q_tabular/dense", 190},
-                                           DumpCase{"qplan/double_q_tabular/special", 191},
-                                           DumpCase{"paper/double_bp_q/empty", 139},
-                                           DumpCase{"paper/double_bp_q/sparse", 135},
-                                           DumpCase{"paper/double_bp_q/dense", 98},
-                                           DumpCase{"paper/double_bp_q/special", 111},
-                                           DumpCase{"paper/double_q_tabular/empty", 137},
-                                           DumpCase{"paper/double_q_tabular/sparse", 90},
-                                           DumpCase{"paper/double_q_tabular/dense", 102},
-                                           DumpCase{"paper/double_q_tabular/special", 132}),
-                         [](const ::testing::TestParamInfo<DumpCase>& param_info) {
-                           std::string name = param_info.param.run;
-                           for (char& c : name)
-                             if (c == '/') c = '_';
-                           return name;
-                         });
+INSTANTIATE_TEST_SUITE_P(
+    EveryCommittedDump, DumpReplay,
+    ::testing::Values(
+        DumpCase{"qplan/double_bp_q/empty", 200}, DumpCase{"qplan/double_bp_q/sparse", 200},
+        DumpCase{"qplan/double_bp_q/dense", 200}, DumpCase{"qplan/double_bp_q/special", 200},
+        DumpCase{"qplan/double_q_tabular/empty", 197},
+        DumpCase{"qplan/double_q_tabular/sparse", 190},
+        DumpCase{"qplan/double_q_tabular/dense", 190},
+        DumpCase{"qplan/double_q_tabular/special", 191}, DumpCase{"paper/double_bp_q/empty", 139},
+        DumpCase{"paper/double_bp_q/sparse", 135}, DumpCase{"paper/double_bp_q/dense", 98},
+        DumpCase{"paper/double_bp_q/special", 111}, DumpCase{"paper/double_q_tabular/empty", 137},
+        DumpCase{"paper/double_q_tabular/sparse", 90},
+        DumpCase{"paper/double_q_tabular/dense", 102},
+        DumpCase{"paper/double_q_tabular/special", 132},
+        // Turning in place, corner_cutting: forbid (a
+        // circle robot), issue #11 §5.
+        DumpCase{"rooms/double_bp_q/empty", 200}, DumpCase{"rooms/double_bp_q/rooms", 76},
+        DumpCase{"rooms/double_bp_q/mixed", 97}),
+    [](const ::testing::TestParamInfo<DumpCase>& param_info) {
+      std::string name = param_info.param.run;
+      for (char& c : name)
+        if (c == '/') c = '_';
+      return name;
+    });
 
 TEST(DumpReplayConfig, Table1ConfigLoadsTheRulesTableThroughTheSharedModel) {
   // Table 1 used to be refused by the bridge, whose own parser could not load

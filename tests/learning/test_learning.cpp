@@ -5,7 +5,12 @@
 
 #include <unistd.h>
 
+#include <zlib.h>
+
 #include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
 
 #include "qplan/config.hpp"
 #include "qplan/runtime/curriculum.hpp"
@@ -81,6 +86,49 @@ TEST(Learning, CurriculumTransfersTabularDoubleQToSparseMaps) {
   EXPECT_TRUE(std::filesystem::exists(out / "double_q_tabular/sparse/test_episodes.jsonl.gz"));
   EXPECT_TRUE(std::filesystem::exists(out / "curriculum.json"));
   EXPECT_GE(runs[1].result.test.success_rate, 0.35);
+  std::filesystem::remove_all(out);
+}
+
+TEST(Learning, TurningInPlaceIsTrainedOnRoomMaps) {
+  // configs/qplan/curriculum_rooms.yaml's first two stages (obstacle-free,
+  // then rooms with doors; actions: paper3_plus_spin, corner_cutting: forbid)
+  // on 21x21 maps with reduced budgets. The greedy test episodes must succeed
+  // on rooms and turn in place along the way: spins are learned actions.
+  const auto out = scratchDir("rooms");
+  std::filesystem::remove_all(out);
+  app::CurriculumOptions options;
+  options.stages = {"rooms"};
+  options.overrides = {"environment.width=21",       "environment.height=21",
+                       "training.episodes=300",      "training.eval_episodes=50",
+                       "training.test_episodes=200", "training.test_seed=7"};
+  const auto runs =
+      app::runCurriculum(std::string(QPLAN_SOURCE_DIR) + "/configs/qplan/curriculum_rooms.yaml",
+                         out.string(), options, {});
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_EQ(runs[1].stage, "rooms");
+  EXPECT_EQ(runs[1].result.test.episodes, 200);
+  // Measured 49.0%; trained from scratch on rooms the same budget scores ~0.
+  EXPECT_GE(runs[1].result.test.success_rate, 0.35);
+  // The dump records the action set, and the greedy policy turns in place.
+  long spins = 0, successes_with_spins = 0;
+  gzFile dump = gzopen((out / "double_bp_q/rooms/test_episodes.jsonl.gz").c_str(), "rb");
+  ASSERT_NE(dump, nullptr);
+  std::string line;
+  char buffer[65536];
+  while (gzgets(dump, buffer, sizeof buffer) != nullptr) {
+    line += buffer;
+    if (line.back() != '\n') continue;
+    const auto episode = nlohmann::json::parse(line);
+    line.clear();
+    EXPECT_EQ(episode.at("action_set"), "paper3_plus_spin");
+    long here = 0;
+    for (int a : episode.at("actions").get<std::vector<int>>()) here += a >= 3 ? 1 : 0;
+    spins += here;
+    successes_with_spins += (here > 0 && episode.at("outcome") == "success") ? 1 : 0;
+  }
+  gzclose(dump);
+  EXPECT_GT(spins, 0);
+  EXPECT_GT(successes_with_spins, 0);
   std::filesystem::remove_all(out);
 }
 

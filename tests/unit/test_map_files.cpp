@@ -925,5 +925,27 @@ TEST(MovingAiScenario, ThreeActionModelCannotDriveManyRoomAndMazeRows) {
   }
 }
 
+// The ceiling of the purely local policy with turning in place
+// (actions: paper3_plus_spin, docs/beyond-the-paper.md): every row of the
+// room and maze maps can be driven from the heading toward the goal, and the
+// optimum is MovingAI's octile length (a spin costs no length).
+TEST(MovingAiScenario, TurningInPlaceCanDriveEveryRoomAndMazeRowOptimally) {
+  for (const char* name : {"room-32-32-4", "maze-32-32-2"}) {
+    const std::string base = kData + "/movingai/" + name;
+    const GridMap map = loadMovingAiMap(base + ".map");
+    const auto rows = loadMovingAiScenario(base + "-random-1.scen", map);
+    int drivable = 0;
+    for (const auto& r : rows) {
+      const GridPose start{r.start.x, r.start.y, grid::headingToward(r.start, r.goal)};
+      const auto length = grid::motionModelOptimalLength(map, start, r.goal, CornerCutting::Forbid,
+                                                         ActionSet::Paper3PlusSpin);
+      if (!length) continue;
+      ++drivable;
+      EXPECT_NEAR(*length, r.optimal_length, 1e-6) << name;
+    }
+    EXPECT_EQ(drivable, static_cast<int>(rows.size())) << name;
+  }
+}
+
 }  // namespace
 }  // namespace qplan::maps
