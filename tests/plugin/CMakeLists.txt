@@ -153,8 +153,16 @@ if(Python3_Interpreter_FOUND)
     COMMAND ${Python3_EXECUTABLE} ${expect} --exit 0
             --stdout "^5 episodes, 2 successes verified, 0 failed$"
             -- ${Python3_EXECUTABLE} ${verify_script} ${data}/valid.jsonl)
+  # Turning in place (actions 3 and 4, "action_set": "paper3_plus_spin"): the
+  # committed rooms dump replays in full; a spin without the action set does not.
+  add_test(NAME verify_episodes.spin_dump
+    COMMAND ${Python3_EXECUTABLE} ${expect} --exit 0
+            --stdout "^500 episodes, 242 successes verified, 0 failed$"
+            -- ${Python3_EXECUTABLE} ${verify_script}
+               ${PROJECT_SOURCE_DIR}/docs/results/curriculum/rooms/double_bp_q/mixed/test_episodes.jsonl.gz)
+  set_tests_properties(verify_episodes.spin_dump PROPERTIES TIMEOUT 120)
   foreach(tampered success_not_on_goal success_through_wall success_cuts_corner pose_mismatch
-                   collision_without_collision action_after_collision)
+                   collision_without_collision action_after_collision spin_without_action_set)
     add_test(NAME verify_episodes.rejects_${tampered}
       COMMAND ${Python3_EXECUTABLE} ${expect} --exit 1
               --stdout "^1 episodes, 0 successes verified, 1 failed$"
