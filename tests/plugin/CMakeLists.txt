@@ -104,6 +104,11 @@ qplan_conformance_case(grid_env_sparse grid_env generator=sparse)
 qplan_conformance_case(grid_env_dense_table1 grid_env generator=dense mask=table1)
 qplan_conformance_case(grid_env_special_memory grid_env sensor.plugin=ego_patch generator=special
   min_start_goal_distance=10 "mask=[sensor_rule,dead_end]" memory_patch_radius=3)
+# Turning in place (five actions) on structured maps, with the memory patch.
+qplan_conformance_case(grid_env_spin_rooms grid_env actions=paper3_plus_spin generator=rooms
+  corner_cutting=forbid mask=motion_valid width=24 height=24 memory_patch_radius=2)
+qplan_conformance_case(grid_env_spin_mixed grid_env actions=paper3_plus_spin generator=mixed
+  sensor.plugin=ego_patch mask=sensor_rule width=21 height=21)
 qplan_conformance_case(double_bp_q_relu_two_layers double_bp_q activation=relu "hidden=[8,6]")
 qplan_conformance_case(per_rank replay_per variant=rank)
 qplan_conformance_case(point_world_truncating point_world max_steps=5 obstacles=4)
