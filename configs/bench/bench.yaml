@@ -29,7 +29,8 @@ task_sets:
     scenario: ../../tests/data/real_maps/movingai/room-32-32-4-random-1.scen
     new_obstacles: {count: 5, placement: on_path, max_detour: 4, seed: 1}
     planners: &unknown_obstacle_planners
-      [GridAStar, RRTConnect, GridAStar-replanning, DoubleBPQ-qplan, Hybrid-qplan, Hybrid-astar-qplan]
+      [GridAStar, RRTConnect, GridAStar-replanning, DoubleBPQ-qplan, DoubleBPQ-qplan-rooms,
+       Hybrid-qplan, Hybrid-astar-qplan]
   maze-32-32-2-new5:
     map: ../../tests/data/real_maps/movingai/maze-32-32-2.map
     scenario: ../../tests/data/real_maps/movingai/maze-32-32-2-random-1.scen
@@ -41,6 +42,11 @@ task_sets:
   turtlebot3:                          # ROS map_server, 384x384 cells of 0.05 m, unknown = occupied
     map: ../../tests/data/real_maps/ros/turtlebot3/map.yaml
     tasks: {count: 50, seed: 1, min_distance: 20}
+  turtlebot3-new5:                     # the same tasks, 5 cells of each optimal path unknown
+    map: ../../tests/data/real_maps/ros/turtlebot3/map.yaml
+    tasks: {count: 50, seed: 1, min_distance: 20}
+    new_obstacles: {count: 5, placement: on_path, max_detour: 4, seed: 1}
+    planners: *unknown_obstacle_planners
   ompl-thin-maze:                      # OMPL's maze image, 450x450
     map: ../../tests/data/real_maps/ompl/thin.ppm
     tasks: {count: 20, seed: 1, min_distance: 40}
@@ -105,3 +111,11 @@ planners:
     waypoint_spacing: 2
     config: ../../docs/results/curriculum/qplan/double_bp_q/dense/config.yaml
     weights: ../../docs/results/curriculum/qplan/double_bp_q/dense/weights.qpw
+  # Issue #11 §5: a purely local policy with turning in place
+  # (environment.actions: paper3_plus_spin in its config), trained by
+  # configs/qplan/curriculum_rooms.yaml on generated rooms, mazes, corridors
+  # and random maps (corner_cutting: forbid), never on these task sets.
+  DoubleBPQ-qplan-rooms:
+    type: policy
+    config: ../../docs/results/curriculum/rooms/double_bp_q/mixed/config.yaml
+    weights: ../../docs/results/curriculum/rooms/double_bp_q/mixed/weights.qpw

@@ -105,6 +105,11 @@ qplan_conformance_case(grid_env_sparse grid_env generator=sparse)
 qplan_conformance_case(grid_env_dense_table1 grid_env generator=dense mask=table1)
 qplan_conformance_case(grid_env_special_memory grid_env sensor.plugin=ego_patch generator=special
   min_start_goal_distance=10 "mask=[sensor_rule,dead_end]" memory_patch_radius=3)
+# Turning in place (five actions) on structured maps, with the memory patch.
+qplan_conformance_case(grid_env_spin_rooms grid_env actions=paper3_plus_spin generator=rooms
+  corner_cutting=forbid mask=motion_valid width=24 height=24 memory_patch_radius=2)
+qplan_conformance_case(grid_env_spin_mixed grid_env actions=paper3_plus_spin generator=mixed
+  sensor.plugin=ego_patch mask=sensor_rule width=21 height=21)
 qplan_conformance_case(double_bp_q_relu_two_layers double_bp_q activation=relu "hidden=[8,6]")
 qplan_conformance_case(per_rank replay_per variant=rank)
 qplan_conformance_case(point_world_truncating point_world max_steps=5 obstacles=4)
@@ -161,8 +166,16 @@ if(Python3_Interpreter_FOUND)
     COMMAND ${Python3_EXECUTABLE} ${expect} --exit 0
             --stdout "^5 episodes, 2 successes verified, 0 failed$"
             -- ${Python3_EXECUTABLE} ${verify_script} ${data}/valid.jsonl)
+  # Turning in place (actions 3 and 4, "action_set": "paper3_plus_spin"): the
+  # committed rooms dump replays in full; a spin without the action set does not.
+  add_test(NAME verify_episodes.spin_dump
+    COMMAND ${Python3_EXECUTABLE} ${expect} --exit 0
+            --stdout "^500 episodes, 242 successes verified, 0 failed$"
+            -- ${Python3_EXECUTABLE} ${verify_script}
+               ${PROJECT_SOURCE_DIR}/docs/results/curriculum/rooms/double_bp_q/mixed/test_episodes.jsonl.gz)
+  set_tests_properties(verify_episodes.spin_dump PROPERTIES TIMEOUT 120)
   foreach(tampered success_not_on_goal success_through_wall success_cuts_corner pose_mismatch
-                   collision_without_collision action_after_collision)
+                   collision_without_collision action_after_collision spin_without_action_set)
     add_test(NAME verify_episodes.rejects_${tampered}
       COMMAND ${Python3_EXECUTABLE} ${expect} --exit 1
               --stdout "^1 episodes, 0 successes verified, 1 failed$"
