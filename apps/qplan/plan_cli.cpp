@@ -43,9 +43,10 @@ PlanCommand::PlanCommand(CLI::App& cli, const CLI::Validator& path_check)
   sub_->add_flag("--cells", options_.cells,
                  "--start/--goal are integer cell indices as the map file counts them (row 0 = "
                  "its top row; OMPL text grids: OMPL's x, y)");
-  // planners_: grid_astar, policy, hybrid, then the OMPL planners.
+  // planners_: grid_astar, grid_astar_replanning, policy, hybrid, then the OMPL planners.
   sub_->add_option("--planner", options_.planner,
-                   "grid_astar, policy, hybrid, an OMPL planner (" + joined(planners_, 3) +
+                   "grid_astar, grid_astar_replanning, policy, hybrid, an OMPL planner (" +
+                       joined(planners_, 4) +
                        "), or with --bench-config a name from its `planners`")
       ->required();
   sub_->add_option("--config", options_.config,
@@ -70,6 +71,17 @@ PlanCommand::PlanCommand(CLI::App& cli, const CLI::Validator& path_check)
       ->check(path_check);
   sub_->add_flag("--overwrite", options_.overwrite,
                  "Replace an earlier plan's path.json and path.png in --out");
+  sub_->add_option("--new-obstacles", options_.new_obstacles,
+                   "Cells the map lacks: the planner knows MAP and executes in MAP plus these")
+      ->check(CLI::Range(0, 10000));
+  sub_->add_option("--obstacle-placement", options_.obstacle_placement,
+                   "on_path (cells of the known optimal path, default) or random")
+      ->check(CLI::IsMember({"on_path", "random"}));
+  sub_->add_option("--max-detour", options_.max_detour,
+                   "Cells the new obstacles may lengthen the optimum by (default 4; -1: any)")
+      ->check(CLI::Range(-1.0, 1e6));
+  sub_->add_option("--obstacle-seed", options_.obstacle_seed, "Seed of the placement")
+      ->check(CLI::Range(0u, 0xFFFFFFFFu));
 }
 
 std::string PlanCommand::finishParsing() {

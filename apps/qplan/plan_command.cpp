@@ -18,6 +18,7 @@
 #include "plan_picture.hpp"
 #include "qplan/bridge/ompl_adapters.hpp"
 #include "qplan/bridge/planner_registry.hpp"
+#include "qplan/bridge/unknown_obstacles.hpp"
 #include "qplan/config.hpp"
 #include "qplan/errors.hpp"
 #include "qplan/file_io.hpp"
@@ -116,7 +117,7 @@ bridge::PlannerEntry readEntry(const PlanOptions& options, double* robot_radius)
     section.set("type", "ompl");
     section.set("planner", options.planner);
   } else {
-    section.set("type", options.planner);  // grid_astar, policy, hybrid (checked by the CLI)
+    section.set("type", options.planner);  // a registry type (checked by the CLI)
   }
   if (planPlannerNeedsPolicy(options.planner)) {
     section.set("config", options.config);
@@ -212,13 +213,47 @@ std::string parsePlanPoint(const std::string& text, bool with_yaw, PlanPoint* ou
 }
 
 std::vector<std::string> planPlannerNames() {
-  std::vector<std::string> names{"grid_astar", "policy", "hybrid"};
+  std::vector<std::string> names{"grid_astar", "grid_astar_replanning", "policy", "hybrid"};
   for (const auto& n : bridge::omplGeometricPlannerNames()) names.push_back(n);
   return names;
 }
 
 bool planPlannerNeedsPolicy(const std::string& name) {
   return name == "policy" || name == "hybrid";
+}
+
+/// --new-obstacles: the true world, drawn on the cells free for the robot
+/// (map unset without them).
+struct TrueWorldOfPlan {
+  std::shared_ptr<const GridMap> map;
+  std::vector<GridCell> added;
+  GridMap free_map;  ///< the true world's cells free for the robot
+};
+
+TrueWorldOfPlan trueWorld(const PlanOptions& options, const GridMap& map, const GridMap& free_map,
+                          GridCell start, GridCell goal, double robot_radius) {
+  TrueWorldOfPlan out{nullptr, {}, free_map};
+  if (options.new_obstacles == 0) return out;
+  if (!maps::octileShortestPath(free_map, start, goal, CornerCutting::Forbid))
+    throw ConfigError("--new-obstacles: the goal is unreachable on " + options.map_path +
+                      " itself, so no obstacles can be placed on the way");
+  bridge::NewObstacleSettings settings;
+  settings.count = options.new_obstacles;
+  settings.placement = options.obstacle_placement == "random"
+                           ? bridge::NewObstacleSettings::Placement::Random
+                           : bridge::NewObstacleSettings::Placement::OnPath;
+  if (options.max_detour >= 0.0)
+    settings.max_detour_cells = options.max_detour;
+  else
+    settings.max_detour_cells.reset();
+  settings.seed = options.obstacle_seed;
+  bridge::TrueWorld world = bridge::placeNewObstacles(free_map, start, goal, settings);
+  GridMap truth = map;
+  for (const GridCell& c : world.added) truth.setOccupied(c.x, c.y, true);
+  out.added = std::move(world.added);
+  out.free_map = maps::robotFreeCells(truth, robot_radius);
+  out.map = std::make_shared<const GridMap>(std::move(truth));
+  return out;
 }
 
 int runPlan(const PlanOptions& options) {
@@ -241,11 +276,14 @@ int runPlan(const PlanOptions& options) {
   const double res = map->resolution();
   const bridge::SpaceKind kind =
       options.start.has_yaw ? bridge::SpaceKind::SE2 : bridge::SpaceKind::R2;
-  auto si = bridge::makeSpaceInformation(*map,
-                                         robot_radius > 0.0
-                                             ? bridge::RobotShape::circle(robot_radius * res)
-                                             : bridge::RobotShape::point(),
-                                         kind);
+  const auto robot = robot_radius > 0.0 ? bridge::RobotShape::circle(robot_radius * res)
+                                        : bridge::RobotShape::point();
+  const auto world_of = [robot, kind](const GridMap& grid) {
+    return bridge::makeSpaceInformation(grid, robot, kind);
+  };
+  const TrueWorldOfPlan world = trueWorld(options, *map, free_map, start, goal, robot_radius);
+  // The world the planner executes in: the true one when it differs.
+  auto si = world_of(world.map ? *world.map : *map);
   const Eigen::Vector2d sc = map->cellCentre(start), gc = map->cellCentre(goal);
   ob::ScopedState<> s(si->getStateSpace()), g(si->getStateSpace());
   bridge::poseToState(kind, {sc.x(), sc.y(), options.start.yaw}, s.get());
@@ -258,7 +296,9 @@ int runPlan(const PlanOptions& options) {
     pdef->setStartAndGoalStates(s, g, kGoalToleranceCells * res);  // as qplan bench
   }
   bridge::PlannerTask task;
-  task.map = map;  // the known map is the world (no unknown obstacles)
+  task.map = map;  // what the planner knows
+  task.true_map = world.map;
+  task.world_of = world_of;
   auto planner = entry.make(si, task);
   planner->setProblemDefinition(pdef);
   planner->setup();
@@ -269,7 +309,7 @@ int runPlan(const PlanOptions& options) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const std::vector<Eigen::Vector2d>& path = planner->path();
   const std::string outcome = planner->exact() ? "exact" : path.empty() ? "failed" : "approximate";
-  const auto optimal = maps::octileShortestPath(free_map, start, goal, CornerCutting::Forbid);
+  const auto optimal = maps::octileShortestPath(world.free_map, start, goal, CornerCutting::Forbid);
 
   // path.json: the bench dump's fields (scripts/verify_bench_paths.py replays
   // it), then the query as given.
@@ -277,7 +317,12 @@ int runPlan(const PlanOptions& options) {
   j["task_set"] = "plan";
   j["task"] = 0;
   j["planner"] = entry.name;
-  j["map"] = map->toRows();
+  j["map"] = (world.map ? *world.map : *map).toRows();  // the world it moved in
+  if (world.map) {
+    nlohmann::json added = nlohmann::json::array();
+    for (const GridCell& c : world.added) added.push_back({c.x, c.y});
+    j["new_obstacles"] = std::move(added);  // cells of `map` the planner did not know
+  }
   j["resolution"] = res;
   j["origin"] = pointJson(map->origin());
   j["robot_radius"] = robot_radius * res;
@@ -307,7 +352,7 @@ int runPlan(const PlanOptions& options) {
   j["goal_cell"] = {goal.x, goal.y};
   j["space"] = kind == bridge::SpaceKind::SE2 ? "SE2" : "R2";
   j["command_line"] = options.command_line;
-  const PlanPicture picture = renderPlanPicture(*map, path, sc, gc);
+  const PlanPicture picture = renderPlanPicture(*map, path, sc, gc, world.added);
   j["picture"] = {{"file", kPictureFile},
                   {"width", picture.width},
                   {"height", picture.height},

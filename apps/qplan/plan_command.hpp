@@ -46,8 +46,8 @@ struct PlanPoint {
 /// else what is wrong (for the CLI parser's message).
 std::string parsePlanPoint(const std::string& text, bool with_yaw, PlanPoint* out);
 
-/// --planner names accepted without --bench-config: grid_astar, policy,
-/// hybrid and bridge::omplGeometricPlannerNames().
+/// --planner names accepted without --bench-config: grid_astar,
+/// grid_astar_replanning, policy, hybrid and bridge::omplGeometricPlannerNames().
 std::vector<std::string> planPlannerNames();
 /// policy and hybrid: they need --config and --weights.
 bool planPlannerNeedsPolicy(const std::string& name);
@@ -67,8 +67,16 @@ struct PlanOptions {
   std::string out_dir;
   bool overwrite = false;  ///< replace an earlier plan's path.json / path.png in out_dir
   std::string command_line;
-  // Room for the unknown-obstacle placement of issue #11 §2 (--new-obstacles):
-  // obstacles added to the true world the planner executes in.
+  /// --new-obstacles N (0: none): the map is what the planner knows, and it
+  /// executes in a true world with N more cells (bridge::placeNewObstacles,
+  /// as a bench task set's `new_obstacles`), placed by --obstacle-placement
+  /// (on_path|random), --max-detour (cells, negative: none) and
+  /// --obstacle-seed. path.json then holds the true world as `map` and the
+  /// added cells as `new_obstacles`; the picture marks them.
+  int new_obstacles = 0;
+  std::string obstacle_placement = "on_path";
+  double max_detour = 4.0;
+  std::uint32_t obstacle_seed = 0;
 };
 
 /// Runs the query and writes out_dir/path.json and out_dir/path.png; prints

@@ -17,6 +17,7 @@ namespace {
 using Rgb = std::array<unsigned char, 3>;
 constexpr Rgb kFree{255, 255, 255};
 constexpr Rgb kOccupied{64, 64, 64};
+constexpr Rgb kNewObstacle{255, 140, 0};  // cells the planner did not know
 constexpr Rgb kPath{30, 90, 220};
 constexpr Rgb kStart{20, 170, 60};
 constexpr Rgb kGoal{220, 40, 40};
@@ -108,7 +109,8 @@ int planPictureScale(const GridMap& map) {
 }
 
 PlanPicture renderPlanPicture(const GridMap& map, const std::vector<Eigen::Vector2d>& path,
-                              const Eigen::Vector2d& start, const Eigen::Vector2d& goal) {
+                              const Eigen::Vector2d& start, const Eigen::Vector2d& goal,
+                              const std::vector<GridCell>& new_obstacles) {
   const int s = planPictureScale(map);
   PlanPicture out;
   out.width = map.width() * s;
@@ -121,6 +123,12 @@ PlanPicture renderPlanPicture(const GridMap& map, const std::vector<Eigen::Vecto
       for (int py = row0; py < row0 + s; ++py)
         for (int px = x * s; px < (x + 1) * s; ++px) canvas.set(px, py, c);
     }
+  for (const GridCell& cell : new_obstacles) {
+    if (!map.inBounds(cell.x, cell.y)) continue;
+    const int row0 = (map.height() - 1 - cell.y) * s;
+    for (int py = row0; py < row0 + s; ++py)
+      for (int px = cell.x * s; px < (cell.x + 1) * s; ++px) canvas.set(px, py, kNewObstacle);
+  }
   // World (map units) to pixel coordinates: x right, image rows downward.
   const auto toPixel = [&](const Eigen::Vector2d& p) {
     const Eigen::Vector2d cells = (p - map.origin()) / map.resolution();

@@ -5,8 +5,9 @@
 //
 // Layout: every map cell is a square of planPictureScale(map) pixels; image
 // row 0 is the map's top row (largest y). Free cells are white, occupied
-// cells dark gray, the path a blue polyline, the start a green disc and the
-// goal a red disc. 8-bit RGB, no interlacing. Pure function of its inputs.
+// cells dark gray, new obstacles (cells the planner did not know) orange, the
+// path a blue polyline, the start a green disc and the goal a red disc. 8-bit RGB, no interlacing.
+// Pure function of its inputs.
 #include <Eigen/Core>
 
 #include <string>
@@ -31,6 +32,7 @@ struct PlanPicture {
 /// empty), `start` and `goal` (world frame). Points off the map are clipped.
 /// Throws qplan::Error when libpng fails.
 PlanPicture renderPlanPicture(const GridMap& map, const std::vector<Eigen::Vector2d>& path,
-                              const Eigen::Vector2d& start, const Eigen::Vector2d& goal);
+                              const Eigen::Vector2d& start, const Eigen::Vector2d& goal,
+                              const std::vector<GridCell>& new_obstacles = {});
 
 }  // namespace qplan::app

@@ -162,13 +162,25 @@ std::vector<std::string> tinyTrainingOverrides() {
           "--set", "training.eval_episodes=5", "--set", "training.test_episodes=20"};
 }
 
-TEST(WriteFaults, TrainNeverLeavesATruncatedFile) {
+/// prlimit --fsize under ThreadSanitizer: the process is killed by SIGXFSZ
+/// (exit 153) although qplan ignores that signal, so these tests run in the
+/// release and asan builds only (docs/reliability.md, "Sanitizer presets").
+class WriteFaults : public ::testing::Test {
+ protected:
+  void SetUp() override {
+#if defined(__SANITIZE_THREAD__)
+    GTEST_SKIP() << "prlimit --fsize kills a ThreadSanitizer build with SIGXFSZ";
+#endif
+  }
+};
+
+TEST_F(WriteFaults, TrainNeverLeavesATruncatedFile) {
   std::vector<std::string> args = {"train", kPaperConfig, "--out", "{OUT}", "--quiet"};
   for (const auto& a : tinyTrainingOverrides()) args.push_back(a);
   expectNoTruncatedOutputs(args);
 }
 
-TEST(WriteFaults, EvalNeverLeavesATruncatedDump) {
+TEST_F(WriteFaults, EvalNeverLeavesATruncatedDump) {
   TempDir dir("qplan_write_faults_eval");
   const std::string trained = dir.file("trained");
   std::vector<std::string> train = {"train", kPaperConfig, "--out", trained, "--quiet"};
@@ -181,7 +193,7 @@ TEST(WriteFaults, EvalNeverLeavesATruncatedDump) {
                              /*create_out=*/true);
 }
 
-TEST(WriteFaults, CurriculumNeverLeavesATruncatedFile) {
+TEST_F(WriteFaults, CurriculumNeverLeavesATruncatedFile) {
   std::vector<std::string> args = {
       "curriculum",  std::string(QPLAN_SOURCE_DIR) + "/configs/paper/curriculum.yaml",
       "--out",       "{OUT}",
@@ -193,7 +205,7 @@ TEST(WriteFaults, CurriculumNeverLeavesATruncatedFile) {
 }
 
 #ifdef QPLAN_TEST_BENCH
-TEST(WriteFaults, BenchNeverLeavesATruncatedFile) {
+TEST_F(WriteFaults, BenchNeverLeavesATruncatedFile) {
   TempDir dir("qplan_write_faults_bench");
   const std::string src = QPLAN_SOURCE_DIR;
   const std::string stage = src + "/docs/results/curriculum/qplan/double_bp_q/dense/";

@@ -150,6 +150,35 @@ TEST(CliPlan, PictureShowsMapStartAndGoal) {
   EXPECT_EQ(png.at(16 + 8, 16 * (31 - 30) + 8), (std::array<int, 3>{255, 255, 255}));
 }
 
+TEST(CliPlan, NewObstaclesMakeATrueWorldThePlannerExecutesIn) {
+  const TempDir tmp("qplan_plan_new");
+  const auto plan = [&](const std::string& planner, const std::string& dir) {
+    return runQplan({"plan", kRoom, "--start", "1.5,1.5", "--goal", "30.5,30.5", "--planner",
+                     planner, "--new-obstacles", "5", "--obstacle-seed", "2", "--out",
+                     tmp.file(dir)});
+  };
+  // Grid A* plans on the known map and executes blind: it stops at a new cell.
+  const RunResult blind = plan("grid_astar", "blind");
+  ASSERT_EQ(blind.exit_code, 0) << describe(blind);
+  const nlohmann::json b = readJson(tmp.file("blind") + "/path.json");
+  ASSERT_EQ(b["new_obstacles"].size(), 5u);
+  EXPECT_EQ(b["outcome"], "approximate");
+  for (const auto& c : b["new_obstacles"])  // the true world is the dumped map
+    EXPECT_EQ(b["map"][c[1].get<int>()].get<std::string>()[c[0].get<std::size_t>()], '@');
+  // The picture marks the new cells in orange.
+  const Image png = decodePng(tmp.file("blind") + "/path.png");
+  const int x = b["new_obstacles"][0][0], y = b["new_obstacles"][0][1];
+  EXPECT_EQ(png.at(16 * x + 8, 16 * (31 - y) + 8), (std::array<int, 3>{255, 140, 0}));
+  // The same placement for the same seed; re-planning grid A* arrives.
+  const RunResult replan = plan("grid_astar_replanning", "replan");
+  ASSERT_EQ(replan.exit_code, 0) << describe(replan);
+  const nlohmann::json r = readJson(tmp.file("replan") + "/path.json");
+  EXPECT_EQ(r["new_obstacles"], b["new_obstacles"]);
+  EXPECT_EQ(r["outcome"], "exact");
+  EXPECT_EQ(verify(tmp.file("replan") + "/path.json").first, 0);
+  EXPECT_GE(r["length"].get<double>(), r["optimal_length"].get<double>() - 1e-9);
+}
+
 TEST(CliPlan, CellsCountRowsTheWayTheFileDoes) {
   // The first row of the MovingAI scenario, in .scen coordinates (row 0 at
   // the top): the path is MovingAI's optimal length.

@@ -50,10 +50,11 @@ TEST_F(Cli, AReplayCapacityLargerThanMemoryIsAConfigErrorNamingCapacity) {
 // memory) is a config error naming the section, not "plugin error ...
 // std::bad_alloc". 1e8 transitions of 5 features need about 11 GB.
 TEST_F(Cli, AFailedAllocationInConfigureIsAConfigErrorNamingTheSection) {
-#if defined(__SANITIZE_ADDRESS__)
-  // AddressSanitizer reserves terabytes of address space for its shadow
-  // memory, so a process under an address-space limit cannot start at all.
-  GTEST_SKIP() << "prlimit --as cannot run an AddressSanitizer build";
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  // AddressSanitizer and ThreadSanitizer reserve terabytes of address space
+  // for their shadow memory, so a process under an address-space limit
+  // cannot start at all.
+  GTEST_SKIP() << "prlimit --as cannot run a sanitizer build";
 #endif
   const std::string out = dir_.file("limited");
   const RunResult r =
