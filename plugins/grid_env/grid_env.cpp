@@ -75,6 +75,7 @@ bool generates(const TaskGeneratorConfig& tasks, const std::string& kind) {
 }  // namespace
 
 void GridEnv::configure(Params& params, PluginPtr<Sensor> sensor) {
+  optimum_of_seed_.clear();  // the optima belong to the previous configuration
   if (!sensor) throw ConfigError(params.location() + ": grid_env needs a sensor");
 
   TaskGeneratorConfig tasks;
@@ -194,6 +195,7 @@ void GridEnv::sense() {
 
 ResetResult GridEnv::reset(std::uint64_t seed, const ResetOptions& options) {
   GridTask task = generator_.generate(seed);
+  episode_seed_ = seed;
   episode_.map = std::move(task.map);
   world_.rebind(episode_.map);
   episode_.corner_cutting = corner_cutting_;
@@ -332,12 +334,20 @@ EpisodeMetrics GridEnv::episodeMetrics(bool with_optimum) const {
   EpisodeMetrics m;
   m.path_length = grid::pathLength(episode_.poses);
   if (!with_optimum) return m;
+  const auto cached = optimum_of_seed_.find(episode_seed_);
+  if (cached != optimum_of_seed_.end()) {
+    m.optimal_length = cached->second.length;
+    m.optimal_steps = cached->second.steps;
+    return m;
+  }
   if (const auto optimal = search_.optimalLength(episode_.map, episode_.start, episode_.goal,
                                                  episode_.corner_cutting, actions_))
     m.optimal_length = *optimal;
   if (const auto fewest = search_.minSteps(episode_.map, episode_.start, episode_.goal,
                                            episode_.corner_cutting, actions_))
     m.optimal_steps = static_cast<double>(*fewest);
+  if (optimum_of_seed_.size() >= kOptimumCacheSize) optimum_of_seed_.clear();
+  optimum_of_seed_.emplace(episode_seed_, Optimum{m.optimal_length, m.optimal_steps});
   return m;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 #include <array>
 #include <optional>
+#include <unordered_map>
 #include <vector>
 
 #include "qplan/environment.hpp"
@@ -65,6 +66,16 @@ class GridEnv final : public Environment, public GridEpisodeSource {
   std::vector<std::size_t> poses_set_;
   std::int64_t seen_count_ = 0;
   mutable grid::MotionModelSearch search_;  // the optimum of episodeMetrics()
+  // The optimum per task seed: a task is a pure function of its seed and of
+  // the configuration, and evaluation replays the same fixed task set after
+  // every round. Cleared when it reaches kOptimumCacheSize entries.
+  struct Optimum {
+    double length;
+    double steps;
+  };
+  static constexpr std::size_t kOptimumCacheSize = 4096;
+  mutable std::unordered_map<std::uint64_t, Optimum> optimum_of_seed_;
+  std::uint64_t episode_seed_ = 0;
 };
 
 }  // namespace qplan::plugins

@@ -226,9 +226,11 @@ TrainingResult trainInto(TrainingSetup& setup, const Params& config, const std::
   long& blocked_starts =
       st.blocked_starts;  // tasks with no legal action at the start, before any step
   long last_checkpoint_round = round;
+  double last_checkpoint_seconds = elapsed();
   for (long episode = st.episode; counted_episodes < schedule.episodes && !stop; ++episode) {
     if (schedule.checkpoint_every > 0 &&
-        round >= last_checkpoint_round + schedule.checkpoint_every) {
+        round >= last_checkpoint_round + schedule.checkpoint_every &&
+        elapsed() >= last_checkpoint_seconds + schedule.checkpoint_seconds) {
       // At an episode boundary: nothing of the environment carries over.
       st.episode = episode;
       st.best_round = result.best_round;
@@ -236,6 +238,7 @@ TrainingResult trainInto(TrainingSetup& setup, const Params& config, const std::
       st.wall_seconds = elapsed();
       writeCheckpoint(out, st, parts);
       last_checkpoint_round = round;
+      last_checkpoint_seconds = elapsed();
     }
     if (schedule.count_roaming_episodes || env_steps >= schedule.roaming_steps) ++counted_episodes;
     ++episodes_run;
@@ -402,6 +405,7 @@ TrainingSchedule readSchedule(Params& s) {
   t.target_success = s.getDoubleIn("stop_at_success", 0.0, 1.1, t.target_success);
   t.checkpoint_every_given = s.has("checkpoint_every");
   t.checkpoint_every = s.getIntIn("checkpoint_every", 0, 100000000, t.checkpoint_every);
+  t.checkpoint_seconds = s.getDoubleIn("checkpoint_seconds", 0.0, 1e9, t.checkpoint_seconds);
   return t;
 }
 

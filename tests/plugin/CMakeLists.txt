@@ -189,7 +189,8 @@ if(Python3_Interpreter_FOUND)
   set(resume_check ${CMAKE_CURRENT_SOURCE_DIR}/resume_check.py)
   set(tiny --set training.episodes=80 --set training.start_step=200 --set training.batch_size=32
            --set training.learn_step=20 --set training.eval_episodes=5
-           --set training.test_episodes=20 --set training.checkpoint_every=1)
+           --set training.test_episodes=20 --set training.checkpoint_every=1
+           --set training.checkpoint_seconds=0)
   add_test(NAME resume.double_bp_q_per
     COMMAND ${Python3_EXECUTABLE} ${resume_check} --qplan $<TARGET_FILE:qplan> --seed 1
             --config ${PROJECT_SOURCE_DIR}/configs/paper/empty.yaml --work ${work}/../resume/per

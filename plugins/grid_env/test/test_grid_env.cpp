@@ -153,6 +153,37 @@ TEST(GridEnvMetrics, EpisodeMetricsAreTheMotionModelOnes) {
   EXPECT_EQ(m.optimal_steps, static_cast<double>(*fewest));
 }
 
+// The optimum is kept per task seed (evaluation replays one task set every
+// round): interleaved seeds, revisited after other tasks and after more than
+// the cache holds, still give each task's own motion-model optimum.
+TEST(GridEnvMetrics, OptimumPerSeedSurvivesInterleavedTasks) {
+  Params p("env");
+  p.set("generator", std::string("dense"));
+  p.set("obstacle_density", 0.2);
+  auto env = makeEnv(p);
+  auto expectOwnOptimum = [&](std::uint64_t seed) {
+    env->reset(seed, ResetOptions{});
+    const GridEpisode& e = env->gridEpisode();
+    const EpisodeMetrics m = env->episodeMetrics(true);
+    const auto optimal =
+        grid::motionModelOptimalLength(e.map, e.start, e.goal, CornerCutting::Allow);
+    ASSERT_TRUE(optimal) << "seed " << seed;
+    EXPECT_EQ(m.optimal_length, *optimal) << "seed " << seed;
+  };
+  for (int pass = 0; pass < 2; ++pass)
+    for (std::uint64_t seed : {11u, 12u, 11u, 13u, 12u}) expectOwnOptimum(seed);
+  for (std::uint64_t seed = 100; seed < 100 + 4200; ++seed) {  // past the cache's 4096
+    if (seed % 97 == 0) {
+      expectOwnOptimum(seed);
+    } else {
+      env->reset(seed, ResetOptions{});
+      env->episodeMetrics(true);
+    }
+  }
+  expectOwnOptimum(11);
+  expectOwnOptimum(4299);
+}
+
 TEST(GridEnvReset, StartHeadingPointsAtGoal) {
   auto env = makeEnv(Params("env"));
   for (std::uint64_t seed = 0; seed < 300; ++seed) {

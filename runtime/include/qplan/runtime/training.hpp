@@ -30,6 +30,11 @@ struct TrainingSchedule {
   /// of the run; they let `--resume` continue it exactly (docs/reliability.md).
   long checkpoint_every = 10;
   bool checkpoint_every_given = false;  // set in the config (else: default)
+  /// Least training wall time between two checkpoints, in seconds (0: every
+  /// checkpoint_every rounds). A checkpoint of a big replay buffer costs
+  /// milliseconds to a second; this bounds its share of a short run without
+  /// changing any number of the run (docs/reliability.md "Checkpoints").
+  double checkpoint_seconds = 30.0;
 };
 
 struct RoundMetrics {
