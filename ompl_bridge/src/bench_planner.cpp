@@ -8,6 +8,7 @@
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/PathSimplifier.h>
+#include <ompl/geometric/planners/informedtrees/BITstar.h>
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
@@ -83,6 +84,11 @@ ob::PlannerStatus BenchPlanner::solve(const ob::PlannerTerminationCondition& ptc
 }
 
 void BenchPlanner::getPlannerData(ob::PlannerData& data) const {
+  // BIT*'s graph listing keeps its samples alive for ever (see the header).
+  if (dynamic_cast<const og::BITstar*>(inner_.get()) != nullptr) {
+    inner_->ob::Planner::getPlannerData(data);
+    return;
+  }
   inner_->getPlannerData(data);
 }
 

@@ -22,8 +22,14 @@
 //   reports them, and its collision checks on other worlds added to checks().
 //
 // Everything else (setup, clear, planner data, specs) forwards to the inner
-// planner. The state space must be SE2 or RealVector(2) (ompl_adapters.hpp).
-// Not thread safe, like the planners it wraps.
+// planner, with one exception: for BIT* and ABIT*, getPlannerData() gives
+// only the planner's properties (its progress properties at the end of the
+// run: graph vertices, free states, collision checks, best cost), not its
+// graph. OMPL 1.5.2's BITstar::ImplicitGraph::getGraphAsPlannerData keeps
+// every sample it lists in a function-local static set, alive until the
+// process exits, and ompl::tools::Benchmark asks for the planner data after
+// every run: about 1 MB kept per query (docs/benchmarks.md "Bench memory"). The state space must be
+// SE2 or RealVector(2) (ompl_adapters.hpp). Not thread safe, like the planners it wraps.
 #include <Eigen/Core>
 
 #include <cstdint>
