@@ -75,7 +75,9 @@ bool generates(const TaskGeneratorConfig& tasks, const std::string& kind) {
 }  // namespace
 
 void GridEnv::configure(Params& params, PluginPtr<Sensor> sensor) {
-  optimum_of_seed_.clear();  // the optima belong to the previous configuration
+  optimum_of_seed_.clear();  // tasks and optima belong to the previous configuration
+  task_of_seed_.clear();
+  task_cache_cells_ = 0;
   if (!sensor) throw ConfigError(params.location() + ": grid_env needs a sensor");
 
   TaskGeneratorConfig tasks;
@@ -193,10 +195,28 @@ void GridEnv::sense() {
                        });
 }
 
-ResetResult GridEnv::reset(std::uint64_t seed, const ResetOptions& options) {
+const GridTask& GridEnv::taskFor(std::uint64_t seed) {
+  const auto cached = task_of_seed_.find(seed);
+  if (cached != task_of_seed_.end()) return cached->second;
   GridTask task = generator_.generate(seed);
+  const std::size_t cells =
+      static_cast<std::size_t>(task.map.width()) * static_cast<std::size_t>(task.map.height());
+  if (cells > kTaskCacheCells / 8) {  // a big map: kept once, not per seed
+    uncached_task_ = std::move(task);
+    return uncached_task_;
+  }
+  if (task_cache_cells_ + cells > kTaskCacheCells) {
+    task_of_seed_.clear();
+    task_cache_cells_ = 0;
+  }
+  task_cache_cells_ += cells;
+  return task_of_seed_.emplace(seed, std::move(task)).first->second;
+}
+
+ResetResult GridEnv::reset(std::uint64_t seed, const ResetOptions& options) {
+  const GridTask& task = taskFor(seed);
   episode_seed_ = seed;
-  episode_.map = std::move(task.map);
+  episode_.map = task.map;
   world_.rebind(episode_.map);
   episode_.corner_cutting = corner_cutting_;
   episode_.action_set = actions_;

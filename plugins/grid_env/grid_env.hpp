@@ -66,9 +66,17 @@ class GridEnv final : public Environment, public GridEpisodeSource {
   std::vector<std::size_t> poses_set_;
   std::int64_t seen_count_ = 0;
   mutable grid::MotionModelSearch search_;  // the optimum of episodeMetrics()
-  // The optimum per task seed: a task is a pure function of its seed and of
-  // the configuration, and evaluation replays the same fixed task set after
-  // every round. Cleared when it reaches kOptimumCacheSize entries.
+  // Tasks and optima per task seed: a task is a pure function of its seed
+  // and of the configuration, and evaluation replays the same fixed task set
+  // after every round. The task cache holds at most kTaskCacheCells map cells
+  // (about that many bytes; a map of more than an eighth of that is not
+  // cached) and the optimum cache kOptimumCacheSize entries; each is cleared
+  // when full.
+  const GridTask& taskFor(std::uint64_t seed);
+  static constexpr std::size_t kTaskCacheCells = std::size_t{1} << 23;
+  std::unordered_map<std::uint64_t, GridTask> task_of_seed_;
+  std::size_t task_cache_cells_ = 0;
+  GridTask uncached_task_;
   struct Optimum {
     double length;
     double steps;
