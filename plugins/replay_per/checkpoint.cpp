@@ -96,15 +96,17 @@ void PrioritizedReplay::loadCheckpoint(const std::string& path) {
   ring.loadState(in);
   if (variant_ == Variant::Proportional) {
     const auto leaves = in.getArray("tree.leaves", ring.size());
-    SumTree<double> tree(ring.capacity());
+    std::vector<std::size_t> slots(leaves.size());
     for (std::size_t i = 0; i < leaves.size(); ++i) {
       if (!(leaves[i] >= 0) || !std::isfinite(leaves[i]))
         throw FileFormatError(path + ": checkpoint priority " + std::to_string(i) +
                               " is not a finite non-negative number");
-      // Each node is the sum/min of its children whatever the order of set(),
-      // so the tree equals the saved one.
-      tree.set(i, leaves[i]);
+      slots[i] = i;
     }
+    // The tree is a function of its leaves (sum_tree.hpp), so it equals the
+    // saved one.
+    SumTree<double> tree(ring.capacity());
+    tree.setBatch(slots.data(), leaves.data(), leaves.size());
     tree_ = std::move(tree);
   } else {
     RankOrder order = order_;
@@ -114,7 +116,7 @@ void PrioritizedReplay::loadCheckpoint(const std::string& path) {
     rank_mass_ = std::move(mass);
   }
   ring_ = std::move(ring);
-  max_priority_ = max_priority;
+  setMaxPriority(max_priority);
   beta_ = beta;
 }
 

@@ -141,10 +141,9 @@ void PrioritizedReplay::configure(Params& params, int observation_dim) {
   if (clip > 0.0 && clip < epsilon)
     params.fail("priority_clip",
                 "must be 0 (no clip) or at least priority_epsilon, or every priority is the clip");
-  // The ring, plus the SumTree's sums and minima (2 x 2 x leaves, leaves <
-  // 2 x capacity) or the rank order's nodes and cumulative masses.
-  const double per_slot =
-      variant == "rank" ? RankOrder::bytesPerSlot() + sizeof(double) : 8.0 * sizeof(double);
+  // The ring, plus the SumTree or the rank order's nodes and cumulative masses.
+  const double per_slot = variant == "rank" ? RankOrder::bytesPerSlot() + sizeof(double)
+                                            : SumTree<double>::bytesPerLeaf();
   requireMemory(params, "capacity",
                 static_cast<double>(capacity) *
                     (TransitionRing::bytesPerTransition(observation_dim) + per_slot),
@@ -158,7 +157,7 @@ void PrioritizedReplay::configure(Params& params, int observation_dim) {
   beta_ = beta_start_;
   epsilon_ = epsilon;
   clip_ = clip;
-  max_priority_ = clip_ > 0.0 ? std::min(1.0, clip_) : 1.0;  // p of a new sample, so far
+  setMaxPriority(clip_ > 0.0 ? std::min(1.0, clip_) : 1.0);  // p of a new sample, so far
   if (variant_ == Variant::Proportional) {
     tree_.reset(capacity);
     order_ = RankOrder();
@@ -178,7 +177,7 @@ double PrioritizedReplay::priorityOf(double td_error) const {
 
 void PrioritizedReplay::add(const Transition& t) {
   if (variant_ == Variant::Proportional) {
-    tree_.set(ring_.add(t), std::pow(max_priority_, alpha_));
+    tree_.set(ring_.add(t), new_leaf_);
     return;
   }
   const std::size_t before = ring_.size();
@@ -209,14 +208,26 @@ void PrioritizedReplay::sample(int batch_size, Rng& rng, Batch& out) {
   out.resize(ring_.observationDim(), batch_size);
   if (variant_ == Variant::Proportional) {
     const double total = tree_.total();
-    const double p_min = tree_.minimum() / total;
+    const double least = tree_.minimum();
+    const double last_mass = std::nextafter(total, 0.0);
     const double segment = total / batch_size;
-    for (int k = 0; k < batch_size; ++k) {
-      // Stratified: one draw per equal-mass segment, as in Schaul et al.
-      const double mass = std::min((k + rng.uniform01()) * segment, std::nextafter(total, 0.0));
-      const std::size_t slot = std::min(tree_.find(mass), ring_.size() - 1);
-      ring_.copyTo(slot, k, out);
-      out.weights(k) = importanceWeight(tree_.get(slot) / total, p_min, beta_);
+    // Chunks of kChunk draws: the masses first (in the order the Rng gives
+    // them), then all their descents together, then the copies and weights.
+    double mass[kChunk];
+    std::size_t leaf[kChunk];
+    for (int first = 0; first < batch_size; first += kChunk) {
+      const int n = std::min(kChunk, batch_size - first);
+      for (int k = 0; k < n; ++k) {
+        // Stratified: one draw per equal-mass segment, as in Schaul et al.
+        mass[k] = std::min((first + k + rng.uniform01()) * segment, last_mass);
+      }
+      tree_.findBatch(mass, static_cast<std::size_t>(n), leaf);
+      for (int k = 0; k < n; ++k) {
+        const std::size_t slot = std::min(leaf[k], ring_.size() - 1);
+        ring_.copyTo(slot, first + k, out);
+        // (N·P_i)^-β / (N·P_min)^-β with P = q / total: the total cancels.
+        out.weights(first + k) = importanceWeight(tree_.get(slot), least, beta_);
+      }
     }
     return;
   }
@@ -237,23 +248,38 @@ void PrioritizedReplay::updatePriorities(const std::vector<std::size_t>& indices
   if (static_cast<Eigen::Index>(indices.size()) != td_errors.size())
     throw std::invalid_argument("replay_per: indices and td_errors differ in size");
   // Validate everything first, so that a bad entry leaves the buffer unchanged.
+  double largest = 0.0;
   for (std::size_t k = 0; k < indices.size(); ++k) {
     if (indices[k] >= ring_.size()) throw std::out_of_range("replay_per: index out of range");
     const double td = td_errors(static_cast<Eigen::Index>(k));
     if (!std::isfinite(td)) throw std::invalid_argument("replay_per: non-finite TD error");
-    if (variant_ == Variant::Proportional && !std::isfinite(std::pow(priorityOf(td), alpha_)))
-      throw std::invalid_argument("replay_per: TD error too large: p^alpha overflows");
+    largest = std::max(largest, priorityOf(td));
   }
-  for (std::size_t k = 0; k < indices.size(); ++k) {
-    const double p = priorityOf(td_errors(static_cast<Eigen::Index>(k)));
-    max_priority_ = std::max(max_priority_, p);
-    if (variant_ == Variant::Proportional) {
-      tree_.set(indices[k], std::pow(p, alpha_));
-    } else {
+  // p^α is non-decreasing in p (α >= 0): if the largest is finite, all are.
+  if (variant_ == Variant::Proportional && !indices.empty() &&
+      !std::isfinite(std::pow(largest, alpha_)))
+    throw std::invalid_argument("replay_per: TD error too large: p^alpha overflows");
+  if (variant_ == Variant::Proportional) {
+    // Chunks of kChunk leaves: their p^α, then one batched tree update.
+    double q[kChunk];
+    for (std::size_t first = 0; first < indices.size(); first += kChunk) {
+      const std::size_t n = std::min(static_cast<std::size_t>(kChunk), indices.size() - first);
+      for (std::size_t k = 0; k < n; ++k)
+        q[k] = std::pow(priorityOf(td_errors(static_cast<Eigen::Index>(first + k))), alpha_);
+      tree_.setBatch(indices.data() + first, q, n);
+    }
+  } else {
+    for (std::size_t k = 0; k < indices.size(); ++k) {
       order_.erase(indices[k]);
-      order_.insert(indices[k], p);
+      order_.insert(indices[k], priorityOf(td_errors(static_cast<Eigen::Index>(k))));
     }
   }
+  if (largest > max_priority_) setMaxPriority(largest);
+}
+
+void PrioritizedReplay::setMaxPriority(double p) {
+  max_priority_ = p;
+  new_leaf_ = std::pow(p, alpha_);
 }
 
 double PrioritizedReplay::probability(std::size_t slot) const {

@@ -39,7 +39,8 @@ namespace qplan::plugins {
 
 /// Importance weight of a sample with probability `p`, normalised by the
 /// weight of the least likely sample (`p_min`). Both may share any positive
-/// normalisation constant, which cancels.
+/// normalisation constant, which cancels (the proportional variant passes
+/// the unnormalised leaves p^α).
 inline double importanceWeight(double p, double p_min, double beta);
 
 /// Slots 0..capacity-1 (each present at most once) in descending order of a
@@ -134,7 +135,11 @@ class PrioritizedReplay final : public ReplayBuffer {
   double beta() const { return beta_; }
 
  private:
+  /// Draws and updates are done kChunk at a time, in buffers on the stack.
+  static constexpr int kChunk = 256;
   double priorityOf(double td_error) const;
+  /// Sets max_priority_ and the leaf value it gives a new sample.
+  void setMaxPriority(double p);
   double rankWeight(std::size_t rank) const { return std::pow(static_cast<double>(rank), -alpha_); }
   /// The 1-based rank whose segment of rank_mass_ holds `mass` in [0, C(N)).
   std::size_t rankForMass(double mass) const;
@@ -146,6 +151,7 @@ class PrioritizedReplay final : public ReplayBuffer {
   double epsilon_ = 1e-3;
   double clip_ = 0.0;  // 0: no clip
   double max_priority_ = 1.0;
+  double new_leaf_ = 1.0;  // max_priority_^α: the proportional leaf of a new sample
   TransitionRing ring_;
   SumTree<double> tree_;  // proportional: p_i^α per slot
   RankOrder order_;       // rank: the slots by p_i

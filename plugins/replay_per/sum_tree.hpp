@@ -1,13 +1,34 @@
 #pragma once
-// A complete binary tree over `capacity` leaves that keeps, for every node,
-// the sum and the minimum of its leaves: O(log n) update, prefix-sum search
-// and total. Knows nothing of replay or plugins.
+// A B-ary tree over `capacity` leaves that keeps the sum and the minimum of
+// the leaves: prefix-sum search, total and minimum, single and batched leaf
+// updates. Knows nothing of replay or plugins.
 //
-// Leaves are padded to a power of two; the padding leaves hold 0 (sum) and
-// "no value" (minimum), so a capacity that is not a power of two behaves like
-// one whose extra leaves were never set.
+// Layout (blocked, for the cache): a node is B = kFanout consecutive values,
+// the inclusive prefix sums of its B children's totals, so that one node is
+// one 64-byte cache line for the default fan-out (8 doubles, 16 floats or
+// ints). The levels lie top-down in one array, root first, each level's
+// nodes in order; the leaves' own values and their minima are separate
+// arrays. A descent reads one line per level and picks the child by counting
+// the prefix sums <= the mass, without a data-dependent branch.
+//
+// Every node is recomputed from its children alone (never adjusted by a
+// difference), so the whole tree is a function of the leaf values: set()
+// one by one and setBatch() give bit-identical trees whatever the order of
+// the updates, and a tree rebuilt from saved leaves equals the saved one. In
+// floating point the root total is the leaves' sum in a fixed B-ary
+// summation order, within (depth · ε) relative of the exact sum (ε the
+// type's epsilon; depth = levels()).
+//
+// Leaves beyond `capacity` (padding to whole nodes) hold 0 and count as
+// "never set" for the minimum, so a capacity that is not a multiple of B
+// behaves like one whose extra leaves were never set.
+//
+// Thread safety: const members may run concurrently; set()/setBatch()/reset()
+// need exclusive access. No member allocates except reset().
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <stdexcept>
 #include <type_traits>
@@ -15,63 +36,135 @@
 
 namespace qplan::plugins {
 
-template <class T>
+template <class T, std::size_t kFanout = 64 / sizeof(T)>
 class SumTree {
   static_assert(std::is_arithmetic_v<T>, "SumTree<T>: T must be an arithmetic type");
+  static_assert(kFanout >= 2, "SumTree: fan-out must be at least 2");
 
  public:
   SumTree() = default;
   explicit SumTree(std::size_t capacity) { reset(capacity); }
 
+  /// Heap bytes reset() allocates per leaf, an upper bound for any capacity.
+  static constexpr std::size_t bytesPerLeaf() {
+    // Two leaf arrays, prefix sums (< 1 + 2/B per leaf with padding), minima
+    // and dirty flags per node, two lists of node ids.
+    return 2 * sizeof(T) + 2 * sizeof(T) + 3 * sizeof(T) + 8;
+  }
+
   void reset(std::size_t capacity) {
     if (capacity == 0) throw std::invalid_argument("SumTree: capacity must be positive");
-    leaves_ = 1;
-    while (leaves_ < capacity) leaves_ *= 2;
+    // Nodes needed per level, bottom-up, until one node (the root) remains.
+    std::vector<std::size_t> needed{(capacity + kFanout - 1) / kFanout};
+    while (needed.back() > 1) needed.push_back((needed.back() + kFanout - 1) / kFanout);
+    const std::size_t levels = needed.size();
+    level_offset_.assign(levels + 1, 0);  // in nodes
+    for (std::size_t l = 0; l < levels; ++l) {
+      // Every child slot of the level above exists, so no index is checked.
+      const std::size_t nodes = l == 0 ? 1 : needed[levels - l] * kFanout;
+      level_offset_[l + 1] = level_offset_[l] + nodes;
+    }
     capacity_ = capacity;
-    sum_.assign(2 * leaves_, T(0));
-    min_.assign(2 * leaves_, kUnset);
+    const std::size_t nodes = level_offset_[levels];
+    const std::size_t bottom_nodes = nodes - level_offset_[levels - 1];
+    prefix_.assign(nodes * kFanout, T(0));
+    node_min_.assign(nodes, kUnset);
+    leaf_.assign(bottom_nodes * kFanout, T(0));
+    leaf_min_.assign(bottom_nodes * kFanout, kUnset);
+    dirty_.assign(nodes, 0);
+    touched_.assign(bottom_nodes, 0);
+    parents_.assign(bottom_nodes, 0);
   }
 
   std::size_t capacity() const { return capacity_; }
-  T total() const { return sum_[1]; }
+  /// Levels of nodes, root included (1 for capacity <= B).
+  std::size_t levels() const { return level_offset_.size() - 1; }
+  T total() const { return prefix_.empty() ? T(0) : prefix_[kFanout - 1]; }
   /// Minimum over leaves that were ever set (infinity, or the largest T for
   /// types without an infinity, if none was).
-  T minimum() const { return min_[1]; }
+  T minimum() const { return node_min_.empty() ? kUnset : node_min_[0]; }
   /// Leaf i (0 if never set).
   T get(std::size_t i) const {
     if (i >= capacity_) throw std::out_of_range("SumTree::get: index out of range");
-    return sum_[leaves_ + i];
+    return leaf_[i];
   }
 
   /// Sets leaf i to `value` (>= 0; NaN is rejected).
-  void set(std::size_t i, T value) {
-    if (i >= capacity_) throw std::out_of_range("SumTree::set: index out of range");
-    if (!(value >= T(0))) throw std::invalid_argument("SumTree::set: negative priority");
-    std::size_t node = leaves_ + i;
-    sum_[node] = value;
-    min_[node] = value;
-    for (node /= 2; node >= 1; node /= 2) {
-      sum_[node] = sum_[2 * node] + sum_[2 * node + 1];
-      min_[node] = std::min(min_[2 * node], min_[2 * node + 1]);
+  void set(std::size_t i, T value) { setBatch(&i, &value, 1); }
+
+  /// Sets leaf indices[k] to values[k] for k < n, in that order (a repeated
+  /// index keeps its last value), then recomputes each ancestor once. Checks
+  /// everything first: on a bad index or value it throws and changes nothing.
+  void setBatch(const std::size_t* indices, const T* values, std::size_t n) {
+    for (std::size_t k = 0; k < n; ++k) {
+      if (indices[k] >= capacity_) throw std::out_of_range("SumTree::set: index out of range");
+      if (!(values[k] >= T(0))) throw std::invalid_argument("SumTree::set: negative priority");
     }
+    const std::size_t bottom = levels() - 1;
+    std::uint32_t* nodes = touched_.data();
+    std::size_t count = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      leaf_[indices[k]] = values[k];
+      leaf_min_[indices[k]] = values[k];
+      mark(static_cast<std::uint32_t>(indices[k] / kFanout), bottom, nodes, count);
+    }
+    for (std::size_t c = 0; c < count; ++c) recomputeBottom(nodes[c]);
+    for (std::size_t l = bottom; l > 0; --l) {
+      std::uint32_t* parents = nodes == touched_.data() ? parents_.data() : touched_.data();
+      std::size_t parent_count = 0;
+      for (std::size_t c = 0; c < count; ++c) {
+        dirty_[level_offset_[l] + nodes[c]] = 0;
+        mark(nodes[c] / static_cast<std::uint32_t>(kFanout), l - 1, parents, parent_count);
+      }
+      for (std::size_t c = 0; c < parent_count; ++c) recomputeInner(l - 1, parents[c]);
+      nodes = parents;
+      count = parent_count;
+    }
+    for (std::size_t c = 0; c < count; ++c) dirty_[nodes[c]] = 0;  // the root
   }
 
   /// The leaf i with prefix(i) <= mass < prefix(i) + get(i), for mass in
-  /// [0, total()). Leaves of zero value are never returned while total() > 0
-  /// (rounding in the partial sums can only move the answer to a nearby
-  /// non-zero leaf). O(log capacity).
+  /// [0, total()); a mass >= total() finds the last leaf of non-zero value.
+  /// Leaves of zero value are never returned while total() > 0 (rounding in
+  /// the partial sums can only move the answer to a nearby non-zero leaf);
+  /// 0 if total() is 0. One read of a node per level.
   std::size_t find(T mass) const {
-    std::size_t node = 1;
-    while (node < leaves_) {
-      const T left = sum_[2 * node];
-      if (mass < left || sum_[2 * node + 1] <= T(0)) {
-        node = 2 * node;
-      } else {
-        mass -= left;
-        node = 2 * node + 1;
-      }
+    std::size_t out = 0;
+    findBatch(&mass, 1, &out);
+    return out;
+  }
+
+  /// out[k] = find(masses[k]) for k < n. The descents are interleaved a few
+  /// at a time so that their memory reads overlap.
+  void findBatch(const T* masses, std::size_t n, std::size_t* out) const {
+    if (!(total() > T(0))) {
+      std::fill(out, out + n, std::size_t{0});
+      return;
     }
-    return std::min(node - leaves_, capacity_ - 1);
+    constexpr std::size_t kLanes = 8;
+    const std::size_t depth = levels();
+    for (std::size_t first = 0; first < n; first += kLanes) {
+      const std::size_t lanes = std::min(kLanes, n - first);
+      T mass[kLanes];
+      std::size_t node[kLanes];
+      for (std::size_t k = 0; k < lanes; ++k) {
+        mass[k] = masses[first + k];
+        node[k] = 0;
+      }
+      for (std::size_t l = 0; l < depth; ++l) {
+        for (std::size_t k = 0; k < lanes; ++k) {
+          const T* p = &prefix_[(level_offset_[l] + node[k]) * kFanout];
+          // Keep the mass below the node's total, so the child picked has a
+          // non-zero total even where rounding made the mass reach it.
+          const T m = mass[k] < p[kFanout - 1] ? mass[k] : below(p[kFanout - 1]);
+          std::size_t j = 0;
+          for (std::size_t c = 0; c < kFanout; ++c) j += p[c] <= m ? 1 : 0;
+          mass[k] = j == 0 ? m : m - p[j - 1];
+          node[k] = node[k] * kFanout + j;
+        }
+      }
+      for (std::size_t k = 0; k < lanes; ++k) out[first + k] = node[k];
+    }
   }
 
  private:
@@ -79,10 +172,57 @@ class SumTree {
                                   ? std::numeric_limits<T>::infinity()
                                   : std::numeric_limits<T>::max();
 
+  /// The largest T below x, for x > 0.
+  static T below(T x) {
+    if constexpr (std::is_floating_point_v<T>) {
+      return std::nextafter(x, T(0));
+    } else {
+      return x - 1;
+    }
+  }
+
+  void mark(std::uint32_t node, std::size_t level, std::uint32_t* list, std::size_t& count) {
+    std::uint8_t& flag = dirty_[level_offset_[level] + node];
+    if (flag) return;
+    flag = 1;
+    list[count++] = node;
+  }
+
+  void recomputeBottom(std::size_t node) {
+    const std::size_t at = level_offset_[levels() - 1] + node;
+    const T* leaf = &leaf_[node * kFanout];
+    const T* leaf_min = &leaf_min_[node * kFanout];
+    T* p = &prefix_[at * kFanout];
+    T sum = T(0), minimum = kUnset;
+    for (std::size_t c = 0; c < kFanout; ++c) {
+      sum += leaf[c];
+      p[c] = sum;
+      minimum = std::min(minimum, leaf_min[c]);
+    }
+    node_min_[at] = minimum;
+  }
+
+  void recomputeInner(std::size_t level, std::size_t node) {
+    const std::size_t at = level_offset_[level] + node;
+    const std::size_t first_child = level_offset_[level + 1] + node * kFanout;
+    T* p = &prefix_[at * kFanout];
+    T sum = T(0), minimum = kUnset;
+    for (std::size_t c = 0; c < kFanout; ++c) {
+      sum += prefix_[(first_child + c) * kFanout + kFanout - 1];
+      p[c] = sum;
+      minimum = std::min(minimum, node_min_[first_child + c]);
+    }
+    node_min_[at] = minimum;
+  }
+
   std::size_t capacity_ = 0;
-  std::size_t leaves_ = 0;
-  std::vector<T> sum_;
-  std::vector<T> min_;
+  std::vector<std::size_t> level_offset_{0};      // first node of each level; last = node count
+  std::vector<T> prefix_;                         // kFanout inclusive prefix sums per node
+  std::vector<T> node_min_;                       // minimum over each node's leaves
+  std::vector<T> leaf_;                           // leaf values, 0 if never set
+  std::vector<T> leaf_min_;                       // leaf values, kUnset if never set
+  std::vector<std::uint8_t> dirty_;               // per node: listed for recomputation
+  std::vector<std::uint32_t> touched_, parents_;  // node ids of one level, two buffers
 };
 
 }  // namespace qplan::plugins
