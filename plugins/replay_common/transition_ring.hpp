@@ -1,9 +1,14 @@
 #pragma once
-// Fixed-capacity ring of transitions, column-wise, shared by the replay
-// plugins: they differ only in which slots they sample and how they weight them.
+// Fixed-capacity ring of transitions, shared by the replay plugins: they
+// differ only in which slots they sample and how they weight them. Each
+// transition is one record of consecutive doubles starting on a cache line,
+// so that a random draw reads as few lines as possible.
+#include <cstdint>
+#include <cstring>
 #include <stdexcept>
 #include <vector>
 
+#include "cache_line_allocator.hpp"
 #include "qplan/errors.hpp"
 #include "qplan/state_file.hpp"
 #include "qplan/types.hpp"
@@ -14,36 +19,33 @@ class TransitionRing {
  public:
   /// Bytes reset() allocates per transition of `observation_dim` values.
   static double bytesPerTransition(int observation_dim) {
-    return 2.0 * sizeof(double) * observation_dim + sizeof(int) + 2.0 * sizeof(double) +
-           sizeof(ActionMask);
+    return sizeof(double) * static_cast<double>(strideFor(observation_dim));
   }
   void reset(std::size_t capacity, int observation_dim) {
     if (capacity == 0) throw std::invalid_argument("replay: capacity must be positive");
     if (observation_dim <= 0) throw std::invalid_argument("replay: observation_dim <= 0");
     capacity_ = capacity;
-    const auto cap = static_cast<Eigen::Index>(capacity);
-    observations_.setZero(observation_dim, cap);
-    next_observations_.setZero(observation_dim, cap);
-    actions_.setZero(cap);
-    rewards_.setZero(cap);
-    terminated_.setZero(cap);
-    next_masks_.assign(capacity, ActionMask());
-    size_ = next_ = 0;
+    dim_ = static_cast<std::size_t>(observation_dim);
+    stride_ = strideFor(observation_dim);
+    storage_.assign(capacity * stride_, 0.0);
+    size_ = next_ = 0;  // all zeros: every record holds ActionMask() too
   }
 
   /// Stores a copy, overwriting the oldest once full; returns the slot written.
   std::size_t add(const Transition& t) {
-    if (t.observation.size() != observations_.rows() ||
-        t.next_observation.size() != observations_.rows())
+    if (t.observation.size() != static_cast<Eigen::Index>(dim_) ||
+        t.next_observation.size() != static_cast<Eigen::Index>(dim_))
       throw std::invalid_argument("replay: observation size does not match configure()");
     const std::size_t slot = next_;
-    const auto i = static_cast<Eigen::Index>(slot);
-    observations_.col(i) = t.observation;
-    next_observations_.col(i) = t.next_observation;
-    actions_(i) = t.action;
-    rewards_(i) = t.reward;
-    terminated_(i) = t.terminated ? 1.0 : 0.0;
-    next_masks_[slot] = t.next_mask;
+    double* r = record(slot);
+    for (std::size_t d = 0; d < dim_; ++d) {
+      r[d] = t.observation(static_cast<Eigen::Index>(d));
+      r[dim_ + d] = t.next_observation(static_cast<Eigen::Index>(d));
+    }
+    r[2 * dim_ + kAction] = t.action;
+    r[2 * dim_ + kReward] = t.reward;
+    r[2 * dim_ + kTerminated] = t.terminated ? 1.0 : 0.0;
+    setMask(slot, t.next_mask);
     next_ = (next_ + 1) % capacity_;
     if (size_ < capacity_) ++size_;
     return slot;
@@ -51,45 +53,61 @@ class TransitionRing {
 
   /// Copies slot `slot` into column `k` of `out` (weights untouched).
   void copyTo(std::size_t slot, int k, Batch& out) const {
-    const auto i = static_cast<Eigen::Index>(slot);
-    out.observations.col(k) = observations_.col(i);
-    out.next_observations.col(k) = next_observations_.col(i);
-    out.actions(k) = actions_(i);
-    out.rewards(k) = rewards_(i);
-    out.terminated(k) = terminated_(i);
-    out.next_masks[static_cast<std::size_t>(k)] = next_masks_[slot];
+    const double* r = record(slot);
+    double* obs = out.observations.data() + static_cast<std::size_t>(k) * dim_;
+    double* next_obs = out.next_observations.data() + static_cast<std::size_t>(k) * dim_;
+    for (std::size_t d = 0; d < dim_; ++d) {
+      obs[d] = r[d];
+      next_obs[d] = r[dim_ + d];
+    }
+    out.actions(k) = static_cast<int>(r[2 * dim_ + kAction]);
+    out.rewards(k) = r[2 * dim_ + kReward];
+    out.terminated(k) = r[2 * dim_ + kTerminated];
+    out.next_masks[static_cast<std::size_t>(k)] = mask(slot);
     out.indices[static_cast<std::size_t>(k)] = slot;
+  }
+
+  /// Hints the cache to load slot `slot`'s record, for a copyTo() soon after.
+  void prefetch(std::size_t slot) const {
+    const double* r = record(slot);
+    for (std::size_t line = 0; line < stride_; line += kLine) __builtin_prefetch(r + line);
   }
 
   std::size_t size() const { return size_; }
   std::size_t capacity() const { return capacity_; }
-  int observationDim() const { return static_cast<int>(observations_.rows()); }
+  int observationDim() const { return static_cast<int>(dim_); }
   /// The slot the next add() writes.
   std::size_t nextSlot() const { return next_; }
 
   /// The stored transitions and ring position, for checkpoints. Only the
   /// first size() slots are written; the others hold nothing add() reads.
+  /// The format is column-wise, independent of the in-memory layout.
   void saveState(StateWriter& out) const {
-    const auto n = static_cast<Eigen::Index>(size_);
-    const auto rows = observations_.rows();
     out.putUint("ring.capacity", capacity_);
     out.putUint("ring.size", size_);
     out.putUint("ring.next", next_);
-    out.putArray("ring.observations", observations_.data(), static_cast<std::size_t>(rows * n));
-    out.putArray("ring.next_observations", next_observations_.data(),
-                 static_cast<std::size_t>(rows * n));
+    std::vector<double> obs(dim_ * size_), next_obs(dim_ * size_);
+    for (std::size_t i = 0; i < size_; ++i)
+      for (std::size_t d = 0; d < dim_; ++d) {
+        obs[i * dim_ + d] = record(i)[d];
+        next_obs[i * dim_ + d] = record(i)[dim_ + d];
+      }
+    out.putArray("ring.observations", obs.data(), obs.size());
+    out.putArray("ring.next_observations", next_obs.data(), next_obs.size());
     std::vector<double> column(size_);
-    for (std::size_t i = 0; i < size_; ++i) column[i] = actions_(static_cast<Eigen::Index>(i));
-    out.putArray("ring.actions", column.data(), size_);
-    out.putArray("ring.rewards", rewards_.data(), size_);
-    out.putArray("ring.terminated", terminated_.data(), size_);
-    for (std::size_t i = 0; i < size_; ++i) column[i] = next_masks_[i].size();
+    const auto put_field = [&](const char* key, std::size_t field) {
+      for (std::size_t i = 0; i < size_; ++i) column[i] = record(i)[2 * dim_ + field];
+      out.putArray(key, column.data(), size_);
+    };
+    put_field("ring.actions", kAction);
+    put_field("ring.rewards", kReward);
+    put_field("ring.terminated", kTerminated);
+    for (std::size_t i = 0; i < size_; ++i) column[i] = mask(i).size();
     out.putArray("ring.mask_sizes", column.data(), size_);
     for (std::size_t i = 0; i < size_; ++i)
-      column[i] = static_cast<double>(next_masks_[i].bits() & 0xFFFFFFFFULL);
+      column[i] = static_cast<double>(mask(i).bits() & 0xFFFFFFFFULL);
     out.putArray("ring.mask_low", column.data(), size_);
-    for (std::size_t i = 0; i < size_; ++i)
-      column[i] = static_cast<double>(next_masks_[i].bits() >> 32);
+    for (std::size_t i = 0; i < size_; ++i) column[i] = static_cast<double>(mask(i).bits() >> 32);
     out.putArray("ring.mask_high", column.data(), size_);
   }
 
@@ -105,9 +123,8 @@ class TransitionRing {
                             std::to_string(capacity) + ", size " + std::to_string(size) +
                             ", next " + std::to_string(next) + ") does not fit this buffer " +
                             "(capacity " + std::to_string(capacity_) + ")");
-    const auto rows = static_cast<std::size_t>(observations_.rows());
-    const auto obs = in.getArray("ring.observations", rows * size);
-    const auto next_obs = in.getArray("ring.next_observations", rows * size);
+    const auto obs = in.getArray("ring.observations", dim_ * size);
+    const auto next_obs = in.getArray("ring.next_observations", dim_ * size);
     const auto actions = in.getArray("ring.actions", size);
     const auto rewards = in.getArray("ring.rewards", size);
     const auto terminated = in.getArray("ring.terminated", size);
@@ -120,33 +137,57 @@ class TransitionRing {
         throw FileFormatError(in.path() + ": checkpoint replay ring: bad action mask in slot " +
                               std::to_string(i));
     // Everything read and checked: only now change state.
-    const auto n = static_cast<Eigen::Index>(size);
-    const auto r = static_cast<Eigen::Index>(rows);
-    observations_.leftCols(n) = Eigen::Map<const Eigen::MatrixXd>(obs.data(), r, n);
-    next_observations_.leftCols(n) = Eigen::Map<const Eigen::MatrixXd>(next_obs.data(), r, n);
     for (std::size_t i = 0; i < size; ++i) {
-      const auto k = static_cast<Eigen::Index>(i);
-      actions_(k) = static_cast<int>(actions[i]);
-      rewards_(k) = rewards[i];
-      terminated_(k) = terminated[i];
+      double* r = record(i);
+      for (std::size_t d = 0; d < dim_; ++d) {
+        r[d] = obs[i * dim_ + d];
+        r[dim_ + d] = next_obs[i * dim_ + d];
+      }
+      r[2 * dim_ + kAction] = static_cast<int>(actions[i]);
+      r[2 * dim_ + kReward] = rewards[i];
+      r[2 * dim_ + kTerminated] = terminated[i];
       const auto bits =
           static_cast<std::uint64_t>(low[i]) | (static_cast<std::uint64_t>(high[i]) << 32);
-      next_masks_[i] = ActionMask::fromBits(static_cast<int>(mask_sizes[i]), bits);
+      setMask(i, ActionMask::fromBits(static_cast<int>(mask_sizes[i]), bits));
     }
     size_ = size;
     next_ = next;
   }
 
  private:
+  // A record: observation, next observation, then these fields (doubles),
+  // the mask's bits stored bit for bit in one double.
+  static constexpr std::size_t kAction = 0, kReward = 1, kTerminated = 2, kMaskSize = 3,
+                               kMaskBits = 4, kFields = 5;
+  static constexpr std::size_t kLine = kCacheLineBytes / sizeof(double);
+  /// Doubles per record: whole cache lines, so one record spans as few as
+  /// it can (2 lines for 5 features, where the columns took 6).
+  static std::size_t strideFor(int observation_dim) {
+    const std::size_t values = 2 * static_cast<std::size_t>(observation_dim) + kFields;
+    return (values + kLine - 1) / kLine * kLine;
+  }
+
+  double* record(std::size_t slot) { return storage_.data() + slot * stride_; }
+  const double* record(std::size_t slot) const { return storage_.data() + slot * stride_; }
+  ActionMask mask(std::size_t slot) const {
+    const double* r = record(slot);
+    std::uint64_t bits = 0;
+    std::memcpy(&bits, &r[2 * dim_ + kMaskBits], sizeof bits);
+    return ActionMask::fromBits(static_cast<int>(r[2 * dim_ + kMaskSize]), bits);
+  }
+  void setMask(std::size_t slot, const ActionMask& m) {
+    double* r = record(slot);
+    r[2 * dim_ + kMaskSize] = m.size();
+    const std::uint64_t bits = m.bits();
+    std::memcpy(&r[2 * dim_ + kMaskBits], &bits, sizeof bits);
+  }
+
   std::size_t capacity_ = 0;
   std::size_t size_ = 0;
   std::size_t next_ = 0;
-  Eigen::MatrixXd observations_;
-  Eigen::MatrixXd next_observations_;
-  Eigen::VectorXi actions_;
-  Eigen::VectorXd rewards_;
-  Eigen::VectorXd terminated_;
-  std::vector<ActionMask> next_masks_;
+  std::size_t dim_ = 0;
+  std::size_t stride_ = 0;
+  std::vector<double, CacheLineAllocator<double>> storage_;  // records, stride_ apart
 };
 
 }  // namespace qplan::plugins

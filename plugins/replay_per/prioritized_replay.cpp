@@ -212,7 +212,8 @@ void PrioritizedReplay::sample(int batch_size, Rng& rng, Batch& out) {
     const double last_mass = std::nextafter(total, 0.0);
     const double segment = total / batch_size;
     // Chunks of kChunk draws: the masses first (in the order the Rng gives
-    // them), then all their descents together, then the copies and weights.
+    // them), then all their descents together, then the copies and weights, their
+    // reads prefetched.
     double mass[kChunk];
     std::size_t leaf[kChunk];
     for (int first = 0; first < batch_size; first += kChunk) {
@@ -223,7 +224,12 @@ void PrioritizedReplay::sample(int batch_size, Rng& rng, Batch& out) {
       }
       tree_.findBatch(mass, static_cast<std::size_t>(n), leaf);
       for (int k = 0; k < n; ++k) {
-        const std::size_t slot = std::min(leaf[k], ring_.size() - 1);
+        leaf[k] = std::min(leaf[k], ring_.size() - 1);
+        ring_.prefetch(leaf[k]);  // all the chunk's reads in flight at once
+        tree_.prefetch(leaf[k]);
+      }
+      for (int k = 0; k < n; ++k) {
+        const std::size_t slot = leaf[k];
         ring_.copyTo(slot, first + k, out);
         // (N·P_i)^-β / (N·P_min)^-β with P = q / total: the total cancels.
         out.weights(first + k) = importanceWeight(tree_.get(slot), least, beta_);

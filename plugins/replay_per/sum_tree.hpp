@@ -7,9 +7,10 @@
 // the inclusive prefix sums of its B children's totals, so that one node is
 // one 64-byte cache line for the default fan-out (8 doubles, 16 floats or
 // ints). The levels lie top-down in one array, root first, each level's
-// nodes in order; the leaves' own values and their minima are separate
-// arrays. A descent reads one line per level and picks the child by counting
-// the prefix sums <= the mass, without a data-dependent branch.
+// nodes in order; each node's total and minimum lie in two more arrays in the
+// same order, so that a parent's recomputation reads its children's in one
+// line each, and the leaves' own values and minima in two more. A descent reads one line per level
+// and picks the child by counting the prefix sums <= the mass, without a data-dependent branch.
 //
 // Every node is recomputed from its children alone (never adjusted by a
 // difference), so the whole tree is a function of the leaf values: set()
@@ -34,6 +35,11 @@
 #include <type_traits>
 #include <vector>
 
+#include "cache_line_allocator.hpp"
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace qplan::plugins {
 
 template <class T, std::size_t kFanout = 64 / sizeof(T)>
@@ -47,9 +53,9 @@ class SumTree {
 
   /// Heap bytes reset() allocates per leaf, an upper bound for any capacity.
   static constexpr std::size_t bytesPerLeaf() {
-    // Two leaf arrays, prefix sums (< 1 + 2/B per leaf with padding), minima
-    // and dirty flags per node, two lists of node ids.
-    return 2 * sizeof(T) + 2 * sizeof(T) + 3 * sizeof(T) + 8;
+    // Two leaf arrays, prefix sums (< 1 + 2/B per leaf with padding), totals,
+    // minima and dirty flags per node, two lists of node ids: generously.
+    return 8 * sizeof(T) + 8;
   }
 
   void reset(std::size_t capacity) {
@@ -68,6 +74,7 @@ class SumTree {
     const std::size_t nodes = level_offset_[levels];
     const std::size_t bottom_nodes = nodes - level_offset_[levels - 1];
     prefix_.assign(nodes * kFanout, T(0));
+    node_total_.assign(nodes, T(0));
     node_min_.assign(nodes, kUnset);
     leaf_.assign(bottom_nodes * kFanout, T(0));
     leaf_min_.assign(bottom_nodes * kFanout, kUnset);
@@ -79,7 +86,7 @@ class SumTree {
   std::size_t capacity() const { return capacity_; }
   /// Levels of nodes, root included (1 for capacity <= B).
   std::size_t levels() const { return level_offset_.size() - 1; }
-  T total() const { return prefix_.empty() ? T(0) : prefix_[kFanout - 1]; }
+  T total() const { return node_total_.empty() ? T(0) : node_total_[0]; }
   /// Minimum over leaves that were ever set (infinity, or the largest T for
   /// types without an infinity, if none was).
   T minimum() const { return node_min_.empty() ? kUnset : node_min_[0]; }
@@ -88,6 +95,9 @@ class SumTree {
     if (i >= capacity_) throw std::out_of_range("SumTree::get: index out of range");
     return leaf_[i];
   }
+
+  /// Hints the cache to load leaf i, for a get(i) soon after (i < capacity).
+  void prefetch(std::size_t i) const { __builtin_prefetch(&leaf_[i]); }
 
   /// Sets leaf i to `value` (>= 0; NaN is rejected).
   void set(std::size_t i, T value) { setBatch(&i, &value, 1); }
@@ -157,8 +167,7 @@ class SumTree {
           // Keep the mass below the node's total, so the child picked has a
           // non-zero total even where rounding made the mass reach it.
           const T m = mass[k] < p[kFanout - 1] ? mass[k] : below(p[kFanout - 1]);
-          std::size_t j = 0;
-          for (std::size_t c = 0; c < kFanout; ++c) j += p[c] <= m ? 1 : 0;
+          const std::size_t j = countAtMost(p, m);
           mass[k] = j == 0 ? m : m - p[j - 1];
           node[k] = node[k] * kFanout + j;
         }
@@ -181,6 +190,27 @@ class SumTree {
     }
   }
 
+  /// How many of the node's kFanout prefix sums are <= m: the child whose
+  /// range holds m, as they never decrease.
+  static std::size_t countAtMost(const T* p, T m) {
+#if defined(__SSE2__)
+    if constexpr (std::is_same_v<T, double> && kFanout % 2 == 0) {
+      // Each comparison lane is all ones (-1) where p <= m: add them up.
+      const __m128d mm = _mm_set1_pd(m);
+      __m128i negative_count = _mm_setzero_si128();
+      for (std::size_t c = 0; c < kFanout; c += 2)
+        negative_count =
+            _mm_add_epi64(negative_count, _mm_castpd_si128(_mm_cmple_pd(_mm_load_pd(p + c), mm)));
+      negative_count =
+          _mm_add_epi64(negative_count, _mm_unpackhi_epi64(negative_count, negative_count));
+      return static_cast<std::size_t>(-_mm_cvtsi128_si64(negative_count));
+    }
+#endif
+    std::size_t j = 0;
+    for (std::size_t c = 0; c < kFanout; ++c) j += p[c] <= m ? 1 : 0;
+    return j;
+  }
+
   void mark(std::uint32_t node, std::size_t level, std::uint32_t* list, std::size_t& count) {
     std::uint8_t& flag = dirty_[level_offset_[level] + node];
     if (flag) return;
@@ -199,6 +229,7 @@ class SumTree {
       p[c] = sum;
       minimum = std::min(minimum, leaf_min[c]);
     }
+    node_total_[at] = sum;
     node_min_[at] = minimum;
   }
 
@@ -208,16 +239,18 @@ class SumTree {
     T* p = &prefix_[at * kFanout];
     T sum = T(0), minimum = kUnset;
     for (std::size_t c = 0; c < kFanout; ++c) {
-      sum += prefix_[(first_child + c) * kFanout + kFanout - 1];
+      sum += node_total_[first_child + c];
       p[c] = sum;
       minimum = std::min(minimum, node_min_[first_child + c]);
     }
+    node_total_[at] = sum;
     node_min_[at] = minimum;
   }
 
   std::size_t capacity_ = 0;
   std::vector<std::size_t> level_offset_{0};      // first node of each level; last = node count
-  std::vector<T> prefix_;                         // kFanout inclusive prefix sums per node
+  std::vector<T, CacheLineAllocator<T>> prefix_;  // kFanout inclusive prefix sums per node
+  std::vector<T> node_total_;                     // per node: its last prefix sum
   std::vector<T> node_min_;                       // minimum over each node's leaves
   std::vector<T> leaf_;                           // leaf values, 0 if never set
   std::vector<T> leaf_min_;                       // leaf values, kUnset if never set
