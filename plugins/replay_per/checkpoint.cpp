@@ -8,7 +8,10 @@ namespace qplan::plugins {
 
 namespace {
 constexpr const char* kPluginName = "replay_per";
-}
+// 2: the proportional variant stores α ln p per slot ("tree.log_leaves"),
+// whence its leaves; format 1 (no "format" key) stored the leaves p^α.
+constexpr std::uint64_t kFormat = 2;
+}  // namespace
 
 void RankOrder::saveState(StateWriter& out) const {
   const std::size_t n = nodes_.size();
@@ -67,14 +70,13 @@ void RankOrder::loadState(const StateReader& in) {
 
 void PrioritizedReplay::saveCheckpoint(const std::string& path) const {
   StateWriter out(kPluginName);
+  out.putUint("format", kFormat);
   out.putString("variant", variant_ == Variant::Rank ? "rank" : "proportional");
   out.putDouble("max_priority", max_priority_);
   out.putDouble("beta", beta_);
   ring_.saveState(out);
   if (variant_ == Variant::Proportional) {
-    std::vector<double> leaves(ring_.size());
-    for (std::size_t i = 0; i < leaves.size(); ++i) leaves[i] = tree_.get(i);
-    out.putArray("tree.leaves", leaves.data(), leaves.size());
+    out.putArray("tree.log_leaves", log_leaf_.data(), ring_.size());
   } else {
     order_.saveState(out);
     out.putArray("rank.mass", rank_mass_.data(), rank_mass_.size());
@@ -84,6 +86,16 @@ void PrioritizedReplay::saveCheckpoint(const std::string& path) const {
 
 void PrioritizedReplay::loadCheckpoint(const std::string& path) {
   const StateReader in(path, kPluginName);
+  std::uint64_t format = 1;
+  try {
+    format = in.getUint("format");
+  } catch (const FileFormatError&) {
+    // A format 1 file has no "format" key.
+  }
+  if (format != kFormat)
+    throw FileFormatError(path + ": checkpoint of replay_per format " + std::to_string(format) +
+                          ", this build reads format " + std::to_string(kFormat) +
+                          " only (the sum tree changed); start the run afresh");
   const std::string variant = in.getString("variant");
   if (variant != (variant_ == Variant::Rank ? "rank" : "proportional"))
     throw FileFormatError(path + ": checkpoint of variant " + variant +
@@ -95,19 +107,23 @@ void PrioritizedReplay::loadCheckpoint(const std::string& path) {
   TransitionRing ring = ring_;
   ring.loadState(in);
   if (variant_ == Variant::Proportional) {
-    const auto leaves = in.getArray("tree.leaves", ring.size());
-    std::vector<std::size_t> slots(leaves.size());
+    auto log_leaves = in.getArray("tree.log_leaves", ring.size());
+    std::vector<std::size_t> slots(log_leaves.size());
+    std::vector<double> leaves(log_leaves.size());
     for (std::size_t i = 0; i < leaves.size(); ++i) {
-      if (!(leaves[i] >= 0) || !std::isfinite(leaves[i]))
-        throw FileFormatError(path + ": checkpoint priority " + std::to_string(i) +
-                              " is not a finite non-negative number");
+      leaves[i] = std::exp(log_leaves[i]);  // as add() and updatePriorities() compute it
+      if (!std::isfinite(log_leaves[i]) || !std::isfinite(leaves[i]))
+        throw FileFormatError(path + ": checkpoint log priority " + std::to_string(i) +
+                              " (tree.log_leaves) is not finite, or its exp overflows");
       slots[i] = i;
     }
+    log_leaves.resize(ring.capacity(), 0.0);
     // The tree is a function of its leaves (sum_tree.hpp), so it equals the
     // saved one.
     SumTree<double> tree(ring.capacity());
     tree.setBatch(slots.data(), leaves.data(), leaves.size());
     tree_ = std::move(tree);
+    log_leaf_ = std::move(log_leaves);
   } else {
     RankOrder order = order_;
     order.loadState(in);

@@ -160,10 +160,12 @@ void PrioritizedReplay::configure(Params& params, int observation_dim) {
   setMaxPriority(clip_ > 0.0 ? std::min(1.0, clip_) : 1.0);  // p of a new sample, so far
   if (variant_ == Variant::Proportional) {
     tree_.reset(capacity);
+    log_leaf_.assign(capacity, 0.0);
     order_ = RankOrder();
     rank_mass_ = std::vector<double>();
   } else {
     tree_ = SumTree<double>();
+    log_leaf_ = std::vector<double>();
     order_.reset(capacity);
     rank_mass_.assign(capacity + 1, 0.0);
   }
@@ -177,7 +179,9 @@ double PrioritizedReplay::priorityOf(double td_error) const {
 
 void PrioritizedReplay::add(const Transition& t) {
   if (variant_ == Variant::Proportional) {
-    tree_.set(ring_.add(t), new_leaf_);
+    const std::size_t slot = ring_.add(t);
+    log_leaf_[slot] = new_log_leaf_;
+    tree_.set(slot, new_leaf_);
     return;
   }
   const std::size_t before = ring_.size();
@@ -208,7 +212,7 @@ void PrioritizedReplay::sample(int batch_size, Rng& rng, Batch& out) {
   out.resize(ring_.observationDim(), batch_size);
   if (variant_ == Variant::Proportional) {
     const double total = tree_.total();
-    const double least = tree_.minimum();
+    const double least_log = log_leaf_[tree_.minimumLeaf()];
     const double last_mass = std::nextafter(total, 0.0);
     const double segment = total / batch_size;
     // Chunks of kChunk draws: the masses first (in the order the Rng gives
@@ -226,13 +230,13 @@ void PrioritizedReplay::sample(int batch_size, Rng& rng, Batch& out) {
       for (int k = 0; k < n; ++k) {
         leaf[k] = std::min(leaf[k], ring_.size() - 1);
         ring_.prefetch(leaf[k]);  // all the chunk's reads in flight at once
-        tree_.prefetch(leaf[k]);
+        __builtin_prefetch(&log_leaf_[leaf[k]]);
       }
       for (int k = 0; k < n; ++k) {
         const std::size_t slot = leaf[k];
         ring_.copyTo(slot, first + k, out);
-        // (N·P_i)^-β / (N·P_min)^-β with P = q / total: the total cancels.
-        out.weights(first + k) = importanceWeight(tree_.get(slot), least, beta_);
+        // (N·P_i)^-β / (N·P_min)^-β = exp(-β (ln q_i - ln q_min)), P = q / total.
+        out.weights(first + k) = importanceWeightFromLogs(log_leaf_[slot], least_log, beta_);
       }
     }
     return;
@@ -263,15 +267,21 @@ void PrioritizedReplay::updatePriorities(const std::vector<std::size_t>& indices
   }
   // p^α is non-decreasing in p (α >= 0): if the largest is finite, all are.
   if (variant_ == Variant::Proportional && !indices.empty() &&
-      !std::isfinite(std::pow(largest, alpha_)))
+      !std::isfinite(std::exp(alpha_ * std::log(largest))))
     throw std::invalid_argument("replay_per: TD error too large: p^alpha overflows");
   if (variant_ == Variant::Proportional) {
-    // Chunks of kChunk leaves: their p^α, then one batched tree update.
+    // Chunks of kChunk leaves: their α ln p and p^α, then one batched tree
+    // update. In index order, so a repeated index keeps its last value in
+    // both log_leaf_ and the tree.
     double q[kChunk];
     for (std::size_t first = 0; first < indices.size(); first += kChunk) {
       const std::size_t n = std::min(static_cast<std::size_t>(kChunk), indices.size() - first);
-      for (std::size_t k = 0; k < n; ++k)
-        q[k] = std::pow(priorityOf(td_errors(static_cast<Eigen::Index>(first + k))), alpha_);
+      for (std::size_t k = 0; k < n; ++k) {
+        const double log_q =
+            alpha_ * std::log(priorityOf(td_errors(static_cast<Eigen::Index>(first + k))));
+        log_leaf_[indices[first + k]] = log_q;
+        q[k] = std::exp(log_q);
+      }
       tree_.setBatch(indices.data() + first, q, n);
     }
   } else {
@@ -285,7 +295,8 @@ void PrioritizedReplay::updatePriorities(const std::vector<std::size_t>& indices
 
 void PrioritizedReplay::setMaxPriority(double p) {
   max_priority_ = p;
-  new_leaf_ = std::pow(p, alpha_);
+  new_log_leaf_ = alpha_ * std::log(p);
+  new_leaf_ = std::exp(new_log_leaf_);
 }
 
 double PrioritizedReplay::probability(std::size_t slot) const {

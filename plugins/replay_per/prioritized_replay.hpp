@@ -3,9 +3,13 @@
 // chosen by `variant`:
 //
 //  proportional (eq. 10): p_i = min(|δ_i| + ε, clip), P(i) = p_i^α / Σ_k p_k^α.
-//      The p_i^α live in a SumTree; sampling is stratified: batch slot k draws
-//      a uniform mass in the k-th of batch_size equal-mass segments and finds
-//      its leaf. add/update O(log N), sample O(log N) per draw.
+//      The p_i^α = exp(α ln p_i) live in a SumTree (sum_tree.hpp: 8-ary,
+//      one cache line per node), and α ln p_i per slot beside it, so that an
+//      importance weight is one exp (below), not a pow. Sampling is
+//      stratified: batch slot k draws a uniform mass in the k-th of
+//      batch_size equal-mass segments and finds its leaf; a batch's descents
+//      run together, and a batch of priority updates fixes each ancestor
+//      once. add/update O(log N), sample O(log N) per draw.
 //
 //  rank (eq. 11): p_i = 1 / rank(i), rank 1 = the largest priority (the same
 //      p_i as above, so the largest |δ|), P(i) = rank(i)^-α / Σ_{r=1..N} r^-α.
@@ -26,6 +30,7 @@
 // w_i = (N·P(i))^−β / max_j w_j over the N stored samples, β annealed linearly
 // from beta_start to 1 by setProgress(fraction). Neither add(), sample() (once
 // `out` is sized) nor updatePriorities() allocates.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -42,6 +47,9 @@ namespace qplan::plugins {
 /// normalisation constant, which cancels (the proportional variant passes
 /// the unnormalised leaves p^α).
 inline double importanceWeight(double p, double p_min, double beta);
+/// The same from log q and log q_min, q ∝ p: exp(-β (log q - log q_min)),
+/// at most 1 (a q that equals q_min but came from another log rounds to it).
+inline double importanceWeightFromLogs(double log_q, double log_q_min, double beta);
 
 /// Slots 0..capacity-1 (each present at most once) in descending order of a
 /// priority; among equal priorities the most recently inserted comes first.
@@ -151,16 +159,23 @@ class PrioritizedReplay final : public ReplayBuffer {
   double epsilon_ = 1e-3;
   double clip_ = 0.0;  // 0: no clip
   double max_priority_ = 1.0;
-  double new_leaf_ = 1.0;  // max_priority_^α: the proportional leaf of a new sample
+  double new_log_leaf_ = 0.0;  // α ln max_priority_: a new sample's log_leaf_
+  double new_leaf_ = 1.0;      // exp(new_log_leaf_): a new sample's leaf in tree_
   TransitionRing ring_;
-  SumTree<double> tree_;  // proportional: p_i^α per slot
-  RankOrder order_;       // rank: the slots by p_i
+  SumTree<double> tree_;  // proportional: p_i^α = exp(log_leaf_[i]) per slot
+  // proportional: α ln p_i per slot, whence tree_'s leaves and the weights.
+  std::vector<double> log_leaf_;
+  RankOrder order_;  // rank: the slots by p_i
   // rank: rank_mass_[r] = Σ_{j=1..r} j^-α, filled up to size() as it grows.
   std::vector<double> rank_mass_;
 };
 
 inline double importanceWeight(double p, double p_min, double beta) {
   return std::pow(p / p_min, -beta);  // (N·p)^-β / (N·p_min)^-β
+}
+
+inline double importanceWeightFromLogs(double log_q, double log_q_min, double beta) {
+  return std::min(1.0, std::exp(-beta * (log_q - log_q_min)));
 }
 
 }  // namespace qplan::plugins

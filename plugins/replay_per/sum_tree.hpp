@@ -76,6 +76,7 @@ class SumTree {
     prefix_.assign(nodes * kFanout, T(0));
     node_total_.assign(nodes, T(0));
     node_min_.assign(nodes, kUnset);
+    node_argmin_.assign(nodes, 0);
     leaf_.assign(bottom_nodes * kFanout, T(0));
     leaf_min_.assign(bottom_nodes * kFanout, kUnset);
     dirty_.assign(nodes, 0);
@@ -90,6 +91,8 @@ class SumTree {
   /// Minimum over leaves that were ever set (infinity, or the largest T for
   /// types without an infinity, if none was).
   T minimum() const { return node_min_.empty() ? kUnset : node_min_[0]; }
+  /// The first leaf whose value is minimum() (meaningful once a leaf is set).
+  std::size_t minimumLeaf() const { return node_argmin_.empty() ? 0 : node_argmin_[0]; }
   /// Leaf i (0 if never set).
   T get(std::size_t i) const {
     if (i >= capacity_) throw std::out_of_range("SumTree::get: index out of range");
@@ -224,13 +227,18 @@ class SumTree {
     const T* leaf_min = &leaf_min_[node * kFanout];
     T* p = &prefix_[at * kFanout];
     T sum = T(0), minimum = kUnset;
+    std::size_t argmin = node * kFanout;
     for (std::size_t c = 0; c < kFanout; ++c) {
       sum += leaf[c];
       p[c] = sum;
-      minimum = std::min(minimum, leaf_min[c]);
+      if (leaf_min[c] < minimum) {
+        minimum = leaf_min[c];
+        argmin = node * kFanout + c;
+      }
     }
     node_total_[at] = sum;
     node_min_[at] = minimum;
+    node_argmin_[at] = static_cast<std::uint32_t>(argmin);
   }
 
   void recomputeInner(std::size_t level, std::size_t node) {
@@ -238,13 +246,18 @@ class SumTree {
     const std::size_t first_child = level_offset_[level + 1] + node * kFanout;
     T* p = &prefix_[at * kFanout];
     T sum = T(0), minimum = kUnset;
+    std::uint32_t argmin = node_argmin_[first_child];
     for (std::size_t c = 0; c < kFanout; ++c) {
       sum += node_total_[first_child + c];
       p[c] = sum;
-      minimum = std::min(minimum, node_min_[first_child + c]);
+      if (node_min_[first_child + c] < minimum) {
+        minimum = node_min_[first_child + c];
+        argmin = node_argmin_[first_child + c];
+      }
     }
     node_total_[at] = sum;
     node_min_[at] = minimum;
+    node_argmin_[at] = argmin;
   }
 
   std::size_t capacity_ = 0;
@@ -252,6 +265,7 @@ class SumTree {
   std::vector<T, CacheLineAllocator<T>> prefix_;  // kFanout inclusive prefix sums per node
   std::vector<T> node_total_;                     // per node: its last prefix sum
   std::vector<T> node_min_;                       // minimum over each node's leaves
+  std::vector<std::uint32_t> node_argmin_;        // per node: its first leaf of value node_min_
   std::vector<T> leaf_;                           // leaf values, 0 if never set
   std::vector<T> leaf_min_;                       // leaf values, kUnset if never set
   std::vector<std::uint8_t> dirty_;               // per node: listed for recomputation

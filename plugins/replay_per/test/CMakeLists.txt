@@ -1,1 +1,2 @@
 qplan_test(test_replay_per SOURCES test_replay_per.cpp LIBS qplan_replay_per_impl qplan_alloc_counter)
+qplan_test(test_sum_tree SOURCES test_sum_tree.cpp LIBS qplan_replay_per_impl)
