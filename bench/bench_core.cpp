@@ -110,20 +110,33 @@ void BM_GridEnvStep(benchmark::State& state) {
 }
 BENCHMARK(BM_GridEnvStep);
 
+/// A buffer of capacity 20000 filled with 20000 transitions of `dim` random
+/// features (random actions and rewards, 10% terminal).
 template <class ReplayT>
-void replayBench(benchmark::State& state, const char* variant = nullptr) {
-  ReplayT replay;
+void fillReplay(ReplayT& replay, int dim, Rng& rng, const char* variant = nullptr) {
   Params p;
   p.set("capacity", 20000);
   if (variant) p.set("variant", variant);
-  replay.configure(p, 5);
-  Rng rng(4);
-  Transition t{Eigen::VectorXd::Zero(5), 0,     0.0,
-               Eigen::VectorXd::Zero(5), false, ActionMask::all(3)};
+  replay.configure(p, dim);
+  Transition t{Eigen::VectorXd::Zero(dim), 0,     0.0,
+               Eigen::VectorXd::Zero(dim), false, ActionMask::all(3)};
   for (int i = 0; i < 20000; ++i) {
+    for (int d = 0; d < dim; ++d) {
+      t.observation(d) = rng.uniform01();
+      t.next_observation(d) = rng.uniform01();
+    }
+    t.action = static_cast<int>(rng.uniformIndex(3));
     t.reward = rng.uniform01();
+    t.terminated = rng.bernoulli(0.1);
     replay.add(t);
   }
+}
+
+template <class ReplayT>
+void replayBench(benchmark::State& state, const char* variant = nullptr) {
+  ReplayT replay;
+  Rng rng(4);
+  fillReplay(replay, 5, rng, variant);
   Batch batch;
   Eigen::VectorXd td(256);
   for (auto _ : state) {
@@ -144,6 +157,29 @@ void BM_PerRankSampleAndUpdate256(benchmark::State& state) {
   replayBench<PrioritizedReplay>(state, "rank");
 }
 BENCHMARK(BM_PerRankSampleAndUpdate256);
+
+/// One learning step of the paper's setup with PER: sample 256 (proportional,
+/// capacity 20000), learn on them (5 -> 13 -> 3), write their |TD| back.
+void BM_DoubleBpQLearnWithPer(benchmark::State& state) {
+  PrioritizedReplay replay;
+  Rng rng(6);
+  fillReplay(replay, 5, rng);
+  Params p;  // as BM_DoubleBpQLearn's 5 -> 13 -> 3 row
+  p.set("hidden", std::vector<std::int64_t>{13});
+  p.set("dueling", false);
+  p.set("activation", "relu");
+  DoubleBpQ policy;
+  policy.configure(p, {unitBox(5), {3, {}}, 1});
+  Batch batch;
+  Eigen::VectorXd td(256);
+  for (auto _ : state) {
+    replay.sample(256, rng, batch);
+    benchmark::DoNotOptimize(policy.learn(batch, td).loss);
+    replay.updatePriorities(batch.indices, td);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_DoubleBpQLearnWithPer);
 
 void BM_TaskGenerator(benchmark::State& state, const char* kind) {
   TaskGeneratorConfig c;

@@ -231,6 +231,7 @@ void PrioritizedReplay::sample(int batch_size, Rng& rng, Batch& out) {
         leaf[k] = std::min(leaf[k], ring_.size() - 1);
         ring_.prefetch(leaf[k]);  // all the chunk's reads in flight at once
         __builtin_prefetch(&log_leaf_[leaf[k]]);
+        tree_.prefetch(leaf[k]);  // for updatePriorities(), which follows with these slots
       }
       for (int k = 0; k < n; ++k) {
         const std::size_t slot = leaf[k];

@@ -7,10 +7,12 @@
 // the inclusive prefix sums of its B children's totals, so that one node is
 // one 64-byte cache line for the default fan-out (8 doubles, 16 floats or
 // ints). The levels lie top-down in one array, root first, each level's
-// nodes in order; each node's total and minimum lie in two more arrays in the
-// same order, so that a parent's recomputation reads its children's in one
-// line each, and the leaves' own values and minima in two more. A descent reads one line per level
-// and picks the child by counting the prefix sums <= the mass, without a data-dependent branch.
+// nodes in order; each node's summary (total, minimum, first leaf of the
+// minimum) lies in one more array in the same order, so that a parent's
+// recomputation reads its children's side by side, and each leaf's value and
+// its value for the minimum lie side by side too. A descent reads one line
+// per level and picks the child by counting the prefix sums <= the mass,
+// without a data-dependent branch.
 //
 // Every node is recomputed from its children alone (never adjusted by a
 // difference), so the whole tree is a function of the leaf values: set()
@@ -53,8 +55,9 @@ class SumTree {
 
   /// Heap bytes reset() allocates per leaf, an upper bound for any capacity.
   static constexpr std::size_t bytesPerLeaf() {
-    // Two leaf arrays, prefix sums (< 1 + 2/B per leaf with padding), totals,
-    // minima and dirty flags per node, two lists of node ids: generously.
+    // Leaves (value, value for the minimum), prefix sums (< 1 + 2/B per leaf
+    // with padding), summaries and dirty flags per node, two lists of node
+    // ids: generously.
     return 8 * sizeof(T) + 8;
   }
 
@@ -74,11 +77,8 @@ class SumTree {
     const std::size_t nodes = level_offset_[levels];
     const std::size_t bottom_nodes = nodes - level_offset_[levels - 1];
     prefix_.assign(nodes * kFanout, T(0));
-    node_total_.assign(nodes, T(0));
-    node_min_.assign(nodes, kUnset);
-    node_argmin_.assign(nodes, 0);
-    leaf_.assign(bottom_nodes * kFanout, T(0));
-    leaf_min_.assign(bottom_nodes * kFanout, kUnset);
+    summary_.assign(nodes, Summary{});
+    leaf_.assign(bottom_nodes * kFanout, Leaf{});
     dirty_.assign(nodes, 0);
     touched_.assign(bottom_nodes, 0);
     parents_.assign(bottom_nodes, 0);
@@ -87,20 +87,23 @@ class SumTree {
   std::size_t capacity() const { return capacity_; }
   /// Levels of nodes, root included (1 for capacity <= B).
   std::size_t levels() const { return level_offset_.size() - 1; }
-  T total() const { return node_total_.empty() ? T(0) : node_total_[0]; }
+  T total() const { return summary_.empty() ? T(0) : summary_[0].total; }
   /// Minimum over leaves that were ever set (infinity, or the largest T for
   /// types without an infinity, if none was).
-  T minimum() const { return node_min_.empty() ? kUnset : node_min_[0]; }
+  T minimum() const { return summary_.empty() ? kUnset : summary_[0].minimum; }
   /// The first leaf whose value is minimum() (meaningful once a leaf is set).
-  std::size_t minimumLeaf() const { return node_argmin_.empty() ? 0 : node_argmin_[0]; }
+  std::size_t minimumLeaf() const { return summary_.empty() ? 0 : summary_[0].argmin; }
   /// Leaf i (0 if never set).
   T get(std::size_t i) const {
     if (i >= capacity_) throw std::out_of_range("SumTree::get: index out of range");
-    return leaf_[i];
+    return leaf_[i].value;
   }
 
-  /// Hints the cache to load leaf i, for a get(i) soon after (i < capacity).
-  void prefetch(std::size_t i) const { __builtin_prefetch(&leaf_[i]); }
+  /// Hints the cache to load what get(i) and set(i, ...) read (i < capacity).
+  void prefetch(std::size_t i) const {
+    __builtin_prefetch(&leaf_[i]);
+    __builtin_prefetch(&summary_[level_offset_[levels() - 1] + i / kFanout]);
+  }
 
   /// Sets leaf i to `value` (>= 0; NaN is rejected).
   void set(std::size_t i, T value) { setBatch(&i, &value, 1); }
@@ -117,8 +120,7 @@ class SumTree {
     std::uint32_t* nodes = touched_.data();
     std::size_t count = 0;
     for (std::size_t k = 0; k < n; ++k) {
-      leaf_[indices[k]] = values[k];
-      leaf_min_[indices[k]] = values[k];
+      leaf_[indices[k]] = Leaf{values[k], values[k]};
       mark(static_cast<std::uint32_t>(indices[k] / kFanout), bottom, nodes, count);
     }
     for (std::size_t c = 0; c < count; ++c) recomputeBottom(nodes[c]);
@@ -183,6 +185,15 @@ class SumTree {
   static constexpr T kUnset = std::numeric_limits<T>::has_infinity
                                   ? std::numeric_limits<T>::infinity()
                                   : std::numeric_limits<T>::max();
+  struct Summary {
+    T total = T(0);            // the node's last prefix sum
+    T minimum = kUnset;        // over the node's leaves
+    std::uint32_t argmin = 0;  // the first of its leaves of value `minimum`
+  };
+  struct Leaf {
+    T value = T(0);          // 0 if never set
+    T for_minimum = kUnset;  // the value, kUnset if never set
+  };
 
   /// The largest T below x, for x > 0.
   static T below(T x) {
@@ -223,22 +234,19 @@ class SumTree {
 
   void recomputeBottom(std::size_t node) {
     const std::size_t at = level_offset_[levels() - 1] + node;
-    const T* leaf = &leaf_[node * kFanout];
-    const T* leaf_min = &leaf_min_[node * kFanout];
+    const Leaf* leaf = &leaf_[node * kFanout];
     T* p = &prefix_[at * kFanout];
     T sum = T(0), minimum = kUnset;
     std::size_t argmin = node * kFanout;
     for (std::size_t c = 0; c < kFanout; ++c) {
-      sum += leaf[c];
+      sum += leaf[c].value;
       p[c] = sum;
-      if (leaf_min[c] < minimum) {
-        minimum = leaf_min[c];
+      if (leaf[c].for_minimum < minimum) {
+        minimum = leaf[c].for_minimum;
         argmin = node * kFanout + c;
       }
     }
-    node_total_[at] = sum;
-    node_min_[at] = minimum;
-    node_argmin_[at] = static_cast<std::uint32_t>(argmin);
+    summary_[at] = Summary{sum, minimum, static_cast<std::uint32_t>(argmin)};
   }
 
   void recomputeInner(std::size_t level, std::size_t node) {
@@ -246,28 +254,24 @@ class SumTree {
     const std::size_t first_child = level_offset_[level + 1] + node * kFanout;
     T* p = &prefix_[at * kFanout];
     T sum = T(0), minimum = kUnset;
-    std::uint32_t argmin = node_argmin_[first_child];
+    const Summary* child = &summary_[first_child];
+    std::uint32_t argmin = child[0].argmin;
     for (std::size_t c = 0; c < kFanout; ++c) {
-      sum += node_total_[first_child + c];
+      sum += child[c].total;
       p[c] = sum;
-      if (node_min_[first_child + c] < minimum) {
-        minimum = node_min_[first_child + c];
-        argmin = node_argmin_[first_child + c];
+      if (child[c].minimum < minimum) {
+        minimum = child[c].minimum;
+        argmin = child[c].argmin;
       }
     }
-    node_total_[at] = sum;
-    node_min_[at] = minimum;
-    node_argmin_[at] = argmin;
+    summary_[at] = Summary{sum, minimum, argmin};
   }
 
   std::size_t capacity_ = 0;
   std::vector<std::size_t> level_offset_{0};      // first node of each level; last = node count
   std::vector<T, CacheLineAllocator<T>> prefix_;  // kFanout inclusive prefix sums per node
-  std::vector<T> node_total_;                     // per node: its last prefix sum
-  std::vector<T> node_min_;                       // minimum over each node's leaves
-  std::vector<std::uint32_t> node_argmin_;        // per node: its first leaf of value node_min_
-  std::vector<T> leaf_;                           // leaf values, 0 if never set
-  std::vector<T> leaf_min_;                       // leaf values, kUnset if never set
+  std::vector<Summary> summary_;                  // per node, in the order of the nodes
+  std::vector<Leaf> leaf_;
   std::vector<std::uint8_t> dirty_;               // per node: listed for recomputation
   std::vector<std::uint32_t> touched_, parents_;  // node ids of one level, two buffers
 };
