@@ -37,37 +37,72 @@ Batch randomBatch(int dim, int size, Rng& rng) {
   return b;
 }
 
-/// One learning call: args = {observation dim, hidden width, hidden layers, dueling}.
+/// Floating-point operations of one learning call, counted analytically:
+/// three forward passes (2·in·out per layer and sample), the backward pass
+/// (weight gradients 2·in·out, bias gradients out, and for every hidden layer
+/// the transposed product 2·in·out plus the slope product), and Adam (13 per
+/// parameter: the two moments 7, the update 6). Activations are not counted.
+double learnFlops(const std::vector<int>& sizes, int batch) {
+  double forward = 0.0, backward = 0.0, parameters = 0.0;
+  for (std::size_t l = 0; l + 1 < sizes.size(); ++l) {
+    const double in = sizes[l], out = sizes[l + 1];
+    forward += 2.0 * in * out;
+    backward += 2.0 * in * out + out;
+    if (l > 0) backward += 2.0 * in * out + in;
+    parameters += (in + 1.0) * out;
+  }
+  return batch * (3.0 * forward + backward) + 13.0 * parameters;
+}
+
+/// One learning call: args = {observation dim, hidden width, hidden layers,
+/// dueling, float32}. The label names the kernels' instruction set and the
+/// precision.
 void BM_DoubleBpQLearn(benchmark::State& state) {
   const int dim = static_cast<int>(state.range(0));
+  const bool float32 = state.range(4) != 0;
   Params p;
   std::vector<std::int64_t> hidden(static_cast<std::size_t>(state.range(2)), state.range(1));
   p.set("hidden", hidden);
   p.set("dueling", state.range(3) != 0);
   p.set("activation", "relu");
+  p.set("precision", float32 ? "float32" : "float64");
   DoubleBpQ policy;
   policy.configure(p, {unitBox(dim), {3, {}}, 1});
   Rng rng(3);
-  const Batch batch = randomBatch(dim, 256, rng);
-  Eigen::VectorXd td(256);
+  const int batch_size = 256;
+  const Batch batch = randomBatch(dim, batch_size, rng);
+  Eigen::VectorXd td(batch_size);
+  std::vector<int> sizes{dim};
+  for (auto h : hidden) sizes.push_back(static_cast<int>(h));
+  sizes.push_back(state.range(3) != 0 ? 4 : 3);
   for (auto _ : state) benchmark::DoNotOptimize(policy.learn(batch, td).loss);
   state.SetItemsProcessed(state.iterations());
+  state.counters["GFLOP/s"] = benchmark::Counter(
+      learnFlops(sizes, batch_size) * 1e-9 * static_cast<double>(state.iterations()),
+      benchmark::Counter::kIsRate);
+  state.SetLabel(std::string(denseKernelIsa()) + (float32 ? " float32" : " float64"));
 }
 BENCHMARK(BM_DoubleBpQLearn)
-    ->ArgNames({"dim", "width", "layers", "dueling"})
-    ->Args({5, 13, 1, 0})    // the paper's 5 -> 13 -> 3
-    ->Args({30, 64, 2, 1});  // configs/qplan/empty.yaml
+    ->ArgNames({"dim", "width", "layers", "dueling", "f32"})
+    ->Args({5, 13, 1, 0, 0})     // the paper's 5 -> 13 -> 3
+    ->Args({5, 13, 1, 0, 1})     // the same in float32
+    ->Args({150, 64, 2, 1, 0})   // configs/qplan (ego_patch: 150 inputs), dueling 64-64
+    ->Args({150, 64, 2, 1, 1});  // the same in float32
 
+/// args = {float32}: the paper's default network (5 -> 13 -> 3, tanh).
 void BM_DoubleBpQGreedyAct(benchmark::State& state) {
+  const bool float32 = state.range(0) != 0;
   Params p;
+  p.set("precision", float32 ? "float32" : "float64");
   DoubleBpQ policy;
   policy.configure(p, {unitBox(5), {3, {}}, 1});
   Rng rng(1);
   Eigen::VectorXd obs = Eigen::VectorXd::Constant(5, 0.3);
   for (auto _ : state)
     benchmark::DoNotOptimize(policy.act(obs, ActionMask::all(3), ActMode::Greedy, rng));
+  state.SetLabel(std::string(denseKernelIsa()) + (float32 ? " float32" : " float64"));
 }
-BENCHMARK(BM_DoubleBpQGreedyAct);
+BENCHMARK(BM_DoubleBpQGreedyAct)->ArgName("f32")->Arg(0)->Arg(1);
 
 template <class SensorT>
 void measureBench(benchmark::State& state, Params p) {

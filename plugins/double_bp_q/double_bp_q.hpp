@@ -1,4 +1,6 @@
 #pragma once
+#include <memory>
+
 #include "mlp.hpp"
 #include "optimizer.hpp"
 #include "qplan/exploration.hpp"
@@ -6,12 +8,44 @@
 
 namespace qplan::plugins {
 
+enum class Precision { Float64, Float32 };
+
+/// The networks, optimiser and scratch of DoubleBpQ in one precision T.
+template <class T>
+struct DoubleBpQNetworks {
+  using Vector = Eigen::Matrix<T, Eigen::Dynamic, 1>;
+  using Matrix = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;
+
+  BasicMlp<T> eval;
+  BasicMlp<T> target;
+  BasicOptimizer<T> optimizer;
+  Vector anchor;  // the parent's weights; empty when not pulling
+
+  typename BasicMlp<T>::Workspace act_ws;
+  typename BasicMlp<T>::Workspace eval_next_ws;
+  typename BasicMlp<T>::Workspace target_next_ws;
+  typename BasicMlp<T>::Workspace eval_ws;
+  Vector targets;
+  Matrix q_eval_next;
+  Matrix q_target_next;
+  Matrix q_eval;
+  Vector q_single;
+  Vector grad;
+};
+
 /// The paper's Double BP Q learner: eval and target MLPs, Double-DQN target
 /// with masked argmax, importance-weighted squared TD loss, target copy every
 /// target_update_period learning calls (the paper's replace_size), dynamic
 /// epsilon (the greedy_probability schedule).
+///
+/// `precision: float32|float64` (default float64) selects the arithmetic of
+/// the networks, the optimiser and the loss; weights files and checkpoints
+/// store double either way (float32 values convert exactly; a float64 file
+/// loaded at float32 is rounded to nearest).
 class DoubleBpQ final : public Policy {
  public:
+  DoubleBpQ();
+  ~DoubleBpQ() override;
   void configure(Params& params, const PolicyContext& context) override;
   PolicySpecs specs() const override { return {true, true, true, true, true, true}; }
   int act(const Eigen::Ref<const Eigen::VectorXd>& observation, const ActionMask& mask,
@@ -30,20 +64,47 @@ class DoubleBpQ final : public Policy {
 
   /// Greedy Q values of one observation (for tests and tools).
   Eigen::VectorXd qValues(const Eigen::Ref<const Eigen::VectorXd>& observation);
-  const Mlp& evalNetwork() const { return eval_; }
-  const Mlp& targetNetwork() const { return target_; }
+  Precision precision() const { return f32_ ? Precision::Float32 : Precision::Float64; }
+  /// The float64 networks; throws std::logic_error at precision float32.
+  const Mlp& evalNetwork() const;
+  const Mlp& targetNetwork() const;
+  /// Parameters in double, in either precision.
+  Eigen::VectorXd evalParameters() const;
+  Eigen::VectorXd targetParameters() const;
 
  private:
-  void reserve(int batch);
+  template <class T>
+  void setUp(std::unique_ptr<DoubleBpQNetworks<T>>& nets, const std::vector<int>& sizes,
+             Activation activation, const OptimizerConfig& opt, std::uint64_t seed);
+  template <class T>
+  void reserve(DoubleBpQNetworks<T>& nets, int batch);
+  template <class T>
+  int actWith(DoubleBpQNetworks<T>& nets, const Eigen::Ref<const Eigen::VectorXd>& observation,
+              const ActionMask& mask);
+  template <class T>
+  LearnResult learnWith(DoubleBpQNetworks<T>& nets, const Batch& batch,
+                        Eigen::Ref<Eigen::VectorXd> td_errors);
+  /// Calls f(nets) on the networks of the configured precision.
+  template <class F>
+  decltype(auto) visit(F&& f) const {
+    return f32_ ? f(*f32_) : f(*f64_);
+  }
+  template <class F>
+  decltype(auto) visit(F&& f) {
+    return f32_ ? f(*f32_) : f(*f64_);
+  }
   std::string architecture() const;
-  /// Q values (actions x n) from the network's raw outputs: identity, or for
-  /// the dueling head (Wang et al. 2016, not in the paper) V + A - mean(A).
-  void toQ(const Eigen::Ref<const Eigen::MatrixXd>& raw, int n,
-           Eigen::Ref<Eigen::MatrixXd> q) const;
+  const std::vector<int>& sizes() const;
+  Activation activation() const;
+  std::size_t parameterCount() const;
+  /// Q values (actions x n) from the network's raw outputs (outputs x ld
+  /// panel): identity, or for the dueling head (Wang et al. 2016, not in the
+  /// paper) V + A - mean(A).
+  template <class Raw, class Q>
+  void toQ(const Raw& raw, int n, Q& q) const;
 
-  Mlp eval_;
-  Mlp target_;
-  Optimizer optimizer_;
+  std::unique_ptr<DoubleBpQNetworks<double>> f64_;
+  std::unique_ptr<DoubleBpQNetworks<float>> f32_;
   ExploitationSchedule schedule_;
   double gamma_ = 0.95;
   int target_update_period_ = 20;  // learning calls between target copies
@@ -51,21 +112,6 @@ class DoubleBpQ final : public Policy {
   bool dueling_ = false;
   std::int64_t learn_calls_ = 0;
   double transfer_l2_ = 0.0;  // λ of the pull toward the transferred weights
-  Eigen::VectorXd anchor_;    // the parent's weights; empty when not pulling
-
-  Mlp::Workspace act_ws_;
-  Mlp::Workspace eval_next_ws_;
-  Mlp::Workspace target_next_ws_;
-  Mlp::Workspace eval_ws_;
-  Eigen::VectorXd targets_;
-  Eigen::MatrixXd q_eval_next_;
-  Eigen::MatrixXd q_target_next_;
-  Eigen::MatrixXd q_eval_;
-  Eigen::MatrixXd q_grad_;
-  Eigen::VectorXd q_grad_sums_;
-  Eigen::VectorXd q_single_;
-  Eigen::MatrixXd output_grad_;
-  Eigen::VectorXd grad_;
 };
 
 }  // namespace qplan::plugins

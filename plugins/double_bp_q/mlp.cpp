@@ -1,7 +1,10 @@
 #include "mlp.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
+
+#include "dense_kernels.hpp"
 
 namespace qplan::plugins {
 
@@ -28,49 +31,35 @@ const char* toString(Activation a) {
   return "?";
 }
 
-namespace {
-constexpr double kLeak = 0.01;
+const char* denseKernelIsa() {
+  return dense::kIsa;
+}
 
-template <class In, class Out>
-void activate(Activation a, const In& z, Out&& h) {
+namespace {
+/// Calls f(ActivationFunctor{}) for the runtime activation, so that the
+/// kernels are instantiated per activation and the switch stays out of loops.
+template <class F>
+void withActivation(Activation a, F&& f) {
   switch (a) {
     case Activation::Relu:
-      h = z.cwiseMax(0.0);
-      break;
+      return f(dense::Relu{});
     case Activation::Tanh:
-      h = z.array().tanh();
-      break;
+      return f(dense::Tanh{});
     case Activation::Sigmoid:
-      h = (1.0 + (-z.array()).exp()).inverse();
-      break;
+      return f(dense::Sigmoid{});
     case Activation::LeakyRelu:
-      h = z.cwiseMax(kLeak * z);
-      break;
+      return f(dense::LeakyRelu{});
   }
 }
 
-/// delta *= f'(z), given z and h = f(z).
-template <class Z, class H, class D>
-void applyDerivative(Activation a, const Z& z, const H& h, D&& delta) {
-  switch (a) {
-    case Activation::Relu:
-      delta.array() *= (z.array() > 0.0).template cast<double>();
-      break;
-    case Activation::Tanh:
-      delta.array() *= 1.0 - h.array().square();
-      break;
-    case Activation::Sigmoid:
-      delta.array() *= h.array() * (1.0 - h.array());
-      break;
-    case Activation::LeakyRelu:
-      delta.array() *=
-          (z.array() > 0.0).select(1.0, Eigen::ArrayXXd::Constant(z.rows(), z.cols(), kLeak));
-      break;
-  }
+template <class T>
+int tilesOf(int batch) {
+  return dense::paddedWidth<T>(batch) / dense::kLanes<T>;
 }
 }  // namespace
 
-Mlp::Mlp(std::vector<int> sizes, Activation activation)
+template <class T>
+BasicMlp<T>::BasicMlp(std::vector<int> sizes, Activation activation)
     : sizes_(std::move(sizes)), activation_(activation) {
   if (sizes_.size() < 2)
     throw std::invalid_argument("an MLP needs at least input and output sizes");
@@ -84,75 +73,123 @@ Mlp::Mlp(std::vector<int> sizes, Activation activation)
   params_.setZero(total);
 }
 
-Eigen::Map<const Eigen::MatrixXd> Mlp::weights(int layer) const {
-  return {params_.data() + offsets_[layer], sizes_[layer + 1], sizes_[layer]};
-}
-Eigen::Map<const Eigen::VectorXd> Mlp::bias(int layer) const {
-  return {params_.data() + offsets_[layer] +
-              static_cast<Eigen::Index>(sizes_[layer + 1]) * sizes_[layer],
-          sizes_[layer + 1]};
-}
-
-void Mlp::initialize(Rng& rng) {
+template <class T>
+void BasicMlp<T>::initialize(Rng& rng) {
   for (int l = 0; l < layers(); ++l) {
     const double bound = 1.0 / std::sqrt(static_cast<double>(sizes_[l]));
     const Eigen::Index n = static_cast<Eigen::Index>(sizes_[l + 1]) * (sizes_[l] + 1);
     for (Eigen::Index i = 0; i < n; ++i)
-      params_(offsets_[l] + i) = (2.0 * rng.uniform01() - 1.0) * bound;
+      params_(offsets_[l] + i) = static_cast<T>((2.0 * rng.uniform01() - 1.0) * bound);
   }
 }
 
-void Mlp::reserve(Workspace& ws, int max_batch) const {
-  if (ws.max_batch >= max_batch && static_cast<int>(ws.pre.size()) == layers()) return;
-  ws.pre.resize(layers());
+template <class T>
+void BasicMlp<T>::reserve(Workspace& ws, int max_batch) const {
+  if (ws.max_batch >= max_batch && static_cast<int>(ws.post.size()) == layers()) return;
+  const int ld = dense::paddedWidth<T>(max_batch);
+  ws.input.setZero(inputs(), ld);
   ws.post.resize(layers());
   ws.delta.resize(layers());
+  int widest = inputs();
   for (int l = 0; l < layers(); ++l) {
-    ws.pre[l].setZero(sizes_[l + 1], max_batch);
-    ws.post[l].setZero(sizes_[l + 1], max_batch);
-    ws.delta[l].setZero(sizes_[l + 1], max_batch);
+    ws.post[l].setZero(sizes_[l + 1], ld);
+    ws.delta[l].setZero(sizes_[l + 1], ld);
+    widest = std::max(widest, sizes_[l + 1]);
   }
+  ws.single.assign(3 * static_cast<std::size_t>(widest), T(0));
   ws.max_batch = max_batch;
 }
 
-void Mlp::forward(const Eigen::Ref<const Eigen::MatrixXd>& input, int batch, Workspace& ws) const {
+template <class T>
+void BasicMlp<T>::loadInput(const Eigen::Ref<const Eigen::MatrixXd>& input, int batch,
+                            Workspace& ws) const {
+  dense::loadPanel(input.data(), inputs(), batch, input.outerStride(), ws.input.data(),
+                   ws.input.cols(), tilesOf<T>(batch));
+}
+
+template <class T>
+void BasicMlp<T>::forwardPanel(const Panel& input_panel, int batch, Workspace& ws) const {
+  const int tiles = tilesOf<T>(batch);
+  const std::ptrdiff_t ld = ws.input.cols();
   for (int l = 0; l < layers(); ++l) {
-    auto z = ws.pre[l].leftCols(batch);
-    if (l == 0)
-      z.noalias() = weights(l) * input.leftCols(batch);
-    else
-      z.noalias() = weights(l) * ws.post[l - 1].leftCols(batch);
-    z.colwise() += bias(l);
-    auto h = ws.post[l].leftCols(batch);
-    if (l + 1 == layers())
-      h = z;
-    else
-      activate(activation_, z, h);
+    const T* x = l == 0 ? input_panel.data() : ws.post[l - 1].data();
+    T* y = ws.post[l].data();
+    const int out = sizes_[l + 1], in = sizes_[l];
+    if (l + 1 == layers()) {
+      dense::panelProduct(weights(l), out, in, 1, out, bias(l), x, ld, tiles, y,
+                          dense::Activate<dense::Linear>{});
+    } else {
+      withActivation(activation_, [&](auto act) {
+        dense::panelProduct(weights(l), out, in, 1, out, bias(l), x, ld, tiles, y,
+                            dense::Activate<decltype(act)>{});
+      });
+    }
   }
 }
 
-void Mlp::backward(const Eigen::Ref<const Eigen::MatrixXd>& input,
-                   const Eigen::Ref<const Eigen::MatrixXd>& output_grad, int batch, Workspace& ws,
-                   Eigen::Ref<Eigen::VectorXd> grad) const {
-  grad.setZero();
+template <class T>
+void BasicMlp<T>::forward(const Eigen::Ref<const Eigen::MatrixXd>& input, int batch,
+                          Workspace& ws) const {
+  loadInput(input, batch, ws);
+  forwardPanel(ws.input, batch, ws);
+}
+
+template <class T>
+void BasicMlp<T>::backwardPanel(const Panel& input_panel, int batch, Workspace& ws,
+                                Eigen::Ref<Vector> grad) const {
+  const int tiles = tilesOf<T>(batch);
+  const std::ptrdiff_t ld = ws.input.cols();
   for (int l = layers() - 1; l >= 0; --l) {
-    auto delta = ws.delta[l].leftCols(batch);
-    if (l + 1 == layers()) {
-      delta = output_grad.leftCols(batch);
-    } else {
-      delta.noalias() = weights(l + 1).transpose() * ws.delta[l + 1].leftCols(batch);
-      applyDerivative(activation_, ws.pre[l].leftCols(batch), ws.post[l].leftCols(batch), delta);
+    const int out = sizes_[l + 1], in = sizes_[l];
+    if (l + 1 < layers()) {
+      // delta_l = (W_{l+1}^T delta_{l+1}) .* f'(z_l)
+      const int next = sizes_[l + 2];
+      withActivation(activation_, [&](auto act) {
+        dense::panelProduct(weights(l + 1), out, next, next, 1, static_cast<const T*>(nullptr),
+                            ws.delta[l + 1].data(), ld, tiles, ws.delta[l].data(),
+                            dense::TimesSlope<decltype(act), T>{ws.post[l].data(), ld});
+      });
     }
-    Eigen::Map<Eigen::MatrixXd> dW(grad.data() + offsets_[l], sizes_[l + 1], sizes_[l]);
-    Eigen::Map<Eigen::VectorXd> db(
-        grad.data() + offsets_[l] + static_cast<Eigen::Index>(sizes_[l + 1]) * sizes_[l],
-        sizes_[l + 1]);
-    if (l == 0)
-      dW.noalias() = delta * input.leftCols(batch).transpose();
-    else
-      dW.noalias() = delta * ws.post[l - 1].leftCols(batch).transpose();
-    db = delta.rowwise().sum();
+    const T* x = l == 0 ? input_panel.data() : ws.post[l - 1].data();
+    T* dw = grad.data() + offsets_[l];
+    dense::panelGradient(ws.delta[l].data(), out, x, in, ld, tiles, dw,
+                         dw + static_cast<std::ptrdiff_t>(out) * in);
   }
 }
+
+template <class T>
+void BasicMlp<T>::backward(const Eigen::Ref<const Eigen::MatrixXd>& input,
+                           const Eigen::Ref<const Eigen::MatrixXd>& output_grad, int batch,
+                           Workspace& ws, Eigen::Ref<Vector> grad) const {
+  loadInput(input, batch, ws);
+  Panel& top = ws.delta.back();
+  dense::loadPanel(output_grad.data(), outputs(), batch, output_grad.outerStride(), top.data(),
+                   top.cols(), tilesOf<T>(batch));
+  backwardPanel(ws.input, batch, ws, grad);
+}
+
+template <class T>
+const T* BasicMlp<T>::forwardOne(const Eigen::Ref<const Eigen::VectorXd>& input,
+                                 Workspace& ws) const {
+  const std::size_t width = ws.single.size() / 3;
+  T* x = ws.single.data();
+  T* buffers[2] = {x + width, x + 2 * width};
+  for (int k = 0; k < inputs(); ++k) x[k] = static_cast<T>(input(k));
+  for (int l = 0; l < layers(); ++l) {
+    T* y = buffers[l % 2];
+    const int out = sizes_[l + 1], in = sizes_[l];
+    if (l + 1 == layers())
+      dense::denseOne<dense::Linear>(weights(l), out, in, bias(l), x, y);
+    else
+      withActivation(activation_, [&](auto act) {
+        dense::denseOne<decltype(act)>(weights(l), out, in, bias(l), x, y);
+      });
+    x = y;
+  }
+  return x;
+}
+
+template class BasicMlp<double>;
+template class BasicMlp<float>;
 
 }  // namespace qplan::plugins

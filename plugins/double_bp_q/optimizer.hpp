@@ -1,6 +1,7 @@
 #pragma once
-// First-order optimisers over a flat parameter vector. State is sized at
-// construction; step() does not allocate.
+// First-order optimisers over a flat parameter vector, in float64 (Optimizer)
+// or float32 (OptimizerF32). State is sized at construction; step() does not
+// allocate. Checkpoints store the state as double (exact for both).
 #include <Eigen/Core>
 
 #include <string>
@@ -23,12 +24,15 @@ struct OptimizerConfig {
   double grad_clip_norm = 0.0;  // 0: no clipping
 };
 
-class Optimizer {
+template <class T>
+class BasicOptimizer {
  public:
-  Optimizer() = default;
-  Optimizer(OptimizerConfig config, Eigen::Index parameter_count);
+  using Vector = Eigen::Matrix<T, Eigen::Dynamic, 1>;
+
+  BasicOptimizer() = default;
+  BasicOptimizer(OptimizerConfig config, Eigen::Index parameter_count);
   /// params -= update(grad). `grad` may be modified (clipping).
-  void step(Eigen::Ref<Eigen::VectorXd> params, Eigen::Ref<Eigen::VectorXd> grad);
+  void step(Eigen::Ref<Vector> params, Eigen::Ref<Vector> grad);
   void reset();
   const OptimizerConfig& config() const { return config_; }
 
@@ -39,9 +43,15 @@ class Optimizer {
 
  private:
   OptimizerConfig config_;
-  Eigen::VectorXd m_;
-  Eigen::VectorXd v_;
+  Vector m_;
+  Vector v_;
   long steps_ = 0;
 };
+
+using Optimizer = BasicOptimizer<double>;
+using OptimizerF32 = BasicOptimizer<float>;
+
+extern template class BasicOptimizer<double>;
+extern template class BasicOptimizer<float>;
 
 }  // namespace qplan::plugins

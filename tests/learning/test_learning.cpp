@@ -25,8 +25,10 @@ std::filesystem::path scratchDir(const std::string& tag) {
          ("qplan-learning-" + tag + "-" + std::to_string(getpid()));
 }
 
-app::TrainingResult trainReduced(const std::string& config, long episodes, const std::string& tag) {
+app::TrainingResult trainReduced(const std::string& config, long episodes, const std::string& tag,
+                                 const std::vector<std::string>& overrides = {}) {
   Params params = loadConfigFile(std::string(QPLAN_SOURCE_DIR) + "/configs/" + config);
+  for (const auto& o : overrides) params.applyOverride(o);
   params.applyOverride("training.episodes=" + std::to_string(episodes));
   params.applyOverride("training.eval_episodes=50");
   params.applyOverride("training.test_episodes=200");
@@ -49,6 +51,15 @@ TEST(Learning, PaperEmptyLearnsFarBeyondChance) {
   // The paper-faithful state and network learn more slowly and plateau lower
   // (docs/results/empty.md); a policy that learned nothing scores ~0 here.
   const auto result = trainReduced("paper/empty.yaml", 600, "paper");
+  EXPECT_GE(result.test.success_rate, 0.50);
+}
+
+TEST(Learning, PaperEmptyLearnsInFloat32) {
+  // policy.precision=float32 (plugins/double_bp_q): the same budget, test maps
+  // and threshold as PaperEmptyLearnsFarBeyondChance.
+  const auto result =
+      trainReduced("paper/empty.yaml", 600, "paper-float32", {"policy.precision=float32"});
+  EXPECT_EQ(result.test.episodes, 200);
   EXPECT_GE(result.test.success_rate, 0.50);
 }
 

@@ -1,0 +1,295 @@
+#pragma once
+// Dense-layer kernels sized for small layers (5 -> 13 -> 3 up to 150 -> 64 -> 64
+// -> 4), the engine under mlp.cpp. Rationale and measurements: docs/benchmarks.md.
+//
+// Layout: a "panel" is a features x batch block stored row by row, with the
+// batch contiguous: element (f, i) at p[f * ld + i], where ld (elements) is a
+// multiple of kLanes<T>. Kernels work on `tiles` tiles of kLanes<T> samples
+// (one vector register each, GCC vector extensions), so the columns past the batch up to
+// the next tile boundary are computed as well: callers keep those columns
+// finite (loadPanel zero-pads them) and their gradients zero, so they add
+// nothing to any reduction.
+//
+// Arithmetic: each output is summed in a fixed order (bias first, then inputs
+// 0, 1, 2, ...; reductions over the batch add tile by tile, then the lanes
+// 0..kLanes-1 in order), element-wise, with no fused multiply-add (the
+// project builds in ISO C++ mode, i.e. -ffp-contract=off). Results are
+// therefore deterministic per build; the lane count, and with it the order of
+// the batch reductions, follows the instruction set, so a -march=native build
+// (preset release-native) can differ from the portable one in the last bits.
+// denseOne (one sample, scalar) computes the same bits as a column of
+// panelProduct.
+//
+// Thread safety: pure functions on caller-owned memory; no allocation.
+#include <cmath>
+#include <cstddef>
+#include <cstring>
+
+namespace qplan::plugins::dense {
+
+// One tile is one vector register of the target: 16 bytes (SSE2, the
+// portable build), 32 (AVX) or 64 (AVX-512). panelProduct computes
+// kRowBlock output rows on kTileBlock tiles together, so each loaded input
+// tile serves kRowBlock rows and each broadcast weight kTileBlock tiles, with
+// the accumulators in registers (SSE2 and AVX have 16, AVX-512 32).
+#if defined(__AVX512F__)
+inline constexpr int kTileBytes = 64;
+inline constexpr int kRowBlock = 8;
+inline constexpr int kTileBlock = 2;
+inline constexpr const char* kIsa = "avx512f";
+#elif defined(__AVX2__)
+inline constexpr int kTileBytes = 32;
+inline constexpr int kRowBlock = 4;
+inline constexpr int kTileBlock = 2;
+inline constexpr const char* kIsa = "avx2";
+#elif defined(__AVX__)
+inline constexpr int kTileBytes = 32;
+inline constexpr int kRowBlock = 4;
+inline constexpr int kTileBlock = 2;
+inline constexpr const char* kIsa = "avx";
+#else
+inline constexpr int kTileBytes = 16;
+inline constexpr int kRowBlock = 4;
+inline constexpr int kTileBlock = 2;
+inline constexpr const char* kIsa = "sse2";
+#endif
+
+template <class T>
+struct TileOf;
+template <>
+struct TileOf<double> {
+  typedef double type __attribute__((vector_size(kTileBytes)));
+};
+template <>
+struct TileOf<float> {
+  typedef float type __attribute__((vector_size(kTileBytes)));
+};
+template <class T>
+using Tile = typename TileOf<T>::type;
+template <class T>
+inline constexpr int kLanes = static_cast<int>(kTileBytes / sizeof(T));
+
+/// Smallest multiple of kLanes<T> that is >= n.
+template <class T>
+inline int paddedWidth(int n) {
+  return (n + kLanes<T> - 1) / kLanes<T> * kLanes<T>;
+}
+
+template <class T>
+inline Tile<T> load(const T* p) {
+  Tile<T> v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+template <class T>
+inline void store(T* p, const Tile<T>& v) {
+  std::memcpy(p, &v, sizeof v);
+}
+template <class T>
+inline Tile<T> splat(T s) {
+  Tile<T> v;
+  for (int j = 0; j < kLanes<T>; ++j) v[j] = s;
+  return v;
+}
+/// Lanes 0, 1, ... added in order.
+template <class T>
+inline T laneSum(const Tile<T>& v) {
+  T s = v[0];
+  for (int j = 1; j < kLanes<T>; ++j) s += v[j];
+  return s;
+}
+
+// Activations: apply(z), and slope(h) = f'(z) written through h = f(z) so the
+// backward pass needs only the stored activations.
+struct Linear {
+  template <class T>
+  static T apply(T z) {
+    return z;
+  }
+};
+struct Relu {
+  template <class T>
+  static T apply(T z) {
+    return z > T(0) ? z : T(0);
+  }
+  template <class T>
+  static T slope(T h) {
+    return h > T(0) ? T(1) : T(0);
+  }
+};
+struct LeakyRelu {
+  static constexpr double kLeak = 0.01;
+  template <class T>
+  static T apply(T z) {
+    return z > T(0) ? z : T(kLeak) * z;
+  }
+  template <class T>
+  static T slope(T h) {
+    return h > T(0) ? T(1) : T(kLeak);
+  }
+};
+struct Tanh {
+  template <class T>
+  static T apply(T z) {
+    return std::tanh(z);
+  }
+  template <class T>
+  static T slope(T h) {
+    return T(1) - h * h;
+  }
+};
+struct Sigmoid {
+  template <class T>
+  static T apply(T z) {
+    return T(1) / (T(1) + std::exp(-z));
+  }
+  template <class T>
+  static T slope(T h) {
+    return h * (T(1) - h);
+  }
+};
+
+/// Epilogue of a forward layer: y = Act(z).
+template <class Act>
+struct Activate {
+  template <class V>
+  void operator()(int /*row*/, int /*tile*/, V& z) const {
+    constexpr int lanes = static_cast<int>(sizeof(V) / sizeof(z[0]));
+    for (int j = 0; j < lanes; ++j) z[j] = Act::apply(z[j]);
+  }
+};
+
+/// Epilogue of a backward layer: delta *= f'(z) via the layer's activations h
+/// (a panel with stride ld).
+template <class Act, class T>
+struct TimesSlope {
+  const T* h;
+  std::ptrdiff_t ld;
+  void operator()(int row, int tile, Tile<T>& delta) const {
+    const Tile<T> hv = load(h + row * ld + static_cast<std::ptrdiff_t>(tile) * kLanes<T>);
+    for (int j = 0; j < kLanes<T>; ++j) delta[j] *= Act::slope(hv[j]);
+  }
+};
+
+template <int R, int C, class T, class Epilogue>
+inline void productBlock(const T* a, int r0, int cols, std::ptrdiff_t row_stride,
+                         std::ptrdiff_t col_stride, const T* bias, const T* x, std::ptrdiff_t ld,
+                         int t0, T* y, const Epilogue& epilogue) {
+  const std::ptrdiff_t offset = static_cast<std::ptrdiff_t>(t0) * kLanes<T>;
+  Tile<T> acc[R][C];
+  for (int i = 0; i < R; ++i)
+    for (int j = 0; j < C; ++j) acc[i][j] = splat(bias ? bias[r0 + i] : T(0));
+  for (int c = 0; c < cols; ++c) {
+    Tile<T> xv[C];
+    for (int j = 0; j < C; ++j) xv[j] = load(x + c * ld + offset + j * kLanes<T>);
+    for (int i = 0; i < R; ++i) {
+      const Tile<T> w = splat(a[(r0 + i) * row_stride + c * col_stride]);
+      for (int j = 0; j < C; ++j) acc[i][j] += w * xv[j];
+    }
+  }
+  for (int i = 0; i < R; ++i)
+    for (int j = 0; j < C; ++j) {
+      epilogue(r0 + i, t0 + j, acc[i][j]);
+      store(y + (r0 + i) * ld + offset + j * kLanes<T>, acc[i][j]);
+    }
+}
+
+template <int C, class T, class Epilogue>
+inline void productTiles(const T* a, int rows, int cols, std::ptrdiff_t row_stride,
+                         std::ptrdiff_t col_stride, const T* bias, const T* x, std::ptrdiff_t ld,
+                         int t0, T* y, const Epilogue& epilogue) {
+  int r = 0;
+  for (; r + kRowBlock <= rows; r += kRowBlock)
+    productBlock<kRowBlock, C>(a, r, cols, row_stride, col_stride, bias, x, ld, t0, y, epilogue);
+  for (; r < rows; ++r)
+    productBlock<1, C>(a, r, cols, row_stride, col_stride, bias, x, ld, t0, y, epilogue);
+}
+
+/// y(r, :) = epilogue(bias(r) + sum_c a(r, c) * x(c, :)) for r < rows, on the
+/// first `tiles` tiles. a(r, c) = a[r * row_stride + c * col_stride] (so a
+/// column-major W is (1, rows) and its transpose (rows_of_W, 1)); bias may be
+/// null (0). x: cols x ld panel, y: rows x ld panel, not overlapping x.
+template <class T, class Epilogue>
+void panelProduct(const T* a, int rows, int cols, std::ptrdiff_t row_stride,
+                  std::ptrdiff_t col_stride, const T* bias, const T* x, std::ptrdiff_t ld,
+                  int tiles, T* y, const Epilogue& epilogue) {
+  int t = 0;
+  for (; t + kTileBlock <= tiles; t += kTileBlock)
+    productTiles<kTileBlock>(a, rows, cols, row_stride, col_stride, bias, x, ld, t, y, epilogue);
+  for (; t < tiles; ++t)
+    productTiles<1>(a, rows, cols, row_stride, col_stride, bias, x, ld, t, y, epilogue);
+}
+
+template <int R, int K, class T>
+inline void gradientBlock(const T* d, int r0, int rows, const T* x, int c0, std::ptrdiff_t ld,
+                          int tiles, T* dw) {
+  Tile<T> acc[R][K];
+  for (int i = 0; i < R; ++i)
+    for (int k = 0; k < K; ++k) acc[i][k] = splat(T(0));
+  for (int t = 0; t < tiles; ++t) {
+    const std::ptrdiff_t offset = static_cast<std::ptrdiff_t>(t) * kLanes<T>;
+    Tile<T> xv[K];
+    for (int k = 0; k < K; ++k) xv[k] = load(x + (c0 + k) * ld + offset);
+    for (int i = 0; i < R; ++i) {
+      const Tile<T> dv = load(d + (r0 + i) * ld + offset);
+      for (int k = 0; k < K; ++k) acc[i][k] += dv * xv[k];
+    }
+  }
+  for (int i = 0; i < R; ++i)
+    for (int k = 0; k < K; ++k)
+      dw[(r0 + i) + static_cast<std::ptrdiff_t>(c0 + k) * rows] = laneSum<T>(acc[i][k]);
+}
+
+template <int R, class T>
+inline void gradientRows(const T* d, int r0, int rows, const T* x, int cols, std::ptrdiff_t ld,
+                         int tiles, T* dw, T* db) {
+  int c = 0;
+  for (; c + kTileBlock <= cols; c += kTileBlock)
+    gradientBlock<R, kTileBlock>(d, r0, rows, x, c, ld, tiles, dw);
+  for (; c < cols; ++c) gradientBlock<R, 1>(d, r0, rows, x, c, ld, tiles, dw);
+  for (int i = 0; i < R; ++i) {
+    Tile<T> acc = splat(T(0));
+    for (int t = 0; t < tiles; ++t)
+      acc += load(d + (r0 + i) * ld + static_cast<std::ptrdiff_t>(t) * kLanes<T>);
+    db[r0 + i] = laneSum<T>(acc);
+  }
+}
+
+/// dw (column-major rows x cols) = d * x^T and db (rows) = d * 1 over the
+/// first `tiles` tiles; d: rows x ld panel, x: cols x ld panel. Blocks of
+/// kRowBlock rows by kTileBlock columns share their loads.
+template <class T>
+void panelGradient(const T* d, int rows, const T* x, int cols, std::ptrdiff_t ld, int tiles, T* dw,
+                   T* db) {
+  int r = 0;
+  for (; r + kRowBlock <= rows; r += kRowBlock)
+    gradientRows<kRowBlock>(d, r, rows, x, cols, ld, tiles, dw, db);
+  for (; r < rows; ++r) gradientRows<1>(d, r, rows, x, cols, ld, tiles, dw, db);
+}
+
+/// The panel of n samples stored column-wise (sample i's feature f at
+/// src[f + i * src_stride]), converted to T, columns n..tiles*kLanes zeroed.
+template <class T>
+void loadPanel(const double* src, int rows, int n, std::ptrdiff_t src_stride, T* dst,
+               std::ptrdiff_t ld, int tiles) {
+  for (int i = 0; i < n; ++i)
+    for (int f = 0; f < rows; ++f) dst[f * ld + i] = static_cast<T>(src[f + i * src_stride]);
+  const int end = tiles * kLanes<T>;
+  for (int f = 0; f < rows; ++f)
+    for (int i = n; i < end; ++i) dst[f * ld + i] = T(0);
+}
+
+/// One sample: y = Act(b + W x), W column-major (out x in), summed in the
+/// same order as panelProduct (bias, then inputs 0, 1, ...).
+template <class Act, class T>
+void denseOne(const T* w, int out, int in, const T* b, const T* x, T* y) {
+  for (int o = 0; o < out; ++o) y[o] = b[o];
+  for (int k = 0; k < in; ++k) {
+    const T xk = x[k];
+    const T* column = w + static_cast<std::ptrdiff_t>(k) * out;
+    for (int o = 0; o < out; ++o) y[o] += column[o] * xk;
+  }
+  for (int o = 0; o < out; ++o) y[o] = Act::apply(y[o]);
+}
+
+}  // namespace qplan::plugins::dense
