@@ -89,11 +89,13 @@ BENCHMARK(BM_DoubleBpQLearn)
     ->Args({150, 64, 2, 1, 0})   // configs/qplan (ego_patch: 150 inputs), dueling 64-64
     ->Args({150, 64, 2, 1, 1});  // the same in float32
 
-/// args = {float32}: the paper's default network (5 -> 13 -> 3, tanh).
+/// args = {float32, relu}: the default network (5 -> 13 -> 3, tanh) or the
+/// configs' relu.
 void BM_DoubleBpQGreedyAct(benchmark::State& state) {
   const bool float32 = state.range(0) != 0;
   Params p;
   p.set("precision", float32 ? "float32" : "float64");
+  if (state.range(1) != 0) p.set("activation", "relu");
   DoubleBpQ policy;
   policy.configure(p, {unitBox(5), {3, {}}, 1});
   Rng rng(1);
@@ -102,7 +104,12 @@ void BM_DoubleBpQGreedyAct(benchmark::State& state) {
     benchmark::DoNotOptimize(policy.act(obs, ActionMask::all(3), ActMode::Greedy, rng));
   state.SetLabel(std::string(denseKernelIsa()) + (float32 ? " float32" : " float64"));
 }
-BENCHMARK(BM_DoubleBpQGreedyAct)->ArgName("f32")->Arg(0)->Arg(1);
+BENCHMARK(BM_DoubleBpQGreedyAct)
+    ->ArgNames({"f32", "relu"})
+    ->Args({0, 0})
+    ->Args({1, 0})
+    ->Args({0, 1})
+    ->Args({1, 1});
 
 template <class SensorT>
 void measureBench(benchmark::State& state, Params p) {

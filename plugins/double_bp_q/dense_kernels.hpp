@@ -87,9 +87,7 @@ inline void store(T* p, const Tile<T>& v) {
 }
 template <class T>
 inline Tile<T> splat(T s) {
-  Tile<T> v;
-  for (int j = 0; j < kLanes<T>; ++j) v[j] = s;
-  return v;
+  return Tile<T>{} + s;  // the scalar operand is broadcast
 }
 /// Lanes 0, 1, ... added in order.
 template <class T>
@@ -99,13 +97,31 @@ inline T laneSum(const Tile<T>& v) {
   return s;
 }
 
-// Activations: apply(z), and slope(h) = f'(z) written through h = f(z) so the
-// backward pass needs only the stored activations.
+/// v where h > 0, else +0 (bit masks, no branches).
+template <class T>
+inline Tile<T> keepWherePositive(const Tile<T>& v, const Tile<T>& h) {
+  const auto positive = h > splat(T(0));
+  using Mask = decltype(positive);
+  return (Tile<T>)((Mask)v & positive);
+}
+/// v where h > 0, else w.
+template <class T>
+inline Tile<T> selectWherePositive(const Tile<T>& h, const Tile<T>& v, const Tile<T>& w) {
+  const auto positive = h > splat(T(0));
+  using Mask = decltype(positive);
+  return (Tile<T>)(((Mask)v & positive) | ((Mask)w & ~positive));
+}
+
+// Activations: apply(z) on one value (denseOne), applyTile(z) on a tile with
+// the same result per lane, and slopeTile(h, delta): delta *= f'(z), written
+// through h = f(z) so the backward pass needs only the stored activations.
 struct Linear {
   template <class T>
   static T apply(T z) {
     return z;
   }
+  template <class T>
+  static void applyTile(Tile<T>&) {}
 };
 struct Relu {
   template <class T>
@@ -113,8 +129,12 @@ struct Relu {
     return z > T(0) ? z : T(0);
   }
   template <class T>
-  static T slope(T h) {
-    return h > T(0) ? T(1) : T(0);
+  static void applyTile(Tile<T>& z) {
+    z = keepWherePositive<T>(z, z);
+  }
+  template <class T>
+  static void slopeTile(const Tile<T>& h, Tile<T>& delta) {
+    delta = keepWherePositive<T>(delta, h);
   }
 };
 struct LeakyRelu {
@@ -124,8 +144,12 @@ struct LeakyRelu {
     return z > T(0) ? z : T(kLeak) * z;
   }
   template <class T>
-  static T slope(T h) {
-    return h > T(0) ? T(1) : T(kLeak);
+  static void applyTile(Tile<T>& z) {
+    z = selectWherePositive<T>(z, z, splat(T(kLeak)) * z);
+  }
+  template <class T>
+  static void slopeTile(const Tile<T>& h, Tile<T>& delta) {
+    delta = selectWherePositive<T>(h, delta, splat(T(kLeak)) * delta);
   }
 };
 struct Tanh {
@@ -134,8 +158,12 @@ struct Tanh {
     return std::tanh(z);
   }
   template <class T>
-  static T slope(T h) {
-    return T(1) - h * h;
+  static void applyTile(Tile<T>& z) {
+    for (int j = 0; j < kLanes<T>; ++j) z[j] = std::tanh(z[j]);
+  }
+  template <class T>
+  static void slopeTile(const Tile<T>& h, Tile<T>& delta) {
+    delta *= splat(T(1)) - h * h;
   }
 };
 struct Sigmoid {
@@ -144,19 +172,19 @@ struct Sigmoid {
     return T(1) / (T(1) + std::exp(-z));
   }
   template <class T>
-  static T slope(T h) {
-    return h * (T(1) - h);
+  static void applyTile(Tile<T>& z) {
+    for (int j = 0; j < kLanes<T>; ++j) z[j] = apply(z[j]);
+  }
+  template <class T>
+  static void slopeTile(const Tile<T>& h, Tile<T>& delta) {
+    delta *= h * (splat(T(1)) - h);
   }
 };
 
 /// Epilogue of a forward layer: y = Act(z).
-template <class Act>
+template <class Act, class T>
 struct Activate {
-  template <class V>
-  void operator()(int /*row*/, int /*tile*/, V& z) const {
-    constexpr int lanes = static_cast<int>(sizeof(V) / sizeof(z[0]));
-    for (int j = 0; j < lanes; ++j) z[j] = Act::apply(z[j]);
-  }
+  void operator()(int /*row*/, int /*tile*/, Tile<T>& z) const { Act::template applyTile<T>(z); }
 };
 
 /// Epilogue of a backward layer: delta *= f'(z) via the layer's activations h
@@ -167,7 +195,7 @@ struct TimesSlope {
   std::ptrdiff_t ld;
   void operator()(int row, int tile, Tile<T>& delta) const {
     const Tile<T> hv = load(h + row * ld + static_cast<std::ptrdiff_t>(tile) * kLanes<T>);
-    for (int j = 0; j < kLanes<T>; ++j) delta[j] *= Act::slope(hv[j]);
+    Act::template slopeTile<T>(hv, delta);
   }
 };
 

@@ -117,11 +117,11 @@ void BasicMlp<T>::forwardPanel(const Panel& input_panel, int batch, Workspace& w
     const int out = sizes_[l + 1], in = sizes_[l];
     if (l + 1 == layers()) {
       dense::panelProduct(weights(l), out, in, 1, out, bias(l), x, ld, tiles, y,
-                          dense::Activate<dense::Linear>{});
+                          dense::Activate<dense::Linear, T>{});
     } else {
       withActivation(activation_, [&](auto act) {
         dense::panelProduct(weights(l), out, in, 1, out, bias(l), x, ld, tiles, y,
-                            dense::Activate<decltype(act)>{});
+                            dense::Activate<decltype(act), T>{});
       });
     }
   }
