@@ -36,21 +36,25 @@ namespace qplan::plugins::dense {
 inline constexpr int kTileBytes = 64;
 inline constexpr int kRowBlock = 8;
 inline constexpr int kTileBlock = 2;
+inline constexpr bool kPackWeights = false;
 inline constexpr const char* kIsa = "avx512f";
 #elif defined(__AVX2__)
 inline constexpr int kTileBytes = 32;
 inline constexpr int kRowBlock = 4;
 inline constexpr int kTileBlock = 2;
+inline constexpr bool kPackWeights = false;
 inline constexpr const char* kIsa = "avx2";
 #elif defined(__AVX__)
 inline constexpr int kTileBytes = 32;
 inline constexpr int kRowBlock = 4;
 inline constexpr int kTileBlock = 2;
+inline constexpr bool kPackWeights = false;
 inline constexpr const char* kIsa = "avx";
 #else
 inline constexpr int kTileBytes = 16;
 inline constexpr int kRowBlock = 4;
 inline constexpr int kTileBlock = 2;
+inline constexpr bool kPackWeights = true;
 inline constexpr const char* kIsa = "sse2";
 #endif
 
@@ -199,20 +203,44 @@ struct TimesSlope {
   }
 };
 
+/// Weights of a panelProduct, a(r, c) = a[r * row_stride + c * col_stride];
+/// with kPackWeights also as broadcast tiles in `packed` (tile of (r, c) at
+/// packed[(r * cols + c) * kLanes]), filled once per product: SSE2 has no
+/// broadcasting load, so a shuffle per weight and tile block would otherwise
+/// compete with the arithmetic.
+template <class T>
+struct ProductWeights {
+  const T* a;
+  std::ptrdiff_t row_stride, col_stride;
+  int cols;
+  const T* packed;
+  Tile<T> at(int r, int c) const {
+    if constexpr (kPackWeights)
+      return load(packed + (static_cast<std::ptrdiff_t>(r) * cols + c) * kLanes<T>);
+    else
+      return splat(a[r * row_stride + c * col_stride]);
+  }
+};
+
+/// Scratch elements panelProduct needs for a rows x cols weight matrix.
+template <class T>
+inline std::size_t packedWeightsSize(int rows, int cols) {
+  return kPackWeights ? static_cast<std::size_t>(rows) * cols * kLanes<T> : 0;
+}
+
 template <int R, int C, class T, class Epilogue>
-inline void productBlock(const T* a, int r0, int cols, std::ptrdiff_t row_stride,
-                         std::ptrdiff_t col_stride, const T* bias, const T* x, std::ptrdiff_t ld,
-                         int t0, T* y, const Epilogue& epilogue) {
+inline void productBlock(const ProductWeights<T>& w, int r0, const T* bias, const T* x,
+                         std::ptrdiff_t ld, int t0, T* y, const Epilogue& epilogue) {
   const std::ptrdiff_t offset = static_cast<std::ptrdiff_t>(t0) * kLanes<T>;
   Tile<T> acc[R][C];
   for (int i = 0; i < R; ++i)
     for (int j = 0; j < C; ++j) acc[i][j] = splat(bias ? bias[r0 + i] : T(0));
-  for (int c = 0; c < cols; ++c) {
+  for (int c = 0; c < w.cols; ++c) {
     Tile<T> xv[C];
     for (int j = 0; j < C; ++j) xv[j] = load(x + c * ld + offset + j * kLanes<T>);
     for (int i = 0; i < R; ++i) {
-      const Tile<T> w = splat(a[(r0 + i) * row_stride + c * col_stride]);
-      for (int j = 0; j < C; ++j) acc[i][j] += w * xv[j];
+      const Tile<T> wv = w.at(r0 + i, c);
+      for (int j = 0; j < C; ++j) acc[i][j] += wv * xv[j];
     }
   }
   for (int i = 0; i < R; ++i)
@@ -223,29 +251,34 @@ inline void productBlock(const T* a, int r0, int cols, std::ptrdiff_t row_stride
 }
 
 template <int C, class T, class Epilogue>
-inline void productTiles(const T* a, int rows, int cols, std::ptrdiff_t row_stride,
-                         std::ptrdiff_t col_stride, const T* bias, const T* x, std::ptrdiff_t ld,
-                         int t0, T* y, const Epilogue& epilogue) {
+inline void productTiles(const ProductWeights<T>& w, int rows, const T* bias, const T* x,
+                         std::ptrdiff_t ld, int t0, T* y, const Epilogue& epilogue) {
   int r = 0;
   for (; r + kRowBlock <= rows; r += kRowBlock)
-    productBlock<kRowBlock, C>(a, r, cols, row_stride, col_stride, bias, x, ld, t0, y, epilogue);
-  for (; r < rows; ++r)
-    productBlock<1, C>(a, r, cols, row_stride, col_stride, bias, x, ld, t0, y, epilogue);
+    productBlock<kRowBlock, C>(w, r, bias, x, ld, t0, y, epilogue);
+  for (; r < rows; ++r) productBlock<1, C>(w, r, bias, x, ld, t0, y, epilogue);
 }
 
 /// y(r, :) = epilogue(bias(r) + sum_c a(r, c) * x(c, :)) for r < rows, on the
 /// first `tiles` tiles. a(r, c) = a[r * row_stride + c * col_stride] (so a
 /// column-major W is (1, rows) and its transpose (rows_of_W, 1)); bias may be
 /// null (0). x: cols x ld panel, y: rows x ld panel, not overlapping x.
+/// scratch: packedWeightsSize(rows, cols) elements (may be null if that is 0).
 template <class T, class Epilogue>
 void panelProduct(const T* a, int rows, int cols, std::ptrdiff_t row_stride,
                   std::ptrdiff_t col_stride, const T* bias, const T* x, std::ptrdiff_t ld,
-                  int tiles, T* y, const Epilogue& epilogue) {
+                  int tiles, T* y, T* scratch, const Epilogue& epilogue) {
+  if constexpr (kPackWeights) {
+    for (int r = 0; r < rows; ++r)
+      for (int c = 0; c < cols; ++c)
+        store(scratch + (static_cast<std::ptrdiff_t>(r) * cols + c) * kLanes<T>,
+              splat(a[r * row_stride + c * col_stride]));
+  }
+  const ProductWeights<T> w{a, row_stride, col_stride, cols, scratch};
   int t = 0;
   for (; t + kTileBlock <= tiles; t += kTileBlock)
-    productTiles<kTileBlock>(a, rows, cols, row_stride, col_stride, bias, x, ld, t, y, epilogue);
-  for (; t < tiles; ++t)
-    productTiles<1>(a, rows, cols, row_stride, col_stride, bias, x, ld, t, y, epilogue);
+    productTiles<kTileBlock>(w, rows, bias, x, ld, t, y, epilogue);
+  for (; t < tiles; ++t) productTiles<1>(w, rows, bias, x, ld, t, y, epilogue);
 }
 
 template <int R, int K, class T>
@@ -300,11 +333,19 @@ void panelGradient(const T* d, int rows, const T* x, int cols, std::ptrdiff_t ld
 template <class T>
 void loadPanel(const double* src, int rows, int n, std::ptrdiff_t src_stride, T* dst,
                std::ptrdiff_t ld, int tiles) {
-  for (int i = 0; i < n; ++i)
+  // Blocks of 16 samples: each read stream is a sample's column, each write
+  // a run of 16 consecutive elements (a cache line or more) of a feature row.
+  constexpr int kBlock = 16;
+  int i = 0;
+  for (; i + kBlock <= n; i += kBlock)
+    for (int f = 0; f < rows; ++f)
+      for (int j = 0; j < kBlock; ++j)
+        dst[f * ld + i + j] = static_cast<T>(src[f + (i + j) * src_stride]);
+  for (; i < n; ++i)
     for (int f = 0; f < rows; ++f) dst[f * ld + i] = static_cast<T>(src[f + i * src_stride]);
   const int end = tiles * kLanes<T>;
   for (int f = 0; f < rows; ++f)
-    for (int i = n; i < end; ++i) dst[f * ld + i] = T(0);
+    for (int k = n; k < end; ++k) dst[f * ld + k] = T(0);
 }
 
 /// One sample: y = Act(b + W x), W column-major (out x in), summed in the

@@ -91,12 +91,15 @@ void BasicMlp<T>::reserve(Workspace& ws, int max_batch) const {
   ws.post.resize(layers());
   ws.delta.resize(layers());
   int widest = inputs();
+  std::size_t packed = 0;
   for (int l = 0; l < layers(); ++l) {
+    packed = std::max(packed, dense::packedWeightsSize<T>(sizes_[l + 1], sizes_[l]));
     ws.post[l].setZero(sizes_[l + 1], ld);
     ws.delta[l].setZero(sizes_[l + 1], ld);
     widest = std::max(widest, sizes_[l + 1]);
   }
   ws.single.assign(3 * static_cast<std::size_t>(widest), T(0));
+  ws.packed.assign(packed, T(0));
   ws.max_batch = max_batch;
 }
 
@@ -116,11 +119,11 @@ void BasicMlp<T>::forwardPanel(const Panel& input_panel, int batch, Workspace& w
     T* y = ws.post[l].data();
     const int out = sizes_[l + 1], in = sizes_[l];
     if (l + 1 == layers()) {
-      dense::panelProduct(weights(l), out, in, 1, out, bias(l), x, ld, tiles, y,
+      dense::panelProduct(weights(l), out, in, 1, out, bias(l), x, ld, tiles, y, ws.packed.data(),
                           dense::Activate<dense::Linear, T>{});
     } else {
       withActivation(activation_, [&](auto act) {
-        dense::panelProduct(weights(l), out, in, 1, out, bias(l), x, ld, tiles, y,
+        dense::panelProduct(weights(l), out, in, 1, out, bias(l), x, ld, tiles, y, ws.packed.data(),
                             dense::Activate<decltype(act), T>{});
       });
     }
@@ -146,7 +149,7 @@ void BasicMlp<T>::backwardPanel(const Panel& input_panel, int batch, Workspace& 
       const int next = sizes_[l + 2];
       withActivation(activation_, [&](auto act) {
         dense::panelProduct(weights(l + 1), out, next, next, 1, static_cast<const T*>(nullptr),
-                            ws.delta[l + 1].data(), ld, tiles, ws.delta[l].data(),
+                            ws.delta[l + 1].data(), ld, tiles, ws.delta[l].data(), ws.packed.data(),
                             dense::TimesSlope<decltype(act), T>{ws.post[l].data(), ld});
       });
     }

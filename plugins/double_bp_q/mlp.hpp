@@ -37,6 +37,7 @@ class BasicMlp {
     std::vector<Panel> post;   // activations per layer (post.back() = output)
     std::vector<Panel> delta;  // dLoss/d(pre-activation) per layer
     std::vector<T> single;     // forwardOne: input and two layer buffers
+    std::vector<T> packed;     // weights as broadcast tiles (dense::panelProduct)
     int max_batch = 0;
   };
 
