@@ -35,26 +35,23 @@ namespace qplan::plugins::dense {
 #if defined(__AVX512F__)
 inline constexpr int kTileBytes = 64;
 inline constexpr int kRowBlock = 8;
-inline constexpr int kTileBlock = 2;
-inline constexpr bool kPackWeights = false;
-inline constexpr const char* kIsa = "avx512f";
-#elif defined(__AVX2__)
-inline constexpr int kTileBytes = 32;
-inline constexpr int kRowBlock = 4;
-inline constexpr int kTileBlock = 2;
-inline constexpr bool kPackWeights = false;
-inline constexpr const char* kIsa = "avx2";
 #elif defined(__AVX__)
 inline constexpr int kTileBytes = 32;
 inline constexpr int kRowBlock = 4;
-inline constexpr int kTileBlock = 2;
-inline constexpr bool kPackWeights = false;
-inline constexpr const char* kIsa = "avx";
 #else
 inline constexpr int kTileBytes = 16;
 inline constexpr int kRowBlock = 4;
+#endif
 inline constexpr int kTileBlock = 2;
-inline constexpr bool kPackWeights = true;
+// SSE2 has no broadcasting load (AVX's vbroadcastsd is one).
+inline constexpr bool kPackWeights = kTileBytes == 16;
+#if defined(__AVX512F__)
+inline constexpr const char* kIsa = "avx512f";
+#elif defined(__AVX2__)
+inline constexpr const char* kIsa = "avx2";
+#elif defined(__AVX__)
+inline constexpr const char* kIsa = "avx";
+#else
 inline constexpr const char* kIsa = "sse2";
 #endif
 
@@ -352,13 +349,11 @@ void loadPanel(const double* src, int rows, int n, std::ptrdiff_t src_stride, T*
 /// same order as panelProduct (bias, then inputs 0, 1, ...).
 template <class Act, class T>
 void denseOne(const T* w, int out, int in, const T* b, const T* x, T* y) {
-  for (int o = 0; o < out; ++o) y[o] = b[o];
-  for (int k = 0; k < in; ++k) {
-    const T xk = x[k];
-    const T* column = w + static_cast<std::ptrdiff_t>(k) * out;
-    for (int o = 0; o < out; ++o) y[o] += column[o] * xk;
+  for (int o = 0; o < out; ++o) {
+    T z = b[o];  // in a register: `out` independent chains
+    for (int k = 0; k < in; ++k) z += w[o + static_cast<std::ptrdiff_t>(k) * out] * x[k];
+    y[o] = Act::apply(z);
   }
-  for (int o = 0; o < out; ++o) y[o] = Act::apply(y[o]);
 }
 
 }  // namespace qplan::plugins::dense

@@ -12,6 +12,7 @@
 
 #include "alloc_counter.hpp"
 #include "double_bp_q.hpp"
+#include "double_bp_q_test_support.hpp"
 #include "mlp.hpp"
 #include "qplan/errors.hpp"
 
@@ -146,15 +147,9 @@ TEST(DenseKernels, ReportsTheInstructionSet) {
 // DoubleBpQ precision
 // ---------------------------------------------------------------------------
 
-PolicyContext context(std::uint64_t seed = 1) {
-  PolicyContext c;
-  c.observation_space.low = Eigen::VectorXd::Zero(5);
-  c.observation_space.high = Eigen::VectorXd::Ones(5);
-  c.observation_space.names = {"a", "b", "c", "d", "e"};
-  c.action_space = {3, {"a1", "a2", "a3"}};
-  c.seed = seed;
-  return c;
-}
+using dbq_test::context;
+using dbq_test::makeBatch;
+using dbq_test::makePolicy;
 
 Params float32Params() {
   Params p("policy");
@@ -162,36 +157,10 @@ Params float32Params() {
   return p;
 }
 
-std::unique_ptr<DoubleBpQ> makePolicy(Params p, std::uint64_t seed = 1) {
-  auto policy = std::make_unique<DoubleBpQ>();
-  policy->configure(p, context(seed));
-  return policy;
-}
-
-Batch makeBatch(int n, std::uint64_t seed) {
-  Rng rng(seed);
-  Batch b;
-  b.resize(5, n);
-  for (int i = 0; i < n; ++i) {
-    for (int k = 0; k < 5; ++k) {
-      b.observations(k, i) = rng.uniform01();
-      b.next_observations(k, i) = rng.uniform01();
-    }
-    b.actions(i) = static_cast<int>(rng.uniformIndex(3));
-    b.rewards(i) = b.observations(0, i) - 0.5 * b.observations(1, i) + 0.3 * b.actions(i);
-    b.terminated(i) = i % 3 == 0 ? 1.0 : 0.0;
-    b.next_masks[static_cast<std::size_t>(i)] =
-        i % 4 == 1 ? ActionMask::fromBits(3, 0b110) : ActionMask::all(3);
-    b.weights(i) = 0.5 + rng.uniform01();
-    b.indices[static_cast<std::size_t>(i)] = static_cast<std::size_t>(i);
-  }
-  return b;
-}
-
 /// `calls` learning calls on batches drawn from seeds first_seed, first_seed + 1, ...
 void train(DoubleBpQ& policy, int calls, std::uint64_t first_seed) {
   Eigen::VectorXd td(64);
-  for (int i = 0; i < calls; ++i) policy.learn(makeBatch(64, first_seed + i), td);
+  for (int i = 0; i < calls; ++i) policy.learn(makeBatch(64, first_seed + i, false), td);
 }
 
 std::string tempPath(const std::string& name) {
@@ -258,7 +227,7 @@ TEST(DoubleBpQPrecision, Float32LearnStepMatchesFloat64) {
       f32->save(file);
       f64->load(file);
       std::remove(file.c_str());
-      const Batch batch = makeBatch(64, 31);
+      const Batch batch = makeBatch(64, 31, false);
       Eigen::VectorXd td32(64), td64(64);
       const double loss32 = f32->learn(batch, td32).loss;
       const double loss64 = f64->learn(batch, td64).loss;
@@ -337,7 +306,7 @@ TEST(DoubleBpQPrecision, Float32LearnAndActDoNotAllocateAfterWarmUp) {
     Params p = float32Params();
     p.set("dueling", dueling).set("replace_size", 3).set("grad_clip_norm", 1.0);
     auto policy = makePolicy(p);
-    const Batch batch = makeBatch(64, 7);
+    const Batch batch = makeBatch(64, 7, false);
     Eigen::VectorXd td(64);
     policy->learn(batch, td);
     const Eigen::VectorXd obs = Eigen::VectorXd::Constant(5, 0.3);
