@@ -1,8 +1,11 @@
 add_library(qplan_double_bp_q_impl STATIC double_bp_q.cpp checkpoint.cpp mlp.cpp optimizer.cpp)
 target_include_directories(qplan_double_bp_q_impl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(qplan_double_bp_q_impl PUBLIC qplan_core PRIVATE qplan_warnings)
-# sqrt without the errno branch, so the optimiser loops vectorise; values unchanged.
-target_compile_options(qplan_double_bp_q_impl PRIVATE -fno-math-errno)
+# sqrt without the errno branch, so the optimiser loops vectorise (values
+# unchanged); no fused multiply-add contraction (GCC contracts C++ by default
+# where FMA exists, e.g. -march=native), so the one-sample and batch kernels
+# round alike (dense_kernels.hpp).
+target_compile_options(qplan_double_bp_q_impl PRIVATE -fno-math-errno -ffp-contract=off)
 qplan_add_plugin(NAME double_bp_q SOURCES register.cpp LIBS qplan_double_bp_q_impl)
 
 if(QPLAN_BUILD_TESTS)

@@ -13,7 +13,7 @@
 // Arithmetic: each output is summed in a fixed order (bias first, then inputs
 // 0, 1, 2, ...; reductions over the batch add tile by tile, then the lanes
 // 0..kLanes-1 in order), element-wise, with no fused multiply-add (the
-// project builds in ISO C++ mode, i.e. -ffp-contract=off). Results are
+// plugin compiles with -ffp-contract=off, CMakeLists.txt). Results are
 // therefore deterministic per build; the lane count, and with it the order of
 // the batch reductions, follows the instruction set, so a -march=native build
 // (preset release-native) can differ from the portable one in the last bits.
