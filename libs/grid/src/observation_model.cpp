@@ -152,7 +152,7 @@ void ObservationModel::markVisited(GridCell cell) {
     auto& seen = visited_table_[static_cast<std::size_t>(cell.y) * width_ + cell.x];
     if (!seen) ++visited_count_;
     seen = 1;
-  } else if (visited_set_.insert(poseKey({cell.x, cell.y, 0})).second) {
+  } else if (visited_set_.tryEmplace(poseKey({cell.x, cell.y, 0}), 1).second) {
     ++visited_count_;
   }
 }
@@ -161,7 +161,7 @@ bool ObservationModel::visited(int x, int y) const {
   if (width_ > 0)
     return x >= 0 && y >= 0 && x < width_ && y < height_ &&
            visited_table_[static_cast<std::size_t>(y) * width_ + x] != 0;
-  return visited_set_.count(poseKey({x, y, 0})) != 0;
+  return visited_set_.find(poseKey({x, y, 0})) != nullptr;
 }
 
 void ObservationModel::senseAndNormalize(const WorldQuery& world, const GridPose& pose,

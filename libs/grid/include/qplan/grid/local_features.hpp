@@ -11,11 +11,11 @@
 
 #include <cstdint>
 #include <string>
-#include <unordered_map>
 
 #include "qplan/action_mask.hpp"
 #include "qplan/grid/grid_map.hpp"
 #include "qplan/grid/motion.hpp"
+#include "qplan/grid/pose_table.hpp"
 #include "qplan/types.hpp"
 
 namespace qplan::grid {
@@ -31,21 +31,23 @@ inline std::uint64_t poseKey(const GridPose& p) {
 /// pose is a loop, except with the memory patch, whose state also holds the
 /// visited cells; there it is a loop only if no new cell was visited since
 /// the pose was last seen (the same `memory_stamp`, e.g. the visited-cell
-/// count; pass a constant without a memory patch).
+/// count; pass a constant without a memory patch). clear() keeps the storage,
+/// so a detector reused across episodes stops allocating once it has held
+/// the longest one (PoseTable).
 class LoopDetector {
  public:
   void clear() { stamps_.clear(); }
   /// Records `pose` and tells whether the policy is in a loop there.
   bool repeats(const GridPose& pose, std::int64_t memory_stamp) {
-    const auto [it, inserted] = stamps_.try_emplace(poseKey(pose), memory_stamp);
+    const auto [stamp, inserted] = stamps_.tryEmplace(poseKey(pose), memory_stamp);
     if (inserted) return false;
-    const bool loop = it->second == memory_stamp;
-    it->second = memory_stamp;
+    const bool loop = *stamp == memory_stamp;
+    *stamp = memory_stamp;
     return loop;
   }
 
  private:
-  std::unordered_map<std::uint64_t, std::int64_t> stamps_;
+  PoseTable stamps_;
 };
 
 /// Whether some sequence of `depth` collision-free steps starts at `pose`
@@ -64,14 +66,56 @@ bool canContinue(const GridPose& pose, GridCell goal, int depth, StepFree&& step
 /// The actions whose step is collision-free and after which `depth` further
 /// collision-free steps remain possible: a pocket that the three-action turning
 /// radius cannot leave is masked before the robot drives into it.
-template <class StepFree>
-ActionMask deadEndFreeMask(const GridPose& pose, GridCell goal, int depth, StepFree&& step_free) {
+/// `can_continue(pose, depth)` answers canContinue for the goal.
+template <class StepFree, class CanContinue>
+ActionMask deadEndFreeMaskOver(const GridPose& pose, int depth, StepFree&& step_free,
+                               CanContinue&& can_continue) {
   ActionMask mask = ActionMask::all(kActions);
   for (int a = 0; a < kActions; ++a)
-    if (!step_free(pose, a) || !canContinue(kinematicStep(pose, a), goal, depth, step_free))
-      mask.set(a, false);
+    if (!step_free(pose, a) || !can_continue(kinematicStep(pose, a), depth)) mask.set(a, false);
   return mask;
 }
+template <class StepFree>
+ActionMask deadEndFreeMask(const GridPose& pose, GridCell goal, int depth, StepFree&& step_free) {
+  return deadEndFreeMaskOver(pose, depth, step_free, [&](const GridPose& p, int d) {
+    return canContinue(p, goal, d, step_free);
+  });
+}
+
+/// canContinue and deadEndFreeMask with canContinue's answers memoised per
+/// pose and depth across calls: the same answers, but the lookahead of the
+/// next step reuses the subtrees this step explored. The answers hold for
+/// one goal and one world (one query): clear() when either changes. Depth
+/// 1..15. Not thread safe.
+class LookaheadMemo {
+ public:
+  void clear() { answers_.clear(); }
+
+  template <class StepFree>
+  bool canContinue(const GridPose& pose, GridCell goal, int depth, StepFree&& step_free) {
+    if (depth == 0 || pose.cell() == goal) return true;
+    // Bit depth: known; bit 16 + depth: can continue.
+    const std::int64_t known = std::int64_t{1} << depth, yes = std::int64_t{1} << (16 + depth);
+    if (const std::int64_t* a = answers_.find(poseKey(pose)); a != nullptr && (*a & known) != 0)
+      return (*a & yes) != 0;
+    bool result = false;
+    for (int a = 0; a < kActions && !result; ++a)
+      result =
+          step_free(pose, a) && canContinue(kinematicStep(pose, a), goal, depth - 1, step_free);
+    *answers_.tryEmplace(poseKey(pose), 0).first |= known | (result ? yes : 0);
+    return result;
+  }
+
+  template <class StepFree>
+  ActionMask deadEndFreeMask(const GridPose& pose, GridCell goal, int depth, StepFree&& step_free) {
+    return deadEndFreeMaskOver(pose, depth, step_free, [&](const GridPose& p, int d) {
+      return canContinue(p, goal, d, step_free);
+    });
+  }
+
+ private:
+  PoseTable answers_;
+};
 
 /// Number of features of a visited-cell patch of `radius`: a
 /// (2r+1) x (2r+1) window without its centre.

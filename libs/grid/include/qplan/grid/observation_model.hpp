@@ -29,7 +29,6 @@
 #include <memory>
 #include <optional>
 #include <string>
-#include <unordered_set>
 #include <vector>
 
 #include "qplan/action_mask.hpp"
@@ -37,6 +36,7 @@
 #include "qplan/grid/feature_augmenter.hpp"
 #include "qplan/grid/grid_map.hpp"
 #include "qplan/grid/local_features.hpp"
+#include "qplan/grid/pose_table.hpp"
 #include "qplan/params.hpp"
 #include "qplan/plugin.hpp"
 #include "qplan/sensor.hpp"
@@ -98,7 +98,9 @@ class ObservationModel {
 
   /// Starts an episode: forgets the visited cells. With width, height > 0
   /// the cells are those of a width x height grid (a flat table); otherwise
-  /// any lattice cell (a hash set), for worlds without grid bounds.
+  /// any lattice cell (a PoseTable: O(1) to reset, no allocation once it has
+  /// held an episode's cells), for worlds without grid bounds and for
+  /// planners whose episodes see a small part of a large map.
   void resetEpisode(int width = 0, int height = 0);
   /// Marks a cell visited (no-op without a memory patch). observe() marks the
   /// pose it senses from.
@@ -116,17 +118,21 @@ class ObservationModel {
   /// action) -> bool` says whether one lattice step is collision free. Marks
   /// the pose's cell visited first. Results: raw(), observation(), mask().
   /// `dead_end = false` leaves the dead-end lookahead out (the bridge's
-  /// turning-in-place mode, which can leave a pocket by turning).
+  /// turning-in-place mode, which can leave a pocket by turning). With a
+  /// `lookahead` memo (for this goal and world) the lookahead reuses earlier
+  /// steps' answers; the mask is the same.
   template <class StepFree>
   void observe(const WorldQuery& world, const GridPose& pose, const Pose2D& world_pose,
                const Eigen::Vector2d& goal_point, GridCell goal_cell, StepFree&& step_free,
-               bool dead_end = true) {
+               bool dead_end = true, LookaheadMemo* lookahead = nullptr) {
     senseAndNormalize(world, pose, world_pose, goal_point, goal_cell);
     if (masks_.motion_valid)
       for (int a = 0; a < actionCount(); ++a)
         if (mask_.allowed(a) && !step_free(pose, a)) mask_.set(a, false);
     if (dead_end && masks_.dead_end && !mask_.none())
-      mask_ = mask_ & deadEndFreeMask(pose, goal_cell, dead_end_depth_, step_free);
+      mask_ = mask_ & (lookahead != nullptr
+                           ? lookahead->deadEndFreeMask(pose, goal_cell, dead_end_depth_, step_free)
+                           : deadEndFreeMask(pose, goal_cell, dead_end_depth_, step_free));
   }
 
   /// Raw values of the last observation (sensor features, then augmenters').
@@ -153,9 +159,9 @@ class ObservationModel {
   std::vector<std::string> augmenter_names_;
   std::vector<std::shared_ptr<const FeatureAugmenter>> augmenters_;  // immutable once built
 
-  int width_ = 0, height_ = 0;                     // > 0: visited_table_ is in use
-  std::vector<std::uint8_t> visited_table_;        // bounded grids
-  std::unordered_set<std::uint64_t> visited_set_;  // unbounded worlds
+  int width_ = 0, height_ = 0;               // > 0: visited_table_ is in use
+  std::vector<std::uint8_t> visited_table_;  // bounded grids
+  PoseTable visited_set_;                    // unbounded worlds
   std::int64_t visited_count_ = 0;
 
   Eigen::VectorXd raw_, obs_;
