@@ -115,6 +115,8 @@ struct FclWorld::Impl {
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects;
   fcl::DynamicAABBTreeCollisionManagerd manager;
   Rect extent;  // bounding box of `all` (valid when !all.empty())
+  // fromGrid: the grid, answering point queries away from cell edges.
+  std::shared_ptr<const GridMap> grid;
 
   void build() {
     all = obstacles;
@@ -296,6 +298,7 @@ FclWorld FclWorld::fromGrid(const GridMap& map, const RobotShape& robot) {
         {o.x() + c.x0 * res, o.y() + c.y0 * res, o.x() + c.x1 * res, o.y() + c.y1 * res});
   impl->bounds = Rect{o.x(), o.y(), o.x() + map.width() * res, o.y() + map.height() * res};
   impl->build();
+  impl->grid = std::make_shared<const GridMap>(map);
   return FclWorld(std::move(impl));
 }
 
@@ -322,7 +325,57 @@ const RobotShape& FclWorld::robot() const {
   return impl_->robot;
 }
 
+const GridMap* FclWorld::sourceGrid() const {
+  return impl_->grid.get();
+}
+
+std::optional<CornerCutting> FclWorld::latticeStepRule(double resolution) const {
+  const GridMap* map = sourceGrid();
+  if (map == nullptr || !(resolution > 0.0) || !finite(resolution)) return std::nullopt;
+  const double cell = map->resolution();
+  switch (impl_->robot.kind) {
+    case RobotShape::Kind::Circle: {
+      // The swept disc of an axis step stays 0.05 cells or more inside the
+      // start, target and their shared edge; a diagonal one overlaps both
+      // side cells by at least 0.05 cells (never a grazing contact).
+      const double r = impl_->robot.radius / cell;
+      if (r >= 0.05 && r <= 0.45) return CornerCutting::Forbid;
+      return std::nullopt;
+    }
+    case RobotShape::Kind::Point: {
+      // With an odd number of segments on a diagonal step (sampleMotion's
+      // ceil(length / resolution)), no sample comes near the corner it
+      // passes through, so the side cells never matter: Allow. An even count
+      // samples the corner itself, which touches the side cells' closed boxes.
+      const double segments = std::sqrt(2.0) * cell / resolution;
+      const double low = std::ceil(segments * (1.0 - 1e-9)),
+                   high = std::ceil(segments * (1.0 + 1e-9));
+      if (low == high && low < 1e6 && std::fmod(low, 2.0) == 1.0) return CornerCutting::Allow;
+      return std::nullopt;
+    }
+    case RobotShape::Kind::Box:
+      return std::nullopt;
+  }
+  return std::nullopt;
+}
+
 bool FclWorld::pointOccupied(const Eigen::Vector2d& point) const {
+  if (const GridMap* map = impl_->grid.get()) {
+    // Strictly inside a cell's square, whose edges are computed as fromGrid
+    // computes the boxes' (monotone in the index), the point lies in that
+    // cell's box and no other, and in no boundary box: the cell decides,
+    // exactly as FCL would. On an edge (or NaN), FCL decides.
+    const double res = map->resolution();
+    const Eigen::Vector2d& o = map->origin();
+    const double cx = std::floor((point.x() - o.x()) / res);
+    const double cy = std::floor((point.y() - o.y()) / res);
+    if (std::fabs(cx) < 1e9 && std::fabs(cy) < 1e9) {
+      const int ix = static_cast<int>(cx), iy = static_cast<int>(cy);
+      if (point.x() > o.x() + ix * res && point.x() < o.x() + (ix + 1) * res &&
+          point.y() > o.y() + iy * res && point.y() < o.y() + (iy + 1) * res)
+        return map->occupied(ix, iy);
+    }
+  }
   if (impl_->outside(point)) return true;
   // The broadphase needs only the query's AABB: a zero-radius sphere's is the
   // point itself; the callback then tests the closed rectangle exactly.

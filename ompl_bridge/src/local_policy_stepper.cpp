@@ -72,6 +72,7 @@ LocalPolicyStepper::~LocalPolicyStepper() = default;
 
 void LocalPolicyStepper::reset() {
   seen_.clear();
+  core_->beginQuery();
   core_->resetMemory();
   seen_subgoal_.reset();
   last_pose_.reset();
@@ -135,7 +136,8 @@ StepOutcome LocalPolicyStepper::step(const ob::State* current, const Eigen::Vect
     if (diff >= 2 && diff <= 6) {
       const GridPose spun{pose.x, pose.y, grid::wrapHeading(pose.heading + (diff <= 4 ? 1 : -1))};
       poseToState(kind_, detail::worldPose(config_, spun), next);
-      if (kind_ == SpaceKind::R2 || si_->checkMotion(current, next)) {
+      if (kind_ == SpaceKind::R2 ||
+          core_->checkMotion(config_, *si_, kind_, pose, current, spun, next)) {
         out.pose = spun;
         last_pose_ = spun;
         out.status = seen_.repeats(spun, core_->visitedCellCount()) ? StepStatus::Deadlock
@@ -159,7 +161,8 @@ StepOutcome LocalPolicyStepper::step(const ob::State* current, const Eigen::Vect
       }
       const GridPose spun{pose.x, pose.y, grid::wrapHeading(pose.heading + spin_direction_)};
       poseToState(kind_, detail::worldPose(config_, spun), next);
-      if (kind_ == SpaceKind::R2 || si_->checkMotion(current, next)) {
+      if (kind_ == SpaceKind::R2 ||
+          core_->checkMotion(config_, *si_, kind_, pose, current, spun, next)) {
         out.action = -1;
         out.pose = spun;
         last_pose_ = spun;

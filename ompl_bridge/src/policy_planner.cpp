@@ -182,8 +182,9 @@ ob::PlannerStatus PolicyPlanner::solve(const ob::PlannerTerminationCondition& pt
       pose.heading = c == goal_cell ? 0 : grid::headingToward(c, goal_cell);
   }
 
-  auto path = std::make_shared<og::PathGeometric>(si_);
-  path->append(start);
+  // The path is the start state, then the lattice poses path_poses_ holds,
+  // built once the rollout has ended (so that a step allocates nothing).
+  path_poses_.clear();
   double best_distance = std::numeric_limits<double>::infinity();
   std::size_t best_count = 1;
   bool reached = goal->isSatisfied(start, &best_distance);
@@ -199,23 +200,24 @@ ob::PlannerStatus PolicyPlanner::solve(const ob::PlannerTerminationCondition& pt
     if (!si_->checkMotion(current, next)) {
       end = RolloutEnd::InvalidMotion;
     } else {
-      path->append(next);
+      path_poses_.push_back(pose);
       std::swap(current, next);
       double d = 0.0;
       reached = goal->isSatisfied(current, &d);
       if (d < best_distance) {
         best_distance = d;
-        best_count = path->getStateCount();
+        best_count = 1 + path_poses_.size();
       }
     }
   }
   if (reached) end = RolloutEnd::Goal;
   last_poses_.push_back(pose);
 
+  core_->beginQuery();
   core_->resetMemory();
   core_->markVisited(pose.cell());
-  grid::LoopDetector loops;
-  loops.repeats(pose, core_->visitedCellCount());
+  loops_.clear();
+  loops_.repeats(pose, core_->visitedCellCount());
   Rng rng(config_.seed);
   int steps = 0;
   while (end == RolloutEnd::None) {
@@ -240,40 +242,47 @@ ob::PlannerStatus PolicyPlanner::solve(const ob::PlannerTerminationCondition& pt
       break;
     }
     // A turn in place on R2 (no yaw) leaves the state as it was: not appended twice.
-    if (si_->distance(current, next) > 0.0) path->append(next);
+    if (si_->distance(current, next) > 0.0) path_poses_.push_back(next_pose);
     std::swap(current, next);
     pose = next_pose;
     last_poses_.push_back(pose);
     double d = 0.0;
     if (goal->isSatisfied(current, &d)) {
       best_distance = d;
-      best_count = path->getStateCount();
+      best_count = 1 + path_poses_.size();
       end = RolloutEnd::Goal;
       break;
     }
     if (d < best_distance) {
       best_distance = d;
-      best_count = path->getStateCount();
+      best_count = 1 + path_poses_.size();
     }
     core_->markVisited(pose.cell());
-    if (loops.repeats(pose, core_->visitedCellCount())) {
+    if (loops_.repeats(pose, core_->visitedCellCount())) {
       end = RolloutEnd::Deadlock;
       break;
     }
   }
-  si_->freeState(current);
-  si_->freeState(next);
   last_end_ = end;
 
+  // The whole path at the goal; otherwise the prefix ending at the state
+  // closest to the goal (by index: a deadlocked rollout revisits positions,
+  // so OMPL's keepBefore could cut elsewhere).
+  const std::size_t count = end == RolloutEnd::Goal ? 1 + path_poses_.size() : best_count;
+  auto path = std::make_shared<og::PathGeometric>(si_);
+  path->getStates().reserve(count);
+  path->append(start);
+  for (std::size_t i = 1; i < count; ++i) {
+    poseToState(kind, worldPose(config_, path_poses_[i - 1]), next);
+    path->append(next);
+  }
+  si_->freeState(current);
+  si_->freeState(next);
   if (end == RolloutEnd::Goal) {
     pdef_->addSolutionPath(path, false, 0.0, getName());
     return ob::PlannerStatus::EXACT_SOLUTION;
   }
-  // The prefix ending at the state closest to the goal (by index: a deadlocked
-  // rollout revisits positions, so OMPL's keepBefore could cut elsewhere).
-  auto best = std::make_shared<og::PathGeometric>(si_);
-  for (std::size_t i = 0; i < best_count; ++i) best->append(path->getState(i));
-  pdef_->addSolutionPath(best, true, best_distance, getName());
+  pdef_->addSolutionPath(path, true, best_distance, getName());
   return end == RolloutEnd::Terminated ? ob::PlannerStatus::TIMEOUT
                                        : ob::PlannerStatus::APPROXIMATE_SOLUTION;
 }

@@ -51,7 +51,18 @@ ob::PlannerStatus::StatusType readQuery(const ob::ProblemDefinitionPtr& pdef,
 }
 
 PolicyStepCore::PolicyStepCore() = default;
-PolicyStepCore::~PolicyStepCore() = default;
+PolicyStepCore::~PolicyStepCore() {
+  freeScratch();
+}
+
+void PolicyStepCore::freeScratch() {
+  if (scratch_space_) {
+    scratch_space_->freeState(from_);
+    scratch_space_->freeState(to_);
+  }
+  scratch_space_.reset();
+  from_ = to_ = nullptr;
+}
 
 void PolicyStepCore::load(const PolicyPlannerConfig& config, const std::string& owner) {
   use(LoadedPolicy::load(config, owner));
@@ -61,17 +72,23 @@ void PolicyStepCore::use(std::shared_ptr<const LoadedPolicy> policy) {
   if (!policy) throw std::invalid_argument("PolicyStepCore: null LoadedPolicy");
   observation_ = policy->makeObservationModel();
   policy_ = std::move(policy);
+  beginQuery();
+}
+
+void PolicyStepCore::beginQuery() {
+  step_memo_.clear();
+  lookahead_.clear();
+  lookahead_goal_.reset();
 }
 
 const WorldQuery& PolicyStepCore::worldQuery(const PolicyPlannerConfig& config,
-                                             const ob::SpaceInformation& si,
-                                             const std::string& owner) {
+                                             const ob::SpaceInformation& si, const char* owner) {
   if (config.world) return *config.world;
   if (!fcl_query_) {
     const auto checker =
         std::dynamic_pointer_cast<const FclValidityChecker>(si.getStateValidityChecker());
     if (!checker)
-      throw ConfigError(owner +
+      throw ConfigError(std::string(owner) +
                         ": world: no world for the sensor: set PolicyPlannerConfig::world or "
                         "give the SpaceInformation an FclValidityChecker");
     // The checker owns a shared_ptr to the world; keep it alive with the adapter.
@@ -81,50 +98,107 @@ const WorldQuery& PolicyStepCore::worldQuery(const PolicyPlannerConfig& config,
   return *fcl_query_;
 }
 
+void PolicyStepCore::resolveLattice(const PolicyPlannerConfig& config,
+                                    const ob::SpaceInformation& si) {
+  const ob::MotionValidatorPtr& validator = si.getMotionValidator();
+  if (validator == resolved_validator_ && config.resolution == resolved_resolution_ &&
+      config.origin == resolved_origin_)
+    return;
+  resolved_validator_ = validator;
+  resolved_resolution_ = config.resolution;
+  resolved_origin_ = config.origin;
+  grid_ = nullptr;
+  beginQuery();  // memoised answers were another validator's
+  if (scratch_space_ != si.getStateSpace()) freeScratch();
+  const auto* fcl = dynamic_cast<const FclMotionValidator*>(validator.get());
+  if (fcl == nullptr) return;
+  const GridMap* map = fcl->world().sourceGrid();
+  const auto rule = fcl->world().latticeStepRule(fcl->resolution());
+  // The lattice the policy steps on must be the grid's own.
+  if (map == nullptr || !rule || map->resolution() != config.resolution ||
+      map->origin() != config.origin)
+    return;
+  grid_ = map;
+  grid_rule_ = *rule;
+}
+
+bool PolicyStepCore::gridStepFree(const GridPose& from, const GridPose& to) const {
+  // Any lattice neighbour or the same cell (a turn in place), whatever the
+  // headings: a point or circle robot's motion does not depend on them.
+  if (grid_->occupied(from.x, from.y) || grid_->occupied(to.x, to.y)) return false;
+  const int dx = to.x - from.x, dy = to.y - from.y;
+  if (dx != 0 && dy != 0 && grid_rule_ == CornerCutting::Forbid &&
+      (grid_->occupied(from.x + dx, from.y) || grid_->occupied(from.x, from.y + dy)))
+    return false;
+  return true;
+}
+
+bool PolicyStepCore::latticeStepFree(const PolicyPlannerConfig& config,
+                                     const ob::SpaceInformation& si, SpaceKind kind,
+                                     const GridPose& p, int action) {
+  if (grid_ != nullptr) return gridStepFree(p, grid::kinematicStep(p, action));
+  // Motion validator: one answer per pose and action for the whole query
+  // (bit a: known, bit 8 + a: free).
+  auto [entry, inserted] = step_memo_.tryEmplace(grid::poseKey(p), 0);
+  const std::int64_t known = std::int64_t{1} << action, free = std::int64_t{1} << (8 + action);
+  if ((*entry & known) == 0) {
+    if (from_ == nullptr) {
+      scratch_space_ = si.getStateSpace();
+      from_ = scratch_space_->allocState();
+      to_ = scratch_space_->allocState();
+    }
+    poseToState(kind, worldPose(config, p), from_);
+    poseToState(kind, worldPose(config, grid::kinematicStep(p, action)), to_);
+    *entry |= known | (si.checkMotion(from_, to_) ? free : 0);
+  }
+  return (*entry & free) != 0;
+}
+
+bool PolicyStepCore::checkMotion(const PolicyPlannerConfig& config, const ob::SpaceInformation& si,
+                                 SpaceKind kind, const GridPose& from, const ob::State* from_state,
+                                 const GridPose& to, const ob::State* to_state) {
+  resolveLattice(config, si);
+  if (grid_ != nullptr && std::abs(to.x - from.x) <= 1 && std::abs(to.y - from.y) <= 1 &&
+      isLatticeState(config, kind, from, from_state) && isLatticeState(config, kind, to, to_state))
+    return gridStepFree(from, to);
+  return si.checkMotion(from_state, to_state);
+}
+
+bool PolicyStepCore::isLatticeState(const PolicyPlannerConfig& config, SpaceKind kind,
+                                    const GridPose& pose, const ob::State* state) {
+  const Pose2D lattice = worldPose(config, pose);
+  const Pose2D actual = stateToPose(kind, state);
+  return actual.x == lattice.x && actual.y == lattice.y &&
+         (kind == SpaceKind::R2 || actual.yaw == lattice.yaw);
+}
+
 GreedyStep PolicyStepCore::step(const PolicyPlannerConfig& config, const ob::SpaceInformation& si,
                                 SpaceKind kind, const WorldQuery& world, const GridPose& pose,
                                 const ob::State* current, const Eigen::Vector2d& goal_point,
                                 Rng& rng, ob::State* next, GridPose* next_pose, int* action_out,
                                 bool skip_dead_end, bool force_motion_validator_mask) {
-  // One lattice step, decided by the motion validator. The lookahead
-  // revisits poses along its branches; each step is checked once per call
-  // (the world may change between calls).
-  // The two scratch states are allocated on the first check only: without
-  // motion_valid, dead_end or the motion-validator mask there is none.
-  step_free_.clear();
-  ob::State* from = nullptr;
-  ob::State* to = nullptr;
+  resolveLattice(config, si);
   const auto step_free = [&](const GridPose& p, int a) {
-    const auto [it, inserted] =
-        step_free_.try_emplace(grid::poseKey(p) * grid::kMaxGridActions + a, false);
-    if (inserted) {
-      if (from == nullptr) {
-        from = si.allocState();
-        to = si.allocState();
-      }
-      poseToState(kind, worldPose(config, p), from);
-      poseToState(kind, worldPose(config, grid::kinematicStep(p, a)), to);
-      it->second = si.checkMotion(from, to);
-    }
-    return it->second;
+    return latticeStepFree(config, si, kind, p, a);
   };
   const GridCell goal_cell = cellOf(config, goal_point.x(), goal_point.y());
+  if (lookahead_goal_ != goal_cell) {  // lookahead results hold for one goal
+    lookahead_.clear();
+    lookahead_goal_ = goal_cell;
+  }
   observation_.observe(world, pose, worldPose(config, pose), goal_point, goal_cell, step_free,
-                       !skip_dead_end);
+                       !skip_dead_end, &lookahead_);
   ActionMask mask = observation_.mask();
   if (config.motion_validator_mask || force_motion_validator_mask)
     for (int a = 0; a < observation_.actionCount(); ++a)
       if (mask.allowed(a) && !step_free(pose, a)) mask.set(a, false);
-  if (from != nullptr) {
-    si.freeState(from);
-    si.freeState(to);
-  }
   if (mask.none()) return GreedyStep::MaskBlocked;
   const int action = policy_->act(observation_.observation(), mask, rng);
   if (action_out != nullptr) *action_out = action;
   *next_pose = grid::kinematicStep(pose, action);
   poseToState(kind, worldPose(config, *next_pose), next);
-  return si.checkMotion(current, next) ? GreedyStep::Ok : GreedyStep::InvalidMotion;
+  return checkMotion(config, si, kind, pose, current, *next_pose, next) ? GreedyStep::Ok
+                                                                        : GreedyStep::InvalidMotion;
 }
 
 }  // namespace qplan::bridge::detail

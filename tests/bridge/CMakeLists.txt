@@ -81,3 +81,8 @@ if(TARGET qplan_bench_app)
              LIBS qplan_bench_app qplan_policy_planner qplan::maps)
   target_compile_definitions(test_bench_drawn_tasks PRIVATE QPLAN_SYSTEM_PYTHON="${QPLAN_SYSTEM_PYTHON}")
 endif()
+if(TARGET qplan_policy_planner)
+  qplan_test(test_policy_fast_path SOURCES test_policy_fast_path.cpp
+             LIBS qplan_policy_planner qplan::maps qplan_alloc_counter)
+  add_dependencies(test_policy_fast_path qplan_ego_patch qplan_double_bp_q)
+endif()

@@ -89,6 +89,20 @@ class FclWorld {
   FclWorld& operator=(FclWorld&&) noexcept;
   ~FclWorld();
 
+  /// The grid a fromGrid world was built from (a copy it owns), null for
+  /// fromBoxes.
+  const GridMap* sourceGrid() const;
+  /// The grid rule that lattice steps obey exactly in this world, when there
+  /// is one: for every pose in a free cell of sourceGrid() and every action
+  /// (spins included), isMotionValid(cell centre, next cell centre,
+  /// `resolution`) == !grid::stepCollides(*sourceGrid(), pose, action, rule),
+  /// at any heading. Forbid for a circle of radius 0.05..0.45 cells; Allow
+  /// for a point robot when a diagonal step has an odd number of segments at
+  /// `resolution` (the default 0.1 cells: 15); otherwise (box robots, other
+  /// radii, fromBoxes worlds) std::nullopt. Lets the learned planners decide
+  /// lattice steps on the grid (tests/bridge/test_policy_fast_path.cpp).
+  std::optional<CornerCutting> latticeStepRule(double resolution) const;
+
   /// The obstacle rectangles (merged cells for grids), boundary boxes excluded.
   const std::vector<Rect>& obstacles() const;
   /// Number of obstacle rectangles, boundary boxes excluded.
@@ -100,7 +114,9 @@ class FclWorld {
   /// lies inside the bounds.
   bool isValid(const Pose2D& pose) const;
   /// True when the point is inside a (closed) obstacle or outside the bounds.
-  /// Independent of the robot shape.
+  /// Independent of the robot shape. For a fromGrid world a point strictly
+  /// inside a cell is answered by the grid (the same answer, in O(1) and
+  /// without allocating); only points on cell edges go to FCL.
   bool pointOccupied(const Eigen::Vector2d& point) const;
 
   /// Discrete motion check: poses interpolated linearly from a to b (yaw along

@@ -114,6 +114,7 @@ class FclMotionValidator : public ompl::base::MotionValidator {
 
   double resolution() const { return resolution_; }
   SpaceKind kind() const { return kind_; }
+  const FclWorld& world() const { return *world_; }
   /// Number of poses checked since construction or resetChecks().
   std::uint64_t checks() const { return checks_.load(std::memory_order_relaxed); }
   void resetChecks() { checks_.store(0, std::memory_order_relaxed); }

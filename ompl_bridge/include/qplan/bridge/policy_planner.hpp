@@ -16,7 +16,8 @@
 //   pose toward the goal cell's centre, as grid_env does, the policy acts
 //   greedily under its mask (narrowed by the motion-validator mask when
 //   PolicyPlannerConfig::motion_validator_mask), the next pose is
-//   grid::kinematicStep, and si->checkMotion(current, next) decides;
+//   grid::kinematicStep, and the motion current -> next decides (read
+//   from the grid on a grid world, policy_step_core.hpp, else si->checkMotion);
 // - it stops when the goal region is satisfied (EXACT_SOLUTION), on an
 //   invalid motion, an all-blocked mask, a repeated grid pose (deadlock; with
 //   the memory patch only when no new cell was visited since, grid_env's rule,
@@ -28,8 +29,9 @@
 // What the policy observes (sensor features, memory patch, normalisation and
 // the action mask) is grid::ObservationModel, configured from the training
 // config's `environment` section by the same code grid_env uses; its "step is
-// free" callable is si->checkMotion of the lattice step (memoised within one
-// step).
+// free" callable reads the grid on a world built from one (the same answers
+// as si->checkMotion, which decides otherwise; policy_step_core.hpp), and
+// the executed step is checked the same way.
 //
 // The world the sensor reads: PolicyPlannerConfig::world when set, else an
 // FclWorldQuery over the SpaceInformation's FclValidityChecker's world.
@@ -47,6 +49,7 @@
 #include <ompl/base/StateValidityChecker.h>
 
 #include "qplan/grid/grid_map.hpp"
+#include "qplan/grid/local_features.hpp"
 #include "qplan/grid/observation_model.hpp"
 #include "qplan/params.hpp"
 #include "qplan/plugin.hpp"
@@ -159,6 +162,8 @@ class PolicyPlanner : public ompl::base::Planner {
   std::unique_ptr<detail::PolicyStepCore> core_;
   RolloutEnd last_end_ = RolloutEnd::None;
   std::vector<GridPose> last_poses_;
+  std::vector<GridPose> path_poses_;  // the path's lattice states after the start
+  grid::LoopDetector loops_;
 };
 
 }  // namespace qplan::bridge

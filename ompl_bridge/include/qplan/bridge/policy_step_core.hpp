@@ -6,14 +6,27 @@
 // PolicyPlannerConfig::resolution map units with cell (0, 0)'s lower corner at
 // PolicyPlannerConfig::origin; headings are the 8 grid headings (k * 45°).
 //
+// Lattice steps ("is this grid step free?", for the masks, the dead-end
+// lookahead and the executed step): when the SpaceInformation's motion
+// validator is an FclMotionValidator over a world built from a grid
+// (FclWorld::sourceGrid) whose lattice-step rule is exact
+// (FclWorld::latticeStepRule) and the config's resolution and origin are the
+// grid's, they are read from the grid (grid::stepCollides' rule), the same
+// answers at a few nanoseconds each; otherwise si.checkMotion decides,
+// memoised per pose and action for the query. The lookahead's answers are
+// memoised for the query and goal too (grid::LookaheadMemo). A query is what
+// lies between two beginQuery() calls; the world must not change within one.
+// Nothing here allocates per step once a query of the same size has run
+// (tests/bridge/test_policy_fast_path.cpp).
+//
 // Not thread safe (the observation buffers are reused; the policy is a
 // LoadedPolicy, shared under its threading rule, loaded_policy.hpp).
 #include <Eigen/Core>
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
-#include <unordered_map>
 
 #include <ompl/base/Planner.h>
 #include <ompl/base/SpaceInformation.h>
@@ -24,7 +37,9 @@
 #include "qplan/bridge/ompl_adapters.hpp"
 #include "qplan/bridge/policy_planner.hpp"
 #include "qplan/grid/grid_map.hpp"
+#include "qplan/grid/local_features.hpp"
 #include "qplan/grid/observation_model.hpp"
+#include "qplan/grid/pose_table.hpp"
 #include "qplan/plugin.hpp"
 #include "qplan/policy.hpp"
 #include "qplan/rng.hpp"
@@ -75,9 +90,13 @@ class PolicyStepCore {
 
   /// The world the sensor reads: config.world, else an FclWorldQuery over the
   /// SpaceInformation's FclValidityChecker's world (built on the first call,
-  /// with the resolution of that call, and cached).
+  /// with the resolution of that call, and cached). `owner` names the
+  /// caller in the error (a C string: called at every step, allocates nothing).
   const WorldQuery& worldQuery(const PolicyPlannerConfig& config,
-                               const ompl::base::SpaceInformation& si, const std::string& owner);
+                               const ompl::base::SpaceInformation& si, const char* owner);
+
+  /// Starts a query: forgets the memoised lattice-step and lookahead answers.
+  void beginQuery();
 
   /// Forgets the visited cells of the memory patch (a new rollout / run).
   void resetMemory() { observation_.resetEpisode(); }
@@ -88,13 +107,22 @@ class PolicyStepCore {
   /// Cells visited since resetMemory() (0 without a memory patch).
   std::int64_t visitedCellCount() const { return observation_.visitedCellCount(); }
 
+  /// Whether the motion from `from_state` (the state of lattice pose `from`)
+  /// to `to_state` (of `to`) is valid: from the grid when both states are
+  /// exactly their poses' lattice states and `to` is a neighbour of `from`
+  /// (or its cell) on a grid world (see the top of this file), else
+  /// si.checkMotion. Not counted in the validator's collision checks.
+  bool checkMotion(const PolicyPlannerConfig& config, const ompl::base::SpaceInformation& si,
+                   SpaceKind kind, const GridPose& from, const ompl::base::State* from_state,
+                   const GridPose& to, const ompl::base::State* to_state);
+
   /// One greedy step from `pose` (whose state is `current`) toward
   /// `goal_point`: the observation model observes on `world` with
-  /// si.checkMotion deciding whether a lattice step is free (plus the
+  /// the lattice-step answers above deciding whether a step is free (plus the
   /// motion-validator mask when config.motion_validator_mask or
   /// `force_motion_validator_mask`; the dead-end lookahead unless
   /// `skip_dead_end`), the policy acts greedily, grid::kinematicStep and
-  /// si.checkMotion(current, next). Writes the next pose and its state (on
+  /// checkMotion(pose, current, next pose, next). Writes the next pose and its state (on
   /// InvalidMotion `next` holds the rejected state; on MaskBlocked it is
   /// unspecified).
   GreedyStep step(const PolicyPlannerConfig& config, const ompl::base::SpaceInformation& si,
@@ -104,11 +132,33 @@ class PolicyStepCore {
                   bool skip_dead_end = false, bool force_motion_validator_mask = false);
 
  private:
+  /// Picks the grid or the motion-validator path for si's validator (again
+  /// only when the validator or the config's lattice changed).
+  void resolveLattice(const PolicyPlannerConfig& config, const ompl::base::SpaceInformation& si);
+  bool latticeStepFree(const PolicyPlannerConfig& config, const ompl::base::SpaceInformation& si,
+                       SpaceKind kind, const GridPose& p, int action);
+  bool gridStepFree(const GridPose& from, const GridPose& to) const;
+  static bool isLatticeState(const PolicyPlannerConfig& config, SpaceKind kind,
+                             const GridPose& pose, const ompl::base::State* state);
+  void freeScratch();
+
   std::shared_ptr<const LoadedPolicy> policy_;
   grid::ObservationModel observation_;
-  std::unordered_map<std::uint64_t, bool> step_free_;  // per step() call
   std::shared_ptr<const WorldQuery> fcl_query_;
   std::shared_ptr<const ompl::base::StateValidityChecker> query_checker_;
+
+  ompl::base::MotionValidatorPtr resolved_validator_;  // held: grid_ lives in its world
+  double resolved_resolution_ = 0.0;
+  Eigen::Vector2d resolved_origin_{0.0, 0.0};
+  const GridMap* grid_ = nullptr;  // the grid path's grid (owned by the validator's world)
+  CornerCutting grid_rule_ = CornerCutting::Forbid;
+
+  grid::PoseTable step_memo_;  // motion-validator path: answers per pose and action
+  grid::LookaheadMemo lookahead_;
+  std::optional<GridCell> lookahead_goal_;
+  ompl::base::StateSpacePtr scratch_space_;  // owns the two scratch states
+  ompl::base::State* from_ = nullptr;
+  ompl::base::State* to_ = nullptr;
 };
 
 }  // namespace qplan::bridge::detail
