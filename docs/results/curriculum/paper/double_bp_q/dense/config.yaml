@@ -23,8 +23,8 @@ environment:
     step: 0
   obstacle_density: 0.20
   start_heading: "toward_goal"
-  rules_file: "/work/main/configs/rules/table1.csv"
   memory_patch_radius: 0
+  augmenters: []
 policy:
   plugin: double_bp_q
   hidden: [13]
@@ -32,12 +32,13 @@ policy:
   optimizer: adam
   lr: 0.001
   gamma: 0.95
-  replace_size: 20
-  epsilon:
+  target_update_period: 20
+  greedy_probability:
     start: 0.2
     end: 0.95
-    increment: 0.0005
+    increment_per_learn_call: 0.0005
   dueling: false
+  precision: "float64"
   grad_clip_norm: 0
   optimizer_epsilon: 1e-08
   transfer_l2: 0
@@ -51,14 +52,16 @@ replay:
   priority_clip: 0
 training:
   episodes: 2000
-  start_step: 10000
+  roaming_steps: 10000
   count_roaming_episodes: false
   batch_size: 256
   learn_every: 1
-  learn_step: 50
+  learn_calls_per_round: 50
   eval_episodes: 100
   keep_best: true
   test_episodes: 1000
   test_seed: 0
   stop_at_success: 1.1
+  checkpoint_every: 10
+  checkpoint_seconds: 3e+01
 init_weights: "/work/main/runs/main/paper/double_bp_q/sparse/weights.qpw"

@@ -30,7 +30,7 @@ environment:
     trap_depth: [2, 4]
     wall_length: [5, 9]
   start_heading: "toward_goal"
-  rules_file: "/work/main/configs/rules/table1.csv"
+  augmenters: []
 policy:
   plugin: double_bp_q
   hidden: [64, 64]
@@ -39,11 +39,12 @@ policy:
   optimizer: adam
   lr: 0.001
   gamma: 0.95
-  replace_size: 20
-  epsilon:
+  target_update_period: 20
+  greedy_probability:
     start: 0.2
     end: 0.95
-    increment: 0.001
+    increment_per_learn_call: 0.001
+  precision: "float64"
   grad_clip_norm: 0
   optimizer_epsilon: 1e-08
   transfer_l2: 0
@@ -52,14 +53,16 @@ replay:
   capacity: 30000
 training:
   episodes: 1500
-  start_step: 3000
+  roaming_steps: 3000
   batch_size: 256
   learn_every: 1
-  learn_step: 50
+  learn_calls_per_round: 50
   eval_episodes: 200
   keep_best: true
   test_episodes: 1000
   count_roaming_episodes: false
   test_seed: 0
   stop_at_success: 1.1
+  checkpoint_every: 10
+  checkpoint_seconds: 3e+01
 init_weights: "/work/main/runs/main/qplan/double_bp_q/empty/weights.qpw"

@@ -41,6 +41,7 @@ policy:
     start: 0.0
     end: 0.95
     increment_per_learn_call: 0.00005
+  precision: "float64"
   grad_clip_norm: 0
   optimizer_epsilon: 1e-08
   transfer_l2: 0
@@ -60,3 +61,4 @@ training:
   test_seed: 0
   stop_at_success: 1.1
   checkpoint_every: 10
+  checkpoint_seconds: 3e+01

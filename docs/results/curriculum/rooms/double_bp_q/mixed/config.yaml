@@ -54,6 +54,7 @@ policy:
     start: 0.2
     end: 0.95
     increment_per_learn_call: 0.00005
+  precision: "float64"
   grad_clip_norm: 0
   optimizer_epsilon: 1e-08
   transfer_l2: 0
@@ -73,4 +74,5 @@ training:
   test_seed: 0
   stop_at_success: 1.1
   checkpoint_every: 10
-init_weights: "/tmp/rec1/double_bp_q/rooms/weights.qpw"
+  checkpoint_seconds: 3e+01
+init_weights: "/work/main/runs/main/rooms/double_bp_q/rooms/weights.qpw"
