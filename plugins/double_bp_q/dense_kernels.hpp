@@ -346,12 +346,36 @@ void loadPanel(const double* src, int rows, int n, std::ptrdiff_t src_stride, T*
 }
 
 /// One sample: y = Act(b + W x), W column-major (out x in), summed in the
-/// same order as panelProduct (bias, then inputs 0, 1, ...).
+/// same order as panelProduct (bias, then inputs 0, 1, ...). The outputs
+/// run in the vector lanes (a column of W is contiguous), kOneBlock tiles of
+/// outputs at a time so their chains overlap; each lane still adds bias,
+/// then w(o, 0) x(0), w(o, 1) x(1), ... one multiply and one add at a time,
+/// so the bits are those of the scalar loop and of a panelProduct column.
+inline constexpr int kOneBlock = 4;
 template <class Act, class T>
 void denseOne(const T* w, int out, int in, const T* b, const T* x, T* y) {
-  for (int o = 0; o < out; ++o) {
-    T z = b[o];  // in a register: `out` independent chains
-    for (int k = 0; k < in; ++k) z += w[o + static_cast<std::ptrdiff_t>(k) * out] * x[k];
+  constexpr int L = kLanes<T>;
+  const auto column = [&](int k) { return w + static_cast<std::ptrdiff_t>(k) * out; };
+  int o = 0;
+  for (; o + kOneBlock * L <= out; o += kOneBlock * L) {
+    Tile<T> acc[kOneBlock];
+    for (int t = 0; t < kOneBlock; ++t) acc[t] = load(b + o + t * L);
+    for (int k = 0; k < in; ++k) {
+      const Tile<T> xk = splat(x[k]);
+      const T* c = column(k) + o;
+      for (int t = 0; t < kOneBlock; ++t) acc[t] += load(c + t * L) * xk;
+    }
+    for (int t = 0; t < kOneBlock; ++t)
+      for (int j = 0; j < L; ++j) y[o + t * L + j] = Act::apply(acc[t][j]);
+  }
+  for (; o + L <= out; o += L) {
+    Tile<T> acc = load(b + o);
+    for (int k = 0; k < in; ++k) acc += load(column(k) + o) * splat(x[k]);
+    for (int j = 0; j < L; ++j) y[o + j] = Act::apply(acc[j]);
+  }
+  for (; o < out; ++o) {
+    T z = b[o];
+    for (int k = 0; k < in; ++k) z += column(k)[o] * x[k];
     y[o] = Act::apply(z);
   }
 }
