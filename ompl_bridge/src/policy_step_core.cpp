@@ -168,8 +168,12 @@ bool PolicyStepCore::isLatticeState(const PolicyPlannerConfig& config, SpaceKind
                                     const GridPose& pose, const ob::State* state) {
   const Pose2D lattice = worldPose(config, pose);
   const Pose2D actual = stateToPose(kind, state);
+  // SE2 keeps yaw in [-pi, pi) (poseToState wraps it), the lattice's heading
+  // h is h * pi / 4 in [0, 2 pi): equal when they differ by a whole turn
+  // (std::remainder is exact, and so is the difference of a wrapped angle and
+  // its original).
   return actual.x == lattice.x && actual.y == lattice.y &&
-         (kind == SpaceKind::R2 || actual.yaw == lattice.yaw);
+         (kind == SpaceKind::R2 || std::remainder(actual.yaw - lattice.yaw, 2.0 * M_PI) == 0.0);
 }
 
 GreedyStep PolicyStepCore::step(const PolicyPlannerConfig& config, const ob::SpaceInformation& si,

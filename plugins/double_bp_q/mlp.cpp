@@ -85,7 +85,8 @@ void BasicMlp<T>::initialize(Rng& rng) {
 
 template <class T>
 void BasicMlp<T>::reserve(Workspace& ws, int max_batch) const {
-  if (ws.max_batch >= max_batch && static_cast<int>(ws.post.size()) == layers()) return;
+  // A workspace of another network (other layer sizes) is re-sized, never reused.
+  if (ws.max_batch >= max_batch && ws.sizes == sizes_) return;
   const int ld = dense::paddedWidth<T>(max_batch);
   ws.input.setZero(inputs(), ld);
   ws.post.resize(layers());
@@ -101,6 +102,7 @@ void BasicMlp<T>::reserve(Workspace& ws, int max_batch) const {
   ws.single.assign(3 * static_cast<std::size_t>(widest), T(0));
   ws.packed.assign(packed, T(0));
   ws.max_batch = max_batch;
+  ws.sizes = sizes_;
 }
 
 template <class T>
@@ -114,6 +116,11 @@ template <class T>
 void BasicMlp<T>::forwardPanel(const Panel& input_panel, int batch, Workspace& ws) const {
   const int tiles = tilesOf<T>(batch);
   const std::ptrdiff_t ld = ws.input.cols();
+  if (input_panel.rows() != inputs() || input_panel.cols() != ld || ws.sizes != sizes_ ||
+      batch > ws.max_batch)
+    throw std::logic_error(
+        "BasicMlp::forwardPanel: the panel or workspace was not reserved for "
+        "this network and batch");
   for (int l = 0; l < layers(); ++l) {
     const T* x = l == 0 ? input_panel.data() : ws.post[l - 1].data();
     T* y = ws.post[l].data();

@@ -39,6 +39,7 @@ class BasicMlp {
     std::vector<T> single;     // forwardOne: input and two layer buffers
     std::vector<T> packed;     // weights as broadcast tiles (dense::panelProduct)
     int max_batch = 0;
+    std::vector<int> sizes;  // the layer sizes it was reserved for
   };
 
   BasicMlp() = default;

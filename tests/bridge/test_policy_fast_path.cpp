@@ -273,44 +273,47 @@ TEST(LocalPolicyStepperFastPath, WarmedUpStepsAllocateNothing) {
   const auto config = policyPlannerConfigFromFile(kStage + "config.yaml", kStage + "weights.qpw");
   // The motion-validator path (FCL query objects at every check) is the
   // control: the counter must see its allocations, or zero proves nothing.
-  for (const bool fast_path : {true, false}) {
-    auto si = fast_path ? makeSpaceInformation(map, RobotShape::circle(0.25), SpaceKind::R2)
-                        : withoutFastPath(map, RobotShape::circle(0.25), SpaceKind::R2);
-    for (const bool turning : {false, true}) {
-      SCOPED_TRACE(::testing::Message() << (fast_path ? "grid fast path" : "motion validator")
-                                        << (turning ? ", turning in place" : ""));
-      LocalPolicyStepper stepper(si, config);
-      stepper.setTurnInPlace(turning);
-      ob::ScopedState<> current(si->getStateSpace()), next(si->getStateSpace());
-      std::size_t steps = 0, allocations = 0;
-      for (std::size_t i = 0; i < rows.size(); i += 7) {
-        const GridCell start = rows[i].start;
-        const Eigen::Vector2d goal(rows[i].goal.x + 0.5, rows[i].goal.y + 0.5);
-        for (const bool counted : {false, true}) {  // warm-up, then the same query counted
-          stepper.reset();
-          poseToState(SpaceKind::R2, {start.x + 0.5, start.y + 0.5, 0.0}, current.get());
-          for (int k = 0; k < 200; ++k) {
-            StepOutcome out;
-            {
-              qplan::test::AllocationScope scope;
-              out = stepper.step(current.get(), goal, next.get());
-              if (counted) allocations += scope.count();
+  // SE2 too: its yaw is kept in [-pi, pi), the lattice's headings in [0, 2 pi).
+  for (const SpaceKind kind : {SpaceKind::R2, SpaceKind::SE2})
+    for (const bool fast_path : {true, false}) {
+      auto si = fast_path ? makeSpaceInformation(map, RobotShape::circle(0.25), kind)
+                          : withoutFastPath(map, RobotShape::circle(0.25), kind);
+      for (const bool turning : {false, true}) {
+        SCOPED_TRACE(::testing::Message() << (kind == SpaceKind::SE2 ? "SE2, " : "R2, ")
+                                          << (fast_path ? "grid fast path" : "motion validator")
+                                          << (turning ? ", turning in place" : ""));
+        LocalPolicyStepper stepper(si, config);
+        stepper.setTurnInPlace(turning);
+        ob::ScopedState<> current(si->getStateSpace()), next(si->getStateSpace());
+        std::size_t steps = 0, allocations = 0;
+        for (std::size_t i = 0; i < rows.size(); i += 7) {
+          const GridCell start = rows[i].start;
+          const Eigen::Vector2d goal(rows[i].goal.x + 0.5, rows[i].goal.y + 0.5);
+          for (const bool counted : {false, true}) {  // warm-up, then the same query counted
+            stepper.reset();
+            poseToState(kind, {start.x + 0.5, start.y + 0.5, 0.0}, current.get());
+            for (int k = 0; k < 200; ++k) {
+              StepOutcome out;
+              {
+                qplan::test::AllocationScope scope;
+                out = stepper.step(current.get(), goal, next.get());
+                if (counted) allocations += scope.count();
+              }
+              steps += counted ? 1 : 0;
+              si->copyState(current.get(), next.get());
+              if (out.status == StepStatus::ReachedSubgoal || out.status == StepStatus::Blocked ||
+                  out.status == StepStatus::Deadlock)
+                break;
             }
-            steps += counted ? 1 : 0;
-            si->copyState(current.get(), next.get());
-            if (out.status == StepStatus::ReachedSubgoal || out.status == StepStatus::Blocked ||
-                out.status == StepStatus::Deadlock)
-              break;
           }
         }
+        EXPECT_GT(steps, 300u);
+        if (fast_path)
+          EXPECT_EQ(allocations, 0u) << "in " << steps << " warmed-up steps";
+        else
+          EXPECT_GT(allocations, steps) << "in " << steps << " warmed-up steps";
       }
-      EXPECT_GT(steps, 300u);
-      if (fast_path)
-        EXPECT_EQ(allocations, 0u) << "in " << steps << " warmed-up steps";
-      else
-        EXPECT_GT(allocations, steps) << "in " << steps << " warmed-up steps";
     }
-  }
 }
 
 // PolicyPlanner's rollout allocates nothing per step either: a warmed-up

@@ -57,6 +57,13 @@
 // reset() also forgets the R2 heading and the memory patch's visited cells
 // (those persist across sub-goals: the trail behind the robot, as in training).
 //
+// Precondition: the world (the SpaceInformation's validity checker and motion
+// validator) does not change between two reset() calls. The answers of the
+// masks and of the dead-end lookahead are remembered from step to step until
+// reset() (policy_step_core.hpp); only the executed motion current -> next is
+// checked afresh at every step. A caller whose world changes (a map update,
+// a replaced checker) calls reset() after the change.
+//
 // Not thread safe: one stepper per thread (its buffers are per stepper; a
 // LoadedPolicy shared between steppers is used by one thread at a time,
 // loaded_policy.hpp). The SpaceInformation must be set up (si->setup()).
