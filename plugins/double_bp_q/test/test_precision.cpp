@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "alloc_counter.hpp"
 #include "double_bp_q.hpp"
@@ -113,29 +114,33 @@ INSTANTIATE_TEST_SUITE_P(
     });
 
 template <class T>
-void expectForwardOneIsTheBatchColumn(Activation activation) {
-  BasicMlp<T> net({5, 13, 4}, activation);
+void expectForwardOneIsTheBatchColumn(Activation activation, const std::vector<int>& sizes) {
+  BasicMlp<T> net(sizes, activation);
   Rng rng(3);
   net.initialize(rng);
-  const Eigen::MatrixXd x = randomMatrix(5, 11, rng);
+  const int outputs = sizes.back();
+  const Eigen::MatrixXd x = randomMatrix(sizes.front(), 11, rng);
   typename BasicMlp<T>::Workspace batch_ws, one_ws;
   net.reserve(batch_ws, 11);
   net.reserve(one_ws, 1);
   net.forward(x, 11, batch_ws);
   for (int i = 0; i < 11; ++i) {
     const T* one = net.forwardOne(x.col(i), one_ws);
-    for (int o = 0; o < 4; ++o)
+    for (int o = 0; o < outputs; ++o)
       EXPECT_EQ(one[o], net.output(batch_ws, 11)(o, i)) << "sample " << i << " output " << o;
   }
 }
 
+// The paper's small network, and the qplan set's, whose 64-wide layers run
+// denseOne's blocked path (kOneBlock tiles of outputs) on every instruction set.
 TEST(DenseKernels, ForwardOneIsBitIdenticalToTheBatchColumn) {
-  for (Activation a :
-       {Activation::Relu, Activation::Tanh, Activation::Sigmoid, Activation::LeakyRelu}) {
-    SCOPED_TRACE(toString(a));
-    expectForwardOneIsTheBatchColumn<double>(a);
-    expectForwardOneIsTheBatchColumn<float>(a);
-  }
+  for (const std::vector<int>& sizes : {std::vector<int>{5, 13, 4}, {150, 64, 64, 4}, {7, 33, 3}})
+    for (Activation a :
+         {Activation::Relu, Activation::Tanh, Activation::Sigmoid, Activation::LeakyRelu}) {
+      SCOPED_TRACE(::testing::Message() << toString(a) << ", " << sizes.front() << " inputs");
+      expectForwardOneIsTheBatchColumn<double>(a, sizes);
+      expectForwardOneIsTheBatchColumn<float>(a, sizes);
+    }
 }
 
 TEST(DenseKernels, ReportsTheInstructionSet) {
