@@ -1,4 +1,5 @@
 qplan_test(test_grid_env SOURCES test_grid_env.cpp LIBS qplan_grid_env_impl qplan_sector3_impl)
+qplan_test(test_grid_env_masks SOURCES test_grid_env_masks.cpp LIBS qplan_grid_env_impl qplan_sector3_impl)
 qplan_test(test_task_generator SOURCES test_task_generator.cpp LIBS qplan_grid_env_impl qplan_sector3_impl)
 qplan_test(test_grid_env_big_map SOURCES test_grid_env_big_map.cpp LIBS qplan_grid_env_impl qplan_sector3_impl)
 qplan_test(test_structured_maps SOURCES test_structured_maps.cpp LIBS qplan_grid_env_impl qplan_sector3_impl)
