@@ -649,13 +649,21 @@ def safe_name(name):
 # Figures
 
 
+def curve_style(alg_index, set_index):
+    """(colour, line style) of a curve: the colour follows the algorithm, the style the config set.
+
+    Both indices count in order of first appearance; scripts/report/sweep_report.py uses the same
+    pairs for its seed-band curves, so an algorithm has one colour in both reports."""
+    return COLORS[alg_index % len(COLORS)], LINESTYLES[set_index % len(LINESTYLES)]
+
+
 def style_of(sets, i, alg):
     algs = []
     for cs in sets:
         for a in cs.algorithms:
             if a not in algs:
                 algs.append(a)
-    return COLORS[algs.index(alg) % len(COLORS)], LINESTYLES[i % len(LINESTYLES)]
+    return curve_style(algs.index(alg), i)
 
 
 def plot_curves(plt, sets, stage, path):
