@@ -57,6 +57,7 @@ include(QplanData)
 # folder at build time and installed into ${CMAKE_INSTALL_DATADIR}/qplan.
 qplan_data_file(configs/rules/table1.csv rules/table1.csv)
 qplan_data_file(scripts/report/make_report.py report/make_report.py PROGRAM)
+qplan_data_file(scripts/report/sweep_report.py report/sweep_report.py PROGRAM)
 # OMPL's statistics script, when scripts/fetch-ompl-tools.sh has fetched it.
 if(EXISTS "${QPLAN_OMPL_BENCHMARK_STATISTICS}")
   qplan_data_file(${QPLAN_OMPL_BENCHMARK_STATISTICS} tools/ompl_benchmark_statistics.py PROGRAM)
