@@ -61,7 +61,8 @@ qplan="$copy/bin/qplan"
 [ -x "$qplan" ] || fail "$qplan missing"
 for f in lib/cmake/qplan/qplanConfig.cmake lib/cmake/qplan/qplanConfigVersion.cmake \
   lib/cmake/qplan/QplanPlugin.cmake share/qplan/rules/table1.csv \
-  share/qplan/report/make_report.py include/qplan/version.hpp include/qplan/bridge/policy_planner.hpp; do
+  share/qplan/report/make_report.py share/qplan/report/sweep_report.py \
+  include/qplan/version.hpp include/qplan/bridge/policy_planner.hpp; do
   [ -f "$copy/$f" ] || fail "$f not installed"
 done
 ls "$copy"/lib/libqplan_core.so.* >/dev/null 2>&1 || fail "no versioned libqplan_core.so.* installed"
