@@ -66,7 +66,7 @@ COMMANDS = ("curriculum", "train", "bench")
 # What "stage" and "algorithm" of a row mean, per base command.
 AXIS_NAMES = {
     "curriculum": ("stage", "algorithm"),
-    "train": ("config", "policy"),
+    "train": ("config file", "policy"),
     "bench": ("task set", "planner"),
 }
 BAND_ALPHA = 0.18
@@ -230,6 +230,11 @@ def load_table(sw, warnings):
             if job not in sw.jobs:
                 warnings.append("%s: %s[%d] names %s, which is not a job of sweep.json" % (path, key, k, job))
         setattr(sw, key, list(ids))
+    for row in sw.rows:
+        for k, job in enumerate(row.jobs):
+            for key in ("missing", "failed"):
+                if job in getattr(sw, key):
+                    warnings.append("%s: rows[%d].jobs[%d] is %s, which '%s' lists" % (path, row.index, k, job, key))
 
 
 def check_stat(path, where, stat, warnings):
@@ -407,7 +412,10 @@ def curve_caption(sw, stage):
         rounds = seed_band(row.curves)[0]
         lengths = ", ".join("%d" % len(c) for c in row.curves)
         if rounds:
-            drawn = "rounds %d–%d drawn" % (rounds[0], rounds[-1]) if len(rounds) > 1 else "round %d drawn" % rounds[0]
+            if len(rounds) > 1:
+                drawn = "rounds %d–%d drawn" % (rounds[0], rounds[-1])
+            else:
+                drawn = "round %d drawn" % rounds[0]
             if len(rounds) != max(len(c) for c in row.curves):
                 drawn += " (%d common to all seeds)" % len(rounds)
         else:
@@ -465,8 +473,9 @@ def build_report(sw, stages, figures, warnings, out_dir):
     job_seeds = sorted({j["seed"] for j in sw.jobs.values() if j["seed"] is not None})
     L.append("- sweep `%s`, file `%s`" % (mr.md(sw.name), mr.md(display_path(sw.sweep_file))))
     L.append("- base command: `qplan %s`" % sw.command)
+    gone = set(sw.missing) | set(sw.failed)
     L.append("- jobs: %d (%d merged, %d missing, %d failed)"
-             % (len(sw.jobs), len(sw.jobs) - len(set(sw.missing) | set(sw.failed)), len(sw.missing), len(sw.failed)))
+             % (len(sw.jobs), sum(j not in gone for j in sw.jobs), len(sw.missing), len(sw.failed)))
     L.append("- seeds: %s%s" % (", ".join("%d" % s for s in seeds) or "—",
                                 "" if job_seeds else " (the jobs set none: each config's own seed)"))
     configs = distinct((j["config_label"], display_path(j["config"])) for j in (sw.jobs[i] for i in sw.job_order))

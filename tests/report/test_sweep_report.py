@@ -49,7 +49,8 @@ def job_id(seed, alg):
 
 def curve_value(alg, stage, seed, r):
     """eval_success_rate of round r: a different slope per seed."""
-    return min(1.0, round(0.05 * r * seed + (0.1 if alg == "double_bp_q" else 0.0) + (0.0 if stage == "empty" else 0.05), 6))
+    offset = (0.1 if alg == "double_bp_q" else 0.0) + (0.0 if stage == "empty" else 0.05)
+    return min(1.0, round(0.05 * r * seed + offset, 6))
 
 
 def rounds_of(seed):
@@ -276,14 +277,15 @@ class VariantsTest(unittest.TestCase):
 
     def test_partial_merge_is_noted(self):
         gone_missing, gone_failed = job_id(3, "double_bp_q"), job_id(2, "double_q_tabular")
-        d = write_sweep(os.path.join(self.tmp, "partial"), missing=[gone_missing], failed=[gone_failed])
+        d = write_sweep(os.path.join(self.tmp, "partial"), missing=[gone_missing], failed=[gone_failed, "ghost"])
         result = run_script(d)
         self.assertEqual(result.returncode, 0, result.stderr)
+        self.assertIn("failed[1] names ghost, which is not a job of sweep.json", result.stderr)
         text = read(os.path.join(d, "merged", "report.md"))
         self.assertIn("**Partial merge.**", text)
         self.assertIn("- missing (1): `%s`" % gone_missing, text)
-        self.assertIn("- failed (1): `%s`" % gone_failed, text)
-        self.assertIn("jobs: 6 (4 merged, 1 missing, 1 failed)", text)
+        self.assertIn("- failed (2): `%s`, `ghost`" % gone_failed, text)
+        self.assertIn("jobs: 6 (4 merged, 1 missing, 2 failed)", text)
         line = table_rows(text, "empty")[0]
         self.assertIn("| Double BP Q | 2 |", line)
         self.assertIn("seed 1: 75.0%, seed 2: 70.0% |", line)
@@ -314,6 +316,34 @@ class VariantsTest(unittest.TestCase):
         self.assertEqual(os.listdir(os.path.join(d, "merged", "figures")), [])
         self.assertIn("file `sweep.yaml`", text)
 
+    def test_train_sweep_curves_from_the_job_folders(self):
+        d = os.path.join(self.tmp, "train")
+        os.makedirs(os.path.join(d, "merged"))
+        jobs, values = [], (0.5, 0.9)
+        for seed, value in zip((7, 8), values):
+            jid = "train-empty-s%d" % seed
+            jobs.append({"id": jid, "command": "train", "config": "/x/configs/qplan/empty.yaml",
+                         "config_label": "qplan", "variant": "base", "algorithm": "", "seed": seed})
+            write_stage_run(os.path.join(d, "jobs", jid), value, 1.1, [1, 2, 3], [0.1, 0.2 * seed / 7, value])
+        with open(os.path.join(d, "sweep.json"), "w") as f:
+            json.dump({"name": "train-2seeds", "sweep_file": "/x/t.yaml", "command": "train", "jobs": jobs}, f)
+        row = {"config": "qplan", "variant": "base", "algorithm": "double_bp_q", "stage": "empty", "n": 2,
+               "seeds": [7, 8], "jobs": [j["id"] for j in jobs], "dirs": ["jobs/" + j["id"] for j in jobs],
+               "success": stats(values), "path_ratio": stats([1.1, 1.1])}
+        with open(os.path.join(d, "merged", "table.json"), "w") as f:
+            json.dump({"command": "train", "rows": [row], "missing": [], "failed": []}, f)
+        result = run_script(d)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        text = read(os.path.join(d, "merged", "report.md"))
+        self.assertIn("## Config file `empty`", text)
+        self.assertIn("| config | variant | policy | n |", text)
+        # mean 0.7, sd 0.283, t interval over 2 seeds 0.7 ± 12.706 * 0.283 / sqrt(2)
+        self.assertIn("| **70.0%** ± 28.3 pp | [-184.1, 324.1]% | seed 7: 50.0%, seed 8: 90.0% |", text)
+        self.assertIn("not clipped", text)
+        self.assertIn("Double BP Q: 2 seeds with 3, 3 rounds, rounds 1–3 drawn.", text)
+        self.assertIn("![Config file empty: evaluation success per round, mean and min–max band over seeds]"
+                      "(figures/curve_empty.png)", text)
+
     def test_installed_layout_imports_make_report_beside_it(self):
         data = os.path.join(self.tmp, "share", "qplan", "report")
         os.makedirs(data)
@@ -325,6 +355,14 @@ class VariantsTest(unittest.TestCase):
         self.assertEqual(result.returncode, 0, result.stderr)
         self.assertTrue(os.path.isfile(os.path.join(d, "merged", "figures", "curve_sparse.png")))
         self.assertEqual(sorted(os.listdir(data)), ["make_report.py", "sweep_report.py"])  # no __pycache__
+
+    def test_row_naming_a_missing_job_is_a_warning(self):
+        d = write_sweep(os.path.join(self.tmp, "listed"))
+        edit_json(os.path.join(d, "merged", "table.json"),
+                  lambda t: t.update(missing=[job_id(2, "double_bp_q")]))
+        result = run_script(d)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        self.assertIn("rows[0].jobs[1] is %s, which 'missing' lists" % job_id(2, "double_bp_q"), result.stderr)
 
     def test_summary_disagreeing_with_the_table_is_a_warning(self):
         d = write_sweep(os.path.join(self.tmp, "disagree"))
