@@ -14,4 +14,7 @@ target_link_libraries(qplan_runtime PUBLIC qplan::core
                                     PRIVATE qplan::grid nlohmann_json::nlohmann_json ZLIB::ZLIB
                                             qplan_warnings)
 qplan_install_library(qplan_runtime EXPORT_NAME runtime)
-install(DIRECTORY include/qplan DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# run_folder.hpp is shared by libqplan_runtime and the qplan command only (it
+# names nlohmann::json, a private dependency): not installed.
+install(DIRECTORY include/qplan DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+        PATTERN run_folder.hpp EXCLUDE)

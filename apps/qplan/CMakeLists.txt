@@ -9,7 +9,9 @@
 if(TARGET qplan_bench_support)
   # `qplan plan` (issue #11 §4): one query on any map, its picture through libpng.
   find_package(PNG REQUIRED)
-  add_library(qplan_bench_app STATIC bench.cpp bench_config.cpp bench_report.cpp bench_runner.cpp
+  add_library(qplan_bench_app STATIC bench.cpp bench_config.cpp bench_experiments.cpp
+                                     bench_merge.cpp bench_report.cpp bench_runner.cpp
+                                     bench_summary.cpp merge.cpp sweep.cpp sweep_file.cpp
                                      plan_cli.cpp plan_command.cpp plan_picture.cpp)
   target_include_directories(qplan_bench_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(qplan_bench_app PUBLIC qplan::runtime PRIVATE qplan_bench_support qplan::maps

@@ -6,6 +6,7 @@
 #include "bench_config.hpp"
 #include "bench_report.hpp"
 #include "bench_runner.hpp"
+#include "qplan/runtime/run_folder.hpp"
 
 namespace fs = std::filesystem;
 
@@ -13,14 +14,36 @@ namespace qplan::app {
 
 int runBench(const std::string& config_path, const std::string& out_dir,
              const BenchOptions& options) {
+  BenchSelection selection;
+  selection.task_sets = options.task_sets;
+  selection.planners = options.planners;
+  if (!options.shard.empty())
+    parseShard(options.shard, "--shard", selection.shard, selection.shards);
   // Everything (maps, plugins, weights) is validated before the first run.
-  const BenchConfig config = readBenchConfig(config_path, options.overrides);
+  const BenchConfig config = readBenchConfig(config_path, options.overrides, selection);
   fs::create_directories(out_dir);
-  BenchReport report(config, out_dir);
-  const auto t_start = std::chrono::steady_clock::now();
-  runBenchTasks(config, report, options.quiet);
-  report.finish(std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count());
-  return report.writeDatabase(options);
+  nlohmann::json fields;
+  fields["kind"] = "bench";
+  fields["command"] = options.command_line;
+  fields["config_hash"] = config.config_hash;
+  fields["plugins"] = nlohmann::json::array();  // summary.json lists each learned planner's
+  fields["shard"] = {{"index", selection.shard}, {"count", selection.shards}};
+  RunManifest manifest(out_dir, fields);
+  manifest.running();
+  try {
+    BenchReport report(config, out_dir);
+    const auto t_start = std::chrono::steady_clock::now();
+    runBenchTasks(config, report, options.quiet);
+    report.finish(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count());
+    const int rc = report.writeDatabase(options);
+    if (rc != 0) throw Error(out_dir + "/bench.db: the run count differs from the runs made");
+    manifest.complete();
+    return rc;
+  } catch (const std::exception& e) {
+    manifest.failed(e);
+    throw;
+  }
 }
 
 }  // namespace qplan::app

@@ -12,7 +12,14 @@
 //   - <task set>.log: OMPL's benchmark log (one experiment per task set, one
 //     run per task and planner), for ompl_benchmark_statistics / Planner Arena;
 //   - paths.jsonl.gz: every run's map, start, goal, robot radius, path and
-//     claimed outcome (scripts/verify_bench_paths.py replays the claims).
+//     claimed outcome (scripts/verify_bench_paths.py replays the claims);
+//   - run.json: the run's manifest (kind bench, command, config_hash, state
+//     running / complete / failed; qplan/runtime/run_folder.hpp);
+//   - with --shard i/N only: <task set>.experiments.jsonl.gz, what `qplan
+//     merge` needs to rebuild one OMPL log per task set from the shards
+//     (bench_experiments.hpp).
+// --task-set, --planner and --shard run a part of the file (BenchSelection
+// in bench_config.hpp); `qplan merge` joins the shards of a sweep.
 // The parts: bench_config (the YAML, validated), bench_runner (tasks x
 // planners), bench_report (the files). See docs/ompl-bridge.md for the config
 // format.
@@ -23,6 +30,10 @@ namespace qplan::app {
 
 struct BenchOptions {
   std::vector<std::string> overrides;  ///< --set key.path=value
+  std::vector<std::string> task_sets;  ///< --task-set (empty: all)
+  std::vector<std::string> planners;   ///< --planner (empty: all)
+  std::string shard;                   ///< --shard i/N (empty: the whole bench)
+  std::string command_line;            ///< recorded in run.json
   bool quiet = false;
   /// OMPL's ompl_benchmark_statistics.py; when it exists, the logs are
   /// converted into <out>/bench.db and its runs table is checked.

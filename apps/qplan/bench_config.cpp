@@ -12,6 +12,7 @@
 #include "qplan/maps/drawn_tasks.hpp"
 #include "qplan/maps/map_files.hpp"
 #include "qplan/runtime/components.hpp"
+#include "qplan/runtime/run_folder.hpp"
 #include "qplan/task_seeds.hpp"
 
 namespace fs = std::filesystem;
@@ -235,12 +236,121 @@ std::vector<bridge::PlannerEntry> readPlanners(Params root, double default_time,
 
 }  // namespace
 
+void parseShard(const std::string& text, const std::string& option, int& shard, int& shards) {
+  const auto slash = text.find('/');
+  const auto number = [&](const std::string& part, long lo, long hi) {
+    std::size_t used = 0;
+    long v = -1;
+    try {
+      v = std::stol(part, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (part.empty() || used != part.size() || v < lo || v > hi)
+      throw ConfigError(option + " " + text +
+                        ": expected i/N with whole numbers 0 <= i < N <= 100000 (e.g. 0/4)");
+    return static_cast<int>(v);
+  };
+  if (slash == std::string::npos)
+    throw ConfigError(option + " " + text + ": expected i/N (e.g. 0/4 for the first of 4)");
+  shards = number(text.substr(slash + 1), 1, 100000);
+  shard = number(text.substr(0, slash), 0, shards - 1);
+}
+
+namespace {
+
+std::string namesOf(const std::vector<std::string>& names) {
+  std::string out;
+  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+/// --task-set / --planner / --shard on a fully read config.
+void applySelection(BenchConfig& c, const BenchSelection& sel) {
+  const auto require_known = [](const std::vector<std::string>& wanted,
+                                const std::vector<std::string>& known, const char* option,
+                                const char* what) {
+    for (const auto& w : wanted)
+      if (std::find(known.begin(), known.end(), w) == known.end())
+        throw ConfigError(std::string(option) + " " + w + ": no " + what + " of that name; the " +
+                          what + "s are: " + namesOf(known));
+  };
+  std::vector<std::string> set_names, planner_names;
+  for (const auto& s : c.task_sets) set_names.push_back(s.name);
+  for (const auto& p : c.planners) planner_names.push_back(p.name);
+  require_known(sel.task_sets, set_names, "--task-set", "task set");
+  require_known(sel.planners, planner_names, "--planner", "planner");
+  const auto chosen = [](const std::vector<std::string>& wanted, const std::string& name) {
+    return wanted.empty() || std::find(wanted.begin(), wanted.end(), name) != wanted.end();
+  };
+  // Planners: the unselected ones go, and the indices are renumbered.
+  std::vector<long> new_index(c.planners.size(), -1);
+  std::vector<bridge::PlannerEntry> planners;
+  for (std::size_t i = 0; i < c.planners.size(); ++i)
+    if (chosen(sel.planners, c.planners[i].name)) {
+      new_index[i] = static_cast<long>(planners.size());
+      planners.push_back(std::move(c.planners[i]));
+    }
+  c.planners = std::move(planners);
+  std::vector<TaskSet> sets;
+  std::size_t k = 0;  // the task counter of the shard split
+  for (TaskSet& set : c.task_sets) {
+    if (!chosen(sel.task_sets, set.name)) continue;
+    std::vector<std::size_t> kept;
+    for (const std::size_t pi : set.planners)
+      if (new_index[pi] >= 0) kept.push_back(static_cast<std::size_t>(new_index[pi]));
+    if (kept.empty()) continue;  // none of its planners is selected
+    set.planners = std::move(kept);
+    BenchConfig::PlannedTaskSet planned;
+    planned.set.name = set.name;
+    for (const std::size_t pi : set.planners)
+      planned.set.planners.push_back(
+          {c.planners[pi].name, c.planners[pi].type, c.planners[pi].time_limit});
+    planned.set.has_new_obstacles = set.tasks.front().true_map != nullptr;
+    planned.tasks = set.tasks.size();
+    c.plan.push_back(std::move(planned));
+    std::vector<BenchTask> tasks;
+    for (BenchTask& t : set.tasks)
+      if (k++ % static_cast<std::size_t>(sel.shards) == static_cast<std::size_t>(sel.shard))
+        tasks.push_back(std::move(t));
+    set.tasks = std::move(tasks);
+    if (!set.tasks.empty()) sets.push_back(std::move(set));
+  }
+  if (k == 0)
+    throw ConfigError(c.path + ": --task-set and --planner select no run (no selected task set " +
+                      "runs a selected planner)");
+  c.task_sets = std::move(sets);
+  c.selection = sel;
+}
+
+/// The config as written (after --set) and the selection.
+std::string hashOf(const Params& root, const BenchSelection& selection) {
+  std::string text = toYaml(root) + "--- selection\ntask_sets: [" + namesOf(selection.task_sets) +
+                     "]\nplanners: [" + namesOf(selection.planners) + "]\n";
+  if (selection.shards > 1)
+    text +=
+        "shard: " + std::to_string(selection.shard) + "/" + std::to_string(selection.shards) + "\n";
+  return hashText(text);
+}
+
+}  // namespace
+
+std::string benchConfigHash(const std::string& config_path,
+                            const std::vector<std::string>& overrides,
+                            const BenchSelection& selection) {
+  Params root = loadConfigFile(config_path);
+  for (const auto& o : overrides) root.applyOverride(o);
+  return hashOf(root, selection);
+}
+
 BenchConfig readBenchConfig(const std::string& config_path,
-                            const std::vector<std::string>& overrides) {
+                            const std::vector<std::string>& overrides,
+                            const BenchSelection& selection) {
   Params root = loadConfigFile(config_path);
   for (const auto& o : overrides) root.applyOverride(o);
   BenchConfig c;
   c.path = config_path;
+  c.config_hash = hashOf(root, selection);
   c.seed = static_cast<std::uint32_t>(root.getIntIn("seed", 0, 0xFFFFFF, 0));
   c.robot_radius = root.getDoubleIn("robot_radius", 0.0, 0.49, 0.25);
   const double default_time = root.getDoubleIn("time_limit", 1e-3, 3600.0, 1.0);
@@ -250,6 +360,10 @@ BenchConfig readBenchConfig(const std::string& config_path,
   c.planners = readPlanners(root, default_time, c.simplify_time);
   c.task_sets = readTaskSets(root, c.seed, c.robot_radius, c.planners);
   root.rejectUnusedKeys("bench config");
+  for (auto& set : c.task_sets)
+    for (std::size_t i = 0; i < set.tasks.size(); ++i) set.tasks[i].index = i;
+  applySelection(c, selection);
+  // The largest limit of the planners that run (Benchmark's own limit).
   for (const auto& p : c.planners) c.max_time_limit = std::max(c.max_time_limit, p.time_limit);
   return c;
 }

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_summary.hpp"
 #include "qplan/bridge/planner_registry.hpp"
 #include "qplan/grid/grid_map.hpp"
 
@@ -15,6 +16,9 @@ namespace qplan::app {
 
 /// One query: a start and goal cell on a map.
 struct BenchTask {
+  /// The task's index in its task set as the bench file defines it (the
+  /// `task` column of results.csv); with --shard a shard holds only some.
+  std::size_t index = 0;
   std::shared_ptr<const GridMap> map;  ///< the map the planners know
   /// With `new_obstacles`: the true world the planners execute in (`map`
   /// plus `new_obstacles`); null otherwise.
@@ -38,8 +42,32 @@ struct TaskSet {
   std::vector<std::size_t> planners;
 };
 
+/// Which part of a bench file a run covers (`qplan bench --task-set,
+/// --planner, --shard`; issue #13). The shard split: the tasks of the
+/// selected task sets, counted across the sets in file order from 0, go to
+/// shard k mod `shards`; a task runs all its (selected) planners in its shard,
+/// under one Benchmark, as in a single-process run.
+struct BenchSelection {
+  std::vector<std::string> task_sets;  ///< empty: all
+  std::vector<std::string> planners;   ///< empty: all
+  int shard = 0;                       ///< 0 <= shard < shards
+  int shards = 1;
+};
+
 struct BenchConfig {
-  std::string path;                            ///< the bench YAML
+  std::string path;  ///< the bench YAML
+  /// FNV-1a of the config as written (after --set) and the selection: the
+  /// `config_hash` of the run's manifest, run.json.
+  std::string config_hash;
+  BenchSelection selection;
+  /// The selected task sets in file order, with their selected planners and
+  /// their task count before the shard split (also the sets a shard holds no
+  /// task of): what `qplan merge` needs to put the shards back in order.
+  struct PlannedTaskSet {
+    SummaryTaskSet set;
+    std::size_t tasks = 0;
+  };
+  std::vector<PlannedTaskSet> plan;
   std::uint32_t seed = 0;                      ///< `seed`: generated tasks and OMPL's sampler
   double robot_radius = 0.25;                  ///< `robot_radius`, cells (0: a point robot)
   double max_memory_mb = 4096;                 ///< `max_memory_mb`, the Benchmark request's
@@ -53,6 +81,17 @@ struct BenchConfig {
 /// Loads `config_path` with the `--set` overrides applied. Throws
 /// ConfigError / FileFormatError / PluginError naming the file and key.
 BenchConfig readBenchConfig(const std::string& config_path,
-                            const std::vector<std::string>& overrides);
+                            const std::vector<std::string>& overrides,
+                            const BenchSelection& selection = {});
+
+/// The config_hash readBenchConfig gives, from the file and the overrides
+/// alone (nothing else is read: maps and weights files are not hashed).
+std::string benchConfigHash(const std::string& config_path,
+                            const std::vector<std::string>& overrides,
+                            const BenchSelection& selection);
+
+/// Parses `--shard i/N` ("2/4": 0 <= i < N <= 100000) into selection.shard
+/// and .shards; throws ConfigError naming `option` and what was expected.
+void parseShard(const std::string& text, const std::string& option, int& shard, int& shards);
 
 }  // namespace qplan::app

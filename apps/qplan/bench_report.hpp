@@ -16,6 +16,7 @@
 
 #include "bench.hpp"
 #include "bench_config.hpp"
+#include "bench_summary.hpp"
 #include "qplan/bridge/bench_planner.hpp"
 #include "qplan/bridge/benchmark_log.hpp"
 #include "qplan/file_io.hpp"
@@ -28,6 +29,8 @@ class BenchReport {
   /// Opens the outputs in `out_dir` (which must exist).
   BenchReport(const BenchConfig& config, const std::string& out_dir);
 
+  /// Starts a task set (before its first addTask).
+  void beginTaskSet(const TaskSet& set);
   /// One task's runs: the Benchmark's recorded experiment and the task's
   /// planners, in config order.
   void addTask(const TaskSet& set, std::size_t index,
@@ -44,21 +47,23 @@ class BenchReport {
   int writeDatabase(const BenchOptions& options) const;
 
  private:
-  struct Tally {
-    int runs = 0, successes = 0;
-    std::vector<double> times, ratios, simplified_ratios, checks;
-    std::vector<double> replans, global_times;  // planners that report ExecutionStats
-  };
-
   const BenchConfig& config_;
   std::string out_dir_;
   AtomicOutputFile csv_file_;
   std::ostream& csv_;
   EpisodeDumpFile dump_;
-  nlohmann::json summary_;
-  std::ostringstream table_, ceilings_;
-  std::map<std::string, Tally> tally_;  // the current task set's, by planner name
+  BenchSummary summary_;
+  /// With --shard: the current task set's experiments, one line per task.
+  std::unique_ptr<EpisodeDumpFile> experiments_;
   std::vector<std::string> logs_;
 };
+
+/// Planner Arena: OMPL's ompl_benchmark_statistics.py (options.statistics_script;
+/// skipped with a message when it is absent) converts `logs` into
+/// out_dir/bench.db, built under a partial name; its runs table must have
+/// `expected` rows. Returns 0, or 1 on a mismatch; throws Error when the
+/// script fails. Used by a bench run and by `qplan merge`.
+int writeBenchDatabase(const std::string& out_dir, const std::vector<std::string>& logs,
+                       std::size_t expected, const BenchOptions& options);
 
 }  // namespace qplan::app

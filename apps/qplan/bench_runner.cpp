@@ -77,7 +77,7 @@ void runTask(const BenchConfig& config, const TaskSet& set, std::size_t index, d
     planners.push_back(config.planners[pi].make(si, {task.map, task.true_map, world_of}));
     bench.addPlanner(planners.back());
   }
-  const auto task_index = static_cast<long>(index);
+  const auto task_index = static_cast<long>(task.index);
   bench.setPostRunEvent([&](const ob::PlannerPtr& planner, ot::Benchmark::RunProperties& run) {
     recordRun(*planner->as<bridge::BenchPlanner>(), task_index, task.optimal, run);
   });
@@ -94,6 +94,10 @@ void runTask(const BenchConfig& config, const TaskSet& set, std::size_t index, d
 
 }  // namespace
 
+void addBenchExperimentParameters(double robot_radius_cells, bridge::MergedBenchmarkLog& log) {
+  log.addExperimentParameter("robot radius cells", "REAL", std::to_string(robot_radius_cells));
+}
+
 void runBenchTasks(const BenchConfig& config, BenchReport& report, bool quiet) {
   ompl::RNG::setSeed(config.seed + 1);  // OMPL's global sampler seed: before any sampler exists
   ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
@@ -105,7 +109,8 @@ void runBenchTasks(const BenchConfig& config, BenchReport& report, bool quiet) {
   auto last = t0;
   for (const TaskSet& set : config.task_sets) {
     bridge::MergedBenchmarkLog log(set.name);
-    log.addExperimentParameter("robot radius cells", "REAL", std::to_string(config.robot_radius));
+    addBenchExperimentParameters(config.robot_radius, log);
+    report.beginTaskSet(set);
     for (std::size_t ti = 0; ti < set.tasks.size(); ++ti) {
       runTask(config, set, ti, max_time, log, report);
       const auto now = Clock::now();

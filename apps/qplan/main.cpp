@@ -13,7 +13,9 @@
 #include "qplan/runtime/components.hpp"
 #ifdef QPLAN_HAVE_BENCH
 #include "bench.hpp"
+#include "merge.hpp"
 #include "plan_cli.hpp"
+#include "sweep.hpp"
 #endif
 #include "qplan/check/plugin_checks.hpp"
 #include "qplan/config.hpp"
@@ -116,6 +118,13 @@ std::string reportScript() {
   } catch (const Error& e) {
     throw Error(std::string(e.what()) + "; or set QPLAN_REPORT_SCRIPT");
   }
+}
+
+/// `qplan merge`'s report (scripts/report/sweep_report.py, installed next to
+/// make_report.py; QPLAN_SWEEP_REPORT_SCRIPT overrides, "" for none).
+std::string sweepReportScript() {
+  if (const char* env = std::getenv("QPLAN_SWEEP_REPORT_SCRIPT")) return env;
+  return tryFindDataFile("report/sweep_report.py");
 }
 
 int runReport(const std::vector<std::string>& dirs, const std::string& out) {
@@ -366,8 +375,38 @@ int main(int argc, char** argv) {
   bench->add_option("--set", bench_options.overrides,
                     "Override a config value: key.path=value (repeatable)");
   bench->add_flag("--quiet", bench_options.quiet, "No progress on stderr");
+  bench->add_option("--task-set", bench_options.task_sets,
+                    "Only this task set (repeatable; default: all)");
+  bench->add_option("--planner", bench_options.planners,
+                    "Only this planner (repeatable; default: all)");
+  bench->add_option("--shard", bench_options.shard,
+                    "Run shard i of N (i/N, 0 <= i < N): the tasks k with k mod N == i, counted "
+                    "across the task sets; `qplan merge` joins the shards of a sweep");
 
   app::PlanCommand plan_command(cli, non_empty);
+
+  auto* sweep = cli.add_subcommand(
+      "sweep", "Run the jobs of a sweep file (seeds x configs x ...), one process per job");
+  app::SweepOptions sweep_options;
+  std::string sweep_path;
+  sweep->add_option("sweep", sweep_path, "Sweep YAML (docs/scale-out.md)")->required();
+  sweep->add_option("--out", sweep_options.out, "Sweep folder (default: the file's `out`)")
+      ->check(non_empty);
+  sweep->add_flag("--list", sweep_options.list, "Print the selected job ids, one per line");
+  sweep->add_flag("--long", sweep_options.long_list, "With --list: also each job's command");
+  sweep->add_option("--job", sweep_options.jobs, "Run only this job id (repeatable)");
+  sweep->add_option("--shard", sweep_options.shard,
+                    "Run shard i of N (i/N, 0 <= i < N): the selected jobs k with k mod N == i");
+
+  auto* merge = cli.add_subcommand(
+      "merge", "Merge a sweep's finished jobs: table over seeds, merged benches, report");
+  app::MergeOptions merge_options;
+  std::string merge_dir;
+  merge->add_option("dir", merge_dir, "Sweep folder (holds sweep.json)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  merge->add_flag("--allow-partial", merge_options.allow_partial,
+                  "Merge what is complete and exit 0 when jobs are missing or failed");
 #endif
   cli.add_subcommand("plugins", "List the plugins on the search path");
 
@@ -415,8 +454,19 @@ int main(int argc, char** argv) {
     }
     if (*report) return runReport(report_dirs, report_out);
 #ifdef QPLAN_HAVE_BENCH
-    if (*bench) return app::runBench(config_path, bench_out, bench_options);
+    if (*bench) {
+      bench_options.command_line = command_line;
+      return app::runBench(config_path, bench_out, bench_options);
+    }
     if (plan_command.selected()) return plan_command.run(command_line);
+    if (*sweep) return app::runSweep(sweep_path, sweep_options);
+    if (*merge) {
+      merge_options.bench = bench_options;
+      merge_options.python = app::systemPython();
+      merge_options.bench.python = merge_options.python;
+      merge_options.report_script = sweepReportScript();
+      return app::runMerge(merge_dir, merge_options);
+    }
 #endif
     if (*eval) return runEval(config_path, overrides, weights, episodes, seed, json, dump_path);
     if (*check_plugin) return runCheckPlugin(check_target, overrides);

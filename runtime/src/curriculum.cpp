@@ -13,7 +13,7 @@
 #include "qplan/errors.hpp"
 #include "qplan/exploration.hpp"
 #include "qplan/file_io.hpp"
-#include "run_folder.hpp"
+#include "qplan/runtime/run_folder.hpp"
 #include "training_checkpoint.hpp"
 
 namespace qplan::app {
@@ -213,13 +213,12 @@ const std::vector<std::string> kCurriculumOutputs{"run.json", "curriculum.json"}
 
 }  // namespace
 
-std::vector<CurriculumRun> runCurriculum(const std::string& curriculum_path,
-                                         const std::string& out_dir,
-                                         const CurriculumOptions& options,
-                                         const ProgressFn& progress) {
-  Params file = loadConfigFile(curriculum_path);
-  const Plan plan = readPlan(file, options);
-  // Check every stage of every algorithm before the first (long) training run.
+namespace {
+
+/// Checks every stage config of every algorithm (the curriculum file, then
+/// each stage as adapted to each algorithm); returns the run's config hash.
+std::string checkedConfigHash(const std::string& curriculum_path, const Params& file,
+                              const Plan& plan, const CurriculumOptions& options) {
   std::string all_configs = toYaml(file);
   for (const auto& algorithm : plan.algorithms)
     for (const auto& stage : plan.stages) {
@@ -232,10 +231,30 @@ std::vector<CurriculumRun> runCurriculum(const std::string& curriculum_path,
                           stage.name + ", algorithm " + algorithm.name + ")");
       }
     }
+  return hashText(all_configs);
+}
+
+}  // namespace
+
+std::string curriculumConfigHash(const std::string& curriculum_path,
+                                 const CurriculumOptions& options) {
+  Params file = loadConfigFile(curriculum_path);
+  const Plan plan = readPlan(file, options);
+  return checkedConfigHash(curriculum_path, file, plan, options);
+}
+
+std::vector<CurriculumRun> runCurriculum(const std::string& curriculum_path,
+                                         const std::string& out_dir,
+                                         const CurriculumOptions& options,
+                                         const ProgressFn& progress) {
+  Params file = loadConfigFile(curriculum_path);
+  const Plan plan = readPlan(file, options);
+  // Check every stage of every algorithm before the first (long) training run.
+  const std::string config_hash = checkedConfigHash(curriculum_path, file, plan, options);
   nlohmann::json fields;
   fields["kind"] = "curriculum";
   fields["command"] = options.command_line;
-  fields["config_hash"] = hashText(all_configs);
+  fields["config_hash"] = config_hash;
   fields["plugins"] = nlohmann::json::array();  // each stage's run.json lists its own
   const bool resuming = prepareRunFolder(out_dir, options.folder, kCurriculumOutputs);
   if (resuming) {

@@ -113,4 +113,67 @@ void EpisodeDumpFile::commit() {
   commitPartialFile(impl_->partial, path_);
 }
 
+struct DumpLineReader::Impl {
+  gzFile file = nullptr;  // gzread also reads an uncompressed file as it is
+  std::string buffer;
+  std::size_t pos = 0;
+  bool eof = false;
+};
+
+DumpLineReader::DumpLineReader(std::string path)
+    : path_(std::move(path)), impl_(std::make_unique<Impl>()) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path_, ec))
+    throw FileFormatError(path_ + ": not found or not a regular file");
+  impl_->file = gzopen(path_.c_str(), "rb");
+  if (!impl_->file) throw FileFormatError(path_ + ": cannot open for reading");
+  gzbuffer(impl_->file, 1 << 17);
+}
+
+DumpLineReader::~DumpLineReader() {
+  if (impl_->file) gzclose(impl_->file);
+}
+
+bool DumpLineReader::next(std::string& line) {
+  constexpr std::size_t kMaxLine = std::size_t{256} << 20;
+  line.clear();
+  for (;;) {
+    const std::size_t newline = impl_->buffer.find('\n', impl_->pos);
+    if (newline != std::string::npos) {
+      line.append(impl_->buffer, impl_->pos, newline - impl_->pos);
+      impl_->pos = newline + 1;
+      ++line_number_;
+      return true;
+    }
+    line.append(impl_->buffer, impl_->pos, std::string::npos);
+    impl_->buffer.clear();
+    impl_->pos = 0;
+    if (line.size() > kMaxLine)
+      throw FileFormatError(path_ + ":" + std::to_string(line_number_ + 1) +
+                            ": a line longer than 256 MiB");
+    if (impl_->eof) {
+      if (!line.empty())
+        throw FileFormatError(path_ + ":" + std::to_string(line_number_ + 1) +
+                              ": the last line has no newline (a truncated file?)");
+      return false;
+    }
+    impl_->buffer.resize(1 << 16);
+    const int n = gzread(impl_->file, impl_->buffer.data(), static_cast<unsigned>(1 << 16));
+    if (n < 0) {
+      int code = 0;
+      const char* message = gzerror(impl_->file, &code);
+      throw FileFormatError(path_ + ": read failed: " + (message ? message : "unknown error"));
+    }
+    impl_->buffer.resize(static_cast<std::size_t>(n));
+    if (n == 0) {
+      int code = 0;
+      gzerror(impl_->file, &code);
+      if (code != Z_OK && code != Z_BUF_ERROR)
+        throw FileFormatError(path_ + ": read failed (corrupt gzip data)");
+      if (code == Z_BUF_ERROR) throw FileFormatError(path_ + ": truncated gzip data");
+      impl_->eof = true;
+    }
+  }
+}
+
 }  // namespace qplan::app

@@ -1,4 +1,4 @@
-#include "run_folder.hpp"
+#include "qplan/runtime/run_folder.hpp"
 
 #include <algorithm>
 #include <cstdio>

@@ -14,7 +14,7 @@
 #include "qplan/rng.hpp"
 #include "qplan/runtime/components.hpp"
 #include "qplan/runtime/episode_dump.hpp"
-#include "run_folder.hpp"
+#include "qplan/runtime/run_folder.hpp"
 #include "training_checkpoint.hpp"
 
 namespace qplan::app {

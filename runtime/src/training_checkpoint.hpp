@@ -38,10 +38,6 @@ struct LoopState {
   std::vector<RoundMetrics> rounds;
 };
 
-/// The config_hash train() records in run.json for `config` (the config as
-/// used, every default filled in). Builds the plugins, like validateTrainingConfig.
-std::string trainingConfigHash(Params config);
-
 /// The names qplan's `train` writes into its folder (for --overwrite).
 const std::vector<std::string>& trainingOutputs();
 

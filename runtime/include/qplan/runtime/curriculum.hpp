@@ -46,6 +46,12 @@ struct CurriculumOptions {
   FolderMode folder = FolderMode::Fresh;
 };
 
+/// The config_hash a curriculum run of `curriculum_path` with `options`
+/// records in its run.json (after checking every stage config, like
+/// runCurriculum). Throws ConfigError as runCurriculum does.
+std::string curriculumConfigHash(const std::string& curriculum_path,
+                                 const CurriculumOptions& options);
+
 /// Checks every stage config of every algorithm before training anything,
 /// then trains stage by stage. Writes <out>/<algorithm>/<stage>/ (the outputs
 /// of `qplan train`, plus test_episodes.jsonl.gz) and <out>/curriculum.json.

@@ -93,6 +93,10 @@ TrainingResult train(Params config, const std::string& out_dir, const ProgressFn
 /// and rejects bad or unused keys. Does not read `init_weights`.
 void validateTrainingConfig(Params config);
 
+/// The config_hash train() records in run.json for `config` (checked like
+/// validateTrainingConfig; `qplan sweep` compares it to skip complete jobs).
+std::string trainingConfigHash(Params config);
+
 /// Reads the `training` section (filling in defaults).
 TrainingSchedule readSchedule(Params& section);
 

@@ -4,7 +4,8 @@
 // overwrites qplan's own outputs there or resumes the same run, and every run
 // folder holds a manifest, run.json, whose `state` says whether the run is
 // running (or was killed), complete or failed.
-// Private to libqplan_runtime (training.cpp, curriculum.cpp).
+// Used by libqplan_runtime (train, curriculum) and by the qplan command
+// (bench, sweep): every run folder has the same manifest.
 #include <exception>
 #include <nlohmann/json.hpp>
 #include <string>
