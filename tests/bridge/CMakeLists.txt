@@ -87,3 +87,13 @@ if(TARGET qplan_policy_planner)
              LIBS qplan_policy_planner qplan::maps qplan_alloc_counter)
   add_dependencies(test_policy_fast_path qplan_ego_patch qplan_double_bp_q)
 endif()
+
+# `qplan sweep`, `qplan merge` and `qplan bench --shard` (issue #13).
+if(TARGET qplan_bench_app)
+  foreach(name test_sweep test_bench_shards)
+    qplan_test(${name} SOURCES ${name}.cpp LIBS qplan_bench_app nlohmann_json::nlohmann_json)
+    target_compile_definitions(${name} PRIVATE QPLAN_BINARY="$<TARGET_FILE:qplan>")
+    add_dependencies(${name} qplan qplan_grid_env qplan_sector3 qplan_ego_patch qplan_double_bp_q
+                     qplan_double_q_tabular qplan_replay_per qplan_replay_uniform)
+  endforeach()
+endif()

@@ -1,0 +1,44 @@
+#pragma once
+// Shared by the sweep and sharded-bench tests (test_sweep, test_bench_shards):
+// running the qplan binary and reading its outputs.
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace qplan_test {
+
+struct CommandResult {
+  int rc = -1;
+  std::string output;  // stdout and stderr
+};
+
+/// Runs `qplan ARGS` (ARGS: shell words, quoted by the caller) in `cwd`.
+inline CommandResult runQplan(const std::string& args, const std::string& cwd = ".") {
+  const std::string command =
+      "cd '" + cwd + "' && '" + std::string(QPLAN_BINARY) + "' " + args + " 2>&1";
+  CommandResult r;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return r;
+  char buffer[4096];
+  std::size_t n = 0;
+  while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) r.output.append(buffer, n);
+  const int status = pclose(pipe);
+  r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+inline std::string readText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+inline nlohmann::json readJson(const std::string& path) {
+  return nlohmann::json::parse(readText(path));
+}
+
+}  // namespace qplan_test
