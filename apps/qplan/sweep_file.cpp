@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <set>
 
 #include "qplan/config.hpp"
@@ -121,20 +122,39 @@ Sweep readSweepFile(const std::string& path) {
   sweep.command = file.getChoice("command", {"train", "curriculum", "bench"}, "train");
   const std::string& command = sweep.command;
 
-  // configs: label -> path
+  // configs: a map label -> path, or a list of paths labelled by file stem
+  // (by folder-stem when two stems are equal).
   std::vector<std::pair<std::string, std::string>> configs;  // label, path as written
   {
     if (!file.has("configs")) file.fail("configs", "expected a map of label: config path");
-    Params c = file.child("configs");
-    for (const auto& label : c.keys()) {
-      if (safe(label) != label)
-        c.fail(label, "a config label is letters, digits, '.', '_' or '-' (it is part of job ids)");
-      configs.emplace_back(label, c.getString(label));
-      const std::string resolved = resolveConfigPath(c, configs.back().second);
-      std::error_code ec;
-      if (!fs::is_regular_file(resolved, ec)) c.fail(label, "no such file: " + resolved);
+    const bool is_map = file.node()->find("configs")->kind == Params::Node::Kind::Map;
+    if (is_map) {
+      Params c = file.child("configs");
+      for (const auto& label : c.keys()) configs.emplace_back(label, c.getString(label));
+    } else {
+      std::map<std::string, int> stems;
+      const auto paths = file.getStringList("configs", {});
+      for (const auto& p : paths) ++stems[fs::path(p).stem().string()];
+      for (const auto& p : paths) {
+        const fs::path config_path(p);
+        std::string label = config_path.stem().string();
+        if (stems[label] > 1) label = config_path.parent_path().filename().string() + "-" + label;
+        configs.emplace_back(safe(label), p);
+      }
     }
     if (configs.empty()) file.fail("configs", "expected at least one config");
+    std::set<std::string> labels;
+    for (const auto& [label, written] : configs) {
+      if (label.empty() || safe(label) != label)
+        file.fail("configs", "config label '" + label +
+                                 "': letters, digits, '.', '_' or '-' (it is part of job ids)");
+      if (!labels.insert(label).second)
+        file.fail("configs", "two configs get the label '" + label +
+                                 "'; name them: configs: {label: path, ...}");
+      const std::string resolved = resolveConfigPath(file, written);
+      std::error_code ec;
+      if (!fs::is_regular_file(resolved, ec)) file.fail("configs", "no such file: " + resolved);
+    }
   }
   std::vector<long> seeds{-1};
   if (file.has("seeds")) {
@@ -180,9 +200,8 @@ Sweep readSweepFile(const std::string& path) {
               for (int shard = 0; shard < shards; ++shard) {
                 SweepJob j;
                 j.command = command;
-                j.config = fs::absolute(resolveConfigPath(file.child("configs"), written))
-                               .lexically_normal()
-                               .string();
+                j.config =
+                    fs::absolute(resolveConfigPath(file, written)).lexically_normal().string();
                 j.config_label = label;
                 j.variant = variant;
                 j.algorithm = algorithm;

@@ -106,6 +106,28 @@ TEST(SweepFile, TheGridIsTheProductOfItsAxes) {
   EXPECT_EQ(sweep.jobs[0].arguments("OUT", true).back(), "--resume");
 }
 
+TEST(SweepFile, AListOfConfigsIsLabelledByStemOrFolderAndStem) {
+  BenchScratch s("sweep-list");
+  const auto one = qplan::app::readSweepFile(
+      s.write("a.yaml", "command: train\nconfigs: [" + kSrc + "/configs/paper/empty.yaml, " + kSrc +
+                            "/configs/paper/sparse.yaml]\n"));
+  ASSERT_EQ(one.jobs.size(), 2u);
+  EXPECT_EQ(one.jobs[0].config_label, "empty");
+  EXPECT_EQ(one.jobs[1].config_label, "sparse");
+  const auto two = qplan::app::readSweepFile(s.write(
+      "b.yaml", "command: curriculum\nconfigs: [" + kSrc + "/configs/paper/curriculum.yaml, " +
+                    kSrc + "/configs/qplan/curriculum.yaml]\n"));
+  ASSERT_EQ(two.jobs.size(), 2u);
+  EXPECT_EQ(two.jobs[0].config_label, "paper-curriculum");
+  EXPECT_EQ(two.jobs[1].config_label, "qplan-curriculum");
+  EXPECT_EQ(two.jobs[0].seed, -1);  // no seeds: the config's own
+  EXPECT_NE(configError(s.write("c.yaml", "command: train\nconfigs: [" + kSrc +
+                                              "/configs/paper/empty.yaml, " + kSrc +
+                                              "/configs/paper/empty.yaml]\n"))
+                .find("two configs get the label"),
+            std::string::npos);
+}
+
 TEST(SweepFile, BadInputIsAConfigErrorNamingTheKey) {
   BenchScratch s("sweep-bad");
   const std::string config = kSrc + "/configs/paper/empty.yaml";
