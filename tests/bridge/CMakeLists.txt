@@ -92,7 +92,8 @@ endif()
 if(TARGET qplan_bench_app)
   foreach(name test_sweep test_bench_shards)
     qplan_test(${name} SOURCES ${name}.cpp LIBS qplan_bench_app nlohmann_json::nlohmann_json)
-    target_compile_definitions(${name} PRIVATE QPLAN_BINARY="$<TARGET_FILE:qplan>")
+    target_compile_definitions(${name} PRIVATE QPLAN_BINARY="$<TARGET_FILE:qplan>"
+                               QPLAN_SYSTEM_PYTHON="${QPLAN_SYSTEM_PYTHON}")
     add_dependencies(${name} qplan qplan_grid_env qplan_sector3 qplan_ego_patch qplan_double_bp_q
                      qplan_double_q_tabular qplan_replay_per qplan_replay_uniform)
   endforeach()

@@ -335,3 +335,41 @@ TEST(Merge, NamesMissingAndFailedJobsAndMergesPartiallyOnlyWhenAsked) {
   EXPECT_EQ(not_a_sweep.rc, 2) << not_a_sweep.output;
   EXPECT_NE(not_a_sweep.output.find("sweep.json"), std::string::npos) << not_a_sweep.output;
 }
+
+TEST(Merge, ACurriculumSweepsEpisodesAreMergedAndReplay) {
+  BenchScratch s("merge-episodes");
+  const std::string sweep = s.write("s.yaml",
+                                    "command: curriculum\n"
+                                    "configs: {paper: " +
+                                        kSrc +
+                                        "/configs/paper/curriculum.yaml}\n"
+                                        "algorithms: [double_q_tabular]\n"
+                                        "seeds: [1, 2]\n"
+                                        "set: [training.episodes=40, training.eval_episodes=10, "
+                                        "training.test_episodes=30]\n");
+  const std::string out = s.dir.string() + "/out";
+  const auto run = runQplan("sweep '" + sweep + "' --out '" + out + "'");
+  ASSERT_EQ(run.rc, 0) << run.output;
+  const auto merged = runQplan("merge '" + out + "'");
+  ASSERT_EQ(merged.rc, 0) << merged.output;
+  const auto table = readJson(out + "/merged/table.json");
+  ASSERT_EQ(table["rows"].size(), 4u);  // empty, sparse, dense, special
+  EXPECT_TRUE(table.contains("paper"));
+  for (const auto& row : table["rows"]) {
+    EXPECT_EQ(row["dirs"].size(), 2u);
+    const std::string dump = out + "/merged/episodes/paper-double_q_tabular-" +
+                             row["stage"].get<std::string>() + ".jsonl.gz";
+    ASSERT_TRUE(fs::exists(dump)) << dump;
+    const std::string verify = std::string(QPLAN_SYSTEM_PYTHON) + " '" + kSrc +
+                               "/scripts/verify_episodes.py' '" + dump + "' 2>&1";
+    FILE* pipe = popen(verify.c_str(), "r");
+    ASSERT_NE(pipe, nullptr);
+    std::string report;
+    char buffer[4096];
+    for (std::size_t n; (n = fread(buffer, 1, sizeof buffer, pipe)) > 0;) report.append(buffer, n);
+    EXPECT_EQ(pclose(pipe), 0) << report;
+    EXPECT_NE(report.find("60 episodes"), std::string::npos) << report;  // 2 seeds x 30
+  }
+  EXPECT_TRUE(fs::exists(out + "/merged/report.md"));
+  EXPECT_TRUE(fs::exists(out + "/merged/figures/curve_empty.png"));
+}
