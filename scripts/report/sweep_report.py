@@ -480,7 +480,9 @@ def build_report(sw, stages, figures, warnings, out_dir):
                                 "" if job_seeds else " (the jobs set none: each config's own seed)"))
     configs = distinct((j["config_label"], display_path(j["config"])) for j in (sw.jobs[i] for i in sw.job_order))
     L.append("- configs: %s" % ", ".join("`%s` (`%s`)" % (mr.md(a), mr.md(b)) for a, b in configs))
-    L.append("- variants: %s" % ", ".join("`%s`" % mr.md(v) for v in distinct(r.variant for r in sw.rows)))
+    variants = [v for v in distinct(r.variant for r in sw.rows) if v]
+    L.append("- variants: %s" % (", ".join("`%s`" % mr.md(v) for v in variants) if variants
+                                 else "none (every job runs its config as written)"))
     L.append("- %ss: %s" % (axis_alg, ", ".join("`%s` (%s)" % (mr.md(a), mr.md(mr.display_name(a)))
                                                 for a in distinct(r.algorithm for r in sw.rows))))
     L.append("- %ss: %s" % (axis_stage, ", ".join("`%s`" % mr.md(s) for s in stages)))
