@@ -14,6 +14,8 @@ packages=(
   python3-matplotlib
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-14 libclang-rt-14-dev   # the fuzz preset: clang++-14 and libFuzzer
+  slurm-wlm munge               # slurm.sweep: a one-node Slurm cluster (slurmctld, slurmd, sbatch...) with its own munged
+  parallel                      # sweep.gnu_parallel and scripts/main.sh: GNU parallel runs `qplan sweep --job`
 )
 
 missing=()
