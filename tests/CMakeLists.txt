@@ -27,3 +27,18 @@ if(TARGET qplan_ompl_bridge)
                    "${CMAKE_CXX_FLAGS}")
   set_tests_properties(install.out_of_tree PROPERTIES TIMEOUT ${timeout} LABELS install)
 endif()
+
+# Sweep engines (issue #13): the same 4-job sweep run by GNU parallel, and as a
+# Slurm array job on a private one-node cluster that the test starts and
+# stops (tests/slurm/cluster.sh; it fails with the daemons' logs when they
+# cannot start). Both compare the merged table with a single-process run.
+qplan_test_timeout(timeout 300)
+add_test(NAME sweep.gnu_parallel
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/test_parallel_sweep.sh
+                 ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(sweep.gnu_parallel PROPERTIES TIMEOUT ${timeout} LABELS sweep)
+add_test(NAME slurm.sweep
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/test_slurm_sweep.sh
+                 ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(slurm.sweep PROPERTIES TIMEOUT ${timeout} LABELS slurm
+                     ENVIRONMENT QPLAN_TEST_TIMEOUT_SCALE=${QPLAN_TEST_TIMEOUT_SCALE})
