@@ -24,7 +24,10 @@
 # slurm_logs        prints the daemons' logs (to stderr).
 #
 # Globals it sets: SLURM_CLUSTER_DIR, SLURM_CONF (exported), SLURM_CTLD_PORT,
-# SLURM_SLURMD_PORT, SLURM_MUNGE_SOCKET. Nothing else in the environment or
+# SLURM_SLURMD_PORT, SLURM_MUNGE_SOCKET; it unsets every other SLURM_*,
+# SBATCH_*, SALLOC_*, SRUN_*, SQUEUE_*, SINFO_*, SCONTROL_* and SCANCEL_*
+# variable of the calling shell. Call it as `slurm_start DIR || ...` (its
+# steps are checked one by one; set -e must not cut them short). Nothing
 # outside DIR is touched, and a system Slurm or munged (or a second cluster of
 # this kind) running beside it is not disturbed.
 
@@ -165,6 +168,15 @@ slurm_start() {
     return 1
   fi
   SLURM_CLUSTER_DIR="$d"
+  # The client commands read many SLURM_*/SBATCH_*... variables (a test run
+  # from inside a Slurm job, or a user's SBATCH_PARTITION): none of them may
+  # leak into this cluster. SLURM_CONF is set below.
+  local v
+  for v in $(compgen -e); do
+    case "$v" in
+      SLURM_* | SBATCH_* | SALLOC_* | SRUN_* | SQUEUE_* | SINFO_* | SCONTROL_* | SCANCEL_*) unset "$v" ;;
+    esac
+  done
   # Private to this user: the daemons refuse group- or world-writable folders
   # for keys and sockets, and only this user may get credentials from the
   # private munged (munged.log warns "Socket is inaccessible" for others:
