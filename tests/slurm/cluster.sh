@@ -61,25 +61,31 @@ _slurm_pid_alive() {
   kill -0 "$pid" 2>/dev/null
 }
 
-# _slurm_wait_pidfile FILE SECONDS: waits until FILE names a live process.
+# _slurm_wait_pidfile FILE SECONDS [LOG]: waits until FILE names a live
+# process; gives up early when LOG says the daemon could not bind its port or
+# hit a fatal error.
 _slurm_wait_pidfile() {
   local deadline=$((SECONDS + $2))
   while [ $SECONDS -lt $deadline ]; do
     _slurm_pid_alive "$1" && return 0
+    if [ -n "${3:-}" ] && grep -qs -e "Address already in use" -e "fatal:" "$3"; then
+      return 1
+    fi
     sleep 0.2
   done
   return 1
 }
 
-# _slurm_kill PIDFILE NAME: SIGTERM, wait up to 15 s, then SIGKILL; waits for
-# the process to be gone (it is not our child, so poll kill -0).
+# _slurm_kill PIDFILE NAME [SIGNAL]: SIGNAL (TERM), wait up to 15 s, then
+# SIGKILL; waits for the process to be gone (it is not our child, so poll
+# kill -0).
 _slurm_kill() {
-  local file="$1" name="$2" pid i
+  local file="$1" name="$2" sig="${3:-TERM}" pid i
   [ -s "$file" ] || return 0
   pid="$(cat "$file" 2>/dev/null)"
   [[ "$pid" =~ ^[0-9]+$ ]] || return 0
   if kill -0 "$pid" 2>/dev/null; then
-    kill -TERM "$pid" 2>/dev/null
+    kill -"$sig" "$pid" 2>/dev/null
     for ((i = 0; i < 75; i++)); do
       kill -0 "$pid" 2>/dev/null || break
       sleep 0.2
@@ -94,6 +100,25 @@ _slurm_kill() {
     fi
   fi
   rm -f "$file"
+}
+
+# _slurm_port_clash DIR: a daemon of this start failed to bind its port.
+_slurm_port_clash() {
+  grep -qs "Address already in use" "$1/log/slurmctld.log" "$1/log/slurmd.log" \
+    "$1/log/slurmctld.stderr" "$1/log/slurmd.stderr"
+}
+
+# _slurm_retry DIR ATTEMPT: stops slurmd and slurmctld of a failed attempt
+# and clears their state, keeping the logs in log/attempt-N/.
+_slurm_retry() {
+  _slurm_say "attempt $2: a port was taken before the daemons bound it; again with new ports"
+  # SIGKILL: on SIGTERM slurmd would first try to reach the controller's
+  # port, which the other program holds (MessageTimeout, 10 s). No job ran.
+  _slurm_kill "$1/run/slurmd.pid" slurmd KILL
+  _slurm_kill "$1/run/slurmctld.pid" slurmctld KILL
+  mkdir -p "$1/log/attempt-$2"
+  mv "$1"/log/slurm* "$1/log/attempt-$2/" 2>/dev/null
+  rm -rf "${1:?}"/state/* "${1:?}"/spool/*
 }
 
 slurm_logs() {
@@ -232,16 +257,20 @@ slurm_start() {
     sleep 0.2
   done
 
-  # --- slurm.conf
-  read -r SLURM_CTLD_PORT SLURM_SLURMD_PORT < <(_slurm_free_ports) || true
-  if ! [[ "${SLURM_CTLD_PORT:-}" =~ ^[0-9]+$ && "${SLURM_SLURMD_PORT:-}" =~ ^[0-9]+$ ]]; then
-    _slurm_say "could not choose two free ports"
-    slurm_stop
-    return 1
-  fi
-  : >"$d/etc/plugstack.conf"
-  export SLURM_CONF="$d/etc/slurm.conf"
-  cat >"$SLURM_CONF" <<EOF
+  # --- slurm.conf, slurmctld, slurmd. The ports were free a moment ago;
+  # should another program take one first, a daemon fails to bind: try
+  # again with new ports (three attempts).
+  local attempt state=""
+  for attempt in 1 2 3; do
+    read -r SLURM_CTLD_PORT SLURM_SLURMD_PORT < <(_slurm_free_ports) || true
+    if ! [[ "${SLURM_CTLD_PORT:-}" =~ ^[0-9]+$ && "${SLURM_SLURMD_PORT:-}" =~ ^[0-9]+$ ]]; then
+      _slurm_say "could not choose two free ports"
+      slurm_stop
+      return 1
+    fi
+    : >"$d/etc/plugstack.conf"
+    export SLURM_CONF="$d/etc/slurm.conf"
+    cat >"$SLURM_CONF" <<EOF
 # Written by tests/slurm/cluster.sh for a private one-node test cluster.
 ClusterName=qplantest
 SlurmctldHost=localhost
@@ -289,45 +318,61 @@ NodeName=localhost NodeAddr=127.0.0.1 CPUs=$nprocs RealMemory=$mem_mb State=UNKN
 PartitionName=debug Nodes=localhost Default=YES MaxTime=INFINITE State=UP
 EOF
 
-  # --- slurmctld (fresh state: -c), slurmd (-N: the node is "localhost"
-  # whatever this machine's hostname).
-  "$sbin/slurmctld" -c >"$d/log/slurmctld.stderr" 2>&1
-  rc=$?
-  if [ $rc -ne 0 ] || ! _slurm_wait_pidfile "$d/run/slurmctld.pid" 15; then
-    _slurm_say "slurmctld did not start (exit $rc)"
-    slurm_logs
-    slurm_stop
-    return 1
-  fi
-  "$sbin/slurmd" -N localhost >"$d/log/slurmd.stderr" 2>&1
-  rc=$?
-  if [ $rc -ne 0 ] || ! _slurm_wait_pidfile "$d/run/slurmd.pid" 15; then
-    _slurm_say "slurmd did not start (exit $rc)"
-    slurm_logs
-    slurm_stop
-    return 1
-  fi
+    # --- slurmctld (fresh state: -c), slurmd (-N: the node is "localhost"
+    # whatever this machine's hostname).
+    "$sbin/slurmctld" -c >"$d/log/slurmctld.stderr" 2>&1
+    rc=$?
+    if [ $rc -ne 0 ] || ! _slurm_wait_pidfile "$d/run/slurmctld.pid" 15 "$d/log/slurmctld.log"; then
+      if [ $attempt -lt 3 ] && _slurm_port_clash "$d"; then
+        _slurm_retry "$d" $attempt
+        continue
+      fi
+      _slurm_say "slurmctld did not start (exit $rc)"
+      slurm_logs
+      slurm_stop
+      return 1
+    fi
+    "$sbin/slurmd" -N localhost >"$d/log/slurmd.stderr" 2>&1
+    rc=$?
+    if [ $rc -ne 0 ] || ! _slurm_wait_pidfile "$d/run/slurmd.pid" 15 "$d/log/slurmd.log"; then
+      if [ $attempt -lt 3 ] && _slurm_port_clash "$d"; then
+        _slurm_retry "$d" $attempt
+        continue
+      fi
+      _slurm_say "slurmd did not start (exit $rc)"
+      slurm_logs
+      slurm_stop
+      return 1
+    fi
 
-  deadline=$((SECONDS + SLURM_START_TIMEOUT))
-  local state=""
-  while :; do
-    state="$(timeout 10 sinfo --noheader --nodes=localhost --format=%T 2>>"$d/log/sinfo.stderr" | head -n 1)"
-    [ "$state" = idle ] && break
-    if ! _slurm_pid_alive "$d/run/slurmctld.pid" || ! _slurm_pid_alive "$d/run/slurmd.pid"; then
-      _slurm_say "a daemon exited during start (node state '${state}')"
-      slurm_logs
-      slurm_stop
-      return 1
-    fi
-    if [ $SECONDS -ge $deadline ]; then
-      _slurm_say "the node is not idle after ${SLURM_START_TIMEOUT} s (state '${state}')"
-      cat "$d/log/sinfo.stderr" >&2 2>/dev/null
-      timeout 10 scontrol show node localhost >&2 2>&1 || true
-      slurm_logs
-      slurm_stop
-      return 1
-    fi
-    sleep 0.3
+    deadline=$((SECONDS + SLURM_START_TIMEOUT))
+    while :; do
+      # Before asking: with a port taken by another program, sinfo would
+      # wait for an answer from that program instead.
+      if ! _slurm_pid_alive "$d/run/slurmctld.pid" || ! _slurm_pid_alive "$d/run/slurmd.pid" ||
+        _slurm_port_clash "$d"; then
+        if [ $attempt -lt 3 ] && _slurm_port_clash "$d"; then
+          _slurm_retry "$d" $attempt
+          continue 2
+        fi
+        _slurm_say "a daemon exited during start (node state '${state}')"
+        slurm_logs
+        slurm_stop
+        return 1
+      fi
+      state="$(timeout 5 sinfo --noheader --nodes=localhost --format=%T 2>>"$d/log/sinfo.stderr" | head -n 1)"
+      [ "$state" = idle ] && break
+      if [ $SECONDS -ge $deadline ]; then
+        _slurm_say "the node is not idle after ${SLURM_START_TIMEOUT} s (state '${state}')"
+        cat "$d/log/sinfo.stderr" >&2 2>/dev/null
+        timeout 10 scontrol show node localhost >&2 2>&1 || true
+        slurm_logs
+        slurm_stop
+        return 1
+      fi
+      sleep 0.3
+    done
+    break
   done
   _slurm_say "up in $d (slurmctld port $SLURM_CTLD_PORT, slurmd port $SLURM_SLURMD_PORT, $nprocs CPUs, ${mem_mb} MB, user $user uid $uid group $group)"
   return 0
