@@ -23,6 +23,11 @@
 #                   slurm_start never ran or failed halfway.
 # slurm_logs        prints the daemons' logs (to stderr).
 #
+# A watchdog (started by slurm_start, stopped by slurm_stop) stops the
+# cluster when the shell that sourced this file ($$) is gone without calling
+# slurm_stop: killed by a signal no trap sees, such as ctest's SIGKILL at a
+# TIMEOUT. The daemons never outlive their test.
+#
 # Globals it sets: SLURM_CLUSTER_DIR, SLURM_CONF (exported), SLURM_CTLD_PORT,
 # SLURM_SLURMD_PORT, SLURM_MUNGE_SOCKET; it unsets every other SLURM_*,
 # SBATCH_*, SALLOC_*, SRUN_*, SQUEUE_*, SINFO_*, SCONTROL_* and SCANCEL_*
@@ -33,6 +38,7 @@
 
 SLURM_CLUSTER_DIR=""
 SLURM_START_TIMEOUT="${SLURM_START_TIMEOUT:-60}"
+_SLURM_LIB="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd -P)/$(basename "${BASH_SOURCE[0]}")"
 
 _slurm_say() { echo "slurm-cluster: $*" >&2; }
 
@@ -137,9 +143,23 @@ slurm_logs() {
   echo "----- end of cluster logs" >&2
 }
 
+# _slurm_watchdog OWNER DIR: runs detached; waits for process OWNER to end,
+# then stops the cluster in DIR unless slurm_stop has (it removes the
+# watchdog's pid file first).
+_slurm_watchdog() {
+  while kill -0 "$1" 2>/dev/null; do sleep 1; done
+  [ -e "$2/run/watchdog.pid" ] || return 0
+  rm -f "$2/run/watchdog.pid"
+  _slurm_say "process $1 ended without slurm_stop; stopping the cluster in $2"
+  SLURM_CLUSTER_DIR="$2"
+  export SLURM_CONF="$2/etc/slurm.conf"
+  slurm_stop
+}
+
 slurm_stop() {
   local d="$SLURM_CLUSTER_DIR" i
   [ -n "$d" ] || return 0
+  _slurm_kill "$d/run/watchdog.pid" watchdog
   if _slurm_pid_alive "$d/run/slurmctld.pid" &&
     [ -n "$(timeout 10 squeue --noheader --format=%i 2>/dev/null)" ]; then
     # Only this user can reach the private munged, so every job is ours.
@@ -208,6 +228,11 @@ slurm_start() {
   # intended).
   chmod 0700 "$d"
   mkdir -m 0700 "$d/munge" "$d/etc" "$d/spool" "$d/state" "$d/log" "$d/run" "$d/tmp"
+  # The watchdog: detached (setsid, its own session, stdio on a file, not on
+  # the caller's pipes), so that whatever kills the caller does not reach it.
+  (setsid bash -c '. "$1" && _slurm_watchdog "$2" "$3"' slurm-watchdog "$_SLURM_LIB" "$$" "$d" \
+    </dev/null >>"$d/log/watchdog.log" 2>&1 &
+    echo $! >"$d/run/watchdog.pid")
 
   local sbin=/usr/sbin
   local user uid group nprocs mem_mb rc
