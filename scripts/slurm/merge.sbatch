@@ -32,7 +32,9 @@ die() {
   exit 64
 }
 
-[ $# -ge 1 ] && [ $# -le 2 ] || die "usage: sbatch [--dependency=afterok:JOBID] merge.sbatch OUT [--allow-partial]"
+if [ $# -lt 1 ] || [ $# -gt 2 ]; then
+  die "usage: sbatch [--dependency=afterok:JOBID] merge.sbatch OUT [--allow-partial]"
+fi
 out="$1"
 [ -d "$out" ] || die "sweep folder '$out' not found (relative paths are taken from $PWD)"
 cmd=("${QPLAN:-qplan}" merge "$out")

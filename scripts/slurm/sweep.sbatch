@@ -45,7 +45,9 @@ die() {
   exit 64
 }
 
-[ $# -ge 1 ] && [ $# -le 2 ] || die "usage: sbatch --array=0-\$((N-1)) sweep.sbatch SWEEP.yaml [OUT]"
+if [ $# -lt 1 ] || [ $# -gt 2 ]; then
+  die "usage: sbatch --array=0-\$((N-1)) sweep.sbatch SWEEP.yaml [OUT]"
+fi
 sweep="$1"
 [ -f "$sweep" ] || die "sweep file '$sweep' not found (relative paths are taken from $PWD)"
 

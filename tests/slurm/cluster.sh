@@ -230,6 +230,7 @@ slurm_start() {
   mkdir -m 0700 "$d/munge" "$d/etc" "$d/spool" "$d/state" "$d/log" "$d/run" "$d/tmp"
   # The watchdog: detached (setsid, its own session, stdio on a file, not on
   # the caller's pipes), so that whatever kills the caller does not reach it.
+  # shellcheck disable=SC2016 # $1.. are the inner shell's arguments
   (setsid bash -c '. "$1" && _slurm_watchdog "$2" "$3"' slurm-watchdog "$_SLURM_LIB" "$$" "$d" \
     </dev/null >>"$d/log/watchdog.log" 2>&1 &
     echo $! >"$d/run/watchdog.pid")
