@@ -58,13 +58,24 @@ for s in socks:
 EOF
 }
 
-# _slurm_pid_alive PIDFILE: true when the file names a live process.
+# _slurm_running PID: the process exists and is not a zombie. The daemons
+# are reparented to PID 1 once they detach, and a zombie waits there until
+# PID 1 reaps it, which some container inits do late or never.
+_slurm_running() {
+  local stat
+  kill -0 "$1" 2>/dev/null || return 1
+  stat="$(cat "/proc/$1/stat" 2>/dev/null)" || return 1
+  stat="${stat##*) }"
+  [ "${stat%% *}" != Z ]
+}
+
+# _slurm_pid_alive PIDFILE: true when the file names a running process.
 _slurm_pid_alive() {
   local pid
   [ -s "$1" ] || return 1
   pid="$(cat "$1" 2>/dev/null)" || return 1
   [[ "$pid" =~ ^[0-9]+$ ]] || return 1
-  kill -0 "$pid" 2>/dev/null
+  _slurm_running "$pid"
 }
 
 # _slurm_wait_pidfile FILE SECONDS [LOG]: waits until FILE names a live
@@ -90,17 +101,17 @@ _slurm_kill() {
   [ -s "$file" ] || return 0
   pid="$(cat "$file" 2>/dev/null)"
   [[ "$pid" =~ ^[0-9]+$ ]] || return 0
-  if kill -0 "$pid" 2>/dev/null; then
+  if _slurm_running "$pid"; then
     kill -"$sig" "$pid" 2>/dev/null
     for ((i = 0; i < 75; i++)); do
-      kill -0 "$pid" 2>/dev/null || break
+      _slurm_running "$pid" || break
       sleep 0.2
     done
-    if kill -0 "$pid" 2>/dev/null; then
+    if _slurm_running "$pid"; then
       _slurm_say "$name (pid $pid) did not stop on SIGTERM within 15 s; SIGKILL"
       kill -KILL "$pid" 2>/dev/null
       for ((i = 0; i < 25; i++)); do
-        kill -0 "$pid" 2>/dev/null || break
+        _slurm_running "$pid" || break
         sleep 0.2
       done
     fi
@@ -147,7 +158,7 @@ slurm_logs() {
 # then stops the cluster in DIR unless slurm_stop has (it removes the
 # watchdog's pid file first).
 _slurm_watchdog() {
-  while kill -0 "$1" 2>/dev/null; do sleep 1; done
+  while _slurm_running "$1"; do sleep 1; done
   [ -e "$2/run/watchdog.pid" ] || return 0
   rm -f "$2/run/watchdog.pid"
   _slurm_say "process $1 ended without slurm_stop; stopping the cluster in $2"
@@ -159,7 +170,11 @@ _slurm_watchdog() {
 slurm_stop() {
   local d="$SLURM_CLUSTER_DIR" i
   [ -n "$d" ] || return 0
-  _slurm_kill "$d/run/watchdog.pid" watchdog
+  # The watchdog leads its own process group (setsid): end it and its sleep.
+  if _slurm_pid_alive "$d/run/watchdog.pid"; then
+    kill -KILL -- -"$(cat "$d/run/watchdog.pid")" 2>/dev/null
+  fi
+  _slurm_kill "$d/run/watchdog.pid" watchdog KILL
   if _slurm_pid_alive "$d/run/slurmctld.pid" &&
     [ -n "$(timeout 10 squeue --noheader --format=%i 2>/dev/null)" ]; then
     # Only this user can reach the private munged, so every job is ours.
