@@ -4,7 +4,8 @@
 # evaluation and test sets). The numbers mean nothing; what the tests check is
 # that sharded and parallel runs merge into exactly the single-process table.
 command: train
-configs: [../../configs/paper/empty.yaml]
+configs:
+  empty: ../../configs/paper/empty.yaml
 seeds: [1, 2]
 variants:
   base: []

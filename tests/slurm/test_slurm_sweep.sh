@@ -15,7 +15,8 @@
 #    finished jobs visible), each shard ran its own task id, and every job id
 #    of `qplan sweep --list` has its folder;
 # 4. runs the same sweep in one process (`qplan sweep S --out D2`, then
-#    `qplan merge D2`) and checks the two merged/table.csv are byte-identical.
+#    `qplan merge D2`) and checks the two merged/table.csv (and table.json)
+#    are byte-identical.
 # Any failure prints the daemons' logs and every slurm-*.out file. The daemons
 # are stopped in all cases (trap). If they cannot start, the test fails.
 # QPLAN_TEST_TIMEOUT_SCALE (sanitizer builds) stretches the job deadline.
@@ -138,9 +139,11 @@ t0=$SECONDS
 "$qplan" merge "$work/single" >"$work/single-merge.log" 2>&1 ||
   { cat "$work/single-merge.log" >&2; fail "single-process qplan merge exited non-zero"; }
 say "single process: $((SECONDS - t0)) s"
-if ! cmp "$submit/out/merged/table.csv" "$work/single/merged/table.csv"; then
-  diff "$submit/out/merged/table.csv" "$work/single/merged/table.csv" >&2 || true
-  fail "merged/table.csv of the Slurm run differs from the single-process run"
-fi
-say "merged/table.csv identical ($(wc -l <"$work/single/merged/table.csv") lines)"
+for f in table.csv table.json; do
+  if ! cmp "$submit/out/merged/$f" "$work/single/merged/$f"; then
+    diff "$submit/out/merged/$f" "$work/single/merged/$f" >&2 || true
+    fail "merged/$f of the Slurm run differs from the single-process run"
+  fi
+done
+say "merged/table.csv and table.json identical ($(wc -l <"$work/single/merged/table.csv") lines of table.csv)"
 echo "slurm.sweep: PASS"

@@ -9,7 +9,8 @@
 #    qplan sweep S --out P --job {}`, then `qplan merge P`, with S the 4-job
 #    tests/slurm/small_sweep.yaml: exit 0, a folder per listed job;
 # 2. `qplan sweep S --out D` (every job, one process) and `qplan merge D`:
-#    P/merged/table.csv and D/merged/table.csv are byte-identical;
+#    P/merged/table.csv and D/merged/table.csv (and table.json) are
+#    byte-identical;
 # 3. the parallel line again: exit 0, every job reported as skipped on stdout,
 #    and no file under P/jobs is written (same size and mtime for every file);
 # 4. a copy of P with one job folder deleted: `qplan merge` exits non-zero and
@@ -66,11 +67,13 @@ t0=$SECONDS
 "$qplan" sweep "$sweep" --out "$D" >"$work/single.log" 2>&1 || { cat "$work/single.log" >&2; fail "single-process qplan sweep exited non-zero"; }
 "$qplan" merge "$D" >"$work/merge2.log" 2>&1 || { cat "$work/merge2.log" >&2; fail "qplan merge $D exited non-zero"; }
 say "single-process sweep and merge: $((SECONDS - t0)) s"
-if ! cmp "$P/merged/table.csv" "$D/merged/table.csv"; then
-  diff "$P/merged/table.csv" "$D/merged/table.csv" >&2 || true
-  fail "merged/table.csv of the parallel run differs from the single-process run"
-fi
-say "merged/table.csv identical ($(wc -l <"$D/merged/table.csv") lines)"
+for f in table.csv table.json; do
+  if ! cmp "$P/merged/$f" "$D/merged/$f"; then
+    diff "$P/merged/$f" "$D/merged/$f" >&2 || true
+    fail "merged/$f of the parallel run differs from the single-process run"
+  fi
+done
+say "merged/table.csv and table.json identical ($(wc -l <"$D/merged/table.csv") lines of table.csv)"
 
 say "3. the parallel line again is a no-op"
 snapshot() { (cd "$P/jobs" && find . -printf '%p %s %T@\n' | LC_ALL=C sort); }
