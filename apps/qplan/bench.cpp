@@ -6,6 +6,7 @@
 #include "bench_config.hpp"
 #include "bench_report.hpp"
 #include "bench_runner.hpp"
+#include "qplan/errors.hpp"
 #include "qplan/runtime/run_folder.hpp"
 
 namespace fs = std::filesystem;
@@ -21,6 +22,12 @@ int runBench(const std::string& config_path, const std::string& out_dir,
     parseShard(options.shard, "--shard", selection.shard, selection.shards);
   // Everything (maps, plugins, weights) is validated before the first run.
   const BenchConfig config = readBenchConfig(config_path, options.overrides, selection);
+  // Never over another kind of run's folder (its manifest would be lost).
+  const nlohmann::json previous = readManifest(out_dir);
+  if (!previous.is_null() && previous.value("kind", "") != "bench")
+    throw ConfigError("--out " + out_dir + ": the folder holds a qplan " +
+                      previous.value("kind", std::string("?")) +
+                      " run (run.json); give a bench its own folder");
   fs::create_directories(out_dir);
   nlohmann::json fields;
   fields["kind"] = "bench";

@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 
 #include "qplan/bridge/unknown_obstacles.hpp"
 #include "qplan/config.hpp"
+#include "qplan/file_io.hpp"
 #include "qplan/grid/grid_episode.hpp"
 #include "qplan/grid/motion.hpp"
 #include "qplan/grid/shortest_path.hpp"
@@ -323,6 +325,38 @@ void applySelection(BenchConfig& c, const BenchSelection& sel) {
   c.selection = sel;
 }
 
+/// The tasks and the learned planners' files, before any selection.
+std::string inputsHash(const BenchConfig& c) {
+  std::string text;
+  std::map<const GridMap*, std::string> map_hashes;
+  const auto map_hash = [&](const GridMap& m) {
+    auto it = map_hashes.find(&m);
+    if (it != map_hashes.end()) return it->second;
+    std::string rows;
+    for (const auto& r : m.toRows()) rows += r + "\n";
+    return map_hashes[&m] =
+               hashText(rows + std::to_string(m.resolution()) + " " +
+                        std::to_string(m.origin().x()) + " " + std::to_string(m.origin().y()));
+  };
+  for (const auto& set : c.task_sets) {
+    text += "set " + set.name + "\n";
+    for (const auto& t : set.tasks) {
+      text += std::to_string(t.index) + " " + map_hash(*t.map) + " " + std::to_string(t.start.x) +
+              "," + std::to_string(t.start.y) + " " + std::to_string(t.goal.x) + "," +
+              std::to_string(t.goal.y) + (t.true_map ? " " + map_hash(*t.true_map) : "") + "\n";
+    }
+  }
+  for (const auto& p : c.planners) {
+    if (!p.policy) continue;
+    text += "policy " + p.name + " " + toYaml(p.policy->policySection()) +
+            toYaml(p.policy->environmentSection()) + " weights " +
+            hashText(readInputFile(p.policy->weightsPath(), "weights file", InputKind::DataFile,
+                                   kMaxDataFileBytes)) +
+            "\n";
+  }
+  return hashText(text);
+}
+
 /// The config as written (after --set) and the selection.
 std::string hashOf(const Params& root, const BenchSelection& selection) {
   std::string text = toYaml(root) + "--- selection\ntask_sets: [" + namesOf(selection.task_sets) +
@@ -334,14 +368,6 @@ std::string hashOf(const Params& root, const BenchSelection& selection) {
 }
 
 }  // namespace
-
-std::string benchConfigHash(const std::string& config_path,
-                            const std::vector<std::string>& overrides,
-                            const BenchSelection& selection) {
-  Params root = loadConfigFile(config_path);
-  for (const auto& o : overrides) root.applyOverride(o);
-  return hashOf(root, selection);
-}
 
 BenchConfig readBenchConfig(const std::string& config_path,
                             const std::vector<std::string>& overrides,
@@ -362,6 +388,12 @@ BenchConfig readBenchConfig(const std::string& config_path,
   root.rejectUnusedKeys("bench config");
   for (auto& set : c.task_sets)
     for (std::size_t i = 0; i < set.tasks.size(); ++i) set.tasks[i].index = i;
+  // What the YAML points to goes into the hash too: every task (map, start,
+  // goal, unknown obstacles) and every learned planner's config and weights,
+  // so that an edited map, scenario, environment config or weights file is
+  // another run (`qplan sweep` never skips it; `qplan merge` never mixes it).
+  c.inputs_hash = inputsHash(c);
+  c.config_hash = hashText(c.config_hash + c.inputs_hash);
   applySelection(c, selection);
   // The largest limit of the planners that run (Benchmark's own limit).
   for (const auto& p : c.planners) c.max_time_limit = std::max(c.max_time_limit, p.time_limit);

@@ -56,9 +56,14 @@ struct BenchSelection {
 
 struct BenchConfig {
   std::string path;  ///< the bench YAML
-  /// FNV-1a of the config as written (after --set) and the selection: the
-  /// `config_hash` of the run's manifest, run.json.
+  /// FNV-1a of the config as written (after --set), the selection and
+  /// inputs_hash: the `config_hash` of the run's manifest, run.json.
   std::string config_hash;
+  /// FNV-1a of what the config points to, before the selection: every task
+  /// (map cells, start, goal, unknown obstacles) and every learned planner's
+  /// policy and environment sections and weights file. Equal in every shard
+  /// of one bench (summary.json `inputs_hash`; `qplan merge` checks it).
+  std::string inputs_hash;
   BenchSelection selection;
   /// The selected task sets in file order, with their selected planners and
   /// their task count before the shard split (also the sets a shard holds no
@@ -83,12 +88,6 @@ struct BenchConfig {
 BenchConfig readBenchConfig(const std::string& config_path,
                             const std::vector<std::string>& overrides,
                             const BenchSelection& selection = {});
-
-/// The config_hash readBenchConfig gives, from the file and the overrides
-/// alone (nothing else is read: maps and weights files are not hashed).
-std::string benchConfigHash(const std::string& config_path,
-                            const std::vector<std::string>& overrides,
-                            const BenchSelection& selection);
 
 /// Parses `--shard i/N` ("2/4": 0 <= i < N <= 100000) into selection.shard
 /// and .shards; throws ConfigError naming `option` and what was expected.

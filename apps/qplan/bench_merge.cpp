@@ -91,7 +91,7 @@ nlohmann::json mergeBenchShards(const std::vector<std::string>& shard_dirs,
     if (n > 1 && s.value("shard", nlohmann::json()) != expected_shard)
       throw FileFormatError(path + ": records shard " + s.value("shard", nlohmann::json()).dump() +
                             ", expected " + expected_shard.dump());
-    for (const char* key : {"config", "seed", "robot_radius_cells", "task_set_plan"})
+    for (const char* key : {"config", "seed", "robot_radius_cells", "inputs_hash", "task_set_plan"})
       if (s.value(key, nlohmann::json()) != summaries[0].value(key, nlohmann::json()))
         throw FileFormatError(path + ": `" + key + "` differs from shard 0's (" + shard_dirs[0] +
                               "/summary.json): shards of different benches");
@@ -118,7 +118,7 @@ nlohmann::json mergeBenchShards(const std::vector<std::string>& shard_dirs,
   csv_out.stream() << resultsCsvHeader() << '\n';
   EpisodeDumpFile paths_out(out_dir + "/paths.jsonl.gz");
   nlohmann::json header;
-  for (const char* key : {"config", "seed", "robot_radius_cells", "plugins"})
+  for (const char* key : {"config", "seed", "robot_radius_cells", "inputs_hash", "plugins"})
     if (first.contains(key)) header[key] = first[key];
   BenchSummary summary(header);
   std::vector<std::string> logs;

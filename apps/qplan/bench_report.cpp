@@ -31,6 +31,7 @@ nlohmann::json summaryHeader(const BenchConfig& config) {
   h["robot_radius_cells"] = config.robot_radius;
   for (const auto& p : config.planners)
     if (p.policy) h["plugins"][p.name] = pluginsOf(*p.policy);
+  h["inputs_hash"] = config.inputs_hash;
   if (config.selection.shards > 1) {
     h["shard"] = {{"index", config.selection.shard}, {"count", config.selection.shards}};
     for (const auto& planned : config.plan)

@@ -73,18 +73,24 @@ class Table {
   std::map<std::string, std::size_t> index_;
 };
 
-Json statsJson(const std::vector<double>& with_nan, bool rate) {
+/// Mean, sd and 95% t interval over the finite values (a seed without a
+/// success has no path ratio); a rate's interval is clipped to [0, 1].
+MeanInterval overSeeds(const std::vector<double>& with_nan, bool rate) {
   std::vector<double> values;
-  Json all = Json::array();
-  for (double v : with_nan) {
-    all.push_back(std::isfinite(v) ? Json(v) : Json());
+  for (double v : with_nan)
     if (std::isfinite(v)) values.push_back(v);
-  }
   MeanInterval m = meanInterval95(values);
   if (rate && std::isfinite(m.low)) {
     m.low = std::max(0.0, m.low);
     m.high = std::min(1.0, m.high);
   }
+  return m;
+}
+
+Json statsJson(const std::vector<double>& with_nan, bool rate) {
+  Json all = Json::array();
+  for (double v : with_nan) all.push_back(std::isfinite(v) ? Json(v) : Json());
+  const MeanInterval m = overSeeds(with_nan, rate);
   const auto num = [](double v) { return std::isfinite(v) ? Json(v) : Json(); };
   return {{"values", all},
           {"mean", num(m.mean)},
@@ -233,16 +239,7 @@ void writeTable(Table& table, const Sweep& sweep, const Json& paper,
       seed_list += (seed_list.empty() ? "" : ";") + std::to_string(s.seed);
       values += (values.empty() ? "" : ";") + fixed(s.success, "%.6f");
     }
-    MeanInterval ms = meanInterval95(success);
-    // A rate's interval is clipped to [0, 1] (docs/scale-out.md).
-    if (std::isfinite(ms.low)) {
-      ms.low = std::max(0.0, ms.low);
-      ms.high = std::min(1.0, ms.high);
-    }
-    std::vector<double> finite_ratio;
-    for (double v : ratio)
-      if (std::isfinite(v)) finite_ratio.push_back(v);
-    const MeanInterval mr = meanInterval95(finite_ratio);
+    const MeanInterval ms = overSeeds(success, true), mr = overSeeds(ratio, false);
     csv << r.config << ',' << r.variant << ',' << r.algorithm << ',' << r.stage << ','
         << r.seeds.size() << ',' << seed_list << ',' << fixed(ms.mean, "%.6f") << ','
         << fixed(ms.sd, "%.6f") << ',' << fixed(ms.low, "%.6f") << ',' << fixed(ms.high, "%.6f")
@@ -335,6 +332,14 @@ int runMerge(const std::string& dir, const MergeOptions& options) {
   const fs::path staging = root / "merged.partial";
   fs::remove_all(staging);
   fs::create_directories(staging);
+  // Removed unless renamed into place: a failed merge leaves nothing behind.
+  struct RemoveStaging {
+    fs::path path;
+    ~RemoveStaging() {
+      std::error_code ignored;
+      fs::remove_all(path, ignored);
+    }
+  } remove_staging{staging};
   Table table;
   Json paper;
   std::vector<std::string> skipped_groups;
@@ -352,10 +357,7 @@ int runMerge(const std::string& dir, const MergeOptions& options) {
   for (const auto& g : skipped_groups)
     std::fprintf(stderr, "merge: bench %s left out: not all of its shards are complete\n",
                  g.c_str());
-  if (table.rows().empty()) {
-    fs::remove_all(staging);
-    throw ConfigError(dir + ": no complete job to merge");
-  }
+  if (table.rows().empty()) throw Error(dir + ": no complete job to merge");
   writeTable(table, sweep, paper, missing, failed, staging);
   writeEpisodes(table, staging);
   const fs::path merged = root / "merged";

@@ -2,14 +2,16 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
-#include <sys/resource.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <set>
 
+#include "bench_config.hpp"
 #include "qplan/config.hpp"
 #include "qplan/errors.hpp"
 #include "qplan/file_io.hpp"
@@ -18,9 +20,6 @@
 #include "qplan/runtime/run_folder.hpp"
 #include "qplan/runtime/training.hpp"
 #include "sweep_file.hpp"
-#ifdef QPLAN_HAVE_BENCH
-#include "bench_config.hpp"
-#endif
 
 namespace fs = std::filesystem;
 
@@ -44,7 +43,8 @@ std::string expectedHash(const SweepJob& job) {
     options.seed = job.seed;
     return curriculumConfigHash(job.config, options);
   }
-#ifdef QPLAN_HAVE_BENCH
+  // A bench: the whole config is read, so that an edited map, scenario,
+  // environment config or weights file changes the hash (bench_config.hpp).
   std::vector<std::string> overrides = job.overrides;
   if (job.seed >= 0) overrides.push_back("seed=" + std::to_string(job.seed));
   BenchSelection selection;
@@ -52,26 +52,30 @@ std::string expectedHash(const SweepJob& job) {
   if (!job.planner.empty()) selection.planners = {job.planner};
   selection.shard = job.shard;
   selection.shards = job.shards;
-  return benchConfigHash(job.config, overrides, selection);
-#else
-  throw ConfigError("this qplan was built without the OMPL bridge: no `bench` jobs");
-#endif
+  return readBenchConfig(job.config, overrides, selection).config_hash;
 }
 
-/// An exclusive, non-blocking flock on OUT/jobs/<id>.lock, released on
-/// destruction (and by the kernel when the process dies).
-class JobLock {
+/// An exclusive flock on a lock file, released on destruction. A job's lock
+/// (`inherit`) is also held by the job's process through the descriptor it
+/// inherits, so a job whose `qplan sweep` was killed stays locked until the
+/// job itself ends.
+class FileLock {
  public:
-  explicit JobLock(const std::string& path) {
-    fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd_ < 0) throw Error(path + ": cannot create the job's lock file");
-    held_ = ::flock(fd_, LOCK_EX | LOCK_NB) == 0;
+  FileLock(const std::string& path, bool wait, bool inherit) {
+    fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | (inherit ? 0 : O_CLOEXEC), 0644);
+    if (fd_ < 0) throw Error(path + ": cannot create the lock file: " + std::strerror(errno));
+    while (::flock(fd_, LOCK_EX | (wait ? 0 : LOCK_NB)) != 0) {
+      if (errno == EINTR) continue;
+      if (errno == EWOULDBLOCK) return;  // held by another process
+      throw Error(path + ": cannot lock: " + std::strerror(errno));
+    }
+    held_ = true;
   }
-  ~JobLock() {
+  ~FileLock() {
     if (fd_ >= 0) ::close(fd_);
   }
-  JobLock(const JobLock&) = delete;
-  JobLock& operator=(const JobLock&) = delete;
+  FileLock(const FileLock&) = delete;
+  FileLock& operator=(const FileLock&) = delete;
   bool held() const { return held_; }
 
  private:
@@ -86,10 +90,14 @@ std::string selfExecutable() {
   return self.string();
 }
 
-/// OUT/sweep.json: written when absent, else it must record the same jobs.
+/// OUT/sweep.json: written when absent; an existing record must hold a
+/// subset of this sweep's jobs (a sweep grows by seeds or configs; it is
+/// then rewritten with all of them). Under OUT/sweep.lock, so that processes
+/// starting together do not race.
 void recordSweep(const Sweep& sweep, const std::string& out) {
   const nlohmann::json record = sweepRecord(sweep);
   const fs::path path = fs::path(out) / "sweep.json";
+  const FileLock lock((fs::path(out) / "sweep.lock").string(), true, false);
   std::error_code ec;
   if (fs::exists(path, ec)) {
     const std::string text =
@@ -101,10 +109,20 @@ void recordSweep(const Sweep& sweep, const std::string& out) {
       throw FileFormatError(path.string() + ": not valid JSON: " + e.what());
     }
     if (existing == record) return;
-    throw ConfigError(path.string() + ": this folder holds another sweep (" +
-                      existing.value("sweep_file", std::string("?")) +
-                      ", or the same file with other jobs); give another --out, or remove " +
-                      path.string() + " to record this one");
+    bool subset = existing.is_object() && existing.value("command", "") == sweep.command &&
+                  existing.contains("jobs") && existing["jobs"].is_array();
+    if (subset)
+      for (const auto& old_job : existing["jobs"]) {
+        bool found = false;
+        for (const auto& job : record["jobs"]) found = found || job == old_job;
+        subset = subset && found;
+      }
+    if (!subset)
+      throw ConfigError(path.string() + ": this folder holds another sweep (" +
+                        existing.value("sweep_file", std::string("?")) +
+                        ", or this one with jobs it no longer has); give another --out, or "
+                        "remove " +
+                        path.string() + " to record this one");
   }
   writeFileAtomically(path.string(), record.dump(2) + "\n");
 }
@@ -115,7 +133,7 @@ Outcome runJob(const SweepJob& job, const std::string& out, const std::string& s
                std::size_t n) {
   const fs::path jobs = fs::path(out) / "jobs";
   const fs::path dir = jobs / job.id;
-  const JobLock lock((jobs / (job.id + ".lock")).string());
+  const FileLock lock((jobs / (job.id + ".lock")).string(), false, true);
   const std::string tag = "sweep: [" + std::to_string(k) + "/" + std::to_string(n) + "] " + job.id;
   if (!lock.held()) {
     std::printf("%s: busy (another process holds %s.lock)\n", tag.c_str(), job.id.c_str());
@@ -151,15 +169,19 @@ Outcome runJob(const SweepJob& job, const std::string& out, const std::string& s
   std::fflush(stdout);
   fs::create_directories(dir);
   const auto t0 = std::chrono::steady_clock::now();
-  const int rc = runProcess(args);
+  ProcessUsage usage;
+  const int rc = runProcess(args, "", &usage);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  rusage usage{};
-  getrusage(RUSAGE_CHILDREN, &usage);
   char host[256] = "";
   gethostname(host, sizeof host - 1);
-  const nlohmann::json log = {{"id", job.id},         {"exit_code", rc},
-                              {"wall_seconds", wall}, {"max_rss_kb_children", usage.ru_maxrss},
-                              {"host", host},         {"resumed", resume}};
+  const nlohmann::json log = {{"id", job.id},
+                              {"exit_code", rc},
+                              {"wall_seconds", wall},
+                              {"user_seconds", usage.user_seconds},
+                              {"system_seconds", usage.system_seconds},
+                              {"max_rss_kb", usage.max_rss_kb},
+                              {"host", host},
+                              {"resumed", resume}};
   writeFileAtomically((fs::path(out) / "logs" / (job.id + ".json")).string(), log.dump(2) + "\n");
   nlohmann::json after;
   try {
@@ -191,25 +213,7 @@ int runSweep(const std::string& sweep_path, const SweepOptions& options) {
                         sweep_path + " --list prints them)");
   }
   int shard = 0, shards = 1;
-  if (!options.shard.empty()) {
-    const auto slash = options.shard.find('/');
-    std::size_t used_i = 0, used_n = 0;
-    long i = -1, n = -1;
-    try {
-      if (slash != std::string::npos) {
-        i = std::stol(options.shard.substr(0, slash), &used_i);
-        n = std::stol(options.shard.substr(slash + 1), &used_n);
-      }
-    } catch (const std::exception&) {
-      n = -1;
-    }
-    if (slash == std::string::npos || used_i != slash ||
-        used_n != options.shard.size() - slash - 1 || n < 1 || n > 100000 || i < 0 || i >= n)
-      throw ConfigError("--shard " + options.shard +
-                        ": expected i/N with whole numbers 0 <= i < N (e.g. 0/4)");
-    shard = static_cast<int>(i);
-    shards = static_cast<int>(n);
-  }
+  if (!options.shard.empty()) parseShard(options.shard, "--shard", shard, shards);
   std::size_t k = 0;
   for (const auto& j : sweep.jobs) {
     if (!wanted.empty() && !wanted.count(j.id)) continue;

@@ -122,8 +122,8 @@ Sweep readSweepFile(const std::string& path) {
   sweep.command = file.getChoice("command", {"train", "curriculum", "bench"}, "train");
   const std::string& command = sweep.command;
 
-  // configs: a map label -> path, or a list of paths labelled by file stem
-  // (by folder-stem when two stems are equal).
+  // configs: a map label -> path, or a list of paths labelled
+  // <folder>-<stem> (configs/paper/empty.yaml: paper-empty).
   std::vector<std::pair<std::string, std::string>> configs;  // label, path as written
   {
     if (!file.has("configs")) file.fail("configs", "expected a map of label: config path");
@@ -132,14 +132,12 @@ Sweep readSweepFile(const std::string& path) {
       Params c = file.child("configs");
       for (const auto& label : c.keys()) configs.emplace_back(label, c.getString(label));
     } else {
-      std::map<std::string, int> stems;
-      const auto paths = file.getStringList("configs", {});
-      for (const auto& p : paths) ++stems[fs::path(p).stem().string()];
-      for (const auto& p : paths) {
+      // <folder>-<stem>, whatever else is listed: adding a config renames none.
+      for (const auto& p : file.getStringList("configs", {})) {
         const fs::path config_path(p);
-        std::string label = config_path.stem().string();
-        if (stems[label] > 1) label = config_path.parent_path().filename().string() + "-" + label;
-        configs.emplace_back(safe(label), p);
+        const std::string folder = config_path.parent_path().filename().string();
+        const std::string stem = config_path.stem().string();
+        configs.emplace_back(safe(folder.empty() ? stem : folder + "-" + stem), p);
       }
     }
     if (configs.empty()) file.fail("configs", "expected at least one config");

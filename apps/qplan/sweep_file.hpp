@@ -3,7 +3,8 @@
 //
 //   name: paper-qplan-3seeds      # default: the file's stem
 //   command: curriculum           # train | curriculum | bench
-//   configs:                      # label: config path (relative to this file)
+//   configs:                      # label: config path (relative to this file);
+//                                 # or a list of paths, labelled <folder>-<stem>
 //     paper: ../paper/curriculum.yaml
 //     qplan: ../qplan/curriculum.yaml
 //   seeds: [1, 2, 3]              # curriculum --seed / train and bench --set seed=
@@ -23,7 +24,9 @@
 // A job's id depends only on the job: its command, config label and path as
 // written, overrides, seed, algorithm, task set, planner and shard (a
 // readable prefix, then 8 hex digits of FNV-1a over all of them), so adding a
-// seed adds jobs without renaming the others.
+// seed or a config adds jobs without renaming the others. A sweep folder
+// may grow that way (sweep.json is rewritten with the new jobs); a sweep
+// that drops jobs of the record is refused.
 #include <cstdint>
 #include <string>
 #include <vector>

@@ -1,6 +1,7 @@
 #include "qplan/runtime/process.hpp"
 
 #include <fcntl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -14,7 +15,8 @@
 
 namespace qplan::app {
 
-int runProcess(const std::vector<std::string>& args, const std::string& output_path) {
+int runProcess(const std::vector<std::string>& args, const std::string& output_path,
+               ProcessUsage* usage) {
   if (args.empty()) throw Error("runProcess: no command");
   std::vector<std::string> copy = args;
   std::vector<char*> argv;
@@ -51,8 +53,15 @@ int runProcess(const std::vector<std::string>& args, const std::string& output_p
     close(pipe_fds[0]);
   }
   int status = 0;
-  while (waitpid(child, &status, 0) < 0)
+  rusage used{};
+  while (wait4(child, &status, 0, &used) < 0)
     if (errno != EINTR) throw Error("waiting for " + args[0] + " failed");
+  if (usage) {
+    usage->max_rss_kb = used.ru_maxrss;
+    usage->user_seconds = static_cast<double>(used.ru_utime.tv_sec) + 1e-6 * used.ru_utime.tv_usec;
+    usage->system_seconds =
+        static_cast<double>(used.ru_stime.tv_sec) + 1e-6 * used.ru_stime.tv_usec;
+  }
   if (!output_path.empty()) writeFileAtomically(output_path, output);
   if (WIFEXITED(status)) return WEXITSTATUS(status);
   return WIFSIGNALED(status) ? 128 + WTERMSIG(status) : 1;

@@ -111,6 +111,11 @@ TEST(BenchShards, FourMergedShardsAreTheSingleProcessRun) {
   const auto merge = runQplan("merge '" + b.sweep_dir + "'");
   ASSERT_EQ(merge.rc, 0) << merge.output;
   const std::string merged = b.sweep_dir + "/merged/bench/small";
+  // Run again: every shard is complete (its whole config hashed the same).
+  const auto again = runQplan("sweep '" + b.sweepFile() + "' --out '" + b.sweep_dir + "'");
+  ASSERT_EQ(again.rc, 0) << again.output;
+  EXPECT_NE(again.output.find("4 of 4 selected jobs complete"), std::string::npos) << again.output;
+  EXPECT_EQ(again.output.find("running"), std::string::npos) << again.output;
 
   EXPECT_EQ(rowsWithoutTimes(merged + "/results.csv"), rowsWithoutTimes(b.single + "/results.csv"));
   EXPECT_EQ(rowsWithoutTimes(merged + "/results.csv").size(), 1u + 11 * 2);
@@ -165,6 +170,40 @@ TEST(BenchShards, MoreShardsThanTasksAndADamagedShard) {
   EXPECT_NE(damaged.output.find(csv), std::string::npos) << damaged.output;
   EXPECT_NE(damaged.output.find("incomplete shard"), std::string::npos) << damaged.output;
   EXPECT_FALSE(fs::exists(b.sweep_dir + "/merged"));
+  EXPECT_FALSE(fs::exists(b.sweep_dir + "/merged.partial"));
+}
+
+TEST(BenchShards, AnEditedInputIsAnotherRunAndShardsOfTwoInputsAreNotMixed) {
+  ShardedBench b(2);
+  // The bench reads a scenario copied into the scratch folder.
+  const std::string maps = kSrc + "/tests/data/real_maps/movingai/";
+  const std::string scen = (b.scratch.dir / "room.scen").string();
+  fs::copy_file(maps + "room-32-32-4-random-1.scen", scen);
+  std::string config = readText(b.config);
+  const std::string old_scen = maps + "room-32-32-4-random-1.scen";
+  config.replace(config.find(old_scen), old_scen.size(), scen);
+  b.scratch.write("bench.yaml", config);
+  ASSERT_EQ(runQplan("sweep '" + b.sweepFile() + "' --out '" + b.sweep_dir + "'").rc, 0);
+  // The bench file stays as it is; the scenario behind it loses a row.
+  std::string rows = readText(scen);
+  const auto second = rows.find('\n', rows.find('\n') + 1);
+  rows.erase(rows.find('\n') + 1, second - rows.find('\n'));
+  std::ofstream(scen) << rows;
+  const auto edited = runQplan("sweep '" + b.sweepFile() + "' --out '" + b.sweep_dir + "'");
+  EXPECT_EQ(edited.rc, 1) << edited.output;
+  EXPECT_NE(edited.output.find("config file changed"), std::string::npos) << edited.output;
+  // Shard 0 redone with the new scenario, shard 1 left as it was: the
+  // merge refuses to mix them, and writes nothing.
+  const auto jobs = readJson(b.sweep_dir + "/sweep.json")["jobs"];
+  const std::string shard0 = jobs[0]["id"].get<std::string>();
+  fs::remove_all(b.sweep_dir + "/jobs/" + shard0);
+  ASSERT_EQ(
+      runQplan("sweep '" + b.sweepFile() + "' --out '" + b.sweep_dir + "' --job " + shard0).rc, 0);
+  const auto mixed = runQplan("merge '" + b.sweep_dir + "'");
+  EXPECT_EQ(mixed.rc, 4) << mixed.output;
+  EXPECT_NE(mixed.output.find("inputs_hash"), std::string::npos) << mixed.output;
+  EXPECT_FALSE(fs::exists(b.sweep_dir + "/merged"));
+  EXPECT_FALSE(fs::exists(b.sweep_dir + "/merged.partial"));
 }
 
 TEST(BenchShards, BadSelectionsAreConfigErrors) {
@@ -187,4 +226,11 @@ TEST(BenchShards, BadSelectionsAreConfigErrors) {
   const auto one = run("--task-set room --planner GridAStar");
   ASSERT_EQ(one.rc, 0) << one.output;
   EXPECT_EQ(rowsWithoutTimes(b.single + "/results.csv").size(), 1u + 6);
+  // Never into another kind of run's folder.
+  const std::string train_dir = b.scratch.dir.string() + "/train";
+  fs::create_directories(train_dir);
+  std::ofstream(train_dir + "/run.json") << R"({"kind": "train", "state": "complete"})";
+  const auto over = runQplan("bench '" + b.config + "' --out '" + train_dir + "' --quiet");
+  EXPECT_EQ(over.rc, 2) << over.output;
+  EXPECT_NE(over.output.find("holds a qplan train run"), std::string::npos) << over.output;
 }

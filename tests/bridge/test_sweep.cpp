@@ -106,14 +106,14 @@ TEST(SweepFile, TheGridIsTheProductOfItsAxes) {
   EXPECT_EQ(sweep.jobs[0].arguments("OUT", true).back(), "--resume");
 }
 
-TEST(SweepFile, AListOfConfigsIsLabelledByStemOrFolderAndStem) {
+TEST(SweepFile, AListOfConfigsIsLabelledByFolderAndStem) {
   BenchScratch s("sweep-list");
   const auto one = qplan::app::readSweepFile(
       s.write("a.yaml", "command: train\nconfigs: [" + kSrc + "/configs/paper/empty.yaml, " + kSrc +
                             "/configs/paper/sparse.yaml]\n"));
   ASSERT_EQ(one.jobs.size(), 2u);
-  EXPECT_EQ(one.jobs[0].config_label, "empty");
-  EXPECT_EQ(one.jobs[1].config_label, "sparse");
+  EXPECT_EQ(one.jobs[0].config_label, "paper-empty");
+  EXPECT_EQ(one.jobs[1].config_label, "paper-sparse");
   const auto two = qplan::app::readSweepFile(s.write(
       "b.yaml", "command: curriculum\nconfigs: [" + kSrc + "/configs/paper/curriculum.yaml, " +
                     kSrc + "/configs/qplan/curriculum.yaml]\n"));

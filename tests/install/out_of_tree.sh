@@ -62,6 +62,7 @@ qplan="$copy/bin/qplan"
 for f in lib/cmake/qplan/qplanConfig.cmake lib/cmake/qplan/qplanConfigVersion.cmake \
   lib/cmake/qplan/QplanPlugin.cmake share/qplan/rules/table1.csv \
   share/qplan/report/make_report.py share/qplan/report/sweep_report.py \
+  share/qplan/slurm/sweep.sbatch share/qplan/slurm/merge.sbatch \
   include/qplan/version.hpp include/qplan/bridge/policy_planner.hpp; do
   [ -f "$copy/$f" ] || fail "$f not installed"
 done

@@ -12,7 +12,15 @@ namespace qplan::app {
 /// inherited. Returns its exit code; 127 when it could not be started, 128
 /// + the signal when a signal ended it. Throws Error when fork or wait fail or
 /// the output cannot be written.
-int runProcess(const std::vector<std::string>& args, const std::string& output_path = "");
+/// What the child used (wait4's rusage of that child and the children it
+/// waited for).
+struct ProcessUsage {
+  long max_rss_kb = 0;
+  double user_seconds = 0.0, system_seconds = 0.0;
+};
+
+int runProcess(const std::vector<std::string>& args, const std::string& output_path = "",
+               ProcessUsage* usage = nullptr);
 
 /// Debian's python3 (QPLAN_PYTHON overrides): its packages (python3-matplotlib)
 /// are the ones install-deps.sh installed, which a pyenv shim on PATH may lack.
