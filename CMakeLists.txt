@@ -58,6 +58,8 @@ include(QplanData)
 qplan_data_file(configs/rules/table1.csv rules/table1.csv)
 qplan_data_file(scripts/report/make_report.py report/make_report.py PROGRAM)
 qplan_data_file(scripts/report/sweep_report.py report/sweep_report.py PROGRAM)
+qplan_data_file(scripts/slurm/sweep.sbatch slurm/sweep.sbatch PROGRAM)
+qplan_data_file(scripts/slurm/merge.sbatch slurm/merge.sbatch PROGRAM)
 # OMPL's statistics script, when scripts/fetch-ompl-tools.sh has fetched it.
 if(EXISTS "${QPLAN_OMPL_BENCHMARK_STATISTICS}")
   qplan_data_file(${QPLAN_OMPL_BENCHMARK_STATISTICS} tools/ompl_benchmark_statistics.py PROGRAM)
