@@ -1,5 +1,6 @@
 #pragma once
 // `qplan bench`, part 3 of 3: what a run writes into the output folder
+// (the summary itself is computed by bench_summary.hpp from the rows)
 // (results.csv, paths.jsonl.gz, summary.md, summary.json, <task set>.log and
 // bench.db; the formats are listed in bench.hpp and docs/ompl-bridge.md).
 // Files are written under temporary names and renamed at finish().

@@ -10,13 +10,13 @@
 
 namespace qplan::app {
 
-/// Runs `config` into `report` (task set by task set: addTask per task, then
-/// endTaskSet); progress on stderr every 50 tasks unless `quiet`. Seeds
-/// OMPL's global sampler with config.seed + 1 first.
 /// The experiment parameters of every task set's log (also set by `qplan
 /// merge` on the merged logs of a sharded bench).
 void addBenchExperimentParameters(double robot_radius_cells, bridge::MergedBenchmarkLog& log);
 
+/// Runs `config` into `report` (task set by task set: addTask per task, then
+/// endTaskSet); progress on stderr every 50 tasks unless `quiet`. Seeds
+/// OMPL's global sampler with config.seed + 1 first.
 void runBenchTasks(const BenchConfig& config, BenchReport& report, bool quiet);
 
 }  // namespace qplan::app

@@ -392,8 +392,10 @@ int main(int argc, char** argv) {
   sweep->add_option("sweep", sweep_path, "Sweep YAML (docs/scale-out.md)")->required();
   sweep->add_option("--out", sweep_options.out, "Sweep folder (default: the file's `out`)")
       ->check(non_empty);
-  sweep->add_flag("--list", sweep_options.list, "Print the selected job ids, one per line");
-  sweep->add_flag("--long", sweep_options.long_list, "With --list: also each job's command");
+  auto* sweep_list =
+      sweep->add_flag("--list", sweep_options.list, "Print the selected job ids, one per line");
+  sweep->add_flag("--long", sweep_options.long_list, "With --list: also each job's command")
+      ->needs(sweep_list);
   sweep->add_option("--job", sweep_options.jobs, "Run only this job id (repeatable)");
   sweep->add_option("--shard", sweep_options.shard,
                     "Run shard i of N (i/N, 0 <= i < N): the selected jobs k with k mod N == i");

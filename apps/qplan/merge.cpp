@@ -182,6 +182,14 @@ void addBenchJobs(const Sweep& sweep, const std::map<std::string, bool>& complet
     if (!j.task_set.empty()) group += "-" + j.task_set;
     if (!j.planner.empty()) group += "-" + j.planner;
     if (!groups.count(group)) order.push_back(group);
+    // Names joined with '-' could collide ("a-b" + "c" and "a" + "b-c").
+    if (!groups[group].empty()) {
+      const SweepJob& f = *groups[group].front();
+      if (f.config_label != j.config_label || f.variant != j.variant || f.seed != j.seed ||
+          f.task_set != j.task_set || f.planner != j.planner)
+        throw ConfigError(sweep.path + ": two grid points share the merged folder name " + group +
+                          "; rename a config label, variant, task set or planner");
+    }
     groups[group].push_back(&j);
   }
   for (const auto& group : order) {
@@ -275,8 +283,16 @@ void writeTable(Table& table, const Sweep& sweep, const Json& paper,
 }
 
 /// Each row's seeds' test episodes, concatenated in seed order.
-void writeEpisodes(const Table& table, const fs::path& staging) {
-  for (const Row& r : const_cast<Table&>(table).rows()) {
+void writeEpisodes(Table& table, const fs::path& staging) {
+  std::map<std::string, const Row*> names;
+  for (const Row& r : table.rows()) {
+    const auto [it, fresh] = names.emplace(rowName(r), &r);
+    if (!fresh)
+      throw ConfigError(staging.parent_path().string() +
+                        ": two table rows share the episode file name " + rowName(r) +
+                        "; rename a config label, variant, algorithm or stage");
+  }
+  for (const Row& r : table.rows()) {
     bool any = false;
     for (const auto& s : r.seeds) any = any || !s.episodes.empty();
     if (!any) continue;

@@ -38,11 +38,18 @@ def load(path):
 
 
 def main(argv):
-    args = [a for a in argv[1:] if not a.startswith("--deterministic")]
-    deterministic = []
-    for a in argv[1:]:
+    args, deterministic, rest = [], [], list(argv[1:])
+    while rest:
+        a = rest.pop(0)
+        if a == "--deterministic" and rest:
+            a = "--deterministic=" + rest.pop(0)
         if a.startswith("--deterministic="):
-            deterministic = [p for p in a.split("=", 1)[1].split(",") if p]
+            deterministic += [p for p in a.split("=", 1)[1].split(",") if p]
+        elif a.startswith("-"):
+            print("compare_bench: unknown option %s\n%s" % (a, __doc__), file=sys.stderr)
+            return 2
+        else:
+            args.append(a)
     if len(args) != 2:
         print(__doc__, file=sys.stderr)
         return 2
