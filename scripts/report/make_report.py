@@ -1005,6 +1005,18 @@ def assign_labels(sets):
             cs.label = cs.name
 
 
+def commit_report(tmp, out_dir, text, staged):
+    """Moves the staged figures [(tmp path, final path)] into place, then
+    report.md (written into `tmp` first): the report appears last, once every
+    figure it names is there. Raises OSError."""
+    tmp_report = os.path.join(tmp, "report.md")
+    with open(tmp_report, "w", encoding="utf-8") as f:
+        f.write(text)
+    for src, dst in staged:
+        os.replace(src, dst)
+    os.replace(tmp_report, os.path.join(out_dir, "report.md"))
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(
         prog="make_report.py",
@@ -1064,12 +1076,7 @@ def main(argv=None):
                             + [shlex.quote(d) for d in args.dirs]
                             + (["--out", shlex.quote(args.out)] if args.out else []))
         text = build_report(sets, stages, figures, examples, warnings, argv_cmd, out_dir)
-        tmp_report = os.path.join(tmp, "report.md")
-        with open(tmp_report, "w", encoding="utf-8") as f:
-            f.write(text)
-        for src, dst in staged:
-            os.replace(src, dst)
-        os.replace(tmp_report, os.path.join(out_dir, "report.md"))
+        commit_report(tmp, out_dir, text, staged)
     except OSError as e:
         print("make_report: error: writing the report in %s: %s" % (out_dir, e), file=sys.stderr)
         return 2

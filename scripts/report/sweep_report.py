@@ -622,12 +622,7 @@ def main(argv=None):
             staged.append((tmp_curve, final_curve))
             figures[stage] = final_curve
         text = build_report(sw, stages, figures, warnings, out_dir)
-        tmp_report = os.path.join(tmp, "report.md")
-        with open(tmp_report, "w", encoding="utf-8") as f:
-            f.write(text)
-        for src, dst in staged:
-            os.replace(src, dst)
-        os.replace(tmp_report, os.path.join(out_dir, "report.md"))
+        mr.commit_report(tmp, out_dir, text, staged)
     except OSError as e:
         print("sweep_report: error: writing the report in %s: %s" % (out_dir, e), file=sys.stderr)
         return 2
