@@ -127,6 +127,18 @@ void recordSweep(const Sweep& sweep, const std::string& out) {
   writeFileAtomically(path.string(), record.dump(2) + "\n");
 }
 
+/// `word` as one POSIX shell word: as it is when it needs no quoting, else
+/// in single quotes (a ' inside becomes '\'').
+std::string shellWord(const std::string& word) {
+  const bool plain = !word.empty() && word.find_first_not_of(
+                                          "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
+                                          "0123456789_-./=,:+@%") == std::string::npos;
+  if (plain) return word;
+  std::string quoted = "'";
+  for (const char c : word) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
+}
+
 enum class Outcome { Complete, Skipped, Failed, Busy };
 
 Outcome runJob(const SweepJob& job, const std::string& out, const std::string& self, std::size_t k,
@@ -225,7 +237,7 @@ int runSweep(const std::string& sweep_path, const SweepOptions& options) {
       if (options.long_list) {
         std::string line;
         for (const auto& a : j->arguments((fs::path(out) / "jobs" / j->id).string(), false))
-          line += " " + a;
+          line += " " + shellWord(a);
         std::printf("%s\tqplan%s\n", j->id.c_str(), line.c_str());
       } else {
         std::printf("%s\n", j->id.c_str());

@@ -26,7 +26,7 @@ namespace qplan::app {
 struct SweepOptions {
   std::string out;                ///< --out ("": the sweep file's `out`)
   bool list = false;              ///< --list: print the ids, run nothing
-  bool long_list = false;         ///< --long: with --list, also each command
+  bool long_list = false;         ///< --long: with --list, also each command (shell-quoted)
   std::vector<std::string> jobs;  ///< --job ID (repeatable)
   std::string shard;              ///< --shard i/N
 };

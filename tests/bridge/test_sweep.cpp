@@ -373,3 +373,26 @@ TEST(Merge, ACurriculumSweepsEpisodesAreMergedAndReplay) {
   EXPECT_TRUE(fs::exists(out + "/merged/report.md"));
   EXPECT_TRUE(fs::exists(out + "/merged/figures/curve_empty.png"));
 }
+
+TEST(Sweep, TheLongListingIsOneShellCommandPerJob) {
+  BenchScratch s("sweep-long");
+  const std::string sweep = s.write("s.yaml", "command: train\nconfigs: {empty: " + kSrc +
+                                                  "/configs/paper/empty.yaml}\n"
+                                                  "variants: {odd: [\"policy.name=it's x y\"]}\n");
+  const auto r = runQplan("sweep '" + sweep + "' --list --long");
+  ASSERT_EQ(r.rc, 0) << r.output;
+  const auto tab = r.output.find('\t');
+  ASSERT_NE(tab, std::string::npos) << r.output;
+  // The shell reads the quoted word back as the override it was.
+  std::string command = r.output.substr(tab + 1);
+  command.erase(command.find_last_not_of('\n') + 1);
+  const std::string words =
+      "set -- " + command.substr(command.find(' ') + 1) + "; for w; do printf '%s\\n' \"$w\"; done";
+  FILE* pipe = popen(("sh -c \"$(cat <<'QPLAN_EOF'\n" + words + "\nQPLAN_EOF\n)\"").c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string out;
+  char buffer[4096];
+  for (std::size_t n; (n = fread(buffer, 1, sizeof buffer, pipe)) > 0;) out.append(buffer, n);
+  pclose(pipe);
+  EXPECT_NE(out.find("\npolicy.name=it's x y\n"), std::string::npos) << out;
+}
