@@ -148,6 +148,13 @@ def main():
             if "running" in states:
                 interrupted += 1
                 resumed_from_checkpoint += had_checkpoint
+            top_manifest = os.path.join(args.out, "run.json")
+            if os.path.exists(top_manifest) and \
+                    json.load(open(top_manifest, encoding="utf-8"))["state"] == "complete":
+                # The run finished between the timeout and the signal: a
+                # further --resume would rightly be refused as complete.
+                print("kill %d came after the run completed" % (k + 1))
+                break
     top = os.path.join(args.out, "run.json")
     if not (os.path.exists(top) and json.load(open(top, encoding="utf-8"))["state"] == "complete"):
         run_to_end(command(args, resume=True))
