@@ -33,8 +33,8 @@ TEST(DataFiles, DataDirectoryIsShareQplanBesideLib) {
 
 TEST(DataFiles, FindsTheBuildsCopiesOfTheDataFiles) {
   for (const char* relative :
-       {"rules/table1.csv", "report/make_report.py", "report/sweep_report.py",
-        "slurm/sweep.sbatch", "slurm/merge.sbatch"}) {
+       {"rules/table1.csv", "report/make_report.py", "report/sweep_report.py", "slurm/sweep.sbatch",
+        "slurm/merge.sbatch"}) {
     const std::string path = findDataFile(relative);
     EXPECT_EQ(fs::path(path), fs::path(dataDirectory()) / relative);
     EXPECT_EQ(tryFindDataFile(relative), path);
