@@ -11,22 +11,13 @@
 #include "qplan/errors.hpp"
 #include "qplan/file_io.hpp"
 #include "qplan/runtime/episode_dump.hpp"
+#include "qplan/runtime/run_folder.hpp"
 
 namespace fs = std::filesystem;
 
 namespace qplan::app {
 
 namespace {
-
-nlohmann::json readJsonFile(const std::string& path) {
-  const std::string text =
-      readInputFile(path, "bench summary", InputKind::DataFile, kMaxConfigFileBytes);
-  try {
-    return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception& e) {
-    throw FileFormatError(path + ": not valid JSON: " + e.what());
-  }
-}
 
 /// A shard's rows of one kind (results.csv or paths.jsonl.gz), read in order.
 class ShardLines {
@@ -85,7 +76,7 @@ nlohmann::json mergeBenchShards(const std::vector<std::string>& shard_dirs,
   std::vector<nlohmann::json> summaries;
   for (std::size_t i = 0; i < n; ++i) {
     const std::string path = shard_dirs[i] + "/summary.json";
-    summaries.push_back(readJsonFile(path));
+    summaries.push_back(readJsonFile(path, "bench summary"));
     const auto& s = summaries.back();
     const nlohmann::json expected_shard = {{"index", i}, {"count", n}};
     if (n > 1 && s.value("shard", nlohmann::json()) != expected_shard)

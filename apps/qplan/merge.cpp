@@ -24,13 +24,7 @@ namespace qplan::app {
 namespace {
 
 Json readJson(const fs::path& path, const char* what) {
-  const std::string text =
-      readInputFile(path.string(), what, InputKind::DataFile, kMaxConfigFileBytes);
-  try {
-    return Json::parse(text);
-  } catch (const Json::exception& e) {
-    throw FileFormatError(path.string() + ": not valid JSON: " + e.what());
-  }
+  return readJsonFile(path.string(), what);
 }
 
 /// A value of a summary that may be null (no success: no path ratio).

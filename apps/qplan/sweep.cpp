@@ -100,14 +100,7 @@ void recordSweep(const Sweep& sweep, const std::string& out) {
   const FileLock lock((fs::path(out) / "sweep.lock").string(), true, false);
   std::error_code ec;
   if (fs::exists(path, ec)) {
-    const std::string text =
-        readInputFile(path.string(), "sweep record", InputKind::DataFile, kMaxConfigFileBytes);
-    nlohmann::json existing;
-    try {
-      existing = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::exception& e) {
-      throw FileFormatError(path.string() + ": not valid JSON: " + e.what());
-    }
+    const nlohmann::json existing = readJsonFile(path.string(), "sweep record");
     if (existing == record) return;
     bool subset = existing.is_object() && existing.value("command", "") == sweep.command &&
                   existing.contains("jobs") && existing["jobs"].is_array();

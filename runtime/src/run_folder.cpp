@@ -49,20 +49,23 @@ std::string hashText(const std::string& text) {
   return hex;
 }
 
+nlohmann::json readJsonFile(const std::string& path, const std::string& what) {
+  const std::string text = readInputFile(path, what, InputKind::DataFile, kMaxConfigFileBytes);
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    throw FileFormatError(path + ": not valid JSON: " + e.what());
+  }
+}
+
 nlohmann::json readManifest(const std::string& dir) {
   const fs::path path = fs::path(dir) / kManifest;
   std::error_code ec;
   if (!fs::exists(path, ec)) return nullptr;
-  const std::string text =
-      readInputFile(path.string(), "run manifest", InputKind::DataFile, kMaxConfigFileBytes);
-  try {
-    nlohmann::json j = nlohmann::json::parse(text);
-    if (!j.is_object() || !j.contains("state") || !j["state"].is_string())
-      throw FileFormatError(path.string() + ": not a qplan run manifest (no \"state\")");
-    return j;
-  } catch (const nlohmann::json::exception& e) {
-    throw FileFormatError(path.string() + ": not valid JSON: " + e.what());
-  }
+  nlohmann::json j = readJsonFile(path.string(), "run manifest");
+  if (!j.is_object() || !j.contains("state") || !j["state"].is_string())
+    throw FileFormatError(path.string() + ": not a qplan run manifest (no \"state\")");
+  return j;
 }
 
 void removeOutputs(const std::string& dir, const std::vector<std::string>& outputs) {

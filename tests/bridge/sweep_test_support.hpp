@@ -17,10 +17,9 @@ struct CommandResult {
   std::string output;  // stdout and stderr
 };
 
-/// Runs `qplan ARGS` (ARGS: shell words, quoted by the caller) in `cwd`.
-inline CommandResult runQplan(const std::string& args, const std::string& cwd = ".") {
-  const std::string command =
-      "cd '" + cwd + "' && '" + std::string(QPLAN_BINARY) + "' " + args + " 2>&1";
+/// Runs the shell command `command` (its stderr joined to stdout).
+inline CommandResult runCommand(const std::string& command_line) {
+  const std::string command = command_line + " 2>&1";
   CommandResult r;
   FILE* pipe = popen(command.c_str(), "r");
   if (!pipe) return r;
@@ -30,6 +29,11 @@ inline CommandResult runQplan(const std::string& args, const std::string& cwd = 
   const int status = pclose(pipe);
   r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
+}
+
+/// Runs `qplan ARGS` (ARGS: shell words, quoted by the caller) in `cwd`.
+inline CommandResult runQplan(const std::string& args, const std::string& cwd = ".") {
+  return runCommand("cd '" + cwd + "' && '" + std::string(QPLAN_BINARY) + "' " + args);
 }
 
 inline std::string readText(const std::string& path) {

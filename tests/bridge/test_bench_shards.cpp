@@ -129,15 +129,10 @@ TEST(BenchShards, FourMergedShardsAreTheSingleProcessRun) {
   EXPECT_TRUE(fs::exists(merged + "/bench.db"));
   EXPECT_NE(merge.output.find("22 run rows (expected 22)"), std::string::npos) << merge.output;
   // The merged path dump replays with the independent verifier.
-  const std::string verify = std::string(QPLAN_SYSTEM_PYTHON) + " '" + kSrc +
-                             "/scripts/verify_bench_paths.py' '" + merged + "/paths.jsonl.gz'";
-  FILE* pipe = popen((verify + " 2>&1").c_str(), "r");
-  ASSERT_NE(pipe, nullptr);
-  std::string report;
-  char buffer[4096];
-  for (std::size_t n; (n = fread(buffer, 1, sizeof buffer, pipe)) > 0;) report.append(buffer, n);
-  EXPECT_EQ(pclose(pipe), 0) << report;
-  EXPECT_NE(report.find("claimed successes replay"), std::string::npos) << report;
+  const auto verify = runCommand(std::string(QPLAN_SYSTEM_PYTHON) + " '" + kSrc +
+                                 "/scripts/verify_bench_paths.py' '" + merged + "/paths.jsonl.gz'");
+  EXPECT_EQ(verify.rc, 0) << verify.output;
+  EXPECT_NE(verify.output.find("claimed successes replay"), std::string::npos) << verify.output;
   // Each shard is an ordinary bench folder of its part, with its manifest.
   const auto shard0 = readJson(b.sweep_dir + "/sweep.json")["jobs"][0]["id"].get<std::string>();
   const auto manifest = readJson(b.sweep_dir + "/jobs/" + shard0 + "/run.json");

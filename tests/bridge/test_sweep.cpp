@@ -360,15 +360,10 @@ TEST(Merge, ACurriculumSweepsEpisodesAreMergedAndReplay) {
     const std::string dump = out + "/merged/episodes/paper-double_q_tabular-" +
                              row["stage"].get<std::string>() + ".jsonl.gz";
     ASSERT_TRUE(fs::exists(dump)) << dump;
-    const std::string verify = std::string(QPLAN_SYSTEM_PYTHON) + " '" + kSrc +
-                               "/scripts/verify_episodes.py' '" + dump + "' 2>&1";
-    FILE* pipe = popen(verify.c_str(), "r");
-    ASSERT_NE(pipe, nullptr);
-    std::string report;
-    char buffer[4096];
-    for (std::size_t n; (n = fread(buffer, 1, sizeof buffer, pipe)) > 0;) report.append(buffer, n);
-    EXPECT_EQ(pclose(pipe), 0) << report;
-    EXPECT_NE(report.find("60 episodes"), std::string::npos) << report;  // 2 seeds x 30
+    const auto verify = runCommand(std::string(QPLAN_SYSTEM_PYTHON) + " '" + kSrc +
+                                   "/scripts/verify_episodes.py' '" + dump + "'");
+    EXPECT_EQ(verify.rc, 0) << verify.output;
+    EXPECT_NE(verify.output.find("60 episodes"), std::string::npos) << verify.output;  // 2 x 30
   }
   EXPECT_TRUE(fs::exists(out + "/merged/report.md"));
   EXPECT_TRUE(fs::exists(out + "/merged/figures/curve_empty.png"));
@@ -388,11 +383,7 @@ TEST(Sweep, TheLongListingIsOneShellCommandPerJob) {
   command.erase(command.find_last_not_of('\n') + 1);
   const std::string words =
       "set -- " + command.substr(command.find(' ') + 1) + "; for w; do printf '%s\\n' \"$w\"; done";
-  FILE* pipe = popen(("sh -c \"$(cat <<'QPLAN_EOF'\n" + words + "\nQPLAN_EOF\n)\"").c_str(), "r");
-  ASSERT_NE(pipe, nullptr);
-  std::string out;
-  char buffer[4096];
-  for (std::size_t n; (n = fread(buffer, 1, sizeof buffer, pipe)) > 0;) out.append(buffer, n);
-  pclose(pipe);
+  const std::string out =
+      runCommand("sh -c \"$(cat <<'QPLAN_EOF'\n" + words + "\nQPLAN_EOF\n)\"").output;
   EXPECT_NE(out.find("\npolicy.name=it's x y\n"), std::string::npos) << out;
 }

@@ -19,6 +19,11 @@ namespace qplan::app {
 /// FNV-1a 64 of `text` as 16 hex digits (the manifests' config_hash).
 std::string hashText(const std::string& text);
 
+/// The JSON document in the file `path` (a data file of at most
+/// kMaxConfigFileBytes; `what` names its role in errors). Throws
+/// FileFormatError naming the file when it is unreadable or not valid JSON.
+nlohmann::json readJsonFile(const std::string& path, const std::string& what);
+
 /// The manifest of `dir` (dir/run.json), or a null json when there is none.
 /// Throws FileFormatError naming the file when it is not valid JSON.
 nlohmann::json readManifest(const std::string& dir);
