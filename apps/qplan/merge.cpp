@@ -170,11 +170,7 @@ void addBenchJobs(const Sweep& sweep, const std::map<std::string, bool>& complet
   std::map<std::string, std::vector<const SweepJob*>> groups;
   std::vector<std::string> order;
   for (const auto& j : sweep.jobs) {
-    std::string group = j.config_label;
-    if (!j.variant.empty()) group += "-" + j.variant;
-    if (j.seed >= 0) group += "-s" + std::to_string(j.seed);
-    if (!j.task_set.empty()) group += "-" + j.task_set;
-    if (!j.planner.empty()) group += "-" + j.planner;
+    const std::string group = j.gridPoint();
     if (!groups.count(group)) order.push_back(group);
     // Names joined with '-' could collide ("a-b" + "c" and "a" + "b-c").
     if (!groups[group].empty()) {

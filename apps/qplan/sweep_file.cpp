@@ -46,12 +46,7 @@ std::vector<std::string> axis(Params& file, const char* key, bool allowed,
 }
 
 std::string idOf(const SweepJob& j, const std::string& config_as_written) {
-  std::string prefix = j.command + "-" + j.config_label;
-  if (!j.variant.empty()) prefix += "-" + j.variant;
-  if (j.seed >= 0) prefix += "-s" + std::to_string(j.seed);
-  if (!j.algorithm.empty()) prefix += "-" + j.algorithm;
-  if (!j.task_set.empty()) prefix += "-" + j.task_set;
-  if (!j.planner.empty()) prefix += "-" + j.planner;
+  std::string prefix = j.command + "-" + j.gridPoint();
   if (j.shards > 1) prefix += "-shard" + std::to_string(j.shard) + "of" + std::to_string(j.shards);
   // The content: everything that makes the job what it is, unambiguously.
   nlohmann::json content = {
@@ -63,6 +58,16 @@ std::string idOf(const SweepJob& j, const std::string& config_as_written) {
 }
 
 }  // namespace
+
+std::string SweepJob::gridPoint() const {
+  std::string name = config_label;
+  if (!variant.empty()) name += "-" + variant;
+  if (seed >= 0) name += "-s" + std::to_string(seed);
+  if (!algorithm.empty()) name += "-" + algorithm;
+  if (!task_set.empty()) name += "-" + task_set;
+  if (!planner.empty()) name += "-" + planner;
+  return name;
+}
 
 std::vector<std::string> SweepJob::arguments(const std::string& out_dir, bool resume) const {
   std::vector<std::string> a{command, config, "--out", out_dir, "--quiet"};

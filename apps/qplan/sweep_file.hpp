@@ -47,6 +47,10 @@ struct SweepJob {
   int shard = 0, shards = 1;           ///< bench
   std::vector<std::string> overrides;  ///< `set`, then the variant's
 
+  /// The job's grid point without command and shard: label[-variant][-sSEED]
+  /// [-algorithm][-task set][-planner] (the readable part of the id; the
+  /// shards of one bench point share it).
+  std::string gridPoint() const;
   /// The qplan arguments (after the program name) that run it into `out_dir`.
   std::vector<std::string> arguments(const std::string& out_dir, bool resume) const;
   nlohmann::json toJson() const;
