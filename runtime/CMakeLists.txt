@@ -3,7 +3,7 @@
 # evaluator, the curriculum, episode dumps and child processes. Talks to
 # plugins through core's interfaces only; libqplan_grid is used privately, for
 # the grid fields of episode dumps.
-add_library(qplan_runtime SHARED src/components.cpp src/curriculum.cpp src/episode_dump.cpp
+add_library(qplan_runtime SHARED src/components.cpp src/curriculum.cpp src/episode_dump.cpp src/output_names.cpp
                                  src/evaluation.cpp src/process.cpp src/run_folder.cpp src/training.cpp
                                  src/training_checkpoint.cpp)
 add_library(qplan::runtime ALIAS qplan_runtime)
