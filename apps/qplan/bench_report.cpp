@@ -1,5 +1,7 @@
 #include "bench_report.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -165,6 +167,9 @@ int writeBenchDatabase(const std::string& out_dir, const std::vector<std::string
   const std::string partial = db + ".partial";
   fs::remove(db);
   fs::remove(partial);
+  // Created here, exclusively: the script then opens a new empty file of
+  // ours, never a link planted under the partial name.
+  ::close(createPartialFile(partial, db));
   struct RemoveOnExit {
     std::string path;
     ~RemoveOnExit() {

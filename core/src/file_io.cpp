@@ -7,7 +7,9 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
+#include <ostream>
+#include <streambuf>
+#include <vector>
 
 #include "qplan/errors.hpp"
 
@@ -106,7 +108,7 @@ std::string readInputFile(const std::string& path, const std::string& what, Inpu
 }
 
 void commitPartialFile(const std::string& partial, const std::string& path) {
-  if (const int error = syncPath(partial, O_RDONLY)) {
+  if (const int error = syncPath(partial, O_RDONLY | O_NOFOLLOW)) {
     std::error_code ignored;
     fs::remove(partial, ignored);
     throw Error(path + ": cannot write: " + systemReason(error));
@@ -123,43 +125,120 @@ void commitPartialFile(const std::string& partial, const std::string& path) {
   syncPath(folderOf(path), O_RDONLY | O_DIRECTORY);
 }
 
+namespace {
+
+/// A write-only streambuf over a descriptor; remembers the first write error.
+class FdStreamBuf final : public std::streambuf {
+ public:
+  explicit FdStreamBuf(int fd) : fd_(fd), buffer_(std::size_t{1} << 16) {
+    setp(buffer_.data(), buffer_.data() + buffer_.size());
+  }
+  /// Writes what is buffered; false (and error() set) if a write failed.
+  bool flushBuffer() {
+    const char* p = pbase();
+    while (error_ == 0 && p < pptr()) {
+      const ssize_t n = ::write(fd_, p, static_cast<std::size_t>(pptr() - p));
+      if (n < 0) {
+        if (errno == EINTR) continue;
+        error_ = errno;
+      } else {
+        p += n;
+      }
+    }
+    setp(buffer_.data(), buffer_.data() + buffer_.size());
+    return error_ == 0;
+  }
+  int error() const { return error_; }
+
+ protected:
+  int_type overflow(int_type ch) override {
+    if (!flushBuffer()) return traits_type::eof();
+    if (!traits_type::eq_int_type(ch, traits_type::eof())) {
+      *pptr() = traits_type::to_char_type(ch);
+      pbump(1);
+    }
+    return traits_type::not_eof(ch);
+  }
+  int sync() override { return flushBuffer() ? 0 : -1; }
+
+ private:
+  int fd_;
+  int error_ = 0;
+  std::vector<char> buffer_;
+};
+
+}  // namespace
+
+int createPartialFile(const std::string& partial, const std::string& path) {
+  // Two tries: the first may find a regular file left by an interrupted run.
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    const int fd =
+        ::open(partial.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+    if (fd >= 0) return fd;
+    const int error = errno;
+    if (error != EEXIST)
+      throw Error(path + ": cannot create the partial file " + partial + ": " +
+                  systemReason(error));
+    struct stat st {};
+    if (::lstat(partial.c_str(), &st) != 0) continue;  // gone meanwhile: try again
+    if (S_ISLNK(st.st_mode))
+      throw Error(path + ": refusing to write: " + partial +
+                  " is a symbolic link, and qplan never writes through a link; remove it");
+    if (!S_ISREG(st.st_mode))
+      throw Error(path + ": refusing to write: " + partial + " exists and is " +
+                  fileTypeName(st.st_mode) + ", not a file left by an interrupted run; remove it");
+    if (::unlink(partial.c_str()) != 0 && errno != ENOENT)
+      throw Error(path + ": cannot remove the stale partial file " + partial + ": " +
+                  systemReason(errno));
+  }
+  throw Error(path + ": cannot create the partial file " + partial +
+              ": another process keeps creating it");
+}
+
 struct AtomicOutputFile::Impl {
   std::string partial;
-  std::ofstream out;
+  Fd file;
+  std::unique_ptr<FdStreamBuf> buffer;
+  std::unique_ptr<std::ostream> out;
   bool committed = false;
+
+  /// Closes the descriptor and removes the partial file.
+  void discard() {
+    if (file.fd >= 0) ::close(file.fd);
+    file.fd = -1;
+    std::error_code ignored;
+    fs::remove(partial, ignored);
+  }
 };
 
 AtomicOutputFile::AtomicOutputFile(std::string path)
     : path_(std::move(path)), impl_(std::make_unique<Impl>()) {
   impl_->partial = path_ + ".partial";
-  impl_->out.open(impl_->partial, std::ios::binary | std::ios::trunc);
-  if (!impl_->out) throw Error(path_ + ": cannot open for writing: " + systemReason(errno));
+  impl_->file.fd = createPartialFile(impl_->partial, path_);
+  impl_->buffer = std::make_unique<FdStreamBuf>(impl_->file.fd);
+  impl_->out = std::make_unique<std::ostream>(impl_->buffer.get());
 }
 
 AtomicOutputFile::~AtomicOutputFile() {
-  if (impl_->committed) return;
-  impl_->out.close();
-  std::error_code ignored;
-  fs::remove(impl_->partial, ignored);
+  if (!impl_->committed) impl_->discard();
 }
 
 std::ostream& AtomicOutputFile::stream() {
-  return impl_->out;
+  return *impl_->out;
 }
 
 void AtomicOutputFile::commit() {
-  errno = 0;
-  impl_->out.flush();
-  const int flush_error = errno;
-  impl_->out.close();
-  if (impl_->out.fail()) {
-    std::error_code ignored;
-    fs::remove(impl_->partial, ignored);
-    impl_->committed = true;  // nothing left to remove
-    throw Error(path_ + ": write failed" +
-                (flush_error ? ": " + systemReason(flush_error) : std::string()));
+  impl_->committed = true;  // from here on, this function or commitPartialFile cleans up
+  const bool written = impl_->buffer->flushBuffer() && !impl_->out->fail();
+  const int write_error = impl_->buffer->error();
+  int error = write_error;
+  if (written && ::fsync(impl_->file.fd) != 0) error = errno;
+  if (::close(impl_->file.fd) != 0 && error == 0) error = errno;
+  impl_->file.fd = -1;
+  if (!written || error != 0) {
+    impl_->discard();
+    throw Error(path_ + ": write failed" + (error ? ": " + systemReason(error) : std::string()));
   }
-  impl_->committed = true;
   commitPartialFile(impl_->partial, path_);
 }
 

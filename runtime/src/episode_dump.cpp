@@ -1,11 +1,11 @@
 #include "qplan/runtime/episode_dump.hpp"
 
+#include <unistd.h>
 #include <zlib.h>
 
 #include <array>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <streambuf>
 
 #include "qplan/errors.hpp"
@@ -23,7 +23,9 @@ bool endsWith(const std::string& s, const std::string& suffix) {
 /// A write-only streambuf over a zlib gzFile.
 class GzipStreamBuf final : public std::streambuf {
  public:
-  explicit GzipStreamBuf(const std::string& path) : file_(gzopen(path.c_str(), "wb6")) {
+  /// Takes over `fd` (closed by close(), or here when zlib cannot use it).
+  explicit GzipStreamBuf(int fd) : file_(gzdopen(fd, "wb6")) {
+    if (!file_) ::close(fd);
     setp(buffer_.data(), buffer_.data() + buffer_.size());
   }
   ~GzipStreamBuf() override { close(); }
@@ -66,7 +68,7 @@ class GzipStreamBuf final : public std::streambuf {
 struct EpisodeDumpFile::Impl {
   std::string partial;
   std::unique_ptr<GzipStreamBuf> gzip;
-  std::ofstream plain;
+  std::unique_ptr<AtomicOutputFile> plain;
   std::unique_ptr<std::ostream> gzip_stream;
   bool committed = false;
 };
@@ -75,35 +77,37 @@ EpisodeDumpFile::EpisodeDumpFile(std::string path)
     : path_(std::move(path)), impl_(std::make_unique<Impl>()) {
   impl_->partial = path_ + ".partial";
   if (endsWith(path_, ".gz")) {
-    impl_->gzip = std::make_unique<GzipStreamBuf>(impl_->partial);
-    if (!impl_->gzip->isOpen()) throw Error(path_ + ": cannot open for writing");
+    impl_->gzip = std::make_unique<GzipStreamBuf>(createPartialFile(impl_->partial, path_));
+    if (!impl_->gzip->isOpen()) {
+      std::error_code ignored;
+      std::filesystem::remove(impl_->partial, ignored);
+      throw Error(path_ + ": cannot open for writing");
+    }
     impl_->gzip_stream = std::make_unique<std::ostream>(impl_->gzip.get());
   } else {
-    impl_->plain.open(impl_->partial, std::ios::trunc);
-    if (!impl_->plain) throw Error(path_ + ": cannot open for writing");
+    impl_->plain = std::make_unique<AtomicOutputFile>(path_);
   }
 }
 
 EpisodeDumpFile::~EpisodeDumpFile() {
-  if (impl_->committed) return;
-  if (impl_->gzip) impl_->gzip->close();
-  impl_->plain.close();
+  if (impl_->committed || !impl_->gzip) return;  // a plain dump's file cleans up itself
+  impl_->gzip->close();
   std::error_code ignored;
   std::filesystem::remove(impl_->partial, ignored);
 }
 
 std::ostream& EpisodeDumpFile::stream() {
-  return impl_->gzip ? *impl_->gzip_stream : static_cast<std::ostream&>(impl_->plain);
+  return impl_->gzip ? *impl_->gzip_stream : impl_->plain->stream();
 }
 
 void EpisodeDumpFile::commit() {
-  bool ok = static_cast<bool>(stream().flush());
-  if (impl_->gzip) {
-    ok = impl_->gzip->close() && ok;
-  } else {
-    impl_->plain.close();
-    ok = ok && !impl_->plain.fail();
+  if (impl_->plain) {
+    impl_->committed = true;
+    impl_->plain->commit();
+    return;
   }
+  bool ok = static_cast<bool>(stream().flush());
+  ok = impl_->gzip->close() && ok;
   impl_->committed = true;  // from here on commitPartialFile() owns the partial file
   if (!ok) {
     std::error_code ignored;

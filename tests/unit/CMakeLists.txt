@@ -10,3 +10,4 @@ qplan_test(test_fuzz_regressions SOURCES test_fuzz_regressions.cpp LIBS qplan::m
 qplan_test(test_state_file SOURCES test_state_file.cpp)
 qplan_test(test_input_bounds SOURCES test_input_bounds.cpp LIBS qplan::maps)
 target_include_directories(test_input_bounds PRIVATE ${PROJECT_SOURCE_DIR}/tests/plugin)
+qplan_test(test_file_io SOURCES test_file_io.cpp LIBS qplan::runtime)

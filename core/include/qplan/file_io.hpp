@@ -11,6 +11,13 @@
 // a file-size limit leaves at most a `.partial` file behind; a reader of the
 // final name sees the old file or the complete new one.
 //
+// Outputs cannot be redirected: the partial file is always a new file,
+// created with O_CREAT|O_EXCL|O_NOFOLLOW, so a symbolic link (or a FIFO, a
+// device) planted under the partial name is never opened or written
+// through; it is refused, naming it. A regular file left under that name by
+// an interrupted run is removed (only that name) and created anew. The
+// rename replaces a link under the final name by the file, never its target.
+//
 // Thread safety: all functions may be called concurrently on different paths.
 #include <cstdint>
 #include <memory>
@@ -39,6 +46,12 @@ std::string readInputFile(const std::string& path, const std::string& what, Inpu
 /// Writes `bytes` to `path` atomically and durably (see above). Throws Error
 /// naming the path on any failure; `path` is then left as it was.
 void writeFileAtomically(const std::string& path, std::string_view bytes);
+
+/// Creates `partial` (the partial file of the output `path`) as a new, empty
+/// regular file and returns its descriptor, open for writing (O_CLOEXEC; the
+/// caller closes it). Never opens an existing name (see above). Throws Error
+/// naming `path` and `partial` when it cannot, e.g. a link is planted there.
+int createPartialFile(const std::string& partial, const std::string& path);
 
 /// Makes a partial file written by other code (zlib, OMPL) final: fsync,
 /// rename over `path`, fsync the folder. Throws Error naming `path`.
