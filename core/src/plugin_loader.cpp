@@ -1,9 +1,14 @@
 #include "qplan/plugin_loader.hpp"
 
 #include <dlfcn.h>
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <map>
 #include <mutex>
@@ -50,7 +55,48 @@ std::mutex& dlMutex() {
   return m;
 }
 
+std::string fileTypeName(mode_t mode) {
+  if (S_ISDIR(mode)) return "a directory";
+  if (S_ISFIFO(mode)) return "a FIFO";
+  if (S_ISSOCK(mode)) return "a socket";
+  if (S_ISCHR(mode) || S_ISBLK(mode)) return "a device";
+  return "a special file";
+}
+
+/// Refuses, before dlopen() sees it, a path that is not a regular file with
+/// an ELF header: dlopen() would block on a FIFO for ever and read a device
+/// without end. Opened with O_NONBLOCK and checked with fstat() on the
+/// descriptor; at most 4 bytes are read.
+void requireSharedObjectFile(const std::string& path) {
+  struct Fd {
+    int fd;
+    ~Fd() {
+      if (fd >= 0) ::close(fd);
+    }
+  } f{::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC)};
+  if (f.fd < 0) throw PluginError("cannot open plugin file " + path + ": " + std::strerror(errno));
+  struct stat st {};
+  if (::fstat(f.fd, &st) != 0)
+    throw PluginError("cannot open plugin file " + path + ": " + std::strerror(errno));
+  if (!S_ISREG(st.st_mode))
+    throw PluginError("cannot open plugin file " + path + ": not a regular file (found " +
+                      fileTypeName(st.st_mode) + "); a plugin is a shared object file");
+  char magic[4] = {};
+  ssize_t n = -1;
+  do {
+    n = ::read(f.fd, magic, sizeof magic);
+  } while (n < 0 && errno == EINTR);
+  if (n != static_cast<ssize_t>(sizeof magic) || std::memcmp(magic,
+                                                             "\x7f"
+                                                             "ELF",
+                                                             4) != 0)
+    throw PluginError("cannot open plugin file " + path +
+                      ": not a shared object (no ELF header); a plugin is built with "
+                      "qplan_add_plugin()");
+}
+
 std::shared_ptr<const LibraryHandle> openLibrary(const std::string& path) {
+  requireSharedObjectFile(path);
   std::lock_guard<std::mutex> lock(dlMutex());
   dlerror();
   void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
@@ -117,6 +163,13 @@ std::vector<std::string> defaultSearchPath() {
   return dirs;
 }
 
+/// Whether a directory entry exists under `path` (a dangling link too:
+/// opening it then says why it cannot be loaded).
+bool entryExists(const fs::path& path) {
+  std::error_code ec;
+  return fs::exists(fs::symlink_status(path, ec));
+}
+
 std::vector<std::string> pluginFilesIn(const std::string& dir) {
   std::vector<std::string> files;
   std::error_code ec;
@@ -180,8 +233,7 @@ std::vector<std::string> PluginLoader::filesNamed(const std::string& name) const
   std::vector<std::string> files;
   for (const auto& dir : search_path_) {
     const fs::path candidate = fs::path(dir) / (kFilePrefix + name + kFileSuffix);
-    std::error_code ec;
-    if (fs::is_regular_file(candidate, ec)) files.push_back(candidate.string());
+    if (entryExists(candidate)) files.push_back(candidate.string());
   }
   return files;
 }
@@ -192,9 +244,10 @@ std::string PluginLoader::findFile(const std::string& name) const {
   });
   if (valid)
     for (const auto& dir : search_path_) {
+      // Whatever is there wins, and is checked when opened: a FIFO or a
+      // broken file first on the path is refused, never skipped for another.
       const fs::path candidate = fs::path(dir) / (kFilePrefix + name + kFileSuffix);
-      std::error_code ec;
-      if (fs::is_regular_file(candidate, ec)) return candidate.string();
+      if (entryExists(candidate)) return candidate.string();
     }
   std::string available;
   for (const auto& info : list()) available += "\n  " + info.name + " (" + info.kind + ")";

@@ -1,5 +1,7 @@
 // The `qplan` command and its plugins: `qplan plugins`, `qplan check-plugin`,
 // and how train handles broken, shadowing, drifted or NaN-reading plugins.
+#include <sys/stat.h>
+
 #include <map>
 
 #include "cli_support.hpp"
@@ -182,6 +184,81 @@ TEST(CheckPlugin, LoadErrorsKeepExitCode3AndBadOverridesExitCode2) {
   EXPECT_EQ(bad_syntax.exit_code, 2) << describe(bad_syntax);
   for (const RunResult* r : {&missing, &abi, &no_file, &unknown_key, &bad_syntax})
     EXPECT_EQ(r->out, "") << "no check ran\n" << describe(*r);
+}
+
+// ---- special files on the search path (issue #20) ----------------------------
+
+/// A search-path folder holding a FIFO, a folder and a link to a device, each
+/// under a plugin's file name. Commands run under `timeout`, so a hang fails
+/// the test with exit 124 instead of stopping the suite.
+class SpecialPluginFiles : public Cli {
+ protected:
+  void SetUp() override {
+    Cli::SetUp();
+    path_ = dir_.path().string() + "/plugins";
+    fs::create_directories(path_ + "/qplan_dir.so");
+    ASSERT_EQ(::mkfifo((path_ + "/qplan_zzz.so").c_str(), 0600), 0);
+    fs::create_symlink("/dev/zero", path_ + "/qplan_dev.so");
+    env_ = "QPLAN_PLUGIN_PATH=" + shellQuote(path_) + " timeout 60";
+  }
+  std::string path_, env_;
+};
+
+TEST_F(SpecialPluginFiles, PluginsListsFifosFoldersAndDevicesAsNotLoadableWithoutHanging) {
+  const RunResult r = runQplan({"plugins"}, env_);
+  ASSERT_EQ(r.exit_code, 0) << describe(r);
+  ASSERT_NE(r.out.find("not loadable:"), std::string::npos) << describe(r);
+  const std::string broken = r.out.substr(r.out.find("not loadable:"));
+  for (const auto& [file, found] :
+       std::vector<std::pair<std::string, std::string>>{{"qplan_zzz.so", "a FIFO"},
+                                                        {"qplan_dir.so", "a directory"},
+                                                        {"qplan_dev.so", "a device"}}) {
+    bool listed = false;
+    for (const auto& line : splitLines(broken))
+      if (line.find(path_ + "/" + file) != std::string::npos) {
+        listed = true;
+        EXPECT_CONTAINS(line, found);
+      }
+    EXPECT_TRUE(listed) << file << " is not listed\n" << describe(r);
+  }
+  EXPECT_CONTAINS(r.out, "grid_env");  // the real plugins still load
+}
+
+TEST_F(SpecialPluginFiles, CheckPluginRefusesAFifoOrADeviceWithExitThree) {
+  for (const auto& [file, found] :
+       std::vector<std::pair<std::string, std::string>>{{"qplan_zzz.so", "a FIFO"},
+                                                        {"qplan_dev.so", "a device"},
+                                                        {"qplan_dir.so", "a directory"}}) {
+    const RunResult r = runQplan({"check-plugin", path_ + "/" + file}, env_);
+    EXPECT_EQ(r.exit_code, 3) << describe(r);
+    EXPECT_CONTAINS(r.err, path_ + "/" + file);
+    EXPECT_CONTAINS(r.err, found);
+  }
+}
+
+TEST_F(SpecialPluginFiles, TrainWithAMisspeltPluginListsTheOthersWithoutHanging) {
+  const std::string bad =
+      writeConfig("bad_plugin.yaml",
+                  replaceLine(config_text_, "  plugin: double_bp_q", "  plugin: double_bq_q"));
+  const RunResult r =
+      runQplan({"train", bad, "--out", dir_.path().string() + "/run", "--quiet"}, env_);
+  EXPECT_EQ(r.exit_code, 3) << describe(r);
+  EXPECT_CONTAINS(r.err, "no plugin named 'double_bq_q'");
+  EXPECT_CONTAINS(r.err, "double_bp_q");
+}
+
+TEST_F(SpecialPluginFiles, AFifoUnderAPluginsNameFirstOnThePathIsRefusedNotSkipped) {
+  ASSERT_EQ(::mkfifo((path_ + "/qplan_grid_env.so").c_str(), 0600), 0);
+  const RunResult r =
+      runQplan({"train", config_, "--out", dir_.path().string() + "/run", "--quiet"}, env_);
+  EXPECT_EQ(r.exit_code, 3) << describe(r);
+  EXPECT_CONTAINS(r.err, path_ + "/qplan_grid_env.so");
+  EXPECT_CONTAINS(r.err, "a FIFO");
+  EXPECT_FALSE(fs::exists(dir_.path().string() + "/run"));
+  const RunResult listing = runQplan({"plugins"}, env_);
+  EXPECT_EQ(listing.exit_code, 0) << describe(listing);
+  EXPECT_CONTAINS(listing.out.substr(listing.out.find("not loadable:")),
+                  path_ + "/qplan_grid_env.so");
 }
 
 // ---- qplan train -------------------------------------------------------------
