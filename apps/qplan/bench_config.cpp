@@ -14,6 +14,7 @@
 #include "qplan/maps/drawn_tasks.hpp"
 #include "qplan/maps/map_files.hpp"
 #include "qplan/runtime/components.hpp"
+#include "qplan/runtime/output_names.hpp"
 #include "qplan/runtime/run_folder.hpp"
 #include "qplan/task_seeds.hpp"
 
@@ -194,6 +195,9 @@ std::vector<TaskSet> readTaskSets(Params root, std::uint32_t seed, double robot_
                                   const std::vector<bridge::PlannerEntry>& planners) {
   Params sets = root.child("task_sets");
   if (sets.keys().empty()) sets.fail("task_sets", "expected at least one task set");
+  // Names first: they become file names (<set>.log, CSV fields, sweep job ids).
+  for (const std::string& name : sets.keys())
+    requireOutputName(sets, name, name, "a task set name");
   std::vector<TaskSet> out;
   for (const std::string& name : sets.keys()) {
     Params s = sets.child(name);
@@ -231,6 +235,8 @@ std::vector<bridge::PlannerEntry> readPlanners(Params root, double default_time,
   if (planners.keys().empty()) planners.fail("planners", "expected at least one planner");
   const bridge::PlannerRegistry registry;
   std::vector<bridge::PlannerEntry> out;
+  for (const std::string& name : planners.keys())
+    requireOutputName(planners, name, name, "a planner name (a CSV field and a job id)");
   for (const std::string& name : planners.keys())
     out.push_back(registry.read(name, planners.child(name), default_time, default_simplify));
   return out;

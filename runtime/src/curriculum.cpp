@@ -13,6 +13,7 @@
 #include "qplan/errors.hpp"
 #include "qplan/exploration.hpp"
 #include "qplan/file_io.hpp"
+#include "qplan/runtime/output_names.hpp"
 #include "qplan/runtime/run_folder.hpp"
 #include "training_checkpoint.hpp"
 
@@ -82,6 +83,7 @@ Plan readPlan(Params& file, const CurriculumOptions& options) {
   Params stages = file.child("stages");
   std::set<std::string> seen;
   for (const auto& name : stages.keys()) {
+    requireOutputName(stages, name, name, "a stage name (the stage's folder)");
     Params s = stages.child(name);
     Stage stage{name, s.has("parent") ? s.getString("parent") : "",
                 resolveConfigPath(s, s.getString("config"))};
@@ -113,6 +115,7 @@ Plan readPlan(Params& file, const CurriculumOptions& options) {
   const std::set<std::string> wanted(options.algorithms.begin(), options.algorithms.end());
   std::set<std::string> listed;
   for (const auto& name : algorithms.keys()) {
+    requireOutputName(algorithms, name, name, "an algorithm name (its folder)");
     Params adapt = algorithms.child(name);
     listed.insert(name);
     for (const auto& key : adapt.keys())
@@ -256,16 +259,26 @@ std::vector<CurriculumRun> runCurriculum(const std::string& curriculum_path,
   fields["command"] = options.command_line;
   fields["config_hash"] = config_hash;
   fields["plugins"] = nlohmann::json::array();  // each stage's run.json lists its own
+  // Every stage folder stays inside --out: no link on the way (the names
+  // themselves were checked by readPlan).
+  for (const auto& algorithm : plan.algorithms)
+    for (const auto& stage : plan.stages)
+      requireFoldersInside(out_dir, algorithm.name + "/" + stage.name);
   const bool resuming = prepareRunFolder(out_dir, options.folder, kCurriculumOutputs);
   if (resuming) {
     const nlohmann::json manifest = readManifest(out_dir);
     requireSameRun(out_dir, manifest, fields);
+    if (manifest["state"] == "complete")
+      throw ConfigError("--resume " + out_dir +
+                        ": the curriculum there is already complete (run.json state complete); "
+                        "nothing to resume (use --overwrite to train it again)");
   }
   if (options.folder == FolderMode::Overwrite)
     for (const auto& algorithm : plan.algorithms)
       for (const auto& stage : plan.stages) {
         const fs::path stage_dir = fs::path(out_dir) / algorithm.name / stage.name;
-        if (!fs::is_directory(stage_dir)) continue;
+        std::error_code status_error;
+        if (!fs::is_directory(fs::symlink_status(stage_dir, status_error))) continue;
         removeOutputs(stage_dir.string(), trainingOutputs());
         std::error_code ec;
         fs::remove(stage_dir, ec);  // only when empty: never a user's files

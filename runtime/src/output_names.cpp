@@ -47,8 +47,7 @@ std::string outputNameProblem(std::string_view name) {
 void requireOutputName(const Params& section, const std::string& key, std::string_view name,
                        const std::string& what) {
   const std::string problem = outputNameProblem(name);
-  if (!problem.empty())
-    section.fail(key, what + ": " + problem + "; expected " + outputNameRule());
+  if (!problem.empty()) section.fail(key, what + ": " + problem + "; expected " + outputNameRule());
 }
 
 }  // namespace qplan::app

@@ -1,9 +1,12 @@
 #include "qplan/runtime/run_folder.hpp"
 
+#include <sys/stat.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include "qplan/checksum.hpp"
 #include "qplan/errors.hpp"
@@ -70,9 +73,34 @@ nlohmann::json readManifest(const std::string& dir) {
 
 void removeOutputs(const std::string& dir, const std::vector<std::string>& outputs) {
   for (const auto& name : outputs) {
-    const fs::path p = fs::path(dir) / name;
-    fs::remove_all(p);
-    fs::remove_all(fs::path(p.string() + ".partial"));
+    if (name.empty() || name == "." || name == ".." || name.find('/') != std::string::npos)
+      throw std::logic_error("removeOutputs: '" + name + "' is not one file name");
+    for (const std::string& file : {name, name + ".partial"}) {
+      const fs::path p = fs::path(dir) / file;
+      struct stat st {};
+      if (::lstat(p.c_str(), &st) != 0) continue;
+      // remove_all() removes a link itself and never descends through one.
+      if (S_ISDIR(st.st_mode))
+        fs::remove_all(p);
+      else
+        fs::remove(p);
+    }
+  }
+}
+
+void requireFoldersInside(const std::string& root, const std::string& relative) {
+  fs::path at(root);
+  for (const auto& part : fs::path(relative)) {
+    at /= part;
+    struct stat st {};
+    if (::lstat(at.c_str(), &st) != 0) return;  // nothing below exists yet
+    if (S_ISLNK(st.st_mode))
+      throw ConfigError("--out " + root + ": " + at.string() +
+                        " is a symbolic link; qplan never writes or removes through a link "
+                        "out of --out (remove the link or choose another --out)");
+    if (!S_ISDIR(st.st_mode))
+      throw ConfigError("--out " + root + ": " + at.string() +
+                        " exists and is not a folder, where qplan keeps a run");
   }
 }
 

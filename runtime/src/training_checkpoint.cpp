@@ -1,5 +1,7 @@
 #include "training_checkpoint.hpp"
 
+#include <sys/stat.h>
+
 #include <cstdio>
 #include <cstring>
 #include <nlohmann/json.hpp>
@@ -34,6 +36,13 @@ nlohmann::json rngJson(const Rng& rng) {
   return nlohmann::json::array({s[0], s[1], s[2], s[3]});
 }
 
+/// The folder, relative to the run, of the checkpoint taken after `round`.
+std::string checkpointFolderOf(long round) {
+  char name[48];
+  std::snprintf(name, sizeof name, "round-%06ld", round);
+  return (fs::path(kFolder) / name).string();
+}
+
 }  // namespace
 
 const std::vector<std::string>& trainingOutputs() {
@@ -44,9 +53,8 @@ const std::vector<std::string>& trainingOutputs() {
 }
 
 void writeCheckpoint(const fs::path& out, const LoopState& s, const CheckpointParts& parts) {
-  char name[32];
-  std::snprintf(name, sizeof name, "round-%06ld", s.round);
-  const fs::path rel = fs::path(kFolder) / name;
+  const fs::path rel = checkpointFolderOf(s.round);
+  const std::string name = rel.filename().string();
   const fs::path dir = out / rel;
   fs::remove_all(dir);  // a half-written one from an interrupted attempt
   fs::create_directories(dir);
@@ -99,10 +107,22 @@ bool readCheckpoint(const fs::path& out, LoopState& s, const CheckpointParts& pa
     if (j.at("format").get<int>() != kFormat)
       throw FileFormatError(index.string() + ": checkpoint format " + j.at("format").dump() +
                             ", this qplan reads " + std::to_string(kFormat));
-    dir = out / j.at("dir").get<std::string>();
     r.episode = j.at("episode").get<long>();
     r.env_steps = j.at("env_steps").get<long>();
     r.round = j.at("round").get<long>();
+    // The index names its folder, but only the one writeCheckpoint() makes
+    // for that round: never a path out of the run (`../other-run/...`).
+    const std::string written = j.at("dir").get<std::string>();
+    if (written != checkpointFolderOf(r.round))
+      throw FileFormatError(index.string() + ": \"dir\" is '" + written +
+                            "', but the checkpoint of round " + std::to_string(r.round) +
+                            " is in " + checkpointFolderOf(r.round) +
+                            " inside the run folder; a checkpoint is never read from elsewhere");
+    dir = out / written;
+    struct stat st {};
+    if (::lstat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
+      throw FileFormatError(index.string() + ": the checkpoint folder " + dir.string() +
+                            " is missing or not a folder (a link is not followed)");
     r.counted_episodes = j.at("counted_episodes").get<long>();
     r.episodes_run = j.at("episodes_run").get<long>();
     r.blocked_starts = j.at("blocked_starts").get<long>();

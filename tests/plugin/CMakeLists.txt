@@ -138,6 +138,8 @@ qplan_test(test_cli_sizes SOURCES test_cli_sizes.cpp LIBS nlohmann_json::nlohman
 add_dependencies(test_cli_sizes ${QPLAN_RUNTIME_TARGETS})
 qplan_test(test_cli_inputs SOURCES test_cli_inputs.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_cli_inputs ${QPLAN_RUNTIME_TARGETS})
+qplan_test(test_cli_paths SOURCES test_cli_paths.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(test_cli_paths ${QPLAN_RUNTIME_TARGETS})
 if(TARGET qplan_bench_app)
   # `qplan plan`; the test decodes its PNG with libpng.
   find_package(PNG REQUIRED)

@@ -38,7 +38,18 @@ bool prepareRunFolder(const std::string& dir, FolderMode mode,
                       const std::vector<std::string>& outputs);
 
 /// Removes `outputs` (and their ".partial" files) from `dir`, nothing else.
+/// Each is looked at with lstat(): a file, or a link itself (never what it
+/// points to), is unlinked; a folder is removed with what it holds, whose
+/// links are removed, not followed. `outputs` are qplan's own names: one
+/// path component each, never "." or "..".
 void removeOutputs(const std::string& dir, const std::vector<std::string>& outputs);
+
+/// Checks that each folder on the way from `root` down to `root/relative`
+/// that exists is a real folder, not a symbolic link or a file, so that
+/// writing or removing there never leaves `root`. `relative` is made of
+/// names that passed requireOutputName(). Throws ConfigError naming the
+/// offending path.
+void requireFoldersInside(const std::string& root, const std::string& relative);
 
 /// Writes dir/run.json atomically at each state transition.
 class RunManifest {
