@@ -440,6 +440,7 @@ TrainingResult train(Params config, const std::string& out_dir, const ProgressFn
                         "nothing to resume (use --overwrite to train it again)");
     resuming = true;
   }
+  requireCheckpointFolderInside(out_dir);
   fs::create_directories(out_dir);
   RunManifest manifest(out_dir, fields);
   manifest.running();

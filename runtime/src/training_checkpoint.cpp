@@ -8,6 +8,7 @@
 
 #include "qplan/errors.hpp"
 #include "qplan/file_io.hpp"
+#include "qplan/runtime/run_folder.hpp"
 
 namespace qplan::app {
 
@@ -163,6 +164,10 @@ bool readCheckpoint(const fs::path& out, LoopState& s, const CheckpointParts& pa
                                       InputKind::DataFile, kMaxDataFileBytes));
   s = std::move(r);
   return true;
+}
+
+void requireCheckpointFolderInside(const fs::path& out) {
+  requireFoldersInside(out.string(), kFolder);
 }
 
 void removeCheckpoints(const fs::path& out) {

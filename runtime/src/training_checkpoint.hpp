@@ -55,6 +55,10 @@ void writeCheckpoint(const std::filesystem::path& out, const LoopState& state,
 /// there is none. Throws FileFormatError naming the file when it is damaged.
 bool readCheckpoint(const std::filesystem::path& out, LoopState& state,
                     const CheckpointParts& parts);
+/// Throws ConfigError naming it when `out`/checkpoints exists and is a link
+/// or a file: checkpoints are written, and older ones removed, only inside
+/// the run, never through a link out of it. Called before training starts.
+void requireCheckpointFolderInside(const std::filesystem::path& out);
 /// Removes checkpoint.json and checkpoints/ (a complete run needs neither).
 void removeCheckpoints(const std::filesystem::path& out);
 

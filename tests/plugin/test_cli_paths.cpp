@@ -163,6 +163,22 @@ TEST_F(Paths, ACheckpointIndexNamingAFolderOutsideTheRunIsRefused) {
   expectVictimUntouched();
 }
 
+TEST_F(Paths, ACheckpointFolderThatIsALinkOutOfTheRunIsRefusedBeforeTraining) {
+  makeVictim();
+  const std::string out = dir_.path().string() + "/run";
+  trainInto(out);
+  nlohmann::json manifest = nlohmann::json::parse(readFile(out + "/run.json"));
+  manifest["state"] = "running";
+  writeFile(out + "/run.json", manifest.dump(2));
+  // Checkpoints are written there and older ones removed: through this link
+  // the victim's files would go.
+  fs::create_directory_symlink(victim_, out + "/checkpoints");
+  const RunResult r = runQplan({"train", config_, "--out", out, "--quiet", "--resume"});
+  EXPECT_EQ(r.exit_code, 2) << describe(r);
+  EXPECT_CONTAINS(r.err, out + "/checkpoints is a symbolic link");
+  expectVictimUntouched();
+}
+
 // ---- Outputs never follow a planted link ---------------------------------------
 
 TEST_F(Paths, APartialFilePlantedAsALinkIsNeverWrittenThroughByTrain) {
