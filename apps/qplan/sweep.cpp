@@ -4,12 +4,16 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <map>
 #include <set>
+#include <unordered_map>
+#include <unordered_set>
 
 #include "bench_config.hpp"
 #include "qplan/config.hpp"
@@ -93,23 +97,37 @@ std::string selfExecutable() {
 /// OUT/sweep.json: written when absent; an existing record must hold a
 /// subset of this sweep's jobs (a sweep grows by seeds or configs; it is
 /// then rewritten with all of them). Under OUT/sweep.lock, so that processes
-/// starting together do not race.
-void recordSweep(const Sweep& sweep, const std::string& out) {
-  const nlohmann::json record = sweepRecord(sweep);
+/// starting together do not race. `text` is sweepRecordText(grid), made
+/// before anything is written. Linear in the job count: the old jobs are
+/// found by id.
+void recordSweep(const SweepGrid& grid, const std::string& text, const std::string& out) {
   const fs::path path = fs::path(out) / "sweep.json";
   const FileLock lock((fs::path(out) / "sweep.lock").string(), true, false);
   std::error_code ec;
   if (fs::exists(path, ec)) {
-    const nlohmann::json existing = readJsonFile(path.string(), "sweep record");
-    if (existing == record) return;
-    bool subset = existing.is_object() && existing.value("command", "") == sweep.command &&
+    const std::string existing_text =
+        readInputFile(path.string(), "sweep record", InputKind::DataFile, kMaxSweepRecordBytes);
+    if (existing_text == text) return;
+    const nlohmann::json existing = readSweepRecord(path.string());
+    bool subset = existing.is_object() && existing.value("command", "") == grid.command &&
                   existing.contains("jobs") && existing["jobs"].is_array();
-    if (subset)
+    if (subset) {
+      std::unordered_map<std::string, const nlohmann::json*> old_by_id;
       for (const auto& old_job : existing["jobs"]) {
-        bool found = false;
-        for (const auto& job : record["jobs"]) found = found || job == old_job;
-        subset = subset && found;
+        const auto id = old_job.is_object() ? old_job.find("id") : old_job.end();
+        subset = subset && id != old_job.end() && id->is_string() &&
+                 old_by_id.emplace(id->get<std::string>(), &old_job).second;
       }
+      std::size_t found = 0;
+      for (std::size_t i = 0; subset && i < grid.size(); ++i) {
+        const SweepJob job = grid.job(i);
+        const auto it = old_by_id.find(job.id);
+        if (it == old_by_id.end()) continue;
+        subset = *it->second == job.toJson();
+        ++found;
+      }
+      subset = subset && found == old_by_id.size();
+    }
     if (!subset)
       throw ConfigError(path.string() + ": this folder holds another sweep (" +
                         existing.value("sweep_file", std::string("?")) +
@@ -117,7 +135,7 @@ void recordSweep(const Sweep& sweep, const std::string& out) {
                         "remove " +
                         path.string() + " to record this one");
   }
-  writeFileAtomically(path.string(), record.dump(2) + "\n");
+  writeFileAtomically(path.string(), text);
 }
 
 /// `word` as one POSIX shell word: as it is when it needs no quoting, else
@@ -130,6 +148,48 @@ std::string shellWord(const std::string& word) {
   std::string quoted = "'";
   for (const char c : word) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return quoted + "'";
+}
+
+/// A file that a complete run of the job's kind always has and `dir` has
+/// not (relative to `dir`; "" when none is missing). So a complete job
+/// whose weights.qpw was deleted is run again, not skipped.
+std::string missingOutput(const SweepJob& job, const fs::path& dir) {
+  const auto missing = [&dir](const fs::path& name) {
+    std::error_code ec;
+    return !fs::is_regular_file(dir / name, ec);
+  };
+  static const std::vector<std::string> kTraining{"config.yaml", "weights.qpw", "metrics.csv",
+                                                  "summary.json"};
+  std::vector<fs::path> expected;
+  if (job.command == "train") {
+    expected.assign(kTraining.begin(), kTraining.end());
+  } else if (job.command == "bench") {
+    expected = {"results.csv", "paths.jsonl.gz", "summary.json", "summary.md"};
+  } else {
+    if (missing("curriculum.json")) return "curriculum.json";
+    nlohmann::json record;
+    try {
+      record = readJsonFile((dir / "curriculum.json").string(), "curriculum record");
+    } catch (const Error&) {
+      return "curriculum.json (unreadable)";
+    }
+    const auto runs = record.is_object() ? record.find("runs") : record.end();
+    if (runs == record.end() || !runs->is_array() || runs->empty())
+      return "curriculum.json (no runs)";
+    for (const auto& run : *runs) {
+      const auto d = run.is_object() ? run.find("dir") : run.end();
+      const fs::path stage = d != run.end() && d->is_string() ? d->get<std::string>() : "";
+      bool inside = !stage.empty() && stage.is_relative();
+      for (const auto& part : stage) inside = inside && part != "..";
+      if (!inside) return "curriculum.json (a run without its folder in the job)";
+      for (const auto& f : kTraining) expected.push_back(stage / f);
+      expected.push_back(stage / "run.json");
+      expected.push_back(stage / "test_episodes.jsonl.gz");
+    }
+  }
+  for (const auto& name : expected)
+    if (missing(name)) return name.string();
+  return "";
 }
 
 enum class Outcome { Complete, Skipped, Failed, Busy };
@@ -151,26 +211,39 @@ Outcome runJob(const SweepJob& job, const std::string& out, const std::string& s
     std::printf("%s: FAILED: %s\n", tag.c_str(), e.what());
     return Outcome::Failed;
   }
+  bool redo = false;
   if (!manifest.is_null() && manifest["state"] == "complete") {
     const std::string expected = expectedHash(job);
-    if (manifest.value("config_hash", "") == expected) {
+    if (manifest.value("config_hash", "") != expected) {
+      std::printf(
+          "%s: FAILED: %s/run.json records a complete run of another config (config_hash %s, "
+          "this job has %s): its config file changed; remove the folder to run it again\n",
+          tag.c_str(), dir.string().c_str(), manifest.value("config_hash", "").c_str(),
+          expected.c_str());
+      return Outcome::Failed;
+    }
+    const std::string lost = missingOutput(job, dir);
+    if (lost.empty()) {
       std::printf("%s: complete, skipped\n", tag.c_str());
       return Outcome::Skipped;
     }
-    std::printf(
-        "%s: FAILED: %s/run.json records a complete run of another config (config_hash %s, "
-        "this job has %s): its config file changed; remove the folder to run it again\n",
-        tag.c_str(), dir.string().c_str(), manifest.value("config_hash", "").c_str(),
-        expected.c_str());
-    return Outcome::Failed;
+    // A run of that kind always has the file: the folder is not what
+    // run.json says. The run is made again (deterministic: the same result).
+    std::printf("%s: run.json says complete, but %s/%s is missing: running it again\n", tag.c_str(),
+                dir.string().c_str(), lost.c_str());
+    redo = true;
   }
-  const bool resume = !manifest.is_null() && job.command != "bench";
+  const bool resume = !redo && !manifest.is_null() && job.command != "bench";
   std::vector<std::string> args{self};
-  const auto job_args = job.arguments(dir.string(), resume);
+  const auto job_args = job.arguments(dir.string(), resume, redo);
   args.insert(args.end(), job_args.begin(), job_args.end());
   std::string line;
   for (const auto& a : job_args) line += " " + a;
-  std::printf("%s: %s:%s\n", tag.c_str(), resume ? "resuming" : "running", line.c_str());
+  std::printf("%s: %s:%s\n", tag.c_str(),
+              resume ? "resuming"
+              : redo ? "running again"
+                     : "running",
+              line.c_str());
   std::fflush(stdout);
   fs::create_directories(dir);
   const auto t0 = std::chrono::steady_clock::now();
@@ -202,54 +275,83 @@ Outcome runJob(const SweepJob& job, const std::string& out, const std::string& s
   return Outcome::Failed;
 }
 
+/// The grid indices of the --job ids, in --list order; a ConfigError names
+/// an id the grid has not. Only the jobs whose readable prefix matches an id
+/// are made (and hashed).
+std::vector<std::size_t> indicesOf(const SweepGrid& grid, const std::vector<std::string>& ids,
+                                   const std::string& sweep_path) {
+  const std::set<std::string> wanted(ids.begin(), ids.end());
+  std::unordered_map<std::string, std::size_t> prefixes;  // prefix -> wanted ids with it
+  for (const auto& id : wanted)
+    if (id.size() > 9 && id[id.size() - 9] == '-') ++prefixes[id.substr(0, id.size() - 9)];
+  std::map<std::string, std::size_t> found;
+  for (std::size_t i = 0; i < grid.size() && found.size() < wanted.size(); ++i) {
+    if (!prefixes.count(grid.idPrefix(i))) continue;
+    const std::string id = grid.job(i).id;
+    if (wanted.count(id)) found.emplace(id, i);
+  }
+  std::vector<std::size_t> indices;
+  for (const auto& id : wanted) {
+    const auto it = found.find(id);
+    if (it == found.end())
+      throw ConfigError("--job " + id + ": no job of that id in " + sweep_path + " (qplan sweep " +
+                        sweep_path + " --list prints them)");
+    indices.push_back(it->second);
+  }
+  std::sort(indices.begin(), indices.end());
+  return indices;
+}
+
 }  // namespace
 
 int runSweep(const std::string& sweep_path, const SweepOptions& options) {
-  const Sweep sweep = readSweepFile(sweep_path);
-  const std::string out = options.out.empty() ? sweep.out : options.out;
-  // The selection: --job ids (each must exist), --shard i/N of what is left.
-  std::vector<const SweepJob*> selected;
-  std::set<std::string> wanted(options.jobs.begin(), options.jobs.end());
-  for (const auto& id : wanted) {
-    bool known = false;
-    for (const auto& j : sweep.jobs) known = known || j.id == id;
-    if (!known)
-      throw ConfigError("--job " + id + ": no job of that id in " + sweep_path + " (qplan sweep " +
-                        sweep_path + " --list prints them)");
-  }
+  const SweepGrid grid = readSweepGrid(sweep_path);
+  const std::string out = options.out.empty() ? grid.out : options.out;
+  // The selection: --job ids (each must exist), --shard i/N of what is left,
+  // as grid indices: no job is made that is not selected.
+  const std::vector<std::size_t> wanted =
+      options.jobs.empty() ? std::vector<std::size_t>() : indicesOf(grid, options.jobs, sweep_path);
   int shard = 0, shards = 1;
   if (!options.shard.empty()) parseShard(options.shard, "--shard", shard, shards);
-  std::size_t k = 0;
-  for (const auto& j : sweep.jobs) {
-    if (!wanted.empty() && !wanted.count(j.id)) continue;
-    if (k++ % static_cast<std::size_t>(shards) == static_cast<std::size_t>(shard))
-      selected.push_back(&j);
-  }
+  const std::size_t candidates = options.jobs.empty() ? grid.size() : wanted.size();
+  std::vector<std::size_t> selected;
+  for (std::size_t k = static_cast<std::size_t>(shard); k < candidates;
+       k += static_cast<std::size_t>(shards))
+    selected.push_back(options.jobs.empty() ? k : wanted[k]);
   if (options.list) {
-    for (const SweepJob* j : selected) {
+    std::unordered_set<std::string> ids;
+    for (const std::size_t i : selected) {
+      const SweepJob j = grid.job(i);
+      if (!ids.insert(j.id).second)
+        throw ConfigError(sweep_path + ": two jobs have the id " + j.id);
       if (options.long_list) {
         std::string line;
-        for (const auto& a : j->arguments((fs::path(out) / "jobs" / j->id).string(), false))
+        for (const auto& a : j.arguments((fs::path(out) / "jobs" / j.id).string(), false))
           line += " " + shellWord(a);
-        std::printf("%s\tqplan%s\n", j->id.c_str(), line.c_str());
+        std::printf("%s\tqplan%s\n", j.id.c_str(), line.c_str());
       } else {
-        std::printf("%s\n", j->id.c_str());
+        std::printf("%s\n", j.id.c_str());
       }
     }
     return 0;
   }
+  // Everything is checked before the first write: the record is made (and
+  // its ids found distinct) before the folder is created.
+  const std::string record = sweepRecordText(grid);
+  fs::create_directories(out);
+  recordSweep(grid, record, out);
   fs::create_directories(fs::path(out) / "jobs");
   fs::create_directories(fs::path(out) / "logs");
-  recordSweep(sweep, out);
   const std::string self = selfExecutable();
   int done = 0, failed = 0, busy = 0;
   for (std::size_t i = 0; i < selected.size(); ++i) {
+    const SweepJob job = grid.job(selected[i]);
     Outcome o;
     try {
-      o = runJob(*selected[i], out, self, i + 1, selected.size());
+      o = runJob(job, out, self, i + 1, selected.size());
     } catch (const std::exception& e) {
       // A job that cannot even be checked (its config no longer loads).
-      std::printf("sweep: %s: FAILED: %s\n", selected[i]->id.c_str(), e.what());
+      std::printf("sweep: %s: FAILED: %s\n", job.id.c_str(), e.what());
       o = Outcome::Failed;
     }
     std::fflush(stdout);

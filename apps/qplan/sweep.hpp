@@ -8,7 +8,9 @@
 // Per selected job, in --list order:
 //   - OUT/jobs/<id>.lock is taken (flock); a job locked by another process
 //     is reported busy and counts as not done;
-//   - run.json complete, with the config hash this job has now: skipped;
+//   - run.json complete, with the config hash this job has now, and every
+//     file a complete run of its kind has: skipped (a missing one is named
+//     and the job is run again, with --overwrite);
 //     complete with another hash: failed (the config changed under the same
 //     job; remove the folder to redo it);
 //   - run.json running or failed (an interrupted or failed run): train and

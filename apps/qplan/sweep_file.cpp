@@ -8,6 +8,8 @@
 
 #include "qplan/config.hpp"
 #include "qplan/errors.hpp"
+#include "qplan/file_io.hpp"
+#include "qplan/runtime/output_names.hpp"
 #include "qplan/runtime/run_folder.hpp"
 
 namespace fs = std::filesystem;
@@ -34,33 +36,28 @@ void requireUnique(Params& file, const char* key, const std::vector<T>& values) 
 
 /// An axis: the listed values, or one "" entry when the key is absent.
 std::vector<std::string> axis(Params& file, const char* key, bool allowed,
-                              const std::string& command) {
+                              const std::string& command, const std::string& what) {
   if (!file.has(key)) return {""};
   if (!allowed) file.fail(key, "not a grid axis of command " + command);
   const auto values = file.getStringList(key, {});
   if (values.empty()) file.fail(key, "expected at least one value (or leave the key out)");
-  for (const auto& v : values)
-    if (v.empty()) file.fail(key, "an empty name");
+  for (const auto& v : values) requireOutputName(file, key, v, what);
   requireUnique(file, key, values);
   return values;
 }
 
-std::string idOf(const SweepJob& j, const std::string& config_as_written) {
-  std::string prefix = j.command + "-" + j.gridPoint();
-  if (j.shards > 1) prefix += "-shard" + std::to_string(j.shard) + "of" + std::to_string(j.shards);
-  // The content: everything that makes the job what it is, unambiguously.
-  nlohmann::json content = {
-      {"command", j.command},     {"config", config_as_written}, {"label", j.config_label},
-      {"variant", j.variant},     {"overrides", j.overrides},    {"seed", j.seed},
-      {"algorithm", j.algorithm}, {"task_set", j.task_set},      {"planner", j.planner},
-      {"shard", j.shard},         {"shards", j.shards}};
-  return safe(prefix) + "-" + hashText(content.dump()).substr(0, 8);
+/// `name` when it fits `max` characters; else its first max - 9 characters,
+/// '-' and 8 hex digits of FNV-1a over the whole (so that two long names
+/// stay apart).
+std::string boundedName(const std::string& name, std::size_t max) {
+  if (name.size() <= max) return name;
+  return name.substr(0, max - 9) + "-" + hashText(name).substr(0, 8);
 }
 
-}  // namespace
-
-std::string SweepJob::gridPoint() const {
-  std::string name = config_label;
+std::string joinGridPoint(const std::string& label, const std::string& variant, long seed,
+                          const std::string& algorithm, const std::string& task_set,
+                          const std::string& planner) {
+  std::string name = label;
   if (!variant.empty()) name += "-" + variant;
   if (seed >= 0) name += "-s" + std::to_string(seed);
   if (!algorithm.empty()) name += "-" + algorithm;
@@ -69,7 +66,76 @@ std::string SweepJob::gridPoint() const {
   return name;
 }
 
-std::vector<std::string> SweepJob::arguments(const std::string& out_dir, bool resume) const {
+/// The readable part of an id: command-gridpoint[-shardKofN], mapped to
+/// [A-Za-z0-9._-] and cut so that the whole id fits kMaxJobIdLength.
+std::string idPrefixOf(const std::string& command, const std::string& grid_point, int shard,
+                       int shards) {
+  std::string prefix = command + "-" + grid_point;
+  if (shards > 1) prefix += "-shard" + std::to_string(shard) + "of" + std::to_string(shards);
+  prefix = safe(prefix);
+  if (prefix.size() > kMaxJobIdLength - 9) prefix.resize(kMaxJobIdLength - 9);
+  return prefix;
+}
+
+std::string idOf(const SweepJob& j, const std::string& config_as_written) {
+  // The content: everything that makes the job what it is, unambiguously.
+  nlohmann::json content = {
+      {"command", j.command},     {"config", config_as_written}, {"label", j.config_label},
+      {"variant", j.variant},     {"overrides", j.overrides},    {"seed", j.seed},
+      {"algorithm", j.algorithm}, {"task_set", j.task_set},      {"planner", j.planner},
+      {"shard", j.shard},         {"shards", j.shards}};
+  const std::string grid_point =
+      joinGridPoint(j.config_label, j.variant, j.seed, j.algorithm, j.task_set, j.planner);
+  return idPrefixOf(j.command, grid_point, j.shard, j.shards) + "-" +
+         hashText(content.dump()).substr(0, 8);
+}
+
+/// a x b, saturated at the largest value instead of wrapping.
+std::uint64_t timesSaturated(std::uint64_t a, std::uint64_t b) {
+  std::uint64_t product = 0;
+  if (__builtin_mul_overflow(a, b, &product)) return UINT64_MAX;
+  return product;
+}
+
+/// The job count from the axis sizes, before any job is made: over the
+/// maximum, a ConfigError at the largest axis naming every factor.
+void requireJobCount(const Params& file, const SweepGrid& g, std::size_t max_jobs) {
+  const std::vector<std::pair<const char*, std::size_t>> factors{
+      {"configs", g.configs.size()},
+      {"variants", g.variants.size()},
+      {"algorithms", g.algorithms.size()},
+      {"task_sets", g.task_sets.size()},
+      {"planners", g.planners.size()},
+      {"seeds", g.seeds.size()},
+      {"shards", static_cast<std::size_t>(g.shards)}};
+  std::uint64_t count = 1;
+  const char* largest = "configs";
+  std::size_t largest_size = 0;
+  std::string product;
+  for (const auto& [key, n] : factors) {
+    count = timesSaturated(count, n);
+    if (!file.has(key)) continue;
+    product += std::string(product.empty() ? "" : " x ") + key + " " + std::to_string(n);
+    if (n > largest_size) largest = key, largest_size = n;
+  }
+  if (count <= max_jobs) return;
+  file.fail(largest,
+            "the grid has " +
+                (count == UINT64_MAX ? std::string("more than 2^64") : std::to_string(count)) +
+                " jobs (" + product + "), over the maximum of " + std::to_string(max_jobs) +
+                "; raise it with the key max_jobs (at most " + std::to_string(kMaxSweepJobsLimit) +
+                "), or split the sweep");
+}
+
+}  // namespace
+
+std::string SweepJob::gridPoint() const {
+  return boundedName(joinGridPoint(config_label, variant, seed, algorithm, task_set, planner),
+                     kMaxJobIdLength);
+}
+
+std::vector<std::string> SweepJob::arguments(const std::string& out_dir, bool resume,
+                                             bool overwrite) const {
   std::vector<std::string> a{command, config, "--out", out_dir, "--quiet"};
   for (const auto& o : overrides) {
     a.push_back("--set");
@@ -96,6 +162,8 @@ std::vector<std::string> SweepJob::arguments(const std::string& out_dir, bool re
       a.insert(a.end(), {"--shard", std::to_string(shard) + "/" + std::to_string(shards)});
   } else if (resume) {
     a.push_back("--resume");
+  } else if (overwrite) {
+    a.push_back("--overwrite");
   }
   return a;
 }
@@ -116,150 +184,168 @@ nlohmann::json SweepJob::toJson() const {
           {"args", arguments("<out>", false)}};
 }
 
-Sweep readSweepFile(const std::string& path) {
+SweepGrid readSweepGrid(const std::string& path) {
   Params file = loadConfigFile(path);
-  Sweep sweep;
-  sweep.path = path;
-  sweep.name = file.getString("name", fs::path(path).stem().string());
-  if (sweep.name.empty() || safe(sweep.name) != sweep.name)
-    file.fail("name", "expected letters, digits, '.', '_' or '-' (it names folders)");
+  SweepGrid g;
+  g.path = path;
+  const bool named = file.has("name");
+  g.name = file.getString("name", fs::path(path).stem().string());
+  requireOutputName(file, "name", g.name,
+                    named ? "the sweep name" : "the sweep name (the file's stem)");
   if (!file.has("command")) file.fail("command", "expected train, curriculum or bench");
-  sweep.command = file.getChoice("command", {"train", "curriculum", "bench"}, "train");
-  const std::string& command = sweep.command;
+  g.command = file.getChoice("command", {"train", "curriculum", "bench"}, "train");
+  const std::string& command = g.command;
 
   // configs: a map label -> path, or a list of paths labelled
   // <folder>-<stem> (configs/paper/empty.yaml: paper-empty).
-  std::vector<std::pair<std::string, std::string>> configs;  // label, path as written
   {
     if (!file.has("configs")) file.fail("configs", "expected a map of label: config path");
     const bool is_map = file.node()->find("configs")->kind == Params::Node::Kind::Map;
     if (is_map) {
       Params c = file.child("configs");
-      for (const auto& label : c.keys()) configs.emplace_back(label, c.getString(label));
+      for (const auto& label : c.keys()) {
+        requireOutputName(c, label, label, "a config label (it is part of job ids)");
+        g.configs.push_back({label, c.getString(label), ""});
+      }
     } else {
       // <folder>-<stem>, whatever else is listed: adding a config renames none.
       for (const auto& p : file.getStringList("configs", {})) {
         const fs::path config_path(p);
         const std::string folder = config_path.parent_path().filename().string();
         const std::string stem = config_path.stem().string();
-        configs.emplace_back(safe(folder.empty() ? stem : folder + "-" + stem), p);
+        const std::string label = safe(folder.empty() ? stem : folder + "-" + stem);
+        requireOutputName(file, "configs", label,
+                          "the config label of " + p +
+                              " (its <folder>-<stem>; or name it: "
+                              "configs: {label: path, ...})");
+        g.configs.push_back({label, p, ""});
       }
     }
-    if (configs.empty()) file.fail("configs", "expected at least one config");
+    if (g.configs.empty()) file.fail("configs", "expected at least one config");
     std::set<std::string> labels;
-    for (const auto& [label, written] : configs) {
-      if (label.empty() || safe(label) != label)
-        file.fail("configs", "config label '" + label +
-                                 "': letters, digits, '.', '_' or '-' (it is part of job ids)");
-      if (!labels.insert(label).second)
-        file.fail("configs", "two configs get the label '" + label +
+    for (auto& config : g.configs) {
+      if (!labels.insert(config.label).second)
+        file.fail("configs", "two configs get the label '" + config.label +
                                  "'; name them: configs: {label: path, ...}");
-      const std::string resolved = resolveConfigPath(file, written);
+      const std::string resolved = resolveConfigPath(file, config.written);
       std::error_code ec;
       if (!fs::is_regular_file(resolved, ec)) file.fail("configs", "no such file: " + resolved);
+      config.resolved = fs::absolute(resolved).lexically_normal().string();
     }
   }
-  std::vector<long> seeds{-1};
+  g.seeds = {-1};
   if (file.has("seeds")) {
-    seeds.clear();
+    g.seeds.clear();
     for (const auto s : file.getIntList("seeds")) {
       if (s < 0 || s > 0xFFFFFF) file.fail("seeds", "a seed is a whole number in [0, 16777215]");
-      seeds.push_back(static_cast<long>(s));
+      g.seeds.push_back(static_cast<long>(s));
     }
-    if (seeds.empty()) file.fail("seeds", "expected at least one seed (or leave the key out)");
-    requireUnique(file, "seeds", seeds);
+    if (g.seeds.empty()) file.fail("seeds", "expected at least one seed (or leave the key out)");
+    requireUnique(file, "seeds", g.seeds);
   }
-  const auto algorithms = axis(file, "algorithms", command == "curriculum", command);
-  const auto task_sets = axis(file, "task_sets", command == "bench", command);
-  const auto planners = axis(file, "planners", command == "bench", command);
-  std::vector<std::pair<std::string, std::vector<std::string>>> variants{{"", {}}};
+  g.algorithms = axis(file, "algorithms", command == "curriculum", command, "an algorithm");
+  g.task_sets = axis(file, "task_sets", command == "bench", command, "a task set");
+  g.planners = axis(file, "planners", command == "bench", command, "a planner");
+  g.variants = {{"", {}}};
   if (file.has("variants")) {
-    variants.clear();
+    g.variants.clear();
     Params v = file.child("variants");
     for (const auto& name : v.keys()) {
-      if (safe(name) != name)
-        v.fail(name, "a variant name is letters, digits, '.', '_' or '-' (it is part of job ids)");
-      variants.emplace_back(name, v.getStringList(name, {}));
+      requireOutputName(v, name, name, "a variant name (it is part of job ids)");
+      g.variants.emplace_back(name, v.getStringList(name, {}));
     }
-    if (variants.empty()) file.fail("variants", "expected at least one variant");
+    if (g.variants.empty()) file.fail("variants", "expected at least one variant");
   }
-  const auto common = file.getStringList("set", {});
-  int shards = 1;
+  g.common = file.getStringList("set", {});
   if (file.has("shards")) {
     if (command != "bench") file.fail("shards", "only a bench is split into shards");
-    shards = static_cast<int>(file.getIntIn("shards", 1, 100000, 1));
+    g.shards = static_cast<int>(file.getIntIn("shards", 1, 100000, 1));
   }
-  sweep.out = file.getString("out", "runs/sweeps/" + sweep.name);
-  if (sweep.out.empty()) file.fail("out", "an empty folder name");
+  const auto max_jobs = static_cast<std::size_t>(file.getIntIn(
+      "max_jobs", 1, static_cast<std::int64_t>(kMaxSweepJobsLimit), kDefaultMaxSweepJobs));
+  g.out = file.getString("out", "runs/sweeps/" + g.name);
+  if (g.out.empty()) file.fail("out", "an empty folder name");
   file.rejectUnusedKeys("sweep file");
+  requireJobCount(file, g, max_jobs);
+  return g;
+}
 
+std::size_t SweepGrid::size() const {
+  // Bounded by max_jobs when read: no overflow.
+  return configs.size() * variants.size() * algorithms.size() * task_sets.size() * planners.size() *
+         seeds.size() * static_cast<std::size_t>(shards);
+}
+
+namespace {
+
+/// The axis positions of the index-th job (shards innermost, configs outermost).
+struct GridPosition {
+  std::size_t config, variant, algorithm, task_set, planner, seed;
+  int shard;
+};
+
+GridPosition positionOf(const SweepGrid& g, std::size_t index) {
+  GridPosition p{};
+  const auto take = [&index](std::size_t n) {
+    const std::size_t k = index % n;
+    index /= n;
+    return k;
+  };
+  p.shard = static_cast<int>(take(static_cast<std::size_t>(g.shards)));
+  p.seed = take(g.seeds.size());
+  p.planner = take(g.planners.size());
+  p.task_set = take(g.task_sets.size());
+  p.algorithm = take(g.algorithms.size());
+  p.variant = take(g.variants.size());
+  p.config = take(g.configs.size());
+  return p;
+}
+
+}  // namespace
+
+SweepJob SweepGrid::job(std::size_t index) const {
+  const GridPosition p = positionOf(*this, index);
+  SweepJob j;
+  j.command = command;
+  j.config = configs[p.config].resolved;
+  j.config_label = configs[p.config].label;
+  j.variant = variants[p.variant].first;
+  j.algorithm = algorithms[p.algorithm];
+  j.task_set = task_sets[p.task_set];
+  j.planner = planners[p.planner];
+  j.seed = seeds[p.seed];
+  j.shard = p.shard;
+  j.shards = shards;
+  j.overrides = common;
+  const auto& variant_sets = variants[p.variant].second;
+  j.overrides.insert(j.overrides.end(), variant_sets.begin(), variant_sets.end());
+  j.id = idOf(j, configs[p.config].written);
+  return j;
+}
+
+std::string SweepGrid::idPrefix(std::size_t index) const {
+  const GridPosition p = positionOf(*this, index);
+  return idPrefixOf(
+      command,
+      joinGridPoint(configs[p.config].label, variants[p.variant].first, seeds[p.seed],
+                    algorithms[p.algorithm], task_sets[p.task_set], planners[p.planner]),
+      p.shard, shards);
+}
+
+Sweep readSweepFile(const std::string& path) {
+  const SweepGrid grid = readSweepGrid(path);
+  Sweep sweep;
+  sweep.path = grid.path;
+  sweep.name = grid.name;
+  sweep.command = grid.command;
+  sweep.out = grid.out;
   std::set<std::string> ids;
-  for (const auto& [label, written] : configs)
-    for (const auto& [variant, variant_sets] : variants)
-      for (const auto& algorithm : algorithms)
-        for (const auto& task_set : task_sets)
-          for (const auto& planner : planners)
-            for (const long seed : seeds)
-              for (int shard = 0; shard < shards; ++shard) {
-                SweepJob j;
-                j.command = command;
-                j.config =
-                    fs::absolute(resolveConfigPath(file, written)).lexically_normal().string();
-                j.config_label = label;
-                j.variant = variant;
-                j.algorithm = algorithm;
-                j.task_set = task_set;
-                j.planner = planner;
-                j.seed = seed;
-                j.shard = shard;
-                j.shards = shards;
-                j.overrides = common;
-                j.overrides.insert(j.overrides.end(), variant_sets.begin(), variant_sets.end());
-                j.id = idOf(j, written);
-                if (!ids.insert(j.id).second)
-                  throw ConfigError(path + ": two jobs have the id " + j.id);
-                sweep.jobs.push_back(std::move(j));
-              }
-  return sweep;
-}
-
-nlohmann::json sweepRecord(const Sweep& sweep) {
-  nlohmann::json jobs = nlohmann::json::array();
-  for (const auto& j : sweep.jobs) jobs.push_back(j.toJson());
-  return {{"name", sweep.name},
-          {"sweep_file", fs::absolute(sweep.path).lexically_normal().string()},
-          {"command", sweep.command},
-          {"jobs", std::move(jobs)}};
-}
-
-Sweep sweepFromRecord(const nlohmann::json& record, const std::string& where) {
-  Sweep s;
-  try {
-    s.name = record.at("name").get<std::string>();
-    s.path = record.at("sweep_file").get<std::string>();
-    s.command = record.at("command").get<std::string>();
-    for (const auto& j : record.at("jobs")) {
-      SweepJob job;
-      job.id = j.at("id").get<std::string>();
-      job.command = j.at("command").get<std::string>();
-      job.config = j.at("config").get<std::string>();
-      job.config_label = j.at("config_label").get<std::string>();
-      job.variant = j.at("variant").get<std::string>();
-      job.algorithm = j.at("algorithm").get<std::string>();
-      job.seed = j.at("seed").is_null() ? -1 : j.at("seed").get<long>();
-      job.task_set = j.at("task_set").get<std::string>();
-      job.planner = j.at("planner").get<std::string>();
-      job.shard = j.at("shard").get<int>();
-      job.shards = j.at("shards").get<int>();
-      job.overrides = j.at("overrides").get<std::vector<std::string>>();
-      if (job.id.empty() || safe(job.id) != job.id)
-        throw FileFormatError(where + ": job id '" + job.id + "' is not a folder name");
-      s.jobs.push_back(std::move(job));
-    }
-  } catch (const nlohmann::json::exception& e) {
-    throw FileFormatError(where + ": not a qplan sweep record: " + e.what());
+  for (std::size_t i = 0; i < grid.size(); ++i) {
+    SweepJob j = grid.job(i);
+    if (!ids.insert(j.id).second) throw ConfigError(path + ": two jobs have the id " + j.id);
+    sweep.jobs.push_back(std::move(j));
   }
-  return s;
+  return sweep;
 }
 
 }  // namespace qplan::app

@@ -18,6 +18,11 @@
 //   shards: 4                     # bench --shard i/4: each grid point in 4 jobs
 //   out: runs/sweeps/paper-qplan  # default runs/sweeps/<name>, relative to the
 //                                 # current folder; `qplan sweep --out` wins
+//   max_jobs: 200000              # default 100000, at most 1000000
+//
+// The sweep name, config labels, variant names and the algorithms, task_sets
+// and planners values follow the one name rule (output_names.hpp), checked
+// while the file is read.
 //
 // The grid is configs x variants x algorithms x task_sets x planners x seeds
 // x shards, in that order (the --list order; --shard i/N takes every N-th).
@@ -27,6 +32,13 @@
 // seed or a config adds jobs without renaming the others. A sweep folder
 // may grow that way (sweep.json is rewritten with the new jobs); a sweep
 // that drops jobs of the record is refused.
+//
+// The job count is the product of the axis sizes, computed before any job
+// is made; over max_jobs it is a ConfigError naming the keys. A job id and a
+// grid point's folder name are at most kMaxJobIdLength characters: a longer
+// readable prefix is cut, and the hash keeps the id unique (an id that fits
+// is unchanged).
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -34,6 +46,12 @@
 #include <nlohmann/json.hpp>
 
 namespace qplan::app {
+
+inline constexpr std::size_t kDefaultMaxSweepJobs = 100000;
+inline constexpr std::size_t kMaxSweepJobsLimit = 1000000;  ///< the largest `max_jobs`
+/// The longest job id and grid point name: jobs/<id>.lock and
+/// logs/<id>.json.partial stay well within a file name's 255 bytes.
+inline constexpr std::size_t kMaxJobIdLength = 200;
 
 struct SweepJob {
   std::string id;
@@ -49,10 +67,14 @@ struct SweepJob {
 
   /// The job's grid point without command and shard: label[-variant][-sSEED]
   /// [-algorithm][-task set][-planner] (the readable part of the id; the
-  /// shards of one bench point share it).
+  /// shards of one bench point share it), cut to kMaxJobIdLength with a hash
+  /// of the whole when longer.
   std::string gridPoint() const;
-  /// The qplan arguments (after the program name) that run it into `out_dir`.
-  std::vector<std::string> arguments(const std::string& out_dir, bool resume) const;
+  /// The qplan arguments (after the program name) that run it into `out_dir`:
+  /// train and curriculum with --resume or --overwrite when asked (a bench
+  /// always writes its folder anew).
+  std::vector<std::string> arguments(const std::string& out_dir, bool resume,
+                                     bool overwrite = false) const;
   nlohmann::json toJson() const;
 };
 
@@ -64,14 +86,46 @@ struct Sweep {
   std::vector<SweepJob> jobs;
 };
 
-/// Reads and expands a sweep file; throws ConfigError naming the file, line
+/// A sweep file as read and checked, before expansion: job(i) makes the
+/// i-th job of the --list order from the axes, so that --job and --shard
+/// never build the whole list.
+struct SweepGrid {
+  struct Config {
+    std::string label, written, resolved;  ///< resolved: absolute, normalised
+  };
+  std::string path, name, command, out;
+  std::vector<Config> configs;
+  std::vector<std::pair<std::string, std::vector<std::string>>> variants;  ///< {"", {}}: none
+  std::vector<std::string> algorithms, task_sets, planners;                ///< {""}: none
+  std::vector<long> seeds;                                                 ///< {-1}: none
+  int shards = 1;
+  std::vector<std::string> common;  ///< `set`
+
+  std::size_t size() const;
+  SweepJob job(std::size_t index) const;
+  /// job(index).id without its last 9 characters ("-" and the hash), made
+  /// without hashing (to find an id's candidates cheaply).
+  std::string idPrefix(std::size_t index) const;
+};
+
+/// Reads and checks a sweep file; throws ConfigError naming the file, line
 /// and key on bad input (unknown keys, an empty axis, an axis the command has
-/// not, duplicate values, a missing config file).
+/// not, duplicate values, a name that breaks the name rule, a missing config
+/// file, more jobs than max_jobs).
+SweepGrid readSweepGrid(const std::string& path);
+/// readSweepGrid, then every job (for tests and small sweeps).
 Sweep readSweepFile(const std::string& path);
 
 /// DIR/sweep.json: the sweep's name, file, command and every job (the input
 /// of `qplan merge`).
 nlohmann::json sweepRecord(const Sweep& sweep);
+/// The same record as text, sweepRecord(...).dump(2) + "\n" byte for byte,
+/// made one job at a time from the grid. Throws ConfigError when two jobs
+/// get one id.
+std::string sweepRecordText(const SweepGrid& grid);
+/// Reads DIR/sweep.json (a data file of at most kMaxSweepRecordBytes).
+nlohmann::json readSweepRecord(const std::string& path);
+inline constexpr std::uintmax_t kMaxSweepRecordBytes = std::uintmax_t{1} << 30;
 /// Reads it back (for `qplan merge`); throws FileFormatError naming the key.
 Sweep sweepFromRecord(const nlohmann::json& record, const std::string& where);
 
