@@ -104,7 +104,10 @@ std::string percent(double v) {
 }
 
 /// The curriculum jobs' rows: every (algorithm, stage) run of its curriculum.json.
-void addCurriculumJob(const SweepJob& job, const fs::path& root, Table& table, Json& paper) {
+/// A stage's test_episodes.jsonl.gz that is missing (a complete stage always
+/// has one) is added to `lost`, relative to the sweep folder.
+void addCurriculumJob(const SweepJob& job, const fs::path& root, Table& table, Json& paper,
+                      std::vector<std::string>& lost) {
   const fs::path dir = root / "jobs" / job.id;
   const Json record = readJson(dir / "curriculum.json", "curriculum record");
   const std::string where = (dir / "curriculum.json").string();
@@ -118,10 +121,14 @@ void addCurriculumJob(const SweepJob& job, const fs::path& root, Table& table, J
       Row& row = table.row(job.config_label, job.variant, run.at("algorithm").get<std::string>(),
                            run.at("stage").get<std::string>());
       const fs::path dump = dir / run_dir / "test_episodes.jsonl.gz";
+      std::error_code ec;
+      const bool has_dump = fs::is_regular_file(dump, ec);
+      if (!has_dump)
+        lost.push_back((fs::path("jobs") / job.id / run_dir / "test_episodes.jsonl.gz").string());
       row.seeds.push_back({job.seed, job.id, (fs::path("jobs") / job.id / run_dir).string(),
                            numberOrNaN(test, "success_rate", summary_path.string()),
                            numberOrNaN(test, "path_ratio_mean", summary_path.string()),
-                           fs::exists(dump) ? dump.string() : std::string()});
+                           has_dump ? dump.string() : std::string()});
     }
   } catch (const Json::exception& e) {
     throw FileFormatError(where + ": " + e.what());
@@ -213,7 +220,7 @@ std::string rowName(const Row& r) {
 
 void writeTable(Table& table, const Sweep& sweep, const Json& paper,
                 const std::vector<std::string>& missing, const std::vector<std::string>& failed,
-                const fs::path& staging) {
+                const std::vector<std::string>& lost, const fs::path& staging) {
   std::ostringstream csv, md;
   csv << "config,variant,algorithm,stage,n,seeds,success_mean,success_sd,success_ci95_low,"
          "success_ci95_high,success_values,path_ratio_mean,path_ratio_sd\n";
@@ -264,8 +271,13 @@ void writeTable(Table& table, const Sweep& sweep, const Json& paper,
   if (!missing.empty() || !failed.empty())
     md << "\nA partial merge: " << missing.size() << " missing and " << failed.size()
        << " unfinished jobs are left out (see table.json).\n";
+  if (!lost.empty())
+    md << "\nThe merged episodes are partial: " << lost.size()
+       << " test episode files of complete jobs are missing and left out (table.json, "
+          "\"missing_files\").\n";
   Json out = {{"name", sweep.name}, {"command", sweep.command}, {"jobs", sweep.jobs.size()},
               {"rows", rows},       {"missing", missing},       {"failed", failed}};
+  if (!lost.empty()) out["missing_files"] = lost;
   if (!paper.is_null()) out["paper"] = paper;
   writeFileAtomically((staging / "table.csv").string(), csv.str());
   writeFileAtomically((staging / "table.md").string(), md.str());
@@ -307,7 +319,7 @@ int runMerge(const std::string& dir, const MergeOptions& options) {
     throw ConfigError(dir +
                       ": no sweep.json (not a `qplan sweep` output folder; a sweep writes "
                       "it when its first job starts)");
-  const Sweep sweep = sweepFromRecord(readJson(record_path, "sweep record"), record_path.string());
+  const Sweep sweep = sweepFromRecord(readSweepRecord(record_path.string()), record_path.string());
   std::vector<std::string> missing, failed;
   std::map<std::string, bool> complete;
   for (const auto& j : sweep.jobs) {
@@ -348,14 +360,14 @@ int runMerge(const std::string& dir, const MergeOptions& options) {
   } remove_staging{staging};
   Table table;
   Json paper;
-  std::vector<std::string> skipped_groups;
+  std::vector<std::string> skipped_groups, lost;
   if (sweep.command == "bench") {
     addBenchJobs(sweep, complete, root, staging, options, table, skipped_groups);
   } else {
     for (const auto& j : sweep.jobs) {
       if (!complete[j.id]) continue;
       if (sweep.command == "curriculum")
-        addCurriculumJob(j, root, table, paper);
+        addCurriculumJob(j, root, table, paper, lost);
       else
         addTrainJob(j, root, table);
     }
@@ -363,8 +375,22 @@ int runMerge(const std::string& dir, const MergeOptions& options) {
   for (const auto& g : skipped_groups)
     std::fprintf(stderr, "merge: bench %s left out: not all of its shards are complete\n",
                  g.c_str());
+  for (const auto& f : lost)
+    std::fprintf(stderr,
+                 "merge: %s/%s is missing (the job is complete, and a complete stage "
+                 "has its test episodes)%s\n",
+                 dir.c_str(), f.c_str(),
+                 options.allow_partial ? ": left out of the merged episodes" : "");
+  if (!lost.empty() && !options.allow_partial) {
+    std::fprintf(stderr,
+                 "merge: %zu test episode files are missing; nothing merged (run the jobs "
+                 "again: remove their folders and run qplan sweep %s --out %s; or give "
+                 "--allow-partial)\n",
+                 lost.size(), sweep.path.c_str(), dir.c_str());
+    return 1;
+  }
   if (table.rows().empty()) throw Error(dir + ": no complete job to merge");
-  writeTable(table, sweep, paper, missing, failed, staging);
+  writeTable(table, sweep, paper, missing, failed, lost, staging);
   writeEpisodes(table, staging);
   const fs::path merged = root / "merged";
   fs::remove_all(merged);
@@ -373,10 +399,26 @@ int runMerge(const std::string& dir, const MergeOptions& options) {
               sweep.jobs.size() - missing.size() - failed.size(), sweep.jobs.size(),
               merged.string().c_str());
   if (!options.report_script.empty()) {
+    // The report is a step of its own: whatever way it fails is exit 1 (an
+    // "other" error), never the script's or python's own code.
+    std::error_code ec;
+    if (!fs::is_regular_file(options.report_script, ec)) {
+      std::fprintf(stderr,
+                   "merge: the report script %s is not a file (QPLAN_SWEEP_REPORT_SCRIPT, or "
+                   "report/sweep_report.py in the data folder); the table is merged, no report\n",
+                   options.report_script.c_str());
+      return 1;
+    }
     const int rc = runProcess({options.python, options.report_script, dir});
     if (rc != 0) {
-      std::fprintf(stderr, "merge: the report script failed (%s)\n", options.report_script.c_str());
-      return rc;
+      const std::string how = rc == 127  ? "could not be started by " + options.python
+                              : rc > 128 ? "was killed by signal " + std::to_string(rc - 128)
+                                         : "exited with code " + std::to_string(rc);
+      std::fprintf(stderr,
+                   "merge: the report script %s %s (its messages are above); the table is "
+                   "merged, the report is not\n",
+                   options.report_script.c_str(), how.c_str());
+      return 1;
     }
     std::printf("report: %s/report.md\n", merged.string().c_str());
   }

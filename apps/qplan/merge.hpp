@@ -14,9 +14,12 @@
 //   - report.md and figures/: scripts/report/sweep_report.py (curves with
 //     seed bands).
 // DIR/merged is built as DIR/merged.partial and renamed into place whole.
-// A job that is missing or not complete is named on stderr; then the exit
-// status is 1, unless --allow-partial (the table then holds what finished,
-// and says so).
+// A job that is missing or not complete, or a complete curriculum job
+// without a stage's test_episodes.jsonl.gz, is named on stderr; then the
+// exit status is 1 and nothing is merged, unless --allow-partial (the table
+// then holds what finished, and says so: "missing", "failed",
+// "missing_files"). A report script that is missing or fails is exit 1,
+// naming it.
 #include <string>
 
 #include "bench.hpp"

@@ -90,7 +90,7 @@ endif()
 
 # `qplan sweep`, `qplan merge` and `qplan bench --shard` (issue #13).
 if(TARGET qplan_bench_app)
-  foreach(name test_sweep test_sweep_bounds test_bench_shards)
+  foreach(name test_sweep test_sweep_bounds test_sweep_truth test_bench_shards)
     qplan_test(${name} SOURCES ${name}.cpp LIBS qplan_bench_app nlohmann_json::nlohmann_json)
     target_compile_definitions(${name} PRIVATE QPLAN_BINARY="$<TARGET_FILE:qplan>"
                                QPLAN_SYSTEM_PYTHON="${QPLAN_SYSTEM_PYTHON}")

@@ -1,0 +1,133 @@
+// `qplan sweep` and `qplan merge` tell the truth (issue #20): a complete job
+// that lost an output is run again, not skipped; a merge that would lose a
+// seed's test episodes fails unless --allow-partial, and then says so; a
+// report script that is missing or fails is exit 1, naming it.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include "bench_scratch.hpp"
+#include "sweep_test_support.hpp"
+
+namespace fs = std::filesystem;
+using namespace qplan_test;
+
+namespace {
+
+const std::string kSrc = QPLAN_SOURCE_DIR;
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
+
+const std::string kTinyTraining =
+    "set: [training.episodes=40, training.eval_episodes=10, training.test_episodes=30]\n";
+
+}  // namespace
+
+TEST(SweepTruth, ACompleteJobThatLostAnOutputIsRunAgainNotSkipped) {
+  BenchScratch s("sweep-lost");
+  const std::string sweep =
+      s.write("s.yaml", "command: train\nconfigs: {empty: " + kSrc +
+                            "/configs/paper/empty.yaml}\nseeds: [1]\n" + kTinyTraining);
+  const std::string out = s.dir.string() + "/out";
+  ASSERT_EQ(runQplan("sweep '" + sweep + "' --out '" + out + "'").rc, 0);
+  const std::string id = lines(runQplan("sweep '" + sweep + "' --list").output).at(0);
+  const std::string job = out + "/jobs/" + id;
+  const std::string weights = readText(job + "/weights.qpw");
+  ASSERT_FALSE(weights.empty());
+  for (const char* lost : {"weights.qpw", "summary.json"}) {
+    fs::remove(job + "/" + lost);
+    ASSERT_EQ(readJson(job + "/run.json")["state"], "complete");
+    const auto again = runQplan("sweep '" + sweep + "' --out '" + out + "'");
+    EXPECT_EQ(again.rc, 0) << again.output;
+    EXPECT_NE(again.output.find(id + ": run.json says complete, but " + job + "/" + lost +
+                                " is missing: running it again"),
+              std::string::npos)
+        << again.output;
+    EXPECT_EQ(again.output.find("complete, skipped"), std::string::npos) << again.output;
+    EXPECT_EQ(readText(job + "/weights.qpw"), weights);  // the same run, made again
+    EXPECT_EQ(readJson(job + "/run.json")["state"], "complete");
+  }
+  const auto skipped = runQplan("sweep '" + sweep + "' --out '" + out + "'");
+  EXPECT_NE(skipped.output.find(id + ": complete, skipped"), std::string::npos) << skipped.output;
+}
+
+TEST(SweepTruth, AMergeMissingATestEpisodeFileFailsNamingItUnlessPartialIsAllowed) {
+  BenchScratch s("merge-lost-episodes");
+  const std::string sweep = s.write("s.yaml",
+                                    "command: curriculum\n"
+                                    "configs: {paper: " +
+                                        kSrc +
+                                        "/configs/paper/curriculum.yaml}\n"
+                                        "algorithms: [double_q_tabular]\n"
+                                        "seeds: [1, 2]\n" +
+                                        kTinyTraining);
+  const std::string out = s.dir.string() + "/out";
+  ASSERT_EQ(runQplan("sweep '" + sweep + "' --out '" + out + "'").rc, 0);
+  const auto ids = lines(runQplan("sweep '" + sweep + "' --list").output);
+  ASSERT_EQ(ids.size(), 2u);
+  const std::string lost = "jobs/" + ids[1] + "/double_q_tabular/sparse/test_episodes.jsonl.gz";
+  ASSERT_TRUE(fs::remove(out + "/" + lost));
+
+  const auto refused = runQplan("merge '" + out + "'");
+  EXPECT_EQ(refused.rc, 1) << refused.output;
+  EXPECT_NE(refused.output.find(out + "/" + lost + " is missing"), std::string::npos)
+      << refused.output;
+  EXPECT_NE(refused.output.find("nothing merged"), std::string::npos) << refused.output;
+  EXPECT_FALSE(fs::exists(out + "/merged"));
+  EXPECT_FALSE(fs::exists(out + "/merged.partial"));
+
+  const auto partial = runQplan("merge '" + out + "' --allow-partial");
+  ASSERT_EQ(partial.rc, 0) << partial.output;
+  EXPECT_NE(partial.output.find(lost + " is missing"), std::string::npos) << partial.output;
+  EXPECT_NE(partial.output.find("left out of the merged episodes"), std::string::npos)
+      << partial.output;
+  const auto table = readJson(out + "/merged/table.json");
+  EXPECT_EQ(table["missing_files"], nlohmann::json::array({lost}));
+  EXPECT_NE(readText(out + "/merged/table.md").find("merged episodes are partial"),
+            std::string::npos);
+
+  // The sweep sees the job as incomplete and runs it again; then all merge.
+  const auto rerun = runQplan("sweep '" + sweep + "' --out '" + out + "'");
+  EXPECT_EQ(rerun.rc, 0) << rerun.output;
+  EXPECT_NE(rerun.output.find(ids[1] + ": run.json says complete, but"), std::string::npos)
+      << rerun.output;
+  EXPECT_NE(rerun.output.find(ids[0] + ": complete, skipped"), std::string::npos) << rerun.output;
+  EXPECT_TRUE(fs::exists(out + "/" + lost));
+  const auto whole = runQplan("merge '" + out + "'");
+  EXPECT_EQ(whole.rc, 0) << whole.output;
+  EXPECT_FALSE(readJson(out + "/merged/table.json").contains("missing_files"));
+}
+
+TEST(SweepTruth, AReportScriptThatIsMissingOrFailsIsExitOneNamingIt) {
+  BenchScratch s("merge-report-fails");
+  const std::string sweep =
+      s.write("s.yaml", "command: train\nconfigs: {empty: " + kSrc +
+                            "/configs/paper/empty.yaml}\nseeds: [1]\n" + kTinyTraining);
+  const std::string out = s.dir.string() + "/out";
+  ASSERT_EQ(runQplan("sweep '" + sweep + "' --out '" + out + "'").rc, 0);
+  const std::string missing = s.dir.string() + "/no_such_report.py";
+  const auto none = runQplan("merge '" + out + "'", ".");
+  ASSERT_EQ(none.rc, 0) << none.output;  // the installed script, as before
+  const auto absent = runCommand("QPLAN_SWEEP_REPORT_SCRIPT='" + missing + "' '" + QPLAN_BINARY +
+                                 "' merge '" + out + "'");
+  EXPECT_EQ(absent.rc, 1) << absent.output;  // python's own code was 2
+  EXPECT_NE(absent.output.find("the report script " + missing + " is not a file"),
+            std::string::npos)
+      << absent.output;
+  const std::string six = s.write("six.py", "import sys\nsys.exit(6)\n");
+  const auto failing = runCommand("QPLAN_SWEEP_REPORT_SCRIPT='" + six + "' '" + QPLAN_BINARY +
+                                  "' merge '" + out + "'");
+  EXPECT_EQ(failing.rc, 1) << failing.output;  // the script's 6 was passed on
+  EXPECT_NE(failing.output.find("the report script " + six + " exited with code 6"),
+            std::string::npos)
+      << failing.output;
+  EXPECT_TRUE(fs::exists(out + "/merged/table.json"));  // the table is merged all the same
+}
