@@ -128,18 +128,10 @@ std::string sweepReportScript() {
 }
 
 int runReport(const std::vector<std::string>& dirs, const std::string& out) {
-  const std::string script = reportScript();
-  if (!std::filesystem::exists(script))
-    throw Error("report script not found: " + script + " (set QPLAN_REPORT_SCRIPT)");
-  std::vector<std::string> args{app::systemPython(), script};
-  args.insert(args.end(), dirs.begin(), dirs.end());
-  if (!out.empty()) {
-    args.push_back("--out");
-    args.push_back(out);
-  }
-  const int rc = app::runProcess(args);
-  if (rc != 0) std::fprintf(stderr, "qplan: the report script failed (%s)\n", script.c_str());
-  return rc;
+  std::vector<std::string> args = dirs;
+  if (!out.empty()) args.insert(args.end(), {"--out", out});
+  return app::runReportStep("qplan", app::systemPython(), reportScript(), args,
+                            "no report was written (QPLAN_REPORT_SCRIPT names another script)");
 }
 
 int runCurriculum(const std::string& path, const app::CurriculumOptions& options,

@@ -399,27 +399,11 @@ int runMerge(const std::string& dir, const MergeOptions& options) {
               sweep.jobs.size() - missing.size() - failed.size(), sweep.jobs.size(),
               merged.string().c_str());
   if (!options.report_script.empty()) {
-    // The report is a step of its own: whatever way it fails is exit 1 (an
-    // "other" error), never the script's or python's own code.
-    std::error_code ec;
-    if (!fs::is_regular_file(options.report_script, ec)) {
-      std::fprintf(stderr,
-                   "merge: the report script %s is not a file (QPLAN_SWEEP_REPORT_SCRIPT, or "
-                   "report/sweep_report.py in the data folder); the table is merged, no report\n",
-                   options.report_script.c_str());
+    // The report is a step of its own: whatever way it fails is exit 1.
+    if (runReportStep("merge", options.python, options.report_script, {dir},
+                      "the table is merged, the report is not (QPLAN_SWEEP_REPORT_SCRIPT, or "
+                      "report/sweep_report.py in the data folder)") != 0)
       return 1;
-    }
-    const int rc = runProcess({options.python, options.report_script, dir});
-    if (rc != 0) {
-      const std::string how = rc == 127  ? "could not be started by " + options.python
-                              : rc > 128 ? "was killed by signal " + std::to_string(rc - 128)
-                                         : "exited with code " + std::to_string(rc);
-      std::fprintf(stderr,
-                   "merge: the report script %s %s (its messages are above); the table is "
-                   "merged, the report is not\n",
-                   options.report_script.c_str(), how.c_str());
-      return 1;
-    }
     std::printf("report: %s/report.md\n", merged.string().c_str());
   }
   return partial && !options.allow_partial ? 1 : 0;

@@ -72,4 +72,24 @@ std::string systemPython() {
   return std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
 }
 
+int runReportStep(const std::string& who, const std::string& python, const std::string& script,
+                  const std::vector<std::string>& args, const std::string& consequence) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(script, ec)) {
+    std::fprintf(stderr, "%s: the report script %s is not a file; %s\n", who.c_str(),
+                 script.c_str(), consequence.c_str());
+    return 1;
+  }
+  std::vector<std::string> command{python, script};
+  command.insert(command.end(), args.begin(), args.end());
+  const int rc = runProcess(command);
+  if (rc == 0) return 0;
+  const std::string how = rc == 127  ? "could not be started by " + python
+                          : rc > 128 ? "was killed by signal " + std::to_string(rc - 128)
+                                     : "exited with code " + std::to_string(rc);
+  std::fprintf(stderr, "%s: the report script %s %s (its messages are above); %s\n", who.c_str(),
+               script.c_str(), how.c_str(), consequence.c_str());
+  return 1;
+}
+
 }  // namespace qplan::app

@@ -197,4 +197,25 @@ TEST_F(Paths, APartialFilePlantedAsALinkIsNeverWrittenThroughByTrain) {
   EXPECT_TRUE(noPartialFilesIn(out));
 }
 
+// ---- The report step says what failed ---------------------------------------
+
+TEST_F(Paths, AReportScriptThatIsMissingOrFailsIsExitOneNamingIt) {
+  const std::string out = dir_.path().string() + "/cur";
+  const std::string good = writeConfig("good.yaml", tinyCurriculum("empty", "double_bp_q"));
+  const std::string six = writeConfig("six.py", "import sys\nsys.exit(6)\n");
+  const std::string missing = dir_.path().string() + "/no_such_report.py";
+  // The curriculum trains, then its report step fails: exit 1, naming the script.
+  RunResult r = runQplan({"curriculum", good, "--out", out, "--quiet"},
+                         "QPLAN_REPORT_SCRIPT=" + shellQuote(six));
+  EXPECT_EQ(r.exit_code, 1) << describe(r);
+  EXPECT_CONTAINS(r.err, "the report script " + six + " exited with code 6");
+  EXPECT_EQ(nlohmann::json::parse(readFile(out + "/run.json"))["state"], "complete");
+  for (const auto& [script, how] : std::vector<std::pair<std::string, std::string>>{
+           {six, "exited with code 6"}, {missing, "is not a file"}}) {
+    r = runQplan({"report", out}, "QPLAN_REPORT_SCRIPT=" + shellQuote(script));
+    EXPECT_EQ(r.exit_code, 1) << describe(r);
+    EXPECT_CONTAINS(r.err, "the report script " + script + " " + how);
+  }
+}
+
 }  // namespace

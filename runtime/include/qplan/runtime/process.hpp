@@ -22,6 +22,14 @@ struct ProcessUsage {
 int runProcess(const std::vector<std::string>& args, const std::string& output_path = "",
                ProcessUsage* usage = nullptr);
 
+/// Runs the report script `script` with `python` and `args` as a step of its
+/// own (docs/reliability.md): 0 when it succeeded; otherwise a line on stderr
+/// "<who>: the report script <script> <how it failed> ...; <consequence>" and
+/// 1, an "other" error, whether the script is missing, could not be started,
+/// exited non-zero or was killed (never the script's or python's own code).
+int runReportStep(const std::string& who, const std::string& python, const std::string& script,
+                  const std::vector<std::string>& args, const std::string& consequence);
+
 /// Debian's python3 (QPLAN_PYTHON overrides): its packages (python3-matplotlib)
 /// are the ones install-deps.sh installed, which a pyenv shim on PATH may lack.
 std::string systemPython();
