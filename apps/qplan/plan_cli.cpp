@@ -1,6 +1,12 @@
 #include "plan_cli.hpp"
 
 #include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
+#include <utility>
 
 namespace qplan::app {
 
@@ -13,6 +19,31 @@ CLI::Validator pointCheck(bool with_yaw) {
         return parsePlanPoint(value, with_yaw, &ignored);
       },
       with_yaw ? "X,Y[,YAW]" : "X,Y");
+}
+
+/// A finite number for which `ok` holds; else "'VALUE': expected EXPECTED",
+/// which CLI11 prefixes with the flag. CLI::Range alone lets NaN through
+/// (every comparison with NaN is false), and CLI11 reads "nan" as a number.
+CLI::Validator finiteNumber(std::function<bool(double)> ok, const std::string& expected,
+                            const std::string& description) {
+  return CLI::Validator(
+      [ok = std::move(ok), expected](std::string& value) -> std::string {
+        const char* begin = value.c_str();
+        char* end = nullptr;
+        errno = 0;
+        const double v = std::strtod(begin, &end);
+        if (value.empty() || end != begin + value.size() || errno == ERANGE || !std::isfinite(v) ||
+            !ok(v))
+          return "'" + value + "': expected " + expected;
+        return "";
+      },
+      description);
+}
+
+CLI::Validator finiteIn(double lo, double hi, const std::string& expected) {
+  char range[64];
+  std::snprintf(range, sizeof range, "[%g, %g]", lo, hi);
+  return finiteNumber([lo, hi](double v) { return lo <= v && v <= hi; }, expected, range);
 }
 
 std::string joined(const std::vector<std::string>& names, std::size_t from = 0) {
@@ -60,10 +91,10 @@ PlanCommand::PlanCommand(CLI::App& cli, const CLI::Validator& path_check)
       ->check(path_check);
   radius_ = sub_->add_option("--robot-radius", options_.robot_radius,
                              "Robot radius in cells, 0..0.49 (default 0.25, or the bench config's)")
-                ->check(CLI::Range(0.0, 0.49));
+                ->check(finiteIn(0.0, 0.49, "a robot radius in cells from 0 to 0.49"));
   time_limit_ = sub_->add_option("--time-limit", options_.time_limit,
                                  "Seconds per query (default 1, or the bench config's)")
-                    ->check(CLI::Range(1e-3, 3600.0));
+                    ->check(finiteIn(1e-3, 3600.0, "seconds from 0.001 to 3600"));
   sub_->add_option("--seed", options_.seed, "OMPL sampler seed (seed + 1, as qplan bench)")
       ->check(CLI::Range(0u, 0xFFFFFFu));
   sub_->add_option("--out", options_.out_dir, "Output folder (must be empty or new)")
@@ -79,7 +110,8 @@ PlanCommand::PlanCommand(CLI::App& cli, const CLI::Validator& path_check)
       ->check(CLI::IsMember({"on_path", "random"}));
   sub_->add_option("--max-detour", options_.max_detour,
                    "Cells the new obstacles may lengthen the optimum by (default 4; -1: any)")
-      ->check(CLI::Range(-1.0, 1e6));
+      ->check(finiteNumber([](double v) { return v == -1.0 || (0.0 <= v && v <= 1e6); },
+                           "-1 (any detour) or cells from 0 to 1000000", "-1 or [0, 1e6]"));
   sub_->add_option("--obstacle-seed", options_.obstacle_seed, "Seed of the placement")
       ->check(CLI::Range(0u, 0xFFFFFFFFu));
 }

@@ -18,9 +18,12 @@
 // to the goal centre at any heading; without it the space is R2 (the learned
 // planners then start facing the goal).
 //
-// Errors. A malformed or non-finite point, an unknown --planner (without
-// --bench-config) or a learned planner without --config/--weights is a usage
-// error of the CLI parser (exit 64, main.cpp). A point off the map or in a
+// Errors. A malformed or non-finite point, a numeric flag that is not a
+// finite number in its range (--robot-radius 0..0.49, --time-limit
+// 0.001..3600, --max-detour -1 or 0..1e6, --new-obstacles 0..10000, the seeds;
+// NaN included), an unknown --planner (without --bench-config) or a learned
+// planner without --config/--weights is a usage error of the CLI parser
+// (exit 64, main.cpp), naming the flag and what it expects. A point off the map or in a
 // cell not free for the robot (maps::robotFreeCells), a name missing from
 // --bench-config and a refused --out are ConfigError (2); bad map, config or
 // weights files keep their loaders' errors (4, 2, 3). Everything is loaded
@@ -70,7 +73,7 @@ struct PlanOptions {
   /// --new-obstacles N (0: none): the map is what the planner knows, and it
   /// executes in a true world with N more cells (bridge::placeNewObstacles,
   /// as a bench task set's `new_obstacles`), placed by --obstacle-placement
-  /// (on_path|random), --max-detour (cells, negative: none) and
+  /// (on_path|random), --max-detour (cells, or -1: none) and
   /// --obstacle-seed. path.json then holds the true world as `map` and the
   /// added cells as `new_obstacles`; the picture marks them.
   int new_obstacles = 0;

@@ -288,6 +288,55 @@ TEST(CliPlan, BadInputIsAClearErrorAndWritesNothing) {
   EXPECT_NE(pgm.err.find("pass the .yaml"), std::string::npos) << describe(pgm);
 }
 
+TEST(CliPlan, NumericFlagsRefuseNonFiniteAndOutOfRangeValuesAsUsageErrors) {
+  // Every numeric flag of `qplan plan`: NaN, infinities, overflow, garbage
+  // and values outside the documented range exit 64 naming the flag and what
+  // it expects, and nothing is written (CLI::Range alone let NaN through).
+  const TempDir tmp("qplan_plan_flags");
+  const std::string out = tmp.file("out");
+  struct Case {
+    std::string flag;
+    std::vector<std::string> values;
+    std::string expected;  // part of the message
+  };
+  const std::vector<Case> cases = {
+      {"--max-detour",
+       {"nan", "-nan", "inf", "-inf", "1e400", "-0.5", "-2", "1000001", "4x", ""},
+       "expected -1 (any detour) or cells from 0 to 1000000"},
+      {"--robot-radius",
+       {"nan", "inf", "1e400", "-0.1", "0.5", "abc"},
+       "expected a robot radius in cells from 0 to 0.49"},
+      {"--time-limit",
+       {"nan", "inf", "-inf", "1e400", "0", "3601", "1s"},
+       "expected seconds from 0.001 to 3600"},
+      {"--seed", {"nan", "-1", "16777216", "1.5"}, "--seed"},
+      {"--new-obstacles", {"nan", "-1", "10001", "2.5"}, "--new-obstacles"},
+      {"--obstacle-seed", {"nan", "-1", "4294967296"}, "--obstacle-seed"},
+  };
+  for (const Case& c : cases)
+    for (const std::string& value : c.values) {
+      const RunResult r = runQplan({"plan", kRoom, "--start", "1.5,1.5", "--goal", "30.5,30.5",
+                                    "--planner", "grid_astar", "--out", out, c.flag, value});
+      EXPECT_EQ(r.exit_code, 64) << describe(r);
+      EXPECT_NE(r.err.find("usage error: " + c.flag), std::string::npos) << describe(r);
+      EXPECT_NE(r.err.find(c.expected), std::string::npos) << describe(r);
+      EXPECT_FALSE(fs::exists(out)) << describe(r);
+    }
+  // The ends of each range are accepted.
+  for (const std::vector<std::string>& ok :
+       {std::vector<std::string>{"--max-detour", "-1", "--robot-radius", "0.49", "--time-limit",
+                                 "0.001"},
+        std::vector<std::string>{"--max-detour", "1e6", "--robot-radius", "0", "--time-limit",
+                                 "3600"}}) {
+    std::vector<std::string> args{"plan",   kRoom,       "--start",    "1.5,1.5",
+                                  "--goal", "30.5,30.5", "--planner",  "grid_astar",
+                                  "--out",  out,         "--overwrite"};
+    args.insert(args.end(), ok.begin(), ok.end());
+    const RunResult r = runQplan(args);
+    EXPECT_EQ(r.exit_code, 0) << describe(r);
+  }
+}
+
 TEST(CliPlan, OutMustBeEmptyUnlessOverwritingAnEarlierPlan) {
   const TempDir tmp("qplan_plan_out");
   const std::string out = tmp.file("out");
