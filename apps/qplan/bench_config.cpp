@@ -145,11 +145,13 @@ void readDrawnTasks(Params& s, const std::string& map_path, double robot_radius,
 /// `new_obstacles: {count, placement, max_detour, seed}`: each task's true
 /// world (bridge::placeNewObstacles), seeded by `seed` and the task's index.
 /// Tasks where fewer than `count` cells could be placed keep the ones placed
-/// (summary.json counts them).
+/// (summary.json counts them). A task whose placement reaches its bound of
+/// searches (unknown_obstacles.hpp, "Cost") is a ConfigError at `count`.
 void addNewObstacles(Params& s, TaskSet& set) {
   Params n = s.child("new_obstacles");
   bridge::NewObstacleSettings settings;
-  settings.count = static_cast<int>(n.getIntIn("count", 1, 10000, settings.count));
+  settings.count =
+      static_cast<int>(n.getIntIn("count", 1, bridge::kMaxNewObstacles, settings.count));
   settings.placement = n.getChoice("placement", {"on_path", "random"}, "on_path") == "random"
                            ? bridge::NewObstacleSettings::Placement::Random
                            : bridge::NewObstacleSettings::Placement::OnPath;
@@ -163,6 +165,17 @@ void addNewObstacles(Params& s, TaskSet& set) {
     BenchTask& t = set.tasks[i];
     settings.seed = (seed << 32) | i;
     bridge::TrueWorld world = bridge::placeNewObstacles(*t.map, t.start, t.goal, settings);
+    if (world.search_limit_reached)
+      n.fail("count",
+             "task " + std::to_string(i) + " (" + t.map_name + "): placed " +
+                 std::to_string(world.added.size()) + " of " + std::to_string(settings.count) +
+                 " cells before the bound of " + std::to_string(world.max_searches) +
+                 " shortest-path searches for a map of its size (a drawn cell the current "
+                 "optimal path needs costs one; the bound is " +
+                 std::to_string(bridge::kPlacementSearchCells) + " / map cells); lower count" +
+                 (settings.placement == bridge::NewObstacleSettings::Placement::OnPath
+                      ? ", or use placement: random"
+                      : ""));
     t.new_obstacles = std::move(world.added);
     t.optimal = world.optimal_cells * t.map->resolution();
     t.drivable = threeActionDrivable(world.map, t.start, t.goal);

@@ -8,6 +8,8 @@
 #include <functional>
 #include <utility>
 
+#include "qplan/bridge/unknown_obstacles.hpp"
+
 namespace qplan::app {
 
 namespace {
@@ -104,7 +106,7 @@ PlanCommand::PlanCommand(CLI::App& cli, const CLI::Validator& path_check)
                  "Replace an earlier plan's path.json and path.png in --out");
   sub_->add_option("--new-obstacles", options_.new_obstacles,
                    "Cells the map lacks: the planner knows MAP and executes in MAP plus these")
-      ->check(CLI::Range(0, 10000));
+      ->check(CLI::Range(0, bridge::kMaxNewObstacles));
   sub_->add_option("--obstacle-placement", options_.obstacle_placement,
                    "on_path (cells of the known optimal path, default) or random")
       ->check(CLI::IsMember({"on_path", "random"}));

@@ -248,6 +248,15 @@ TrueWorldOfPlan trueWorld(const PlanOptions& options, const GridMap& map, const 
     settings.max_detour_cells.reset();
   settings.seed = options.obstacle_seed;
   bridge::TrueWorld world = bridge::placeNewObstacles(free_map, start, goal, settings);
+  if (world.search_limit_reached)
+    throw ConfigError(
+        "--new-obstacles " + std::to_string(options.new_obstacles) + ": placed " +
+        std::to_string(world.added.size()) + " on " + options.map_path + " before the bound of " +
+        std::to_string(world.max_searches) +
+        " shortest-path searches for a map of its size (a drawn cell the current optimal path "
+        "needs costs one; the bound is " +
+        std::to_string(bridge::kPlacementSearchCells) + " / map cells); ask for fewer" +
+        (options.obstacle_placement == "on_path" ? ", or use --obstacle-placement random" : ""));
   GridMap truth = map;
   for (const GridCell& c : world.added) truth.setOccupied(c.x, c.y, true);
   out.added = std::move(world.added);

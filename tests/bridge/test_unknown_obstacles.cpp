@@ -22,6 +22,7 @@
 #include "qplan/bridge/unknown_obstacles.hpp"
 #include "qplan/config.hpp"
 #include "qplan/maps/map_files.hpp"
+#include "qplan/rng.hpp"
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
@@ -105,6 +106,101 @@ TEST(PlaceNewObstacles, RandomPlacementWithoutADetourBoundKeepsTheGoalReachable)
   settings.seed = 1;
   EXPECT_NE(placeNewObstacles(room, {1, 1}, {30, 30}, settings).map.toRows(), world.map.toRows());
   EXPECT_THROW(placeNewObstacles(room, {1, 1}, {-1, 30}, settings), std::invalid_argument);
+}
+
+namespace {
+
+/// The placement as first written, the reference of the one that skips
+/// searches: every drawn cell costs an octile search, candidates are drawn by
+/// erasing from a vector.
+TrueWorld placeBySearchingEveryDraw(const GridMap& known, GridCell start, GridCell goal,
+                                    const NewObstacleSettings& settings) {
+  const auto optimal = octileAStar(known, start, goal);
+  TrueWorld world{known, {}, optimal->length};
+  std::vector<GridCell> candidates;
+  if (settings.placement == NewObstacleSettings::Placement::OnPath) {
+    candidates = optimal->cells;
+  } else {
+    for (int y = 0; y < known.height(); ++y)
+      for (int x = 0; x < known.width(); ++x)
+        if (!known.occupied(x, y)) candidates.push_back({x, y});
+  }
+  const auto near_end = [&](GridCell c) {
+    return std::max(std::abs(c.x - start.x), std::abs(c.y - start.y)) <= settings.end_clearance ||
+           std::max(std::abs(c.x - goal.x), std::abs(c.y - goal.y)) <= settings.end_clearance;
+  };
+  candidates.erase(std::remove_if(candidates.begin(), candidates.end(), near_end),
+                   candidates.end());
+  Rng rng(settings.seed);
+  while (static_cast<int>(world.added.size()) < settings.count && !candidates.empty()) {
+    const auto i =
+        static_cast<std::size_t>(rng.uniformInt(0, static_cast<int>(candidates.size()) - 1));
+    const GridCell c = candidates[i];
+    candidates.erase(candidates.begin() + static_cast<std::ptrdiff_t>(i));
+    world.map.setOccupied(c.x, c.y, true);
+    const auto detour = maps::octileShortestPath(world.map, start, goal);
+    if (!detour ||
+        (settings.max_detour_cells && *detour > optimal->length + *settings.max_detour_cells)) {
+      world.map.setOccupied(c.x, c.y, false);
+      continue;
+    }
+    world.added.push_back(c);
+    world.optimal_cells = *detour;
+  }
+  return world;
+}
+
+}  // namespace
+
+TEST(PlaceNewObstacles, KeepsExactlyTheCellsASearchPerDrawKeeps) {
+  // A cell the current optimum does not need (one of its cells, or a side
+  // cell of a diagonal step) is kept without a search: the result must be
+  // the one searching every draw gives, cell for cell.
+  const GridMap room = maps::loadMovingAiMap(kRoom + ".map");
+  const auto rows = maps::loadMovingAiScenario(kRoom + "-random-1.scen", room);
+  std::vector<NewObstacleSettings> variants(4);
+  variants[1].placement = NewObstacleSettings::Placement::Random;
+  variants[1].count = 300;
+  variants[1].max_detour_cells = 10.0;
+  variants[2].placement = NewObstacleSettings::Placement::Random;
+  variants[2].count = 400;
+  variants[2].max_detour_cells.reset();
+  variants[3].count = 60;
+  variants[3].max_detour_cells.reset();
+  int skipped_searches = 0;
+  for (const NewObstacleSettings& base : variants)
+    for (std::size_t r = 0; r < 30; ++r) {
+      NewObstacleSettings settings = base;
+      settings.seed = r;
+      const TrueWorld fast = placeNewObstacles(room, rows[r].start, rows[r].goal, settings);
+      const TrueWorld slow = placeBySearchingEveryDraw(room, rows[r].start, rows[r].goal, settings);
+      ASSERT_EQ(fast.added, slow.added) << "row " << r << ", count " << settings.count;
+      EXPECT_EQ(fast.map.toRows(), slow.map.toRows());
+      EXPECT_EQ(fast.optimal_cells, slow.optimal_cells);
+      EXPECT_FALSE(fast.search_limit_reached);
+      skipped_searches += static_cast<int>(fast.added.size()) - fast.searches;
+    }
+  EXPECT_GT(skipped_searches, 1000);  // random placement mostly needs no search
+}
+
+TEST(PlaceNewObstacles, SearchesAreBoundedAndReachingTheBoundIsReported) {
+  const GridMap room = maps::loadMovingAiMap(kRoom + ".map");  // 1024 cells
+  NewObstacleSettings settings;
+  settings.count = 20;
+  settings.max_detour_cells.reset();
+  EXPECT_EQ(placeNewObstacles(room, {1, 1}, {30, 30}, settings).max_searches,
+            static_cast<int>(kPlacementSearchCells / 1024));
+  settings.max_searched_cells = 3 * 1024;  // 3 searches
+  const TrueWorld world = placeNewObstacles(room, {1, 1}, {30, 30}, settings);
+  EXPECT_EQ(world.max_searches, 3);
+  EXPECT_EQ(world.searches, 3);
+  EXPECT_TRUE(world.search_limit_reached);
+  EXPECT_LT(world.added.size(), 20u);
+  EXPECT_TRUE(maps::octileShortestPath(world.map, {1, 1}, {30, 30}).has_value());
+  settings.max_searched_cells = 0;  // at least one search
+  EXPECT_EQ(placeNewObstacles(room, {1, 1}, {30, 30}, settings).max_searches, 1);
+  settings.count = kMaxNewObstacles + 1;
+  EXPECT_THROW(placeNewObstacles(room, {1, 1}, {30, 30}, settings), std::invalid_argument);
 }
 
 TEST(SensedMap, LearnsTrueObstaclesWithinRangeOnly) {

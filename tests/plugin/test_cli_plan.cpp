@@ -179,6 +179,33 @@ TEST(CliPlan, NewObstaclesMakeATrueWorldThePlannerExecutesIn) {
   EXPECT_GE(r["length"].get<double>(), r["optimal_length"].get<double>() - 1e-9);
 }
 
+TEST(CliPlan, NewObstaclePlacementIsBoundedAndReachingTheBoundNamesTheFlag) {
+  // 10000 random cells with any detour on OMPL's 450x450 thin maze: a
+  // search per drawn cell took 32 s. The placement stops at its bound of
+  // searches (5*10^7 / map cells: 246 here), a config error naming the flag
+  // and the bound, with nothing written.
+  const TempDir tmp("qplan_plan_bound");
+  const std::string out = tmp.file("out");
+  const RunResult r =
+      runQplan({"plan", kData + "/ompl/thin.ppm", "--cells", "--start", "201,1", "--goal", "47,400",
+                "--planner", "grid_astar", "--new-obstacles", "10000", "--max-detour", "-1",
+                "--obstacle-placement", "random", "--out", out});
+  EXPECT_EQ(r.exit_code, 2) << describe(r);
+  EXPECT_NE(r.err.find("--new-obstacles 10000: placed "), std::string::npos) << describe(r);
+  EXPECT_NE(r.err.find("bound of 246 shortest-path searches"), std::string::npos) << describe(r);
+  EXPECT_FALSE(fs::exists(out)) << describe(r);
+  // On the path, every drawn cell is needed at first, and the same request
+  // fits in the bound: all the path's free cells that keep the goal
+  // reachable are placed (fewer than asked, as documented).
+  const RunResult on_path = runQplan(
+      {"plan", kData + "/ompl/thin.ppm", "--cells", "--start", "201,1", "--goal", "47,400",
+       "--planner", "grid_astar", "--new-obstacles", "10000", "--max-detour", "-1", "--out", out});
+  ASSERT_EQ(on_path.exit_code, 0) << describe(on_path);
+  const nlohmann::json j = readJson(out + "/path.json");
+  EXPECT_GT(j["new_obstacles"].size(), 1000u);
+  EXPECT_LT(j["new_obstacles"].size(), 10000u);
+}
+
 TEST(CliPlan, CellsCountRowsTheWayTheFileDoes) {
   // The first row of the MovingAI scenario, in .scen coordinates (row 0 at
   // the top): the path is MovingAI's optimal length.
