@@ -27,6 +27,7 @@ if(QPLAN_HAVE_OMPL AND TARGET fcl)
     src/loaded_policy.cpp
     src/local_policy_stepper.cpp
     src/ompl_adapters.cpp
+    src/ompl_param_check.cpp
     src/planner_registry.cpp
     src/policy_planner.cpp
     src/policy_step_core.cpp

@@ -15,6 +15,7 @@
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/geometric/planners/rrt/RRTstar.h>
 
+#include "ompl_param_check.hpp"
 #include "qplan/bridge/grid_astar_planner.hpp"
 #include "qplan/bridge/hybrid_planner.hpp"
 #include "qplan/bridge/known_map_planners.hpp"
@@ -53,6 +54,8 @@ const std::shared_ptr<const GridMap>& requireMap(const PlannerTask& task, const 
   return task.map;
 }
 
+ob::PlannerPtr newOmplPlanner(const std::string& name, const ob::SpaceInformationPtr& si);
+
 /// A throwaway 2D world to check OMPL planner parameters on at read time.
 ob::SpaceInformationPtr parameterCheckWorld() {
   auto space = std::make_shared<ob::RealVectorStateSpace>(2);
@@ -66,8 +69,31 @@ ob::SpaceInformationPtr parameterCheckWorld() {
   return si;
 }
 
+/// "" after setting `key` of OMPL planner `name` to `value` (checked against
+/// the parameter's declared type and rewritten as OMPL parses it), else what
+/// is wrong. OMPL's setters may throw (std::stod's std::out_of_range, or an
+/// ompl::Exception): that is a refusal too, never an escaping exception.
+std::string setOmplParam(ob::Planner& planner, const std::string& name, const std::string& key,
+                         std::string& value) {
+  if (!planner.params().hasParam(key)) {
+    std::vector<std::string> names;
+    planner.params().getParamNames(names);
+    return name + " has no parameter '" + key + "' (it has " + joined(names, ", ") + ")";
+  }
+  const std::string wrong = checkOmplParamValue(*planner.params().getParam(key), value);
+  if (!wrong.empty()) return name + "'s parameter " + key + " is " + wrong;
+  try {
+    if (planner.params().setParam(key, value)) return "";
+  } catch (const std::exception& e) {
+    return name + " refuses " + key + " = '" + value + "': " + e.what();
+  }
+  return name + " refuses " + key + " = '" + value + "'";
+}
+
 /// `planner` (`planner_key`, default `fallback`) and its parameters
-/// (`params_key`), checked by building the planner once.
+/// (`params_key`), each checked, at its own key, by setting it on a planner
+/// built for the check (which constructs OMPL RNGs: planner_registry.hpp,
+/// "Seeding").
 std::pair<std::string, OmplParams> readOmplPlanner(Params& p, const std::string& planner_key,
                                                    const std::string& params_key,
                                                    const std::string& fallback) {
@@ -79,11 +105,12 @@ std::pair<std::string, OmplParams> readOmplPlanner(Params& p, const std::string&
   OmplParams params;
   if (p.has(params_key)) {
     Params section = p.child(params_key);
-    for (const std::string& key : section.keys()) params[key] = section.getString(key);
-    try {
-      makeOmplGeometricPlanner(ompl_name, parameterCheckWorld(), params);
-    } catch (const ConfigError& e) {
-      p.fail(params_key, e.what());
+    const ob::PlannerPtr check = newOmplPlanner(ompl_name, parameterCheckWorld());
+    for (const std::string& key : section.keys()) {
+      std::string value = section.getString(key);
+      const std::string wrong = setOmplParam(*check, ompl_name, key, value);
+      if (!wrong.empty()) section.fail(key, wrong);
+      params[key] = value;
     }
   }
   return {ompl_name, params};
@@ -282,15 +309,10 @@ ob::PlannerPtr newOmplPlanner(const std::string& name, const ob::SpaceInformatio
 ob::PlannerPtr makeOmplGeometricPlanner(const std::string& name, const ob::SpaceInformationPtr& si,
                                         const OmplParams& params) {
   ob::PlannerPtr planner = newOmplPlanner(name, si);
-  for (const auto& [key, value] : params) {
-    if (!planner->params().hasParam(key)) {
-      std::vector<std::string> names;
-      planner->params().getParamNames(names);
-      throw ConfigError(name + " has no parameter '" + key + "' (it has " + joined(names, ", ") +
-                        ")");
-    }
-    if (!planner->params().setParam(key, value))
-      throw ConfigError(name + " refuses " + key + " = '" + value + "'");
+  for (const auto& [key, given] : params) {
+    std::string value = given;
+    const std::string wrong = setOmplParam(*planner, name, key, value);
+    if (!wrong.empty()) throw ConfigError(wrong);
   }
   return planner;
 }

@@ -1,7 +1,7 @@
 // `qplan bench` inputs checked while the config is read (issue #20), through
-// the qplan binary: the bound of the unknown-obstacle placement. Each bad
-// config exits 2 naming the file, the entry and the key, with nothing written
-// to --out.
+// the qplan binary: OMPL planner parameters against the types OMPL declares,
+// and the bound of the unknown-obstacle placement. Each bad config exits 2
+// naming the file, the entry and the key, with nothing written to --out.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -10,6 +10,7 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <vector>
 
 #include "bench_scratch.hpp"
 
@@ -17,6 +18,10 @@ namespace fs = std::filesystem;
 using qplan_test::BenchScratch;
 
 namespace {
+
+const std::string kSrc = QPLAN_SOURCE_DIR;
+const std::string kMaps = kSrc + "/tests/data/real_maps/";
+const std::string kStage = kSrc + "/docs/results/curriculum/qplan/double_bp_q/dense/";
 
 std::string readText(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -36,7 +41,70 @@ BenchRun runBench(const BenchScratch& scratch, const std::string& config, const 
   return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, readText(err)};
 }
 
+/// Three scenario rows of the room map and the given planners.
+/// Generous time limits: the planners' paths must not depend on the load.
+std::string roomBench(const std::string& planners) {
+  return "seed: 3\n"
+         "time_limit: 30\n"
+         "task_sets:\n"
+         "  room:\n"
+         "    map: " +
+         kMaps + "movingai/room-32-32-4.map\n    scenario: " + kMaps +
+         "movingai/room-32-32-4-random-1.scen\n"
+         "    rows: 3\n"
+         "planners:\n" +
+         planners;
+}
+
 }  // namespace
+
+TEST(BenchInputs, InvalidOmplParametersAreConfigErrorsNamingFileEntryAndKey) {
+  // OMPL parses parameter values with std::stod / std::stoul: "abc", ".nan",
+  // "1e400" and "" escaped as a raw exception (exit 1), and a negative count
+  // wrapped round (PRM then failed with std::bad_alloc).
+  const BenchScratch scratch("ompl-params");
+  const std::string hybrid = "    type: hybrid\n    config: " + kStage +
+                             "config.yaml\n    weights: " + kStage + "weights.qpw\n";
+  struct Case {
+    std::string planners;
+    std::string key;       // the dotted path the message names
+    std::string expected;  // what the message says is expected
+  };
+  const std::vector<Case> cases = {
+      {"  Fast: {type: ompl, planner: RRTConnect, params: {range: abc}}\n",
+       "planners.Fast.params.range", "expected a finite number, got 'abc'"},
+      {"  Fast: {type: ompl, planner: RRTConnect, params: {range: .nan}}\n",
+       "planners.Fast.params.range", "got '.nan'"},
+      {"  Fast: {type: ompl, planner: RRTConnect, params: {range: 1e400}}\n",
+       "planners.Fast.params.range", "got '1e400'"},
+      {"  Fast: {type: ompl, planner: RRTConnect, params: {range: ''}}\n",
+       "planners.Fast.params.range", "got ''"},
+      {"  Fast: {type: ompl, planner: RRTConnect, params: {range: 2abc}}\n",
+       "planners.Fast.params.range", "got '2abc'"},
+      {"  Fast: {type: ompl, planner: RRTConnect, params: {intermediate_states: maybe}}\n",
+       "planners.Fast.params.intermediate_states", "expected true, false, 1 or 0"},
+      {"  Roadmap: {type: ompl, planner: PRM, params: {max_nearest_neighbors: -5}}\n",
+       "planners.Roadmap.params.max_nearest_neighbors",
+       "(unsigned int): expected a whole number from 0 to 4294967295, got '-5'"},
+      {"  Roadmap: {type: ompl, planner: PRM, params: {max_nearest_neighbors: 2.5}}\n",
+       "planners.Roadmap.params.max_nearest_neighbors", "got '2.5'"},
+      {"  Mixed:\n" + hybrid + "    global_params: {range: .nan}\n",
+       "planners.Mixed.global_params.range", "got '.nan'"},
+      {"  Mixed:\n" + hybrid + "    global_params: {range: 1e400}\n",
+       "planners.Mixed.global_params.range", "got '1e400'"},
+  };
+  for (const Case& c : cases) {
+    const std::string config = scratch.write("bench.yaml", roomBench(c.planners));
+    const fs::path out = scratch.dir / "out";
+    const BenchRun r = runBench(scratch, config, out);
+    EXPECT_EQ(r.exit_code, 2) << c.planners << r.err;
+    EXPECT_NE(r.err.find("config error: " + config + ":"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(c.key + ": "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(c.expected), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out / "run.json")) << c.planners;
+    EXPECT_FALSE(fs::exists(out)) << c.planners;
+  }
+}
 
 TEST(BenchInputs, NewObstaclesBeyondThePlacementBoundAreAConfigErrorNamingTheKey) {
   // A 1000x100 map whose only free cells are one corridor: every cell drawn

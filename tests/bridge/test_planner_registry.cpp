@@ -115,3 +115,50 @@ TEST(PlannerRegistry, RejectsBadEntriesNamingTheKey) {
   EXPECT_EQ(mine.types().back(), "rrt_twice");
   EXPECT_EQ(mine.read("R", section("type: rrt_twice\ntimes: 1\n"), 1.0).type, "rrt_twice");
 }
+
+TEST(PlannerRegistry, OmplParameterValuesAreCheckedAgainstTheTypeOmplDeclares) {
+  // OMPL's std::stod / std::stoul parsing let std::out_of_range and
+  // ompl::Exception escape, wrapped negative counts and read any word as a
+  // true bool: each bad value is a ConfigError naming the key and the type.
+  const PlannerRegistry registry;
+  const auto error = [&](const std::string& planner, const std::string& params) {
+    return errorOf([&] {
+      registry.read(
+          "P", section("type: ompl\nplanner: " + planner + "\nparams: {" + params + "}\n"), 1.0);
+    });
+  };
+  for (const std::string value : {"abc", ".nan", ".inf", "-.inf", "1e400", "''", "2abc", "nan"}) {
+    const std::string e = error("RRTConnect", "range: " + value);
+    EXPECT_NE(e.find("bench.yaml:"), std::string::npos) << e;
+    EXPECT_NE(e.find("params.range: RRTConnect's parameter range is a real number (double): "
+                     "expected a finite number"),
+              std::string::npos)
+        << e;
+  }
+  for (const std::string value : {"-5", "2.5", "4294967296", "many"})
+    EXPECT_NE(error("PRM", "max_nearest_neighbors: " + value)
+                  .find("params.max_nearest_neighbors: PRM's parameter max_nearest_neighbors is "
+                        "an integer (unsigned int): expected a whole number from 0 to 4294967295"),
+              std::string::npos)
+        << value;
+  EXPECT_NE(error("RRT", "intermediate_states: maybe").find("is a bool"), std::string::npos);
+  // Valid values, written the way OMPL parses them.
+  const PlannerEntry prm = registry.read(
+      "P", section("type: ompl\nplanner: PRM\nparams: {max_nearest_neighbors: 1e1}\n"), 1.0);
+  EXPECT_EQ(prm.type, "ompl:PRM");
+  auto si = std::make_shared<ob::SpaceInformation>(std::make_shared<ob::SE2StateSpace>());
+  std::string value;
+  makeOmplGeometricPlanner("PRM", si, {{"max_nearest_neighbors", "1e1"}})
+      ->params()
+      .getParam("max_nearest_neighbors", value);
+  EXPECT_EQ(value, "10");
+  makeOmplGeometricPlanner("RRT", si, {{"intermediate_states", "TRUE"}, {"range", "0.5"}})
+      ->params()
+      .getParam("intermediate_states", value);
+  EXPECT_EQ(value, "1");
+  // The library call refuses as the reader does, with a ConfigError.
+  EXPECT_NE(errorOf([&] {
+              makeOmplGeometricPlanner("RRT", si, {{"range", "1e400"}});
+            }).find("RRT's parameter range is a real number"),
+            std::string::npos);
+}

@@ -47,6 +47,14 @@
 // or weights file fails there, before any query; their grid resolution and
 // origin are the task map's.
 //
+// Seeding. read() of an `ompl` entry with `params` (or a hybrid one with
+// `global_params`) builds that OMPL planner once to check them, and every
+// OMPL planner constructs an ompl::RNG, which draws from OMPL's global seed
+// generator. Call ompl::RNG::setSeed before read(), as `qplan bench` and
+// `qplan plan` do: seeded later, OMPL prints "Random number generation
+// already started", and ompl::RNG::getSeed() (the seed OMPL's Benchmark logs)
+// stays the clock's.
+//
 // Not thread safe to add() while reading; read() and make() are const. The
 // planners of one learned entry share a policy: use them from one thread at a
 // time (loaded_policy.hpp).
