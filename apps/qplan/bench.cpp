@@ -21,7 +21,8 @@ int runBench(const std::string& config_path, const std::string& out_dir,
   if (!options.shard.empty())
     parseShard(options.shard, "--shard", selection.shard, selection.shards);
   // Everything (maps, plugins, weights) is validated before the first run.
-  const BenchConfig config = readBenchConfig(config_path, options.overrides, selection);
+  const BenchConfig config =
+      readBenchConfig(config_path, options.overrides, selection, OmplSeeding::BeforePlanners);
   // Never over another kind of run's folder (its manifest would be lost).
   const nlohmann::json previous = readManifest(out_dir);
   if (!previous.is_null() && previous.value("kind", "") != "bench")

@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <map>
 
+#include <ompl/util/RandomNumbers.h>
+
 #include "qplan/bridge/unknown_obstacles.hpp"
 #include "qplan/config.hpp"
 #include "qplan/file_io.hpp"
@@ -384,7 +386,7 @@ std::string hashOf(const Params& root, const BenchSelection& selection) {
 
 BenchConfig readBenchConfig(const std::string& config_path,
                             const std::vector<std::string>& overrides,
-                            const BenchSelection& selection) {
+                            const BenchSelection& selection, OmplSeeding seeding) {
   Params root = loadConfigFile(config_path);
   for (const auto& o : overrides) root.applyOverride(o);
   BenchConfig c;
@@ -396,6 +398,9 @@ BenchConfig readBenchConfig(const std::string& config_path,
   c.max_memory_mb = root.getDoubleIn("max_memory_mb", 64.0, 1e6, 4096.0);
   c.simplify_time = root.getDoubleIn("simplify_time", 0.0, 60.0, 0.0);
   c.progress_every = root.getDoubleIn("progress_every", 0.1, 86400.0, 10.0);
+  // OMPL's global sampler seed, before the first OMPL planner (the parameter
+  // checks build some) draws from it.
+  if (seeding == OmplSeeding::BeforePlanners) ompl::RNG::setSeed(c.seed + 1);
   c.planners = readPlanners(root, default_time, c.simplify_time);
   c.task_sets = readTaskSets(root, c.seed, c.robot_radius, c.planners);
   root.rejectUnusedKeys("bench config");

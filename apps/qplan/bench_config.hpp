@@ -83,11 +83,18 @@ struct BenchConfig {
   std::vector<TaskSet> task_sets;              ///< `task_sets`, in file order
 };
 
+/// Whether readBenchConfig seeds OMPL's global RNG (ompl::RNG::setSeed with
+/// `seed` + 1) before it reads the planners, whose parameter checks construct
+/// OMPL RNGs (planner_registry.hpp, "Seeding"): what a process that then
+/// runs the bench needs, once. `Leave` for a process that only reads it.
+enum class OmplSeeding { Leave, BeforePlanners };
+
 /// Loads `config_path` with the `--set` overrides applied. Throws
 /// ConfigError / FileFormatError / PluginError naming the file and key.
 BenchConfig readBenchConfig(const std::string& config_path,
                             const std::vector<std::string>& overrides,
-                            const BenchSelection& selection = {});
+                            const BenchSelection& selection = {},
+                            OmplSeeding seeding = OmplSeeding::Leave);
 
 /// Parses `--shard i/N` ("2/4": 0 <= i < N <= 100000) into selection.shard
 /// and .shards; throws ConfigError naming `option` and what was expected.

@@ -99,7 +99,6 @@ void addBenchExperimentParameters(double robot_radius_cells, bridge::MergedBench
 }
 
 void runBenchTasks(const BenchConfig& config, BenchReport& report, bool quiet) {
-  ompl::RNG::setSeed(config.seed + 1);  // OMPL's global sampler seed: before any sampler exists
   ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
   // Benchmark's own limit stays above every planner's (BenchPlanner enforces those).
   const double max_time = config.max_time_limit + 1.0;

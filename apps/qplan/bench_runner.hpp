@@ -15,8 +15,10 @@ namespace qplan::app {
 void addBenchExperimentParameters(double robot_radius_cells, bridge::MergedBenchmarkLog& log);
 
 /// Runs `config` into `report` (task set by task set: addTask per task, then
-/// endTaskSet); progress on stderr every 50 tasks unless `quiet`. Seeds
-/// OMPL's global sampler with config.seed + 1 first.
+/// endTaskSet); progress on stderr every 50 tasks unless `quiet`. OMPL's
+/// global sampler is seeded (with config.seed + 1) when the config is read
+/// (readBenchConfig with OmplSeeding::BeforePlanners), before its planner
+/// parameter checks construct the first OMPL RNGs.
 void runBenchTasks(const BenchConfig& config, BenchReport& report, bool quiet);
 
 }  // namespace qplan::app

@@ -78,7 +78,7 @@ if(TARGET qplan_bench_app)
              LIBS qplan_bench_app qplan_policy_planner)
   target_compile_definitions(test_bench_scenario_check PRIVATE QPLAN_BINARY="$<TARGET_FILE:qplan>")
   add_dependencies(test_bench_scenario_check qplan)
-  qplan_test(test_bench_inputs SOURCES test_bench_inputs.cpp)
+  qplan_test(test_bench_inputs SOURCES test_bench_inputs.cpp LIBS ZLIB::ZLIB)
   add_dependencies(test_bench_inputs qplan qplan_ego_patch qplan_double_bp_q)
   qplan_test(test_bench_drawn_tasks SOURCES test_bench_drawn_tasks.cpp
              LIBS qplan_bench_app qplan_policy_planner qplan::maps)

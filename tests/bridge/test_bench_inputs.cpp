@@ -1,14 +1,17 @@
 // `qplan bench` inputs checked while the config is read (issue #20), through
 // the qplan binary: OMPL planner parameters against the types OMPL declares,
-// and the bound of the unknown-obstacle placement. Each bad config exits 2
+// the bound of the unknown-obstacle placement, and OMPL's seed set before
+// the parameter checks construct the first OMPL RNG. Each bad config exits 2
 // naming the file, the entry and the key, with nothing written to --out.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <zlib.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -26,6 +29,16 @@ const std::string kStage = kSrc + "/docs/results/curriculum/qplan/double_bp_q/de
 std::string readText(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+std::string readGzip(const fs::path& path) {
+  gzFile f = gzopen(path.c_str(), "rb");
+  std::string text;
+  if (!f) return text;
+  char buf[4096];
+  for (int n; (n = gzread(f, buf, sizeof buf)) > 0;) text.append(buf, static_cast<std::size_t>(n));
+  gzclose(f);
+  return text;
 }
 
 struct BenchRun {
@@ -54,6 +67,20 @@ std::string roomBench(const std::string& planners) {
          "    rows: 3\n"
          "planners:\n" +
          planners;
+}
+
+/// Column `index` of every row of a CSV (results.csv quotes no field).
+std::vector<std::string> column(const std::string& csv, std::size_t index) {
+  std::vector<std::string> out;
+  std::istringstream rows(csv);
+  for (std::string row; std::getline(rows, row);) {
+    std::istringstream fields(row);
+    std::string field;
+    for (std::size_t i = 0; i <= index && std::getline(fields, field, ','); ++i) {
+    }
+    out.push_back(field);
+  }
+  return out;
 }
 
 }  // namespace
@@ -137,4 +164,34 @@ TEST(BenchInputs, NewObstaclesBeyondThePlacementBoundAreAConfigErrorNamingTheKey
             std::string::npos)
       << r.err;
   EXPECT_FALSE(fs::exists(out)) << r.err;
+}
+
+TEST(BenchInputs, OmplParametersAreCheckedAfterSeedingSoRunsRepeatWithoutAWarning) {
+  // Checking `params` builds the planner, whose ompl::RNG drew from OMPL's
+  // global seed generator before the bench seeded it: OMPL printed "Random
+  // number generation already started" and logged the clock's seed. The seed
+  // is now set first: no warning, the log names seed + 1, and two runs give
+  // the same paths.
+  const BenchScratch scratch("ompl-seed");
+  const std::string config = scratch.write(
+      "bench.yaml", roomBench("  Fast: {type: ompl, planner: RRTConnect, params: {range: 3}}\n"
+                              "  Cells: {type: ompl, planner: KPIECE1}\n"));
+  std::vector<std::string> lengths, dumps;
+  for (const char* name : {"a", "b"}) {
+    const fs::path out = scratch.dir / name;
+    const BenchRun r = runBench(scratch, config, out);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(r.err.find("Random number generation already started"), std::string::npos) << r.err;
+    EXPECT_EQ(r.err, "");
+    EXPECT_NE(readText(out / "room.log").find("\n4 is the random seed\n"), std::string::npos);
+    const std::vector<std::string> length = column(readText(out / "results.csv"), 12);
+    ASSERT_EQ(length.size(), 7u);  // the header and 3 tasks x 2 planners
+    EXPECT_EQ(length[0], "path_length");
+    lengths.push_back("");
+    for (const auto& l : length) lengths.back() += l + "\n";
+    dumps.push_back(readGzip(out / "paths.jsonl.gz"));
+    EXPECT_FALSE(dumps.back().empty());
+  }
+  EXPECT_EQ(lengths[0], lengths[1]);
+  EXPECT_EQ(dumps[0], dumps[1]);
 }
