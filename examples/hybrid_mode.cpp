@@ -85,11 +85,13 @@ int main(int argc, char** argv) {
                                     ": expected a number of cells in [1, 10000]");
         settings.planner.waypoint_spacing = *v;
       } else if ((arg == "--new-obstacles" || arg == "--rows") && i + 1 < argc) {
+        // --new-obstacles: at most bridge::kMaxNewObstacles (placeNewObstacles).
         const long lo = arg == "--rows" ? 1 : 0;
-        const auto v = integerIn(argv[++i], lo, 1000000);
+        const long hi = arg == "--rows" ? 1000000 : bridge::kMaxNewObstacles;
+        const auto v = integerIn(argv[++i], lo, hi);
         if (!v)
           return usage(argv[0], arg + " " + argv[i] + ": expected a whole number in [" +
-                                    std::to_string(lo) + ", 1000000]");
+                                    std::to_string(lo) + ", " + std::to_string(hi) + "]");
         (arg == "--rows" ? max_rows : settings.new_obstacles) = static_cast<int>(*v);
       } else if (arg == "--spacing" || arg == "--new-obstacles" || arg == "--rows") {
         return usage(argv[0], arg + ": expected a value");

@@ -98,13 +98,15 @@ ExampleRun runExample(const std::string& args) {
 
 // Issue #10: `--new-obstacles 3000000000` ran with -1294967296 obstacles,
 // `--rows 4294967297` ran 1 row, `--spacing 1e400` was infinity and
-// `--spacing 1e-300` allocated 2 GB. Each is now a usage error (exit 2)
+// `--spacing 1e-300` allocated 2 GB; `--new-obstacles 20000` failed with exit
+// 1 once the placement took at most 10000. Each is now a usage error (exit 2)
 // naming the argument and its range.
 TEST(HybridExampleCli, OutOfRangeArgumentsAreUsageErrors) {
   const std::string map = QPLAN_SHARED_DATA_DIR "/movingai/room-32-32-4.map";
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"--new-obstacles 3000000000", "--new-obstacles 3000000000: expected a whole number"},
       {"--new-obstacles -1", "--new-obstacles -1: expected a whole number"},
+      {"--new-obstacles 10001", "--new-obstacles 10001: expected a whole number in [0, 10000]"},
       {"--rows 4294967297", "--rows 4294967297: expected a whole number in [1, 1000000]"},
       {"--rows 0", "--rows 0: expected a whole number in [1, 1000000]"},
       {"--rows 3x", "--rows 3x"},
