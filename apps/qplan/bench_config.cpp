@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <map>
 
+#include <ompl/util/RandomNumbers.h>
+
 #include "qplan/bridge/unknown_obstacles.hpp"
 #include "qplan/config.hpp"
 #include "qplan/file_io.hpp"
@@ -146,11 +148,13 @@ void readDrawnTasks(Params& s, const std::string& map_path, double robot_radius,
 /// `new_obstacles: {count, placement, max_detour, seed}`: each task's true
 /// world (bridge::placeNewObstacles), seeded by `seed` and the task's index.
 /// Tasks where fewer than `count` cells could be placed keep the ones placed
-/// (summary.json counts them).
+/// (summary.json counts them). A task whose placement reaches its bound of
+/// searches (unknown_obstacles.hpp, "Cost") is a ConfigError at `count`.
 void addNewObstacles(Params& s, TaskSet& set) {
   Params n = s.child("new_obstacles");
   bridge::NewObstacleSettings settings;
-  settings.count = static_cast<int>(n.getIntIn("count", 1, 10000, settings.count));
+  settings.count =
+      static_cast<int>(n.getIntIn("count", 1, bridge::kMaxNewObstacles, settings.count));
   settings.placement = n.getChoice("placement", {"on_path", "random"}, "on_path") == "random"
                            ? bridge::NewObstacleSettings::Placement::Random
                            : bridge::NewObstacleSettings::Placement::OnPath;
@@ -164,6 +168,17 @@ void addNewObstacles(Params& s, TaskSet& set) {
     BenchTask& t = set.tasks[i];
     settings.seed = (seed << 32) | i;
     bridge::TrueWorld world = bridge::placeNewObstacles(*t.map, t.start, t.goal, settings);
+    if (world.search_limit_reached)
+      n.fail("count",
+             "task " + std::to_string(i) + " (" + t.map_name + "): placed " +
+                 std::to_string(world.added.size()) + " of " + std::to_string(settings.count) +
+                 " cells before the bound of " + std::to_string(world.max_searches) +
+                 " shortest-path searches for a map of its size (a drawn cell the current "
+                 "optimal path needs costs one; the bound is " +
+                 std::to_string(bridge::kPlacementSearchCells) + " / map cells); lower count" +
+                 (settings.placement == bridge::NewObstacleSettings::Placement::OnPath
+                      ? ", or use placement: random"
+                      : ""));
     t.new_obstacles = std::move(world.added);
     t.optimal = world.optimal_cells * t.map->resolution();
     t.drivable = threeActionDrivable(world.map, t.start, t.goal);
@@ -377,7 +392,7 @@ std::string hashOf(const Params& root, const BenchSelection& selection) {
 
 BenchConfig readBenchConfig(const std::string& config_path,
                             const std::vector<std::string>& overrides,
-                            const BenchSelection& selection) {
+                            const BenchSelection& selection, OmplSeeding seeding) {
   Params root = loadConfigFile(config_path);
   for (const auto& o : overrides) root.applyOverride(o);
   BenchConfig c;
@@ -389,6 +404,9 @@ BenchConfig readBenchConfig(const std::string& config_path,
   c.max_memory_mb = root.getDoubleIn("max_memory_mb", 64.0, 1e6, 4096.0);
   c.simplify_time = root.getDoubleIn("simplify_time", 0.0, 60.0, 0.0);
   c.progress_every = root.getDoubleIn("progress_every", 0.1, 86400.0, 10.0);
+  // OMPL's global sampler seed, before the first OMPL planner (the parameter
+  // checks build some) draws from it.
+  if (seeding == OmplSeeding::BeforePlanners) ompl::RNG::setSeed(c.seed + 1);
   c.planners = readPlanners(root, default_time, c.simplify_time);
   c.task_sets = readTaskSets(root, c.seed, c.robot_radius, c.planners);
   root.rejectUnusedKeys("bench config");
