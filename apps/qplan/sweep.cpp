@@ -66,7 +66,8 @@ std::string expectedHash(const SweepJob& job) {
 class FileLock {
  public:
   FileLock(const std::string& path, bool wait, bool inherit) {
-    fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | (inherit ? 0 : O_CLOEXEC), 0644);
+    // O_NOFOLLOW: a link planted under the lock's name is never opened.
+    fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | (inherit ? 0 : O_CLOEXEC), 0644);
     if (fd_ < 0) throw Error(path + ": cannot create the lock file: " + std::strerror(errno));
     while (::flock(fd_, LOCK_EX | (wait ? 0 : LOCK_NB)) != 0) {
       if (errno == EINTR) continue;
@@ -206,6 +207,9 @@ Outcome runJob(const SweepJob& job, const std::string& out, const std::string& s
   }
   nlohmann::json manifest;
   try {
+    // The job's folder is a folder of the sweep, never a link out of it
+    // (a job run with --overwrite there would remove another run's files).
+    requireFoldersInside(out, "jobs/" + job.id);
     manifest = readManifest(dir.string());
   } catch (const std::exception& e) {
     std::printf("%s: FAILED: %s\n", tag.c_str(), e.what());
@@ -338,6 +342,8 @@ int runSweep(const std::string& sweep_path, const SweepOptions& options) {
   // Everything is checked before the first write: the record is made (and
   // its ids found distinct) before the folder is created.
   const std::string record = sweepRecordText(grid);
+  requireFoldersInside(out, "jobs");
+  requireFoldersInside(out, "logs");
   fs::create_directories(out);
   recordSweep(grid, record, out);
   fs::create_directories(fs::path(out) / "jobs");

@@ -131,3 +131,36 @@ TEST(SweepTruth, AReportScriptThatIsMissingOrFailsIsExitOneNamingIt) {
       << failing.output;
   EXPECT_TRUE(fs::exists(out + "/merged/table.json"));  // the table is merged all the same
 }
+
+TEST(SweepTruth, AJobFolderOrLockThatIsALinkOutOfTheSweepIsNeverUsed) {
+  BenchScratch s("sweep-link");
+  const std::string sweep =
+      s.write("s.yaml", "command: train\nconfigs: {empty: " + kSrc +
+                            "/configs/paper/empty.yaml}\nseeds: [1, 2]\n" + kTinyTraining);
+  const std::string out = s.dir.string() + "/out";
+  ASSERT_EQ(runQplan("sweep '" + sweep + "' --out '" + out + "'").rc, 0);
+  const auto ids = lines(runQplan("sweep '" + sweep + "' --list").output);
+  ASSERT_EQ(ids.size(), 2u);
+  // A victim folder elsewhere, holding a complete run of another job: the
+  // job folder replaced by a link to it, and the other job's lock by a link
+  // to a victim file.
+  const std::string victim = s.dir.string() + "/victim";
+  fs::rename(out + "/jobs/" + ids[0], victim);
+  fs::remove(victim + "/weights.qpw");  // would make the sweep run it again there
+  const std::string victim_file = s.write("precious.txt", "precious\n");
+  fs::create_directory_symlink(victim, out + "/jobs/" + ids[0]);
+  fs::remove_all(out + "/jobs/" + ids[1]);
+  fs::remove(out + "/jobs/" + ids[1] + ".lock");
+  fs::create_symlink(victim_file, out + "/jobs/" + ids[1] + ".lock");
+  std::vector<std::string> before;
+  for (const auto& e : fs::directory_iterator(victim)) before.push_back(e.path().filename());
+  const auto r = runQplan("sweep '" + sweep + "' --out '" + out + "'");
+  EXPECT_EQ(r.rc, 1) << r.output;  // both jobs failed
+  EXPECT_NE(r.output.find(out + "/jobs/" + ids[0] + " is a symbolic link"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find(ids[1] + ".lock"), std::string::npos) << r.output;
+  std::vector<std::string> after;
+  for (const auto& e : fs::directory_iterator(victim)) after.push_back(e.path().filename());
+  EXPECT_EQ(after, before) << "the linked folder was changed";
+  EXPECT_EQ(readText(victim_file), "precious\n");
+}
