@@ -91,7 +91,15 @@ int runEval(const std::string& config_path, const std::vector<std::string>& over
   PluginLoader loader;
   auto env = app::makeEnvironment(loader, config.child("environment"));
   auto policy = app::makePolicy(loader, config.child("policy"), *env, 0);
-  policy->load(weights);
+  if (!weights.empty()) {
+    policy->load(weights);
+  } else if (policy->specs().needs_weights) {
+    std::fprintf(stderr,
+                 "qplan: usage error: --weights is required: policy '%s' acts from trained "
+                 "parameters (its specs() need weights)\n",
+                 config.child("policy").getString("plugin").c_str());
+    return 64;  // kExitUsage
+  }
 
   std::unique_ptr<app::EpisodeDumpFile> dump;
   if (!dump_path.empty()) dump = std::make_unique<app::EpisodeDumpFile>(dump_path);
@@ -303,9 +311,12 @@ int main(int argc, char** argv) {
                  "Replace the qplan run in --out (removes qplan's outputs there only)")
       ->excludes(train_resume);
 
-  auto* eval = cli.add_subcommand("eval", "Evaluate saved weights greedily on test tasks");
+  auto* eval = cli.add_subcommand("eval", "Evaluate a policy greedily on test tasks");
   eval->add_option("config", config_path, "YAML config")->required();
-  eval->add_option("--weights", weights, "Weights file (.qpw)")->required()->check(non_empty);
+  eval->add_option("--weights", weights,
+                   "Weights file (.qpw); required unless the policy needs none (a scripted or "
+                   "classical controller)")
+      ->check(non_empty);
   eval->add_option("--episodes", episodes, "Number of test tasks")
       ->check(CLI::Range(1L, 100000000L));
   eval->add_option("--seed", seed, "Test-set seed (a stream disjoint from training)")

@@ -24,6 +24,7 @@
 #include "qplan/file_io.hpp"
 #include "qplan/maps/drawn_tasks.hpp"
 #include "qplan/maps/map_files.hpp"
+#include "qplan/runtime/output_names.hpp"
 
 namespace fs = std::filesystem;
 namespace ob = ompl::base;
@@ -104,6 +105,9 @@ bridge::PlannerEntry readEntry(const PlanOptions& options, double* robot_radius)
                                     ? options.time_limit
                                     : root.getDoubleIn("time_limit", 1e-3, 3600.0, 1.0);
     Params planners = root.child("planners");
+    // The same rule as `qplan bench` reading that file.
+    requireOutputName(planners, options.planner, options.planner,
+                      "a planner name (a CSV field and a job id)");
     if (!planners.has(options.planner))
       throw ConfigError(options.bench_config + ": no planner named '" + options.planner +
                         "' under `planners` (it has " + joined(planners.keys()) + ")");

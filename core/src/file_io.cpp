@@ -24,14 +24,6 @@ namespace {
   throw FileFormatError(message);
 }
 
-std::string fileTypeName(mode_t mode) {
-  if (S_ISDIR(mode)) return "a directory";
-  if (S_ISFIFO(mode)) return "a FIFO";
-  if (S_ISSOCK(mode)) return "a socket";
-  if (S_ISCHR(mode) || S_ISBLK(mode)) return "a device";
-  return "a special file";
-}
-
 std::string sizeText(std::uintmax_t bytes) {
   if (bytes >= (std::uintmax_t{1} << 20) && bytes % (std::uintmax_t{1} << 20) == 0)
     return std::to_string(bytes >> 20) + " MiB";
@@ -63,6 +55,15 @@ std::string folderOf(const std::string& path) {
 }
 
 }  // namespace
+
+std::string fileTypeName(unsigned int mode) {
+  if (S_ISDIR(mode)) return "a directory";
+  if (S_ISFIFO(mode)) return "a FIFO";
+  if (S_ISSOCK(mode)) return "a socket";
+  if (S_ISCHR(mode) || S_ISBLK(mode)) return "a device";
+  if (S_ISLNK(mode)) return "a symbolic link";
+  return "a special file";
+}
 
 std::string readInputFile(const std::string& path, const std::string& what, InputKind kind,
                           std::uintmax_t max_bytes) {

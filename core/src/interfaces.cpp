@@ -3,6 +3,7 @@
 // plugins loaded with RTLD_LOCAL.
 #include "qplan/environment.hpp"
 #include "qplan/errors.hpp"
+#include "qplan/learner.hpp"
 #include "qplan/plugin.hpp"
 #include "qplan/policy.hpp"
 #include "qplan/replay_buffer.hpp"
@@ -18,13 +19,20 @@ EpisodeMetrics Environment::episodeMetrics(bool /*with_optimum*/) const {
   return {};
 }
 Policy::~Policy() = default;
-void Policy::saveCheckpoint(const std::string& /*path*/) const {
+Learner::~Learner() = default;
+void Learner::saveCheckpoint(const std::string& /*path*/) const {
   throw PluginError(
-      "this policy plugin does not support checkpoints (its specs() are not resumable)");
+      "this policy plugin does not support checkpoints (its learnerSpecs() are not resumable)");
 }
-void Policy::loadCheckpoint(const std::string& /*path*/) {
+void Learner::loadCheckpoint(const std::string& /*path*/) {
   throw PluginError(
-      "this policy plugin does not support checkpoints (its specs() are not resumable)");
+      "this policy plugin does not support checkpoints (its learnerSpecs() are not resumable)");
+}
+Learner* learnerOf(Policy& policy) {
+  return dynamic_cast<Learner*>(&policy);
+}
+const Learner* learnerOf(const Policy& policy) {
+  return dynamic_cast<const Learner*>(&policy);
 }
 ReplayBuffer::~ReplayBuffer() = default;
 void ReplayBuffer::saveCheckpoint(const std::string& /*path*/) const {

@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "qplan/data_files.hpp"
+#include "qplan/file_io.hpp"
 
 namespace qplan {
 
@@ -53,14 +54,6 @@ using DescriptorFn = const PluginDescriptor* (*)();
 std::mutex& dlMutex() {
   static std::mutex m;  // dlerror() is per-thread but dlopen+dlerror pairs must not interleave
   return m;
-}
-
-std::string fileTypeName(mode_t mode) {
-  if (S_ISDIR(mode)) return "a directory";
-  if (S_ISFIFO(mode)) return "a FIFO";
-  if (S_ISSOCK(mode)) return "a socket";
-  if (S_ISCHR(mode) || S_ISBLK(mode)) return "a device";
-  return "a special file";
 }
 
 /// Refuses, before dlopen() sees it, a path that is not a regular file with

@@ -42,17 +42,32 @@ struct DoubleBpQNetworks {
 /// the networks, the optimiser and the loss; weights files and checkpoints
 /// store double either way (float32 values convert exactly; a float64 file
 /// loaded at float32 is rounded to nearest).
-class DoubleBpQ final : public Policy {
+class DoubleBpQ final : public Policy, public Learner {
  public:
   DoubleBpQ();
   ~DoubleBpQ() override;
   void configure(Params& params, const PolicyContext& context) override;
-  PolicySpecs specs() const override { return {true, true, true, true, true, true}; }
+  PolicySpecs specs() const override { return PolicySpecs{}; }  // masks, needs weights
+  LearnerSpecs learnerSpecs() const override {
+    LearnerSpecs s;
+    s.uses_replay = true;
+    s.uses_importance_weights = true;
+    s.random_initialisation = true;
+    s.resumable = true;
+    return s;
+  }
   int act(const Eigen::Ref<const Eigen::VectorXd>& observation, const ActionMask& mask,
           ActMode mode, Rng& rng) override;
   LearnResult learn(const Batch& batch, Eigen::Ref<Eigen::VectorXd> td_errors) override;
-  double exploitationRate() const override { return schedule_.at(learn_calls_); }
-  std::int64_t learnCalls() const override { return learn_calls_; }
+  /// {"exploitation_rate", the greedy probability of Explore mode now}.
+  void progress(std::vector<ProgressValue>& out) const override {
+    out.push_back({"exploitation_rate", exploitationRate()});
+  }
+  /// The probability of the greedy action in Explore mode (the schedule at
+  /// the current learn call).
+  double exploitationRate() const { return schedule_.at(learn_calls_); }
+  /// Learning calls so far (drive the schedule and the target copies).
+  std::int64_t learnCalls() const { return learn_calls_; }
   void save(const std::string& path) const override;
   void load(const std::string& path) override;
   void transferFrom(const std::string& path) override;

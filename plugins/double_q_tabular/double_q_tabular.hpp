@@ -24,7 +24,7 @@
 
 namespace qplan::plugins {
 
-class DoubleQTabular final : public Policy {
+class DoubleQTabular final : public Policy, public Learner {
  public:
   /// Combined size limit of both tables, in entries (8 bytes each).
   static constexpr std::int64_t kMaxTableEntries = 50'000'000;
@@ -32,13 +32,28 @@ class DoubleQTabular final : public Policy {
   enum class Table { A, B };
 
   void configure(Params& params, const PolicyContext& context) override;
-  /// Learns online from the latest transition (batches of one), not from replay.
-  PolicySpecs specs() const override { return {true, false, true, true, false, true}; }
+  PolicySpecs specs() const override { return PolicySpecs{}; }  // masks, needs weights
+  /// Learns online from the latest transition (batches of one), not from
+  /// replay; both tables start at zero, the seed drives the table coin.
+  LearnerSpecs learnerSpecs() const override {
+    LearnerSpecs s;
+    s.uses_replay = false;
+    s.uses_importance_weights = true;
+    s.random_initialisation = false;
+    s.resumable = true;
+    return s;
+  }
   int act(const Eigen::Ref<const Eigen::VectorXd>& observation, const ActionMask& mask,
           ActMode mode, Rng& rng) override;
   LearnResult learn(const Batch& batch, Eigen::Ref<Eigen::VectorXd> td_errors) override;
-  double exploitationRate() const override { return schedule_.at(learn_calls_); }
-  std::int64_t learnCalls() const override { return learn_calls_; }
+  /// {"exploitation_rate", the greedy probability of Explore mode now}.
+  void progress(std::vector<ProgressValue>& out) const override {
+    out.push_back({"exploitation_rate", exploitationRate()});
+  }
+  /// The probability of the greedy action in Explore mode.
+  double exploitationRate() const { return schedule_.at(learn_calls_); }
+  /// Learning calls so far (drive the schedule).
+  std::int64_t learnCalls() const { return learn_calls_; }
   void save(const std::string& path) const override;
   void load(const std::string& path) override;
   void transferFrom(const std::string& path) override;

@@ -1,5 +1,6 @@
 #include "qplan/runtime/training.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -25,17 +26,35 @@ namespace {
 
 enum SeedStream : std::uint64_t { kPolicyInit = 1, kExploration = 2, kReplaySampling = 3 };
 
-std::string metricsCsv(const std::vector<RoundMetrics>& rounds) {
+/// One row per round; the learner's progress values are the columns after
+/// `episodes` (docs/training.md, metrics.csv).
+std::string metricsCsv(const TrainingResult& result) {
   std::ostringstream csv;
-  csv << "round,learn_calls,env_steps,episodes,epsilon,eval_success_rate,mean_loss,wall_seconds\n";
-  for (const auto& m : rounds) {
-    char line[256];
-    std::snprintf(line, sizeof line, "%ld,%lld,%ld,%ld,%.6f,%.6f,%.8g,%.3f\n", m.round,
-                  static_cast<long long>(m.learn_calls), m.env_steps, m.episodes, m.exploitation,
-                  m.eval_success, m.mean_loss, m.wall_seconds);
-    csv << line;
+  csv << "round,learn_calls,env_steps,episodes,";
+  for (const auto& name : result.progress_names) csv << name << ",";
+  csv << "eval_success_rate,mean_loss,wall_seconds\n";
+  for (const auto& m : result.rounds) {
+    char field[64];
+    std::snprintf(field, sizeof field, "%ld,%lld,%ld,%ld,", m.round,
+                  static_cast<long long>(m.learn_calls), m.env_steps, m.episodes);
+    csv << field;
+    for (const double v : m.progress) {
+      std::snprintf(field, sizeof field, "%.6f,", v);
+      csv << field;
+    }
+    std::snprintf(field, sizeof field, "%.6f,%.8g,%.3f\n", m.eval_success, m.mean_loss,
+                  m.wall_seconds);
+    csv << field;
   }
   return csv.str();
+}
+
+/// The columns metrics.csv has whatever the learner reports.
+bool isFixedMetricsColumn(const std::string& name) {
+  for (const char* fixed : {"round", "learn_calls", "env_steps", "episodes", "eval_success_rate",
+                            "mean_loss", "wall_seconds"})
+    if (name == fixed) return true;
+  return false;
 }
 
 struct TrainingSetup {
@@ -45,7 +64,8 @@ struct TrainingSetup {
   PluginPtr<Environment> env;       // training tasks
   PluginPtr<Environment> eval_env;  // evaluation-curve and test tasks
   PluginPtr<Policy> policy;
-  PluginPtr<ReplayBuffer> replay;  // null for online policies
+  Learner* learner = nullptr;      // the policy's learning side
+  PluginPtr<ReplayBuffer> replay;  // null for online learners
   std::string init_from;
   LoadedPlugins plugins;  // the training environment's, the policy's and the replay's files
 };
@@ -56,7 +76,7 @@ struct TrainingSetup {
 void requireResumable(TrainingSetup& s, const Params& config, Params& schedule_section) {
   if (s.schedule.checkpoint_every == 0) return;
   std::string missing;
-  if (!s.policy->specs().resumable)
+  if (!s.learner->learnerSpecs().resumable)
     missing = "policy '" + s.policy_name + "'";
   else if (s.replay && !s.replay->specs().resumable)
     missing = "replay buffer '" + config.child("replay").getString("plugin") + "'";
@@ -64,7 +84,7 @@ void requireResumable(TrainingSetup& s, const Params& config, Params& schedule_s
   if (s.schedule.checkpoint_every_given)
     schedule_section.fail("checkpoint_every",
                           missing +
-                              " does not support checkpoints (its specs() are not "
+                              " does not support checkpoints (its specs are not "
                               "resumable); set training.checkpoint_every: 0");
   s.schedule.checkpoint_every = 0;
   schedule_section.set("checkpoint_every", std::int64_t{0});
@@ -90,7 +110,13 @@ TrainingSetup prepare(Params& config) {
   s.eval_env = makeEnvironment(loader, config.child("environment"));
   s.policy = makePolicy(loader, config.child("policy"), *s.env, deriveSeed(s.run_seed, kPolicyInit),
                         &s.plugins);
-  if (s.policy->specs().uses_replay) {
+  s.learner = learnerOf(*s.policy);
+  if (!s.learner)
+    config.child("policy").fail(
+        "plugin", "policy '" + s.policy_name +
+                      "' does not learn (it is not a Learner): there is nothing to train; "
+                      "evaluate it with `qplan eval`, or choose a policy that learns");
+  if (s.learner->learnerSpecs().uses_replay) {
     s.replay =
         makeReplay(loader, config.child("replay"), s.env->observationSpace().dim(), &s.plugins);
   } else if (config.has("replay")) {
@@ -164,6 +190,54 @@ void requireFinite(const TrainingSetup& s, const Eigen::VectorXd& observation, d
                          formatValue(reward) + where() + "; check the reward section");
 }
 
+/// The learner's progress values at the end of `round`. The first call fixes
+/// the names (metrics.csv columns); a learner that later reports other
+/// names, or a non-finite value, stops the run naming it.
+std::vector<double> progressOf(const TrainingSetup& s, std::vector<std::string>& names,
+                               long round) {
+  std::vector<ProgressValue> reported;
+  s.learner->progress(reported);
+  const std::string who = "policy '" + s.policy_name + "'";
+  if (names.empty() && round == 1) {
+    for (const auto& p : reported) {
+      const bool valid = !p.name.empty() && p.name.size() <= 64 &&
+                         std::all_of(p.name.begin(), p.name.end(), [](char c) {
+                           return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_';
+                         });
+      if (!valid || isFixedMetricsColumn(p.name) ||
+          std::count_if(reported.begin(), reported.end(),
+                        [&](const ProgressValue& q) { return q.name == p.name; }) > 1)
+        throw PluginError(who + " reports a progress value named '" + p.name.substr(0, 64) +
+                          "': names are 1 to 64 of [a-z0-9_], unique, and not a fixed "
+                          "metrics.csv column");
+      names.push_back(p.name);
+    }
+  }
+  std::vector<double> values;
+  for (std::size_t k = 0; k < reported.size(); ++k) {
+    if (k >= names.size() || reported[k].name != names[k])
+      throw PluginError(who + " reported the progress values [" +
+                        [&] {
+                          std::string list;
+                          for (const auto& p : reported)
+                            list += (list.empty() ? "" : ", ") + p.name;
+                          return list;
+                        }() +
+                        "] in round " + std::to_string(round) +
+                        ", other names than in its first round: names and order must not change");
+    if (!std::isfinite(reported[k].value))
+      throw NonFiniteError("training stopped: " + who + " reported a non-finite progress value " +
+                           names[k] + " = " + formatValue(reported[k].value) + " (round " +
+                           std::to_string(round) + ")");
+    values.push_back(reported[k].value);
+  }
+  if (values.size() != names.size())
+    throw PluginError(who + " reported " + std::to_string(values.size()) +
+                      " progress values in round " + std::to_string(round) + ", " +
+                      std::to_string(names.size()) + " in its first");
+  return values;
+}
+
 /// The run proper, into a folder that holds the run's manifest (and, when
 /// `resuming`, maybe a checkpoint).
 template <class Elapsed>
@@ -203,10 +277,12 @@ TrainingResult trainInto(TrainingSetup& setup, const Params& config, const std::
 
   TrainingResult result;
   LoopState st;
-  const CheckpointParts parts{&explore_rng, &replay_rng, policy.get(), replay.get(), best_path};
+  Learner& learner = *setup.learner;
+  const CheckpointParts parts{&explore_rng, &replay_rng, &learner, replay.get(), best_path};
   if (resuming && readCheckpoint(out, st, parts)) {
     wall_before = st.wall_seconds;
     result.rounds = st.rounds;
+    result.progress_names = st.progress_names;
     result.best_round = st.best_round;
   } else if (resuming) {
     // Killed before its first checkpoint: the run starts again from scratch.
@@ -235,6 +311,7 @@ TrainingResult trainInto(TrainingSetup& setup, const Params& config, const std::
       st.episode = episode;
       st.best_round = result.best_round;
       st.rounds = result.rounds;
+      st.progress_names = result.progress_names;
       st.wall_seconds = elapsed();
       writeCheckpoint(out, st, parts);
       last_checkpoint_round = round;
@@ -288,26 +365,27 @@ TrainingResult trainInto(TrainingSetup& setup, const Params& config, const std::
           replay->setProgress(static_cast<double>(counted_episodes) / schedule.episodes);
           replay->sample(schedule.batch_size, replay_rng, batch);
         }
-        const LearnResult lr = policy->learn(batch, td_errors);
+        const LearnResult lr = learner.learn(batch, td_errors);
+        ++st.learn_calls;
         if (!std::isfinite(lr.loss) || !td_errors.allFinite())
           throw NonFiniteError(
               "training stopped: policy '" + setup.policy_name + "' returned a non-finite " +
               (std::isfinite(lr.loss) ? "TD error" : "loss " + formatValue(lr.loss)) +
-              " at learning call " + std::to_string(policy->learnCalls()) + " (round " +
+              " at learning call " + std::to_string(st.learn_calls) + " (round " +
               std::to_string(round + 1) +
               "): the run diverged; lower policy.lr or the reward scale (environment.reward)");
         if (!online) replay->updatePriorities(batch.indices, td_errors);
         loss_sum += lr.loss;
         ++loss_count;
-        if (policy->learnCalls() % schedule.learn_calls_per_round == 0) {
+        if (st.learn_calls % schedule.learn_calls_per_round == 0) {
           ++round;
           const EvalReport e = evaluate(*eval_env, *policy, TaskStream::EvaluationCurve, 0,
                                         schedule.eval_episodes, nullptr, schedule.keep_best);
           RoundMetrics m{round,
-                         policy->learnCalls(),
+                         st.learn_calls,
                          env_steps,
                          episode,
-                         policy->exploitationRate(),
+                         progressOf(setup, result.progress_names, round),
                          e.success_rate,
                          loss_count ? loss_sum / loss_count : 0.0,
                          elapsed()};
@@ -325,12 +403,18 @@ TrainingResult trainInto(TrainingSetup& setup, const Params& config, const std::
           }
           if (e.success_rate >= schedule.target_success) stop = true;
           if (progress) {
-            char line[200];
-            std::snprintf(line, sizeof line,
-                          "round %ld  episode %ld/%ld  eps %.3f  eval success %.3f  loss %.4g",
-                          round, counted_episodes, schedule.episodes, m.exploitation,
-                          e.success_rate, m.mean_loss);
-            progress(static_cast<double>(counted_episodes) / schedule.episodes, line);
+            char field[96];
+            std::snprintf(field, sizeof field, "round %ld  episode %ld/%ld", round,
+                          counted_episodes, schedule.episodes);
+            std::string line = field;
+            for (std::size_t k = 0; k < m.progress.size(); ++k) {
+              std::snprintf(field, sizeof field, "  %.40s %.3f", result.progress_names[k].c_str(),
+                            m.progress[k]);
+              line += field;
+            }
+            std::snprintf(field, sizeof field, "  eval success %.3f  loss %.4g", e.success_rate,
+                          m.mean_loss);
+            progress(static_cast<double>(counted_episodes) / schedule.episodes, line + field);
           }
         }
       }
@@ -340,12 +424,12 @@ TrainingResult trainInto(TrainingSetup& setup, const Params& config, const std::
     }
   }
   if (env_steps == 0) throw ConfigError(noLegalActionMessage(config, blocked_starts));
-  const std::int64_t total_learn_calls = policy->learnCalls();
+  const std::int64_t total_learn_calls = st.learn_calls;
   if (schedule.keep_best && result.best_round > 0) policy->load(best_path);
   result.train_wall_seconds = elapsed();
   policy->save(weights_path);
   result.weights_path = weights_path;
-  writeFileAtomically((out / "metrics.csv").string(), metricsCsv(result.rounds));
+  writeFileAtomically((out / "metrics.csv").string(), metricsCsv(result));
 
   if (progress) progress(1.0, "testing on " + std::to_string(schedule.test_episodes) + " tasks");
   std::unique_ptr<EpisodeDumpFile> dump;
@@ -421,7 +505,7 @@ TrainingResult train(Params config, const std::string& out_dir, const ProgressFn
   TrainingSetup setup = prepare(config);
   // Transfer reads a weights file: a bad one fails here, before any output.
   // A resumed run's checkpoint later replaces the transferred state.
-  if (!setup.init_from.empty()) setup.policy->transferFrom(setup.init_from);
+  if (!setup.init_from.empty()) setup.learner->transferFrom(setup.init_from);
   requireALegalStart(setup, config);
   const std::string config_yaml = toYaml(config);
   nlohmann::json fields;

@@ -18,7 +18,9 @@ namespace {
 
 constexpr const char* kIndex = "checkpoint.json";
 constexpr const char* kFolder = "checkpoints";
-constexpr int kFormat = 1;
+// 2: the trainer counts learn calls, and rounds hold the learner's named
+// progress values (format 1 held one exploitation rate).
+constexpr int kFormat = 2;
 
 // Doubles as their bit patterns: exact whatever the JSON library prints.
 std::uint64_t bits(double v) {
@@ -59,7 +61,7 @@ void writeCheckpoint(const fs::path& out, const LoopState& s, const CheckpointPa
   const fs::path dir = out / rel;
   fs::remove_all(dir);  // a half-written one from an interrupted attempt
   fs::create_directories(dir);
-  parts.policy->saveCheckpoint((dir / "policy.state").string());
+  parts.learner->saveCheckpoint((dir / "policy.state").string());
   if (parts.replay) parts.replay->saveCheckpoint((dir / "replay.state").string());
   const bool has_best = s.best_round > 0 && fs::exists(parts.best_path);
   if (has_best)
@@ -85,10 +87,15 @@ void writeCheckpoint(const fs::path& out, const LoopState& s, const CheckpointPa
   j["wall_seconds"] = s.wall_seconds;
   j["explore_rng"] = rngJson(*parts.explore_rng);
   j["replay_rng"] = rngJson(*parts.replay_rng);
+  j["learn_calls"] = s.learn_calls;
+  j["progress_names"] = s.progress_names;
   nlohmann::json rounds = nlohmann::json::array();
-  for (const auto& m : s.rounds)
-    rounds.push_back({m.round, m.learn_calls, m.env_steps, m.episodes, bits(m.exploitation),
+  for (const auto& m : s.rounds) {
+    nlohmann::json progress = nlohmann::json::array();
+    for (const double v : m.progress) progress.push_back(bits(v));
+    rounds.push_back({m.round, m.learn_calls, m.env_steps, m.episodes, progress,
                       bits(m.eval_success), bits(m.mean_loss), bits(m.wall_seconds)});
+  }
   j["rounds"] = rounds;
   writeFileAtomically((out / kIndex).string(), j.dump() + "\n");  // the commit point
   for (const auto& entry : fs::directory_iterator(out / kFolder))
@@ -134,12 +141,20 @@ bool readCheckpoint(const fs::path& out, LoopState& s, const CheckpointParts& pa
     r.best_round = j.at("best_round").get<long>();
     has_best = j.at("has_best").get<bool>();
     r.wall_seconds = j.at("wall_seconds").get<double>();
-    for (const auto& m : j.at("rounds"))
-      r.rounds.push_back({m.at(0).get<long>(), m.at(1).get<std::int64_t>(), m.at(2).get<long>(),
-                          m.at(3).get<long>(), unbits(m.at(4).get<std::uint64_t>()),
-                          unbits(m.at(5).get<std::uint64_t>()),
-                          unbits(m.at(6).get<std::uint64_t>()),
-                          unbits(m.at(7).get<std::uint64_t>())});
+    r.learn_calls = j.at("learn_calls").get<std::int64_t>();
+    r.progress_names = j.at("progress_names").get<std::vector<std::string>>();
+    for (const auto& m : j.at("rounds")) {
+      std::vector<double> progress;
+      for (const auto& v : m.at(4)) progress.push_back(unbits(v.get<std::uint64_t>()));
+      if (progress.size() != r.progress_names.size())
+        throw FileFormatError(index.string() + ": a round has " + std::to_string(progress.size()) +
+                              " progress values for " + std::to_string(r.progress_names.size()) +
+                              " names");
+      r.rounds.push_back(
+          {m.at(0).get<long>(), m.at(1).get<std::int64_t>(), m.at(2).get<long>(),
+           m.at(3).get<long>(), std::move(progress), unbits(m.at(5).get<std::uint64_t>()),
+           unbits(m.at(6).get<std::uint64_t>()), unbits(m.at(7).get<std::uint64_t>())});
+    }
     Rng::State e{}, p{};
     for (std::size_t i = 0; i < 4; ++i) {
       e[i] = j.at("explore_rng").at(i).get<std::uint64_t>();
@@ -149,7 +164,7 @@ bool readCheckpoint(const fs::path& out, LoopState& s, const CheckpointParts& pa
         static_cast<std::size_t>(r.round) != r.rounds.size())
       throw FileFormatError(index.string() + ": inconsistent checkpoint counters");
     // Plugins first: each changes nothing when its file is bad.
-    parts.policy->loadCheckpoint((dir / "policy.state").string());
+    parts.learner->loadCheckpoint((dir / "policy.state").string());
     if (parts.replay) parts.replay->loadCheckpoint((dir / "replay.state").string());
     parts.explore_rng->setState(e);
     parts.replay_rng->setState(p);

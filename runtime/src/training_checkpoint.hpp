@@ -35,6 +35,8 @@ struct LoopState {
   double best_ratio = 0.0;
   long best_round = -1;
   double wall_seconds = 0.0;  // training time before this checkpoint
+  std::int64_t learn_calls = 0;
+  std::vector<std::string> progress_names;  // of RoundMetrics::progress
   std::vector<RoundMetrics> rounds;
 };
 
@@ -44,8 +46,8 @@ const std::vector<std::string>& trainingOutputs();
 struct CheckpointParts {
   Rng* explore_rng;
   Rng* replay_rng;
-  Policy* policy;
-  ReplayBuffer* replay;   // null for online policies
+  Learner* learner;
+  ReplayBuffer* replay;   // null for online learners
   std::string best_path;  // best.qpw.partial of the run (may not exist)
 };
 

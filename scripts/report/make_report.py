@@ -42,7 +42,8 @@ Input, per DIR (the layout written by `qplan curriculum`)
                           and optionally path_steps_mean, path_ratio_max,
                           path_steps_ratio_mean, wall_seconds}
     DIR/<run dir>/metrics.csv            round, learn_calls, env_steps,
-                          episodes, epsilon, eval_success_rate, mean_loss,
+                          episodes, the learner's progress values (e.g.
+                          exploitation_rate), eval_success_rate, mean_loss,
                           wall_seconds (one row per round)
     DIR/<run dir>/test_episodes.jsonl.gz one JSON object per test episode:
                           seed, map, corner_cutting, start, goal, actions,
@@ -111,7 +112,10 @@ import zlib
 
 PRIMARY_ALGORITHM = "double_bp_q"
 OUTCOMES = ("success", "collision", "truncated", "deadlock")
-METRICS_COLUMNS = ("round", "learn_calls", "env_steps", "episodes", "epsilon",
+# The columns every metrics.csv has; the learner's progress values (e.g.
+# exploitation_rate; `epsilon` in runs of qplan before plugin ABI 4) sit
+# between episodes and eval_success_rate and are not required.
+METRICS_COLUMNS = ("round", "learn_calls", "env_steps", "episodes",
                    "eval_success_rate", "mean_loss", "wall_seconds")
 WILSON_Z = 1.959963984540054
 HEADING_DX = (1, 1, 0, -1, -1, -1, 0, 1)

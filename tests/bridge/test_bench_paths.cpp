@@ -147,4 +147,16 @@ TEST_F(BenchPaths, APlanWhosePartialFileIsALinkRefusesToWriteThroughIt) {
   EXPECT_EQ(readText(outside), "precious\n");
 }
 
+TEST_F(BenchPaths, PlanReadsBenchConfigPlannerNamesByTheSameRule) {
+  const std::string config = writeBench(benchYaml("room", "../x"));
+  const QplanRun r =
+      qplan(dir_, "plan " + quote(kMaps + "room-32-32-4.map") +
+                      " --start 1.5,1.5 --goal 3.5,1.5 --bench-config " + quote(config) +
+                      " --planner ../x --out " + quote((dir_ / "work" / "plan").string()));
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find(config + ":10:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("a planner name"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "work" / "plan"));
+}
+
 }  // namespace

@@ -51,6 +51,8 @@ qplan_write_interface_hash_header(${drifted_include}/qplan/interface_hash.hpp
 qplan_test_plugin(drifted_headers SOURCES ${test_sensor}
   DEFINITIONS TEST_PLUGIN_NAME="drifted_headers" TEST_SENSOR_ROLES)
 target_include_directories(qplan_test_plugin_drifted_headers BEFORE PRIVATE ${drifted_include})
+# A policy that does not learn and needs no weights (Policy without Learner).
+qplan_test_plugin(straight_ahead SOURCES test_plugins/straight_ahead_policy.cpp)
 # A sensor that reads NaN on some poses: check-plugin must refuse it.
 qplan_test_plugin(nan_sensor SOURCES test_plugins/nan_sensor.cpp)
 # Not a shared object at all: list() must skip it, create() must say why.
@@ -113,6 +115,10 @@ qplan_conformance_case(grid_env_spin_mixed grid_env actions=paper3_plus_spin gen
 qplan_conformance_case(double_bp_q_relu_two_layers double_bp_q activation=relu "hidden=[8,6]")
 qplan_conformance_case(per_rank replay_per variant=rank)
 qplan_conformance_case(point_world_truncating point_world max_steps=5 obstacles=4)
+# The test policy that does not learn passes every check that applies to it.
+add_test(NAME check_plugin.straight_ahead
+         COMMAND $<TARGET_FILE:qplan> check-plugin $<TARGET_FILE:qplan_test_plugin_straight_ahead>)
+set_tests_properties(check_plugin.straight_ahead PROPERTIES TIMEOUT ${check_timeout})
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/conformance_cases.inc.new "${conformance_cases_inc}")
 configure_file(${CMAKE_CURRENT_BINARY_DIR}/conformance_cases.inc.new
                ${CMAKE_CURRENT_BINARY_DIR}/conformance_cases.inc COPYONLY)

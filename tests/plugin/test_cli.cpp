@@ -26,9 +26,9 @@ TEST_F(Cli, TrainWritesWeightsConfigMetricsAndSummary) {
 
   const auto rows = readCsv(readFile(out + "/metrics.csv"));
   ASSERT_GE(rows.size(), 2u) << "a header and at least one round";
-  EXPECT_EQ(rows[0],
-            (std::vector<std::string>{"round", "learn_calls", "env_steps", "episodes", "epsilon",
-                                      "eval_success_rate", "mean_loss", "wall_seconds"}));
+  EXPECT_EQ(rows[0], (std::vector<std::string>{"round", "learn_calls", "env_steps", "episodes",
+                                               "exploitation_rate", "eval_success_rate",
+                                               "mean_loss", "wall_seconds"}));
   long previous_calls = 0;
   for (std::size_t i = 1; i < rows.size(); ++i) {
     ASSERT_EQ(rows[i].size(), 8u) << "row " << i;

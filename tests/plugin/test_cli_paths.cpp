@@ -136,7 +136,7 @@ TEST_F(Paths, ACheckpointIndexNamingAFolderOutsideTheRunIsRefused) {
   writeFile(out + "/run.json", manifest.dump(2));
   fs::create_directories(victim_ + "/checkpoints/round-000001");
   before_ = snapshot(victim_);
-  nlohmann::json index = {{"format", 1},
+  nlohmann::json index = {{"format", 2},
                           {"dir", "../victimrun/checkpoints/round-000001"},
                           {"episode", 1},
                           {"env_steps", 1},

@@ -261,6 +261,59 @@ TEST_F(SpecialPluginFiles, AFifoUnderAPluginsNameFirstOnThePathIsRefusedNotSkipp
                   path_ + "/qplan_grid_env.so");
 }
 
+// ---- a policy that does not learn (plugin ABI 4: Policy without Learner) -------
+
+/// The tiny config with its policy section replaced by the straight_ahead
+/// test policy (no parameters) and no replay section.
+std::string straightAheadConfig(const std::string& tiny) {
+  std::string out;
+  bool skipping = false;
+  for (const auto& line : splitLines(tiny)) {
+    if (line.rfind("policy:", 0) == 0) {
+      out += "policy:\n  plugin: straight_ahead\n";
+      skipping = true;
+      continue;
+    }
+    if (line.rfind("replay:", 0) == 0) {
+      skipping = true;
+      continue;
+    }
+    if (skipping && !line.empty() && line[0] != ' ' && line[0] != '#') skipping = false;
+    if (!skipping) out += line + "\n";
+  }
+  return out;
+}
+
+TEST_F(Cli, APolicyThatDoesNotLearnEvaluatesWithoutWeightsAndIsNotTrained) {
+  const std::string config = writeConfig("straight.yaml", straightAheadConfig(config_text_));
+  const std::string env = "QPLAN_PLUGIN_PATH=" + shellQuote(QPLAN_TEST_PLUGIN_DIR);
+  const std::string dump = dir_.file("episodes.jsonl");
+  const RunResult eval = runQplan(
+      {"eval", config, "--episodes", "30", "--seed", "7", "--json", "--dump-episodes", dump}, env);
+  ASSERT_EQ(eval.exit_code, 0) << describe(eval);
+  const auto report = nlohmann::json::parse(eval.out);
+  EXPECT_EQ(report["episodes"], 30);
+  // The same seed gives the same episodes (a scripted policy is deterministic).
+  const std::string first = readFile(dump);
+  ASSERT_EQ(runQplan({"eval", config, "--episodes", "30", "--seed", "7", "--json",
+                      "--dump-episodes", dump},
+                     env)
+                .exit_code,
+            0);
+  EXPECT_EQ(readFile(dump), first);
+  // Training it is a config error naming the policy's plugin line.
+  const RunResult train =
+      runQplan({"train", config, "--out", dir_.path().string() + "/run", "--quiet"}, env);
+  EXPECT_EQ(train.exit_code, 2) << describe(train);
+  EXPECT_CONTAINS(train.err, "does not learn");
+  EXPECT_CONTAINS(train.err, "policy.plugin");
+  EXPECT_FALSE(fs::exists(dir_.path().string() + "/run"));
+  // A policy that learns still needs --weights to be evaluated: a usage error.
+  const RunResult no_weights = runQplan({"eval", config_, "--episodes", "5"});
+  EXPECT_EQ(no_weights.exit_code, 64) << describe(no_weights);
+  EXPECT_CONTAINS(no_weights.err, "--weights is required");
+}
+
 // ---- qplan train -------------------------------------------------------------
 
 TEST_F(Cli, UnknownPluginNameListsTheAvailableOnes) {

@@ -36,6 +36,10 @@ enum class InputKind { Config, DataFile };
 inline constexpr std::uintmax_t kMaxConfigFileBytes = std::uintmax_t{16} << 20;
 inline constexpr std::uintmax_t kMaxDataFileBytes = std::uintmax_t{512} << 20;
 
+/// What a file of st_mode `mode` is, for messages: "a directory", "a FIFO",
+/// "a socket", "a device", "a symbolic link" or "a special file".
+std::string fileTypeName(unsigned int mode);
+
 /// The whole content of the regular file `path`. `what` names the file's role
 /// in messages ("weights file", "rules table"). Throws the error of `kind`
 /// naming the path when it is missing, not a regular file, larger than

@@ -14,7 +14,8 @@ namespace qplan {
 /// PluginDescriptor changes layout. The loader refuses plugins built against
 /// another value before touching anything but the descriptor's first field.
 /// Drift that was not bumped is caught by PluginDescriptor::interface_hash.
-inline constexpr std::uint32_t kPluginAbiVersion = 3;
+/// 4: Policy only acts; learning moved to the Learner side interface.
+inline constexpr std::uint32_t kPluginAbiVersion = 4;
 
 /// Common root of every plugin interface. No data members; the key function
 /// (the out-of-line destructor) keeps its vtable and type_info in libqplan_core.

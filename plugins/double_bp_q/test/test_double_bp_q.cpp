@@ -155,8 +155,16 @@ TEST(DoubleBpQConfigure, DefaultArchitectureAndWrittenBackParams) {
   EXPECT_DOUBLE_EQ(p.child("greedy_probability").getDouble("increment_per_learn_call"), 0.001);
   EXPECT_FALSE(p.has("replace_size") || p.has("epsilon"));
   const PolicySpecs specs = policy->specs();
-  EXPECT_TRUE(specs.learns && specs.uses_replay && specs.uses_importance_weights &&
-              specs.supports_masks);
+  EXPECT_TRUE(specs.supports_masks && specs.needs_weights);
+  ASSERT_EQ(learnerOf(*policy), static_cast<Learner*>(policy.get()));
+  const LearnerSpecs learns = learnerOf(*policy)->learnerSpecs();
+  EXPECT_TRUE(learns.uses_replay && learns.uses_importance_weights &&
+              learns.random_initialisation && learns.resumable);
+  std::vector<ProgressValue> progress;
+  policy->progress(progress);
+  ASSERT_EQ(progress.size(), 1u);
+  EXPECT_EQ(progress[0].name, "exploitation_rate");
+  EXPECT_EQ(progress[0].value, policy->exploitationRate());
 }
 
 TEST(DoubleBpQConfigure, SeedDeterminesInitialisation) {

@@ -245,10 +245,18 @@ TEST(DoubleQTabularConfigure, DefaultsAreWrittenBack) {
   EXPECT_EQ(policy->learnCalls(), 0);
   EXPECT_DOUBLE_EQ(policy->exploitationRate(), 0.0);
   const PolicySpecs specs = policy->specs();
-  EXPECT_TRUE(specs.learns);
-  EXPECT_FALSE(specs.uses_replay);
-  EXPECT_TRUE(specs.uses_importance_weights);
   EXPECT_TRUE(specs.supports_masks);
+  EXPECT_TRUE(specs.needs_weights);
+  ASSERT_NE(learnerOf(*policy), nullptr);
+  const LearnerSpecs learns = learnerOf(*policy)->learnerSpecs();
+  EXPECT_FALSE(learns.uses_replay);
+  EXPECT_TRUE(learns.uses_importance_weights);
+  EXPECT_FALSE(learns.random_initialisation);
+  EXPECT_TRUE(learns.resumable);
+  std::vector<ProgressValue> progress;
+  policy->progress(progress);
+  ASSERT_EQ(progress.size(), 1u);
+  EXPECT_EQ(progress[0].name, "exploitation_rate");
   for (Table t : {Table::A, Table::B})
     for (double v : table(*policy, t)) ASSERT_EQ(v, 0.0);
   // Other observation sizes default to 4 bins per dimension.

@@ -179,7 +179,8 @@ void expectUnknownKeyRejected(Context& ctx, Params params, const std::string& na
 void expectWronglyTypedScalarsRejected(Context& ctx, const Params& effective,
                                        const ConfigureFn& configure) {
   const auto keys = typedScalars(effective);
-  QC_EXPECT(!keys.empty(), "the effective configuration has no number or boolean to check");
+  // A plugin without parameters (a scripted policy, say) has nothing to mistype.
+  if (keys.empty()) QC_SKIP("the effective configuration has no number or boolean");
   for (const auto& key : keys) {
     const Context::Trace trace(ctx, key + "=not_a_number");
     Params params = reparsed(effective);

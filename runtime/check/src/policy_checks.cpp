@@ -79,14 +79,36 @@ std::vector<int> greedyProbe(Policy& policy) {
   return actions;
 }
 
+bool weighted(const Learner& learner) {
+  return learner.learnerSpecs().uses_importance_weights;
+}
+
+/// `calls` learning calls on random batches; nothing for a policy that does
+/// not learn.
 void learnSome(Policy& policy, int calls, std::uint64_t seed, int batch_size = 32) {
+  Learner* learner = learnerOf(policy);
+  if (!learner) return;
   Rng rng(seed);
   Batch batch;
   Eigen::VectorXd td(batch_size);
   for (int i = 0; i < calls; ++i) {
-    randomBatch(rng, batch_size, policy.specs().uses_importance_weights, batch);
-    policy.learn(batch, td);
+    randomBatch(rng, batch_size, weighted(*learner), batch);
+    learner->learn(batch, td);
   }
+}
+
+/// The learner's progress values, by name.
+std::vector<ProgressValue> progressOf(const Learner& learner) {
+  std::vector<ProgressValue> values;
+  learner.progress(values);
+  return values;
+}
+
+/// The `exploitation_rate` a learner reports; NaN when it reports none.
+double exploitationRateOf(const Learner& learner) {
+  for (const auto& v : progressOf(learner))
+    if (v.name == "exploitation_rate") return v.value;
+  return std::nan("");
 }
 
 void actReturnsOnlyAllowedActionsForEveryMask(Context& ctx, const PluginUnderTest& p) {
@@ -104,15 +126,18 @@ void actReturnsOnlyAllowedActionsForEveryMask(Context& ctx, const PluginUnderTes
                                             << (phase ? ", after learning" : ""));
         }
     }
-    if (policy->specs().learns) learnSome(*policy, 200, 3);  // then again, after learning
+    learnSome(*policy, 200, 3);  // then again, after learning
   }
 }
 
 void exploreExploresWhenExploitationIsLow(Context& ctx, const PluginUnderTest& p) {
   const auto policy = makePolicy(p, 11);
-  const double rate = policy->exploitationRate();
-  QC_EXPECT(rate >= 0.0, "exploitationRate() " << rate << " < 0");
-  QC_EXPECT(rate <= 1.0, "exploitationRate() " << rate << " > 1");
+  const Learner* learner = learnerOf(*policy);
+  if (!learner) QC_SKIP("not a Learner: Explore need not explore");
+  const double rate = exploitationRateOf(*learner);
+  if (std::isnan(rate)) QC_SKIP("reports no exploitation_rate progress value");
+  QC_EXPECT(rate >= 0.0, "exploitation_rate " << rate << " < 0");
+  QC_EXPECT(rate <= 1.0, "exploitation_rate " << rate << " > 1");
   if (rate > 0.9) QC_SKIP("starts nearly greedy (exploitation rate " << rate << ")");
   Rng act_rng(5);
   const Eigen::VectorXd o = Eigen::VectorXd::Constant(kObsDim, 0.5);
@@ -126,7 +151,7 @@ void exploreExploresWhenExploitationIsLow(Context& ctx, const PluginUnderTest& p
 
 void greedyIsDeterministicAndDrawsNothing(Context& ctx, const PluginUnderTest& p) {
   const auto policy = makePolicy(p, 11);
-  if (policy->specs().learns) learnSome(*policy, 30, 4);
+  learnSome(*policy, 30, 4);
   Rng obs_rng(9);
   Rng rng(123);
   for (int i = 0; i < 50; ++i) {
@@ -145,17 +170,16 @@ void greedyIsDeterministicAndDrawsNothing(Context& ctx, const PluginUnderTest& p
 
 void learnReturnsFiniteLossAndWritesEveryTdError(Context& ctx, const PluginUnderTest& p) {
   const auto policy = makePolicy(p, 11);
-  if (!policy->specs().learns) QC_SKIP("does not learn");
+  Learner* learner = learnerOf(*policy);
+  if (!learner) QC_SKIP("does not learn");
+  const std::vector<ProgressValue> first = progressOf(*learner);
   Rng rng(21);
   for (int batch_size : {1, 7, 32, 7}) {
     const Context::Trace trace(ctx, "batch size " + std::to_string(batch_size));
     Batch batch;
-    randomBatch(rng, batch_size, policy->specs().uses_importance_weights, batch);
+    randomBatch(rng, batch_size, weighted(*learner), batch);
     Eigen::VectorXd td = Eigen::VectorXd::Constant(batch_size, std::nan(""));
-    const std::int64_t calls = policy->learnCalls();
-    const LearnResult r = policy->learn(batch, td);
-    QC_EXPECT(policy->learnCalls() == calls + 1,
-              "learnCalls() went from " << calls << " to " << policy->learnCalls());
+    const LearnResult r = learner->learn(batch, td);
     QC_ASSERT(std::isfinite(r.loss), "loss " << r.loss << " not finite");
     QC_EXPECT(r.loss >= 0.0, "loss " << r.loss << " < 0");
     double weighted = 0.0;
@@ -167,16 +191,26 @@ void learnReturnsFiniteLossAndWritesEveryTdError(Context& ctx, const PluginUnder
     QC_EXPECT(std::abs(r.loss - weighted / batch_size) <= 1e-9 * (1.0 + r.loss),
               "loss " << r.loss << " is not the weighted mean squared TD error "
                       << weighted / batch_size);
-    QC_EXPECT(policy->exploitationRate() >= 0.0,
-              "exploitationRate() " << policy->exploitationRate() << " < 0");
-    QC_EXPECT(policy->exploitationRate() <= 1.0,
-              "exploitationRate() " << policy->exploitationRate() << " > 1");
+    // Progress: finite values under the same names, in the same order.
+    const std::vector<ProgressValue> now = progressOf(*learner);
+    QC_ASSERT(now.size() == first.size(),
+              "progress() gave " << now.size() << " values, then " << first.size());
+    for (std::size_t k = 0; k < now.size(); ++k) {
+      QC_EXPECT(now[k].name == first[k].name, "progress value " << k << " was '" << first[k].name
+                                                                << "', now '" << now[k].name
+                                                                << "'");
+      QC_EXPECT(std::isfinite(now[k].value),
+                "progress value " << now[k].name << " = " << now[k].value << " is not finite");
+    }
+    const double rate = exploitationRateOf(*learner);
+    if (!std::isnan(rate))
+      QC_EXPECT(rate >= 0.0 && rate <= 1.0, "exploitation_rate " << rate << " outside [0, 1]");
   }
 }
 
 void learningChangesTheParameters(Context& ctx, const PluginUnderTest& p) {
   const auto policy = makePolicy(p, 11);
-  if (!policy->specs().learns) QC_SKIP("does not learn");
+  if (!learnerOf(*policy)) QC_SKIP("does not learn");
   const TempDir dir("qplan_check_policy");
   const std::string before = dir.file("before.w"), after = dir.file("after.w");
   policy->save(before);
@@ -189,7 +223,8 @@ void learningChangesTheParameters(Context& ctx, const PluginUnderTest& p) {
 void saveLoadRoundTripReproducesGreedyActions(Context& ctx, const PluginUnderTest& p) {
   const TempDir dir("qplan_check_policy");
   const auto trained = makePolicy(p, 11);
-  if (trained->specs().learns) learnSome(*trained, 293, 8);  // not a multiple of a target period
+  if (!trained->specs().needs_weights) QC_SKIP("needs no weights (specs().needs_weights false)");
+  learnSome(*trained, 293, 8);  // not a multiple of a target period
   const std::string path = dir.file("weights.w");
   trained->save(path);
   QC_ASSERT(std::filesystem::is_regular_file(path), "save() wrote no file " << path);
@@ -216,6 +251,7 @@ void saveLoadRoundTripReproducesGreedyActions(Context& ctx, const PluginUnderTes
 void loadRejectsMissingCorruptAndMismatchedFiles(Context& ctx, const PluginUnderTest& p) {
   const TempDir dir("qplan_check_policy");
   const auto policy = makePolicy(p, 11);
+  if (!policy->specs().needs_weights) QC_SKIP("needs no weights (specs().needs_weights false)");
   const std::string good = dir.file("good.w");
   policy->save(good);
   const std::string bytes = readFile(good);
@@ -271,16 +307,22 @@ void sameSeedGivesBitIdenticalLearning(Context& ctx, const PluginUnderTest& p) {
           a->act(o, m, ActMode::Greedy, act_rng_a) == b->act(o, m, ActMode::Greedy, act_rng_b),
           "call " << i << ": greedy actions differ");
     }
-    if (!a->specs().learns) continue;
-    randomBatch(batch_rng_a, 16, a->specs().uses_importance_weights, batch_a);
-    randomBatch(batch_rng_b, 16, b->specs().uses_importance_weights, batch_b);
-    const LearnResult la = a->learn(batch_a, td_a);
-    const LearnResult lb = b->learn(batch_b, td_b);
-    QC_ASSERT(bitEqual(la.loss, lb.loss), "learn call " << i << ": losses differ");
+    Learner* la = learnerOf(*a);
+    Learner* lb = learnerOf(*b);
+    if (!la) continue;
+    randomBatch(batch_rng_a, 16, weighted(*la), batch_a);
+    randomBatch(batch_rng_b, 16, weighted(*lb), batch_b);
+    const LearnResult ra = la->learn(batch_a, td_a);
+    const LearnResult rb = lb->learn(batch_b, td_b);
+    QC_ASSERT(bitEqual(ra.loss, rb.loss), "learn call " << i << ": losses differ");
     QC_ASSERT(bitEqual(td_a, td_b), "learn call " << i << ": TD errors differ");
-    QC_ASSERT(bitEqual(a->exploitationRate(), b->exploitationRate()),
-              "learn call " << i << ": exploitation rates differ");
+    const auto pa = progressOf(*la), pb = progressOf(*lb);
+    QC_ASSERT(pa.size() == pb.size(), "learn call " << i << ": progress values differ");
+    for (std::size_t k = 0; k < pa.size(); ++k)
+      QC_ASSERT(bitEqual(pa[k].value, pb[k].value),
+                "learn call " << i << ": progress value " << pa[k].name << " differs");
   }
+  if (!a->specs().needs_weights) return;
   a->save(dir.file("a.w"));
   b->save(dir.file("b.w"));
   QC_EXPECT(readFile(dir.file("a.w")) == readFile(dir.file("b.w")), "the saved weights differ");
@@ -290,10 +332,12 @@ void theSeedSelectsTheInitialParameters(Context& ctx, const PluginUnderTest& p) 
   const TempDir dir("qplan_check_policy");
   const auto a = makePolicy(p, 1);
   const auto b = makePolicy(p, 2);
-  if (!a->specs().learns) QC_SKIP("no learned parameters");
+  Learner* la = learnerOf(*a);
+  Learner* lb = learnerOf(*b);
+  if (!la) QC_SKIP("no learned parameters");
   a->save(dir.file("a.w"));
   b->save(dir.file("b.w"));
-  if (a->specs().random_initialisation) {
+  if (la->learnerSpecs().random_initialisation) {
     QC_EXPECT(readFile(dir.file("a.w")) != readFile(dir.file("b.w")),
               "seeds 1 and 2 give the same initial weights, yet random_initialisation is set");
     return;
@@ -304,11 +348,11 @@ void theSeedSelectsTheInitialParameters(Context& ctx, const PluginUnderTest& p) 
             "seeds 1 and 2 give other initial weights, yet random_initialisation is false");
   Rng rng(17);
   Batch batch;
-  randomBatch(rng, 32, a->specs().uses_importance_weights, batch);
+  randomBatch(rng, 32, weighted(*la), batch);
   Eigen::VectorXd td(32);
   for (int i = 0; i < 20; ++i) {
-    a->learn(batch, td);
-    b->learn(batch, td);
+    la->learn(batch, td);
+    lb->learn(batch, td);
   }
   a->save(dir.file("a.w"));
   b->save(dir.file("b.w"));
@@ -320,19 +364,20 @@ void learnAndActDoNotAllocateOnceWarmedUp(Context& ctx, const PluginUnderTest& p
   if (!kCanCountAllocations)
     QC_SKIP("allocation counting unavailable (malloc is owned by a sanitizer)");
   const auto policy = makePolicy(p, 11);
+  Learner* learner = learnerOf(*policy);
   Rng rng(31);
   Batch batch;
-  randomBatch(rng, 32, policy->specs().uses_importance_weights, batch);
+  randomBatch(rng, 32, learner && weighted(*learner), batch);
   Eigen::VectorXd td(32);
   const Eigen::VectorXd o = randomObservation(rng);
   Rng act_rng(1);
-  if (policy->specs().learns) policy->learn(batch, td);  // warm-up on this batch size
+  if (learner) learner->learn(batch, td);  // warm-up on this batch size
   policy->act(o, ActionMask::all(kActionCount), ActMode::Greedy, act_rng);
   std::size_t allocations = 0;
   {
     AllocationScope counter;
     for (int i = 0; i < 10; ++i) {
-      if (policy->specs().learns) policy->learn(batch, td);
+      if (learner) learner->learn(batch, td);
       policy->act(o, ActionMask::all(kActionCount), ActMode::Explore, act_rng);
       policy->act(o, ActionMask::fromBits(kActionCount, 5), ActMode::Greedy, act_rng);
     }
@@ -370,6 +415,10 @@ void effectiveConfigReconfiguresIdentically(Context& ctx, const PluginUnderTest&
     QC_ASSERT(false, "the effective configuration does not configure again: " << e.what()
                                                                               << "; it is:\n"
                                                                               << toYaml(effective));
+  }
+  if (!a->specs().needs_weights) {
+    QC_EXPECT(greedyProbe(*a) == greedyProbe(*b), "the reconfigured policy acts otherwise");
+    return;
   }
   a->save(dir.file("a.w"));
   b->save(dir.file("b.w"));

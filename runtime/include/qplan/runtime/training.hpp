@@ -42,13 +42,18 @@ struct RoundMetrics {
   std::int64_t learn_calls = 0;
   long env_steps = 0;
   long episodes = 0;
-  double exploitation = 0.0;
+  /// The learner's progress values (Learner::progress) at the end of the
+  /// round, in the order of TrainingResult::progress_names.
+  std::vector<double> progress;
   double eval_success = 0.0;
   double mean_loss = 0.0;
   double wall_seconds = 0.0;
 };
 
 struct TrainingResult {
+  /// The names of RoundMetrics::progress (metrics.csv columns), e.g.
+  /// {"exploitation_rate"}.
+  std::vector<std::string> progress_names;
   std::vector<RoundMetrics> rounds;
   EvalReport test;
   long best_round = -1;
