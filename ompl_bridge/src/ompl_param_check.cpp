@@ -20,8 +20,16 @@ bool declaredAs(const ob::GenericParam& p) {
   return dynamic_cast<const ob::SpecificParam<T>*>(&p) != nullptr;
 }
 
-/// The whole of `text` as a finite double (strtod's syntax, no overflow).
+/// strtod and strtold also read hexadecimal ("0x10" is 16, "0x1p-2" is
+/// 0.25): a config's numbers are decimal, so an 'x' is refused.
+bool hexadecimal(const std::string& text) {
+  return text.find_first_of("xX") != std::string::npos;
+}
+
+/// The whole of `text` as a finite double (strtod's decimal syntax, no
+/// overflow).
 bool finiteNumber(const std::string& text, double& out) {
+  if (hexadecimal(text)) return false;
   const char* begin = text.c_str();
   char* end = nullptr;
   errno = 0;
@@ -33,7 +41,7 @@ std::string realValue(std::string& value, double max, const char* type) {
   double v = 0.0;
   if (!finiteNumber(value, v) || std::fabs(v) > max)
     return std::string("a real number (") + type + "): expected a finite number, got '" + value +
-           "'";
+           "'" + (hexadecimal(value) ? " (a number is written in decimal, not hexadecimal)" : "");
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.17g", v);
   value = buf;
@@ -54,8 +62,8 @@ std::string integerValue(std::string& value, const char* type) {
   char* end = nullptr;
   errno = 0;
   const long double v = std::strtold(begin, &end);
-  if (value.empty() || end != begin + value.size() || errno == ERANGE || !std::isfinite(v) ||
-      std::floor(v) != v || v < lo || v > hi)
+  if (value.empty() || hexadecimal(value) || end != begin + value.size() || errno == ERANGE ||
+      !std::isfinite(v) || std::floor(v) != v || v < lo || v > hi)
     return expected;
   value = std::to_string(static_cast<T>(v));  // exact: long double holds 64-bit integers
   return "";
@@ -74,9 +82,19 @@ std::string boolValue(std::string& value) {
   return "";
 }
 
-}  // namespace
+/// The bounds of OMPL's range suggestion "lo:step:hi" or "lo:hi" (false
+/// for another form: "0,1" lists a bool's values, "" suggests nothing).
+bool rangeBounds(const std::string& range, double& lo, double& hi) {
+  const std::size_t first = range.find(':');
+  if (first == std::string::npos) return false;
+  const std::size_t last = range.rfind(':');
+  return finiteNumber(range.substr(0, first), lo) && finiteNumber(range.substr(last + 1), hi) &&
+         lo <= hi;
+}
 
-std::string checkOmplParamValue(const ob::GenericParam& param, std::string& value) {
+/// The type check, then the value (as OMPL parses it) against the range
+/// OMPL declares for the parameter, where it declares one.
+std::string checkType(const ob::GenericParam& param, std::string& value) {
   if (declaredAs<double>(param)) return realValue(value, DBL_MAX, "double");
   if (declaredAs<float>(param)) return realValue(value, FLT_MAX, "float");
   if (declaredAs<long double>(param)) return realValue(value, DBL_MAX, "long double");
@@ -89,6 +107,22 @@ std::string checkOmplParamValue(const ob::GenericParam& param, std::string& valu
   if (declaredAs<unsigned long long>(param))
     return integerValue<unsigned long long>(value, "unsigned long long");
   return "";  // a string or another type: OMPL's own parsing decides
+}
+
+}  // namespace
+
+std::string checkOmplParamValue(const ob::GenericParam& param, std::string& value) {
+  const std::string wrong = checkType(param, value);
+  if (!wrong.empty()) return wrong;
+  const std::string& range = param.getRangeSuggestion();
+  double lo = 0.0, hi = 0.0, v = 0.0;
+  if (declaredAs<bool>(param) || declaredAs<std::string>(param) || !rangeBounds(range, lo, hi) ||
+      !finiteNumber(value, v))
+    return "";
+  if (v >= lo && v <= hi) return "";
+  char bounds[96];
+  std::snprintf(bounds, sizeof bounds, "from %.17g to %.17g", lo, hi);
+  return "out of the range OMPL declares for it (\"" + range + "\": " + bounds + "), got " + value;
 }
 
 }  // namespace qplan::bridge

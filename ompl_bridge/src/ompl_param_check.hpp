@@ -7,7 +7,12 @@
 // 4294967291), reads any text but "0"/"false"/"f" as true, and lets
 // std::out_of_range escape for "1e400". Here a real parameter takes a finite
 // number, an integer parameter a whole number within its type (0 and up for
-// an unsigned one), a bool 0/1/true/false.
+// an unsigned one), a bool 0/1/true/false; numbers are written in decimal
+// (strtod's hexadecimal "0x10" or "0x1p-2" is refused). Then a number must lie
+// within the range OMPL declares for the parameter
+// (GenericParam::getRangeSuggestion(), "lower:step:upper" or "lower:upper",
+// e.g. goal_bias "0.:.05:1."; the step is a suggestion, not checked) where it
+// declares one.
 #include <string>
 
 #include <ompl/base/GenericParam.h>

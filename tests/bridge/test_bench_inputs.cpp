@@ -119,6 +119,15 @@ TEST(BenchInputs, InvalidOmplParametersAreConfigErrorsNamingFileEntryAndKey) {
        "planners.Mixed.global_params.range", "got '.nan'"},
       {"  Mixed:\n" + hybrid + "    global_params: {range: 1e400}\n",
        "planners.Mixed.global_params.range", "got '1e400'"},
+      // Within the range OMPL declares, in decimal (issue #20 review).
+      {"  Fast: {type: ompl, planner: RRTConnect, params: {range: -1}}\n",
+       "planners.Fast.params.range", "out of the range OMPL declares for it (\"0.:1.:10000.\""},
+      {"  Star: {type: ompl, planner: RRTstar, params: {goal_bias: 2}}\n",
+       "planners.Star.params.goal_bias", "(\"0.:.05:1.\": from 0 to 1), got 2"},
+      {"  Fast: {type: ompl, planner: RRTConnect, params: {range: 0x10}}\n",
+       "planners.Fast.params.range", "not hexadecimal"},
+      {"  Mixed:\n" + hybrid + "    global_params: {range: 20000}\n",
+       "planners.Mixed.global_params.range", "from 0 to 10000), got 20000"},
   };
   for (const Case& c : cases) {
     const std::string config = scratch.write("bench.yaml", roomBench(c.planners));

@@ -162,3 +162,46 @@ TEST(PlannerRegistry, OmplParameterValuesAreCheckedAgainstTheTypeOmplDeclares) {
             }).find("RRT's parameter range is a real number"),
             std::string::npos);
 }
+
+TEST(PlannerRegistry, OmplParameterValuesAreWithinTheRangeOmplDeclaresAndDecimal) {
+  // OMPL declares a range for most parameters (goal_bias "0.:.05:1.", range
+  // "0.:1.:10000."): a value outside it is a ConfigError naming the file,
+  // line, planner entry, key and range; a hexadecimal number is refused.
+  const PlannerRegistry registry;
+  const auto error = [&](const std::string& name, const std::string& planner,
+                         const std::string& params) {
+    return errorOf([&] {
+      registry.read(
+          name, section("type: ompl\nplanner: " + planner + "\nparams: {" + params + "}\n"), 1.0);
+    });
+  };
+  const std::string range = error("MyRRT", "RRTConnect", "range: -1");
+  EXPECT_NE(range.find("bench.yaml:3"), std::string::npos) << range;
+  EXPECT_NE(range.find("params.range: RRTConnect's parameter range is out of the range OMPL "
+                       "declares for it (\"0.:1.:10000.\": from 0 to 10000), got -1"),
+            std::string::npos)
+      << range;
+  const std::string bias = error("Star", "RRTstar", "goal_bias: 2");
+  EXPECT_NE(bias.find("params.goal_bias: RRTstar's parameter goal_bias is out of the range OMPL "
+                      "declares for it (\"0.:.05:1.\": from 0 to 1), got 2"),
+            std::string::npos)
+      << bias;
+  EXPECT_NE(error("P", "PRM", "max_nearest_neighbors: 5").find("(\"8:1000\": from 8 to 1000)"),
+            std::string::npos);
+  for (const std::string hex : {"0x10", "0x1p-2", "0X8"}) {
+    const std::string e = error("H", "RRTConnect", "range: " + hex);
+    EXPECT_NE(e.find("range is a real number (double): expected a finite number, got '" + hex +
+                     "' (a number is written in decimal, not hexadecimal)"),
+              std::string::npos)
+        << e;
+    EXPECT_NE(error("H", "PRM", "max_nearest_neighbors: " + hex).find("an integer"),
+              std::string::npos)
+        << hex;
+  }
+  // The bounds themselves and a value between the steps are accepted.
+  for (const std::string ok : {"goal_bias: 0", "goal_bias: 1", "goal_bias: 0.07", "range: 10000",
+                               "range: 0", "rewire_factor: 1.5"})
+    EXPECT_NO_THROW(
+        registry.read("Star", section("type: ompl\nplanner: RRTstar\nparams: {" + ok + "}\n"), 1.0))
+        << ok;
+}
