@@ -11,9 +11,9 @@ if(TARGET qplan_bench_support)
   find_package(PNG REQUIRED)
   add_library(qplan_bench_app STATIC bench.cpp bench_config.cpp bench_experiments.cpp
                                      bench_merge.cpp bench_report.cpp bench_runner.cpp
-                                     bench_summary.cpp merge.cpp sweep.cpp sweep_file.cpp
-                                     sweep_record.cpp plan_cli.cpp plan_command.cpp
-                                     plan_picture.cpp)
+                                     bench_summary.cpp merge.cpp merge_table.cpp sweep.cpp
+                                     sweep_file.cpp sweep_record.cpp plan_cli.cpp
+                                     plan_command.cpp plan_picture.cpp)
   target_include_directories(qplan_bench_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(qplan_bench_app PUBLIC qplan::runtime PRIVATE qplan_bench_support qplan::maps
                         qplan_policy_planner nlohmann_json::nlohmann_json ZLIB::ZLIB PNG::PNG

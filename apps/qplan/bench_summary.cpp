@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "qplan/errors.hpp"
+#include "qplan/runtime/output_names.hpp"
 #include "qplan/stats.hpp"
 
 namespace qplan::app {
@@ -155,6 +156,18 @@ SummaryTaskSet summaryTaskSetFromJson(const nlohmann::json& j, const std::string
   }
   if (s.name.empty() || s.planners.empty() || tasks == 0)
     throw FileFormatError(where + ": task_set_plan: a set without a name, planners or tasks");
+  // The set's name names the merged <set>.log and the shards'
+  // <set>.experiments.jsonl.gz; planner names are rows: the one name rule,
+  // as when the bench config was read.
+  const auto require = [&where](const std::string& key, const std::string& name) {
+    const std::string problem = outputNameProblem(name);
+    if (!problem.empty())
+      throw FileFormatError(where + ": task_set_plan: " + key + ": " + problem + "; expected " +
+                            outputNameRule() +
+                            " (a bench writes no other; merge joins it to paths)");
+  };
+  require("name", s.name);
+  for (const auto& p : s.planners) require(s.name + ".planners.name", p.name);
   return s;
 }
 

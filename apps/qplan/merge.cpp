@@ -8,9 +8,11 @@
 #include <sstream>
 
 #include "bench_merge.hpp"
+#include "merge_table.hpp"
 #include "qplan/errors.hpp"
 #include "qplan/file_io.hpp"
 #include "qplan/runtime/episode_dump.hpp"
+#include "qplan/runtime/output_names.hpp"
 #include "qplan/runtime/process.hpp"
 #include "qplan/runtime/run_folder.hpp"
 #include "qplan/stats.hpp"
@@ -27,6 +29,15 @@ Json readJson(const fs::path& path, const char* what) {
   return readJsonFile(path.string(), what);
 }
 
+/// A name read back from a job's file (`where`: the file and key) that
+/// merge joins to a path or writes to a table follows the one name rule.
+void requireNameRead(const std::string& where, const std::string& name, const char* writer) {
+  const std::string problem = outputNameProblem(name);
+  if (!problem.empty())
+    throw FileFormatError(where + ": " + problem + "; expected " + outputNameRule() + " (" +
+                          writer + " writes no other; merge joins it to paths)");
+}
+
 /// A value of a summary that may be null (no success: no path ratio).
 double numberOrNaN(const Json& j, const char* key, const std::string& where) {
   if (!j.contains(key)) throw FileFormatError(where + ": no \"" + std::string(key) + "\"");
@@ -35,72 +46,6 @@ double numberOrNaN(const Json& j, const char* key, const std::string& where) {
   if (!v.is_number())
     throw FileFormatError(where + ": \"" + std::string(key) + "\" is not a number");
   return v.get<double>();
-}
-
-/// One row of the table: a config, variant, algorithm and stage over seeds.
-struct Row {
-  std::string config, variant, algorithm, stage;
-  struct Seed {
-    long seed;
-    std::string job, dir;  // dir: relative to the sweep folder ("" for bench)
-    double success, path_ratio;
-    std::string episodes;  // the seed's test episode dump, if any
-  };
-  std::vector<Seed> seeds;
-};
-
-class Table {
- public:
-  Row& row(const std::string& config, const std::string& variant, const std::string& algorithm,
-           const std::string& stage) {
-    const std::string key = config + '\n' + variant + '\n' + algorithm + '\n' + stage;
-    const auto it = index_.find(key);
-    if (it != index_.end()) return rows_[it->second];
-    index_[key] = rows_.size();
-    rows_.push_back({config, variant, algorithm, stage, {}});
-    return rows_.back();
-  }
-  std::vector<Row>& rows() { return rows_; }
-
- private:
-  std::vector<Row> rows_;
-  std::map<std::string, std::size_t> index_;
-};
-
-/// Mean, sd and 95% t interval over the finite values (a seed without a
-/// success has no path ratio); a rate's interval is clipped to [0, 1].
-MeanInterval overSeeds(const std::vector<double>& with_nan, bool rate) {
-  std::vector<double> values;
-  for (double v : with_nan)
-    if (std::isfinite(v)) values.push_back(v);
-  MeanInterval m = meanInterval95(values);
-  if (rate && std::isfinite(m.low)) {
-    m.low = std::max(0.0, m.low);
-    m.high = std::min(1.0, m.high);
-  }
-  return m;
-}
-
-Json statsJson(const std::vector<double>& with_nan, bool rate) {
-  Json all = Json::array();
-  for (double v : with_nan) all.push_back(std::isfinite(v) ? Json(v) : Json());
-  const MeanInterval m = overSeeds(with_nan, rate);
-  const auto num = [](double v) { return std::isfinite(v) ? Json(v) : Json(); };
-  return {{"values", all},
-          {"mean", num(m.mean)},
-          {"sd", num(m.sd)},
-          {"ci95", std::isfinite(m.low) ? Json::array({m.low, m.high}) : Json()}};
-}
-
-std::string fixed(double v, const char* format) {
-  if (!std::isfinite(v)) return "";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, format, v);
-  return buf;
-}
-
-std::string percent(double v) {
-  return std::isfinite(v) ? fixed(100.0 * v, "%.1f") : "-";
 }
 
 /// The curriculum jobs' rows: every (algorithm, stage) run of its curriculum.json.
@@ -113,13 +58,24 @@ void addCurriculumJob(const SweepJob& job, const fs::path& root, Table& table, J
   const std::string where = (dir / "curriculum.json").string();
   if (paper.is_null() && record.contains("paper")) paper = record["paper"];
   try {
+    std::size_t index = 0;
     for (const Json& run : record.at("runs")) {
+      // The algorithm and stage name the row's episode file, and the stage
+      // folder is theirs: each follows the one name rule, as when the
+      // curriculum was read.
+      const std::string at = where + ": runs[" + std::to_string(index++) + "].";
+      const std::string algorithm = run.at("algorithm").get<std::string>();
+      const std::string stage = run.at("stage").get<std::string>();
+      requireNameRead(at + "algorithm", algorithm, "a curriculum");
+      requireNameRead(at + "stage", stage, "a curriculum");
       const std::string run_dir = run.at("dir").get<std::string>();
+      if (run_dir != algorithm + "/" + stage)
+        throw FileFormatError(at + "dir: '" + run_dir.substr(0, 200) + "', expected '" + algorithm +
+                              "/" + stage + "' (its algorithm/stage)");
       const fs::path summary_path = dir / run_dir / "summary.json";
       const Json summary = readJson(summary_path, "stage summary");
       const Json& test = summary.at("test");
-      Row& row = table.row(job.config_label, job.variant, run.at("algorithm").get<std::string>(),
-                           run.at("stage").get<std::string>());
+      Row& row = table.row(job.config_label, job.variant, algorithm, stage);
       const fs::path dump = dir / run_dir / "test_episodes.jsonl.gz";
       std::error_code ec;
       const bool has_dump = fs::is_regular_file(dump, ec);
@@ -158,12 +114,16 @@ void addTrainJob(const SweepJob& job, const fs::path& root, Table& table) {
 void addBenchSummary(const Json& summary, const std::string& where, const SweepJob& job,
                      const std::string& id, Table& table) {
   try {
-    for (const auto& [set, js] : summary.at("task_sets").items())
+    for (const auto& [set, js] : summary.at("task_sets").items()) {
+      requireNameRead(where + ": task_sets." + set.substr(0, 100), set, "a bench");
       for (const auto& [planner, jp] : js.at("planners").items()) {
+        requireNameRead(where + ": task_sets." + set + ".planners." + planner.substr(0, 100),
+                        planner, "a bench");
         Row& row = table.row(job.config_label, job.variant, planner, set);
         row.seeds.push_back({job.seed, id, "", jp.at("success_rate").get<double>(),
                              numberOrNaN(jp, "mean_length_ratio", where), ""});
       }
+    }
   } catch (const Json::exception& e) {
     throw FileFormatError(where + ": " + e.what());
   }
@@ -209,104 +169,6 @@ void addBenchJobs(const Sweep& sweep, const std::map<std::string, bool>& complet
     std::printf("merge: bench %s: %zu shards\n", group.c_str(), shards.size());
     const Json merged = mergeBenchShards(dirs, out.string(), options.bench);
     addBenchSummary(merged, (out / "summary.json").string(), *shards[0], shards[0]->id, table);
-  }
-}
-
-std::string rowName(const Row& r) {
-  std::string name = r.config;
-  if (!r.variant.empty()) name += "-" + r.variant;
-  return name + "-" + r.algorithm + "-" + r.stage;
-}
-
-void writeTable(Table& table, const Sweep& sweep, const Json& paper,
-                const std::vector<std::string>& missing, const std::vector<std::string>& failed,
-                const std::vector<std::string>& lost, const fs::path& staging) {
-  std::ostringstream csv, md;
-  csv << "config,variant,algorithm,stage,n,seeds,success_mean,success_sd,success_ci95_low,"
-         "success_ci95_high,success_values,path_ratio_mean,path_ratio_sd\n";
-  md << "| config | variant | " << (sweep.command == "bench" ? "planner" : "algorithm") << " | "
-     << (sweep.command == "bench" ? "task set" : "stage")
-     << " | seeds | success mean ± sd | 95% interval | per seed | path ratio |\n"
-     << "|---|---|---|---|---|---|---|---|---|\n";
-  Json rows = Json::array();
-  for (Row& r : table.rows()) {
-    std::sort(r.seeds.begin(), r.seeds.end(),
-              [](const Row::Seed& a, const Row::Seed& b) { return a.seed < b.seed; });
-    std::vector<double> success, ratio;
-    Json seeds = Json::array(), jobs = Json::array(), dirs = Json::array();
-    std::string seed_list, values;
-    for (const auto& s : r.seeds) {
-      success.push_back(s.success);
-      ratio.push_back(s.path_ratio);
-      seeds.push_back(s.seed >= 0 ? Json(s.seed) : Json());
-      jobs.push_back(s.job);
-      if (!s.dir.empty()) dirs.push_back(s.dir);
-      seed_list += (seed_list.empty() ? "" : ";") + std::to_string(s.seed);
-      values += (values.empty() ? "" : ";") + fixed(s.success, "%.6f");
-    }
-    const MeanInterval ms = overSeeds(success, true), mr = overSeeds(ratio, false);
-    csv << r.config << ',' << r.variant << ',' << r.algorithm << ',' << r.stage << ','
-        << r.seeds.size() << ',' << seed_list << ',' << fixed(ms.mean, "%.6f") << ','
-        << fixed(ms.sd, "%.6f") << ',' << fixed(ms.low, "%.6f") << ',' << fixed(ms.high, "%.6f")
-        << ',' << values << ',' << fixed(mr.mean, "%.6f") << ',' << fixed(mr.sd, "%.6f") << '\n';
-    std::string per_seed;
-    for (const auto& s : r.seeds) per_seed += (per_seed.empty() ? "" : ", ") + percent(s.success);
-    md << "| " << r.config << " | " << (r.variant.empty() ? "-" : r.variant) << " | " << r.algorithm
-       << " | " << r.stage << " | " << r.seeds.size() << " | " << percent(ms.mean) << "%"
-       << (std::isfinite(ms.sd) ? " ± " + percent(ms.sd) : "") << " | "
-       << (std::isfinite(ms.low) ? "[" + percent(ms.low) + ", " + percent(ms.high) + "]" : "-")
-       << " | " << per_seed << " | " << fixed(mr.mean, "%.3f") << " |\n";
-    Json row = {{"config", r.config},
-                {"variant", r.variant},
-                {"algorithm", r.algorithm},
-                {"stage", r.stage},
-                {"n", r.seeds.size()},
-                {"seeds", seeds},
-                {"jobs", jobs},
-                {"success", statsJson(success, true)},
-                {"path_ratio", statsJson(ratio, false)}};
-    if (!dirs.empty()) row["dirs"] = dirs;
-    rows.push_back(std::move(row));
-  }
-  if (!missing.empty() || !failed.empty())
-    md << "\nA partial merge: " << missing.size() << " missing and " << failed.size()
-       << " unfinished jobs are left out (see table.json).\n";
-  if (!lost.empty())
-    md << "\nThe merged episodes are partial: " << lost.size()
-       << " test episode files of complete jobs are missing and left out (table.json, "
-          "\"missing_files\").\n";
-  Json out = {{"name", sweep.name}, {"command", sweep.command}, {"jobs", sweep.jobs.size()},
-              {"rows", rows},       {"missing", missing},       {"failed", failed}};
-  if (!lost.empty()) out["missing_files"] = lost;
-  if (!paper.is_null()) out["paper"] = paper;
-  writeFileAtomically((staging / "table.csv").string(), csv.str());
-  writeFileAtomically((staging / "table.md").string(), md.str());
-  writeFileAtomically((staging / "table.json").string(), out.dump(2) + "\n");
-}
-
-/// Each row's seeds' test episodes, concatenated in seed order.
-void writeEpisodes(Table& table, const fs::path& staging) {
-  std::map<std::string, const Row*> names;
-  for (const Row& r : table.rows()) {
-    const auto [it, fresh] = names.emplace(rowName(r), &r);
-    if (!fresh)
-      throw ConfigError(staging.parent_path().string() +
-                        ": two table rows share the episode file name " + rowName(r) +
-                        "; rename a config label, variant, algorithm or stage");
-  }
-  for (const Row& r : table.rows()) {
-    bool any = false;
-    for (const auto& s : r.seeds) any = any || !s.episodes.empty();
-    if (!any) continue;
-    fs::create_directories(staging / "episodes");
-    EpisodeDumpFile out((staging / "episodes" / (rowName(r) + ".jsonl.gz")).string());
-    for (const auto& s : r.seeds) {
-      if (s.episodes.empty()) continue;
-      DumpLineReader in(s.episodes);
-      std::string line;
-      while (in.next(line)) out.stream() << line << '\n';
-    }
-    out.commit();
   }
 }
 
@@ -383,9 +245,8 @@ int runMerge(const std::string& dir, const MergeOptions& options) {
                  options.allow_partial ? ": left out of the merged episodes" : "");
   if (!lost.empty() && !options.allow_partial) {
     std::fprintf(stderr,
-                 "merge: %zu test episode files are missing; nothing merged (run the jobs "
-                 "again: remove their folders and run qplan sweep %s --out %s; or give "
-                 "--allow-partial)\n",
+                 "merge: %zu test episode files are missing; nothing merged (run qplan sweep "
+                 "%s --out %s: it runs such jobs again; or give --allow-partial)\n",
                  lost.size(), sweep.path.c_str(), dir.c_str());
     return 1;
   }

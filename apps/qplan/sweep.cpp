@@ -323,11 +323,10 @@ int runSweep(const std::string& sweep_path, const SweepOptions& options) {
        k += static_cast<std::size_t>(shards))
     selected.push_back(options.jobs.empty() ? k : wanted[k]);
   if (options.list) {
-    std::unordered_set<std::string> ids;
+    DistinctJobIds ids(sweep_path, DistinctJobIds::Source::SweepFile);
     for (const std::size_t i : selected) {
       const SweepJob j = grid.job(i);
-      if (!ids.insert(j.id).second)
-        throw ConfigError(sweep_path + ": two jobs have the id " + j.id);
+      ids.add(j.id);
       if (options.long_list) {
         std::string line;
         for (const auto& a : j.arguments((fs::path(out) / "jobs" / j.id).string(), false))

@@ -134,6 +134,19 @@ std::string SweepJob::gridPoint() const {
                      kMaxJobIdLength);
 }
 
+std::string SweepJob::idPrefix() const {
+  return idPrefixOf(command,
+                    joinGridPoint(config_label, variant, seed, algorithm, task_set, planner), shard,
+                    shards);
+}
+
+void DistinctJobIds::add(const std::string& id) {
+  if (ids_.insert(id).second) return;
+  const std::string message = where_ + ": two jobs have the id " + id;
+  if (source_ == Source::Record) throw FileFormatError(message);
+  throw ConfigError(message);
+}
+
 std::vector<std::string> SweepJob::arguments(const std::string& out_dir, bool resume,
                                              bool overwrite) const {
   std::vector<std::string> a{command, config, "--out", out_dir, "--quiet"};
@@ -339,10 +352,10 @@ Sweep readSweepFile(const std::string& path) {
   sweep.name = grid.name;
   sweep.command = grid.command;
   sweep.out = grid.out;
-  std::set<std::string> ids;
+  DistinctJobIds ids(path, DistinctJobIds::Source::SweepFile);
   for (std::size_t i = 0; i < grid.size(); ++i) {
     SweepJob j = grid.job(i);
-    if (!ids.insert(j.id).second) throw ConfigError(path + ": two jobs have the id " + j.id);
+    ids.add(j.id);
     sweep.jobs.push_back(std::move(j));
   }
   return sweep;

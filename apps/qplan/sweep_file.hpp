@@ -41,6 +41,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <unordered_set>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -70,6 +71,9 @@ struct SweepJob {
   /// shards of one bench point share it), cut to kMaxJobIdLength with a hash
   /// of the whole when longer.
   std::string gridPoint() const;
+  /// The id without its last 9 characters ("-" and the hash), from the
+  /// job's command, names and shard (a record's id must start with it).
+  std::string idPrefix() const;
   /// The qplan arguments (after the program name) that run it into `out_dir`:
   /// train and curriculum with --resume or --overwrite when asked (a bench
   /// always writes its folder anew).
@@ -108,6 +112,21 @@ struct SweepGrid {
   std::string idPrefix(std::size_t index) const;
 };
 
+/// The one check that no two jobs share an id (the sweep file's jobs, a
+/// --list, a record read back): add() throws, naming `where` and the id, a
+/// ConfigError for a sweep file, a FileFormatError for a record.
+class DistinctJobIds {
+ public:
+  enum class Source { SweepFile, Record };
+  DistinctJobIds(std::string where, Source source) : where_(std::move(where)), source_(source) {}
+  void add(const std::string& id);
+
+ private:
+  std::string where_;
+  Source source_;
+  std::unordered_set<std::string> ids_;
+};
+
 /// Reads and checks a sweep file; throws ConfigError naming the file, line
 /// and key on bad input (unknown keys, an empty axis, an axis the command has
 /// not, duplicate values, a name that breaks the name rule, a missing config
@@ -126,7 +145,13 @@ std::string sweepRecordText(const SweepGrid& grid);
 /// Reads DIR/sweep.json (a data file of at most kMaxSweepRecordBytes).
 nlohmann::json readSweepRecord(const std::string& path);
 inline constexpr std::uintmax_t kMaxSweepRecordBytes = std::uintmax_t{1} << 30;
-/// Reads it back (for `qplan merge`); throws FileFormatError naming the key.
+/// Reads it back (for `qplan merge`); throws FileFormatError naming the
+/// file, job and key: a missing or mistyped key, a name (the sweep name,
+/// config_label, variant, algorithm, task_set, planner) that breaks the one
+/// name rule (output_names.hpp; the id: the same rule up to kMaxJobIdLength),
+/// an id that is not the one its fields give (the readable part, "-" and 8
+/// hex digits), another command, a shard outside its count, or two jobs of
+/// one id. Every name merge joins to a path is checked here.
 Sweep sweepFromRecord(const nlohmann::json& record, const std::string& where);
 
 }  // namespace qplan::app

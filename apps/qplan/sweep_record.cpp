@@ -1,10 +1,11 @@
 // sweep.json, the record of a sweep's jobs (sweep_file.hpp): written from
 // the grid one job at a time, read back by `qplan merge`.
+#include <cctype>
 #include <filesystem>
-#include <unordered_set>
 
 #include "qplan/errors.hpp"
 #include "qplan/file_io.hpp"
+#include "qplan/runtime/output_names.hpp"
 #include "sweep_file.hpp"
 
 namespace fs = std::filesystem;
@@ -13,14 +14,34 @@ namespace qplan::app {
 
 namespace {
 
-/// A job id read back from a record: a folder name of at most kMaxJobIdLength,
-/// of the characters an id is made of ([A-Za-z0-9._-]).
-bool validJobId(const std::string& id) {
-  if (id.empty() || id.size() > kMaxJobIdLength || id == "." || id == "..") return false;
-  for (const char c : id)
-    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '_' && c != '-')
-      return false;
-  return true;
+/// `value` of `key` (of job `job`, or of the record) follows the one name
+/// rule (up to `max_length` characters); "" is allowed where it means "none".
+void requireRecordName(const std::string& where, const std::string& job, const char* key,
+                       const std::string& value, bool may_be_empty,
+                       std::size_t max_length = kMaxOutputNameLength) {
+  if (may_be_empty && value.empty()) return;
+  const std::string problem = outputNameProblem(value, max_length);
+  if (problem.empty()) return;
+  throw FileFormatError(where + ": " + job + "\"" + key + "\": " + problem + "; expected " +
+                        outputNameRule(max_length) +
+                        " (a sweep writes no other; merge joins it "
+                        "to paths)");
+}
+
+/// The id is the one the job's fields give: their readable part, '-' and 8
+/// hex digits (the hash covers the config as written, which the record has
+/// not, so it is taken as it is).
+void requireIdOfFields(const std::string& where, const std::string& job, const SweepJob& j) {
+  const std::string prefix = j.idPrefix();
+  const std::string& id = j.id;
+  bool ok = id.size() == prefix.size() + 9 && id.compare(0, prefix.size(), prefix) == 0 &&
+            id[prefix.size()] == '-';
+  for (std::size_t i = prefix.size() + 1; ok && i < id.size(); ++i)
+    ok = std::isxdigit(static_cast<unsigned char>(id[i])) && !std::isupper(id[i]);
+  if (!ok)
+    throw FileFormatError(where + ": " + job + "\"id\" '" + id +
+                          "' is not the id its fields give (" + prefix +
+                          "-<8 hex digits>): an edited record");
 }
 
 }  // namespace
@@ -39,11 +60,10 @@ std::string sweepRecordText(const SweepGrid& grid) {
   // indented by the two levels it sits at.
   const auto str = [](const std::string& v) { return nlohmann::json(v).dump(); };
   std::string text = "{\n  \"command\": " + str(grid.command) + ",\n  \"jobs\": [\n";
-  std::unordered_set<std::string> ids;
-  ids.reserve(grid.size());
+  DistinctJobIds ids(grid.path, DistinctJobIds::Source::SweepFile);
   for (std::size_t i = 0; i < grid.size(); ++i) {
     const SweepJob j = grid.job(i);
-    if (!ids.insert(j.id).second) throw ConfigError(grid.path + ": two jobs have the id " + j.id);
+    ids.add(j.id);
     const std::string dumped = j.toJson().dump(2);
     text += i == 0 ? "    " : ",\n    ";
     for (const char c : dumped) {
@@ -69,29 +89,47 @@ nlohmann::json readSweepRecord(const std::string& path) {
 
 Sweep sweepFromRecord(const nlohmann::json& record, const std::string& where) {
   Sweep s;
+  DistinctJobIds ids(where, DistinctJobIds::Source::Record);
   try {
     s.name = record.at("name").get<std::string>();
     s.path = record.at("sweep_file").get<std::string>();
     s.command = record.at("command").get<std::string>();
+    requireRecordName(where, "", "name", s.name, false);
+    if (s.command != "train" && s.command != "curriculum" && s.command != "bench")
+      throw FileFormatError(where + ": \"command\" '" + s.command.substr(0, 40) +
+                            "' is not train, curriculum or bench");
+    std::size_t index = 0;
     for (const auto& j : record.at("jobs")) {
-      SweepJob job;
-      job.id = j.at("id").get<std::string>();
-      job.command = j.at("command").get<std::string>();
-      job.config = j.at("config").get<std::string>();
-      job.config_label = j.at("config_label").get<std::string>();
-      job.variant = j.at("variant").get<std::string>();
-      job.algorithm = j.at("algorithm").get<std::string>();
-      job.seed = j.at("seed").is_null() ? -1 : j.at("seed").get<long>();
-      job.task_set = j.at("task_set").get<std::string>();
-      job.planner = j.at("planner").get<std::string>();
-      job.shard = j.at("shard").get<int>();
-      job.shards = j.at("shards").get<int>();
-      job.overrides = j.at("overrides").get<std::vector<std::string>>();
-      if (!validJobId(job.id))
-        throw FileFormatError(where + ": job id '" + job.id.substr(0, 300) +
-                              "' is not a folder name of at most " +
-                              std::to_string(kMaxJobIdLength) + " characters");
-      s.jobs.push_back(std::move(job));
+      const std::string job = "job " + std::to_string(index++) + ": ";
+      SweepJob sj;
+      sj.id = j.at("id").get<std::string>();
+      sj.command = j.at("command").get<std::string>();
+      sj.config = j.at("config").get<std::string>();
+      sj.config_label = j.at("config_label").get<std::string>();
+      sj.variant = j.at("variant").get<std::string>();
+      sj.algorithm = j.at("algorithm").get<std::string>();
+      sj.seed = j.at("seed").is_null() ? -1 : j.at("seed").get<long>();
+      sj.task_set = j.at("task_set").get<std::string>();
+      sj.planner = j.at("planner").get<std::string>();
+      sj.shard = j.at("shard").get<int>();
+      sj.shards = j.at("shards").get<int>();
+      sj.overrides = j.at("overrides").get<std::vector<std::string>>();
+      requireRecordName(where, job, "id", sj.id, false, kMaxJobIdLength);
+      requireRecordName(where, job, "config_label", sj.config_label, false);
+      requireRecordName(where, job, "variant", sj.variant, true);
+      requireRecordName(where, job, "algorithm", sj.algorithm, true);
+      requireRecordName(where, job, "task_set", sj.task_set, true);
+      requireRecordName(where, job, "planner", sj.planner, true);
+      if (sj.command != s.command)
+        throw FileFormatError(where + ": " + job + "\"command\" '" + sj.command.substr(0, 40) +
+                              "' is not the sweep's (" + s.command + ")");
+      if (sj.seed < -1 || sj.shards < 1 || sj.shard < 0 || sj.shard >= sj.shards)
+        throw FileFormatError(where + ": " + job +
+                              "\"seed\", \"shard\" or \"shards\" out of range (seed -1 or "
+                              "more, 0 <= shard < shards)");
+      requireIdOfFields(where, job, sj);
+      ids.add(sj.id);
+      s.jobs.push_back(std::move(sj));
     }
   } catch (const nlohmann::json::exception& e) {
     throw FileFormatError(where + ": not a qplan sweep record: " + e.what());

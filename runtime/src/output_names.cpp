@@ -25,16 +25,16 @@ std::string shown(char c) {
 
 }  // namespace
 
-std::string outputNameRule() {
-  return "1 to " + std::to_string(kMaxOutputNameLength) +
+std::string outputNameRule(std::size_t max_length) {
+  return "1 to " + std::to_string(max_length) +
          " of the characters A-Z a-z 0-9 . _ + -, and not '.' or '..' (it becomes a file name)";
 }
 
-std::string outputNameProblem(std::string_view name) {
+std::string outputNameProblem(std::string_view name, std::size_t max_length) {
   if (name.empty()) return "an empty name";
-  if (name.size() > kMaxOutputNameLength)
-    return std::to_string(name.size()) + " characters, over the " +
-           std::to_string(kMaxOutputNameLength) + " allowed";
+  if (name.size() > max_length)
+    return std::to_string(name.size()) + " characters, over the " + std::to_string(max_length) +
+           " allowed";
   if (name == "." || name == "..") return "'" + std::string(name) + "' names a folder, not a file";
   for (const char c : name)
     if (!allowedChar(c)) {

@@ -81,6 +81,12 @@ TEST(SweepTruth, AMergeMissingATestEpisodeFileFailsNamingItUnlessPartialIsAllowe
   EXPECT_NE(refused.output.find(out + "/" + lost + " is missing"), std::string::npos)
       << refused.output;
   EXPECT_NE(refused.output.find("nothing merged"), std::string::npos) << refused.output;
+  // The advice: the sweep itself runs such a job again (no folder to remove).
+  EXPECT_NE(refused.output.find("run qplan sweep " + s.dir.string() + "/s.yaml --out " + out +
+                                ": it runs such jobs again; or give --allow-partial"),
+            std::string::npos)
+      << refused.output;
+  EXPECT_EQ(refused.output.find("remove their folders"), std::string::npos) << refused.output;
   EXPECT_FALSE(fs::exists(out + "/merged"));
   EXPECT_FALSE(fs::exists(out + "/merged.partial"));
 
@@ -163,4 +169,144 @@ TEST(SweepTruth, AJobFolderOrLockThatIsALinkOutOfTheSweepIsNeverUsed) {
   for (const auto& e : fs::directory_iterator(victim)) after.push_back(e.path().filename());
   EXPECT_EQ(after, before) << "the linked folder was changed";
   EXPECT_EQ(readText(victim_file), "precious\n");
+}
+
+namespace {
+
+/// A sharded bench sweep of one grid point (2 shards, 3 grid A* tasks), run.
+struct ShardedBenchSweep {
+  BenchScratch s{"merge-names"};
+  std::string sweep, out;
+  std::vector<std::string> ids;
+  ShardedBenchSweep() {
+    const std::string maps = kSrc + "/tests/data/real_maps/movingai/";
+    s.write("bench.yaml",
+            "seed: 0\nrobot_radius: 0.25\ntime_limit: 0.5\ntask_sets:\n  room: {map: " + maps +
+                "room-32-32-4.map, scenario: " + maps +
+                "room-32-32-4-random-1.scen, rows: 3}\n"
+                "planners:\n  GridAStar: {type: grid_astar}\n");
+    sweep = s.write("s.yaml", "command: bench\nconfigs: {small: bench.yaml}\nshards: 2\n");
+    out = s.dir.string() + "/bsout";
+    const auto run = runQplan("sweep '" + sweep + "' --out '" + out + "'");
+    EXPECT_EQ(run.rc, 0) << run.output;
+    ids = lines(runQplan("sweep '" + sweep + "' --list").output);
+  }
+  void writeJson(const std::string& path, const nlohmann::json& j) const {
+    std::ofstream(path) << j.dump(2) << "\n";
+  }
+  /// Nothing named EVIL anywhere in or beside the scratch folder.
+  bool evilWritten() const {
+    for (const fs::path& d : {s.dir.parent_path(), s.dir, s.dir / "bsout", s.dir / "bsout/merged"})
+      if (fs::exists(d / "EVIL")) return true;
+    std::error_code ec;
+    for (auto it = fs::recursive_directory_iterator(s.dir, ec); it != fs::end(it); ++it)
+      if (it->path().filename().string().find("EVIL") != std::string::npos) return true;
+    return false;
+  }
+};
+
+}  // namespace
+
+TEST(SweepTruth, AMergeRefusesANameOfTheRecordThatIsNotANameAndNothingIsWrittenOutside) {
+  ShardedBenchSweep b;
+  ASSERT_EQ(b.ids.size(), 2u);
+  const std::string record_path = b.out + "/sweep.json";
+  const std::string original = readText(record_path);
+  for (const char* key : {"config_label", "variant", "task_set", "planner", "algorithm", "id"}) {
+    auto record = nlohmann::json::parse(original);
+    for (auto& j : record["jobs"]) j[key] = "../../../EVIL";
+    b.writeJson(record_path, record);
+    const auto merge = runQplan("merge '" + b.out + "'");
+    EXPECT_EQ(merge.rc, 4) << key << merge.output;
+    EXPECT_NE(merge.output.find(record_path + ": job 0: \"" + std::string(key) +
+                                "\": '../../../EVIL' holds '/'; expected 1 to"),
+              std::string::npos)
+        << merge.output;
+    EXPECT_FALSE(b.evilWritten()) << key;
+    EXPECT_FALSE(fs::exists(b.out + "/merged")) << key;
+  }
+  // A valid name that is not the job's: the id is not the one its fields give.
+  auto record = nlohmann::json::parse(original);
+  record["jobs"][1]["config_label"] = "other";
+  b.writeJson(record_path, record);
+  const auto renamed = runQplan("merge '" + b.out + "'");
+  EXPECT_EQ(renamed.rc, 4) << renamed.output;
+  EXPECT_NE(renamed.output.find("job 1: \"id\" '" + b.ids[1] +
+                                "' is not the id its fields give (bench-other-shard1of2-<8 hex "
+                                "digits>)"),
+            std::string::npos)
+      << renamed.output;
+  // Two jobs of one id.
+  record = nlohmann::json::parse(original);
+  record["jobs"][1] = record["jobs"][0];
+  b.writeJson(record_path, record);
+  const auto twice = runQplan("merge '" + b.out + "'");
+  EXPECT_EQ(twice.rc, 4) << twice.output;
+  EXPECT_NE(twice.output.find(record_path + ": two jobs have the id " + b.ids[0]),
+            std::string::npos)
+      << twice.output;
+  // The record as written merges.
+  std::ofstream(record_path) << original;
+  const auto merge = runQplan("merge '" + b.out + "'");
+  EXPECT_EQ(merge.rc, 0) << merge.output;
+}
+
+TEST(SweepTruth, AMergeRefusesATaskSetNameOfAShardSummaryThatIsNotAName) {
+  ShardedBenchSweep b;
+  ASSERT_EQ(b.ids.size(), 2u);
+  for (const std::string& id : b.ids) {
+    const std::string path = b.out + "/jobs/" + id + "/summary.json";
+    auto summary = readJson(path);
+    summary["task_set_plan"][0]["name"] = "../../../../EVIL";
+    b.writeJson(path, summary);
+  }
+  const auto merge = runQplan("merge '" + b.out + "'");
+  EXPECT_EQ(merge.rc, 4) << merge.output;
+  EXPECT_NE(merge.output.find(b.out + "/jobs/" + b.ids[0] +
+                              "/summary.json: task_set_plan: name: '../../../../EVIL' holds '/'"),
+            std::string::npos)
+      << merge.output;
+  EXPECT_FALSE(b.evilWritten());
+  EXPECT_FALSE(fs::exists(b.out + "/merged"));
+}
+
+TEST(SweepTruth, AMergeRefusesAnAlgorithmOrStageOfACurriculumRecordThatIsNotAName) {
+  BenchScratch s("merge-curriculum-names");
+  const std::string sweep = s.write("s.yaml",
+                                    "command: curriculum\n"
+                                    "configs: {paper: " +
+                                        kSrc +
+                                        "/configs/paper/curriculum.yaml}\n"
+                                        "algorithms: [double_q_tabular]\n"
+                                        "seeds: [1]\n" +
+                                        kTinyTraining);
+  const std::string out = s.dir.string() + "/out";
+  ASSERT_EQ(runQplan("sweep '" + sweep + "' --out '" + out + "'").rc, 0);
+  const std::string id = lines(runQplan("sweep '" + sweep + "' --list").output).at(0);
+  const std::string path = out + "/jobs/" + id + "/curriculum.json";
+  const std::string original = readText(path);
+  for (const char* key : {"algorithm", "stage"}) {
+    auto record = nlohmann::json::parse(original);
+    record["runs"][0][key] = "../../../../EVIL";
+    std::ofstream(path) << record.dump(2) << "\n";
+    const auto merge = runQplan("merge '" + out + "'");
+    EXPECT_EQ(merge.rc, 4) << merge.output;
+    EXPECT_NE(merge.output.find(path + ": runs[0]." + std::string(key) +
+                                ": '../../../../EVIL' holds '/'"),
+              std::string::npos)
+        << merge.output;
+    EXPECT_FALSE(fs::exists(out + "/merged"));
+    EXPECT_FALSE(fs::exists(s.dir / "EVIL.jsonl.gz"));
+  }
+  // A stage folder that is not the run's algorithm/stage.
+  auto record = nlohmann::json::parse(original);
+  record["runs"][0]["dir"] = "../../../other";
+  std::ofstream(path) << record.dump(2) << "\n";
+  const auto moved = runQplan("merge '" + out + "'");
+  EXPECT_EQ(moved.rc, 4) << moved.output;
+  EXPECT_NE(moved.output.find("runs[0].dir: '../../../other', expected 'double_q_tabular/"),
+            std::string::npos)
+      << moved.output;
+  std::ofstream(path) << original;
+  EXPECT_EQ(runQplan("merge '" + out + "'").rc, 0);
 }

@@ -23,11 +23,13 @@ namespace qplan::app {
 inline constexpr std::size_t kMaxOutputNameLength = 100;
 
 /// The documented pattern, for messages: "1 to 100 of A-Z a-z 0-9 . _ + -, not . or ..".
-std::string outputNameRule();
+/// `max_length`: the same rule for names allowed to be longer (sweep job ids,
+/// made of names, are at most 200 characters).
+std::string outputNameRule(std::size_t max_length = kMaxOutputNameLength);
 
 /// Empty when `name` follows the rule; otherwise what is wrong with it
 /// ("'a/b' holds '/'", "301 characters, over the 100 allowed", ...).
-std::string outputNameProblem(std::string_view name);
+std::string outputNameProblem(std::string_view name, std::size_t max_length = kMaxOutputNameLength);
 
 /// Throws ConfigError through `section.fail(key, ...)` (naming the file, line
 /// and key) when `name` breaks the rule; `what` names its role ("a task set
