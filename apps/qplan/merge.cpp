@@ -181,7 +181,7 @@ int runMerge(const std::string& dir, const MergeOptions& options) {
     throw ConfigError(dir +
                       ": no sweep.json (not a `qplan sweep` output folder; a sweep writes "
                       "it when its first job starts)");
-  const Sweep sweep = sweepFromRecord(readSweepRecord(record_path.string()), record_path.string());
+  const Sweep sweep = readSweepFromRecord(record_path.string());
   std::vector<std::string> missing, failed;
   std::map<std::string, bool> complete;
   for (const auto& j : sweep.jobs) {

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -10,6 +11,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <set>
 #include <unordered_map>
@@ -95,48 +97,91 @@ std::string selfExecutable() {
   return self.string();
 }
 
+/// What OUT/sweep.digest holds once sweep.json is known to be the record
+/// of the grid of `digest`: the digest, then sweep.json's size and
+/// modification time ("" when there is no regular sweep.json). While both
+/// are unchanged, a later run of the same grid makes no job to check it.
+std::string recordStamp(const fs::path& record, const std::string& digest) {
+  struct stat st {};
+  if (::lstat(record.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) return "";
+  return digest + " " + std::to_string(st.st_size) + " " + std::to_string(st.st_mtim.tv_sec) + "." +
+         std::to_string(st.st_mtim.tv_nsec) + "\n";
+}
+
+bool recordIsCurrent(const std::string& out, const std::string& digest) {
+  const std::string stamp = recordStamp(fs::path(out) / "sweep.json", digest);
+  const fs::path stamp_path = fs::path(out) / "sweep.digest";
+  std::error_code ec;
+  if (stamp.empty() || !fs::is_regular_file(fs::symlink_status(stamp_path, ec))) return false;
+  return readInputFile(stamp_path.string(), "sweep digest", InputKind::DataFile, 4096) == stamp;
+}
+
+/// The jobs of the record at `path`, parsed one at a time (never the whole
+/// record at once): their ids and a hash of each job's JSON. False when it
+/// is not a record of `command` or an id comes twice.
+bool recordedJobs(const fs::path& path, const std::string& command,
+                  std::unordered_map<std::string, std::string>& hash_by_id,
+                  std::string& sweep_file) {
+  std::ifstream in(path, std::ios::binary);
+  bool ok = true;
+  const auto each = [&](int depth, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+    if (event != nlohmann::json::parse_event_t::object_end || depth != 2) return true;
+    const auto id = parsed.is_object() ? parsed.find("id") : parsed.end();
+    ok = ok && id != parsed.end() && id->is_string() &&
+         hash_by_id.emplace(id->get<std::string>(), hashText(parsed.dump())).second;
+    return false;  // the job is done with: not kept in the parsed record
+  };
+  nlohmann::json rest;
+  try {
+    rest = nlohmann::json::parse(in, each);
+  } catch (const nlohmann::json::exception& e) {
+    throw FileFormatError(path.string() + ": not valid JSON: " + e.what());
+  }
+  sweep_file = rest.is_object() ? rest.value("sweep_file", std::string("?")) : "?";
+  return ok && rest.is_object() && rest.value("command", "") == command && rest.contains("jobs") &&
+         rest["jobs"].is_array() && rest["jobs"].empty();
+}
+
 /// OUT/sweep.json: written when absent; an existing record must hold a
 /// subset of this sweep's jobs (a sweep grows by seeds or configs; it is
 /// then rewritten with all of them). Under OUT/sweep.lock, so that processes
 /// starting together do not race. `text` is sweepRecordText(grid), made
 /// before anything is written. Linear in the job count: the old jobs are
-/// found by id.
-void recordSweep(const SweepGrid& grid, const std::string& text, const std::string& out) {
+/// read one at a time and found by id. Then OUT/sweep.digest records that
+/// sweep.json is this grid's (recordIsCurrent).
+void recordSweep(const SweepGrid& grid, const std::string& text, const std::string& out,
+                 const std::string& digest) {
   const fs::path path = fs::path(out) / "sweep.json";
   const FileLock lock((fs::path(out) / "sweep.lock").string(), true, false);
+  if (recordIsCurrent(out, digest)) return;  // another process recorded it meanwhile
   std::error_code ec;
+  bool same = false;
   if (fs::exists(path, ec)) {
     const std::string existing_text =
         readInputFile(path.string(), "sweep record", InputKind::DataFile, kMaxSweepRecordBytes);
-    if (existing_text == text) return;
-    const nlohmann::json existing = readSweepRecord(path.string());
-    bool subset = existing.is_object() && existing.value("command", "") == grid.command &&
-                  existing.contains("jobs") && existing["jobs"].is_array();
-    if (subset) {
-      std::unordered_map<std::string, const nlohmann::json*> old_by_id;
-      for (const auto& old_job : existing["jobs"]) {
-        const auto id = old_job.is_object() ? old_job.find("id") : old_job.end();
-        subset = subset && id != old_job.end() && id->is_string() &&
-                 old_by_id.emplace(id->get<std::string>(), &old_job).second;
-      }
-      std::size_t found = 0;
-      for (std::size_t i = 0; subset && i < grid.size(); ++i) {
-        const SweepJob job = grid.job(i);
-        const auto it = old_by_id.find(job.id);
-        if (it == old_by_id.end()) continue;
-        subset = *it->second == job.toJson();
-        ++found;
-      }
-      subset = subset && found == old_by_id.size();
+    same = existing_text == text;
+  }
+  if (!same && fs::exists(path, ec)) {
+    std::unordered_map<std::string, std::string> old_by_id;
+    std::string sweep_file;
+    bool subset = recordedJobs(path, grid.command, old_by_id, sweep_file);
+    std::size_t found = 0;
+    for (std::size_t i = 0; subset && i < grid.size(); ++i) {
+      const SweepJob job = grid.job(i);
+      const auto it = old_by_id.find(job.id);
+      if (it == old_by_id.end()) continue;
+      subset = it->second == hashText(job.toJson().dump());
+      ++found;
     }
+    subset = subset && found == old_by_id.size();
     if (!subset)
-      throw ConfigError(path.string() + ": this folder holds another sweep (" +
-                        existing.value("sweep_file", std::string("?")) +
+      throw ConfigError(path.string() + ": this folder holds another sweep (" + sweep_file +
                         ", or this one with jobs it no longer has); give another --out, or "
                         "remove " +
                         path.string() + " to record this one");
   }
-  writeFileAtomically(path.string(), text);
+  if (!same) writeFileAtomically(path.string(), text);
+  writeFileAtomically((fs::path(out) / "sweep.digest").string(), recordStamp(path, digest));
 }
 
 /// `word` as one POSIX shell word: as it is when it needs no quoting, else
@@ -339,12 +384,16 @@ int runSweep(const std::string& sweep_path, const SweepOptions& options) {
     return 0;
   }
   // Everything is checked before the first write: the record is made (and
-  // its ids found distinct) before the folder is created.
-  const std::string record = sweepRecordText(grid);
+  // its ids found distinct) before the folder is created, unless
+  // OUT/sweep.digest says sweep.json is already this grid's record (then no
+  // job but the selected ones is made).
+  const std::string digest = grid.digest();
+  const bool current = recordIsCurrent(out, digest);
+  const std::string record = current ? std::string() : sweepRecordText(grid);
   requireFoldersInside(out, "jobs");
   requireFoldersInside(out, "logs");
   fs::create_directories(out);
-  recordSweep(grid, record, out);
+  if (!current) recordSweep(grid, record, out, digest);
   fs::create_directories(fs::path(out) / "jobs");
   fs::create_directories(fs::path(out) / "logs");
   const std::string self = selfExecutable();

@@ -336,6 +336,26 @@ SweepJob SweepGrid::job(std::size_t index) const {
   return j;
 }
 
+std::string SweepGrid::digest() const {
+  nlohmann::json configs_json = nlohmann::json::array();
+  for (const auto& c : configs) configs_json.push_back({c.label, c.written, c.resolved});
+  // "format": the record's layout and the id rule; a change to either must
+  // change it, so that a folder recorded before is compared job by job.
+  const nlohmann::json content = {{"format", 1},
+                                  {"path", fs::absolute(path).lexically_normal().string()},
+                                  {"name", name},
+                                  {"command", command},
+                                  {"configs", configs_json},
+                                  {"variants", variants},
+                                  {"algorithms", algorithms},
+                                  {"task_sets", task_sets},
+                                  {"planners", planners},
+                                  {"seeds", seeds},
+                                  {"shards", shards},
+                                  {"common", common}};
+  return hashText(content.dump());
+}
+
 std::string SweepGrid::idPrefix(std::size_t index) const {
   const GridPosition p = positionOf(*this, index);
   return idPrefixOf(

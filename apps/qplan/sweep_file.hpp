@@ -107,6 +107,10 @@ struct SweepGrid {
 
   std::size_t size() const;
   SweepJob job(std::size_t index) const;
+  /// A hash of everything the record of this grid is made from (and of the
+  /// record's format): equal digests, byte-identical records. Made from the
+  /// axes, without making a job.
+  std::string digest() const;
   /// job(index).id without its last 9 characters ("-" and the hash), made
   /// without hashing (to find an id's candidates cheaply).
   std::string idPrefix(std::size_t index) const;
@@ -153,5 +157,8 @@ inline constexpr std::uintmax_t kMaxSweepRecordBytes = std::uintmax_t{1} << 30;
 /// hex digits), another command, a shard outside its count, or two jobs of
 /// one id. Every name merge joins to a path is checked here.
 Sweep sweepFromRecord(const nlohmann::json& record, const std::string& where);
+/// sweepFromRecord(readSweepRecord(path), path), parsing one job at a time
+/// (the record is never held whole, as text or parsed).
+Sweep readSweepFromRecord(const std::string& path);
 
 }  // namespace qplan::app

@@ -1,7 +1,10 @@
 // sweep.json, the record of a sweep's jobs (sweep_file.hpp): written from
 // the grid one job at a time, read back by `qplan merge`.
+#include <sys/stat.h>
 #include <cctype>
+
 #include <filesystem>
+#include <fstream>
 
 #include "qplan/errors.hpp"
 #include "qplan/file_io.hpp"
@@ -87,53 +90,113 @@ nlohmann::json readSweepRecord(const std::string& path) {
   }
 }
 
+namespace {
+
+/// The record's own keys (its jobs aside).
+void readRecordHead(const nlohmann::json& record, const std::string& where, Sweep& s) {
+  s.name = record.at("name").get<std::string>();
+  s.path = record.at("sweep_file").get<std::string>();
+  s.command = record.at("command").get<std::string>();
+  requireRecordName(where, "", "name", s.name, false);
+  if (s.command != "train" && s.command != "curriculum" && s.command != "bench")
+    throw FileFormatError(where + ": \"command\" '" + s.command.substr(0, 40) +
+                          "' is not train, curriculum or bench");
+}
+
+/// Job `index` of the record, checked (before `command` is known, "").
+SweepJob readRecordJob(const nlohmann::json& j, std::size_t index, const std::string& command,
+                       const std::string& where) {
+  const std::string job = "job " + std::to_string(index) + ": ";
+  SweepJob sj;
+  sj.id = j.at("id").get<std::string>();
+  sj.command = j.at("command").get<std::string>();
+  sj.config = j.at("config").get<std::string>();
+  sj.config_label = j.at("config_label").get<std::string>();
+  sj.variant = j.at("variant").get<std::string>();
+  sj.algorithm = j.at("algorithm").get<std::string>();
+  sj.seed = j.at("seed").is_null() ? -1 : j.at("seed").get<long>();
+  sj.task_set = j.at("task_set").get<std::string>();
+  sj.planner = j.at("planner").get<std::string>();
+  sj.shard = j.at("shard").get<int>();
+  sj.shards = j.at("shards").get<int>();
+  sj.overrides = j.at("overrides").get<std::vector<std::string>>();
+  requireRecordName(where, job, "id", sj.id, false, kMaxJobIdLength);
+  requireRecordName(where, job, "config_label", sj.config_label, false);
+  requireRecordName(where, job, "variant", sj.variant, true);
+  requireRecordName(where, job, "algorithm", sj.algorithm, true);
+  requireRecordName(where, job, "task_set", sj.task_set, true);
+  requireRecordName(where, job, "planner", sj.planner, true);
+  if (!command.empty() && sj.command != command)
+    throw FileFormatError(where + ": " + job + "\"command\" '" + sj.command.substr(0, 40) +
+                          "' is not the sweep's (" + command + ")");
+  if (sj.seed < -1 || sj.shards < 1 || sj.shard < 0 || sj.shard >= sj.shards)
+    throw FileFormatError(where + ": " + job +
+                          "\"seed\", \"shard\" or \"shards\" out of range (seed -1 or "
+                          "more, 0 <= shard < shards)");
+  requireIdOfFields(where, job, sj);
+  return sj;
+}
+
+}  // namespace
+
 Sweep sweepFromRecord(const nlohmann::json& record, const std::string& where) {
   Sweep s;
   DistinctJobIds ids(where, DistinctJobIds::Source::Record);
   try {
-    s.name = record.at("name").get<std::string>();
-    s.path = record.at("sweep_file").get<std::string>();
-    s.command = record.at("command").get<std::string>();
-    requireRecordName(where, "", "name", s.name, false);
-    if (s.command != "train" && s.command != "curriculum" && s.command != "bench")
-      throw FileFormatError(where + ": \"command\" '" + s.command.substr(0, 40) +
-                            "' is not train, curriculum or bench");
+    readRecordHead(record, where, s);
     std::size_t index = 0;
     for (const auto& j : record.at("jobs")) {
-      const std::string job = "job " + std::to_string(index++) + ": ";
-      SweepJob sj;
-      sj.id = j.at("id").get<std::string>();
-      sj.command = j.at("command").get<std::string>();
-      sj.config = j.at("config").get<std::string>();
-      sj.config_label = j.at("config_label").get<std::string>();
-      sj.variant = j.at("variant").get<std::string>();
-      sj.algorithm = j.at("algorithm").get<std::string>();
-      sj.seed = j.at("seed").is_null() ? -1 : j.at("seed").get<long>();
-      sj.task_set = j.at("task_set").get<std::string>();
-      sj.planner = j.at("planner").get<std::string>();
-      sj.shard = j.at("shard").get<int>();
-      sj.shards = j.at("shards").get<int>();
-      sj.overrides = j.at("overrides").get<std::vector<std::string>>();
-      requireRecordName(where, job, "id", sj.id, false, kMaxJobIdLength);
-      requireRecordName(where, job, "config_label", sj.config_label, false);
-      requireRecordName(where, job, "variant", sj.variant, true);
-      requireRecordName(where, job, "algorithm", sj.algorithm, true);
-      requireRecordName(where, job, "task_set", sj.task_set, true);
-      requireRecordName(where, job, "planner", sj.planner, true);
-      if (sj.command != s.command)
-        throw FileFormatError(where + ": " + job + "\"command\" '" + sj.command.substr(0, 40) +
-                              "' is not the sweep's (" + s.command + ")");
-      if (sj.seed < -1 || sj.shards < 1 || sj.shard < 0 || sj.shard >= sj.shards)
-        throw FileFormatError(where + ": " + job +
-                              "\"seed\", \"shard\" or \"shards\" out of range (seed -1 or "
-                              "more, 0 <= shard < shards)");
-      requireIdOfFields(where, job, sj);
-      ids.add(sj.id);
-      s.jobs.push_back(std::move(sj));
+      s.jobs.push_back(readRecordJob(j, index++, s.command, where));
+      ids.add(s.jobs.back().id);
     }
   } catch (const nlohmann::json::exception& e) {
     throw FileFormatError(where + ": not a qplan sweep record: " + e.what());
   }
+  return s;
+}
+
+Sweep readSweepFromRecord(const std::string& path) {
+  // The file checks of readInputFile (a regular file within the limit),
+  // then the record parsed one job at a time: each job is read into the
+  // Sweep and dropped from the parsed JSON.
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode))
+    throw FileFormatError(path + ": not a regular file (a sweep record)");
+  if (static_cast<std::uintmax_t>(st.st_size) > kMaxSweepRecordBytes)
+    throw FileFormatError(path + ": " + std::to_string(st.st_size) +
+                          " bytes, over the limit for a sweep record");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw FileFormatError(path + ": cannot be opened");
+  Sweep s;
+  DistinctJobIds ids(path, DistinctJobIds::Source::Record);
+  std::size_t index = 0;
+  nlohmann::json rest;
+  try {
+    rest = nlohmann::json::parse(
+        in, [&](int depth, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+          if (event != nlohmann::json::parse_event_t::object_end || depth != 2) return true;
+          // "command" precedes "jobs" (keys in order): checked at the end.
+          s.jobs.push_back(readRecordJob(parsed, index++, "", path));
+          ids.add(s.jobs.back().id);
+          return false;
+        });
+  } catch (const nlohmann::json::parse_error& e) {
+    throw FileFormatError(path + ": not valid JSON: " + e.what());
+  } catch (const nlohmann::json::exception& e) {
+    throw FileFormatError(path + ": not a qplan sweep record: " + e.what());
+  }
+  try {
+    readRecordHead(rest, path, s);
+    if (!rest.at("jobs").is_array())
+      throw FileFormatError(path + ": not a qplan sweep record: \"jobs\" is not a list");
+  } catch (const nlohmann::json::exception& e) {
+    throw FileFormatError(path + ": not a qplan sweep record: " + e.what());
+  }
+  for (std::size_t i = 0; i < s.jobs.size(); ++i)
+    if (s.jobs[i].command != s.command)
+      throw FileFormatError(path + ": job " + std::to_string(i) + ": \"command\" '" +
+                            s.jobs[i].command.substr(0, 40) + "' is not the sweep's (" + s.command +
+                            ")");
   return s;
 }
 

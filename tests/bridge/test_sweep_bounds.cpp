@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <set>
 #include <sstream>
 #include <vector>
@@ -288,4 +289,41 @@ TEST(SweepBounds, NamesThatCannotBeFileNamesAreConfigErrorsBeforeAnythingIsWritt
   const auto plus = qplan::app::readSweepFile(
       s.write("plus.yaml", "command: train\nconfigs: {a+b: c.yaml}\nseeds: [1]\n"));
   EXPECT_EQ(plus.jobs.at(0).id.rfind("train-a_b-s1-", 0), 0u) << plus.jobs.at(0).id;
+}
+
+TEST(SweepBounds, ARecordOfTheSameGridIsNotMadeAgainButAnEditedRecordIsCheckedAgain) {
+  // OUT/sweep.digest names the grid sweep.json was written for and the
+  // file's size and time: a later --job of that grid makes no other job,
+  // and a sweep.json changed since is compared job by job again.
+  BenchScratch s("sweep-digest");
+  s.write("c.yaml", "");
+  const std::string sweep =
+      s.write("s.yaml", "command: train\nconfigs: {c: c.yaml}\nseeds: " + seedList(50) + "\n");
+  const std::string out = s.dir.string() + "/out";
+  const auto ids = lines(runQplan("sweep '" + sweep + "' --list").output);
+  ASSERT_EQ(ids.size(), 50u);
+  runQplan("sweep '" + sweep + "' --out '" + out + "' --job " + ids[0]);
+  const std::string record = readText(out + "/sweep.json");
+  EXPECT_EQ(record,
+            qplan::app::sweepRecordText(qplan::app::readSweepGrid(sweep)));  // as before
+  ASSERT_TRUE(fs::exists(out + "/sweep.digest"));
+  const std::string digest = readText(out + "/sweep.digest");
+  EXPECT_EQ(digest.rfind(qplan::app::readSweepGrid(sweep).digest() + " ", 0), 0u) << digest;
+  runQplan("sweep '" + sweep + "' --out '" + out + "' --job " + ids[1]);
+  EXPECT_EQ(readText(out + "/sweep.json"), record);
+  EXPECT_EQ(readText(out + "/sweep.digest"), digest);
+  // An edited record (a job's override changed): no longer this grid's.
+  std::string edited = record;
+  const std::size_t at = edited.find("\"overrides\": []");
+  ASSERT_NE(at, std::string::npos);
+  edited.replace(at, 15, "\"overrides\": [\"x=1\"]");
+  std::ofstream(out + "/sweep.json") << edited;
+  const auto refused = runQplan("sweep '" + sweep + "' --out '" + out + "' --job " + ids[2]);
+  EXPECT_EQ(refused.rc, 2) << refused.output;
+  EXPECT_NE(refused.output.find("this folder holds another sweep"), std::string::npos)
+      << refused.output;
+  // The record as written is this grid's again.
+  std::ofstream(out + "/sweep.json") << record;
+  const auto again = runQplan("sweep '" + sweep + "' --out '" + out + "' --job " + ids[2]);
+  EXPECT_EQ(again.output.find("another sweep"), std::string::npos) << again.output;
 }
