@@ -18,7 +18,7 @@
 //   shards: 4                     # bench --shard i/4: each grid point in 4 jobs
 //   out: runs/sweeps/paper-qplan  # default runs/sweeps/<name>, relative to the
 //                                 # current folder; `qplan sweep --out` wins
-//   max_jobs: 200000              # default 100000, at most 1000000
+//   max_jobs: 80000               # default 50000, at most 100000
 //
 // The sweep name, config labels, variant names and the algorithms, task_sets
 // and planners values follow the one name rule (output_names.hpp), checked
@@ -48,8 +48,10 @@
 
 namespace qplan::app {
 
-inline constexpr std::size_t kDefaultMaxSweepJobs = 100000;
-inline constexpr std::size_t kMaxSweepJobsLimit = 1000000;  ///< the largest `max_jobs`
+inline constexpr std::size_t kDefaultMaxSweepJobs = 50000;
+/// The largest `max_jobs`: where a sweep still costs a few seconds and under
+/// 200 MB per command (docs/scale-out.md, measured).
+inline constexpr std::size_t kMaxSweepJobsLimit = 100000;  ///< the largest `max_jobs`
 /// The longest job id and grid point name: jobs/<id>.lock and
 /// logs/<id>.json.partial stay well within a file name's 255 bytes.
 inline constexpr std::size_t kMaxJobIdLength = 200;
@@ -148,7 +150,7 @@ nlohmann::json sweepRecord(const Sweep& sweep);
 std::string sweepRecordText(const SweepGrid& grid);
 /// Reads DIR/sweep.json (a data file of at most kMaxSweepRecordBytes).
 nlohmann::json readSweepRecord(const std::string& path);
-inline constexpr std::uintmax_t kMaxSweepRecordBytes = std::uintmax_t{1} << 30;
+inline constexpr std::uintmax_t kMaxSweepRecordBytes = std::uintmax_t{128} << 20;
 /// Reads it back (for `qplan merge`); throws FileFormatError naming the
 /// file, job and key: a missing or mistyped key, a name (the sweep name,
 /// config_label, variant, algorithm, task_set, planner) that breaks the one

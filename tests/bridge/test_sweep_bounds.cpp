@@ -75,7 +75,7 @@ TEST(SweepBounds, AGridOverTheMaximumIsAConfigErrorNamingItsKeysBeforeAnyJobIsMa
     EXPECT_EQ(r.rc, 2) << args << ": " << r.output;
     EXPECT_NE(r.output.find("huge.yaml:4"), std::string::npos) << r.output;  // the largest axis
     EXPECT_NE(r.output.find("shards: the grid has 100000000 jobs (configs 1 x seeds 1000 x "
-                            "shards 100000), over the maximum of 100000"),
+                            "shards 100000), over the maximum of 50000"),
               std::string::npos)
         << r.output;
     EXPECT_NE(r.output.find("max_jobs"), std::string::npos) << r.output;
@@ -103,7 +103,7 @@ TEST(SweepBounds, AGridOverTheMaximumIsAConfigErrorNamingItsKeysBeforeAnyJobIsMa
                       "100"),
             std::string::npos);
   EXPECT_EQ(qplan::app::readSweepGrid(s.write("b.yaml", small + "max_jobs: 150\n")).size(), 150u);
-  const std::string too_high = configError(s.write("c.yaml", small + "max_jobs: 1000001\n"));
+  const std::string too_high = configError(s.write("c.yaml", small + "max_jobs: 100001\n"));
   EXPECT_NE(too_high.find("c.yaml:4"), std::string::npos) << too_high;
   EXPECT_NE(too_high.find("max_jobs"), std::string::npos) << too_high;
 }
