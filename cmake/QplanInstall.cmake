@@ -61,6 +61,10 @@ function(qplan_install_package)
   if(TARGET qplan_ompl_bridge)
     set(QPLAN_CONFIG_HAVE_OMPL_BRIDGE ON)
   endif()
+  # qplan_PLUGIN_ABI: the kPluginAbiVersion plugins built against this install get.
+  file(STRINGS ${PROJECT_SOURCE_DIR}/core/include/qplan/plugin.hpp abi_line
+       REGEX "kPluginAbiVersion = [0-9]+;")
+  string(REGEX REPLACE ".*kPluginAbiVersion = ([0-9]+).*" "\\1" QPLAN_CONFIG_PLUGIN_ABI "${abi_line}")
   configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/qplanConfig.cmake.in
     ${PROJECT_BINARY_DIR}/qplanConfig.cmake
     INSTALL_DESTINATION ${QPLAN_INSTALL_CMAKEDIR}
@@ -70,6 +74,7 @@ function(qplan_install_package)
   install(FILES ${PROJECT_BINARY_DIR}/qplanConfig.cmake
                 ${PROJECT_BINARY_DIR}/qplanConfigVersion.cmake
                 ${PROJECT_SOURCE_DIR}/cmake/QplanPlugin.cmake
+                ${PROJECT_SOURCE_DIR}/cmake/QplanInterfaceHash.cmake
                 ${PROJECT_SOURCE_DIR}/cmake/QplanOmplTarget.cmake
           DESTINATION ${QPLAN_INSTALL_CMAKEDIR})
 endfunction()

@@ -3,7 +3,13 @@
 #
 # Builds the plugin qplan_<name>.so: a MODULE library linked against
 # qplan::core (plus LIBS), with hidden symbol visibility so that only
-# QPLAN_REGISTER_PLUGIN's entry point is exported.
+# QPLAN_REGISTER_PLUGIN's entry point is exported. Its descriptor carries the
+# interface hashes of the boundary headers it really compiles against, computed
+# at build time over its include folders (qplan_plugin_interface_hash in
+# QplanInterfaceHash.cmake): a plugin built on edited copies of the headers is
+# refused at load, naming the hash that differs, instead of crashing. When the
+# plugin uses grid types, link qplan::grid to it (LIBS qplan::grid, or PUBLIC
+# through a library of yours) so that it carries the grid hash too.
 #
 # In qplan's own tree the .so goes to the build's plugin folder
 # (lib/qplan/plugins, where libqplan_core looks without any environment
@@ -17,6 +23,7 @@
 # into qplan's own prefix it is found without QPLAN_PLUGIN_PATH).
 include_guard(GLOBAL)
 include(GNUInstallDirs)
+include(${CMAKE_CURRENT_LIST_DIR}/QplanInterfaceHash.cmake)
 
 function(qplan_add_plugin)
   cmake_parse_arguments(ARG "NO_INSTALL" "NAME;OUTPUT_DIRECTORY;INSTALL_DESTINATION"
@@ -59,6 +66,7 @@ function(qplan_add_plugin)
     LIBRARY_OUTPUT_DIRECTORY ${output_dir}
     CXX_VISIBILITY_PRESET hidden
     VISIBILITY_INLINES_HIDDEN ON)
+  qplan_plugin_interface_hash(${target})
   if(NOT ARG_NO_INSTALL)
     install(TARGETS ${target} LIBRARY DESTINATION ${destination})
   endif()

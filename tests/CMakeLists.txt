@@ -4,6 +4,7 @@ add_subdirectory(unit)
 add_subdirectory(plugin)
 add_subdirectory(learning)
 add_subdirectory(bridge)
+add_subdirectory(interface_hash)
 # Plugins that keep their tests in their own folder.
 add_subdirectory(${PROJECT_SOURCE_DIR}/plugins/point_world/tests ${CMAKE_CURRENT_BINARY_DIR}/point_world)
 

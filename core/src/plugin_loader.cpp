@@ -107,6 +107,23 @@ std::shared_ptr<const LibraryHandle> openLibrary(const std::string& path) {
   return std::make_shared<const LibraryHandle>(handle, path);
 }
 
+/// The refusal of a plugin whose `which` ("core" or "grid") interface hash
+/// differs from this qplan's, with both values and what to do.
+std::string hashMismatch(const std::string& path, const std::string& which,
+                         const std::string& plugin_hash, const std::string& own_hash) {
+  const std::string headers =
+      which == "core" ? "core boundary headers (qplan/plugin.hpp, sensor.hpp, environment.hpp, "
+                        "policy.hpp, replay_buffer.hpp, types.hpp, ... and what they include)"
+                      : "grid boundary headers (qplan/grid/grid_episode.hpp, grid_map.hpp)";
+  return path + " was built against other qplan " + which + " interface headers: its " + which +
+         " interface hash is " + (plugin_hash.empty() ? std::string("none") : plugin_hash) +
+         ", this qplan's is " + own_hash + ", although both say plugin ABI " +
+         std::to_string(kPluginAbiVersion) + ". The plugin compiled against " + headers +
+         " that differ from this qplan's, e.g. an edited copy ahead of the installed ones on "
+         "its include path, or another qplan's; rebuild the plugin with qplan_add_plugin "
+         "against this qplan's installed headers";
+}
+
 const PluginDescriptor& descriptorOf(const LibraryHandle& lib) {
   auto fn = reinterpret_cast<DescriptorFn>(lib.symbol(kEntryPoint));
   if (!fn)
@@ -119,13 +136,13 @@ const PluginDescriptor& descriptorOf(const LibraryHandle& lib) {
     throw PluginAbiError(lib.path() + " was built against qplan plugin ABI " +
                          std::to_string(d->abi_version) + ", but this qplan uses ABI " +
                          std::to_string(kPluginAbiVersion) + "; rebuild the plugin");
+  // Only hashes from here on; docs/plugins.md, "Interface hash".
   const std::string hash = d->interface_hash ? d->interface_hash : "";
   if (hash != kInterfaceHash)
-    throw PluginAbiError(lib.path() + " was built against other qplan interface headers (hash " +
-                         (hash.empty() ? std::string("none") : hash) + ", this qplan's are " +
-                         kInterfaceHash + ") although both say plugin ABI " +
-                         std::to_string(kPluginAbiVersion) +
-                         "; rebuild the plugin against this qplan's installed headers");
+    throw PluginAbiError(hashMismatch(lib.path(), "core", hash, kInterfaceHash));
+  if (d->grid_interface_hash && std::string(d->grid_interface_hash) != kGridInterfaceHash)
+    throw PluginAbiError(
+        hashMismatch(lib.path(), "grid", d->grid_interface_hash, kGridInterfaceHash));
   if (!d->kind || !d->name || !d->create)
     throw PluginSymbolError(lib.path() + ": incomplete plugin descriptor");
   return *d;
@@ -138,7 +155,8 @@ PluginInfo infoOf(const PluginDescriptor& d, const std::string& path) {
           d.description ? d.description : "",
           path,
           d.abi_version,
-          d.interface_hash ? d.interface_hash : ""};
+          d.interface_hash ? d.interface_hash : "",
+          d.grid_interface_hash ? d.grid_interface_hash : ""};
 }
 
 /// qplan_<name>.so -> <name>; empty when the file name is not a plugin's.

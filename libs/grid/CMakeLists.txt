@@ -9,5 +9,7 @@ target_include_directories(qplan_grid PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(qplan_grid PUBLIC qplan::core PRIVATE qplan_warnings)
+# Tells a plugin's descriptor to carry the grid interface hash (plugin.hpp).
+target_compile_definitions(qplan_grid INTERFACE QPLAN_LINKS_GRID)
 qplan_install_library(qplan_grid EXPORT_NAME grid)
 install(DIRECTORY include/qplan DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

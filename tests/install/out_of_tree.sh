@@ -20,7 +20,12 @@
 #    evaluates once with mask table1 (the default rules table comes from the
 #    copy's share/qplan);
 # 6. plans one PolicyPlanner query (qplan::ompl_bridge) with the range8 weights;
-# 7. no installed file contains the source or build folder's absolute path
+# 7. a plugin built against a copy of the installed headers with one edited
+#    struct (a member added to SensorSpec), put ahead of the installed ones on
+#    its include path, is refused at load naming the core interface hash, by
+#    `qplan plugins`, `check-plugin` and `train` (exit 3), never a crash; a copy
+#    with only a comment added loads;
+# 8. no installed file contains the source or build folder's absolute path
 #    (`strings`).
 set -euo pipefail
 
@@ -60,7 +65,8 @@ rm -rf "$work/staging"
 qplan="$copy/bin/qplan"
 [ -x "$qplan" ] || fail "$qplan missing"
 for f in lib/cmake/qplan/qplanConfig.cmake lib/cmake/qplan/qplanConfigVersion.cmake \
-  lib/cmake/qplan/QplanPlugin.cmake share/qplan/rules/table1.csv \
+  lib/cmake/qplan/QplanPlugin.cmake lib/cmake/qplan/QplanInterfaceHash.cmake \
+  share/qplan/rules/table1.csv \
   share/qplan/report/make_report.py share/qplan/report/sweep_report.py \
   share/qplan/slurm/sweep.sbatch share/qplan/slurm/merge.sbatch \
   include/qplan/version.hpp include/qplan/bridge/policy_planner.hpp; do
@@ -97,6 +103,9 @@ for example in range_sensor replay_buffer; do
     cat "$work/build-$example.log" >&2
     fail "building $example failed"
   }
+  abi="$(sed -E 's/.*\(plugin ABI ([0-9]+)\)$/\1/' <<<"$version")"
+  grep -q "qplan .*, plugin ABI $abi\$" "$work/configure-$example.log" ||
+    fail "$example: find_package(qplan) does not give qplan_PLUGIN_ABI $abi"
 done
 range_dir="$work/build-range_sensor"
 replay_dir="$work/build-replay_buffer"
@@ -172,7 +181,79 @@ step "plan_one_query (qplan::ompl_bridge, range8 weights)"
 "$range_dir/plan_one_query" "$examples/range_sensor/train.yaml" \
   "$work/run-range_sensor/weights.qpw" || fail "plan_one_query failed"
 
-# 7. no absolute source or build path in any installed file.
+# 7. edited copies of the installed headers ahead of them on the include path.
+# edited_plugin NAME EDIT: builds range8 from the example's sources against
+# $work/NAME/include, a copy of the installed include/qplan in which EDIT (a
+# sed expression) changed sensor.hpp; prints the folder with qplan_range8.so.
+edited_plugin() {
+  local dir="$work/$1"
+  mkdir -p "$dir/include"
+  cp -a "$copy/include/qplan" "$dir/include/"
+  sed -i -e "$2" "$dir/include/qplan/sensor.hpp"
+  cmp -s "$dir/include/qplan/sensor.hpp" "$copy/include/qplan/sensor.hpp" &&
+    fail "$1: the edit '$2' did not change sensor.hpp"
+  cat >"$dir/CMakeLists.txt" <<EOF
+cmake_minimum_required(VERSION 3.22)
+project(qplan_$1 LANGUAGES CXX)
+set(CMAKE_CXX_STANDARD 17)
+find_package(qplan REQUIRED)
+qplan_add_plugin(NAME range8 SOURCES $examples/range_sensor/range_sensor.cpp
+                                     $examples/range_sensor/register.cpp)
+# As a user would: an edited copy of the installed headers, ahead of them.
+target_include_directories(qplan_range8 BEFORE PRIVATE \${CMAKE_CURRENT_SOURCE_DIR}/include)
+EOF
+  { cmake -S "$dir" -B "$dir/build" -G Ninja -DCMAKE_BUILD_TYPE="$build_type" \
+    -DCMAKE_CXX_FLAGS="$cxx_flags" -DCMAKE_MODULE_LINKER_FLAGS="$cxx_flags" \
+    -DCMAKE_PREFIX_PATH="$copy" && cmake --build "$dir/build"; } >"$dir/build.log" 2>&1 || {
+    cat "$dir/build.log" >&2
+    fail "building $1 failed"
+  }
+  [ -f "$dir/build/qplan_range8.so" ] || fail "$1: qplan_range8.so not built"
+  echo "$dir/build"
+}
+# expect_refused WHAT EXIT_CODE OUTPUT: the refusal (exit 3, or "-" for a
+# listing that exits 0), not a crash.
+expect_refused() {
+  [ "$2" = - ] || [ "$2" -eq 3 ] || {
+    echo "$3" >&2
+    fail "$1 on the edited-header plugin: exit $2, expected 3 (a plugin error, not a crash)"
+  }
+  for needle in "qplan_range8.so" "other qplan core interface headers" "core interface hash" \
+    "edited copy" "rebuild the plugin"; do
+    grep -qF "$needle" <<<"$3" || {
+      echo "$3" >&2
+      fail "$1 on the edited-header plugin does not say '$needle'"
+    }
+  done
+}
+step "a plugin built on installed headers with a member added to SensorSpec"
+edited_dir="$(edited_plugin edited_struct 's/^struct SensorSpec {$/&\n  int user_added_member = 0;/')"
+set +e
+listed="$(QPLAN_PLUGIN_PATH="$edited_dir" "$qplan" plugins 2>&1)"
+rc=$?
+set -e
+[ "$rc" -eq 0 ] || fail "qplan plugins: exit $rc with the edited-header plugin on the path"
+grep -qE "^range8 " <<<"$listed" && fail "qplan plugins lists the edited-header range8 as usable"
+expect_refused "qplan plugins" - "$(sed -n '/not loadable:/,$p' <<<"$listed")"
+set +e
+out="$("$qplan" check-plugin "$edited_dir/qplan_range8.so" 2>&1)"
+rc=$?
+set -e
+expect_refused "qplan check-plugin" "$rc" "$out"
+set +e
+out="$(QPLAN_PLUGIN_PATH="$edited_dir" "$qplan" train "$examples/range_sensor/train.yaml" \
+  --out "$work/run-edited" --quiet 2>&1)"
+rc=$?
+set -e
+expect_refused "qplan train" "$rc" "$out"
+step "a plugin built on installed headers with only a comment added to sensor.hpp"
+commented_dir="$(edited_plugin commented 's|^struct SensorSpec {$|// A comment of mine.\n\n&|')"
+"$qplan" check-plugin "$commented_dir/qplan_range8.so" >"$work/check-commented.log" 2>&1 || {
+  cat "$work/check-commented.log" >&2
+  fail "check-plugin refused a plugin whose headers differ only by a comment"
+}
+
+# 8. no absolute source or build path in any installed file.
 step "strings: no $src or $build in $copy"
 leaks=0
 while IFS= read -r -d '' f; do

@@ -6,12 +6,14 @@
 set(QPLAN_TEST_PLUGIN_OUTPUT_DIR ${CMAKE_BINARY_DIR}/tests/test_plugins)
 set(QPLAN_TEST_PLUGIN_TARGETS "")
 
-# qplan_test_plugin(<file name> SOURCES ... [DEFINITIONS ...]) -> qplan_<file name>.so
+# qplan_test_plugin(<file name> SOURCES ... [DEFINITIONS ...] [LIBS ...]) -> qplan_<file name>.so,
+# with the interface hashes of the headers it compiles against, as qplan_add_plugin's.
 function(qplan_test_plugin file_name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEFINITIONS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEFINITIONS;LIBS" ${ARGN})
   set(target qplan_test_plugin_${file_name})
   add_library(${target} MODULE ${ARG_SOURCES})
-  target_link_libraries(${target} PRIVATE qplan_core qplan_warnings)
+  target_link_libraries(${target} PRIVATE qplan_core qplan_warnings ${ARG_LIBS})
+  qplan_plugin_interface_hash(${target})
   target_compile_definitions(${target} PRIVATE ${ARG_DEFINITIONS})
   set_target_properties(${target} PROPERTIES
     PREFIX ""
@@ -37,20 +39,52 @@ qplan_test_plugin(null_descriptor SOURCES ${test_sensor}
 qplan_test_plugin(roleless_sensor SOURCES ${test_sensor} DEFINITIONS TEST_PLUGIN_NAME="roleless_sensor")
 qplan_test_plugin(nan_reading SOURCES ${test_sensor}
   DEFINITIONS TEST_PLUGIN_NAME="nan_reading" TEST_SENSOR_ROLES TEST_SENSOR_NAN)
-# Interface-header drift: the same sensor compiled against a copy of core's
-# headers in which one interface header changed but kPluginAbiVersion did not.
-# Its descriptor carries the drifted headers' hash; the loader must refuse it.
-set(drifted_include ${CMAKE_CURRENT_BINARY_DIR}/drifted_include)
-file(COPY ${PROJECT_SOURCE_DIR}/core/include/qplan DESTINATION ${drifted_include})
-file(APPEND ${drifted_include}/qplan/sensor.hpp
-     "\n// drift: a field added to a boundary type without an ABI bump\n"
-     "namespace qplan { struct DriftedSensorExtra { int added_field = 0; }; }\n")
-qplan_write_interface_hash_header(${drifted_include}/qplan/interface_hash.hpp
-                                  ${drifted_include}/qplan
-                                  ${PROJECT_SOURCE_DIR}/libs/grid/include/qplan/grid)
+# Interface-header drift: the same sensor compiled against copies of the
+# headers, put ahead of qplan's on its include path (as a user copying and
+# editing the installed headers would). qplan_plugin_interface_hash hashes what
+# it really compiles against, so the descriptor carries the copy's hash.
+# qplan_drifted_copy(<folder> <header> <text>): <folder>/<header> is qplan's
+# <header> (core/include or libs/grid/include) with <text> put after its line
+# "struct SensorSpec {" or "struct GridEpisode {".
+function(qplan_drifted_copy folder header text)
+  set(from ${PROJECT_SOURCE_DIR}/core/include/${header})
+  if(NOT EXISTS ${from})
+    set(from ${PROJECT_SOURCE_DIR}/libs/grid/include/${header})
+  endif()
+  file(READ ${from} contents)
+  string(REGEX MATCH "\nstruct (SensorSpec|GridEpisode) {\n" anchor "${contents}")
+  if(NOT anchor)
+    message(FATAL_ERROR "qplan_drifted_copy: ${from} has no line 'struct SensorSpec {' or 'struct GridEpisode {'")
+  endif()
+  string(REPLACE "${anchor}" "${anchor}${text}" contents "${contents}")
+  file(WRITE ${folder}/${header}.new "${contents}")
+  configure_file(${folder}/${header}.new ${folder}/${header} COPYONLY)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${from})
+endfunction()
+# A data member added to SensorSpec without an ABI bump: refused (core hash).
+set(drifted_include ${CMAKE_CURRENT_BINARY_DIR}/drift/sensor_member)
+qplan_drifted_copy(${drifted_include} qplan/sensor.hpp "  int drifted_member = 0;\n")
 qplan_test_plugin(drifted_headers SOURCES ${test_sensor}
   DEFINITIONS TEST_PLUGIN_NAME="drifted_headers" TEST_SENSOR_ROLES)
 target_include_directories(qplan_test_plugin_drifted_headers BEFORE PRIVATE ${drifted_include})
+# Only comments and blank lines added: the same hash, so it loads.
+set(commented_include ${CMAKE_CURRENT_BINARY_DIR}/drift/comments)
+qplan_drifted_copy(${commented_include} qplan/sensor.hpp
+  "\n  // A comment added to a boundary header changes nothing.\n\n  /* Nor does a\n     block comment. */\n\n")
+qplan_test_plugin(commented_headers SOURCES ${test_sensor}
+  DEFINITIONS TEST_PLUGIN_NAME="commented_headers" TEST_SENSOR_ROLES)
+target_include_directories(qplan_test_plugin_commented_headers BEFORE PRIVATE ${commented_include})
+# A member added to GridEpisode: refused (grid hash) for a plugin that links
+# qplan::grid; the same headers do not matter to one that does not.
+set(grid_drifted_include ${CMAKE_CURRENT_BINARY_DIR}/drift/grid_member)
+qplan_drifted_copy(${grid_drifted_include} qplan/grid/grid_episode.hpp "  int drifted_member = 0;\n")
+qplan_test_plugin(drifted_grid_headers SOURCES ${test_sensor} LIBS qplan::grid
+  DEFINITIONS TEST_PLUGIN_NAME="drifted_grid_headers" TEST_SENSOR_ROLES)
+target_include_directories(qplan_test_plugin_drifted_grid_headers BEFORE PRIVATE ${grid_drifted_include})
+qplan_test_plugin(grid_drift_without_grid SOURCES ${test_sensor}
+  DEFINITIONS TEST_PLUGIN_NAME="grid_drift_without_grid" TEST_SENSOR_ROLES)
+target_include_directories(qplan_test_plugin_grid_drift_without_grid BEFORE PRIVATE
+                           ${grid_drifted_include})
 # A sensor that reads NaN on some poses: check-plugin must refuse it.
 qplan_test_plugin(nan_sensor SOURCES test_plugins/nan_sensor.cpp)
 # Not a shared object at all: list() must skip it, create() must say why.
@@ -69,6 +103,8 @@ endif()
 find_package(Threads REQUIRED)
 qplan_test(test_plugin_loader SOURCES test_plugin_loader.cpp LIBS ${CMAKE_DL_LIBS} Threads::Threads)
 add_dependencies(test_plugin_loader qplan_test_plugins ${QPLAN_RUNTIME_TARGETS})
+qplan_test(test_interface_hash SOURCES test_interface_hash.cpp)
+add_dependencies(test_interface_hash qplan_test_plugins ${QPLAN_RUNTIME_TARGETS})
 
 # ---- conformance: the checks of qplan_plugin_checks on every plugin the build
 # makes (cmake/QplanPlugin.cmake collects them in QPLAN_PLUGIN_TARGETS) with

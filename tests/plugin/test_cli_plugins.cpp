@@ -56,7 +56,8 @@ TEST_F(Cli, PluginsHonoursQplanPluginPathAndReportsBrokenFiles) {
            {"not_elf", "cannot open"},
            {"null_descriptor", "returned null"},
            {"misnamed", "declares itself 'something_else'"},
-           {"drifted_headers", "interface headers"}}) {
+           {"drifted_headers", "core interface hash"},
+           {"drifted_grid_headers", "grid interface hash"}}) {
     EXPECT_NOT_CONTAINS(table, broken);
     bool found = false;
     for (const auto& line : splitLines(broken_section))
@@ -333,8 +334,11 @@ TEST_F(Cli, NonFiniteSensorReadingStopsTraining) {
 TEST_F(Cli, PluginBuiltOnDriftedInterfaceHeadersIsRefused) {
   const std::string env = "QPLAN_PLUGIN_PATH=" + shellQuote(QPLAN_TEST_PLUGIN_DIR);
   const std::string bad = writeConfig("drift.yaml", withSensor("drifted_headers"));
-  const RunResult r = expectTrainFails(
-      bad, {bad, "drifted_headers", "other qplan interface headers", "rebuild"}, {}, env);
+  const RunResult r =
+      expectTrainFails(bad,
+                       {bad, "drifted_headers", "other qplan core interface headers",
+                        "core interface hash", "rebuild"},
+                       {}, env);
   EXPECT_EQ(r.exit_code, 3) << describe(r);
 }
 

@@ -10,11 +10,13 @@
 
 namespace qplan {
 
-/// Bumped whenever an interface header, a value type crossing the boundary or
-/// PluginDescriptor changes layout. The loader refuses plugins built against
-/// another value before touching anything but the descriptor's first field.
-/// Drift that was not bumped is caught by PluginDescriptor::interface_hash.
-inline constexpr std::uint32_t kPluginAbiVersion = 3;
+/// Bumped whenever a boundary header (cmake/QplanInterfaceHash.cmake lists
+/// them), a value type crossing the boundary or PluginDescriptor changes. The
+/// loader refuses plugins built against another value before touching anything
+/// but the descriptor's first field. cmake/interface_hashes.txt pins the
+/// boundary's hashes at this value (ctest interface_hash.pinned); drift that was
+/// not bumped is caught by PluginDescriptor's hashes (docs/plugins.md).
+inline constexpr std::uint32_t kPluginAbiVersion = 4;
 
 /// Common root of every plugin interface. No data members; the key function
 /// (the out-of-line destructor) keeps its vtable and type_info in libqplan_core.
@@ -24,12 +26,16 @@ class PluginBase {
 };
 
 /// Layout contract: `abi_version` is first and stays first in every ABI;
-/// `interface_hash` is second from ABI 2 on.
+/// `interface_hash` is second from ABI 2 on, `grid_interface_hash` third from
+/// ABI 4 on.
 struct PluginDescriptor {
   std::uint32_t abi_version;
-  /// kInterfaceHash of the headers the plugin was compiled against; the loader
-  /// refuses a plugin whose headers differ from core's (interface_hash.hpp).
+  /// Hash of the core boundary headers the plugin was compiled against; the
+  /// loader refuses a plugin whose value differs from core's kInterfaceHash.
   const char* interface_hash;
+  /// Hash of libs/grid's boundary headers for a plugin that links qplan::grid,
+  /// else nullptr; a non-null value must equal core's kGridInterfaceHash.
+  const char* grid_interface_hash;
   const char* kind;         // "environment", "sensor", "policy" or "replay_buffer"
   const char* name;         // the name configs use
   const char* version;      // the plugin's own version string
@@ -78,8 +84,30 @@ PluginPtr<T> adoptInProcess(std::unique_ptr<U> object) {
 #ifndef QPLAN_PLUGIN_ABI_VERSION
 #define QPLAN_PLUGIN_ABI_VERSION ::qplan::kPluginAbiVersion
 #endif
+// qplan_add_plugin hashes the headers the plugin really compiles against at
+// build time (qplan_plugin_interface_hash); without it the installed
+// interface_hash.hpp's values are used.
+#ifdef QPLAN_PLUGIN_HASH_FROM_BUILD
+namespace qplan::plugin_build {
+extern const char* const kInterfaceHash;
+extern const char* const kGridInterfaceHash;
+}  // namespace qplan::plugin_build
+#ifndef QPLAN_PLUGIN_INTERFACE_HASH
+#define QPLAN_PLUGIN_INTERFACE_HASH ::qplan::plugin_build::kInterfaceHash
+#endif
+#ifndef QPLAN_PLUGIN_GRID_INTERFACE_HASH
+#define QPLAN_PLUGIN_GRID_INTERFACE_HASH ::qplan::plugin_build::kGridInterfaceHash
+#endif
+#endif
 #ifndef QPLAN_PLUGIN_INTERFACE_HASH
 #define QPLAN_PLUGIN_INTERFACE_HASH ::qplan::kInterfaceHash
+#endif
+#ifndef QPLAN_PLUGIN_GRID_INTERFACE_HASH
+#ifdef QPLAN_LINKS_GRID  // defined for everything that links qplan::grid
+#define QPLAN_PLUGIN_GRID_INTERFACE_HASH ::qplan::kGridInterfaceHash
+#else
+#define QPLAN_PLUGIN_GRID_INTERFACE_HASH nullptr
+#endif
 #endif
 
 /// Exports `Class` (default-constructible, derived from the interface whose
@@ -90,6 +118,7 @@ PluginPtr<T> adoptInProcess(std::unique_ptr<U> object) {
     static const ::qplan::PluginDescriptor descriptor{                                       \
         QPLAN_PLUGIN_ABI_VERSION,                                                            \
         QPLAN_PLUGIN_INTERFACE_HASH,                                                         \
+        QPLAN_PLUGIN_GRID_INTERFACE_HASH,                                                    \
         Interface::kKind,                                                                    \
         name,                                                                                \
         version,                                                                             \

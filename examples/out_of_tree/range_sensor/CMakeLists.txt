@@ -9,6 +9,9 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 
 find_package(qplan 0.1 REQUIRED)
+# Written for plugin ABI 4; a qplan with another ABI refuses the built plugin
+# at load ("rebuild the plugin"), so rebuild it against the qplan that loads it.
+message(STATUS "qplan ${qplan_VERSION}, plugin ABI ${qplan_PLUGIN_ABI}")
 
 # qplan_range8.so: linked against qplan::core, hidden visibility.
 qplan_add_plugin(NAME range8 SOURCES range_sensor.cpp register.cpp)
