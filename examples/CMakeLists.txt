@@ -1,7 +1,7 @@
 # Examples (issue #4): they need the OMPL bridge and the learned policy plugins.
-if(TARGET qplan_policy_planner AND TARGET qplan_bench_support)
+if(TARGET qplan_ompl_bridge)
   add_executable(qplan_example_hybrid hybrid_mode.cpp)
-  target_link_libraries(qplan_example_hybrid PRIVATE qplan_policy_planner qplan_bench_support qplan_core
+  target_link_libraries(qplan_example_hybrid PRIVATE qplan_ompl_bridge qplan_core
                                                      qplan_warnings)
   # The weights and config live in the source tree (docs/results/curriculum).
   target_compile_definitions(qplan_example_hybrid PRIVATE

@@ -12,9 +12,6 @@
 #   octile A* yardstick as an OMPL planner), MergedBenchmarkLog (one OMPL
 #   .log for an experiment over many tasks), BenchPlanner (one measured
 #   planner) and PlannerRegistry (config entry -> a planner per task).
-# qplan_fcl_world, qplan_policy_planner and qplan_bench_support remain as
-# in-tree names for it (INTERFACE targets), so the tests, the bench and the
-# examples keep linking what they use.
 if(QPLAN_HAVE_OMPL AND TARGET fcl)
   message(STATUS "qplan: OMPL found (${OMPL_VERSION}); building qplan_ompl_bridge")
   add_library(qplan_ompl_bridge SHARED
@@ -39,16 +36,6 @@ if(QPLAN_HAVE_OMPL AND TARGET fcl)
                         PRIVATE fcl qplan_warnings)
   qplan_install_library(qplan_ompl_bridge EXPORT_NAME ompl_bridge)
   install(DIRECTORY include/qplan/bridge DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/qplan)
-  foreach(name qplan_fcl_world qplan_policy_planner qplan_bench_support)
-    add_library(${name} INTERFACE)
-    target_link_libraries(${name} INTERFACE qplan_ompl_bridge)
-  endforeach()
-elseif(TARGET fcl)
-  # Without OMPL: the FCL world alone, for its tests; nothing is installed.
-  message(STATUS "qplan: OMPL not found; only qplan_fcl_world is built, the OMPL bridge is skipped")
-  add_library(qplan_fcl_world STATIC src/fcl_world.cpp)
-  target_include_directories(qplan_fcl_world PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-  target_link_libraries(qplan_fcl_world PUBLIC qplan_core qplan::grid PRIVATE fcl qplan_warnings)
 else()
-  message(STATUS "qplan: FCL not found; the OMPL bridge and its tests are skipped")
+  message(STATUS "qplan: OMPL or FCL not found; the OMPL bridge and its tests are skipped")
 endif()

@@ -6,7 +6,7 @@
 # bridge's PlannerRegistry.
 
 # `qplan bench` (issue #4 §6): needs the OMPL bridge.
-if(TARGET qplan_bench_support)
+if(TARGET qplan_ompl_bridge)
   # `qplan plan` (issue #11 §4): one query on any map, its picture through libpng.
   find_package(PNG REQUIRED)
   add_library(qplan_bench_app STATIC bench.cpp bench_config.cpp bench_experiments.cpp
@@ -15,8 +15,8 @@ if(TARGET qplan_bench_support)
                                      sweep_record.cpp plan_cli.cpp plan_command.cpp
                                      plan_picture.cpp)
   target_include_directories(qplan_bench_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(qplan_bench_app PUBLIC qplan::runtime PRIVATE qplan_bench_support qplan::maps
-                        qplan_policy_planner nlohmann_json::nlohmann_json ZLIB::ZLIB PNG::PNG
+  target_link_libraries(qplan_bench_app PUBLIC qplan::runtime PRIVATE qplan_ompl_bridge qplan::maps
+                        nlohmann_json::nlohmann_json ZLIB::ZLIB PNG::PNG
                         CLI11::CLI11 qplan_warnings)
 endif()
 

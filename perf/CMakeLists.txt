@@ -1,9 +1,9 @@
 find_package(benchmark REQUIRED)
-add_executable(qplan_bench bench_core.cpp)
-target_link_libraries(qplan_bench PRIVATE benchmark::benchmark qplan_core qplan_double_bp_q_impl
-                                          qplan_sector3_impl qplan_ego_patch_impl
-                                          qplan_grid_env_impl qplan_replay_uniform_impl
-                                          qplan_replay_per_impl qplan_warnings)
+add_executable(qplan_perf bench_core.cpp)
+target_link_libraries(qplan_perf PRIVATE benchmark::benchmark qplan_core qplan_double_bp_q_impl
+                                         qplan_sector3_impl qplan_ego_patch_impl
+                                         qplan_grid_env_impl qplan_replay_uniform_impl
+                                         qplan_replay_per_impl qplan_warnings)
 
 # Evidence tool for docs/beyond-the-paper.md (not a benchmark: prints one line).
 add_executable(qplan_probe_capacity probe_policy_capacity.cpp)
@@ -18,10 +18,10 @@ target_link_libraries(qplan_probe_aliasing PRIVATE qplan_core qplan_sector3_impl
                                                    qplan_warnings)
 
 # The OMPL bridge's hot paths (issue #4).
-if(TARGET qplan_bench_support)
-  add_executable(qplan_bench_bridge bench_bridge.cpp)
-  target_link_libraries(qplan_bench_bridge PRIVATE benchmark::benchmark qplan_bench_support
-                                                   qplan_policy_planner qplan_warnings)
-  target_compile_definitions(qplan_bench_bridge PRIVATE QPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  add_dependencies(qplan_bench_bridge qplan_ego_patch qplan_double_bp_q)
+if(TARGET qplan_ompl_bridge)
+  add_executable(qplan_perf_bridge bench_bridge.cpp)
+  target_link_libraries(qplan_perf_bridge PRIVATE benchmark::benchmark qplan_ompl_bridge
+                                                  qplan_warnings)
+  target_compile_definitions(qplan_perf_bridge PRIVATE QPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(qplan_perf_bridge qplan_ego_patch qplan_double_bp_q)
 endif()

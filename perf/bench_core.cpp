@@ -1,4 +1,4 @@
-// Micro-benchmarks of the hot paths. Run: build/release/bin/qplan_bench
+// Micro-benchmarks of the hot paths. Run: build/release/bin/qplan_perf
 //   --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 // Figures and how they were taken: docs/benchmarks.md.
 #include <benchmark/benchmark.h>
