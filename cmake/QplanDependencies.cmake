@@ -6,19 +6,29 @@ find_package(nlohmann_json 3 REQUIRED)   # target: nlohmann_json::nlohmann_json
 find_package(Threads REQUIRED)
 find_package(ZLIB REQUIRED)              # target: ZLIB::ZLIB (gzip episode dumps)
 
-# OMPL 1.5 on Debian ships a lowercase config that only sets variables;
-# QplanOmplTarget.cmake wraps it in the imported target qplan::ompl (the
-# installed qplanConfig.cmake recreates it the same way).
-find_package(ompl QUIET)
-if(ompl_FOUND OR OMPL_FOUND)
+# QPLAN_WITH_OMPL (default ON): the OMPL bridge, libqplan_bench, `qplan
+# bench` and `qplan plan`, which need OMPL, Boost and FCL. OFF builds core,
+# libs, runtime, the plugins and the rest of the CLI (train, eval, curriculum,
+# report, plugins, check-plugin, sweep, merge) without looking for them.
+option(QPLAN_WITH_OMPL "Build the OMPL bridge, qplan::bench, qplan bench and qplan plan (needs OMPL, Boost, FCL)" ON)
+set(QPLAN_HAVE_OMPL OFF)
+if(QPLAN_WITH_OMPL)
+  # OMPL 1.5 on Debian ships a lowercase config that only sets variables;
+  # QplanOmplTarget.cmake wraps it in the imported target qplan::ompl (the
+  # installed qplanConfig.cmake recreates it the same way).
+  find_package(ompl QUIET)
+  if(NOT (ompl_FOUND OR OMPL_FOUND))
+    message(FATAL_ERROR "qplan: OMPL not found (libompl-dev; scripts/install-deps.sh). "
+                        "Install it, or configure with -DQPLAN_WITH_OMPL=OFF (the release-no-ompl "
+                        "preset) for a build without the OMPL bridge, qplan bench and qplan plan")
+  endif()
   find_package(Boost REQUIRED COMPONENTS serialization filesystem system)
   include(QplanOmplTarget)
+  find_package(fcl REQUIRED)             # target: fcl (with libccd); the bridge's collision world
   set(QPLAN_HAVE_OMPL ON)
 else()
-  set(QPLAN_HAVE_OMPL OFF)
+  message(STATUS "qplan: QPLAN_WITH_OMPL=OFF: no OMPL bridge, qplan::bench, qplan bench or qplan plan")
 endif()
-
-find_package(fcl REQUIRED)               # target: fcl (with libccd); the bridge's collision world
 
 # OMPL's ompl_benchmark_statistics.py, fetched (not installed) from Debian's
 # ompl-demos by scripts/fetch-ompl-tools.sh, which scripts/install-deps.sh

@@ -1,17 +1,20 @@
 # Installing qplan as a CMake package: find_package(qplan) gives the exported
 # qplan:: targets, qplan_add_plugin() and the dependencies they need.
 #
-# qplan_install_library(<target> [EXPORT_NAME <name>])
+# qplan_install_library(<target> [EXPORT_NAME <name>] [EXPORT_SET <set>])
 #   Versions a shared library (VERSION ${PROJECT_VERSION}, SONAME
 #   libqplan_<x>.so.<SOVERSION>), names it qplan::<name> (default: the target
 #   name without its "qplan_" prefix), adds the qplan::<name> alias in the
-#   build tree, and installs it into the qplanTargets export set.
+#   build tree, and installs it into the export set <set>: qplanTargets
+#   (default: core, grid, maps, runtime) or qplanOmplTargets (ompl_bridge,
+#   bench: what needs OMPL, loaded by find_package(qplan) only when asked for,
+#   so that find_package(qplan COMPONENTS core) needs neither OMPL nor Boost).
 #   Shared libraries get INSTALL_RPATH $ORIGIN: the qplan libraries find each
 #   other in one folder wherever the prefix is moved.
 #
 # qplan_install_package()
 #   Called once at the end of the top-level CMakeLists: installs the export
-#   set, qplanConfig.cmake, qplanConfigVersion.cmake and the CMake modules
+#   sets, qplanConfig.cmake, qplanConfigVersion.cmake and the CMake modules
 #   find_package(qplan) loads, into ${CMAKE_INSTALL_LIBDIR}/cmake/qplan.
 include_guard(GLOBAL)
 include(GNUInstallDirs)
@@ -29,9 +32,13 @@ endif()
 set(QPLAN_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/qplan)
 
 function(qplan_install_library target)
-  cmake_parse_arguments(ARG "" "EXPORT_NAME" "" ${ARGN})
+  cmake_parse_arguments(ARG "" "EXPORT_NAME;EXPORT_SET" "" ${ARGN})
   if(ARG_UNPARSED_ARGUMENTS)
     message(FATAL_ERROR "qplan_install_library: unknown arguments ${ARG_UNPARSED_ARGUMENTS}")
+  endif()
+  set(export_set qplanTargets)
+  if(ARG_EXPORT_SET)
+    set(export_set ${ARG_EXPORT_SET})
   endif()
   set(name ${ARG_EXPORT_NAME})
   if(NOT name)
@@ -48,7 +55,7 @@ function(qplan_install_library target)
   if(NOT TARGET qplan::${name})
     add_library(qplan::${name} ALIAS ${target})
   endif()
-  install(TARGETS ${target} EXPORT qplanTargets
+  install(TARGETS ${target} EXPORT ${export_set}
     LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
     RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
@@ -60,6 +67,7 @@ function(qplan_install_package)
   set(QPLAN_CONFIG_HAVE_OMPL_BRIDGE OFF)
   if(TARGET qplan_ompl_bridge)
     set(QPLAN_CONFIG_HAVE_OMPL_BRIDGE ON)
+    install(EXPORT qplanOmplTargets NAMESPACE qplan:: DESTINATION ${QPLAN_INSTALL_CMAKEDIR})
   endif()
   configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/qplanConfig.cmake.in
     ${PROJECT_BINARY_DIR}/qplanConfig.cmake

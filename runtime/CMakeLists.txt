@@ -1,11 +1,15 @@
 # libqplan_runtime: what `qplan` runs, as a library so that tests and other
 # front ends can drive it: config -> plugins (components), the trainer, the
-# evaluator, the curriculum, episode dumps and child processes. Talks to
+# evaluator, the curriculum, episode dumps, child processes, and `qplan
+# sweep` / `qplan merge` (the sweep file, the job runner, the merge of
+# training runs; other commands, `qplan bench`, register theirs through
+# sweep_commands.hpp), none of which needs OMPL. Talks to
 # plugins through core's interfaces only; libqplan_grid is used privately, for
 # the grid fields of episode dumps.
 add_library(qplan_runtime SHARED src/components.cpp src/curriculum.cpp src/episode_dump.cpp src/output_names.cpp
                                  src/evaluation.cpp src/process.cpp src/run_folder.cpp src/training.cpp
-                                 src/training_checkpoint.cpp)
+                                 src/training_checkpoint.cpp src/merge.cpp src/sweep.cpp
+                                 src/sweep_commands.cpp src/sweep_file.cpp src/sweep_record.cpp)
 add_library(qplan::runtime ALIAS qplan_runtime)
 target_include_directories(qplan_runtime PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
@@ -14,7 +18,9 @@ target_link_libraries(qplan_runtime PUBLIC qplan::core
                                     PRIVATE qplan::grid nlohmann_json::nlohmann_json ZLIB::ZLIB
                                             qplan_warnings)
 qplan_install_library(qplan_runtime EXPORT_NAME runtime)
-# run_folder.hpp is shared by libqplan_runtime and the qplan command only (it
-# names nlohmann::json, a private dependency): not installed.
+# run_folder.hpp, sweep_file.hpp and sweep_commands.hpp are shared by
+# libqplan_runtime, libqplan_bench and the qplan command only (they name
+# nlohmann::json, a private dependency): not installed.
 install(DIRECTORY include/qplan DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
-        PATTERN run_folder.hpp EXCLUDE)
+        PATTERN run_folder.hpp EXCLUDE PATTERN sweep_file.hpp EXCLUDE
+        PATTERN sweep_commands.hpp EXCLUDE)

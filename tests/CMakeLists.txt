@@ -1,5 +1,10 @@
 # qplan_test() comes from cmake/QplanTesting.cmake (included before plugins/,
 # whose test/ folders use it too).
+# Debian's /usr/bin/python3 (the report scripts' matplotlib), for every folder's tests.
+find_program(QPLAN_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT QPLAN_SYSTEM_PYTHON)
+  find_program(QPLAN_SYSTEM_PYTHON NAMES python3 REQUIRED)
+endif()
 add_subdirectory(unit)
 add_subdirectory(plugin)
 add_subdirectory(learning)
@@ -8,10 +13,6 @@ add_subdirectory(bridge)
 add_subdirectory(${PROJECT_SOURCE_DIR}/plugins/point_world/tests ${CMAKE_CURRENT_BINARY_DIR}/point_world)
 
 # The report script (matplotlib, Debian's /usr/bin/python3): stdlib unittest.
-find_program(QPLAN_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
-if(NOT QPLAN_SYSTEM_PYTHON)
-  find_program(QPLAN_SYSTEM_PYTHON NAMES python3 REQUIRED)
-endif()
 add_test(NAME report.make_report
          COMMAND ${QPLAN_SYSTEM_PYTHON} -m unittest discover -s ${PROJECT_SOURCE_DIR}/tests/report)
 qplan_test_timeout(timeout 300)

@@ -10,24 +10,21 @@
 #include <fstream>
 #include <iostream>
 
-#include "qplan/runtime/components.hpp"
-#ifdef QPLAN_HAVE_BENCH
-#include "bench.hpp"
-#include "merge.hpp"
-#include "plan_cli.hpp"
-#include "sweep.hpp"
-#endif
+#include "bench_commands.hpp"
 #include "qplan/check/plugin_checks.hpp"
 #include "qplan/config.hpp"
 #include "qplan/data_files.hpp"
 #include "qplan/errors.hpp"
 #include "qplan/plugin_loader.hpp"
 #include "qplan/rng.hpp"
+#include "qplan/runtime/components.hpp"
 #include "qplan/runtime/curriculum.hpp"
 #include "qplan/runtime/episode_dump.hpp"
 #include "qplan/runtime/evaluation.hpp"
 #include "qplan/runtime/exit_codes.hpp"
+#include "qplan/runtime/merge.hpp"
 #include "qplan/runtime/process.hpp"
+#include "qplan/runtime/sweep.hpp"
 #include "qplan/runtime/training.hpp"
 #include "qplan/version.hpp"
 
@@ -350,32 +347,8 @@ int main(int argc, char** argv) {
   report->add_option("--out", report_out, "Report folder (default: the first folder)")
       ->check(non_empty);
 
-#ifdef QPLAN_HAVE_BENCH
-  auto* bench = cli.add_subcommand(
-      "bench", "Learned planners, hybrid mode, OMPL planners and grid A* on the same tasks");
-  app::BenchOptions bench_options;
-  // OMPL's script, fetched by scripts/fetch-ompl-tools.sh and copied into the
-  // data folder by the build; without it the bench skips bench.db.
-  if (const char* env = std::getenv("QPLAN_OMPL_BENCHMARK_STATISTICS"))
-    bench_options.statistics_script = env;
-  else
-    bench_options.statistics_script = tryFindDataFile("tools/ompl_benchmark_statistics.py");
-  std::string bench_out = "runs/bench";
-  bench->add_option("config", config_path, "Bench YAML (e.g. configs/bench/bench.yaml)")
-      ->required();
-  bench->add_option("--out", bench_out, "Output folder (default runs/bench)")->check(non_empty);
-  bench->add_option("--set", bench_options.overrides,
-                    "Override a config value: key.path=value (repeatable)");
-  bench->add_flag("--quiet", bench_options.quiet, "No progress on stderr");
-  bench->add_option("--task-set", bench_options.task_sets,
-                    "Only this task set (repeatable; default: all)");
-  bench->add_option("--planner", bench_options.planners,
-                    "Only this planner (repeatable; default: all)");
-  bench->add_option("--shard", bench_options.shard,
-                    "Run shard i of N (i/N, 0 <= i < N): the tasks k with k mod N == i, counted "
-                    "across the task sets; `qplan merge` joins the shards of a sweep");
-
-  app::PlanCommand plan_command(cli, non_empty);
+  // `qplan bench` and `qplan plan` (absent without OMPL: a usage error saying so).
+  app::BenchCommands bench_commands(cli, non_empty);
 
   auto* sweep = cli.add_subcommand(
       "sweep", "Run the jobs of a sweep file (seeds x configs x ...), one process per job");
@@ -401,7 +374,6 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingDirectory);
   merge->add_flag("--allow-partial", merge_options.allow_partial,
                   "Merge what is complete and exit 0 when jobs are missing or failed");
-#endif
   cli.add_subcommand("plugins", "List the plugins on the search path");
 
   auto* check_plugin = cli.add_subcommand(
@@ -417,17 +389,11 @@ int main(int argc, char** argv) {
       "A parameter of the plugin: key=value (repeatable); environments: sensor.key=value");
 
   if (const int rc = parseCommandLine(cli, argc, argv); rc >= 0) return rc;
-#ifdef QPLAN_HAVE_BENCH
-  if (plan_command.selected()) {
-    // Checks across options, reported like the parser's usage errors.
-    const std::string usage = plan_command.finishParsing();
-    if (!usage.empty()) {
-      std::fprintf(stderr, "qplan: usage error: plan: %s\nRun with --help for more information.\n",
-                   usage.c_str());
-      return kExitUsage;
-    }
+  if (const std::string usage = bench_commands.finishParsing(); !usage.empty()) {
+    std::fprintf(stderr, "qplan: usage error: %s\nRun with --help for more information.\n",
+                 usage.c_str());
+    return kExitUsage;
   }
-#endif
   std::string command_line;
   for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
   const app::FolderMode folder = resume      ? app::FolderMode::Resume
@@ -447,21 +413,17 @@ int main(int argc, char** argv) {
       return runCurriculum(config_path, curriculum_options, out_dir, quiet, !no_report);
     }
     if (*report) return runReport(report_dirs, report_out);
-#ifdef QPLAN_HAVE_BENCH
-    if (*bench) {
-      bench_options.command_line = command_line;
-      return app::runBench(config_path, bench_out, bench_options);
+    if (bench_commands.selected()) return bench_commands.run(command_line);
+    if (*sweep) {
+      bench_commands.registerSweepCommand(app::systemPython());
+      return app::runSweep(sweep_path, sweep_options);
     }
-    if (plan_command.selected()) return plan_command.run(command_line);
-    if (*sweep) return app::runSweep(sweep_path, sweep_options);
     if (*merge) {
-      merge_options.bench = bench_options;
       merge_options.python = app::systemPython();
-      merge_options.bench.python = merge_options.python;
+      bench_commands.registerSweepCommand(merge_options.python);
       merge_options.report_script = sweepReportScript();
       return app::runMerge(merge_dir, merge_options);
     }
-#endif
     if (*eval) return runEval(config_path, overrides, weights, episodes, seed, json, dump_path);
     if (*check_plugin) return runCheckPlugin(check_target, overrides);
     return runPlugins();

@@ -13,7 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "bench.hpp"
+#include "qplan/bench/bench.hpp"
 #include "qplan/errors.hpp"
 
 namespace fs = std::filesystem;

@@ -12,9 +12,9 @@
 #include <fstream>
 #include <string>
 
-#include "bench.hpp"
-#include "bench_config.hpp"
 #include "bench_scratch.hpp"
+#include "qplan/bench/bench.hpp"
+#include "qplan/bench/bench_config.hpp"
 #include "qplan/errors.hpp"
 #include "qplan/maps/map_files.hpp"
 

@@ -13,8 +13,8 @@
 #include <iterator>
 #include <string>
 
-#include "bench_config.hpp"
 #include "bench_scratch.hpp"
+#include "qplan/bench/bench_config.hpp"
 
 namespace fs = std::filesystem;
 

@@ -12,7 +12,7 @@
 
 #include "bench_scratch.hpp"
 #include "qplan/errors.hpp"
-#include "sweep_file.hpp"
+#include "qplan/runtime/sweep_file.hpp"
 #include "sweep_test_support.hpp"
 
 namespace fs = std::filesystem;

@@ -12,15 +12,17 @@
 #    elsewhere (cp -a) and delete the original: everything below uses the copy;
 # 2. `qplan --version`; `qplan plugins` finds the copy's own plugins (relative
 #    to its libqplan_core) with no QPLAN_PLUGIN_PATH;
-# 3. builds examples/out_of_tree/range_sensor and replay_buffer with only
-#    find_package(qplan) (-DCMAKE_PREFIX_PATH=<copy>);
+# 3. builds examples/out_of_tree/range_sensor, replay_buffer (COMPONENTS
+#    core, with OMPL and Boost made unfindable) and bench_two_planners with
+#    only find_package(qplan) (-DCMAKE_PREFIX_PATH=<copy>);
 # 4. `qplan plugins` with QPLAN_PLUGIN_PATH set to both build folders lists
 #    range8 and replay_fifo;
 # 5. trains and evaluates (`qplan eval --json`) a short run with each, and
 #    evaluates once with mask table1 (the default rules table comes from the
 #    copy's share/qplan);
 # 6. plans one PolicyPlanner query (qplan::ompl_bridge) with the range8 weights;
-# 7. no installed file contains the source or build folder's absolute path
+# 7. runs a two-planner bench through qplan::bench (bench_two_planners);
+# 8. no installed file contains the source or build folder's absolute path
 #    (`strings`).
 set -euo pipefail
 
@@ -63,11 +65,14 @@ for f in lib/cmake/qplan/qplanConfig.cmake lib/cmake/qplan/qplanConfigVersion.cm
   lib/cmake/qplan/QplanPlugin.cmake share/qplan/rules/table1.csv \
   share/qplan/report/make_report.py share/qplan/report/sweep_report.py \
   share/qplan/slurm/sweep.sbatch share/qplan/slurm/merge.sbatch \
-  include/qplan/version.hpp include/qplan/bridge/policy_planner.hpp; do
+  include/qplan/version.hpp include/qplan/bridge/policy_planner.hpp \
+  include/qplan/bench/bench_config.hpp include/qplan/bench/bench_runner.hpp \
+  lib/cmake/qplan/qplanOmplTargets.cmake; do
   [ -f "$copy/$f" ] || fail "$f not installed"
 done
 ls "$copy"/lib/libqplan_core.so.* >/dev/null 2>&1 || fail "no versioned libqplan_core.so.* installed"
 ls "$copy"/lib/libqplan_ompl_bridge.so.* >/dev/null 2>&1 || fail "no versioned libqplan_ompl_bridge.so.*"
+ls "$copy"/lib/libqplan_bench.so.* >/dev/null 2>&1 || fail "no versioned libqplan_bench.so.*"
 
 # 2. the moved prefix finds itself.
 step "qplan --version"
@@ -83,12 +88,16 @@ grep -qE "^sector3 .* $copy/lib/qplan/plugins/qplan_sector3\.so$" <<<"$own" ||
 grep -qx "search path: $copy/lib/qplan/plugins" <<<"$own" ||
   fail "default search path is not the moved prefix's lib/qplan/plugins"
 
-# 3. both examples, with only find_package(qplan).
-for example in range_sensor replay_buffer; do
+# 3. the examples, with only find_package(qplan): replay_buffer asks for
+# COMPONENTS core, which must not look for OMPL or Boost (both disabled).
+for example in range_sensor replay_buffer bench_two_planners; do
   step "build examples/out_of_tree/$example against $copy"
+  no_ompl=()
+  [ "$example" = replay_buffer ] &&
+    no_ompl=(-DCMAKE_DISABLE_FIND_PACKAGE_ompl=ON -DCMAKE_DISABLE_FIND_PACKAGE_Boost=ON)
   cmake -S "$examples/$example" -B "$work/build-$example" -G Ninja -DCMAKE_BUILD_TYPE="$build_type" \
     -DCMAKE_CXX_FLAGS="$cxx_flags" -DCMAKE_EXE_LINKER_FLAGS="$cxx_flags" \
-    -DCMAKE_MODULE_LINKER_FLAGS="$cxx_flags" -DCMAKE_PREFIX_PATH="$copy" \
+    -DCMAKE_MODULE_LINKER_FLAGS="$cxx_flags" -DCMAKE_PREFIX_PATH="$copy" "${no_ompl[@]}" \
     >"$work/configure-$example.log" 2>&1 || {
     cat "$work/configure-$example.log" >&2
     fail "configuring $example failed"
@@ -172,7 +181,12 @@ step "plan_one_query (qplan::ompl_bridge, range8 weights)"
 "$range_dir/plan_one_query" "$examples/range_sensor/train.yaml" \
   "$work/run-range_sensor/weights.qpw" || fail "plan_one_query failed"
 
-# 7. no absolute source or build path in any installed file.
+# 7. a two-planner bench through qplan::bench (readBenchConfig, runBenchTasks, a sink).
+step "two_planner_bench (qplan::bench: grid A* and RRTConnect)"
+"$work/build-bench_two_planners/two_planner_bench" "$examples/bench_two_planners/bench.yaml" ||
+  fail "two_planner_bench failed"
+
+# 8. no absolute source or build path in any installed file.
 step "strings: no $src or $build in $copy"
 leaks=0
 while IFS= read -r -d '' f; do

@@ -131,7 +131,7 @@ add_dependencies(test_cli qplan_test_plugins ${QPLAN_RUNTIME_TARGETS})
 qplan_test(test_cli_faults SOURCES test_cli_faults.cpp
            LIBS nlohmann_json::nlohmann_json qplan::core ZLIB::ZLIB)
 add_dependencies(test_cli_faults ${QPLAN_RUNTIME_TARGETS})
-if(TARGET qplan_bench_app)
+if(TARGET qplan_bench)
   target_compile_definitions(test_cli_faults PRIVATE QPLAN_TEST_BENCH=1)
 endif()
 qplan_test(test_cli_sizes SOURCES test_cli_sizes.cpp LIBS nlohmann_json::nlohmann_json)
@@ -140,7 +140,7 @@ qplan_test(test_cli_inputs SOURCES test_cli_inputs.cpp LIBS nlohmann_json::nlohm
 add_dependencies(test_cli_inputs ${QPLAN_RUNTIME_TARGETS})
 qplan_test(test_cli_paths SOURCES test_cli_paths.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_cli_paths ${QPLAN_RUNTIME_TARGETS})
-if(TARGET qplan_bench_app)
+if(TARGET qplan_bench)
   # `qplan plan`; the test decodes its PNG with libpng.
   find_package(PNG REQUIRED)
   qplan_test(test_cli_plan SOURCES test_cli_plan.cpp LIBS nlohmann_json::nlohmann_json PNG::PNG)

@@ -8,7 +8,8 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 
-find_package(qplan 0.1 REQUIRED)
+# A plugin needs qplan::core only: no OMPL or Boost is looked for.
+find_package(qplan 0.1 REQUIRED COMPONENTS core)
 
 # qplan_replay_fifo.so: linked against qplan::core, hidden visibility.
 qplan_add_plugin(NAME replay_fifo SOURCES fifo_replay.cpp register.cpp)

@@ -1,4 +1,4 @@
-#include "bench_report.hpp"
+#include "qplan/bench/bench_report.hpp"
 
 #include <unistd.h>
 
@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "bench_experiments.hpp"
+#include "qplan/bench/bench_experiments.hpp"
 #include "qplan/errors.hpp"
 #include "qplan/runtime/components.hpp"
 #include "qplan/runtime/process.hpp"

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "bench_summary.hpp"
+#include "qplan/bench/bench_summary.hpp"
 #include "qplan/bridge/planner_registry.hpp"
 #include "qplan/grid/grid_map.hpp"
 
@@ -95,9 +95,5 @@ BenchConfig readBenchConfig(const std::string& config_path,
                             const std::vector<std::string>& overrides,
                             const BenchSelection& selection = {},
                             OmplSeeding seeding = OmplSeeding::Leave);
-
-/// Parses `--shard i/N` ("2/4": 0 <= i < N <= 100000) into selection.shard
-/// and .shards; throws ConfigError naming `option` and what was expected.
-void parseShard(const std::string& text, const std::string& option, int& shard, int& shards);
 
 }  // namespace qplan::app

@@ -1,4 +1,4 @@
-#include "merge.hpp"
+#include "qplan/runtime/merge.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,14 +7,14 @@
 #include <map>
 #include <sstream>
 
-#include "bench_merge.hpp"
 #include "qplan/errors.hpp"
 #include "qplan/file_io.hpp"
 #include "qplan/runtime/episode_dump.hpp"
 #include "qplan/runtime/process.hpp"
 #include "qplan/runtime/run_folder.hpp"
+#include "qplan/runtime/sweep_commands.hpp"
+#include "qplan/runtime/sweep_file.hpp"
 #include "qplan/stats.hpp"
-#include "sweep_file.hpp"
 
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
@@ -172,8 +172,8 @@ void addBenchSummary(const Json& summary, const std::string& where, const SweepJ
 /// The bench jobs: the shards of each grid point are merged (or the one
 /// unsharded job is read as it is).
 void addBenchJobs(const Sweep& sweep, const std::map<std::string, bool>& complete,
-                  const fs::path& root, const fs::path& staging, const MergeOptions& options,
-                  Table& table, std::vector<std::string>& skipped_groups) {
+                  const fs::path& root, const fs::path& staging, Table& table,
+                  std::vector<std::string>& skipped_groups) {
   std::map<std::string, std::vector<const SweepJob*>> groups;
   std::vector<std::string> order;
   for (const auto& j : sweep.jobs) {
@@ -207,7 +207,8 @@ void addBenchJobs(const Sweep& sweep, const std::map<std::string, bool>& complet
     for (const SweepJob* j : shards) dirs.push_back((root / "jobs" / j->id).string());
     const fs::path out = staging / "bench" / group;
     std::printf("merge: bench %s: %zu shards\n", group.c_str(), shards.size());
-    const Json merged = mergeBenchShards(dirs, out.string(), options.bench);
+    // The bench registered its merge (sweep_commands.hpp).
+    const Json merged = sweepCommand("bench").merge_shards(dirs, out.string());
     addBenchSummary(merged, (out / "summary.json").string(), *shards[0], shards[0]->id, table);
   }
 }
@@ -362,7 +363,7 @@ int runMerge(const std::string& dir, const MergeOptions& options) {
   Json paper;
   std::vector<std::string> skipped_groups, lost;
   if (sweep.command == "bench") {
-    addBenchJobs(sweep, complete, root, staging, options, table, skipped_groups);
+    addBenchJobs(sweep, complete, root, staging, table, skipped_groups);
   } else {
     for (const auto& j : sweep.jobs) {
       if (!complete[j.id]) continue;

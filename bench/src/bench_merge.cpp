@@ -1,12 +1,12 @@
-#include "bench_merge.hpp"
+#include "qplan/bench/bench_merge.hpp"
 
 #include <filesystem>
 #include <memory>
 
-#include "bench_experiments.hpp"
-#include "bench_report.hpp"
-#include "bench_runner.hpp"
-#include "bench_summary.hpp"
+#include "qplan/bench/bench_experiments.hpp"
+#include "qplan/bench/bench_report.hpp"
+#include "qplan/bench/bench_runner.hpp"
+#include "qplan/bench/bench_summary.hpp"
 #include "qplan/bridge/benchmark_log.hpp"
 #include "qplan/errors.hpp"
 #include "qplan/file_io.hpp"

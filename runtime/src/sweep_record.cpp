@@ -5,7 +5,7 @@
 
 #include "qplan/errors.hpp"
 #include "qplan/file_io.hpp"
-#include "sweep_file.hpp"
+#include "qplan/runtime/sweep_file.hpp"
 
 namespace fs = std::filesystem;
 

@@ -12,7 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "bench.hpp"
+#include "qplan/bench/bench.hpp"
 
 namespace qplan::app {
 

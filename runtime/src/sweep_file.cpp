@@ -1,4 +1,4 @@
-#include "sweep_file.hpp"
+#include "qplan/runtime/sweep_file.hpp"
 
 #include <algorithm>
 #include <cstdio>

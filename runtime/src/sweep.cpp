@@ -1,4 +1,4 @@
-#include "sweep.hpp"
+#include "qplan/runtime/sweep.hpp"
 
 #include <fcntl.h>
 #include <sys/file.h>
@@ -15,15 +15,15 @@
 #include <unordered_map>
 #include <unordered_set>
 
-#include "bench_config.hpp"
 #include "qplan/config.hpp"
 #include "qplan/errors.hpp"
 #include "qplan/file_io.hpp"
 #include "qplan/runtime/curriculum.hpp"
 #include "qplan/runtime/process.hpp"
 #include "qplan/runtime/run_folder.hpp"
+#include "qplan/runtime/sweep_commands.hpp"
+#include "qplan/runtime/sweep_file.hpp"
 #include "qplan/runtime/training.hpp"
-#include "sweep_file.hpp"
 
 namespace fs = std::filesystem;
 
@@ -47,16 +47,8 @@ std::string expectedHash(const SweepJob& job) {
     options.seed = job.seed;
     return curriculumConfigHash(job.config, options);
   }
-  // A bench: the whole config is read, so that an edited map, scenario,
-  // environment config or weights file changes the hash (bench_config.hpp).
-  std::vector<std::string> overrides = job.overrides;
-  if (job.seed >= 0) overrides.push_back("seed=" + std::to_string(job.seed));
-  BenchSelection selection;
-  if (!job.task_set.empty()) selection.task_sets = {job.task_set};
-  if (!job.planner.empty()) selection.planners = {job.planner};
-  selection.shard = job.shard;
-  selection.shards = job.shards;
-  return readBenchConfig(job.config, overrides, selection).config_hash;
+  // A registered command (bench): its own computation (sweep_commands.hpp).
+  return sweepCommand(job.command).config_hash(job);
 }
 
 /// An exclusive flock on a lock file, released on destruction. A job's lock
@@ -307,6 +299,27 @@ std::vector<std::size_t> indicesOf(const SweepGrid& grid, const std::vector<std:
 }
 
 }  // namespace
+
+void parseShard(const std::string& text, const std::string& option, int& shard, int& shards) {
+  const auto slash = text.find('/');
+  const auto number = [&](const std::string& part, long lo, long hi) {
+    std::size_t used = 0;
+    long v = -1;
+    try {
+      v = std::stol(part, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (part.empty() || used != part.size() || v < lo || v > hi)
+      throw ConfigError(option + " " + text +
+                        ": expected i/N with whole numbers 0 <= i < N <= 100000 (e.g. 0/4)");
+    return static_cast<int>(v);
+  };
+  if (slash == std::string::npos)
+    throw ConfigError(option + " " + text + ": expected i/N (e.g. 0/4 for the first of 4)");
+  shards = number(text.substr(slash + 1), 1, 100000);
+  shard = number(text.substr(0, slash), 0, shards - 1);
+}
 
 int runSweep(const std::string& sweep_path, const SweepOptions& options) {
   const SweepGrid grid = readSweepGrid(sweep_path);

@@ -1,13 +1,14 @@
-#include "bench.hpp"
+#include "qplan/bench/bench.hpp"
 
 #include <chrono>
 #include <filesystem>
 
-#include "bench_config.hpp"
-#include "bench_report.hpp"
-#include "bench_runner.hpp"
+#include "qplan/bench/bench_config.hpp"
+#include "qplan/bench/bench_report.hpp"
+#include "qplan/bench/bench_runner.hpp"
 #include "qplan/errors.hpp"
 #include "qplan/runtime/run_folder.hpp"
+#include "qplan/runtime/sweep.hpp"
 
 namespace fs = std::filesystem;
 

@@ -9,7 +9,8 @@
 //   - episodes/<row>.jsonl.gz (curriculum): every seed's test episodes of a
 //     row, concatenated in seed order, for scripts/verify_episodes.py;
 //   - bench/<group>/ (bench with shards): the shards of each grid point
-//     merged into one bench folder (bench_merge.hpp), for
+//     merged into one bench folder by the step the bench registers
+//     (sweep_commands.hpp; qplan/bench/bench_merge.hpp), for
 //     scripts/verify_bench_paths.py and Planner Arena;
 //   - report.md and figures/: scripts/report/sweep_report.py (curves with
 //     seed bands).
@@ -22,13 +23,10 @@
 // naming it.
 #include <string>
 
-#include "bench.hpp"
-
 namespace qplan::app {
 
 struct MergeOptions {
   bool allow_partial = false;
-  BenchOptions bench;         ///< statistics_script and python, for bench.db
   std::string report_script;  ///< sweep_report.py ("" : no report)
   std::string python = "/usr/bin/python3";
 };

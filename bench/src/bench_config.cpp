@@ -1,4 +1,4 @@
-#include "bench_config.hpp"
+#include "qplan/bench/bench_config.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -258,27 +258,6 @@ std::vector<bridge::PlannerEntry> readPlanners(Params root, double default_time,
 }
 
 }  // namespace
-
-void parseShard(const std::string& text, const std::string& option, int& shard, int& shards) {
-  const auto slash = text.find('/');
-  const auto number = [&](const std::string& part, long lo, long hi) {
-    std::size_t used = 0;
-    long v = -1;
-    try {
-      v = std::stol(part, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (part.empty() || used != part.size() || v < lo || v > hi)
-      throw ConfigError(option + " " + text +
-                        ": expected i/N with whole numbers 0 <= i < N <= 100000 (e.g. 0/4)");
-    return static_cast<int>(v);
-  };
-  if (slash == std::string::npos)
-    throw ConfigError(option + " " + text + ": expected i/N (e.g. 0/4 for the first of 4)");
-  shards = number(text.substr(slash + 1), 1, 100000);
-  shard = number(text.substr(0, slash), 0, shards - 1);
-}
 
 namespace {
 

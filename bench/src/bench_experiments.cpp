@@ -1,4 +1,4 @@
-#include "bench_experiments.hpp"
+#include "qplan/bench/bench_experiments.hpp"
 
 #include <chrono>
 

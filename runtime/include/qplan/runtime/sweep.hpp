@@ -35,4 +35,9 @@ struct SweepOptions {
 
 int runSweep(const std::string& sweep_path, const SweepOptions& options);
 
+/// Parses `--shard i/N` ("2/4": 0 <= i < N <= 100000) into `shard` and
+/// `shards` (`qplan sweep --shard`, `qplan bench --shard`); throws
+/// ConfigError naming `option` and what was expected.
+void parseShard(const std::string& text, const std::string& option, int& shard, int& shards);
+
 }  // namespace qplan::app

@@ -15,9 +15,10 @@
 #include <ompl/tools/benchmark/Benchmark.h>
 #include <nlohmann/json.hpp>
 
-#include "bench.hpp"
-#include "bench_config.hpp"
-#include "bench_summary.hpp"
+#include "qplan/bench/bench.hpp"
+#include "qplan/bench/bench_config.hpp"
+#include "qplan/bench/bench_runner.hpp"
+#include "qplan/bench/bench_summary.hpp"
 #include "qplan/bridge/bench_planner.hpp"
 #include "qplan/bridge/benchmark_log.hpp"
 #include "qplan/file_io.hpp"
@@ -25,20 +26,20 @@
 
 namespace qplan::app {
 
-class BenchReport {
+/// The sink of `qplan bench`: the output folder's files.
+class BenchReport : public BenchSink {
  public:
   /// Opens the outputs in `out_dir` (which must exist).
   BenchReport(const BenchConfig& config, const std::string& out_dir);
 
-  /// Starts a task set (before its first addTask).
-  void beginTaskSet(const TaskSet& set);
-  /// One task's runs: the Benchmark's recorded experiment and the task's
-  /// planners, in config order.
+  void beginTaskSet(const TaskSet& set) override;
+  /// Writes the task's rows of results.csv and paths.jsonl.gz (and, with
+  /// --shard, its line of the experiments file).
   void addTask(const TaskSet& set, std::size_t index,
                const ompl::tools::Benchmark::CompleteExperiment& experiment,
-               const std::vector<std::shared_ptr<bridge::BenchPlanner>>& planners);
+               const std::vector<std::shared_ptr<bridge::BenchPlanner>>& planners) override;
   /// Ends a task set: saves its OMPL log and its summary rows.
-  void endTaskSet(const TaskSet& set, const bridge::MergedBenchmarkLog& log);
+  void endTaskSet(const TaskSet& set, const bridge::MergedBenchmarkLog& log) override;
   /// Commits results.csv and paths.jsonl.gz, writes summary.md and
   /// summary.json (with `wall_time_s`) and prints the summary.
   void finish(double wall_time_s);

@@ -1,4 +1,4 @@
-#include "bench_runner.hpp"
+#include "qplan/bench/bench_runner.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -53,7 +53,7 @@ void recordRun(const bridge::BenchPlanner& p, long task, double optimal,
 
 /// One task: every planner once, under one Benchmark.
 void runTask(const BenchConfig& config, const TaskSet& set, std::size_t index, double max_time,
-             bridge::MergedBenchmarkLog& log, BenchReport& report) {
+             bridge::MergedBenchmarkLog& log, BenchSink& sink) {
   const BenchTask& task = set.tasks[index];
   const GridMap& map = *task.map;
   const double res = map.resolution();
@@ -89,7 +89,7 @@ void runTask(const BenchConfig& config, const TaskSet& set, std::size_t index, d
   bench.benchmark(request);
   const auto& experiment = bench.getRecordedExperimentData();
   log.append(experiment);
-  report.addTask(set, index, experiment, planners);
+  sink.addTask(set, index, experiment, planners);
 }
 
 }  // namespace
@@ -98,7 +98,7 @@ void addBenchExperimentParameters(double robot_radius_cells, bridge::MergedBench
   log.addExperimentParameter("robot radius cells", "REAL", std::to_string(robot_radius_cells));
 }
 
-void runBenchTasks(const BenchConfig& config, BenchReport& report, bool quiet) {
+void runBenchTasks(const BenchConfig& config, BenchSink& sink, bool quiet) {
   ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
   // Benchmark's own limit stays above every planner's (BenchPlanner enforces those).
   const double max_time = config.max_time_limit + 1.0;
@@ -109,9 +109,9 @@ void runBenchTasks(const BenchConfig& config, BenchReport& report, bool quiet) {
   for (const TaskSet& set : config.task_sets) {
     bridge::MergedBenchmarkLog log(set.name);
     addBenchExperimentParameters(config.robot_radius, log);
-    report.beginTaskSet(set);
+    sink.beginTaskSet(set);
     for (std::size_t ti = 0; ti < set.tasks.size(); ++ti) {
-      runTask(config, set, ti, max_time, log, report);
+      runTask(config, set, ti, max_time, log, sink);
       const auto now = Clock::now();
       if (!quiet && ((ti + 1) % 50 == 0 ||
                      std::chrono::duration<double>(now - last).count() >= config.progress_every)) {
@@ -120,7 +120,7 @@ void runBenchTasks(const BenchConfig& config, BenchReport& report, bool quiet) {
         last = now;
       }
     }
-    report.endTaskSet(set, log);
+    sink.endTaskSet(set, log);
   }
 }
 
