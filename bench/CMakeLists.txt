@@ -1,27 +1,24 @@
-find_package(benchmark REQUIRED)
-add_executable(qplan_bench bench_core.cpp)
-target_link_libraries(qplan_bench PRIVATE benchmark::benchmark qplan_core qplan_double_bp_q_impl
-                                          qplan_sector3_impl qplan_ego_patch_impl
-                                          qplan_grid_env_impl qplan_replay_uniform_impl
-                                          qplan_replay_per_impl qplan_warnings)
-
-# Evidence tool for docs/beyond-the-paper.md (not a benchmark: prints one line).
-add_executable(qplan_probe_capacity probe_policy_capacity.cpp)
-target_link_libraries(qplan_probe_capacity PRIVATE qplan_core qplan_double_bp_q_impl
-                                                   qplan_sector3_impl qplan_grid_env_impl
-                                                   qplan_warnings)
-
-# Evidence tool: poses the paper's 5-value state cannot tell apart.
-add_executable(qplan_probe_aliasing probe_state_aliasing.cpp)
-target_link_libraries(qplan_probe_aliasing PRIVATE qplan_core qplan_sector3_impl
-                                                   qplan_ego_patch_impl qplan_grid_env_impl
-                                                   qplan_warnings)
-
-# The OMPL bridge's hot paths (issue #4).
-if(TARGET qplan_bench_support)
-  add_executable(qplan_bench_bridge bench_bridge.cpp)
-  target_link_libraries(qplan_bench_bridge PRIVATE benchmark::benchmark qplan_bench_support
-                                                   qplan_policy_planner qplan_warnings)
-  target_compile_definitions(qplan_bench_bridge PRIVATE QPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  add_dependencies(qplan_bench_bridge qplan_ego_patch qplan_double_bp_q)
-endif()
+# libqplan_bench (qplan::bench, installed with its headers qplan/bench/*.hpp):
+# what `qplan bench` is, as a library over the OMPL bridge, the map loaders
+# and the runtime, so that tests and C++ programs can run a bench:
+# - bench_config: the bench YAML as a plain struct, validated (readBenchConfig);
+# - bench_runner: tasks x planners under ompl::tools::Benchmark, into a
+#   BenchSink (runBenchTasks);
+# - bench_report and bench_summary: the output folder's files (BenchReport,
+#   a BenchSink) and the summary computed from results.csv rows (BenchSummary);
+# - bench: runBench, the whole command (run.json, the files, bench.db);
+# - bench_experiments and bench_merge: `qplan bench --shard` and the merge of
+#   shards, which sweep_command registers with the runtime's `qplan merge`.
+# nlohmann::json appears in its headers (BenchSummary, the shard records): a
+# public dependency.
+add_library(qplan_bench SHARED src/bench.cpp src/bench_config.cpp src/bench_experiments.cpp
+                               src/bench_merge.cpp src/bench_report.cpp src/bench_runner.cpp
+                               src/bench_summary.cpp src/sweep_command.cpp)
+target_include_directories(qplan_bench PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(qplan_bench PUBLIC qplan::ompl_bridge qplan::maps qplan::runtime
+                                         nlohmann_json::nlohmann_json
+                                  PRIVATE ZLIB::ZLIB qplan_warnings)
+qplan_install_library(qplan_bench EXPORT_NAME bench EXPORT_SET qplanOmplTargets)
+install(DIRECTORY include/qplan/bench DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/qplan)

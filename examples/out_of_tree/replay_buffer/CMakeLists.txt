@@ -8,7 +8,8 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 
-find_package(qplan 0.1 REQUIRED)
+# A plugin needs qplan::core only: no OMPL or Boost is looked for.
+find_package(qplan 0.1 REQUIRED COMPONENTS core)
 # Written for plugin ABI 4; a qplan with another ABI refuses the built plugin
 # at load ("rebuild the plugin"), so rebuild it against the qplan that loads it.
 message(STATUS "qplan ${qplan_VERSION}, plugin ABI ${qplan_PLUGIN_ABI}")

@@ -11,7 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "sweep_file.hpp"
+#include "qplan/runtime/sweep_file.hpp"
 
 namespace qplan::app {
 
