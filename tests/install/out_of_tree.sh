@@ -112,9 +112,12 @@ for example in range_sensor replay_buffer bench_two_planners; do
     cat "$work/build-$example.log" >&2
     fail "building $example failed"
   }
-  abi="$(sed -E 's/.*\(plugin ABI ([0-9]+)\)$/\1/' <<<"$version")"
-  grep -q "qplan .*, plugin ABI $abi\$" "$work/configure-$example.log" ||
-    fail "$example: find_package(qplan) does not give qplan_PLUGIN_ABI $abi"
+  # The plugin examples say the plugin ABI they are built for (a program is not a plugin).
+  if [ "$example" != bench_two_planners ]; then
+    abi="$(sed -E 's/.*\(plugin ABI ([0-9]+)\)$/\1/' <<<"$version")"
+    grep -q "qplan .*, plugin ABI $abi\$" "$work/configure-$example.log" ||
+      fail "$example: find_package(qplan) does not give qplan_PLUGIN_ABI $abi"
+  fi
 done
 range_dir="$work/build-range_sensor"
 replay_dir="$work/build-replay_buffer"
