@@ -2,8 +2,8 @@
 # The full test suite: install, build, run every test through ctest.
 # Usage: scripts/test.sh [PRESET]   (release, debug, asan or tsan)
 # With the default preset (release) two more follow: release-no-ompl, the
-# build without OMPL (-DQPLAN_WITH_OMPL=OFF: its share of the suite; its
-# compiles are mostly ccache hits of the release build's), and fuzz: every
+# build without OMPL (-DQPLAN_WITH_OMPL=OFF: its share of the suite, in a
+# build folder of its own), and fuzz: every
 # libFuzzer target of fuzz/ runs for a short fixed time (docs/reliability.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."

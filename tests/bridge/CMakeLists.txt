@@ -98,7 +98,7 @@ endif()
 # without OMPL, test_without_ompl).
 set(sweep_tests test_sweep test_sweep_bounds test_sweep_truth)
 if(TARGET qplan_bench)
-  list(APPEND sweep_tests test_bench_shards)
+  list(APPEND sweep_tests test_bench_shards test_bench_shard_names)
 else()
   # -DQPLAN_WITH_OMPL=OFF: a 2-seed training sweep and its merge; bench and plan refused.
   list(APPEND sweep_tests test_without_ompl)
