@@ -39,7 +39,7 @@ cmake_policy(VERSION 3.18...3.22)
 function(qplan_boundary_headers seeds_var within_var scope)
   if(scope STREQUAL "CORE")
     set(${seeds_var}
-        qplan/action_mask.hpp qplan/environment.hpp qplan/errors.hpp qplan/params.hpp
+        qplan/action_mask.hpp qplan/environment.hpp qplan/errors.hpp qplan/learner.hpp qplan/params.hpp
         qplan/plugin.hpp qplan/policy.hpp qplan/replay_buffer.hpp qplan/sensor.hpp
         qplan/state_file.hpp qplan/types.hpp qplan/weights_file.hpp qplan/world.hpp PARENT_SCOPE)
     set(${within_var} "^qplan/[^/]+\\.hpp$" PARENT_SCOPE)

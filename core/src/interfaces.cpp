@@ -1,6 +1,8 @@
 // Key functions: defining each interface's destructor here puts its vtable and
 // type_info in libqplan_core only, so dynamic_cast works across dlopen'ed
 // plugins loaded with RTLD_LOCAL.
+#include <algorithm>
+
 #include "qplan/environment.hpp"
 #include "qplan/errors.hpp"
 #include "qplan/learner.hpp"
@@ -28,6 +30,25 @@ void Learner::loadCheckpoint(const std::string& /*path*/) {
   throw PluginError(
       "this policy plugin does not support checkpoints (its learnerSpecs() are not resumable)");
 }
+std::string progressNamesProblem(const std::vector<std::string>& names) {
+  static const char* const fixed[] = {"round",       "learn_calls",       "env_steps",
+                                      "episodes",    "eval_success_rate", "mean_loss",
+                                      "wall_seconds"};
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const std::string& n = names[i];
+    const bool chars = !n.empty() && n.size() <= 64 && std::all_of(n.begin(), n.end(), [](char c) {
+      return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_';
+    });
+    const std::string shown = "'" + n.substr(0, 64) + (n.size() > 64 ? "...'" : "'");
+    if (!chars) return "progress value name " + shown + ": expected 1 to 64 of [a-z0-9_]";
+    for (const char* f : fixed)
+      if (n == f) return "progress value name " + shown + " is one of metrics.csv's own columns";
+    for (std::size_t j = 0; j < i; ++j)
+      if (names[j] == n) return "progress value name " + shown + " is given twice";
+  }
+  return {};
+}
+
 Learner* learnerOf(Policy& policy) {
   return dynamic_cast<Learner*>(&policy);
 }

@@ -105,9 +105,10 @@ std::shared_ptr<const LibraryHandle> openLibrary(const std::string& path) {
 std::string hashMismatch(const std::string& path, const std::string& which,
                          const std::string& plugin_hash, const std::string& own_hash) {
   const std::string headers =
-      which == "core" ? "core boundary headers (qplan/plugin.hpp, sensor.hpp, environment.hpp, "
-                        "policy.hpp, replay_buffer.hpp, types.hpp, ... and what they include)"
-                      : "grid boundary headers (qplan/grid/grid_episode.hpp, grid_map.hpp)";
+      which == "core"
+          ? "core boundary headers (qplan/plugin.hpp, sensor.hpp, environment.hpp, "
+            "policy.hpp, learner.hpp, replay_buffer.hpp, types.hpp, ... and what they include)"
+          : "grid boundary headers (qplan/grid/grid_episode.hpp, grid_map.hpp)";
   return path + " was built against other qplan " + which + " interface headers: its " + which +
          " interface hash is " + (plugin_hash.empty() ? std::string("none") : plugin_hash) +
          ", this qplan's is " + own_hash + ", although both say plugin ABI " +

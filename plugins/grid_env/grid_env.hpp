@@ -27,7 +27,11 @@ class GridEnv final : public Environment, public GridEpisodeSource {
   }
   ResetResult reset(std::uint64_t seed, const ResetOptions& options) override;
   StepResult step(int action) override;
-  EnvironmentCapabilities capabilities() const override { return {true}; }
+  EnvironmentCapabilities capabilities() const override {
+    EnvironmentCapabilities c;
+    c.supports_deadlock = true;
+    return c;
+  }
   /// path_length: grid::pathLength of the poses so far; the optimum is the
   /// motion-model optimum (grid::motionModelOptimalLength / MinSteps), in cells.
   EpisodeMetrics episodeMetrics(bool with_optimum) const override;

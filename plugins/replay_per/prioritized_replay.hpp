@@ -119,7 +119,12 @@ class PrioritizedReplay final : public ReplayBuffer {
   enum class Variant { Proportional, Rank };
 
   void configure(Params& params, int observation_dim) override;
-  ReplaySpecs specs() const override { return {true, true}; }
+  ReplaySpecs specs() const override {
+    ReplaySpecs s;
+    s.prioritised = true;
+    s.resumable = true;
+    return s;
+  }
   void add(const Transition& transition) override;
   void sample(int batch_size, Rng& rng, Batch& out) override;
   /// Throws (changing nothing) on a size mismatch, an index >= size() or a

@@ -10,7 +10,12 @@ namespace qplan::plugins {
 class UniformReplay final : public ReplayBuffer {
  public:
   void configure(Params& params, int observation_dim) override;
-  ReplaySpecs specs() const override { return {false, true}; }
+  ReplaySpecs specs() const override {
+    ReplaySpecs s;
+    s.prioritised = false;
+    s.resumable = true;
+    return s;
+  }
   void add(const Transition& transition) override { ring_.add(transition); }
   void sample(int batch_size, Rng& rng, Batch& out) override;
   void updatePriorities(const std::vector<std::size_t>&,

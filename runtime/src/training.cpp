@@ -17,6 +17,7 @@
 #include "qplan/runtime/episode_dump.hpp"
 #include "qplan/runtime/run_folder.hpp"
 #include "training_checkpoint.hpp"
+#include "training_metrics.hpp"
 
 namespace qplan::app {
 
@@ -25,37 +26,6 @@ namespace fs = std::filesystem;
 namespace {
 
 enum SeedStream : std::uint64_t { kPolicyInit = 1, kExploration = 2, kReplaySampling = 3 };
-
-/// One row per round; the learner's progress values are the columns after
-/// `episodes` (docs/training.md, metrics.csv).
-std::string metricsCsv(const TrainingResult& result) {
-  std::ostringstream csv;
-  csv << "round,learn_calls,env_steps,episodes,";
-  for (const auto& name : result.progress_names) csv << name << ",";
-  csv << "eval_success_rate,mean_loss,wall_seconds\n";
-  for (const auto& m : result.rounds) {
-    char field[64];
-    std::snprintf(field, sizeof field, "%ld,%lld,%ld,%ld,", m.round,
-                  static_cast<long long>(m.learn_calls), m.env_steps, m.episodes);
-    csv << field;
-    for (const double v : m.progress) {
-      std::snprintf(field, sizeof field, "%.6f,", v);
-      csv << field;
-    }
-    std::snprintf(field, sizeof field, "%.6f,%.8g,%.3f\n", m.eval_success, m.mean_loss,
-                  m.wall_seconds);
-    csv << field;
-  }
-  return csv.str();
-}
-
-/// The columns metrics.csv has whatever the learner reports.
-bool isFixedMetricsColumn(const std::string& name) {
-  for (const char* fixed : {"round", "learn_calls", "env_steps", "episodes", "eval_success_rate",
-                            "mean_loss", "wall_seconds"})
-    if (name == fixed) return true;
-  return false;
-}
 
 struct TrainingSetup {
   std::uint32_t run_seed = 0;
@@ -155,14 +125,6 @@ void requireALegalStart(TrainingSetup& s, const Params& config) {
   throw ConfigError(noLegalActionMessage(config, kMaxBlockedStartsBeforeAnyStep));
 }
 
-std::string formatValue(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char text[32];
-  std::snprintf(text, sizeof text, "%.17g", v);
-  return text;
-}
-
 /// Stops the run on a non-finite observation or reward: a sensor or
 /// environment emitting NaN/inf would otherwise train on garbage and exit 0.
 void requireFinite(const TrainingSetup& s, const Eigen::VectorXd& observation, double reward,
@@ -188,54 +150,6 @@ void requireFinite(const TrainingSetup& s, const Eigen::VectorXd& observation, d
   if (has_reward && !std::isfinite(reward))
     throw NonFiniteError("training stopped: " + source + " returned a non-finite reward " +
                          formatValue(reward) + where() + "; check the reward section");
-}
-
-/// The learner's progress values at the end of `round`. The first call fixes
-/// the names (metrics.csv columns); a learner that later reports other
-/// names, or a non-finite value, stops the run naming it.
-std::vector<double> progressOf(const TrainingSetup& s, std::vector<std::string>& names,
-                               long round) {
-  std::vector<ProgressValue> reported;
-  s.learner->progress(reported);
-  const std::string who = "policy '" + s.policy_name + "'";
-  if (names.empty() && round == 1) {
-    for (const auto& p : reported) {
-      const bool valid = !p.name.empty() && p.name.size() <= 64 &&
-                         std::all_of(p.name.begin(), p.name.end(), [](char c) {
-                           return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_';
-                         });
-      if (!valid || isFixedMetricsColumn(p.name) ||
-          std::count_if(reported.begin(), reported.end(),
-                        [&](const ProgressValue& q) { return q.name == p.name; }) > 1)
-        throw PluginError(who + " reports a progress value named '" + p.name.substr(0, 64) +
-                          "': names are 1 to 64 of [a-z0-9_], unique, and not a fixed "
-                          "metrics.csv column");
-      names.push_back(p.name);
-    }
-  }
-  std::vector<double> values;
-  for (std::size_t k = 0; k < reported.size(); ++k) {
-    if (k >= names.size() || reported[k].name != names[k])
-      throw PluginError(who + " reported the progress values [" +
-                        [&] {
-                          std::string list;
-                          for (const auto& p : reported)
-                            list += (list.empty() ? "" : ", ") + p.name;
-                          return list;
-                        }() +
-                        "] in round " + std::to_string(round) +
-                        ", other names than in its first round: names and order must not change");
-    if (!std::isfinite(reported[k].value))
-      throw NonFiniteError("training stopped: " + who + " reported a non-finite progress value " +
-                           names[k] + " = " + formatValue(reported[k].value) + " (round " +
-                           std::to_string(round) + ")");
-    values.push_back(reported[k].value);
-  }
-  if (values.size() != names.size())
-    throw PluginError(who + " reported " + std::to_string(values.size()) +
-                      " progress values in round " + std::to_string(round) + ", " +
-                      std::to_string(names.size()) + " in its first");
-  return values;
 }
 
 /// The run proper, into a folder that holds the run's manifest (and, when
@@ -381,14 +295,15 @@ TrainingResult trainInto(TrainingSetup& setup, const Params& config, const std::
           ++round;
           const EvalReport e = evaluate(*eval_env, *policy, TaskStream::EvaluationCurve, 0,
                                         schedule.eval_episodes, nullptr, schedule.keep_best);
-          RoundMetrics m{round,
-                         st.learn_calls,
-                         env_steps,
-                         episode,
-                         progressOf(setup, result.progress_names, round),
-                         e.success_rate,
-                         loss_count ? loss_sum / loss_count : 0.0,
-                         elapsed()};
+          RoundMetrics m{
+              round,
+              st.learn_calls,
+              env_steps,
+              episode,
+              progressOf(*setup.learner, setup.policy_name, result.progress_names, round),
+              e.success_rate,
+              loss_count ? loss_sum / loss_count : 0.0,
+              elapsed()};
           result.rounds.push_back(m);
           loss_sum = 0.0;
           loss_count = 0;

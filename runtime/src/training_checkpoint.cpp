@@ -163,6 +163,20 @@ bool readCheckpoint(const fs::path& out, LoopState& s, const CheckpointParts& pa
     if (r.episode < 0 || r.env_steps < 0 || r.round < 0 ||
         static_cast<std::size_t>(r.round) != r.rounds.size())
       throw FileFormatError(index.string() + ": inconsistent checkpoint counters");
+    // The trainer's learn-call count: never below a round's, rounds in order.
+    std::int64_t previous = 0;
+    for (const auto& m : r.rounds) {
+      if (m.learn_calls <= previous)
+        throw FileFormatError(index.string() + ": round " + std::to_string(m.round) +
+                              " has learn_calls " + std::to_string(m.learn_calls) +
+                              ", not more than the round before it");
+      previous = m.learn_calls;
+    }
+    if (r.learn_calls < previous)
+      throw FileFormatError(index.string() + ": learn_calls " + std::to_string(r.learn_calls) +
+                            " is below the last round's " + std::to_string(previous));
+    if (const std::string problem = progressNamesProblem(r.progress_names); !problem.empty())
+      throw FileFormatError(index.string() + ": progress_names: " + problem);
     // Plugins first: each changes nothing when its file is bad.
     parts.learner->loadCheckpoint((dir / "policy.state").string());
     if (parts.replay) parts.replay->loadCheckpoint((dir / "replay.state").string());

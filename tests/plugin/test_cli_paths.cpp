@@ -179,6 +179,57 @@ TEST_F(Paths, ACheckpointFolderThatIsALinkOutOfTheRunIsRefusedBeforeTraining) {
   expectVictimUntouched();
 }
 
+TEST_F(Paths, ACheckpointIndexWithWrongCountsNamesOrFormatIsRefused) {
+  const std::string out = dir_.path().string() + "/run";
+  trainInto(out);
+  nlohmann::json manifest = nlohmann::json::parse(readFile(out + "/run.json"));
+  manifest["state"] = "running";
+  writeFile(out + "/run.json", manifest.dump(2));
+  fs::create_directories(out + "/checkpoints/round-000001");
+  const nlohmann::json good = {{"format", 2},
+                               {"dir", "checkpoints/round-000001"},
+                               {"episode", 20},
+                               {"env_steps", 900},
+                               {"round", 1},
+                               {"counted_episodes", 20},
+                               {"episodes_run", 20},
+                               {"blocked_starts", 0},
+                               {"loss_sum_bits", 0},
+                               {"loss_count", 0},
+                               {"best_success_bits", 0},
+                               {"best_ratio_bits", 0},
+                               {"best_round", 0},
+                               {"has_best", false},
+                               {"wall_seconds", 0.0},
+                               {"explore_rng", {1, 2, 3, 4}},
+                               {"replay_rng", {1, 2, 3, 4}},
+                               {"learn_calls", 10},
+                               {"progress_names", {"exploitation_rate"}},
+                               {"rounds", {{1, 10, 900, 20, {0}, 0, 0, 0}}}};
+  const auto refused = [&](const nlohmann::json& index, const std::string& why) {
+    writeFile(out + "/checkpoint.json", index.dump());
+    const RunResult r = runQplan({"train", config_, "--out", out, "--quiet", "--resume"});
+    EXPECT_EQ(r.exit_code, 4) << describe(r);
+    EXPECT_CONTAINS(r.err, out + "/checkpoint.json");
+    EXPECT_CONTAINS(r.err, why);
+  };
+  nlohmann::json index = good;
+  index["learn_calls"] = 7;
+  refused(index, "learn_calls 7 is below the last round's 10");
+  index = good;
+  index["rounds"] = {{1, 10, 900, 20, {0}, 0, 0, 0}, {2, 10, 950, 21, {0}, 0, 0, 0}};
+  index["round"] = 2;
+  index["dir"] = "checkpoints/round-000002";
+  fs::create_directories(out + "/checkpoints/round-000002");
+  refused(index, "round 2 has learn_calls 10, not more than the round before it");
+  index = good;
+  index["progress_names"] = {"BAD,col"};
+  refused(index, "progress_names: progress value name 'BAD,col'");
+  index = good;
+  index["format"] = 1;
+  refused(index, "checkpoint format 1, this qplan reads 2");
+}
+
 // ---- Outputs never follow a planted link ---------------------------------------
 
 TEST_F(Paths, APartialFilePlantedAsALinkIsNeverWrittenThroughByTrain) {

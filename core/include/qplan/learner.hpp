@@ -43,12 +43,19 @@ struct LearnResult {
 };
 
 /// One named value of a learner's progress, e.g. {"exploitation_rate", 0.7}.
-/// Names are column names of metrics.csv: [a-z0-9_]+, the same names in the
-/// same order on every call.
+/// Names are column names of metrics.csv: 1 to 64 of [a-z0-9_], unique, none
+/// of the trainer's own columns (round, learn_calls, env_steps, episodes,
+/// eval_success_rate, mean_loss, wall_seconds), the same names in the same
+/// order on every call.
 struct ProgressValue {
   std::string name;
   double value = 0.0;
 };
+
+/// Empty when `names` follow the rule above; otherwise what is wrong with the
+/// first that does not. The one check the trainer, `qplan check-plugin` and
+/// the checkpoint reader apply.
+std::string progressNamesProblem(const std::vector<std::string>& names);
 
 class Learner {
  public:
@@ -59,9 +66,9 @@ class Learner {
   /// `td_errors` (size batch.size()) for priority updates. Once warmed up on
   /// a batch size it must not allocate. The trainer counts the calls.
   virtual LearnResult learn(const Batch& batch, Eigen::Ref<Eigen::VectorXd> td_errors) = 0;
-  /// The learner's schedules as named values, written once per round as
-  /// metrics.csv columns. A learner whose Explore mode is ε-greedy reports
-  /// `exploitation_rate`: the probability of the greedy action, in [0, 1]
+  /// Appends the learner's schedules as named values to `out` (which the
+  /// caller passes empty), written once per round as metrics.csv columns. A learner whose Explore
+  /// mode is ε-greedy reports `exploitation_rate`: the probability of the greedy action, in [0, 1]
   /// (qplan check-plugin reads it). Every value must be finite.
   virtual void progress(std::vector<ProgressValue>& out) const = 0;
   /// Initialises from another stage's saved parameters (transfer, a

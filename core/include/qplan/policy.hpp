@@ -21,8 +21,10 @@ struct PolicySpecs {
   /// Respects the ActionMask in act() (and, for a learner, in its targets).
   bool supports_masks = true;
   /// Acts from parameters that load() reads (a trained policy): `qplan eval`
-  /// and the planners need --weights. False: the configuration alone defines
-  /// it (a scripted or classical controller), and --weights is optional.
+  /// needs --weights. False: the configuration alone defines it (a scripted
+  /// or classical controller), and `qplan eval` runs it without --weights;
+  /// save()/load() may then throw PluginError. (The OMPL bridge's planners
+  /// still require weights for every policy.)
   bool needs_weights = true;
 };
 

@@ -12,7 +12,7 @@ namespace qplan {
 struct ReplaySpecs {
   bool prioritised = false;  // update_priorities() changes sampling
   /// saveCheckpoint()/loadCheckpoint() hold the complete state (contents,
-  /// ring position, priorities, schedules); see Policy::saveCheckpoint.
+  /// ring position, priorities, schedules); see Learner::saveCheckpoint.
   bool resumable = false;
 };
 

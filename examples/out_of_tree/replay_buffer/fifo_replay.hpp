@@ -19,7 +19,12 @@ namespace replay_fifo {
 class FifoReplay final : public qplan::ReplayBuffer {
  public:
   void configure(qplan::Params& params, int observation_dim) override;
-  qplan::ReplaySpecs specs() const override { return {false}; }
+  qplan::ReplaySpecs specs() const override {
+    qplan::ReplaySpecs s;  // set by name, as OMPL sets PlannerSpecs
+    s.prioritised = false;
+    s.resumable = false;
+    return s;
+  }
   void add(const qplan::Transition& transition) override;
   void sample(int batch_size, qplan::Rng& rng, qplan::Batch& out) override;
   void updatePriorities(const std::vector<std::size_t>&,

@@ -173,6 +173,10 @@ void learnReturnsFiniteLossAndWritesEveryTdError(Context& ctx, const PluginUnder
   Learner* learner = learnerOf(*policy);
   if (!learner) QC_SKIP("does not learn");
   const std::vector<ProgressValue> first = progressOf(*learner);
+  std::vector<std::string> names;
+  for (const auto& v : first) names.push_back(v.name);
+  const std::string names_problem = progressNamesProblem(names);
+  QC_EXPECT(names_problem.empty(), names_problem << " (the trainer would stop at round 1)");
   Rng rng(21);
   for (int batch_size : {1, 7, 32, 7}) {
     const Context::Trace trace(ctx, "batch size " + std::to_string(batch_size));
