@@ -6,7 +6,9 @@
 #include <cstdio>
 #include <fstream>
 #include <iterator>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -34,6 +36,14 @@ inline CommandResult runCommand(const std::string& command_line) {
 /// Runs `qplan ARGS` (ARGS: shell words, quoted by the caller) in `cwd`.
 inline CommandResult runQplan(const std::string& args, const std::string& cwd = ".") {
   return runCommand("cd '" + cwd + "' && '" + std::string(QPLAN_BINARY) + "' " + args);
+}
+
+/// The lines of `text` (a command's output), without their newlines.
+inline std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
 }
 
 inline std::string readText(const std::string& path) {

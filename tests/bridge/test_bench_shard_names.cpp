@@ -20,13 +20,6 @@ namespace {
 
 const std::string kSrc = QPLAN_SOURCE_DIR;
 
-std::vector<std::string> lines(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) out.push_back(line);
-  return out;
-}
-
 }  // namespace
 
 namespace {

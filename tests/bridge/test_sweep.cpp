@@ -41,13 +41,6 @@ std::string trainSweep(const std::string& config, const std::string& seeds,
          extra;
 }
 
-std::vector<std::string> lines(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) out.push_back(line);
-  return out;
-}
-
 std::string configError(const std::string& path) {
   try {
     qplan::app::readSweepFile(path);

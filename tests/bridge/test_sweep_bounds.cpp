@@ -23,13 +23,6 @@ namespace {
 
 const std::string kSrc = QPLAN_SOURCE_DIR;
 
-std::vector<std::string> lines(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) out.push_back(line);
-  return out;
-}
-
 std::string configError(const std::string& path) {
   try {
     qplan::app::readSweepGrid(path);

@@ -19,13 +19,6 @@ namespace {
 
 const std::string kSrc = QPLAN_SOURCE_DIR;
 
-std::vector<std::string> lines(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) out.push_back(line);
-  return out;
-}
-
 const std::string kTinyTraining =
     "set: [training.episodes=40, training.eval_episodes=10, training.test_episodes=30]\n";
 
