@@ -396,6 +396,15 @@ int runSweep(const std::string& sweep_path, const SweepOptions& options) {
     }
     return 0;
   }
+  // A command this qplan was built without (bench, -DQPLAN_WITH_OMPL=OFF) is
+  // refused before anything is written, not run job by job into failures.
+  if (grid.command != "train" && grid.command != "curriculum") {
+    try {
+      sweepCommand(grid.command);
+    } catch (const ConfigError& e) {
+      throw ConfigError(sweep_path + ": command: " + e.what());
+    }
+  }
   // Everything is checked before the first write: the record is made (and
   // its ids found distinct) before the folder is created, unless
   // OUT/sweep.digest says sweep.json is already this grid's record (then no

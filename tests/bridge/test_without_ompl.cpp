@@ -48,4 +48,19 @@ TEST(WithoutOmpl, BenchAndPlanAreUsageErrorsNamingTheOption) {
   }
 }
 
+TEST(WithoutOmpl, ABenchSweepIsRefusedBeforeAnythingIsWritten) {
+  BenchScratch s("no-ompl-bench-sweep");
+  const std::string sweep =
+      s.write("s.yaml", "command: bench\nconfigs: {b: " + std::string(QPLAN_SOURCE_DIR) +
+                            "/configs/bench/bench.yaml}\nshards: 2\n");
+  const std::string out = s.dir.string() + "/out";
+  const auto r = runQplan("sweep '" + sweep + "' --out '" + out + "'");
+  EXPECT_EQ(r.rc, 2) << r.output;
+  EXPECT_NE(r.output.find(sweep + ": command: `bench` jobs: this qplan was built without qplan "
+                                  "bench (-DQPLAN_WITH_OMPL=OFF)"),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
 }  // namespace

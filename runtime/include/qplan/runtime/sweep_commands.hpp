@@ -3,8 +3,8 @@
 // own train and curriculum. `qplan bench` is one: the bench library
 // registers it (qplan/bench/sweep_command.hpp), so that sweep and merge
 // need neither the bench library nor OMPL. A build without OMPL
-// (-DQPLAN_WITH_OMPL=OFF) registers none; a sweep of bench jobs then runs
-// each job as `qplan bench`, which says it is absent. docs/scale-out.md
+// (-DQPLAN_WITH_OMPL=OFF) registers none; `qplan sweep` then refuses a sweep
+// of bench jobs before writing anything (exit 2). docs/scale-out.md
 //
 // Names nlohmann::json (a private dependency of libqplan_runtime), like
 // sweep_file.hpp: shared by the runtime and the bench library, not installed.
