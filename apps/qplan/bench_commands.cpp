@@ -2,6 +2,8 @@
 
 #include <cstdlib>
 
+#include "qplan/runtime/exit_codes.hpp"
+
 #ifdef QPLAN_HAVE_BENCH
 #include "plan_cli.hpp"
 #include "qplan/bench/bench.hpp"
@@ -102,7 +104,7 @@ std::string BenchCommands::finishParsing() {
 }
 
 int BenchCommands::run(const std::string&) {
-  return 64;
+  return kExitUsage;
 }  // finishParsing refused it
 
 void BenchCommands::registerSweepCommand(const std::string&) {}

@@ -93,9 +93,9 @@ int runEval(const std::string& config_path, const std::vector<std::string>& over
   } else if (policy->specs().needs_weights) {
     std::fprintf(stderr,
                  "qplan: usage error: --weights is required: policy '%s' acts from trained "
-                 "parameters (its specs() need weights)\n",
+                 "parameters; give --weights FILE (the weights.qpw of a run)\n",
                  config.child("policy").getString("plugin").c_str());
-    return 64;  // kExitUsage
+    return app::kExitUsage;
   }
 
   std::unique_ptr<app::EpisodeDumpFile> dump;
@@ -187,12 +187,9 @@ int runPlugins() {
 
 /// Exit code of `qplan check-plugin` when the plugin loads but fails a check.
 constexpr int kExitChecksFailed = 5;
-/// Exit code of every command-line usage error (unknown subcommand or
-/// option, missing or malformed argument): sysexits.h's EX_USAGE.
-constexpr int kExitUsage = 64;
 
 /// Parses the command line. Returns -1 to go on, or the exit code: 0 after
-/// --help or --version, kExitUsage after a usage error (printed on stderr
+/// --help or --version, app::kExitUsage after a usage error (printed on stderr
 /// with the usage of the subcommand concerned), whatever code CLI11 uses.
 int parseCommandLine(CLI::App& cli, int argc, char** argv) {
   // CLI11 reports an unknown first word only as "A subcommand is required".
@@ -208,7 +205,7 @@ int parseCommandLine(CLI::App& cli, int argc, char** argv) {
       std::fprintf(stderr,
                    "qplan: unknown subcommand '%s'; the subcommands are: %s (see qplan --help)\n",
                    word.c_str(), names.c_str());
-      return kExitUsage;
+      return app::kExitUsage;
     }
   }
   try {
@@ -219,7 +216,7 @@ int parseCommandLine(CLI::App& cli, int argc, char** argv) {
     std::fprintf(stderr, "qplan: usage error: ");
     std::fflush(stderr);
     cli.exit(e);
-    return kExitUsage;
+    return app::kExitUsage;
   }
   return -1;
 }
@@ -403,7 +400,7 @@ int main(int argc, char** argv) {
   if (const std::string usage = bench_commands.finishParsing(); !usage.empty()) {
     std::fprintf(stderr, "qplan: usage error: %s\nRun with --help for more information.\n",
                  usage.c_str());
-    return kExitUsage;
+    return app::kExitUsage;
   }
   std::string command_line;
   for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);

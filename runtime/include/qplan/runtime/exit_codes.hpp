@@ -4,6 +4,10 @@
 
 namespace qplan::app {
 
+/// Exit code of every command-line usage error (unknown subcommand or
+/// option, missing or malformed argument): sysexits.h's EX_USAGE.
+inline constexpr int kExitUsage = 64;
+
 /// The exit code of an exception (0 ok is not an exception):
 /// 2 ConfigError, 3 PluginError, 4 FileFormatError, 6 NonFiniteError, else 1.
 int exitCodeOf(const std::exception& e);
