@@ -128,47 +128,57 @@ void commitPartialFile(const std::string& partial, const std::string& path) {
 
 namespace {
 
-/// A write-only streambuf over a descriptor; remembers the first write error.
-class FdStreamBuf final : public std::streambuf {
+/// A BufferedWriteStreamBuf over a descriptor; remembers the first errno.
+class FdStreamBuf final : public BufferedWriteStreamBuf {
  public:
-  explicit FdStreamBuf(int fd) : fd_(fd), buffer_(std::size_t{1} << 16) {
-    setp(buffer_.data(), buffer_.data() + buffer_.size());
-  }
-  /// Writes what is buffered; false (and error() set) if a write failed.
-  bool flushBuffer() {
-    const char* p = pbase();
-    while (error_ == 0 && p < pptr()) {
-      const ssize_t n = ::write(fd_, p, static_cast<std::size_t>(pptr() - p));
-      if (n < 0) {
-        if (errno == EINTR) continue;
-        error_ = errno;
-      } else {
-        p += n;
-      }
-    }
-    setp(buffer_.data(), buffer_.data() + buffer_.size());
-    return error_ == 0;
-  }
+  explicit FdStreamBuf(int fd) : fd_(fd) {}
   int error() const { return error_; }
 
  protected:
-  int_type overflow(int_type ch) override {
-    if (!flushBuffer()) return traits_type::eof();
-    if (!traits_type::eq_int_type(ch, traits_type::eof())) {
-      *pptr() = traits_type::to_char_type(ch);
-      pbump(1);
+  bool writeOut(const char* data, std::size_t size) override {
+    const char* end = data + size;
+    while (data < end) {
+      const ssize_t n = ::write(fd_, data, static_cast<std::size_t>(end - data));
+      if (n >= 0) {
+        data += n;
+      } else if (errno != EINTR) {
+        error_ = errno;
+        return false;
+      }
     }
-    return traits_type::not_eof(ch);
+    return true;
   }
-  int sync() override { return flushBuffer() ? 0 : -1; }
 
  private:
   int fd_;
   int error_ = 0;
-  std::vector<char> buffer_;
 };
 
 }  // namespace
+
+BufferedWriteStreamBuf::BufferedWriteStreamBuf() : buffer_(std::size_t{1} << 16) {
+  setp(buffer_.data(), buffer_.data() + buffer_.size());
+}
+
+bool BufferedWriteStreamBuf::flushBuffer() {
+  const auto size = static_cast<std::size_t>(pptr() - pbase());
+  if (!failed_ && size > 0 && !writeOut(pbase(), size)) failed_ = true;
+  setp(buffer_.data(), buffer_.data() + buffer_.size());
+  return !failed_;
+}
+
+BufferedWriteStreamBuf::int_type BufferedWriteStreamBuf::overflow(int_type ch) {
+  if (!flushBuffer()) return traits_type::eof();
+  if (!traits_type::eq_int_type(ch, traits_type::eof())) {
+    *pptr() = traits_type::to_char_type(ch);
+    pbump(1);
+  }
+  return traits_type::not_eof(ch);
+}
+
+int BufferedWriteStreamBuf::sync() {
+  return flushBuffer() ? 0 : -1;
+}
 
 int createPartialFile(const std::string& partial, const std::string& path) {
   // Two tries: the first may find a regular file left by an interrupted run.

@@ -3,7 +3,6 @@
 #include <unistd.h>
 #include <zlib.h>
 
-#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <streambuf>
@@ -20,47 +19,32 @@ bool endsWith(const std::string& s, const std::string& suffix) {
          s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-/// A write-only streambuf over a zlib gzFile.
-class GzipStreamBuf final : public std::streambuf {
+/// A BufferedWriteStreamBuf through a zlib gzFile.
+class GzipStreamBuf final : public BufferedWriteStreamBuf {
  public:
   /// Takes over `fd` (closed by close(), or here when zlib cannot use it).
   explicit GzipStreamBuf(int fd) : file_(gzdopen(fd, "wb6")) {
     if (!file_) ::close(fd);
-    setp(buffer_.data(), buffer_.data() + buffer_.size());
   }
   ~GzipStreamBuf() override { close(); }
   bool isOpen() const { return file_ != nullptr; }
   /// False if any write or the close failed.
   bool close() {
-    if (!file_) return ok_;
-    ok_ = flushBuffer() && ok_;
-    ok_ = gzclose(file_) == Z_OK && ok_;
+    if (!file_) return !failed() && closed_ok_;
+    const bool flushed = flushBuffer();
+    closed_ok_ = gzclose(file_) == Z_OK;
     file_ = nullptr;
-    return ok_;
+    return flushed && closed_ok_;
   }
 
  protected:
-  int_type overflow(int_type ch) override {
-    if (!flushBuffer()) return traits_type::eof();
-    if (!traits_type::eq_int_type(ch, traits_type::eof())) {
-      *pptr() = traits_type::to_char_type(ch);
-      pbump(1);
-    }
-    return traits_type::not_eof(ch);
+  bool writeOut(const char* data, std::size_t size) override {
+    return file_ && gzwrite(file_, data, static_cast<unsigned>(size)) == static_cast<int>(size);
   }
-  int sync() override { return flushBuffer() ? 0 : -1; }
 
  private:
-  bool flushBuffer() {
-    const auto n = static_cast<unsigned>(pptr() - pbase());
-    if (n > 0 && (!file_ || gzwrite(file_, pbase(), n) != static_cast<int>(n))) ok_ = false;
-    setp(buffer_.data(), buffer_.data() + buffer_.size());
-    return ok_;
-  }
-
   gzFile file_;
-  bool ok_ = true;
-  std::array<char, 1 << 16> buffer_{};
+  bool closed_ok_ = true;
 };
 
 }  // namespace

@@ -44,9 +44,43 @@ class Paths : public Cli {
     ASSERT_TRUE(fs::is_directory(victim_));
     EXPECT_EQ(snapshot(victim_), before_) << "the other run's files changed";
   }
+  /// A tiny run whose manifest says running, as a killed run's does; its folder.
+  std::string interruptedRun() {
+    const std::string out = dir_.path().string() + "/run";
+    trainInto(out);
+    nlohmann::json manifest = nlohmann::json::parse(readFile(out + "/run.json"));
+    manifest["state"] = "running";
+    writeFile(out + "/run.json", manifest.dump(2));
+    return out;
+  }
   std::string victim_;
   std::map<std::string, std::string> before_;
 };
+
+/// A consistent format-2 checkpoint index of round 1, naming its folder
+/// checkpoints/round-000001 (the tests change one field of it).
+nlohmann::json checkpointIndex() {
+  return {{"format", 2},
+          {"dir", "checkpoints/round-000001"},
+          {"episode", 20},
+          {"env_steps", 900},
+          {"round", 1},
+          {"counted_episodes", 20},
+          {"episodes_run", 20},
+          {"blocked_starts", 0},
+          {"loss_sum_bits", 0},
+          {"loss_count", 0},
+          {"best_success_bits", 0},
+          {"best_ratio_bits", 0},
+          {"best_round", 0},
+          {"has_best", false},
+          {"wall_seconds", 0.0},
+          {"explore_rng", {1, 2, 3, 4}},
+          {"replay_rng", {1, 2, 3, 4}},
+          {"learn_calls", 10},
+          {"progress_names", {"exploitation_rate"}},
+          {"rounds", {{1, 10, 900, 20, {0}, 0, 0, 0}}}};
+}
 
 // ---- Names are not paths ----------------------------------------------------
 
@@ -129,31 +163,11 @@ TEST_F(Paths, ResumingACompleteCurriculumIsRefusedAndChangesNothing) {
 TEST_F(Paths, ACheckpointIndexNamingAFolderOutsideTheRunIsRefused) {
   makeVictim();
   // An interrupted run: the manifest says running, the index points away.
-  const std::string out = dir_.path().string() + "/run";
-  trainInto(out);
-  nlohmann::json manifest = nlohmann::json::parse(readFile(out + "/run.json"));
-  manifest["state"] = "running";
-  writeFile(out + "/run.json", manifest.dump(2));
+  const std::string out = interruptedRun();
   fs::create_directories(victim_ + "/checkpoints/round-000001");
   before_ = snapshot(victim_);
-  nlohmann::json index = {{"format", 2},
-                          {"dir", "../victimrun/checkpoints/round-000001"},
-                          {"episode", 1},
-                          {"env_steps", 1},
-                          {"round", 1},
-                          {"counted_episodes", 1},
-                          {"episodes_run", 1},
-                          {"blocked_starts", 0},
-                          {"loss_sum_bits", 0},
-                          {"loss_count", 0},
-                          {"best_success_bits", 0},
-                          {"best_ratio_bits", 0},
-                          {"best_round", 0},
-                          {"has_best", false},
-                          {"wall_seconds", 0.0},
-                          {"explore_rng", {1, 2, 3, 4}},
-                          {"replay_rng", {1, 2, 3, 4}},
-                          {"rounds", {{1, 1, 1, 1, 0, 0, 0, 0}}}};
+  nlohmann::json index = checkpointIndex();
+  index["dir"] = "../victimrun/checkpoints/round-000001";
   writeFile(out + "/checkpoint.json", index.dump());
   const RunResult r = runQplan({"train", config_, "--out", out, "--quiet", "--resume"});
   EXPECT_EQ(r.exit_code, 4) << describe(r);
@@ -165,11 +179,7 @@ TEST_F(Paths, ACheckpointIndexNamingAFolderOutsideTheRunIsRefused) {
 
 TEST_F(Paths, ACheckpointFolderThatIsALinkOutOfTheRunIsRefusedBeforeTraining) {
   makeVictim();
-  const std::string out = dir_.path().string() + "/run";
-  trainInto(out);
-  nlohmann::json manifest = nlohmann::json::parse(readFile(out + "/run.json"));
-  manifest["state"] = "running";
-  writeFile(out + "/run.json", manifest.dump(2));
+  const std::string out = interruptedRun();
   // Checkpoints are written there and older ones removed: through this link
   // the victim's files would go.
   fs::create_directory_symlink(victim_, out + "/checkpoints");
@@ -180,32 +190,9 @@ TEST_F(Paths, ACheckpointFolderThatIsALinkOutOfTheRunIsRefusedBeforeTraining) {
 }
 
 TEST_F(Paths, ACheckpointIndexWithWrongCountsNamesOrFormatIsRefused) {
-  const std::string out = dir_.path().string() + "/run";
-  trainInto(out);
-  nlohmann::json manifest = nlohmann::json::parse(readFile(out + "/run.json"));
-  manifest["state"] = "running";
-  writeFile(out + "/run.json", manifest.dump(2));
+  const std::string out = interruptedRun();
   fs::create_directories(out + "/checkpoints/round-000001");
-  const nlohmann::json good = {{"format", 2},
-                               {"dir", "checkpoints/round-000001"},
-                               {"episode", 20},
-                               {"env_steps", 900},
-                               {"round", 1},
-                               {"counted_episodes", 20},
-                               {"episodes_run", 20},
-                               {"blocked_starts", 0},
-                               {"loss_sum_bits", 0},
-                               {"loss_count", 0},
-                               {"best_success_bits", 0},
-                               {"best_ratio_bits", 0},
-                               {"best_round", 0},
-                               {"has_best", false},
-                               {"wall_seconds", 0.0},
-                               {"explore_rng", {1, 2, 3, 4}},
-                               {"replay_rng", {1, 2, 3, 4}},
-                               {"learn_calls", 10},
-                               {"progress_names", {"exploitation_rate"}},
-                               {"rounds", {{1, 10, 900, 20, {0}, 0, 0, 0}}}};
+  const nlohmann::json good = checkpointIndex();
   const auto refused = [&](const nlohmann::json& index, const std::string& why) {
     writeFile(out + "/checkpoint.json", index.dump());
     const RunResult r = runQplan({"train", config_, "--out", out, "--quiet", "--resume"});

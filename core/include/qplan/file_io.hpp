@@ -22,8 +22,10 @@
 #include <cstdint>
 #include <memory>
 #include <ostream>
+#include <streambuf>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace qplan {
 
@@ -60,6 +62,27 @@ int createPartialFile(const std::string& partial, const std::string& path);
 /// Makes a partial file written by other code (zlib, OMPL) final: fsync,
 /// rename over `path`, fsync the folder. Throws Error naming `path`.
 void commitPartialFile(const std::string& partial, const std::string& path);
+
+/// A write-only streambuf with a 64 KiB buffer; a subclass says how a full
+/// buffer is written out (to a descriptor, through zlib). Once a write has
+/// failed, every later one fails too. Not thread safe.
+class BufferedWriteStreamBuf : public std::streambuf {
+ public:
+  BufferedWriteStreamBuf();
+  /// Writes out what is buffered; false once any write failed.
+  bool flushBuffer();
+  bool failed() const { return failed_; }
+
+ protected:
+  /// Writes all `size` bytes of `data`; false when it could not.
+  virtual bool writeOut(const char* data, std::size_t size) = 0;
+  int_type overflow(int_type ch) override;
+  int sync() override;
+
+ private:
+  std::vector<char> buffer_;
+  bool failed_ = false;
+};
 
 /// An output written in pieces (a CSV, a log): stream() writes to
 /// `path + ".partial"`, commit() makes it final. Destroyed without commit()

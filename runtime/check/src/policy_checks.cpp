@@ -98,7 +98,7 @@ void learnSome(Policy& policy, int calls, std::uint64_t seed, int batch_size = 3
 }
 
 /// The learner's progress values, by name.
-std::vector<ProgressValue> progressOf(const Learner& learner) {
+std::vector<ProgressValue> progressValuesOf(const Learner& learner) {
   std::vector<ProgressValue> values;
   learner.progress(values);
   return values;
@@ -106,7 +106,7 @@ std::vector<ProgressValue> progressOf(const Learner& learner) {
 
 /// The `exploitation_rate` a learner reports; NaN when it reports none.
 double exploitationRateOf(const Learner& learner) {
-  for (const auto& v : progressOf(learner))
+  for (const auto& v : progressValuesOf(learner))
     if (v.name == "exploitation_rate") return v.value;
   return std::nan("");
 }
@@ -172,7 +172,7 @@ void learnReturnsFiniteLossAndWritesEveryTdError(Context& ctx, const PluginUnder
   const auto policy = makePolicy(p, 11);
   Learner* learner = learnerOf(*policy);
   if (!learner) QC_SKIP("does not learn");
-  const std::vector<ProgressValue> first = progressOf(*learner);
+  const std::vector<ProgressValue> first = progressValuesOf(*learner);
   std::vector<std::string> names;
   for (const auto& v : first) names.push_back(v.name);
   const std::string names_problem = progressNamesProblem(names);
@@ -196,7 +196,7 @@ void learnReturnsFiniteLossAndWritesEveryTdError(Context& ctx, const PluginUnder
               "loss " << r.loss << " is not the weighted mean squared TD error "
                       << weighted / batch_size);
     // Progress: finite values under the same names, in the same order.
-    const std::vector<ProgressValue> now = progressOf(*learner);
+    const std::vector<ProgressValue> now = progressValuesOf(*learner);
     QC_ASSERT(now.size() == first.size(),
               "progress() gave " << now.size() << " values, then " << first.size());
     for (std::size_t k = 0; k < now.size(); ++k) {
@@ -320,7 +320,7 @@ void sameSeedGivesBitIdenticalLearning(Context& ctx, const PluginUnderTest& p) {
     const LearnResult rb = lb->learn(batch_b, td_b);
     QC_ASSERT(bitEqual(ra.loss, rb.loss), "learn call " << i << ": losses differ");
     QC_ASSERT(bitEqual(td_a, td_b), "learn call " << i << ": TD errors differ");
-    const auto pa = progressOf(*la), pb = progressOf(*lb);
+    const auto pa = progressValuesOf(*la), pb = progressValuesOf(*lb);
     QC_ASSERT(pa.size() == pb.size(), "learn call " << i << ": progress values differ");
     for (std::size_t k = 0; k < pa.size(); ++k)
       QC_ASSERT(bitEqual(pa[k].value, pb[k].value),
