@@ -125,9 +125,10 @@ std::string PlanCommand::finishParsing() {
   if (!from_bench && !named)
     return "--planner " + options_.planner + ": unknown planner; expected one of " +
            joined(planners_) + " (or a name from --bench-config)";
-  if (!from_bench && planPlannerNeedsPolicy(options_.planner) &&
-      (options_.config.empty() || options_.weights.empty()))
-    return "--planner " + options_.planner + " needs --config and --weights";
+  // --weights may be left out for a policy that needs none; loading says so otherwise.
+  if (!from_bench && planPlannerNeedsPolicy(options_.planner) && options_.config.empty())
+    return "--planner " + options_.planner + " needs --config (and --weights, unless its " +
+           "policy needs none)";
   if (from_bench && (!options_.config.empty() || !options_.weights.empty()))
     return "--config/--weights come from the --bench-config entry; give one or the other";
   parsePlanPoint(start_, true, &options_.start);  // validated by the parser already

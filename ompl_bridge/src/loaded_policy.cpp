@@ -29,6 +29,21 @@ PluginPtr<Sensor> shared(const std::shared_ptr<const Sensor>& sensor) {
   return adoptInProcess<Sensor>(std::make_unique<SharedSensor>(sensor));
 }
 
+/// policy.load(path), its error retyped with `owner` and the path in front.
+void loadWeights(Policy& policy, const std::string& path, const std::string& owner) {
+  try {
+    policy.load(path);
+  } catch (const FileFormatError& e) {
+    throw FileFormatError(owner + ": weights " + path + ": " + e.what());
+  } catch (const ConfigError& e) {
+    throw ConfigError(owner + ": weights " + path + ": " + e.what());
+  } catch (const NonFiniteError& e) {
+    throw NonFiniteError(owner + ": weights " + path + ": " + e.what());
+  } catch (const Error& e) {
+    throw Error(owner + ": weights " + path + ": " + e.what());
+  }
+}
+
 }  // namespace
 
 LoadedPolicy::~LoadedPolicy() = default;
@@ -37,7 +52,6 @@ std::shared_ptr<const LoadedPolicy> LoadedPolicy::load(const PolicyPlannerConfig
                                                        const std::string& owner) {
   const PluginLoader loader =
       config.plugin_search_path.empty() ? PluginLoader() : PluginLoader(config.plugin_search_path);
-  if (config.weights_path.empty()) throw ConfigError(owner + ": no weights path given");
   std::shared_ptr<LoadedPolicy> out(new LoadedPolicy());
   Params environment = config.environment.clone();
   Params sensor_section = environment.child("sensor");
@@ -59,16 +73,11 @@ std::shared_ptr<const LoadedPolicy> LoadedPolicy::load(const PolicyPlannerConfig
       {out->prototype_.actionCount(), grid::actionNames(out->prototype_.actionSet())},
       config.seed};
   configurePlugin(policy_name, policy_section, [&] { policy->configure(policy_section, context); });
-  try {
-    policy->load(config.weights_path);
-  } catch (const FileFormatError& e) {
-    throw FileFormatError(owner + ": weights " + config.weights_path + ": " + e.what());
-  } catch (const ConfigError& e) {
-    throw ConfigError(owner + ": weights " + config.weights_path + ": " + e.what());
-  } catch (const NonFiniteError& e) {
-    throw NonFiniteError(owner + ": weights " + config.weights_path + ": " + e.what());
-  } catch (const Error& e) {
-    throw Error(owner + ": weights " + config.weights_path + ": " + e.what());
+  if (!config.weights_path.empty()) {
+    loadWeights(*policy, config.weights_path, owner);
+  } else if (policy->specs().needs_weights) {
+    throw ConfigError(owner + ": policy '" + policy_name +
+                      "' needs weights (specs().needs_weights) and no weights path was given");
   }
   if (auto info = PluginLoader::provenance(policy))
     out->plugins_.push_back({"policy", std::move(*info)});

@@ -152,7 +152,9 @@ void readReplanningGridAStar(Params& p, PlannerEntry& entry) {
 /// The policy keys of `policy` and `hybrid`; loads the policy.
 PolicyPlannerConfig readPolicy(Params& p, PlannerEntry& entry) {
   const std::string config = resolveConfigPath(p, p.getString("config"));
-  const std::string weights = resolveConfigPath(p, p.getString("weights"));
+  // A policy that needs no weights (specs().needs_weights false) is given none.
+  const std::string weights =
+      p.has("weights") ? resolveConfigPath(p, p.getString("weights")) : std::string();
   PolicyPlannerConfig c = policyPlannerConfigFromFile(config, weights);
   c.max_steps = static_cast<int>(p.getIntIn("max_steps", 1, 1000000, 300));
   c.motion_validator_mask = p.getBool("motion_validator_mask", c.motion_validator_mask);

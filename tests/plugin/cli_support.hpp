@@ -75,6 +75,27 @@ inline std::string joinLines(const std::vector<std::string>& lines) {
   return s;
 }
 
+/// A training config with its policy section replaced by the straight_ahead
+/// test policy (no parameters) and no replay section.
+inline std::string straightAheadConfig(const std::string& config) {
+  std::string out;
+  bool skipping = false;
+  for (const auto& line : splitLines(config)) {
+    if (line.rfind("policy:", 0) == 0) {
+      out += "policy:\n  plugin: straight_ahead\n";
+      skipping = true;
+      continue;
+    }
+    if (line.rfind("replay:", 0) == 0) {
+      skipping = true;
+      continue;
+    }
+    if (skipping && !line.empty() && line[0] != ' ' && line[0] != '#') skipping = false;
+    if (!skipping) out += line + "\n";
+  }
+  return out;
+}
+
 /// Replaces the one line starting with `prefix` by `replacement` (or removes
 /// it when `replacement` is empty); fails the test unless exactly one matches.
 inline std::string replaceLine(const std::string& yaml, const std::string& prefix,

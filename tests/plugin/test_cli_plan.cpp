@@ -277,9 +277,11 @@ TEST(CliPlan, BadInputIsAClearErrorAndWritesNothing) {
       {{"--start", "1,x", "--goal", "3.5,3.5", "--planner", "grid_astar"}, 64, "found 'x'"},
       {{"--start", "1,1", "--goal", "3,3,1", "--planner", "grid_astar"}, 64, "--goal"},
       {{"--start", "1,1", "--goal", "3,3", "--planner", "astar"}, 64, "unknown planner"},
-      {{"--start", "1,1", "--goal", "3,3", "--planner", "policy"},
-       64,
-       "needs --config and --weights"},
+      {{"--start", "1,1", "--goal", "3,3", "--planner", "policy"}, 64, "needs --config"},
+      {{"--start", "1.5,1.5", "--goal", "3.5,3.5", "--planner", "policy", "--config",
+        kStage + "config.yaml"},
+       2,
+       "policy 'double_bp_q' needs weights"},
       {{"--start", "40,1", "--goal", "3.5,3.5", "--planner", "grid_astar"},
        2,
        "--start 40,1: off the map"},
@@ -313,6 +315,24 @@ TEST(CliPlan, BadInputIsAClearErrorAndWritesNothing) {
                                   "3,3", "--planner", "grid_astar", "--out", out});
   EXPECT_EQ(pgm.exit_code, 4) << describe(pgm);
   EXPECT_NE(pgm.err.find("pass the .yaml"), std::string::npos) << describe(pgm);
+}
+
+TEST(CliPlan, APolicyThatNeedsNoWeightsPlansWithoutWeights) {
+  // The test policy that always steps ahead (specs().needs_weights false), in
+  // the dense stage's environment: a plan without --weights, its outcome
+  // recorded and replayed by the verifier like any other.
+  const TempDir tmp("qplan_plan_no_weights");
+  const std::string config = tmp.file("straight.yaml");
+  { std::ofstream(config) << straightAheadConfig(readFile(kStage + "config.yaml")); }
+  const std::string out = tmp.file("out");
+  const RunResult r = runQplan({"plan", kRoom, "--start", "1.5,1.5", "--goal", "3.5,3.5",
+                                "--planner", "policy", "--config", config, "--out", out},
+                               "QPLAN_PLUGIN_PATH=" + shellQuote(QPLAN_TEST_PLUGIN_DIR));
+  ASSERT_EQ(r.exit_code, 0) << describe(r);
+  const auto plan = readJson(out + "/path.json");
+  EXPECT_EQ(plan["planner_type"], "policy") << plan.dump(2);
+  const auto [code, text] = verify(out + "/path.json");
+  EXPECT_EQ(code, 0) << text;
 }
 
 TEST(CliPlan, NumericFlagsRefuseNonFiniteAndOutOfRangeValuesAsUsageErrors) {

@@ -264,27 +264,6 @@ TEST_F(SpecialPluginFiles, AFifoUnderAPluginsNameFirstOnThePathIsRefusedNotSkipp
 
 // ---- a policy that does not learn (plugin ABI 4: Policy without Learner) -------
 
-/// The tiny config with its policy section replaced by the straight_ahead
-/// test policy (no parameters) and no replay section.
-std::string straightAheadConfig(const std::string& tiny) {
-  std::string out;
-  bool skipping = false;
-  for (const auto& line : splitLines(tiny)) {
-    if (line.rfind("policy:", 0) == 0) {
-      out += "policy:\n  plugin: straight_ahead\n";
-      skipping = true;
-      continue;
-    }
-    if (line.rfind("replay:", 0) == 0) {
-      skipping = true;
-      continue;
-    }
-    if (skipping && !line.empty() && line[0] != ' ' && line[0] != '#') skipping = false;
-    if (!skipping) out += line + "\n";
-  }
-  return out;
-}
-
 TEST_F(Cli, APolicyThatDoesNotLearnEvaluatesWithoutWeightsAndIsNotTrained) {
   const std::string config = writeConfig("straight.yaml", straightAheadConfig(config_text_));
   const std::string env = "QPLAN_PLUGIN_PATH=" + shellQuote(QPLAN_TEST_PLUGIN_DIR);

@@ -51,12 +51,13 @@ class LoadedPolicy {
   /// Loads and configures the sensor (config.environment.sensor), the
   /// observation model (config.environment, the same code as grid_env) and
   /// the policy (config.policy, configured with config.seed) with its weights
-  /// (config.weights_path), from config.plugin_search_path (empty: the
-  /// default path). The other fields of `config` are the planners' and are
-  /// not read. `owner` prefixes errors (and the weights path those of the
-  /// weights). Throws ConfigError (no weights path,
-  /// a bad key of either section), PluginError, FileFormatError / Error (the
-  /// weights).
+  /// (config.weights_path; may be empty only for a policy whose
+  /// specs().needs_weights is false, such as a classical controller), from
+  /// config.plugin_search_path (empty: the default path). The other fields
+  /// of `config` are the planners' and are not read. `owner` prefixes errors
+  /// (and the weights path those of the weights). Throws ConfigError (no
+  /// weights path for a policy that needs weights, a bad key of either
+  /// section), PluginError, FileFormatError / Error (the weights).
   static std::shared_ptr<const LoadedPolicy> load(const PolicyPlannerConfig& config,
                                                   const std::string& owner = "LoadedPolicy");
   ~LoadedPolicy();
