@@ -13,7 +13,7 @@ target_link_libraries(qplan_probe_capacity PRIVATE qplan_core qplan_double_bp_q_
 
 # Evidence tool: poses the paper's 5-value state cannot tell apart.
 add_executable(qplan_probe_aliasing probe_state_aliasing.cpp)
-target_link_libraries(qplan_probe_aliasing PRIVATE qplan_core qplan_sector3_impl
+target_link_libraries(qplan_probe_aliasing PRIVATE qplan_core qplan::runtime qplan_sector3_impl
                                                    qplan_ego_patch_impl qplan_grid_env_impl
                                                    qplan_warnings)
 

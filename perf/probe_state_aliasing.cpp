@@ -23,7 +23,7 @@
 #include "qplan/grid/grid_world.hpp"
 #include "qplan/grid/motion.hpp"
 #include "qplan/grid/shortest_path.hpp"
-#include "qplan/task_seeds.hpp"
+#include "qplan/runtime/task_seeds.hpp"
 #include "sector_sensor.hpp"
 #include "task_generator.hpp"
 
@@ -96,8 +96,8 @@ int main(int argc, char** argv) {
   std::vector<GridTask> all_tasks;
   long states = 0;
   for (int i = 0; i < tasks; ++i) {
-    GridTask task =
-        generator.generate(taskSeed(TaskStream::Test, 0, static_cast<std::uint32_t>(i)));
+    GridTask task = generator.generate(
+        runtime::taskSeed(runtime::TaskStream::Test, 0, static_cast<std::uint32_t>(i)));
     const int w = task.map.width();
     const auto cost = costToGoal(task.map, task.goal, CornerCutting::Allow);
     auto costOf = [&](const GridPose& p) {

@@ -17,7 +17,7 @@ namespace qplan::app {
 
 struct BenchCommands::Impl {
   CLI::App* bench = nullptr;
-  BenchOptions options;
+  bench::BenchOptions options;
   std::string config_path;
   std::string out = "runs/bench";
   std::unique_ptr<PlanCommand> plan;
@@ -65,13 +65,13 @@ int BenchCommands::run(const std::string& command_line) {
   Impl& m = *impl_;
   if (m.plan->selected()) return m.plan->run(command_line);
   m.options.command_line = command_line;
-  return runBench(m.config_path, m.out, m.options);
+  return bench::runBench(m.config_path, m.out, m.options);
 }
 
 void BenchCommands::registerSweepCommand(const std::string& python) {
-  BenchOptions options = impl_->options;
+  bench::BenchOptions options = impl_->options;
   options.python = python;
-  registerBenchSweepCommand(options);
+  bench::registerBenchSweepCommand(options);
 }
 
 #else  // built with -DQPLAN_WITH_OMPL=OFF

@@ -64,11 +64,12 @@ Params loadWithOverrides(const std::string& path, const std::vector<std::string>
 }
 
 int runTrain(const std::string& config_path, const std::vector<std::string>& overrides,
-             const std::string& out_dir, bool quiet, const app::TrainingOptions& options) {
+             const std::string& out_dir, bool quiet, const runtime::TrainingOptions& options) {
   Params config = loadWithOverrides(config_path, overrides);
   Progress progress;
-  const auto result = app::train(
-      config, out_dir, quiet ? app::ProgressFn() : app::ProgressFn(std::ref(progress)), options);
+  const auto result = runtime::train(
+      config, out_dir, quiet ? runtime::ProgressFn() : runtime::ProgressFn(std::ref(progress)),
+      options);
   const auto& t = result.test;
   std::printf("trained %zu rounds in %.1f s; weights: %s\n", result.rounds.size(),
               result.train_wall_seconds, result.weights_path.c_str());
@@ -86,8 +87,8 @@ int runEval(const std::string& config_path, const std::vector<std::string>& over
             const std::string& dump_path) {
   Params config = loadWithOverrides(config_path, overrides);
   PluginLoader loader;
-  auto env = app::makeEnvironment(loader, config.child("environment"));
-  auto policy = app::makePolicy(loader, config.child("policy"), *env, 0);
+  auto env = runtime::makeEnvironment(loader, config.child("environment"));
+  auto policy = runtime::makePolicy(loader, config.child("policy"), *env, 0);
   if (!weights.empty()) {
     policy->load(weights);
   } else if (policy->specs().needs_weights) {
@@ -95,16 +96,16 @@ int runEval(const std::string& config_path, const std::vector<std::string>& over
                  "qplan: usage error: --weights is required: policy '%s' acts from trained "
                  "parameters; give --weights FILE (the weights.qpw of a run)\n",
                  config.child("policy").getString("plugin").c_str());
-    return app::kExitUsage;
+    return runtime::kExitUsage;
   }
 
-  std::unique_ptr<app::EpisodeDumpFile> dump;
-  if (!dump_path.empty()) dump = std::make_unique<app::EpisodeDumpFile>(dump_path);
-  const auto report = app::evaluate(*env, *policy, TaskStream::Test, seed, episodes,
-                                    dump ? &dump->stream() : nullptr);
+  std::unique_ptr<runtime::EpisodeDumpFile> dump;
+  if (!dump_path.empty()) dump = std::make_unique<runtime::EpisodeDumpFile>(dump_path);
+  const auto report = runtime::evaluate(*env, *policy, runtime::TaskStream::Test, seed, episodes,
+                                        dump ? &dump->stream() : nullptr);
   if (dump) dump->commit();
   if (json) {
-    std::printf("%s\n", app::toJson(report).c_str());
+    std::printf("%s\n", runtime::toJson(report).c_str());
   } else {
     std::printf("success %.1f%% [%.1f, %.1f] on %ld tasks; path ratio %.3f; %.2f s\n",
                 100 * report.success_rate, 100 * report.success_ci95[0],
@@ -135,15 +136,16 @@ std::string sweepReportScript() {
 int runReport(const std::vector<std::string>& dirs, const std::string& out) {
   std::vector<std::string> args = dirs;
   if (!out.empty()) args.insert(args.end(), {"--out", out});
-  return app::runReportStep("qplan", app::systemPython(), reportScript(), args,
-                            "no report was written (QPLAN_REPORT_SCRIPT names another script)");
+  return runtime::runReportStep("qplan", runtime::systemPython(), reportScript(), args,
+                                "no report was written (QPLAN_REPORT_SCRIPT names another script)");
 }
 
-int runCurriculum(const std::string& path, const app::CurriculumOptions& options,
+int runCurriculum(const std::string& path, const runtime::CurriculumOptions& options,
                   const std::string& out_dir, bool quiet, bool report) {
   Progress progress;
-  const auto runs = app::runCurriculum(
-      path, out_dir, options, quiet ? app::ProgressFn() : app::ProgressFn(std::ref(progress)));
+  const auto runs = runtime::runCurriculum(
+      path, out_dir, options,
+      quiet ? runtime::ProgressFn() : runtime::ProgressFn(std::ref(progress)));
   std::printf("%-18s %-10s %8s %16s %8s %8s %8s %7s %8s\n", "algorithm", "stage", "success",
               "95% CI", "collide", "truncate", "deadlock", "ratio", "train s");
   for (const auto& run : runs) {
@@ -189,7 +191,7 @@ int runPlugins() {
 constexpr int kExitChecksFailed = 5;
 
 /// Parses the command line. Returns -1 to go on, or the exit code: 0 after
-/// --help or --version, app::kExitUsage after a usage error (printed on stderr
+/// --help or --version, runtime::kExitUsage after a usage error (printed on stderr
 /// with the usage of the subcommand concerned), whatever code CLI11 uses.
 int parseCommandLine(CLI::App& cli, int argc, char** argv) {
   // CLI11 reports an unknown first word only as "A subcommand is required".
@@ -205,7 +207,7 @@ int parseCommandLine(CLI::App& cli, int argc, char** argv) {
       std::fprintf(stderr,
                    "qplan: unknown subcommand '%s'; the subcommands are: %s (see qplan --help)\n",
                    word.c_str(), names.c_str());
-      return app::kExitUsage;
+      return runtime::kExitUsage;
     }
   }
   try {
@@ -216,7 +218,7 @@ int parseCommandLine(CLI::App& cli, int argc, char** argv) {
     std::fprintf(stderr, "qplan: usage error: ");
     std::fflush(stderr);
     cli.exit(e);
-    return app::kExitUsage;
+    return runtime::kExitUsage;
   }
   return -1;
 }
@@ -323,7 +325,7 @@ int main(int argc, char** argv) {
 
   auto* curriculum = cli.add_subcommand(
       "curriculum", "Train every stage of a transfer curriculum for every algorithm, then report");
-  app::CurriculumOptions curriculum_options;
+  runtime::CurriculumOptions curriculum_options;
   bool no_report = false;
   curriculum->add_option("config", config_path, "Curriculum YAML")->required();
   curriculum->add_option("--out", out_dir, "Output folder")->required()->check(non_empty);
@@ -360,7 +362,7 @@ int main(int argc, char** argv) {
 
   auto* sweep = cli.add_subcommand(
       "sweep", "Run the jobs of a sweep file (seeds x configs x ...), one process per job");
-  app::SweepOptions sweep_options;
+  runtime::SweepOptions sweep_options;
   std::string sweep_path;
   sweep->add_option("sweep", sweep_path, "Sweep YAML (docs/scale-out.md)")->required();
   sweep->add_option("--out", sweep_options.out, "Sweep folder (default: the file's `out`)")
@@ -375,7 +377,7 @@ int main(int argc, char** argv) {
 
   auto* merge = cli.add_subcommand(
       "merge", "Merge a sweep's finished jobs: table over seeds, merged benches, report");
-  app::MergeOptions merge_options;
+  runtime::MergeOptions merge_options;
   std::string merge_dir;
   merge->add_option("dir", merge_dir, "Sweep folder (holds sweep.json)")
       ->required()
@@ -400,16 +402,16 @@ int main(int argc, char** argv) {
   if (const std::string usage = bench_commands.finishParsing(); !usage.empty()) {
     std::fprintf(stderr, "qplan: usage error: %s\nRun with --help for more information.\n",
                  usage.c_str());
-    return app::kExitUsage;
+    return runtime::kExitUsage;
   }
   std::string command_line;
   for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
-  const app::FolderMode folder = resume      ? app::FolderMode::Resume
-                                 : overwrite ? app::FolderMode::Overwrite
-                                             : app::FolderMode::Fresh;
+  const runtime::FolderMode folder = resume      ? runtime::FolderMode::Resume
+                                     : overwrite ? runtime::FolderMode::Overwrite
+                                                 : runtime::FolderMode::Fresh;
   try {
     if (*train) {
-      app::TrainingOptions options;
+      runtime::TrainingOptions options;
       options.command_line = command_line;
       options.folder = folder;
       return runTrain(config_path, overrides, out_dir, quiet, options);
@@ -423,20 +425,20 @@ int main(int argc, char** argv) {
     if (*report) return runReport(report_dirs, report_out);
     if (bench_commands.selected()) return bench_commands.run(command_line);
     if (*sweep) {
-      bench_commands.registerSweepCommand(app::systemPython());
-      return app::runSweep(sweep_path, sweep_options);
+      bench_commands.registerSweepCommand(runtime::systemPython());
+      return runtime::runSweep(sweep_path, sweep_options);
     }
     if (*merge) {
-      merge_options.python = app::systemPython();
+      merge_options.python = runtime::systemPython();
       bench_commands.registerSweepCommand(merge_options.python);
       merge_options.report_script = sweepReportScript();
-      return app::runMerge(merge_dir, merge_options);
+      return runtime::runMerge(merge_dir, merge_options);
     }
     if (*eval) return runEval(config_path, overrides, weights, episodes, seed, json, dump_path);
     if (*check_plugin) return runCheckPlugin(check_target, overrides);
     return runPlugins();
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "qplan: %s: %s\n", app::errorLabelOf(e), e.what());
-    return app::exitCodeOf(e);
+    std::fprintf(stderr, "qplan: %s: %s\n", runtime::errorLabelOf(e), e.what());
+    return runtime::exitCodeOf(e);
   }
 }

@@ -106,8 +106,8 @@ bridge::PlannerEntry readEntry(const PlanOptions& options, double* robot_radius)
                                     : root.getDoubleIn("time_limit", 1e-3, 3600.0, 1.0);
     Params planners = root.child("planners");
     // The same rule as `qplan bench` reading that file.
-    requireOutputName(planners, options.planner, options.planner,
-                      "a planner name (a CSV field and a job id)");
+    runtime::requireOutputName(planners, options.planner, options.planner,
+                               "a planner name (a CSV field and a job id)");
     if (!planners.has(options.planner))
       throw ConfigError(options.bench_config + ": no planner named '" + options.planner +
                         "' under `planners` (it has " + joined(planners.keys()) + ")");

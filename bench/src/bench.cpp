@@ -12,7 +12,7 @@
 
 namespace fs = std::filesystem;
 
-namespace qplan::app {
+namespace qplan::bench {
 
 int runBench(const std::string& config_path, const std::string& out_dir,
              const BenchOptions& options) {
@@ -20,12 +20,12 @@ int runBench(const std::string& config_path, const std::string& out_dir,
   selection.task_sets = options.task_sets;
   selection.planners = options.planners;
   if (!options.shard.empty())
-    parseShard(options.shard, "--shard", selection.shard, selection.shards);
+    runtime::parseShard(options.shard, "--shard", selection.shard, selection.shards);
   // Everything (maps, plugins, weights) is validated before the first run.
   const BenchConfig config =
       readBenchConfig(config_path, options.overrides, selection, OmplSeeding::BeforePlanners);
   // Never over another kind of run's folder (its manifest would be lost).
-  const nlohmann::json previous = readManifest(out_dir);
+  const nlohmann::json previous = runtime::readManifest(out_dir);
   if (!previous.is_null() && previous.value("kind", "") != "bench")
     throw ConfigError("--out " + out_dir + ": the folder holds a qplan " +
                       previous.value("kind", std::string("?")) +
@@ -37,7 +37,7 @@ int runBench(const std::string& config_path, const std::string& out_dir,
   fields["config_hash"] = config.config_hash;
   fields["plugins"] = nlohmann::json::array();  // summary.json lists each learned planner's
   fields["shard"] = {{"index", selection.shard}, {"count", selection.shards}};
-  RunManifest manifest(out_dir, fields);
+  runtime::RunManifest manifest(out_dir, fields);
   manifest.running();
   try {
     BenchReport report(config, out_dir);
@@ -55,4 +55,4 @@ int runBench(const std::string& config_path, const std::string& out_dir,
   }
 }
 
-}  // namespace qplan::app
+}  // namespace qplan::bench

@@ -18,11 +18,11 @@
 #include "qplan/runtime/components.hpp"
 #include "qplan/runtime/output_names.hpp"
 #include "qplan/runtime/run_folder.hpp"
-#include "qplan/task_seeds.hpp"
+#include "qplan/runtime/task_seeds.hpp"
 
 namespace fs = std::filesystem;
 
-namespace qplan::app {
+namespace qplan::bench {
 
 namespace {
 
@@ -59,12 +59,12 @@ void readGeneratedTasks(Params& s, std::uint32_t seed, TaskSet& set) {
   const auto count = s.getIntIn("tasks", 1, 1000000, 200);
   Params env_root = loadConfigFile(env_config);
   PluginLoader loader;
-  auto env = makeEnvironment(loader, env_root.child("environment"));
+  auto env = runtime::makeEnvironment(loader, env_root.child("environment"));
   if (!gridEpisodeSource(*env))
     s.fail("environment", "the environment of " + env_config + " is not grid based");
   for (std::uint32_t i = 0; static_cast<std::int64_t>(set.tasks.size()) < count; ++i) {
     if (i >= 10 * count) s.fail("tasks", "too few tasks are feasible without corner cutting");
-    env->reset(taskSeed(TaskStream::Test, seed, i));
+    env->reset(runtime::taskSeed(runtime::TaskStream::Test, seed, i));
     const GridEpisode& e = gridEpisodeSource(*env)->gridEpisode();
     BenchTask t;
     t.map = std::make_shared<const GridMap>(e.map);
@@ -212,7 +212,7 @@ std::vector<TaskSet> readTaskSets(Params root, std::uint32_t seed, double robot_
   if (sets.keys().empty()) sets.fail("task_sets", "expected at least one task set");
   // Names first: they become file names (<set>.log, CSV fields, sweep job ids).
   for (const std::string& name : sets.keys())
-    requireOutputName(sets, name, name, "a task set name");
+    runtime::requireOutputName(sets, name, name, "a task set name");
   std::vector<TaskSet> out;
   for (const std::string& name : sets.keys()) {
     Params s = sets.child(name);
@@ -251,7 +251,7 @@ std::vector<bridge::PlannerEntry> readPlanners(Params root, double default_time,
   const bridge::PlannerRegistry registry;
   std::vector<bridge::PlannerEntry> out;
   for (const std::string& name : planners.keys())
-    requireOutputName(planners, name, name, "a planner name (a CSV field and a job id)");
+    runtime::requireOutputName(planners, name, name, "a planner name (a CSV field and a job id)");
   for (const std::string& name : planners.keys())
     out.push_back(registry.read(name, planners.child(name), default_time, default_simplify));
   return out;
@@ -334,9 +334,9 @@ std::string inputsHash(const BenchConfig& c) {
     if (it != map_hashes.end()) return it->second;
     std::string rows;
     for (const auto& r : m.toRows()) rows += r + "\n";
-    return map_hashes[&m] =
-               hashText(rows + std::to_string(m.resolution()) + " " +
-                        std::to_string(m.origin().x()) + " " + std::to_string(m.origin().y()));
+    return map_hashes[&m] = runtime::hashText(rows + std::to_string(m.resolution()) + " " +
+                                              std::to_string(m.origin().x()) + " " +
+                                              std::to_string(m.origin().y()));
   };
   for (const auto& set : c.task_sets) {
     text += "set " + set.name + "\n";
@@ -350,11 +350,11 @@ std::string inputsHash(const BenchConfig& c) {
     if (!p.policy) continue;
     text += "policy " + p.name + " " + toYaml(p.policy->policySection()) +
             toYaml(p.policy->environmentSection()) + " weights " +
-            hashText(readInputFile(p.policy->weightsPath(), "weights file", InputKind::DataFile,
-                                   kMaxDataFileBytes)) +
+            runtime::hashText(readInputFile(p.policy->weightsPath(), "weights file",
+                                            InputKind::DataFile, kMaxDataFileBytes)) +
             "\n";
   }
-  return hashText(text);
+  return runtime::hashText(text);
 }
 
 /// The config as written (after --set) and the selection.
@@ -364,7 +364,7 @@ std::string hashOf(const Params& root, const BenchSelection& selection) {
   if (selection.shards > 1)
     text +=
         "shard: " + std::to_string(selection.shard) + "/" + std::to_string(selection.shards) + "\n";
-  return hashText(text);
+  return runtime::hashText(text);
 }
 
 }  // namespace
@@ -396,11 +396,11 @@ BenchConfig readBenchConfig(const std::string& config_path,
   // so that an edited map, scenario, environment config or weights file is
   // another run (`qplan sweep` never skips it; `qplan merge` never mixes it).
   c.inputs_hash = inputsHash(c);
-  c.config_hash = hashText(c.config_hash + c.inputs_hash);
+  c.config_hash = runtime::hashText(c.config_hash + c.inputs_hash);
   applySelection(c, selection);
   // The largest limit of the planners that run (Benchmark's own limit).
   for (const auto& p : c.planners) c.max_time_limit = std::max(c.max_time_limit, p.time_limit);
   return c;
 }
 
-}  // namespace qplan::app
+}  // namespace qplan::bench

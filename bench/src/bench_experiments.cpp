@@ -7,7 +7,7 @@
 
 namespace ot = ompl::tools;
 
-namespace qplan::app {
+namespace qplan::bench {
 
 namespace {
 
@@ -88,7 +88,7 @@ std::string experimentsFileName(const std::string& task_set) {
 }
 
 std::vector<TaskExperiment> readExperimentsFile(const std::string& path) {
-  DumpLineReader reader(path);
+  runtime::DumpLineReader reader(path);
   std::vector<TaskExperiment> out;
   std::string line;
   while (reader.next(line)) {
@@ -104,4 +104,4 @@ std::vector<TaskExperiment> readExperimentsFile(const std::string& path) {
   return out;
 }
 
-}  // namespace qplan::app
+}  // namespace qplan::bench

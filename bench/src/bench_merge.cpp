@@ -15,7 +15,7 @@
 
 namespace fs = std::filesystem;
 
-namespace qplan::app {
+namespace qplan::bench {
 
 namespace {
 
@@ -63,7 +63,7 @@ class ShardLines {
   }
 
  private:
-  DumpLineReader reader_;
+  runtime::DumpLineReader reader_;
 };
 
 }  // namespace
@@ -76,7 +76,7 @@ nlohmann::json mergeBenchShards(const std::vector<std::string>& shard_dirs,
   std::vector<nlohmann::json> summaries;
   for (std::size_t i = 0; i < n; ++i) {
     const std::string path = shard_dirs[i] + "/summary.json";
-    summaries.push_back(readJsonFile(path, "bench summary"));
+    summaries.push_back(runtime::readJsonFile(path, "bench summary"));
     const auto& s = summaries.back();
     const nlohmann::json expected_shard = {{"index", i}, {"count", n}};
     if (n > 1 && s.value("shard", nlohmann::json()) != expected_shard)
@@ -107,7 +107,7 @@ nlohmann::json mergeBenchShards(const std::vector<std::string>& shard_dirs,
   }
   AtomicOutputFile csv_out(out_dir + "/results.csv");
   csv_out.stream() << resultsCsvHeader() << '\n';
-  EpisodeDumpFile paths_out(out_dir + "/paths.jsonl.gz");
+  runtime::EpisodeDumpFile paths_out(out_dir + "/paths.jsonl.gz");
   nlohmann::json header;
   for (const char* key : {"config", "seed", "robot_radius_cells", "inputs_hash", "plugins"})
     if (first.contains(key)) header[key] = first[key];
@@ -174,4 +174,4 @@ nlohmann::json mergeBenchShards(const std::vector<std::string>& shard_dirs,
   return merged;
 }
 
-}  // namespace qplan::app
+}  // namespace qplan::bench

@@ -14,14 +14,14 @@
 
 namespace fs = std::filesystem;
 
-namespace qplan::app {
+namespace qplan::bench {
 
 namespace {
 
 /// The sensor and policy plugin files of a learned planner, in `qplan
 /// train`'s summary.json format.
 nlohmann::json pluginsOf(const bridge::LoadedPolicy& policy) {
-  LoadedPlugins loaded;
+  runtime::LoadedPlugins loaded;
   for (const auto& p : policy.plugins()) loaded.push_back({p.role, p.info});
   return nlohmann::json::parse(toJson(loaded));
 }
@@ -131,7 +131,7 @@ void BenchReport::endTaskSet(const TaskSet& set, const bridge::MergedBenchmarkLo
 void BenchReport::beginTaskSet(const TaskSet& set) {
   if (config_.selection.shards > 1)
     experiments_ =
-        std::make_unique<EpisodeDumpFile>(out_dir_ + "/" + experimentsFileName(set.name));
+        std::make_unique<runtime::EpisodeDumpFile>(out_dir_ + "/" + experimentsFileName(set.name));
 }
 
 void BenchReport::finish(double wall_time_s) {
@@ -182,15 +182,15 @@ int writeBenchDatabase(const std::string& out_dir, const std::vector<std::string
   args.push_back("-d");
   args.push_back(partial);
   const std::string log_out = out_dir + "/ompl_benchmark_statistics.txt";
-  if (runProcess(args, log_out) != 0)
+  if (runtime::runProcess(args, log_out) != 0)
     throw Error("ompl_benchmark_statistics failed; see " + log_out);
   const std::string count_out = out_dir + "/bench.db.runs";
-  const int rc = runProcess({options.python, "-c",
-                             "import sqlite3, sys\n"
-                             "print(sqlite3.connect(sys.argv[1]).execute("
-                             "'SELECT COUNT(*) FROM runs').fetchone()[0])",
-                             partial},
-                            count_out);
+  const int rc = runtime::runProcess({options.python, "-c",
+                                      "import sqlite3, sys\n"
+                                      "print(sqlite3.connect(sys.argv[1]).execute("
+                                      "'SELECT COUNT(*) FROM runs').fetchone()[0])",
+                                      partial},
+                                     count_out);
   long rows = -1;
   if (rc == 0) std::ifstream(count_out) >> rows;
   fs::remove(count_out);
@@ -201,4 +201,4 @@ int writeBenchDatabase(const std::string& out_dir, const std::vector<std::string
   return rows == static_cast<long>(expected) ? 0 : 1;
 }
 
-}  // namespace qplan::app
+}  // namespace qplan::bench

@@ -21,7 +21,7 @@ namespace ob = ompl::base;
 namespace og = ompl::geometric;
 namespace ot = ompl::tools;
 
-namespace qplan::app {
+namespace qplan::bench {
 
 namespace {
 
@@ -124,4 +124,4 @@ void runBenchTasks(const BenchConfig& config, BenchSink& sink, bool quiet) {
   }
 }
 
-}  // namespace qplan::app
+}  // namespace qplan::bench

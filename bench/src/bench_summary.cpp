@@ -6,9 +6,9 @@
 
 #include "qplan/errors.hpp"
 #include "qplan/runtime/output_names.hpp"
-#include "qplan/stats.hpp"
+#include "qplan/runtime/stats.hpp"
 
-namespace qplan::app {
+namespace qplan::bench {
 
 namespace {
 
@@ -160,10 +160,10 @@ SummaryTaskSet summaryTaskSetFromJson(const nlohmann::json& j, const std::string
   // <set>.experiments.jsonl.gz; planner names are rows: the one name rule,
   // as when the bench config was read.
   const auto require = [&where](const std::string& key, const std::string& name) {
-    const std::string problem = outputNameProblem(name);
+    const std::string problem = runtime::outputNameProblem(name);
     if (!problem.empty())
       throw FileFormatError(where + ": task_set_plan: " + key + ": " + problem + "; expected " +
-                            outputNameRule() +
+                            runtime::outputNameRule() +
                             " (a bench writes no other; merge joins it to paths)");
   };
   require("name", s.name);
@@ -223,7 +223,7 @@ void BenchSummary::endTaskSet(const SummaryTaskSet& set) {
   for (const SummaryPlanner& entry : set.planners) {
     const Tally& t = tally_[entry.name];
     const double success = static_cast<double>(t.successes) / t.runs;
-    const auto [lo, hi] = wilsonInterval95(t.successes, t.runs);
+    const auto [lo, hi] = runtime::wilsonInterval95(t.successes, t.runs);
     const double ratio = mean(t.ratios), sratio = mean(t.simplified_ratios);
     const double median_ms = 1e3 * quantile(t.times, 0.5), p95_ms = 1e3 * quantile(t.times, 0.95);
     const double checks = quantile(t.checks, 0.5);
@@ -265,4 +265,4 @@ nlohmann::json BenchSummary::json(const nlohmann::json& extra) const {
   return out;
 }
 
-}  // namespace qplan::app
+}  // namespace qplan::bench

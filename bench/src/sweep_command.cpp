@@ -4,11 +4,11 @@
 #include "qplan/bench/bench_merge.hpp"
 #include "qplan/runtime/sweep_commands.hpp"
 
-namespace qplan::app {
+namespace qplan::bench {
 
 void registerBenchSweepCommand(const BenchOptions& options) {
-  SweepCommand command;
-  command.config_hash = [](const SweepJob& job) {
+  runtime::SweepCommand command;
+  command.config_hash = [](const runtime::SweepJob& job) {
     std::vector<std::string> overrides = job.overrides;
     if (job.seed >= 0) overrides.push_back("seed=" + std::to_string(job.seed));
     BenchSelection selection;
@@ -22,7 +22,7 @@ void registerBenchSweepCommand(const BenchOptions& options) {
                                    const std::string& out_dir) {
     return mergeBenchShards(shard_dirs, out_dir, options);
   };
-  registerSweepCommand("bench", std::move(command));
+  runtime::registerSweepCommand("bench", std::move(command));
 }
 
-}  // namespace qplan::app
+}  // namespace qplan::bench

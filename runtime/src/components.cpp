@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
-namespace qplan::app {
+namespace qplan::runtime {
 
 namespace {
 /// Prefixes load errors with the config location that named the plugin.
@@ -113,4 +113,4 @@ std::string toJson(const LoadedPlugins& loaded) {
   return list.dump();
 }
 
-}  // namespace qplan::app
+}  // namespace qplan::runtime

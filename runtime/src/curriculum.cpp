@@ -17,7 +17,7 @@
 #include "qplan/runtime/run_folder.hpp"
 #include "training_checkpoint.hpp"
 
-namespace qplan::app {
+namespace qplan::runtime {
 
 namespace fs = std::filesystem;
 
@@ -352,4 +352,4 @@ std::vector<CurriculumRun> runCurriculum(const std::string& curriculum_path,
   return runs;
 }
 
-}  // namespace qplan::app
+}  // namespace qplan::runtime

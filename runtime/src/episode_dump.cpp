@@ -10,7 +10,7 @@
 #include "qplan/errors.hpp"
 #include "qplan/file_io.hpp"
 
-namespace qplan::app {
+namespace qplan::runtime {
 
 namespace {
 
@@ -164,4 +164,4 @@ bool DumpLineReader::next(std::string& line) {
   }
 }
 
-}  // namespace qplan::app
+}  // namespace qplan::runtime

@@ -6,9 +6,9 @@
 #include <cmath>
 
 #include "qplan/grid/grid_episode.hpp"
-#include "qplan/stats.hpp"
+#include "qplan/runtime/stats.hpp"
 
-namespace qplan::app {
+namespace qplan::runtime {
 
 namespace {
 
@@ -148,4 +148,4 @@ std::string toJson(const EvalReport& r) {
   return j.dump();
 }
 
-}  // namespace qplan::app
+}  // namespace qplan::runtime

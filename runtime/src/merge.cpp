@@ -14,14 +14,14 @@
 #include "qplan/runtime/output_names.hpp"
 #include "qplan/runtime/process.hpp"
 #include "qplan/runtime/run_folder.hpp"
+#include "qplan/runtime/stats.hpp"
 #include "qplan/runtime/sweep_commands.hpp"
 #include "qplan/runtime/sweep_file.hpp"
-#include "qplan/stats.hpp"
 
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
 
-namespace qplan::app {
+namespace qplan::runtime {
 
 namespace {
 
@@ -271,4 +271,4 @@ int runMerge(const std::string& dir, const MergeOptions& options) {
   return partial && !options.allow_partial ? 1 : 0;
 }
 
-}  // namespace qplan::app
+}  // namespace qplan::runtime

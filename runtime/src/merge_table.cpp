@@ -8,12 +8,12 @@
 #include "qplan/errors.hpp"
 #include "qplan/file_io.hpp"
 #include "qplan/runtime/episode_dump.hpp"
-#include "qplan/stats.hpp"
+#include "qplan/runtime/stats.hpp"
 
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
 
-namespace qplan::app {
+namespace qplan::runtime {
 
 namespace {
 
@@ -153,4 +153,4 @@ void writeEpisodes(Table& table, const fs::path& staging) {
   }
 }
 
-}  // namespace qplan::app
+}  // namespace qplan::runtime

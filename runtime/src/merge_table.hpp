@@ -13,7 +13,7 @@
 
 #include "qplan/runtime/sweep_file.hpp"
 
-namespace qplan::app {
+namespace qplan::runtime {
 
 /// One row of the table: a config, variant, algorithm and stage over seeds.
 struct Row {
@@ -56,4 +56,4 @@ void writeTable(Table& table, const Sweep& sweep, const nlohmann::json& paper,
 /// concatenated in seed order (rows without episodes have no file).
 void writeEpisodes(Table& table, const std::filesystem::path& staging);
 
-}  // namespace qplan::app
+}  // namespace qplan::runtime

@@ -4,7 +4,7 @@
 
 #include "qplan/params.hpp"
 
-namespace qplan::app {
+namespace qplan::runtime {
 
 namespace {
 
@@ -50,4 +50,4 @@ void requireOutputName(const Params& section, const std::string& key, std::strin
   if (!problem.empty()) section.fail(key, what + ": " + problem + "; expected " + outputNameRule());
 }
 
-}  // namespace qplan::app
+}  // namespace qplan::runtime

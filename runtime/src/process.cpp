@@ -13,7 +13,7 @@
 #include "qplan/errors.hpp"
 #include "qplan/file_io.hpp"
 
-namespace qplan::app {
+namespace qplan::runtime {
 
 int runProcess(const std::vector<std::string>& args, const std::string& output_path,
                ProcessUsage* usage) {
@@ -92,4 +92,4 @@ int runReportStep(const std::string& who, const std::string& python, const std::
   return 1;
 }
 
-}  // namespace qplan::app
+}  // namespace qplan::runtime

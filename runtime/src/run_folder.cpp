@@ -14,7 +14,7 @@
 #include "qplan/plugin.hpp"
 #include "qplan/version.hpp"
 
-namespace qplan::app {
+namespace qplan::runtime {
 
 namespace fs = std::filesystem;
 
@@ -197,4 +197,4 @@ void requireSameRun(const std::string& dir, const nlohmann::json& manifest,
   }
 }
 
-}  // namespace qplan::app
+}  // namespace qplan::runtime

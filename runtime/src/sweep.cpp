@@ -29,7 +29,7 @@
 
 namespace fs = std::filesystem;
 
-namespace qplan::app {
+namespace qplan::runtime {
 
 namespace {
 
@@ -440,4 +440,4 @@ int runSweep(const std::string& sweep_path, const SweepOptions& options) {
   return failed + busy == 0 ? 0 : 1;
 }
 
-}  // namespace qplan::app
+}  // namespace qplan::runtime

@@ -4,7 +4,7 @@
 
 #include "qplan/errors.hpp"
 
-namespace qplan::app {
+namespace qplan::runtime {
 
 namespace {
 
@@ -28,4 +28,4 @@ const SweepCommand& sweepCommand(const std::string& name) {
   return it->second;
 }
 
-}  // namespace qplan::app
+}  // namespace qplan::runtime

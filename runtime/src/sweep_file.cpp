@@ -14,7 +14,7 @@
 
 namespace fs = std::filesystem;
 
-namespace qplan::app {
+namespace qplan::runtime {
 
 namespace {
 
@@ -381,4 +381,4 @@ Sweep readSweepFile(const std::string& path) {
   return sweep;
 }
 
-}  // namespace qplan::app
+}  // namespace qplan::runtime

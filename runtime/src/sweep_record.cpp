@@ -13,7 +13,7 @@
 
 namespace fs = std::filesystem;
 
-namespace qplan::app {
+namespace qplan::runtime {
 
 namespace {
 
@@ -200,4 +200,4 @@ Sweep readSweepFromRecord(const std::string& path) {
   return s;
 }
 
-}  // namespace qplan::app
+}  // namespace qplan::runtime

@@ -19,7 +19,7 @@
 #include "training_checkpoint.hpp"
 #include "training_metrics.hpp"
 
-namespace qplan::app {
+namespace qplan::runtime {
 
 namespace fs = std::filesystem;
 
@@ -454,4 +454,4 @@ TrainingResult train(Params config, const std::string& out_dir, const ProgressFn
   }
 }
 
-}  // namespace qplan::app
+}  // namespace qplan::runtime

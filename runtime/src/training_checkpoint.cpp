@@ -10,7 +10,7 @@
 #include "qplan/file_io.hpp"
 #include "qplan/runtime/run_folder.hpp"
 
-namespace qplan::app {
+namespace qplan::runtime {
 
 namespace fs = std::filesystem;
 
@@ -204,4 +204,4 @@ void removeCheckpoints(const fs::path& out) {
   fs::remove(out / kIndex);
 }
 
-}  // namespace qplan::app
+}  // namespace qplan::runtime

@@ -17,7 +17,7 @@
 #include "qplan/rng.hpp"
 #include "qplan/runtime/training.hpp"
 
-namespace qplan::app {
+namespace qplan::runtime {
 
 /// Everything of the training loop that carries over from one episode to the
 /// next. Taken at an episode boundary: environments reset from a seed per
@@ -64,4 +64,4 @@ void requireCheckpointFolderInside(const std::filesystem::path& out);
 /// Removes checkpoint.json and checkpoints/ (a complete run needs neither).
 void removeCheckpoints(const std::filesystem::path& out);
 
-}  // namespace qplan::app
+}  // namespace qplan::runtime

@@ -6,7 +6,7 @@
 
 #include "qplan/errors.hpp"
 
-namespace qplan::app {
+namespace qplan::runtime {
 
 namespace {
 
@@ -78,4 +78,4 @@ std::vector<double> progressOf(const Learner& learner, const std::string& policy
   return values;
 }
 
-}  // namespace qplan::app
+}  // namespace qplan::runtime

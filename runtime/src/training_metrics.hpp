@@ -9,7 +9,7 @@
 #include "qplan/learner.hpp"
 #include "qplan/runtime/training.hpp"
 
-namespace qplan::app {
+namespace qplan::runtime {
 
 /// metrics.csv of `result`: the header, then one row per round.
 std::string metricsCsv(const TrainingResult& result);
@@ -24,4 +24,4 @@ std::vector<double> progressOf(const Learner& learner, const std::string& policy
 /// A double for messages: "%.17g", or nan / inf / -inf.
 std::string formatValue(double v);
 
-}  // namespace qplan::app
+}  // namespace qplan::runtime

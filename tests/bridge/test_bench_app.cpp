@@ -79,8 +79,8 @@ fs::path writeConfig(const fs::path& dir, const std::string& text) {
   return path;
 }
 
-app::BenchOptions options() {
-  app::BenchOptions o;
+bench::BenchOptions options() {
+  bench::BenchOptions o;
   o.quiet = true;
   o.statistics_script = QPLAN_OMPL_BENCHMARK_STATISTICS;
   o.python = QPLAN_SYSTEM_PYTHON;
@@ -108,7 +108,7 @@ TEST(BenchApp, WritesEveryOutputAndTheDatabaseConverts) {
   fs::remove_all(dir);
   const fs::path config = writeConfig(dir, smallConfig());
   const fs::path out = dir / "out";
-  ASSERT_EQ(app::runBench(config.string(), out.string(), options()), 0);
+  ASSERT_EQ(bench::runBench(config.string(), out.string(), options()), 0);
 
   // 7 tasks x 5 planners, one CSV row each (plus the header).
   EXPECT_EQ(countLines(out / "results.csv"), 1 + 7 * 5);
@@ -195,9 +195,9 @@ TEST(BenchApp, UnknownObstaclesRunInTheTrueWorldAndEverySuccessReplaysThere) {
                       "  Replanning: {type: grid_astar_replanning, sensor_range: 3}\n"
                       "  RRTConnect: {type: ompl, time_limit: 30, simplify_time: 0.05}\n");
   const fs::path out = dir / "out";
-  app::BenchOptions o = options();
+  bench::BenchOptions o = options();
   o.statistics_script.clear();  // no bench.db needed here
-  ASSERT_EQ(app::runBench(config.string(), out.string(), o), 0);
+  ASSERT_EQ(bench::runBench(config.string(), out.string(), o), 0);
   EXPECT_EQ(countLines(out / "results.csv"), 1 + 12 * 2 + 12 * 3);
 
   std::ifstream js(out / "summary.json");
@@ -278,7 +278,7 @@ TEST(BenchApp, RejectsBadConfigsBeforeWritingAnything) {
     const fs::path config = writeConfig(dir, text);
     const fs::path out = dir / "out";
     try {
-      app::runBench(config.string(), out.string(), options());
+      bench::runBench(config.string(), out.string(), options());
       ADD_FAILURE() << "accepted: " << to;
     } catch (const Error& e) {
       EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();

@@ -43,7 +43,7 @@ std::string drawnSet(const std::string& name, const std::string& map, int count,
 
 std::string errorOf(const std::string& config_path) {
   try {
-    app::readBenchConfig(config_path, {});
+    bench::readBenchConfig(config_path, {});
   } catch (const ConfigError& e) {
     return e.what();
   }
@@ -63,16 +63,16 @@ TEST(BenchDrawnTasks, EveryMapFormatGivesReachableDeterministicTasks) {
                                    drawnSet("ppm", kData + "/ompl/thin.ppm", 4) +
                                    drawnSet("text", kData + "/ompl/env2.txt", 4) +
                                    drawnSet("movingai", kData + "/movingai/room-32-32-4.map", 6)));
-  const app::BenchConfig a = app::readBenchConfig(path, {});
-  const app::BenchConfig b = app::readBenchConfig(path, {});
+  const bench::BenchConfig a = bench::readBenchConfig(path, {});
+  const bench::BenchConfig b = bench::readBenchConfig(path, {});
   ASSERT_EQ(a.task_sets.size(), 4u);
   const std::size_t counts[] = {6, 4, 4, 6};
   for (std::size_t k = 0; k < 4; ++k) {
-    const app::TaskSet& set = a.task_sets[k];
+    const bench::TaskSet& set = a.task_sets[k];
     SCOPED_TRACE(set.name);
     ASSERT_EQ(set.tasks.size(), counts[k]);
     for (std::size_t i = 0; i < set.tasks.size(); ++i) {
-      const app::BenchTask& t = set.tasks[i];
+      const bench::BenchTask& t = set.tasks[i];
       ASSERT_TRUE(t.map);
       EXPECT_FALSE(t.map->occupied(t.start));
       EXPECT_FALSE(t.map->occupied(t.goal));
@@ -81,7 +81,7 @@ TEST(BenchDrawnTasks, EveryMapFormatGivesReachableDeterministicTasks) {
       ASSERT_TRUE(cells.has_value());
       // Map units: turtlebot3's cells are 0.05 m.
       EXPECT_DOUBLE_EQ(t.optimal, *cells * t.map->resolution());
-      const app::BenchTask& u = b.task_sets[k].tasks[i];
+      const bench::BenchTask& u = b.task_sets[k].tasks[i];
       EXPECT_EQ(t.start, u.start);
       EXPECT_EQ(t.goal, u.goal);
       EXPECT_EQ(t.optimal, u.optimal);
@@ -95,10 +95,10 @@ TEST(BenchDrawnTasks, ARunOnAMetreMapReplaysWithTheVerifier) {
   const Scratch s;
   const std::string path =
       s.write("bench.yaml", config(drawnSet("ros", kData + "/ros/turtlebot3/map.yaml", 3)));
-  app::BenchOptions options;
+  bench::BenchOptions options;
   options.quiet = true;
   const fs::path out = s.dir / "out";
-  ASSERT_EQ(app::runBench(path, out.string(), options), 0);
+  ASSERT_EQ(bench::runBench(path, out.string(), options), 0);
   const std::string verify =
       std::string(QPLAN_SYSTEM_PYTHON) + " '" + kSrc + "/scripts/verify_bench_paths.py' '" +
       (out / "paths.jsonl.gz").string() + "' --quiet > '" + (s.dir / "verify.txt").string() + "'";

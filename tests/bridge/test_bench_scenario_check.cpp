@@ -79,7 +79,7 @@ TEST(BenchScenarioCheck, WarnPrintsOneLinePerBadRowAndDropsIt) {
   const std::string scen = s.write("bad.scen", scenarioWith(bad));
   const std::string config = s.write(
       "bench.yaml", benchConfig(kMaps + "empty-16-16.map", scen, "    scenario_check: warn\n"));
-  const qplan::app::BenchConfig c = qplan::app::readBenchConfig(config, {});
+  const qplan::bench::BenchConfig c = qplan::bench::readBenchConfig(config, {});
   ASSERT_EQ(c.task_sets.size(), 1u);
   EXPECT_EQ(c.task_sets[0].tasks.size(), 3u);  // the three good rows
   const BenchRun r = runBench(s, config);

@@ -58,7 +58,7 @@ std::vector<std::string> rowsWithoutTimes(const std::string& path) {
 }
 
 std::vector<std::string> dumpLines(const std::string& path) {
-  qplan::app::DumpLineReader reader(path);
+  qplan::runtime::DumpLineReader reader(path);
   std::vector<std::string> out;
   for (std::string line; reader.next(line);) out.push_back(line);
   return out;

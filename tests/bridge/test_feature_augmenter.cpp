@@ -1,6 +1,6 @@
 // A feature augmenter added in one place — registered here, listed in one
 // config — is seen by training (grid_env, loaded as a plugin, inside
-// qplan::app::train) and by planning (PolicyPlanner built from the training
+// qplan::runtime::train) and by planning (PolicyPlanner built from the training
 // run's config.yaml): the policy is trained on it, and the planner's rollouts
 // retrace the run's greedy test episodes exactly, which they could not if the
 // planner observed anything else.
@@ -69,9 +69,10 @@ TEST(FeatureAugmenter, TrainingAndPlanningBothSeeAnAugmenterAddedInOnePlace) {
   const fs::path out =
       fs::temp_directory_path() / ("qplan_feature_augmenter_" + std::to_string(::getpid()));
   fs::remove_all(out);
-  app::TrainingOptions options;
+  runtime::TrainingOptions options;
   options.test_dump_path = (out / "test_episodes.jsonl").string();
-  const app::TrainingResult result = app::train(augmentedConfig(), out.string(), {}, options);
+  const runtime::TrainingResult result =
+      runtime::train(augmentedConfig(), out.string(), {}, options);
   ASSERT_EQ(result.test.episodes, 60);
 
   // Training saw it: the config as used lists it, and the policy was built
@@ -102,7 +103,7 @@ TEST(FeatureAugmenter, WithoutTheAugmenterThePlannerCannotLoadTheWeights) {
   const fs::path out =
       fs::temp_directory_path() / ("qplan_feature_augmenter_b_" + std::to_string(::getpid()));
   fs::remove_all(out);
-  const app::TrainingResult result = app::train(augmentedConfig(), out.string(), {});
+  const runtime::TrainingResult result = runtime::train(augmentedConfig(), out.string(), {});
   PolicyPlannerConfig planning =
       policyPlannerConfigFromFile((out / "config.yaml").string(), result.weights_path);
   planning.environment.set("augmenters", std::vector<std::string>{});
@@ -123,7 +124,7 @@ TEST(FeatureAugmenter, AnUnknownAugmenterIsAConfigErrorListingTheRegisteredOnes)
   Params config = augmentedConfig();
   config.applyOverride("environment.augmenters=[no_such_augmenter]");
   try {
-    app::validateTrainingConfig(config);
+    runtime::validateTrainingConfig(config);
     FAIL() << "accepted";
   } catch (const ConfigError& e) {
     const std::string what = e.what();

@@ -15,8 +15,8 @@
 
 #include "bench_scratch.hpp"
 #include "qplan/errors.hpp"
+#include "qplan/runtime/stats.hpp"
 #include "qplan/runtime/sweep_file.hpp"
-#include "qplan/stats.hpp"
 #include "sweep_test_support.hpp"
 
 namespace fs = std::filesystem;
@@ -43,7 +43,7 @@ std::string trainSweep(const std::string& config, const std::string& seeds,
 
 std::string configError(const std::string& path) {
   try {
-    qplan::app::readSweepFile(path);
+    qplan::runtime::readSweepFile(path);
   } catch (const qplan::ConfigError& e) {
     return e.what();
   }
@@ -55,8 +55,9 @@ std::string configError(const std::string& path) {
 TEST(SweepFile, AJobIdDependsOnlyOnTheJob) {
   BenchScratch s("sweep-ids");
   const std::string config = kSrc + "/configs/paper/empty.yaml";
-  const auto two = qplan::app::readSweepFile(s.write("a.yaml", trainSweep(config, "[1, 2]")));
-  const auto three = qplan::app::readSweepFile(s.write("b.yaml", trainSweep(config, "[1, 2, 3]")));
+  const auto two = qplan::runtime::readSweepFile(s.write("a.yaml", trainSweep(config, "[1, 2]")));
+  const auto three =
+      qplan::runtime::readSweepFile(s.write("b.yaml", trainSweep(config, "[1, 2, 3]")));
   ASSERT_EQ(two.jobs.size(), 2u);
   ASSERT_EQ(three.jobs.size(), 3u);
   // Another file name, one more seed: the same jobs keep their ids.
@@ -65,7 +66,7 @@ TEST(SweepFile, AJobIdDependsOnlyOnTheJob) {
   EXPECT_NE(two.jobs[0].id, two.jobs[1].id);
   EXPECT_EQ(two.jobs[0].id.rfind("train-empty-s1-", 0), 0u) << two.jobs[0].id;
   // Another override is another job.
-  const auto other = qplan::app::readSweepFile(
+  const auto other = qplan::runtime::readSweepFile(
       s.write("c.yaml", trainSweep(config, "[1, 2]", "variants: {lr: [policy.lr=0.002]}\n")));
   EXPECT_NE(other.jobs[0].id, two.jobs[0].id);
   EXPECT_EQ(other.jobs[0].id.rfind("train-empty-lr-s1-", 0), 0u) << other.jobs[0].id;
@@ -74,7 +75,7 @@ TEST(SweepFile, AJobIdDependsOnlyOnTheJob) {
 
 TEST(SweepFile, TheGridIsTheProductOfItsAxes) {
   BenchScratch s("sweep-grid");
-  const auto sweep = qplan::app::readSweepFile(
+  const auto sweep = qplan::runtime::readSweepFile(
       s.write("c.yaml",
               "command: curriculum\n"
               "configs: {paper: " +
@@ -101,13 +102,13 @@ TEST(SweepFile, TheGridIsTheProductOfItsAxes) {
 
 TEST(SweepFile, AListOfConfigsIsLabelledByFolderAndStem) {
   BenchScratch s("sweep-list");
-  const auto one = qplan::app::readSweepFile(
+  const auto one = qplan::runtime::readSweepFile(
       s.write("a.yaml", "command: train\nconfigs: [" + kSrc + "/configs/paper/empty.yaml, " + kSrc +
                             "/configs/paper/sparse.yaml]\n"));
   ASSERT_EQ(one.jobs.size(), 2u);
   EXPECT_EQ(one.jobs[0].config_label, "paper-empty");
   EXPECT_EQ(one.jobs[1].config_label, "paper-sparse");
-  const auto two = qplan::app::readSweepFile(s.write(
+  const auto two = qplan::runtime::readSweepFile(s.write(
       "b.yaml", "command: curriculum\nconfigs: [" + kSrc + "/configs/paper/curriculum.yaml, " +
                     kSrc + "/configs/qplan/curriculum.yaml]\n"));
   ASSERT_EQ(two.jobs.size(), 2u);
@@ -259,7 +260,7 @@ TEST(Merge, TheTableGivesMeanSdAndATIntervalOverSeeds) {
   ASSERT_EQ(merged.rc, 0) << merged.output;
   const auto table = readJson(out + "/merged/table.json");
   ASSERT_EQ(table["rows"].size(), 2u);
-  const auto sweep_record = qplan::app::readSweepFile(sweep);
+  const auto sweep_record = qplan::runtime::readSweepFile(sweep);
   for (const auto& row : table["rows"]) {
     // The values are the jobs' own test success rates, in seed order.
     std::vector<double> values;

@@ -25,7 +25,7 @@ const std::string kSrc = QPLAN_SOURCE_DIR;
 
 std::string configError(const std::string& path) {
   try {
-    qplan::app::readSweepGrid(path);
+    qplan::runtime::readSweepGrid(path);
   } catch (const qplan::ConfigError& e) {
     return e.what();
   }
@@ -95,7 +95,8 @@ TEST(SweepBounds, AGridOverTheMaximumIsAConfigErrorNamingItsKeysBeforeAnyJobIsMa
                 .find("seeds: the grid has 150 jobs (configs 1 x seeds 150), over the maximum of "
                       "100"),
             std::string::npos);
-  EXPECT_EQ(qplan::app::readSweepGrid(s.write("b.yaml", small + "max_jobs: 150\n")).size(), 150u);
+  EXPECT_EQ(qplan::runtime::readSweepGrid(s.write("b.yaml", small + "max_jobs: 150\n")).size(),
+            150u);
   const std::string too_high = configError(s.write("c.yaml", small + "max_jobs: 100001\n"));
   EXPECT_NE(too_high.find("c.yaml:4"), std::string::npos) << too_high;
   EXPECT_NE(too_high.find("max_jobs"), std::string::npos) << too_high;
@@ -110,14 +111,14 @@ TEST(SweepBounds, JobAndShardPickJobsOfALargeGridWithoutListingIt) {
   // 20 x 1000 = 20,000 jobs (a --job of such a grown sweep took 21-23 s).
   const std::string sweep = s.write(
       "s.yaml", "command: train\nconfigs: {c: c.yaml}\nseeds: " + seedList(1000) + "\n" + variants);
-  const auto grid = qplan::app::readSweepGrid(sweep);
+  const auto grid = qplan::runtime::readSweepGrid(sweep);
   ASSERT_EQ(grid.size(), 20000u);
   const auto all = runLimited("sweep '" + sweep + "' --list");
   ASSERT_EQ(all.rc, 0) << all.output.substr(0, 2000);
   const auto ids = lines(all.output);
   ASSERT_EQ(ids.size(), 20000u);
   // The lazy grid makes the same jobs as the full expansion, in --list order.
-  const auto full = qplan::app::readSweepFile(sweep);
+  const auto full = qplan::runtime::readSweepFile(sweep);
   for (std::size_t i = 0; i < ids.size(); i += 997) {
     EXPECT_EQ(full.jobs[i].id, ids[i]);
     EXPECT_EQ(grid.job(i).id, ids[i]);
@@ -153,10 +154,10 @@ TEST(SweepBounds, TheRecordIsWrittenOneJobAtATimeAsBefore) {
                                     "planners: [P]\n"
                                     "seeds: [3, 4]\n"
                                     "shards: 3\n");
-  const auto grid = qplan::app::readSweepGrid(sweep);
+  const auto grid = qplan::runtime::readSweepGrid(sweep);
   EXPECT_EQ(grid.size(), 2u * 2 * 2 * 1 * 2 * 3);
-  EXPECT_EQ(qplan::app::sweepRecordText(grid),
-            qplan::app::sweepRecord(qplan::app::readSweepFile(sweep)).dump(2) + "\n");
+  EXPECT_EQ(qplan::runtime::sweepRecordText(grid),
+            qplan::runtime::sweepRecord(qplan::runtime::readSweepFile(sweep)).dump(2) + "\n");
 }
 
 TEST(SweepBounds, TheIdsOfEverySweepOfRecordAreUnchanged) {
@@ -171,7 +172,7 @@ TEST(SweepBounds, TheIdsOfEverySweepOfRecordAreUnchanged) {
     const auto jobs = readJson(record.string())["jobs"];
     for (const auto& j : jobs) recorded.push_back(j["id"].get<std::string>());
     std::vector<std::string> now;
-    for (const auto& j : qplan::app::readSweepFile(file).jobs) now.push_back(j.id);
+    for (const auto& j : qplan::runtime::readSweepFile(file).jobs) now.push_back(j.id);
     EXPECT_EQ(now, recorded) << file;
     ++checked;
   }
@@ -183,7 +184,8 @@ TEST(SweepBounds, TheIdsOfEverySweepOfRecordAreUnchanged) {
   for (const char* f : {"bench.yaml", "curriculum.yaml", "sub/empty.yaml"}) s.write(f, "");
   const auto ids = [&](const std::string& name, const std::string& text) {
     std::vector<std::string> out;
-    for (const auto& j : qplan::app::readSweepFile(s.write(name, text)).jobs) out.push_back(j.id);
+    for (const auto& j : qplan::runtime::readSweepFile(s.write(name, text)).jobs)
+      out.push_back(j.id);
     return out;
   };
   EXPECT_EQ(
@@ -222,15 +224,15 @@ TEST(SweepBounds, IdsAndGridPointsFitAFileNameAndStayDistinct) {
   BenchScratch s("sweep-long-ids");
   s.write("c.yaml", "");
   const std::string label(100, 'L'), v1(100, 'V'), v2 = std::string(99, 'V') + "W";
-  const auto sweep = qplan::app::readSweepFile(
+  const auto sweep = qplan::runtime::readSweepFile(
       s.write("s.yaml", "command: bench\nconfigs: {" + label + ": c.yaml}\nvariants: {" + v1 +
                             ": [], " + v2 + ": []}\ntask_sets: [" + std::string(100, 'T') +
                             "]\nplanners: [" + std::string(100, 'P') + "]\nshards: 2\n"));
   ASSERT_EQ(sweep.jobs.size(), 4u);
   std::set<std::string> ids, points;
   for (const auto& j : sweep.jobs) {
-    EXPECT_LE(j.id.size(), qplan::app::kMaxJobIdLength) << j.id;
-    EXPECT_LE(j.gridPoint().size(), qplan::app::kMaxJobIdLength) << j.gridPoint();
+    EXPECT_LE(j.id.size(), qplan::runtime::kMaxJobIdLength) << j.id;
+    EXPECT_LE(j.gridPoint().size(), qplan::runtime::kMaxJobIdLength) << j.gridPoint();
     EXPECT_EQ(j.id.rfind("bench-" + label + "-VVVV", 0), 0u) << j.id;  // readable, then cut
     ids.insert(j.id);
     points.insert(j.gridPoint());
@@ -279,7 +281,7 @@ TEST(SweepBounds, NamesThatCannotBeFileNamesAreConfigErrorsBeforeAnythingIsWritt
     }
   }
   // A '+' is allowed by the rule; the id maps it to '_' as before.
-  const auto plus = qplan::app::readSweepFile(
+  const auto plus = qplan::runtime::readSweepFile(
       s.write("plus.yaml", "command: train\nconfigs: {a+b: c.yaml}\nseeds: [1]\n"));
   EXPECT_EQ(plus.jobs.at(0).id.rfind("train-a_b-s1-", 0), 0u) << plus.jobs.at(0).id;
 }
@@ -298,10 +300,10 @@ TEST(SweepBounds, ARecordOfTheSameGridIsNotMadeAgainButAnEditedRecordIsCheckedAg
   runQplan("sweep '" + sweep + "' --out '" + out + "' --job " + ids[0]);
   const std::string record = readText(out + "/sweep.json");
   EXPECT_EQ(record,
-            qplan::app::sweepRecordText(qplan::app::readSweepGrid(sweep)));  // as before
+            qplan::runtime::sweepRecordText(qplan::runtime::readSweepGrid(sweep)));  // as before
   ASSERT_TRUE(fs::exists(out + "/sweep.digest"));
   const std::string digest = readText(out + "/sweep.digest");
-  EXPECT_EQ(digest.rfind(qplan::app::readSweepGrid(sweep).digest() + " ", 0), 0u) << digest;
+  EXPECT_EQ(digest.rfind(qplan::runtime::readSweepGrid(sweep).digest() + " ", 0), 0u) << digest;
   runQplan("sweep '" + sweep + "' --out '" + out + "' --job " + ids[1]);
   EXPECT_EQ(readText(out + "/sweep.json"), record);
   EXPECT_EQ(readText(out + "/sweep.digest"), digest);

@@ -114,22 +114,22 @@ if(grid_g STREQUAL grid_unchanged OR NOT core_g STREQUAL core_unchanged)
   message(FATAL_ERROR "a GridEpisode member: core ${core_g} (was ${core_unchanged}), "
                       "grid ${grid_g} (was ${grid_unchanged})")
 endif()
-# Host-only headers are not the boundary: a code edit of stats.hpp or
+# Host-only headers are not the boundary: a code edit of file_io.hpp or
 # shortest_path.hpp changes neither hash.
 copy(host_only)
-file(APPEND "${SCRATCH}/host_only/core/qplan/stats.hpp" "namespace qplan { int host_only_edit(); }\n")
+file(APPEND "${SCRATCH}/host_only/core/qplan/file_io.hpp" "namespace qplan { int host_only_edit(); }\n")
 file(APPEND "${SCRATCH}/host_only/grid/qplan/grid/shortest_path.hpp" "namespace qplan { int e(); }\n")
 hashes(core_h grid_h host_only)
 if(NOT core_h STREQUAL core_unchanged OR NOT grid_h STREQUAL grid_unchanged)
-  message(FATAL_ERROR "an edit of stats.hpp or shortest_path.hpp changed a hash")
+  message(FATAL_ERROR "an edit of file_io.hpp or shortest_path.hpp changed a hash")
 endif()
 # A header that a boundary header starts to include is part of the boundary.
 copy(closure)
-edit(closure core/qplan/world.hpp "#pragma once\n" "#include \"qplan/stats.hpp\"\n")
+edit(closure core/qplan/world.hpp "#pragma once\n" "#include \"qplan/file_io.hpp\"\n")
 hashes(core_c1 grid_c1 closure)
-file(APPEND "${SCRATCH}/closure/core/qplan/stats.hpp" "namespace qplan { int now_boundary(); }\n")
+file(APPEND "${SCRATCH}/closure/core/qplan/file_io.hpp" "namespace qplan { int now_boundary(); }\n")
 hashes(core_c2 grid_c2 closure)
 if(core_c1 STREQUAL core_unchanged OR core_c1 STREQUAL core_c2)
-  message(FATAL_ERROR "stats.hpp, included by world.hpp, is not hashed")
+  message(FATAL_ERROR "file_io.hpp, included by world.hpp, is not hashed")
 endif()
 message(STATUS "interface_hash.three_trees: OK")

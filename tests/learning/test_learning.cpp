@@ -25,8 +25,9 @@ std::filesystem::path scratchDir(const std::string& tag) {
          ("qplan-learning-" + tag + "-" + std::to_string(getpid()));
 }
 
-app::TrainingResult trainReduced(const std::string& config, long episodes, const std::string& tag,
-                                 const std::vector<std::string>& overrides = {}) {
+runtime::TrainingResult trainReduced(const std::string& config, long episodes,
+                                     const std::string& tag,
+                                     const std::vector<std::string>& overrides = {}) {
   Params params = loadConfigFile(std::string(QPLAN_SOURCE_DIR) + "/configs/" + config);
   for (const auto& o : overrides) params.applyOverride(o);
   params.applyOverride("training.episodes=" + std::to_string(episodes));
@@ -35,7 +36,7 @@ app::TrainingResult trainReduced(const std::string& config, long episodes, const
   params.applyOverride("training.test_seed=7");
   const auto out = scratchDir(tag);
   std::filesystem::remove_all(out);
-  auto result = app::train(params, out.string(), {});
+  auto result = runtime::train(params, out.string(), {});
   std::filesystem::remove_all(out);
   return result;
 }
@@ -76,7 +77,7 @@ TEST(Learning, TabularDoubleQLearnsTheEmptyStage) {
   params.applyOverride("training.test_seed=7");
   const auto out = scratchDir("tabular");
   std::filesystem::remove_all(out);
-  const auto result = app::train(params, out.string(), {});
+  const auto result = runtime::train(params, out.string(), {});
   std::filesystem::remove_all(out);
   // Measured 67.5%; an untrained table (all ties -> always a1) circles and scores ~0.
   EXPECT_GE(result.test.success_rate, 0.50);
@@ -86,11 +87,11 @@ TEST(Learning, CurriculumTransfersTabularDoubleQToSparseMaps) {
   // empty -> sparse through `qplan curriculum`, with the paper's budgets.
   const auto out = scratchDir("curriculum");
   std::filesystem::remove_all(out);
-  app::CurriculumOptions options;
+  runtime::CurriculumOptions options;
   options.algorithms = {"double_q_tabular"};
   options.stages = {"sparse"};
   options.overrides = {"training.eval_episodes=50", "training.test_episodes=200"};
-  const auto runs = app::runCurriculum(
+  const auto runs = runtime::runCurriculum(
       std::string(QPLAN_SOURCE_DIR) + "/configs/paper/curriculum.yaml", out.string(), options, {});
   ASSERT_EQ(runs.size(), 2u);
   EXPECT_EQ(runs[1].stage, "sparse");
@@ -107,14 +108,14 @@ TEST(Learning, TurningInPlaceIsTrainedOnRoomMaps) {
   // on rooms and turn in place along the way: spins are learned actions.
   const auto out = scratchDir("rooms");
   std::filesystem::remove_all(out);
-  app::CurriculumOptions options;
+  runtime::CurriculumOptions options;
   options.stages = {"rooms"};
   options.overrides = {"environment.width=21",       "environment.height=21",
                        "training.episodes=300",      "training.eval_episodes=50",
                        "training.test_episodes=200", "training.test_seed=7"};
   const auto runs =
-      app::runCurriculum(std::string(QPLAN_SOURCE_DIR) + "/configs/qplan/curriculum_rooms.yaml",
-                         out.string(), options, {});
+      runtime::runCurriculum(std::string(QPLAN_SOURCE_DIR) + "/configs/qplan/curriculum_rooms.yaml",
+                             out.string(), options, {});
   ASSERT_EQ(runs.size(), 2u);
   EXPECT_EQ(runs[1].stage, "rooms");
   EXPECT_EQ(runs[1].result.test.episodes, 200);

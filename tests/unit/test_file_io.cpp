@@ -70,7 +70,7 @@ TEST_F(OutputFiles, EveryWriterRefusesALinkUnderItsPartialName) {
     if (name == "log.txt") {
       EXPECT_THROW(AtomicOutputFile file(path), Error) << name;
     } else {
-      EXPECT_THROW(app::EpisodeDumpFile dump(path), Error) << name;
+      EXPECT_THROW(runtime::EpisodeDumpFile dump(path), Error) << name;
     }
     EXPECT_EQ(read(outside_), "precious\n") << name;
     EXPECT_TRUE(fs::is_symlink(path + ".partial")) << "the link itself stays, for its owner";
@@ -133,15 +133,15 @@ TEST(OutputNames, TheRuleAcceptsFileNamesAndRefusesPathsSeparatorsAndLongNames) 
   for (const std::string& good :
        std::vector<std::string>{"dense-21x21", "room-32-32-4", "GridAStar", "a.b_c+d-e", "x", "..a",
                                 std::string(100, 'n')})
-    EXPECT_EQ(app::outputNameProblem(good), "") << good;
+    EXPECT_EQ(runtime::outputNameProblem(good), "") << good;
   for (const std::string& bad :
        std::vector<std::string>{"", ".", "..", "../x", "a/b", "a,b", "a b", "a\nb", "a:b", "a*",
                                 "$HOME", std::string(101, 'n'), std::string(300, 'n')})
-    EXPECT_NE(app::outputNameProblem(bad), "") << bad;
-  EXPECT_NE(app::outputNameProblem("a/b").find("'/'"), std::string::npos);
-  EXPECT_NE(app::outputNameProblem(std::string(300, 'n')).find("300 characters"),
+    EXPECT_NE(runtime::outputNameProblem(bad), "") << bad;
+  EXPECT_NE(runtime::outputNameProblem("a/b").find("'/'"), std::string::npos);
+  EXPECT_NE(runtime::outputNameProblem(std::string(300, 'n')).find("300 characters"),
             std::string::npos);
-  EXPECT_NE(app::outputNameProblem(std::string("a\0b", 3)).find("0x00"), std::string::npos);
+  EXPECT_NE(runtime::outputNameProblem(std::string("a\0b", 3)).find("0x00"), std::string::npos);
 }
 
 }  // namespace

@@ -13,17 +13,17 @@
 
 namespace {
 
-class Tally : public qplan::app::BenchSink {
+class Tally : public qplan::bench::BenchSink {
  public:
   struct Planner {
     int runs = 0, solved = 0;
     double ratio_sum = 0.0;
   };
 
-  void beginTaskSet(const qplan::app::TaskSet& set) override {
+  void beginTaskSet(const qplan::bench::TaskSet& set) override {
     std::printf("task set %s: %zu tasks\n", set.name.c_str(), set.tasks.size());
   }
-  void addTask(const qplan::app::TaskSet& set, std::size_t index,
+  void addTask(const qplan::bench::TaskSet& set, std::size_t index,
                const ompl::tools::Benchmark::CompleteExperiment&,
                const std::vector<std::shared_ptr<qplan::bridge::BenchPlanner>>& planners) override {
     const double optimal = set.tasks[index].optimal;
@@ -35,7 +35,8 @@ class Tally : public qplan::app::BenchSink {
       t.ratio_sum += p->pathLength() / optimal;
     }
   }
-  void endTaskSet(const qplan::app::TaskSet&, const qplan::bridge::MergedBenchmarkLog&) override {}
+  void endTaskSet(const qplan::bench::TaskSet&, const qplan::bridge::MergedBenchmarkLog&) override {
+  }
 
   const std::map<std::string, Planner>& planners() const { return planners_; }
 
@@ -53,9 +54,9 @@ int main(int argc, char** argv) {
   try {
     // Seeds OMPL's sampler (with the config's seed + 1) before the planners are made.
     const auto config =
-        qplan::app::readBenchConfig(argv[1], {}, {}, qplan::app::OmplSeeding::BeforePlanners);
+        qplan::bench::readBenchConfig(argv[1], {}, {}, qplan::bench::OmplSeeding::BeforePlanners);
     Tally tally;
-    qplan::app::runBenchTasks(config, tally, /*quiet=*/true);
+    qplan::bench::runBenchTasks(config, tally, /*quiet=*/true);
     bool all = tally.planners().size() == 2;
     for (const auto& [name, t] : tally.planners()) {
       std::printf("%-12s solved %d/%d, mean length ratio %.3f\n", name.c_str(), t.solved, t.runs,

@@ -3,6 +3,6 @@
 // plugins built with hidden visibility.
 #include "qplan/grid/grid_episode.hpp"
 
-namespace qplan {
+namespace qplan::grid {
 GridEpisodeSource::~GridEpisodeSource() = default;
-}  // namespace qplan
+}  // namespace qplan::grid

@@ -4,7 +4,7 @@
 
 #include "qplan/errors.hpp"
 
-namespace qplan {
+namespace qplan::grid {
 
 const char* toString(CornerCutting corner_cutting) {
   return corner_cutting == CornerCutting::Allow ? "allow" : "forbid";
@@ -69,4 +69,4 @@ GridMap GridMap::fromRows(const std::vector<std::string>& rows) {
   return map;
 }
 
-}  // namespace qplan
+}  // namespace qplan::grid

@@ -26,7 +26,7 @@
 #include <string>
 #include <vector>
 
-namespace qplan::app {
+namespace qplan::bench {
 
 struct BenchOptions {
   std::vector<std::string> overrides;  ///< --set key.path=value
@@ -46,4 +46,4 @@ struct BenchOptions {
 int runBench(const std::string& config_path, const std::string& out_dir,
              const BenchOptions& options);
 
-}  // namespace qplan::app
+}  // namespace qplan::bench

@@ -12,7 +12,7 @@
 #include "qplan/bridge/planner_registry.hpp"
 #include "qplan/grid/grid_map.hpp"
 
-namespace qplan::app {
+namespace qplan::bench {
 
 /// One query: a start and goal cell on a map.
 struct BenchTask {
@@ -96,4 +96,4 @@ BenchConfig readBenchConfig(const std::string& config_path,
                             const BenchSelection& selection = {},
                             OmplSeeding seeding = OmplSeeding::Leave);
 
-}  // namespace qplan::app
+}  // namespace qplan::bench

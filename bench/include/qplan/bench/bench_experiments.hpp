@@ -13,7 +13,7 @@
 #include <ompl/tools/benchmark/Benchmark.h>
 #include <nlohmann/json.hpp>
 
-namespace qplan::app {
+namespace qplan::bench {
 
 struct TaskExperiment {
   std::size_t task = 0;  ///< the task's index in its task set (as in results.csv)
@@ -31,4 +31,4 @@ std::string experimentsFileName(const std::string& task_set);
 /// Reads a whole experiments file (gzip or plain); throws FileFormatError.
 std::vector<TaskExperiment> readExperimentsFile(const std::string& path);
 
-}  // namespace qplan::app
+}  // namespace qplan::bench

@@ -14,7 +14,7 @@
 
 #include "qplan/bench/bench.hpp"
 
-namespace qplan::app {
+namespace qplan::bench {
 
 /// `shard_dirs[i]` is shard i/N's complete output folder (N = size). Writes
 /// into `out_dir` (created; its files written atomically). Returns the
@@ -23,4 +23,4 @@ namespace qplan::app {
 nlohmann::json mergeBenchShards(const std::vector<std::string>& shard_dirs,
                                 const std::string& out_dir, const BenchOptions& options);
 
-}  // namespace qplan::app
+}  // namespace qplan::bench

@@ -24,7 +24,7 @@
 #include "qplan/file_io.hpp"
 #include "qplan/runtime/episode_dump.hpp"
 
-namespace qplan::app {
+namespace qplan::bench {
 
 /// The sink of `qplan bench`: the output folder's files.
 class BenchReport : public BenchSink {
@@ -53,10 +53,10 @@ class BenchReport : public BenchSink {
   std::string out_dir_;
   AtomicOutputFile csv_file_;
   std::ostream& csv_;
-  EpisodeDumpFile dump_;
+  runtime::EpisodeDumpFile dump_;
   BenchSummary summary_;
   /// With --shard: the current task set's experiments, one line per task.
-  std::unique_ptr<EpisodeDumpFile> experiments_;
+  std::unique_ptr<runtime::EpisodeDumpFile> experiments_;
   std::vector<std::string> logs_;
 };
 
@@ -68,4 +68,4 @@ class BenchReport : public BenchSink {
 int writeBenchDatabase(const std::string& out_dir, const std::vector<std::string>& logs,
                        std::size_t expected, const BenchOptions& options);
 
-}  // namespace qplan::app
+}  // namespace qplan::bench

@@ -16,7 +16,7 @@
 #include "qplan/bridge/bench_planner.hpp"
 #include "qplan/bridge/benchmark_log.hpp"
 
-namespace qplan::app {
+namespace qplan::bench {
 
 /// What runBenchTasks gives, task set by task set: beginTaskSet, then
 /// addTask per task in order, then endTaskSet.
@@ -45,4 +45,4 @@ void addBenchExperimentParameters(double robot_radius_cells, bridge::MergedBench
 /// parameter checks construct the first OMPL RNGs.
 void runBenchTasks(const BenchConfig& config, BenchSink& sink, bool quiet);
 
-}  // namespace qplan::app
+}  // namespace qplan::bench

@@ -12,7 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
-namespace qplan::app {
+namespace qplan::bench {
 
 /// results.csv's first line (without '\n').
 const char* resultsCsvHeader();
@@ -86,4 +86,4 @@ class BenchSummary {
   std::map<std::size_t, std::pair<bool, long>> tasks_;
 };
 
-}  // namespace qplan::app
+}  // namespace qplan::bench

@@ -4,7 +4,7 @@
 // (qplan/runtime/sweep_commands.hpp).
 #include "qplan/bench/bench.hpp"
 
-namespace qplan::app {
+namespace qplan::bench {
 
 /// Registers `bench` with the runtime's sweep and merge: a job's config hash
 /// is readBenchConfig's (the whole config is read, so that an edited map,
@@ -13,4 +13,4 @@ namespace qplan::app {
 /// (statistics_script and python, for bench.db).
 void registerBenchSweepCommand(const BenchOptions& options);
 
-}  // namespace qplan::app
+}  // namespace qplan::bench

@@ -9,7 +9,7 @@
 #include "qplan/policy.hpp"
 #include "qplan/replay_buffer.hpp"
 
-namespace qplan::app {
+namespace qplan::runtime {
 
 /// Which file a plugin of a run came from, for the run's outputs.
 struct LoadedPlugin {
@@ -32,4 +32,4 @@ PluginPtr<ReplayBuffer> makeReplay(const PluginLoader& loader, Params section, i
 /// "interface_hash", "path"}, ...].
 std::string toJson(const LoadedPlugins& loaded);
 
-}  // namespace qplan::app
+}  // namespace qplan::runtime

@@ -25,7 +25,7 @@
 #include "qplan/params.hpp"
 #include "qplan/runtime/training.hpp"
 
-namespace qplan::app {
+namespace qplan::runtime {
 
 struct CurriculumRun {
   std::string algorithm;
@@ -61,4 +61,4 @@ std::vector<CurriculumRun> runCurriculum(const std::string& curriculum_path,
                                          const CurriculumOptions& options,
                                          const ProgressFn& progress);
 
-}  // namespace qplan::app
+}  // namespace qplan::runtime

@@ -7,7 +7,7 @@
 #include <ostream>
 #include <string>
 
-namespace qplan::app {
+namespace qplan::runtime {
 
 class EpisodeDumpFile {
  public:
@@ -54,4 +54,4 @@ class DumpLineReader {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace qplan::app
+}  // namespace qplan::runtime

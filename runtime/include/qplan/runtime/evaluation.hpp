@@ -6,9 +6,9 @@
 
 #include "qplan/environment.hpp"
 #include "qplan/policy.hpp"
-#include "qplan/task_seeds.hpp"
+#include "qplan/runtime/task_seeds.hpp"
 
-namespace qplan::app {
+namespace qplan::runtime {
 
 struct EvalReport {
   long episodes = 0;
@@ -38,4 +38,4 @@ EvalReport evaluate(Environment& env, Policy& policy, TaskStream stream, std::ui
 /// The JSON object `qplan eval --json` prints.
 std::string toJson(const EvalReport& report);
 
-}  // namespace qplan::app
+}  // namespace qplan::runtime

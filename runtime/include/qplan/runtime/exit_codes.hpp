@@ -2,7 +2,7 @@
 // The qplan CLI's documented exit codes (README, docs/reliability.md).
 #include <exception>
 
-namespace qplan::app {
+namespace qplan::runtime {
 
 /// Exit code of every command-line usage error (unknown subcommand or
 /// option, missing or malformed argument): sysexits.h's EX_USAGE.
@@ -14,4 +14,4 @@ int exitCodeOf(const std::exception& e);
 /// "config error", "plugin error", "file error", "numerical error" or "error".
 const char* errorLabelOf(const std::exception& e);
 
-}  // namespace qplan::app
+}  // namespace qplan::runtime

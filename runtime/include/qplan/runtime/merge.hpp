@@ -23,7 +23,7 @@
 // naming it.
 #include <string>
 
-namespace qplan::app {
+namespace qplan::runtime {
 
 struct MergeOptions {
   bool allow_partial = false;
@@ -33,4 +33,4 @@ struct MergeOptions {
 
 int runMerge(const std::string& dir, const MergeOptions& options);
 
-}  // namespace qplan::app
+}  // namespace qplan::runtime

@@ -18,7 +18,7 @@ namespace qplan {
 class Params;
 }
 
-namespace qplan::app {
+namespace qplan::runtime {
 
 inline constexpr std::size_t kMaxOutputNameLength = 100;
 
@@ -37,4 +37,4 @@ std::string outputNameProblem(std::string_view name, std::size_t max_length = kM
 void requireOutputName(const Params& section, const std::string& key, std::string_view name,
                        const std::string& what);
 
-}  // namespace qplan::app
+}  // namespace qplan::runtime

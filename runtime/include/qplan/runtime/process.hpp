@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-namespace qplan::app {
+namespace qplan::runtime {
 
 /// Runs args[0] (looked up on PATH) with `args` and waits for it. With
 /// `output_path`, its stdout and stderr are collected and written to that
@@ -34,4 +34,4 @@ int runReportStep(const std::string& who, const std::string& python, const std::
 /// are the ones install-deps.sh installed, which a pyenv shim on PATH may lack.
 std::string systemPython();
 
-}  // namespace qplan::app
+}  // namespace qplan::runtime

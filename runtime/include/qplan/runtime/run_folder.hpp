@@ -14,7 +14,7 @@
 #include "qplan/runtime/exit_codes.hpp"
 #include "qplan/runtime/training.hpp"
 
-namespace qplan::app {
+namespace qplan::runtime {
 
 /// FNV-1a 64 of `text` as 16 hex digits (the manifests' config_hash).
 std::string hashText(const std::string& text);
@@ -78,4 +78,4 @@ class RunManifest {
 void requireSameRun(const std::string& dir, const nlohmann::json& manifest,
                     const nlohmann::json& expected);
 
-}  // namespace qplan::app
+}  // namespace qplan::runtime

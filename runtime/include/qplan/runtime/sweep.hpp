@@ -23,7 +23,7 @@
 #include <string>
 #include <vector>
 
-namespace qplan::app {
+namespace qplan::runtime {
 
 struct SweepOptions {
   std::string out;                ///< --out ("": the sweep file's `out`)
@@ -40,4 +40,4 @@ int runSweep(const std::string& sweep_path, const SweepOptions& options);
 /// ConfigError naming `option` and what was expected.
 void parseShard(const std::string& text, const std::string& option, int& shard, int& shards);
 
-}  // namespace qplan::app
+}  // namespace qplan::runtime

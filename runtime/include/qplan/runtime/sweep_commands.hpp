@@ -16,7 +16,7 @@
 
 #include "qplan/runtime/sweep_file.hpp"
 
-namespace qplan::app {
+namespace qplan::runtime {
 
 struct SweepCommand {
   /// The config_hash that a run of `job` records in its run.json, computed
@@ -36,4 +36,4 @@ void registerSweepCommand(const std::string& name, SweepCommand command);
 /// was built without it, when none is registered.
 const SweepCommand& sweepCommand(const std::string& name);
 
-}  // namespace qplan::app
+}  // namespace qplan::runtime

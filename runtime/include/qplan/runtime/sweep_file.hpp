@@ -46,7 +46,7 @@
 
 #include <nlohmann/json.hpp>
 
-namespace qplan::app {
+namespace qplan::runtime {
 
 inline constexpr std::size_t kDefaultMaxSweepJobs = 50000;
 /// The largest `max_jobs`: where a sweep still costs a few seconds and under
@@ -163,4 +163,4 @@ Sweep sweepFromRecord(const nlohmann::json& record, const std::string& where);
 /// (the record is never held whole, as text or parsed).
 Sweep readSweepFromRecord(const std::string& path);
 
-}  // namespace qplan::app
+}  // namespace qplan::runtime

@@ -6,7 +6,7 @@
 #include "qplan/params.hpp"
 #include "qplan/runtime/evaluation.hpp"
 
-namespace qplan::app {
+namespace qplan::runtime {
 
 /// The learning schedule (docs/paper-mapping.md §5).
 struct TrainingSchedule {
@@ -105,4 +105,4 @@ std::string trainingConfigHash(Params config);
 /// Reads the `training` section (filling in defaults).
 TrainingSchedule readSchedule(Params& section);
 
-}  // namespace qplan::app
+}  // namespace qplan::runtime

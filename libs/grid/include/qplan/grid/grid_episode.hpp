@@ -14,7 +14,7 @@
 #include "qplan/environment.hpp"
 #include "qplan/grid/grid_map.hpp"
 
-namespace qplan {
+namespace qplan::grid {
 
 /// Recorded episode on a grid, for dumps, optimal-path yardsticks and pictures.
 /// Cells and poses are lattice coordinates of `map`.
@@ -51,4 +51,13 @@ inline const GridEpisode* gridEpisodeOf(const Environment& env) {
   return source ? &source->gridEpisode() : nullptr;
 }
 
+}  // namespace qplan::grid
+
+namespace qplan {
+// The names these had in namespace qplan before plugin ABI 4, kept for one
+// release (docs/plugins.md, "Plugin ABI 4").
+using grid::GridEpisode;
+using grid::gridEpisodeOf;
+using grid::GridEpisodeSource;
+using grid::gridEpisodeSource;
 }  // namespace qplan

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace qplan {
+namespace qplan::grid {
 
 /// A grid cell index; (0, 0) is the cell at the world origin, y grows upward.
 struct GridCell {
@@ -82,4 +82,15 @@ class GridMap {
   std::vector<std::uint8_t> cells_;
 };
 
+}  // namespace qplan::grid
+
+namespace qplan {
+// The names these had in namespace qplan before plugin ABI 4, kept for one
+// release (docs/plugins.md, "Plugin ABI 4").
+using grid::ActionSet;
+using grid::CornerCutting;
+using grid::GridCell;
+using grid::GridMap;
+using grid::GridPose;
+using grid::toString;
 }  // namespace qplan

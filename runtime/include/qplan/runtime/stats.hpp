@@ -4,7 +4,7 @@
 #include <cstddef>
 #include <vector>
 
-namespace qplan {
+namespace qplan::runtime {
 
 /// 95% Wilson score interval for `successes` out of `trials` (z = 1.96).
 inline std::array<double, 2> wilsonInterval95(long successes, long trials) {
@@ -57,4 +57,4 @@ inline MeanInterval meanInterval95(const std::vector<double>& values) {
   return m;
 }
 
-}  // namespace qplan
+}  // namespace qplan::runtime

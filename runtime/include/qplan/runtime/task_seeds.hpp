@@ -3,7 +3,7 @@
 // disjoint ranges by construction: the stream sits in the top byte.
 #include <cstdint>
 
-namespace qplan {
+namespace qplan::runtime {
 
 enum class TaskStream : std::uint8_t { Training = 1, EvaluationCurve = 2, Test = 3 };
 
@@ -12,4 +12,4 @@ inline std::uint64_t taskSeed(TaskStream stream, std::uint32_t run_seed, std::ui
          (static_cast<std::uint64_t>(run_seed & 0xFFFFFFu) << 32) | index;
 }
 
-}  // namespace qplan
+}  // namespace qplan::runtime
