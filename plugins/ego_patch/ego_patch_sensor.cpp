@@ -8,7 +8,7 @@ namespace qplan::plugins {
 
 void EgoPatchSensor::configure(Params& params) {
   const int range = static_cast<int>(params.getIntIn("range", 1, 16, 3));
-  sampler_ = SectorSampler(range);
+  sampler_ = grid::SectorSampler(range);
   radius_ = static_cast<int>(params.getIntIn("patch_radius", 1, 8, 3));
   goal_distance_max_ = params.getDoubleIn("goal_distance_max", 1e-6, 1e9, 30.0);
   occupancy_patch_ = params.getBool("occupancy_patch", true);
@@ -61,7 +61,8 @@ void EgoPatchSensor::measure(const WorldQuery& world, const Pose2D& pose,
   out(1) = d[1];
   out(2) = d[2];
   out(3) = to_goal.norm() / step;
-  out(4) = to_goal.squaredNorm() > 0.0 ? relativeBearing(pose.yaw, to_goal.x(), to_goal.y()) : 0.0;
+  out(4) =
+      to_goal.squaredNorm() > 0.0 ? grid::relativeBearing(pose.yaw, to_goal.x(), to_goal.y()) : 0.0;
   out(5) = heading % 2;
 
   int u = 0, v = 0;

@@ -4,15 +4,22 @@
 // the goal cell and (optionally) of occupied cells within `patch_radius`,
 // plus a heading-parity bit. Rationale and evidence: docs/beyond-the-paper.md.
 //
+// Features: d_left, d_front, d_right, goal_distance, goal_bearing (sector3's,
+// from grid::SectorSampler), diagonal_heading, then goal_patch_i and (with
+// occupancy_patch) occupied_patch_i for the (2r+1)²−1 cells of the patch, in
+// the same order: row-major over v = −r..r, u = −r..r, the robot's cell left
+// out. Cells are read with WorldQuery::occupiedAt (GridWorld: off the map is
+// occupied).
+//
 // Frame: the world-aligned lattice offset (dx, dy) is rotated by -90°·(h div 2),
 // an exact integer rotation, so forward is +u for axis headings and the (+u, +v)
 // diagonal for diagonal ones; the parity bit tells the two cases apart.
-// Headings must be multiples of 45° (grid worlds); others are rejected.
+// Headings must be multiples of 45° (grid worlds); others are rejected (Error).
 #include <vector>
 
 #include "qplan/grid/motion.hpp"
+#include "qplan/grid/sector_sampler.hpp"
 #include "qplan/sensor.hpp"
-#include "sector_sensor.hpp"
 
 namespace qplan::plugins {
 
@@ -28,7 +35,7 @@ class EgoPatchSensor final : public Sensor {
  private:
   int patchIndex(int u, int v) const;  // -1 for the centre or outside
 
-  SectorSampler sampler_;
+  grid::SectorSampler sampler_;
   int radius_ = 3;
   double goal_distance_max_ = 30.0;
   bool occupancy_patch_ = true;

@@ -1,0 +1,1 @@
+qplan_test(test_ego_patch_sensor SOURCES test_ego_patch_sensor.cpp LIBS qplan_ego_patch_impl)
