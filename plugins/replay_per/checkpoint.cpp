@@ -104,7 +104,7 @@ void PrioritizedReplay::loadCheckpoint(const std::string& path) {
   const double beta = in.getDouble("beta");
   if (!std::isfinite(max_priority) || !(max_priority > 0) || !(beta >= 0 && beta <= 1))
     throw FileFormatError(path + ": checkpoint has a bad max_priority or beta");
-  TransitionRing ring = ring_;
+  replay::TransitionRing ring = ring_;
   ring.loadState(in);
   if (variant_ == Variant::Proportional) {
     auto log_leaves = in.getArray("tree.log_leaves", ring.size());

@@ -146,7 +146,7 @@ void PrioritizedReplay::configure(Params& params, int observation_dim) {
                                             : SumTree<double>::bytesPerLeaf();
   requireMemory(params, "capacity",
                 static_cast<double>(capacity) *
-                    (TransitionRing::bytesPerTransition(observation_dim) + per_slot),
+                    (replay::TransitionRing::bytesPerTransition(observation_dim) + per_slot),
                 "a buffer of " + std::to_string(capacity) + " transitions of " +
                     std::to_string(observation_dim) + " features");
   // Everything is valid: only now change state.

@@ -36,9 +36,9 @@
 #include <string>
 #include <vector>
 
+#include "qplan/replay/transition_ring.hpp"
 #include "qplan/replay_buffer.hpp"
 #include "sum_tree.hpp"
-#include "transition_ring.hpp"
 
 namespace qplan::plugins {
 
@@ -166,7 +166,7 @@ class PrioritizedReplay final : public ReplayBuffer {
   double max_priority_ = 1.0;
   double new_log_leaf_ = 0.0;  // α ln max_priority_: a new sample's log_leaf_
   double new_leaf_ = 1.0;      // exp(new_log_leaf_): a new sample's leaf in tree_
-  TransitionRing ring_;
+  replay::TransitionRing ring_;
   SumTree<double> tree_;  // proportional: p_i^α = exp(log_leaf_[i]) per slot
   // proportional: α ln p_i per slot, whence tree_'s leaves and the weights.
   std::vector<double> log_leaf_;

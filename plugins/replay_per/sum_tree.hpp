@@ -37,7 +37,7 @@
 #include <type_traits>
 #include <vector>
 
-#include "cache_line_allocator.hpp"
+#include "qplan/replay/cache_line_allocator.hpp"
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
@@ -268,9 +268,9 @@ class SumTree {
   }
 
   std::size_t capacity_ = 0;
-  std::vector<std::size_t> level_offset_{0};      // first node of each level; last = node count
-  std::vector<T, CacheLineAllocator<T>> prefix_;  // kFanout inclusive prefix sums per node
-  std::vector<Summary> summary_;                  // per node, in the order of the nodes
+  std::vector<std::size_t> level_offset_{0};  // first node of each level; last = node count
+  std::vector<T, replay::CacheLineAllocator<T>> prefix_;  // kFanout inclusive prefix sums per node
+  std::vector<Summary> summary_;                          // per node, in the order of the nodes
   std::vector<Leaf> leaf_;
   std::vector<std::uint8_t> dirty_;               // per node: listed for recomputation
   std::vector<std::uint32_t> touched_, parents_;  // node ids of one level, two buffers

@@ -8,10 +8,11 @@ namespace qplan::plugins {
 
 void UniformReplay::configure(Params& params, int observation_dim) {
   const auto capacity = static_cast<std::size_t>(params.getIntIn("capacity", 1, 100000000, 20000));
-  requireMemory(params, "capacity",
-                static_cast<double>(capacity) * TransitionRing::bytesPerTransition(observation_dim),
-                "a buffer of " + std::to_string(capacity) + " transitions of " +
-                    std::to_string(observation_dim) + " features");
+  requireMemory(
+      params, "capacity",
+      static_cast<double>(capacity) * replay::TransitionRing::bytesPerTransition(observation_dim),
+      "a buffer of " + std::to_string(capacity) + " transitions of " +
+          std::to_string(observation_dim) + " features");
   ring_.reset(capacity, observation_dim);
 }
 

@@ -1,8 +1,8 @@
 #pragma once
 #include <vector>
 
+#include "qplan/replay/transition_ring.hpp"
 #include "qplan/replay_buffer.hpp"
-#include "transition_ring.hpp"
 
 namespace qplan::plugins {
 
@@ -27,7 +27,7 @@ class UniformReplay final : public ReplayBuffer {
   void loadCheckpoint(const std::string& path) override;
 
  private:
-  TransitionRing ring_;
+  replay::TransitionRing ring_;
 };
 
 }  // namespace qplan::plugins

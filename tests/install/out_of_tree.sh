@@ -13,8 +13,8 @@
 # 2. `qplan --version`; `qplan plugins` finds the copy's own plugins (relative
 #    to its libqplan_core) with no QPLAN_PLUGIN_PATH;
 # 3. builds examples/out_of_tree/range_sensor, replay_buffer (COMPONENTS
-#    core, with OMPL and Boost made unfindable) and bench_two_planners with
-#    only find_package(qplan) (-DCMAKE_PREFIX_PATH=<copy>);
+#    core replay, with OMPL and Boost made unfindable) and bench_two_planners
+#    with only find_package(qplan) (-DCMAKE_PREFIX_PATH=<copy>);
 # 4. `qplan plugins` with QPLAN_PLUGIN_PATH set to both build folders lists
 #    range8 and replay_fifo;
 # 5. trains and evaluates (`qplan eval --json`) a short run with each, and
@@ -72,6 +72,7 @@ for f in lib/cmake/qplan/qplanConfig.cmake lib/cmake/qplan/qplanConfigVersion.cm
   share/qplan/report/make_report.py share/qplan/report/sweep_report.py \
   share/qplan/slurm/sweep.sbatch share/qplan/slurm/merge.sbatch \
   include/qplan/version.hpp include/qplan/bridge/policy_planner.hpp \
+  include/qplan/grid/sector_sampler.hpp include/qplan/replay/transition_ring.hpp \
   include/qplan/bench/bench_config.hpp include/qplan/bench/bench_runner.hpp \
   lib/cmake/qplan/qplanOmplTargets.cmake; do
   [ -f "$copy/$f" ] || fail "$f not installed"

@@ -1,17 +1,18 @@
 #pragma once
 // replay_fifo: a FIFO experience memory written out of qplan's tree against
-// the installed qplan (find_package(qplan)). A fixed-capacity ring (the
-// oldest transition is overwritten once full, as ReplayBuffer::add requires);
-// sample() draws uniformly, by default without replacement within a batch
-// (a partial Fisher-Yates shuffle of a slot permutation kept across calls),
-// so a batch never holds the same transition twice while the buffer has at
-// least batch_size entries. Importance weights are all 1. No allocation in
-// add() or sample() once the batch has been sized.
+// the installed qplan (find_package(qplan)). It stores in qplan::replay's
+// fixed-capacity ring (the oldest transition is overwritten once full, as
+// ReplayBuffer::add requires); sample() draws uniformly, by default without
+// replacement within a batch (a partial Fisher-Yates shuffle of a slot
+// permutation kept across calls), so a batch never holds the same transition
+// twice while the buffer has at least batch_size entries. Importance weights
+// are all 1. No allocation in add() or sample() once the batch has been sized.
 #include <Eigen/Core>
 
 #include <cstddef>
 #include <vector>
 
+#include "qplan/replay/transition_ring.hpp"
 #include "qplan/replay_buffer.hpp"
 
 namespace replay_fifo {
@@ -29,23 +30,15 @@ class FifoReplay final : public qplan::ReplayBuffer {
   void sample(int batch_size, qplan::Rng& rng, qplan::Batch& out) override;
   void updatePriorities(const std::vector<std::size_t>&,
                         const Eigen::Ref<const Eigen::VectorXd>&) override {}
-  std::size_t size() const override { return size_; }
-  std::size_t capacity() const override { return capacity_; }
+  std::size_t size() const override { return ring_.size(); }
+  std::size_t capacity() const override { return ring_.capacity(); }
 
  private:
   void copySlot(std::size_t slot, int column, qplan::Batch& out) const;
 
-  std::size_t capacity_ = 0;
-  std::size_t size_ = 0;
-  std::size_t next_ = 0;  // the slot add() writes next (the oldest once full)
+  qplan::replay::TransitionRing ring_;
   bool without_replacement_ = true;
-  Eigen::MatrixXd observations_;       // obs_dim x capacity
-  Eigen::MatrixXd next_observations_;  // obs_dim x capacity
-  Eigen::VectorXi actions_;
-  Eigen::VectorXd rewards_;
-  Eigen::VectorXd terminated_;
-  std::vector<qplan::ActionMask> next_masks_;
-  std::vector<std::size_t> permutation_;  // a permutation of 0 .. size_-1
+  std::vector<std::size_t> permutation_;  // a permutation of 0 .. size()-1
 };
 
 }  // namespace replay_fifo

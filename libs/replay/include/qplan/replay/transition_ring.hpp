@@ -1,19 +1,21 @@
 #pragma once
-// Fixed-capacity ring of transitions, shared by the replay plugins: they
-// differ only in which slots they sample and how they weight them. Each
-// transition is one record of consecutive doubles starting on a cache line,
-// so that a random draw reads as few lines as possible.
+// Fixed-capacity ring of transitions for replay-buffer plugins (qplan::replay,
+// docs/plugins.md "Libraries for plugins"): replay_uniform and replay_per
+// store in it and differ only in which slots they sample and how they weight
+// them. Each transition is one record of consecutive doubles starting on a
+// cache line, so that a random draw reads as few lines as possible.
+// Header-only: it is compiled into each plugin and crosses no plugin boundary.
 #include <cstdint>
 #include <cstring>
 #include <stdexcept>
 #include <vector>
 
-#include "cache_line_allocator.hpp"
 #include "qplan/errors.hpp"
+#include "qplan/replay/cache_line_allocator.hpp"
 #include "qplan/state_file.hpp"
 #include "qplan/types.hpp"
 
-namespace qplan::plugins {
+namespace qplan::replay {
 
 class TransitionRing {
  public:
@@ -190,4 +192,4 @@ class TransitionRing {
   std::vector<double, CacheLineAllocator<double>> storage_;  // records, stride_ apart
 };
 
-}  // namespace qplan::plugins
+}  // namespace qplan::replay

@@ -5,7 +5,7 @@
 #include <cstddef>
 #include <new>
 
-namespace qplan::plugins {
+namespace qplan::replay {
 
 inline constexpr std::size_t kCacheLineBytes = 64;
 
@@ -31,4 +31,4 @@ struct CacheLineAllocator {
   }
 };
 
-}  // namespace qplan::plugins
+}  // namespace qplan::replay

@@ -1,3 +1,0 @@
-add_library(qplan_replay_common INTERFACE)
-target_include_directories(qplan_replay_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(qplan_replay_common INTERFACE qplan_core)
