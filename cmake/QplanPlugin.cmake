@@ -1,4 +1,5 @@
 # qplan_add_plugin(NAME <name> SOURCES <file>... [LIBS <lib>...]
+#                  [CONFORMANCE_CASES <case> <key=value>... [<case> <key=value>...]...]
 #                  [OUTPUT_DIRECTORY <dir>] [INSTALL_DESTINATION <dir>] [NO_INSTALL])
 #
 # Builds the plugin qplan_<name>.so: a MODULE library linked against
@@ -10,6 +11,17 @@
 # refused at load, naming the hash that differs, instead of crashing. When the
 # plugin uses grid types, link qplan::grid to it (LIBS qplan::grid, or PUBLIC
 # through a library of yours) so that it carries the grid hash too.
+#
+# Conformance ctests (docs/plugins.md, "Checking a plugin"): check_plugin.<name>
+# runs `qplan check-plugin` on the built .so with its default parameters, and
+# each CONFORMANCE_CASES case check_plugin.<name>_<case> with its overrides
+# (a word without "=" names a case, the key=value words after it are its
+# `--set`s; case names use letters, digits and _). They are added where
+# testing is enabled: in qplan's tree with QPLAN_BUILD_TESTS (the cases also
+# run as GoogleTests of tests/plugin/test_conformance), out of tree after
+# enable_testing() or include(CTest), with the installed qplan
+# (qplan_EXECUTABLE, set by find_package(qplan)) and QPLAN_PLUGIN_PATH set to
+# the plugin's output folder, so that the project's other plugins are found.
 #
 # In qplan's own tree the .so goes to the build's plugin folder
 # (lib/qplan/plugins, where libqplan_core looks without any environment
@@ -27,7 +39,7 @@ include(${CMAKE_CURRENT_LIST_DIR}/QplanInterfaceHash.cmake)
 
 function(qplan_add_plugin)
   cmake_parse_arguments(ARG "NO_INSTALL" "NAME;OUTPUT_DIRECTORY;INSTALL_DESTINATION"
-                        "SOURCES;LIBS" ${ARGN})
+                        "SOURCES;LIBS;CONFORMANCE_CASES" ${ARGN})
   if(NOT ARG_NAME OR NOT ARG_SOURCES)
     message(FATAL_ERROR "qplan_add_plugin: NAME and SOURCES are required")
   endif()
@@ -71,4 +83,77 @@ function(qplan_add_plugin)
     install(TARGETS ${target} LIBRARY DESTINATION ${destination})
   endif()
   set_property(GLOBAL APPEND PROPERTY QPLAN_PLUGIN_TARGETS ${target})
+  _qplan_add_conformance_cases(${ARG_NAME} ${target} "${output_dir}" ${ARG_CONFORMANCE_CASES})
+endfunction()
+
+# _qplan_add_conformance_cases(<name> <target> <output_dir> [<case> <key=value>...]...):
+# the check_plugin.* ctests of qplan_add_plugin. In qplan's tree each case is
+# also recorded for test_conformance: the global property QPLAN_CONFORMANCE_CASES
+# lists the labels (<name> for the defaults, <name>_<case>), and
+# QPLAN_CONFORMANCE_PLUGIN_<label> and QPLAN_CONFORMANCE_OVERRIDES_<label> hold
+# each one's plugin and key=value list.
+function(_qplan_add_conformance_cases name target output_dir)
+  set(labels ${name})
+  set(overrides_${name} "")
+  set(label "")
+  foreach(word IN LISTS ARGN)
+    if("${word}" MATCHES "=")
+      if(label STREQUAL "")
+        message(FATAL_ERROR "qplan_add_plugin(${name}): CONFORMANCE_CASES begins with '${word}'; "
+                            "name the case first (CONFORMANCE_CASES <case> <key=value>...)")
+      endif()
+      list(APPEND overrides_${label} "${word}")
+    elseif(NOT "${word}" MATCHES "^[A-Za-z0-9_]+$")
+      message(FATAL_ERROR "qplan_add_plugin(${name}): conformance case '${word}' may use only "
+                          "letters, digits and _ (a key=value needs its '=')")
+    else()
+      set(label ${name}_${word})
+      if(label IN_LIST labels)
+        message(FATAL_ERROR "qplan_add_plugin(${name}): conformance case '${word}' is given twice")
+      endif()
+      list(APPEND labels ${label})
+      set(overrides_${label} "")
+    endif()
+  endforeach()
+  foreach(label IN LISTS labels)
+    if(NOT label STREQUAL name AND "${overrides_${label}}" STREQUAL "")
+      message(FATAL_ERROR "qplan_add_plugin(${name}): conformance case ${label} sets nothing "
+                          "(check_plugin.${name} checks the defaults already)")
+    endif()
+  endforeach()
+
+  if(DEFINED QPLAN_BUILD_PLUGIN_DIR)  # qplan's own tree
+    if(NOT QPLAN_BUILD_TESTS)
+      return()
+    endif()
+    set(qplan_command $<TARGET_FILE:qplan>)
+    set(environment "")
+    qplan_test_timeout(timeout 300)
+    get_property(known GLOBAL PROPERTY QPLAN_CONFORMANCE_CASES)
+    foreach(label IN LISTS labels)
+      if(label IN_LIST known)
+        message(FATAL_ERROR "qplan_add_plugin(${name}): conformance label '${label}' is taken "
+                            "by another plugin's case")
+      endif()
+      set_property(GLOBAL APPEND PROPERTY QPLAN_CONFORMANCE_CASES ${label})
+      set_property(GLOBAL PROPERTY QPLAN_CONFORMANCE_PLUGIN_${label} ${name})
+      set_property(GLOBAL PROPERTY QPLAN_CONFORMANCE_OVERRIDES_${label} "${overrides_${label}}")
+    endforeach()
+  else()
+    if(NOT qplan_EXECUTABLE)
+      return()
+    endif()
+    set(qplan_command ${qplan_EXECUTABLE})
+    set(environment ENVIRONMENT "QPLAN_PLUGIN_PATH=${output_dir}")
+    set(timeout 300)
+  endif()
+  foreach(label IN LISTS labels)
+    set(args "")
+    foreach(assignment IN LISTS overrides_${label})
+      list(APPEND args --set "${assignment}")
+    endforeach()
+    add_test(NAME check_plugin.${label}
+             COMMAND ${qplan_command} check-plugin $<TARGET_FILE:${target}> ${args})
+    set_tests_properties(check_plugin.${label} PROPERTIES TIMEOUT ${timeout} ${environment})
+  endforeach()
 endfunction()

@@ -1,5 +1,5 @@
 # qplan_test() comes from cmake/QplanTesting.cmake (included before plugins/,
-# whose test/ folders use it too).
+# whose test/ folders use it too: each plugin's tests are in plugins/<name>/test/).
 # Debian's /usr/bin/python3 (the report scripts' matplotlib), for every folder's tests.
 find_program(QPLAN_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(NOT QPLAN_SYSTEM_PYTHON)
@@ -10,8 +10,6 @@ add_subdirectory(plugin)
 add_subdirectory(learning)
 add_subdirectory(bridge)
 add_subdirectory(interface_hash)
-# Plugins that keep their tests in their own folder.
-add_subdirectory(${PROJECT_SOURCE_DIR}/plugins/point_world/tests ${CMAKE_CURRENT_BINARY_DIR}/point_world)
 
 # The report script (matplotlib, Debian's /usr/bin/python3): stdlib unittest.
 add_test(NAME report.make_report
@@ -29,6 +27,26 @@ if(TARGET qplan_ompl_bridge)
                    "${CMAKE_CXX_FLAGS}")
   set_tests_properties(install.out_of_tree PROPERTIES TIMEOUT ${timeout} LABELS install)
 endif()
+
+# One plugin, one folder (docs/plugins.md, "Writing a plugin"): a copy of the
+# source tree with one plugin folder added, and nothing else edited, builds the
+# plugin, lists it in `qplan plugins` and registers and passes its conformance
+# ctests. Only the CLI, grid_env and the plugin are built (a few minutes the
+# first time; the scratch build is kept, so a rerun builds only what changed).
+set(scratch_cmake_args -G "${CMAKE_GENERATOR}" -DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE}
+    -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER} "-DCMAKE_CXX_FLAGS=${CMAKE_CXX_FLAGS}"
+    "-DCMAKE_EXE_LINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
+    "-DCMAKE_SHARED_LINKER_FLAGS=${CMAKE_SHARED_LINKER_FLAGS}"
+    "-DCMAKE_MODULE_LINKER_FLAGS=${CMAKE_MODULE_LINKER_FLAGS}"
+    -DQPLAN_TEST_TIMEOUT_SCALE=${QPLAN_TEST_TIMEOUT_SCALE} -DQPLAN_WERROR=${QPLAN_WERROR})
+if(CMAKE_CXX_COMPILER_LAUNCHER)
+  list(APPEND scratch_cmake_args "-DCMAKE_CXX_COMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}")
+endif()
+add_test(NAME plugin_folder.scratch_plugin
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plugin_folder/scratch_plugin.sh
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/scratch_plugin ${scratch_cmake_args})
+qplan_test_timeout(timeout 1800)
+set_tests_properties(plugin_folder.scratch_plugin PROPERTIES TIMEOUT ${timeout} LABELS plugin_folder)
 
 # Sweep engines (issue #13): the same 4-job sweep run by GNU parallel, and as a
 # Slurm array job on a private one-node cluster that the test starts and

@@ -6,7 +6,8 @@ target_link_libraries(qplan_double_bp_q_impl PUBLIC qplan_core PRIVATE qplan_war
 # where FMA exists, e.g. -march=native), so the one-sample and batch kernels
 # round alike (dense_kernels.hpp).
 target_compile_options(qplan_double_bp_q_impl PRIVATE -fno-math-errno -ffp-contract=off)
-qplan_add_plugin(NAME double_bp_q SOURCES register.cpp LIBS qplan_double_bp_q_impl)
+qplan_add_plugin(NAME double_bp_q SOURCES register.cpp LIBS qplan_double_bp_q_impl
+  CONFORMANCE_CASES relu_two_layers activation=relu "hidden=[8,6]")
 
 if(QPLAN_BUILD_TESTS)
   add_subdirectory(test)

@@ -16,7 +16,9 @@
 #    core replay, with OMPL and Boost made unfindable) and bench_two_planners
 #    with only find_package(qplan) (-DCMAKE_PREFIX_PATH=<copy>);
 # 4. `qplan plugins` with QPLAN_PLUGIN_PATH set to both build folders lists
-#    range8 and replay_fifo;
+#    range8 and replay_fifo; range_sensor's `ctest` runs the check_plugin.*
+#    ctests qplan_add_plugin added (its defaults and its CONFORMANCE_CASES),
+#    and `qplan check-plugin` checks replay_fifo;
 # 5. trains and evaluates (`qplan eval --json`) a short run with each, and
 #    evaluates once with mask table1 (the default rules table comes from the
 #    copy's share/qplan);
@@ -136,19 +138,17 @@ grep -qE "^replay_fifo +replay_buffer .* $replay_dir/qplan_replay_fifo\.so$" <<<
 grep -qE "^double_bp_q +policy .* $copy/lib/qplan/plugins/" <<<"$listed" ||
   fail "installed double_bp_q not listed after QPLAN_PLUGIN_PATH"
 
-# ---- qplan check-plugin (issue #9, added on another branch). Active as soon as
-# ---- the installed qplan has the command; until then skipped. (Without the
-# ---- subcommand, CLI11 answers `check-plugin --help` with the main help and
-# ---- exit 0, so the guard also wants the subcommand's own usage line.)
-if check_help="$("$qplan" check-plugin --help 2>&1)" && grep -q "check-plugin" <<<"$check_help"; then
-  for so in "$range_dir/qplan_range8.so" "$replay_dir/qplan_replay_fifo.so"; do
-    step "qplan check-plugin $so"
-    "$qplan" check-plugin "$so" || fail "check-plugin $so failed"
-  done
-else
-  echo "(qplan check-plugin not available: skipped)"
-fi
-# ---- end of check-plugin
+step "ctest in $range_dir (qplan_add_plugin's check_plugin.* ctests)"
+ctest --test-dir "$range_dir" --output-on-failure >"$work/ctest-range_sensor.log" 2>&1 || {
+  cat "$work/ctest-range_sensor.log" >&2
+  fail "range_sensor's check_plugin ctests failed"
+}
+cat "$work/ctest-range_sensor.log"
+for t in check_plugin.range8 check_plugin.range8_short_rays; do
+  grep -qE "Test +#[0-9]+: $t \.+ +Passed" "$work/ctest-range_sensor.log" || fail "ctest did not pass $t"
+done
+step "qplan check-plugin $replay_dir/qplan_replay_fifo.so"
+"$qplan" check-plugin "$replay_dir/qplan_replay_fifo.so" || fail "check-plugin replay_fifo failed"
 
 # 5. train and evaluate with each plugin.
 check_eval() {  # JSON file -> prints success rate; fails unless it is a proper report

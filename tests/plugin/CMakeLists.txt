@@ -94,12 +94,10 @@ file(MAKE_DIRECTORY ${QPLAN_TEST_PLUGIN_OUTPUT_DIR})
 file(WRITE ${QPLAN_TEST_PLUGIN_OUTPUT_DIR}/qplan_not_elf.so "this is not an ELF file\n")
 
 add_custom_target(qplan_test_plugins DEPENDS ${QPLAN_TEST_PLUGIN_TARGETS})
-# What the dlopen-based tests need built, though nothing links it.
-set(QPLAN_RUNTIME_TARGETS qplan qplan_sector3 qplan_ego_patch qplan_grid_env qplan_point_world qplan_double_bp_q
-                          qplan_double_q_tabular qplan_replay_uniform)
-if(TARGET qplan_replay_per)
-  list(APPEND QPLAN_RUNTIME_TARGETS qplan_replay_per)
-endif()
+# What the dlopen-based tests need built, though nothing links it: the CLI and
+# every plugin (cmake/QplanPlugin.cmake collects them in QPLAN_PLUGIN_TARGETS).
+get_property(qplan_plugin_targets GLOBAL PROPERTY QPLAN_PLUGIN_TARGETS)
+set(QPLAN_RUNTIME_TARGETS qplan ${qplan_plugin_targets})
 
 # ---- GoogleTest binaries.
 find_package(Threads REQUIRED)
@@ -109,51 +107,28 @@ qplan_test(test_interface_hash SOURCES test_interface_hash.cpp)
 add_dependencies(test_interface_hash qplan_test_plugins ${QPLAN_RUNTIME_TARGETS})
 
 # ---- conformance: the checks of qplan_plugin_checks on every plugin the build
-# makes (cmake/QplanPlugin.cmake collects them in QPLAN_PLUGIN_TARGETS) with
-# its default params, plus configurations with overrides. Each case runs twice:
-# as a `qplan check-plugin` ctest (check_plugin.<label>, the command a plugin
-# author runs) and as GoogleTests of test_conformance, one per check.
-get_property(qplan_plugin_targets GLOBAL PROPERTY QPLAN_PLUGIN_TARGETS)
+# makes, with its default params and the CONFORMANCE_CASES of its
+# qplan_add_plugin (in its own folder). Each case runs twice: as a
+# `qplan check-plugin` ctest (check_plugin.<label>, the command a plugin
+# author runs; added by qplan_add_plugin) and as GoogleTests of
+# test_conformance, one per check.
+get_property(conformance_labels GLOBAL PROPERTY QPLAN_CONFORMANCE_CASES)
 set(conformance_cases_inc "")
-# qplan_conformance_case(<label> <plugin> [<key=value>...])
-macro(qplan_conformance_case label plugin)
-  set(check_args "")
+foreach(label IN LISTS conformance_labels)
+  get_property(plugin GLOBAL PROPERTY QPLAN_CONFORMANCE_PLUGIN_${label})
+  get_property(overrides GLOBAL PROPERTY QPLAN_CONFORMANCE_OVERRIDES_${label})
   set(cpp_overrides "")
-  foreach(assignment ${ARGN})
-    list(APPEND check_args --set "${assignment}")
+  foreach(assignment IN LISTS overrides)
+    string(REPLACE "\\" "\\\\" assignment "${assignment}")
+    string(REPLACE "\"" "\\\"" assignment "${assignment}")
     string(APPEND cpp_overrides "\"${assignment}\", ")
   endforeach()
-  add_test(NAME check_plugin.${label} COMMAND $<TARGET_FILE:qplan> check-plugin ${plugin} ${check_args})
-  qplan_test_timeout(check_timeout 300)
-  set_tests_properties(check_plugin.${label} PROPERTIES TIMEOUT ${check_timeout})
   string(APPEND conformance_cases_inc "    {\"${label}\", \"${plugin}\", {${cpp_overrides}}},\n")
-endmacro()
-foreach(target IN LISTS qplan_plugin_targets)
-  string(REGEX REPLACE "^qplan_" "" plugin ${target})
-  qplan_conformance_case(${plugin} ${plugin})
 endforeach()
-# Configurations beyond the defaults (environments get sensor.* for their sensor).
-qplan_conformance_case(ego_patch_small_without_occupancy ego_patch patch_radius=1 occupancy_patch=false)
-qplan_conformance_case(grid_env_ego_patch grid_env sensor.plugin=ego_patch)
-qplan_conformance_case(grid_env_forbid_masked grid_env corner_cutting=forbid
-  "mask=[table1,motion_valid]" width=9 height=7 start_heading=random)
-# Short episodes, so that truncation (not only termination) is exercised.
-qplan_conformance_case(grid_env_truncating grid_env max_steps=6 mask=motion_valid)
-qplan_conformance_case(grid_env_sparse grid_env generator=sparse)
-qplan_conformance_case(grid_env_dense_table1 grid_env generator=dense mask=table1)
-qplan_conformance_case(grid_env_special_memory grid_env sensor.plugin=ego_patch generator=special
-  min_start_goal_distance=10 "mask=[sensor_rule,dead_end]" memory_patch_radius=3)
-# Turning in place (five actions) on structured maps, with the memory patch.
-qplan_conformance_case(grid_env_spin_rooms grid_env actions=paper3_plus_spin generator=rooms
-  corner_cutting=forbid mask=motion_valid width=24 height=24 memory_patch_radius=2)
-qplan_conformance_case(grid_env_spin_mixed grid_env actions=paper3_plus_spin generator=mixed
-  sensor.plugin=ego_patch mask=sensor_rule width=21 height=21)
-qplan_conformance_case(double_bp_q_relu_two_layers double_bp_q activation=relu "hidden=[8,6]")
-qplan_conformance_case(per_rank replay_per variant=rank)
-qplan_conformance_case(point_world_truncating point_world max_steps=5 obstacles=4)
 # The test policy that does not learn passes every check that applies to it.
 add_test(NAME check_plugin.straight_ahead
          COMMAND $<TARGET_FILE:qplan> check-plugin $<TARGET_FILE:qplan_test_plugin_straight_ahead>)
+qplan_test_timeout(check_timeout 300)
 set_tests_properties(check_plugin.straight_ahead PROPERTIES TIMEOUT ${check_timeout})
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/conformance_cases.inc.new "${conformance_cases_inc}")
 configure_file(${CMAKE_CURRENT_BINARY_DIR}/conformance_cases.inc.new

@@ -13,8 +13,12 @@ find_package(qplan 0.1 REQUIRED)
 # at load ("rebuild the plugin"), so rebuild it against the qplan that loads it.
 message(STATUS "qplan ${qplan_VERSION}, plugin ABI ${qplan_PLUGIN_ABI}")
 
+# `ctest` runs qplan check-plugin on the built plugin (check_plugin.range8)
+# and on each conformance case (check_plugin.range8_short_rays).
+enable_testing()
 # qplan_range8.so: linked against qplan::core, hidden visibility.
-qplan_add_plugin(NAME range8 SOURCES range_sensor.cpp register.cpp)
+qplan_add_plugin(NAME range8 SOURCES range_sensor.cpp register.cpp
+                 CONFORMANCE_CASES short_rays range=1)
 target_compile_options(qplan_range8 PRIVATE -Wall -Wextra -Wpedantic)
 
 # One PolicyPlanner query with weights trained on range8.

@@ -1,5 +1,4 @@
-# point_world's tests, registered from tests/CMakeLists.txt (they need
-# qplan_test()): the environment linked directly, and the `qplan` binary on it.
+# point_world's tests: the environment linked directly, and the `qplan` binary on it.
 qplan_test(test_point_world SOURCES test_point_world.cpp
            LIBS qplan_point_world_impl qplan_sector3_impl)
 qplan_test(test_point_world_cli SOURCES test_point_world_cli.cpp LIBS nlohmann_json::nlohmann_json)
