@@ -104,7 +104,7 @@ std::string BenchCommands::finishParsing() {
 }
 
 int BenchCommands::run(const std::string&) {
-  return kExitUsage;
+  return runtime::kExitUsage;
 }  // finishParsing refused it
 
 void BenchCommands::registerSweepCommand(const std::string&) {}
