@@ -4,8 +4,9 @@
 #  - core: the headers whose types cross the plugin boundary (qplan_boundary_headers)
 #    plus every qplan/*.hpp they include (a header a boundary header includes is
 #    part of the boundary);
-#  - grid: libs/grid's boundary types (GridMap, GridEpisode, GridEpisodeSource),
-#    qplan/grid/grid_episode.hpp and grid_map.hpp plus every qplan/grid/*.hpp they include. Only
+#  - grid: libs/grid's boundary types (GridMap, GridEpisode, GridEpisodeSource, FeatureAugmenter),
+#    qplan/grid/grid_episode.hpp, grid_map.hpp and feature_augmenter.hpp plus every
+#    qplan/grid/*.hpp they include. Only
 #    plugins that link qplan::grid (which defines QPLAN_LINKS_GRID for its users)
 #    carry it, and only they are checked against it.
 # Each header counts as its include path and its text without comments and
@@ -44,7 +45,8 @@ function(qplan_boundary_headers seeds_var within_var scope)
         qplan/state_file.hpp qplan/types.hpp qplan/weights_file.hpp qplan/world.hpp PARENT_SCOPE)
     set(${within_var} "^qplan/[^/]+\\.hpp$" PARENT_SCOPE)
   elseif(scope STREQUAL "GRID")
-    set(${seeds_var} qplan/grid/grid_episode.hpp qplan/grid/grid_map.hpp PARENT_SCOPE)
+    set(${seeds_var} qplan/grid/grid_episode.hpp qplan/grid/grid_map.hpp
+        qplan/grid/feature_augmenter.hpp PARENT_SCOPE)
     set(${within_var} "^qplan/grid/[^/]+\\.hpp$" PARENT_SCOPE)
   else()
     message(FATAL_ERROR "qplan_boundary_headers: scope '${scope}' is neither CORE nor GRID")
@@ -235,7 +237,7 @@ function(qplan_write_interface_hash_header output_header)
 namespace qplan {
 /// Hash of the core boundary headers this code was compiled against.
 inline constexpr const char* kInterfaceHash = \"@hash@\";
-/// Hash of libs/grid's boundary headers (GridMap, GridEpisode), checked for
+/// Hash of libs/grid's boundary headers (GridMap, GridEpisode, FeatureAugmenter), checked for
 /// plugins that link qplan::grid.
 inline constexpr const char* kGridInterfaceHash = \"@grid_hash@\";
 }  // namespace qplan

@@ -5,7 +5,7 @@
 # training runs; other commands, `qplan bench`, register theirs through
 # sweep_commands.hpp), none of which needs OMPL. Talks to
 # plugins through core's interfaces only; libqplan_grid is used privately, for
-# the grid fields of episode dumps.
+# the grid fields of episode dumps and the feature augmenters' provenance.
 add_library(qplan_runtime SHARED src/components.cpp src/curriculum.cpp src/episode_dump.cpp src/output_names.cpp
                                  src/evaluation.cpp src/process.cpp src/run_folder.cpp src/training.cpp
                                  src/training_checkpoint.cpp src/training_metrics.cpp src/merge.cpp src/merge_table.cpp src/sweep.cpp

@@ -167,9 +167,9 @@ int runCurriculum(const std::string& path, const runtime::CurriculumOptions& opt
 int runPlugins() {
   PluginLoader loader;
   const PluginScan scan = loader.scan();
-  std::printf("%-16s %-14s %-8s %s\n", "name", "kind", "version", "path");
+  std::printf("%-16s %-17s %-8s %s\n", "name", "kind", "version", "path");
   for (const auto& p : scan.plugins)
-    std::printf("%-16s %-14s %-8s %s\n", p.name.c_str(), p.kind.c_str(), p.version.c_str(),
+    std::printf("%-16s %-17s %-8s %s\n", p.name.c_str(), p.kind.c_str(), p.version.c_str(),
                 p.path.c_str());
   if (!scan.shadowed.empty()) {
     std::printf("shadowed (never loaded by name; the file above wins):\n");
@@ -234,7 +234,8 @@ int runCheckPlugin(const std::string& plugin, const std::vector<std::string>& ov
   std::vector<std::string> kinds = check::checkedKinds();
   if (std::find(kinds.begin(), kinds.end(), info.kind) == kinds.end())
     throw PluginError("plugin '" + info.name + "' (" + info.path + ") is a " + info.kind +
-                      "; check-plugin checks sensors, environments, policies and replay buffers");
+                      "; check-plugin checks sensors, environments, policies, replay buffers and "
+                      "feature augmenters");
   // Loading or configuring errors keep their exit codes (3, 2): they are not check failures.
   check::preflight(info.kind, target);
   std::printf("checking %s '%s' %s (%s)\n", info.kind.c_str(), info.name.c_str(),

@@ -347,6 +347,33 @@ std::vector<std::string> Params::getStringList(const std::string& key,
   return out;
 }
 
+std::vector<Params> Params::getMapList(const std::string& key, const std::string& shorthand_key) {
+  if (!has(key)) set(key, std::vector<std::string>{});
+  const std::string expected =
+      shorthand_key.empty() ? std::string("a list of maps")
+                            : "a list of maps or names (a name x means {" + shorthand_key + ": x})";
+  const Node& n = require(*node_, key, expected);
+  if (n.kind != Node::Kind::Sequence) typeError(n, expected);
+  std::vector<Params> out;
+  for (auto& item : node_->find(key)->items) {
+    if (item->kind == Node::Kind::Scalar && !shorthand_key.empty()) {
+      auto map = std::make_shared<Node>();
+      map->kind = Node::Kind::Map;
+      map->source = item->source;
+      map->line = item->line;
+      map->column = item->column;
+      map->path = item->path;
+      map->layer = item->layer;
+      item->path = joinPath(item->path, shorthand_key);
+      map->addField(shorthand_key, item);
+      item = map;
+    }
+    if (item->kind != Node::Kind::Map) typeError(*item, expected);
+    out.emplace_back(item);
+  }
+  return out;
+}
+
 Params Params::child(const std::string& key) const {
   const Node& n = require(*node_, key, "a map");
   if (n.kind != Node::Kind::Map) typeError(n, "a map");

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <iterator>
 #include <map>
 #include <mutex>
 #include <set>
@@ -139,6 +140,14 @@ const PluginDescriptor& descriptorOf(const LibraryHandle& lib) {
         hashMismatch(lib.path(), "grid", d->grid_interface_hash, kGridInterfaceHash));
   if (!d->kind || !d->name || !d->create)
     throw PluginSymbolError(lib.path() + ": incomplete plugin descriptor");
+  const std::string kind = d->kind;
+  if (std::none_of(std::begin(kPluginKinds), std::end(kPluginKinds),
+                   [&](const char* known) { return kind == known; })) {
+    std::string known;
+    for (const char* k : kPluginKinds) known += (known.empty() ? "" : ", ") + std::string(k);
+    throw PluginKindError(lib.path() + " declares the plugin kind '" + kind +
+                          "', which is none of qplan's (" + known + ")");
+  }
   return *d;
 }
 
@@ -304,6 +313,15 @@ PluginLoader::Opened PluginLoader::openFile(const std::string& path, const std::
   std::unique_ptr<PluginBase> object = d.create();
   if (!object) throw PluginError("plugin '" + info.name + "' (" + file + ") created no object");
   return {std::move(lib), std::move(object), std::move(info)};
+}
+
+void throwPluginErrorLike(const PluginError& e, const std::string& message) {
+  if (dynamic_cast<const PluginNotFoundError*>(&e)) throw PluginNotFoundError(message);
+  if (dynamic_cast<const PluginKindError*>(&e)) throw PluginKindError(message);
+  if (dynamic_cast<const PluginAbiError*>(&e)) throw PluginAbiError(message);
+  if (dynamic_cast<const PluginSymbolError*>(&e)) throw PluginSymbolError(message);
+  if (dynamic_cast<const PluginConfigureError*>(&e)) throw PluginConfigureError(message);
+  throw PluginError(message);
 }
 
 std::string pluginNameOf(Params& section) {

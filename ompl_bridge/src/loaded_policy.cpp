@@ -61,8 +61,14 @@ std::shared_ptr<const LoadedPolicy> LoadedPolicy::load(const PolicyPlannerConfig
   if (auto info = PluginLoader::provenance(sensor))
     out->plugins_.push_back({"environment.sensor", std::move(*info)});
   out->sensor_ = std::shared_ptr<const Sensor>(std::move(sensor));
-  // What the policy saw in training: the same model, from the same section.
-  out->prototype_.configure(environment, shared(out->sensor_));
+  // What the policy saw in training: the same model, from the same section,
+  // with the same feature augmenters (shared by every planner's model).
+  out->augmenters_ = grid::loadFeatureAugmenters(environment, loader);
+  for (std::size_t i = 0; i < out->augmenters_.size(); ++i)
+    if (auto info = PluginLoader::libraryInfo(out->augmenters_[i].library.get()))
+      out->plugins_.push_back(
+          {"environment.augmenters[" + std::to_string(i) + "]", std::move(*info)});
+  out->prototype_.configure(environment, shared(out->sensor_), out->augmenters_);
 
   Params policy_section = config.policy.clone();
   const std::string policy_name = pluginNameOf(policy_section);
@@ -94,7 +100,7 @@ std::shared_ptr<const LoadedPolicy> LoadedPolicy::load(const PolicyPlannerConfig
 grid::ObservationModel LoadedPolicy::makeObservationModel() const {
   Params environment = environment_section_.clone();
   grid::ObservationModel model;
-  model.configure(environment, shared(sensor_));
+  model.configure(environment, shared(sensor_), augmenters_);
   return model;
 }
 

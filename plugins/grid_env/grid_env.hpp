@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "qplan/environment.hpp"
+#include "qplan/grid/feature_augmenter.hpp"
 #include "qplan/grid/grid_episode.hpp"
 #include "qplan/grid/grid_world.hpp"
 #include "qplan/grid/motion.hpp"
@@ -16,8 +17,11 @@
 namespace qplan::plugins {
 
 /// The paper's grid world (docs/paper-mapping.md §1-3). Its episodes are on a grid, so it is
-/// also a GridEpisodeSource (found by gridEpisodeOf()).
-class GridEnv final : public Environment, public GridEpisodeSource {
+/// also a GridEpisodeSource (found by gridEpisodeOf()), and it reports the feature
+/// augmenters it observes through (grid::featureAugmentersOf()).
+class GridEnv final : public Environment,
+                      public GridEpisodeSource,
+                      public grid::FeatureAugmenterSource {
  public:
   GridEnv() = default;
   void configure(Params& params, PluginPtr<Sensor> sensor) override;
@@ -36,6 +40,9 @@ class GridEnv final : public Environment, public GridEpisodeSource {
   /// motion-model optimum (grid::motionModelOptimalLength / MinSteps), in cells.
   EpisodeMetrics episodeMetrics(bool with_optimum) const override;
   const GridEpisode& gridEpisode() const override { return episode_; }
+  const grid::FeatureAugmenters& featureAugmenters() const override {
+    return observation_.augmenters();
+  }
 
  private:
   void sense();  // observation_ at the current pose

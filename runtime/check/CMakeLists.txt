@@ -12,7 +12,7 @@ target_link_libraries(qplan_alloc_counter PRIVATE qplan_warnings)
 find_package(Threads REQUIRED)
 add_library(qplan_plugin_checks STATIC src/plugin_checks.cpp src/sensor_checks.cpp
                                        src/environment_checks.cpp src/policy_checks.cpp
-                                       src/replay_checks.cpp)
+                                       src/replay_checks.cpp src/augmenter_checks.cpp)
 target_include_directories(qplan_plugin_checks PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(qplan_plugin_checks PUBLIC qplan_core qplan::grid qplan_alloc_counter
                                           PRIVATE Threads::Threads qplan_warnings)

@@ -6,6 +6,8 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "qplan/grid/feature_augmenter.hpp"
+
 namespace qplan::runtime {
 
 namespace {
@@ -18,13 +20,8 @@ auto withLocation(Params& section, Fn&& fn) {
     const std::string where = section.node()->find("plugin")
                                   ? section.node()->find("plugin")->location()
                                   : section.location();
-    const std::string message = where + ": " + section.path() + ".plugin: " + e.what();
-    if (dynamic_cast<const PluginNotFoundError*>(&e)) throw PluginNotFoundError(message);
-    if (dynamic_cast<const PluginKindError*>(&e)) throw PluginKindError(message);
-    if (dynamic_cast<const PluginAbiError*>(&e)) throw PluginAbiError(message);
-    if (dynamic_cast<const PluginSymbolError*>(&e)) throw PluginSymbolError(message);
     if (dynamic_cast<const PluginConfigureError*>(&e)) throw;
-    throw PluginError(message);
+    throwPluginErrorLike(e, where + ": " + section.path() + ".plugin: " + e.what());
   }
 }
 /// Warns once per process and name when the file a name resolves to shadows
@@ -80,6 +77,15 @@ PluginPtr<Environment> makeEnvironment(const PluginLoader& loader, Params sectio
   configureSection(sensor_name, sensor_section, [&] { sensor->configure(sensor_section); });
   auto env = load<Environment>(loader, section, name, "environment", loaded);
   configureSection(name, section, [&] { env->configure(section, std::move(sensor)); });
+  // The feature augmenters a grid environment loaded for its observations.
+  if (const grid::FeatureAugmenters* augmenters = grid::featureAugmentersOf(*env))
+    for (std::size_t i = 0; i < augmenters->size(); ++i) {
+      const grid::LoadedFeatureAugmenter& a = (*augmenters)[i];
+      warnIfShadowing(loader, a.name);
+      if (loaded)
+        if (auto info = PluginLoader::libraryInfo(a.library.get()))
+          loaded->push_back({"environment.augmenters[" + std::to_string(i) + "]", *info});
+    }
   return env;
 }
 

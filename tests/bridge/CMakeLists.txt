@@ -44,8 +44,8 @@ endif()
 if(TARGET qplan_ompl_bridge)
   qplan_test(test_feature_augmenter SOURCES test_feature_augmenter.cpp
              LIBS qplan_ompl_bridge qplan::runtime nlohmann_json::nlohmann_json ZLIB::ZLIB)
-  add_dependencies(test_feature_augmenter qplan_grid_env qplan_sector3 qplan_double_bp_q
-                   qplan_replay_per)
+  add_dependencies(test_feature_augmenter qplan_grid_env qplan_sector3 qplan_heading_one_hot
+                   qplan_double_bp_q qplan_replay_per)
 endif()
 if(TARGET qplan_ompl_bridge)
   qplan_test(test_dump_replay SOURCES test_dump_replay.cpp

@@ -1,9 +1,9 @@
-// A feature augmenter added in one place — registered here, listed in one
-// config — is seen by training (grid_env, loaded as a plugin, inside
-// qplan::runtime::train) and by planning (PolicyPlanner built from the training
-// run's config.yaml): the policy is trained on it, and the planner's rollouts
-// retrace the run's greedy test episodes exactly, which they could not if the
-// planner observed anything else.
+// A feature augmenter added in one place — the heading_one_hot plugin, listed
+// in one config — is seen by training (grid_env, loaded as a plugin, inside
+// qplan::runtime::train, loads it by name) and by planning (PolicyPlanner built
+// from the training run's config.yaml loads it too): the policy is trained on
+// it, and the planner's rollouts retrace the run's greedy test episodes
+// exactly, which they could not if the planner observed anything else.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -18,6 +18,7 @@
 #include "qplan/errors.hpp"
 #include "qplan/grid/feature_augmenter.hpp"
 #include "qplan/grid/observation_model.hpp"
+#include "qplan/plugin_loader.hpp"
 #include "qplan/runtime/training.hpp"
 
 using namespace qplan;
@@ -27,34 +28,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// The robot's grid heading, one-hot: eight features in {0, 1}.
-class HeadingOneHot final : public grid::FeatureAugmenter {
- public:
-  int dim() const override { return 8; }
-  void appendFeatures(BoxSpace& space) const override {
-    const auto n = space.low.size();
-    space.low.conservativeResize(n + 8);
-    space.high.conservativeResize(n + 8);
-    space.low.tail(8).setZero();
-    space.high.tail(8).setOnes();
-    for (int h = 0; h < 8; ++h) space.names.push_back("heading_is_" + std::to_string(h));
-  }
-  void write(const grid::AugmenterInput& input, Eigen::Ref<Eigen::VectorXd> out) const override {
-    out.setZero();
-    out(input.pose.heading) = 1.0;
-  }
-};
-
-const bool kRegistered = [] {
-  grid::registerFeatureAugmenter("test_heading_one_hot",
-                                 [](Params&) { return std::make_unique<HeadingOneHot>(); });
-  return true;
-}();
-
 /// configs/paper/empty.yaml with the augmenter and a small budget.
 Params augmentedConfig() {
   Params config = loadConfigFile(std::string(QPLAN_SOURCE_DIR) + "/configs/paper/empty.yaml");
-  for (const char* o : {"environment.augmenters=[test_heading_one_hot]", "training.episodes=200",
+  for (const char* o : {"environment.augmenters=[heading_one_hot]", "training.episodes=200",
                         "training.learn_calls_per_round=100", "training.eval_episodes=20",
                         "training.test_episodes=60"})
     config.applyOverride(o);
@@ -64,7 +41,6 @@ Params augmentedConfig() {
 }  // namespace
 
 TEST(FeatureAugmenter, TrainingAndPlanningBothSeeAnAugmenterAddedInOnePlace) {
-  ASSERT_TRUE(kRegistered);
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   const fs::path out =
       fs::temp_directory_path() / ("qplan_feature_augmenter_" + std::to_string(::getpid()));
@@ -80,10 +56,18 @@ TEST(FeatureAugmenter, TrainingAndPlanningBothSeeAnAugmenterAddedInOnePlace) {
   const PolicyPlannerConfig planning =
       policyPlannerConfigFromFile((out / "config.yaml").string(), result.weights_path);
   Params environment = planning.environment.clone();
-  EXPECT_EQ(environment.getStringList("augmenters", {}),
-            (std::vector<std::string>{"test_heading_one_hot"}));
+  std::vector<Params> listed = environment.getMapList("augmenters", "plugin");
+  ASSERT_EQ(listed.size(), 1u);
+  EXPECT_EQ(listed[0].getString("plugin"), "heading_one_hot");
   auto si = makeSpaceInformation(GridMap(9, 9), RobotShape::point(), SpaceKind::SE2);
   PolicyPlanner planner(si, planning);  // loads the 13-input weights: dimensions must agree
+  // The planner loaded the same plugin, from its file.
+  const grid::FeatureAugmenters& augmenters = planner.observationModel().augmenters();
+  ASSERT_EQ(augmenters.size(), 1u);
+  EXPECT_EQ(augmenters[0].name, "heading_one_hot");
+  const auto info = PluginLoader::libraryInfo(augmenters[0].library.get());
+  ASSERT_TRUE(info.has_value());
+  EXPECT_EQ(info->kind, "feature_augmenter");
   const BoxSpace& space = planner.observationModel().observationSpace();
   ASSERT_EQ(space.dim(), 13);
   EXPECT_EQ(space.names[5], "heading_is_0");
@@ -119,26 +103,38 @@ TEST(FeatureAugmenter, WithoutTheAugmenterThePlannerCannotLoadTheWeights) {
   fs::remove_all(out);
 }
 
-TEST(FeatureAugmenter, AnUnknownAugmenterIsAConfigErrorListingTheRegisteredOnes) {
-  ASSERT_TRUE(kRegistered);
+TEST(FeatureAugmenter, AnUnknownAugmenterIsAPluginNotFoundErrorListingThePluginsThere) {
   Params config = augmentedConfig();
   config.applyOverride("environment.augmenters=[no_such_augmenter]");
   try {
     runtime::validateTrainingConfig(config);
     FAIL() << "accepted";
-  } catch (const ConfigError& e) {
+  } catch (const PluginNotFoundError& e) {
     const std::string what = e.what();
     EXPECT_NE(what.find("augmenters"), std::string::npos) << what;
     EXPECT_NE(what.find("no_such_augmenter"), std::string::npos) << what;
-    EXPECT_NE(what.find("test_heading_one_hot"), std::string::npos) << what;
+    EXPECT_NE(what.find("heading_one_hot (feature_augmenter)"), std::string::npos) << what;
   }
 }
 
-TEST(FeatureAugmenter, ANameIsRegisteredOnceAndCanBeRemoved) {
-  ASSERT_TRUE(kRegistered);
-  EXPECT_FALSE(grid::unregisterFeatureAugmenter("never_registered"));
-  EXPECT_THROW(
-      grid::registerFeatureAugmenter("test_heading_one_hot",
-                                     [](Params&) { return std::make_unique<HeadingOneHot>(); }),
-      std::invalid_argument);
+TEST(FeatureAugmenter, APlannerGivenAPluginOfAnotherKindRefusesItAsTrainingDoes) {
+  // The planner loads augmenters through the same code as grid_env: a sensor
+  // named as an augmenter is a PluginKindError located at the entry (before
+  // any weights are read).
+  PolicyPlannerConfig planning = policyPlannerConfigFromFile(
+      std::string(QPLAN_SOURCE_DIR) + "/configs/paper/empty.yaml", "never_read.qpw");
+  planning.environment.set("augmenters", std::vector<std::string>{"sector3"});
+  auto si = makeSpaceInformation(GridMap(9, 9), RobotShape::point(), SpaceKind::SE2);
+  try {
+    PolicyPlanner planner(si, planning);
+    FAIL() << "a sensor was accepted as a feature augmenter";
+  } catch (const PluginKindError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("environment.augmenters[0].plugin"), std::string::npos) << what;
+    EXPECT_NE(what.find("is a sensor, but a feature_augmenter was asked for"), std::string::npos)
+        << what;
+  }
+  Params config = augmentedConfig();
+  config.applyOverride("environment.augmenters=[sector3]");
+  EXPECT_THROW(runtime::validateTrainingConfig(config), PluginKindError);
 }

@@ -34,6 +34,8 @@ qplan_test_plugin(wrong_kind SOURCES ${test_sensor} DEFINITIONS TEST_PLUGIN_NAME
 qplan_test_plugin(misnamed SOURCES ${test_sensor} DEFINITIONS TEST_PLUGIN_NAME="something_else")
 qplan_test_plugin(kind_lie SOURCES ${test_sensor}
   DEFINITIONS TEST_PLUGIN_NAME="kind_lie" TEST_KIND_LIE)
+qplan_test_plugin(unknown_kind SOURCES ${test_sensor}
+  DEFINITIONS TEST_PLUGIN_NAME="unknown_kind" TEST_UNKNOWN_KIND)
 qplan_test_plugin(null_descriptor SOURCES ${test_sensor}
   DEFINITIONS TEST_PLUGIN_NAME="null_descriptor" TEST_NULL_DESCRIPTOR)
 qplan_test_plugin(roleless_sensor SOURCES ${test_sensor} DEFINITIONS TEST_PLUGIN_NAME="roleless_sensor")
@@ -89,6 +91,12 @@ target_include_directories(qplan_test_plugin_grid_drift_without_grid BEFORE PRIV
 qplan_test_plugin(straight_ahead SOURCES test_plugins/straight_ahead_policy.cpp)
 # A sensor that reads NaN on some poses: check-plugin must refuse it.
 qplan_test_plugin(nan_sensor SOURCES test_plugins/nan_sensor.cpp)
+# Feature augmenters with one defect each: check-plugin must refuse them.
+foreach(defect out_of_bounds nan drifting)
+  string(TOUPPER ${defect} upper)
+  qplan_test_plugin(augmenter_${defect} SOURCES test_plugins/broken_augmenter.cpp LIBS qplan::grid
+    DEFINITIONS TEST_PLUGIN_NAME="augmenter_${defect}" TEST_AUGMENTER_${upper})
+endforeach()
 # Not a shared object at all: list() must skip it, create() must say why.
 file(MAKE_DIRECTORY ${QPLAN_TEST_PLUGIN_OUTPUT_DIR})
 file(WRITE ${QPLAN_TEST_PLUGIN_OUTPUT_DIR}/qplan_not_elf.so "this is not an ELF file\n")
@@ -143,6 +151,8 @@ add_dependencies(test_grid_episode_source qplan_grid_env qplan_sector3)
 
 qplan_test(test_cli SOURCES test_cli.cpp LIBS nlohmann_json::nlohmann_json)
 qplan_test(test_cli_plugins SOURCES test_cli_plugins.cpp LIBS nlohmann_json::nlohmann_json)
+qplan_test(test_check_augmenter SOURCES test_check_augmenter.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(test_check_augmenter qplan_test_plugins ${QPLAN_RUNTIME_TARGETS})
 add_dependencies(test_cli_plugins qplan_test_plugins ${QPLAN_RUNTIME_TARGETS})
 add_dependencies(test_cli qplan_test_plugins ${QPLAN_RUNTIME_TARGETS})
 qplan_test(test_cli_faults SOURCES test_cli_faults.cpp
@@ -239,4 +249,4 @@ endif()
 
 # ---- the APIs documented as thread safe, from several threads (run under tsan too).
 qplan_test(test_thread_safety SOURCES test_thread_safety.cpp LIBS qplan::grid Threads::Threads)
-add_dependencies(test_thread_safety qplan_sector3 qplan_ego_patch)
+add_dependencies(test_thread_safety qplan_sector3 qplan_ego_patch qplan_heading_one_hot)

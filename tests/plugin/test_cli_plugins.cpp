@@ -22,6 +22,7 @@ TEST_F(Cli, PluginsListsTheRealPluginsWithKinds) {
   for (const auto& [name, kind] :
        std::vector<std::pair<std::string, std::string>>{{"sector3", "sensor"},
                                                         {"ego_patch", "sensor"},
+                                                        {"heading_one_hot", "feature_augmenter"},
                                                         {"grid_env", "environment"},
                                                         {"double_bp_q", "policy"},
                                                         {"replay_uniform", "replay_buffer"}}) {
@@ -55,6 +56,7 @@ TEST_F(Cli, PluginsHonoursQplanPluginPathAndReportsBrokenFiles) {
            {"no_symbol", "qplan_plugin_descriptor"},
            {"not_elf", "cannot open"},
            {"null_descriptor", "returned null"},
+           {"unknown_kind", "declares the plugin kind 'teleporter'"},
            {"misnamed", "declares itself 'something_else'"},
            {"drifted_headers", "core interface hash"},
            {"drifted_grid_headers", "grid interface hash"}}) {

@@ -114,7 +114,7 @@ class ScopedCwd {
 
 TEST(PluginLoaderFixtures, TestPluginsWereBuilt) {
   for (const char* name : {"bad_abi", "no_symbol", "throws_in_configure", "wrong_kind", "misnamed",
-                           "kind_lie", "null_descriptor", "not_elf"})
+                           "kind_lie", "unknown_kind", "null_descriptor", "not_elf"})
     EXPECT_TRUE(fs::is_regular_file(testPluginFile(name))) << testPluginFile(name);
   for (const auto& [name, kind] : kRealPlugins)
     EXPECT_TRUE(fs::is_regular_file(fs::path(kBuildDir) / ("qplan_" + name + ".so"))) << name;
@@ -197,6 +197,22 @@ TEST(PluginLoader, RealPluginsRequestedAsAnotherKindAreKindErrors) {
   EXPECT_THROW(loader.create<Environment>("double_bp_q"), PluginKindError);
   EXPECT_THROW(loader.create<Policy>("replay_uniform"), PluginKindError);
   EXPECT_THROW(loader.create<ReplayBuffer>("ego_patch"), PluginKindError);
+  EXPECT_THROW(loader.create<Sensor>("heading_one_hot"), PluginKindError);  // a feature_augmenter
+}
+
+TEST(PluginLoader, AKindOfNoInterfaceIsRefusedNamingQplansKinds) {
+  // kPluginKinds is the list: a descriptor declaring anything else never loads.
+  const PluginLoader loader = testLoader();
+  const std::string msg =
+      messageOf<PluginKindError>([&] { loader.create<Sensor>("unknown_kind"); });
+  EXPECT_CONTAINS(msg, "qplan_unknown_kind.so");
+  EXPECT_CONTAINS(msg, "'teleporter'");
+  for (const char* kind : kPluginKinds) EXPECT_CONTAINS(msg, kind);
+  bool listed = false;
+  for (const auto& failure : loader.scan().failures)
+    listed = listed || (failure.path.find("qplan_unknown_kind.so") != std::string::npos &&
+                        failure.reason.find("'teleporter'") != std::string::npos);
+  EXPECT_TRUE(listed) << "scan() does not list it as not loadable";
 }
 
 TEST(PluginLoader, DescriptorKindThatTheClassDoesNotImplementIsKindError) {

@@ -1,7 +1,7 @@
 // The APIs documented as thread safe, called from several threads at once:
 // Sensor::measure ("safe to call concurrently", qplan/sensor.hpp) for every
-// in-tree sensor plugin on one shared world, and feature-augmenter
-// registration ("registration is thread safe", qplan/grid/feature_augmenter.hpp).
+// in-tree sensor plugin on one shared world, and observation models that load
+// feature augmenter plugins (qplan/grid/feature_augmenter.hpp) in several threads.
 // Results must equal the serial ones bit for bit. The tsan preset runs these
 // under ThreadSanitizer (docs/reliability.md); PluginLoader::create has its own
 // concurrent test in test_plugin_loader.cpp.
@@ -22,6 +22,8 @@
 #include "qplan/grid/feature_augmenter.hpp"
 #include "qplan/grid/grid_map.hpp"
 #include "qplan/grid/grid_world.hpp"
+#include "qplan/grid/motion.hpp"
+#include "qplan/grid/observation_model.hpp"
 #include "qplan/params.hpp"
 #include "qplan/plugin_loader.hpp"
 #include "qplan/rng.hpp"
@@ -111,67 +113,59 @@ TEST_P(SensorConcurrency, MeasureFromSeveralThreadsEqualsSerial) {
 INSTANTIATE_TEST_SUITE_P(InTreeSensors, SensorConcurrency,
                          ::testing::Values("sector3", "ego_patch"));
 
-class Constant final : public grid::FeatureAugmenter {
- public:
-  int dim() const override { return 1; }
-  void appendFeatures(BoxSpace& space) const override {
-    const auto n = space.low.size();
-    space.low.conservativeResize(n + 1);
-    space.high.conservativeResize(n + 1);
-    space.low[n] = 0.0;
-    space.high[n] = 1.0;
-    space.names.push_back("constant");
-  }
-  void write(const grid::AugmenterInput&, Eigen::Ref<Eigen::VectorXd> out) const override {
-    out.setOnes();
-  }
-};
+/// An observation model over sector3 with heading_one_hot, both loaded by name.
+std::unique_ptr<grid::ObservationModel> augmentedModel() {
+  auto sensor = loader().create<Sensor>("sector3");
+  Params sensor_params("sensor");
+  sensor->configure(sensor_params);
+  Params environment("environment");
+  environment.set("augmenters", std::vector<std::string>{"heading_one_hot"});
+  auto model = std::make_unique<grid::ObservationModel>();
+  model->configure(environment, std::move(sensor),
+                   grid::loadFeatureAugmenters(environment, loader()));
+  return model;
+}
 
-TEST(FeatureAugmenterRegistry, RegistrationFromSeveralThreads) {
-  constexpr int kNames = 50;
-  auto name = [](int t, int i) {
-    return "thread_safety_" + std::to_string(t) + "_" + std::to_string(i);
-  };
-  auto factory = [](Params&) { return std::make_unique<Constant>(); };
-  std::atomic<int> made{0};
-  std::atomic<int> refused{0};
-  std::atomic<int> neighbours_seen{0};
+/// The raw observations of `model` at every query's pose (snapped to the lattice).
+std::vector<Eigen::VectorXd> observeAll(grid::ObservationModel& model, const GridMap& map,
+                                        const std::vector<Query>& qs) {
+  const grid::GridWorld world(map);
+  std::vector<Eigen::VectorXd> out;
+  for (const auto& q : qs) {
+    const GridCell cell = map.cellAt(Eigen::Vector2d(q.pose.x, q.pose.y));
+    const GridCell goal = map.cellAt(q.goal);
+    const GridPose pose{cell.x, cell.y,
+                        grid::wrapHeading(static_cast<int>(std::lround(q.pose.yaw / (M_PI / 4))))};
+    model.observe(world, pose, grid::toWorld(map, pose), map.cellCentre(goal), goal,
+                  [](const GridPose&, int) { return true; });
+    out.push_back(model.raw());
+  }
+  return out;
+}
+
+// Feature augmenter plugins loaded, configured and used by models built in
+// several threads at once (the loader's dlopen bookkeeping, the shared
+// library's reference count as models come and go).
+TEST(FeatureAugmenterPlugins, ModelsLoadingThemFromSeveralThreadsObserveAsSerially) {
+  const GridMap map = sharedMap();
+  const std::vector<Query> qs = queries();
+  const std::vector<Eigen::VectorXd> serial = observeAll(*augmentedModel(), map, qs);
+  ASSERT_EQ(serial.front().size(), 13);
+  std::atomic<long> mismatches{0};
   std::vector<std::thread> threads;
   for (int t = 0; t < kThreads; ++t)
-    threads.emplace_back([&, t] {
-      for (int i = 0; i < kNames; ++i) {
-        grid::registerFeatureAugmenter(name(t, i), factory);
-        try {
-          grid::registerFeatureAugmenter(name(t, i), factory);  // taken: refused
-        } catch (const std::invalid_argument&) {
-          ++refused;
-        }
-        Params env("environment");
-        if (grid::makeFeatureAugmenter(name(t, i), env)->dim() == 1) ++made;
-        // A neighbour's name, registered or not yet (or already removed).
-        try {
-          Params other("environment");
-          if (grid::makeFeatureAugmenter(name((t + 1) % kThreads, i), other)) ++neighbours_seen;
-        } catch (const ConfigError&) {
-        }
-        (void)grid::featureAugmenterNames();
-        if (i % 2 == 1) {
-          EXPECT_TRUE(grid::unregisterFeatureAugmenter(name(t, i)));
-        }
+    threads.emplace_back([&] {
+      for (int round = 0; round < 5; ++round) {
+        const std::vector<Eigen::VectorXd> got = observeAll(*augmentedModel(), map, qs);
+        for (std::size_t i = 0; i < serial.size(); ++i)
+          if (got[i].size() != serial[i].size() ||
+              std::memcmp(got[i].data(), serial[i].data(),
+                          sizeof(double) * static_cast<std::size_t>(serial[i].size())) != 0)
+            ++mismatches;
       }
     });
   for (auto& th : threads) th.join();
-  EXPECT_EQ(made.load(), kThreads * kNames);
-  EXPECT_EQ(refused.load(), kThreads * kNames);
-  EXPECT_LE(neighbours_seen.load(), kThreads * kNames);
-  std::vector<std::string> ours;
-  for (const auto& n : grid::featureAugmenterNames())
-    if (n.rfind("thread_safety_", 0) == 0) ours.push_back(n);
-  // The even-numbered names of every thread stay registered, the odd ones are gone.
-  ASSERT_EQ(ours.size(), static_cast<std::size_t>(kThreads * kNames / 2));
-  for (int t = 0; t < kThreads; ++t)
-    for (int i = 0; i < kNames; ++i)
-      EXPECT_EQ(grid::unregisterFeatureAugmenter(name(t, i)), i % 2 == 0) << name(t, i);
+  EXPECT_EQ(mismatches.load(), 0);
 }
 
 }  // namespace

@@ -55,6 +55,10 @@ class Params {
   /// A scalar string or a list of strings, as a list.
   std::vector<std::string> getStringList(const std::string& key,
                                          const std::vector<std::string>& fallback);
+  /// A list of maps, each a Params of its own (e.g. plugin sections); missing:
+  /// an empty list, written back. With `shorthand_key`, a scalar item `x`
+  /// stands for the map {shorthand_key: x} and is rewritten so in the tree.
+  std::vector<Params> getMapList(const std::string& key, const std::string& shorthand_key = "");
   /// A nested map. Missing: throws. Use child(key, true) to create an empty one.
   Params child(const std::string& key) const;
   Params child(const std::string& key, bool create_if_missing);

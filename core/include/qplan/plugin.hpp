@@ -20,6 +20,13 @@ namespace qplan {
 /// descriptor carries a grid interface hash; the hash covers boundary headers.
 inline constexpr std::uint32_t kPluginAbiVersion = 4;
 
+/// The plugin kinds (PluginDescriptor::kind), each the kKind of one interface:
+/// Sensor, Environment, Policy and ReplayBuffer here in core, and
+/// grid::FeatureAugmenter in libs/grid (qplan/grid/feature_augmenter.hpp), of
+/// which core knows only the name. The loader refuses a descriptor of any other kind.
+inline constexpr const char* kPluginKinds[] = {"sensor", "environment", "policy", "replay_buffer",
+                                               "feature_augmenter"};
+
 /// Common root of every plugin interface. No data members; the key function
 /// (the out-of-line destructor) keeps its vtable and type_info in libqplan_core.
 class PluginBase {
@@ -38,7 +45,7 @@ struct PluginDescriptor {
   /// Hash of libs/grid's boundary headers for a plugin that links qplan::grid,
   /// else nullptr; a non-null value must equal core's kGridInterfaceHash.
   const char* grid_interface_hash;
-  const char* kind;         // "environment", "sensor", "policy" or "replay_buffer"
+  const char* kind;         // one of kPluginKinds
   const char* name;         // the name configs use
   const char* version;      // the plugin's own version string
   const char* description;  // one line, for `qplan plugins`

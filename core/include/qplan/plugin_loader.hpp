@@ -122,11 +122,16 @@ class PluginLoader {
 /// file:line when it is missing or empty.
 std::string pluginNameOf(Params& section);
 
-/// Runs `configure` and turns anything but a ConfigError or a FileFormatError
-/// (a data file the plugin reads, e.g. a rules table: exit 4) into a
+/// Throws a new exception of `e`'s type (PluginNotFoundError, PluginKindError,
+/// ... or PluginError) with `message`: a load error retold with more context.
+[[noreturn]] void throwPluginErrorLike(const PluginError& e, const std::string& message);
+
+/// Runs `configure` and turns anything but a ConfigError, a FileFormatError
+/// (a data file the plugin reads, e.g. a rules table: exit 4) or a PluginError
+/// (a plugin the plugin loads, e.g. grid_env's feature augmenters) into a
 /// PluginConfigureError naming the plugin; then rejects unused keys.
-/// Those two are re-thrown as copies made here, not the plugin's objects: the
-/// caller may destroy the plugin (and unload its library) while it unwinds.
+/// Those three are re-thrown as copies made here, not the plugin's objects:
+/// the caller may destroy the plugin (and unload its library) while it unwinds.
 template <class Fn>
 void configurePlugin(const std::string& plugin_name, Params& params, Fn&& configure) {
   try {
@@ -135,6 +140,8 @@ void configurePlugin(const std::string& plugin_name, Params& params, Fn&& config
     throw ConfigError(e.what());
   } catch (const FileFormatError& e) {
     throw FileFormatError(e.what());
+  } catch (const PluginError& e) {
+    throwPluginErrorLike(e, e.what());
   } catch (const std::exception& e) {
     throw PluginConfigureError(params.location() + ": plugin '" + plugin_name +
                                "' failed to configure: " + e.what());

@@ -1,71 +1,36 @@
+// Key functions: defining these destructors here puts the vtables and
+// type_info of FeatureAugmenter and FeatureAugmenterSource in libqplan_grid
+// only, so dynamic_cast works across dlopen'ed plugins built with hidden
+// visibility. And the one loader of the augmenters an environment lists.
 #include "qplan/grid/feature_augmenter.hpp"
 
-#include <map>
-#include <mutex>
-#include <stdexcept>
+#include <utility>
 
 #include "qplan/errors.hpp"
+#include "qplan/grid/observation_model.hpp"
+#include "qplan/plugin_loader.hpp"
 
 namespace qplan::grid {
 
 FeatureAugmenter::~FeatureAugmenter() = default;
+FeatureAugmenterSource::~FeatureAugmenterSource() = default;
 
-namespace {
-
-struct Registry {
-  std::mutex mutex;
-  std::map<std::string, FeatureAugmenterFactory> factories;
-};
-
-Registry& registry() {
-  static Registry r;  // in libqplan_grid: one per process, shared by plugins and tools
-  return r;
-}
-
-}  // namespace
-
-void registerFeatureAugmenter(const std::string& name, FeatureAugmenterFactory factory) {
-  if (name.empty() || !factory)
-    throw std::invalid_argument("registerFeatureAugmenter: a name and a factory are required");
-  Registry& r = registry();
-  std::lock_guard<std::mutex> lock(r.mutex);
-  if (!r.factories.emplace(name, std::move(factory)).second)
-    throw std::invalid_argument("registerFeatureAugmenter: '" + name + "' is already registered");
-}
-
-bool unregisterFeatureAugmenter(const std::string& name) {
-  Registry& r = registry();
-  std::lock_guard<std::mutex> lock(r.mutex);
-  return r.factories.erase(name) > 0;
-}
-
-std::vector<std::string> featureAugmenterNames() {
-  Registry& r = registry();
-  std::lock_guard<std::mutex> lock(r.mutex);
-  std::vector<std::string> names;
-  for (const auto& entry : r.factories) names.push_back(entry.first);
-  return names;
-}
-
-std::unique_ptr<FeatureAugmenter> makeFeatureAugmenter(const std::string& name,
-                                                       Params& environment) {
-  FeatureAugmenterFactory factory;
-  {
-    Registry& r = registry();
-    std::lock_guard<std::mutex> lock(r.mutex);
-    const auto it = r.factories.find(name);
-    if (it != r.factories.end()) factory = it->second;
+FeatureAugmenters loadFeatureAugmenters(Params& environment, const PluginLoader& loader) {
+  FeatureAugmenters out;
+  for (Params entry : environment.getMapList("augmenters", "plugin")) {
+    const std::string name = pluginNameOf(entry);
+    PluginPtr<FeatureAugmenter> augmenter;
+    try {
+      augmenter = loader.create<FeatureAugmenter>(name);
+    } catch (const PluginError& e) {
+      throwPluginErrorLike(e, entry.location() + ": " + entry.path() + ".plugin: " + e.what());
+    }
+    configurePlugin(name, entry, [&] { augmenter->configure(entry); });
+    std::shared_ptr<const LibraryHandle> library = augmenter.get_deleter().library();
+    out.push_back(
+        {name, std::shared_ptr<const FeatureAugmenter>(std::move(augmenter)), std::move(library)});
   }
-  if (!factory) {
-    std::string known;
-    for (const auto& n : featureAugmenterNames()) known += (known.empty() ? "" : ", ") + n;
-    environment.fail("augmenters", "unknown feature augmenter '" + name + "' (registered: " +
-                                       (known.empty() ? std::string("none") : known) + ")");
-  }
-  auto augmenter = factory(environment);
-  if (!augmenter)
-    environment.fail("augmenters", "feature augmenter '" + name + "' created nothing");
-  return augmenter;
+  return out;
 }
 
 }  // namespace qplan::grid

@@ -14,6 +14,42 @@ namespace qplan::grid {
 namespace {
 /// The default rules_file: Table 1 in qplan's data folder (configs/rules/table1.csv).
 constexpr const char* kRulesDataFile = "rules/table1.csv";
+
+/// `augmenters` must list exactly `augmenters`, in order.
+void requireListedAugmenters(Params& environment, const FeatureAugmenters& augmenters) {
+  std::string listed, given;
+  bool same = true;
+  const std::vector<Params> entries = environment.getMapList("augmenters", "plugin");
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    Params entry = entries[i];
+    const std::string name = pluginNameOf(entry);
+    listed += (listed.empty() ? "" : ", ") + name;
+    same = same && i < augmenters.size() && augmenters[i].name == name;
+  }
+  for (const auto& a : augmenters) given += (given.empty() ? "" : ", ") + a.name;
+  if (!same || entries.size() != augmenters.size())
+    environment.fail("augmenters",
+                     "lists [" + listed + "] but the observation model was given [" + given + "]");
+}
+
+/// Appends one augmenter's features to `space`; a declaration whose sizes
+/// disagree is a ConfigError naming it.
+void appendAugmenterFeatures(const Params& environment, const LoadedFeatureAugmenter& loaded,
+                             BoxSpace& space) {
+  const BoxSpace features = loaded.augmenter->features();
+  if (features.high.size() != features.dim() ||
+      static_cast<int>(features.names.size()) != features.dim())
+    environment.fail("augmenters", "feature augmenter '" + loaded.name + "' declares " +
+                                       std::to_string(features.dim()) + " lower bounds, " +
+                                       std::to_string(features.high.size()) + " upper bounds and " +
+                                       std::to_string(features.names.size()) + " names");
+  const Eigen::Index n = space.dim();
+  space.low.conservativeResize(n + features.dim());
+  space.high.conservativeResize(n + features.dim());
+  space.low.tail(features.dim()) = features.low;
+  space.high.tail(features.dim()) = features.high;
+  space.names.insert(space.names.end(), features.names.begin(), features.names.end());
+}
 }  // namespace
 
 const std::vector<std::string>& actionNames() {
@@ -35,6 +71,16 @@ ActionSet readActionSet(Params& environment) {
 }
 
 void ObservationModel::configure(Params& environment, PluginPtr<Sensor> sensor) {
+  configure(environment, std::move(sensor), nullptr);
+}
+
+void ObservationModel::configure(Params& environment, PluginPtr<Sensor> sensor,
+                                 const FeatureAugmenters& augmenters) {
+  configure(environment, std::move(sensor), &augmenters);
+}
+
+void ObservationModel::configure(Params& environment, PluginPtr<Sensor> sensor,
+                                 const FeatureAugmenters* given) {
   if (!sensor) throw ConfigError(environment.location() + ": the observation model needs a sensor");
   SensorSpec spec = sensor->spec();
   MaskModes masks;
@@ -100,22 +146,19 @@ void ObservationModel::configure(Params& environment, PluginPtr<Sensor> sensor) 
     }
   }
   const int memory_radius = static_cast<int>(environment.getIntIn("memory_patch_radius", 0, 8, 0));
-  const std::vector<std::string> augmenter_names = environment.getStringList("augmenters", {});
-  std::vector<std::shared_ptr<const FeatureAugmenter>> augmenters;
-  for (const auto& name : augmenter_names)
-    augmenters.push_back(makeFeatureAugmenter(name, environment));
+  // Read after memory_patch_radius, as ever: the config as used keeps its key order.
+  if (given) requireListedAugmenters(environment, *given);
+  FeatureAugmenters augmenters =
+      given ? *given : loadFeatureAugmenters(environment, PluginLoader());
 
   // Everything read: commit.
   space_ = spec.features;
   if (memory_radius > 0) appendVisitedPatchFeatures(space_, memory_radius);
+  std::vector<int> augmenter_dims;
   for (const auto& augmenter : augmenters) {
     const int before = space_.dim();
-    augmenter->appendFeatures(space_);
-    if (space_.dim() != before + augmenter->dim() ||
-        static_cast<int>(space_.names.size()) != space_.dim())
-      throw ConfigError(environment.location() + ": augmenters: an augmenter declared " +
-                        std::to_string(augmenter->dim()) + " features but appended " +
-                        std::to_string(space_.dim() - before) + " bounds");
+    appendAugmenterFeatures(environment, augmenter, space_);
+    augmenter_dims.push_back(space_.dim() - before);
   }
   sensor_ = std::move(sensor);
   sensor_spec_ = std::move(spec);
@@ -125,8 +168,8 @@ void ObservationModel::configure(Params& environment, PluginPtr<Sensor> sensor) 
   action_features_ = std::move(action_features);
   dead_end_depth_ = dead_end_depth;
   memory_radius_ = memory_radius;
-  augmenter_names_ = augmenter_names;
   augmenters_ = std::move(augmenters);
+  augmenter_dims_ = std::move(augmenter_dims);
   raw_.resize(space_.dim());
   obs_.resize(space_.dim());
   resetEpisode();
@@ -175,13 +218,12 @@ void ObservationModel::senseAndNormalize(const WorldQuery& world, const GridPose
         pose, memory_radius_, [this](int x, int y) { return visited(x, y); },
         raw_.segment(sensor_dim, visitedPatchSize(memory_radius_)));
   }
-  if (!augmenters_.empty()) {
-    const AugmenterInput input{pose, goal_cell, world_pose, goal_point, *this};
-    Eigen::Index offset = sensor_dim + (memory_radius_ > 0 ? visitedPatchSize(memory_radius_) : 0);
-    for (const auto& augmenter : augmenters_) {
-      augmenter->write(input, raw_.segment(offset, augmenter->dim()));
-      offset += augmenter->dim();
-    }
+  Eigen::Index offset = sensor_dim + (memory_radius_ > 0 ? visitedPatchSize(memory_radius_) : 0);
+  for (std::size_t i = 0; i < augmenters_.size(); ++i) {
+    const AugmenterInput input{pose,         goal_cell,         world_pose, goal_point,
+                               sensor_spec_, raw_.head(offset), *this};
+    augmenters_[i].augmenter->write(input, raw_.segment(offset, augmenter_dims_[i]));
+    offset += augmenter_dims_[i];
   }
   normalizeInto(raw_, space_, obs_);
   mask_ = ActionMask::all(actionCount());

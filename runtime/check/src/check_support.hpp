@@ -156,9 +156,11 @@ std::vector<Check> sensorChecks();
 std::vector<Check> environmentChecks();
 std::vector<Check> policyChecks();
 std::vector<Check> replayChecks();
+std::vector<Check> augmenterChecks();  // augmenter_checks.cpp
 void preflightSensor(const PluginUnderTest& p);
 void preflightEnvironment(const PluginUnderTest& p);
 void preflightPolicy(const PluginUnderTest& p);
 void preflightReplay(const PluginUnderTest& p);
+void preflightAugmenter(const PluginUnderTest& p);
 
 }  // namespace qplan::check::detail

@@ -31,7 +31,7 @@ bool isPluginPath(const std::string& plugin) {
 }
 
 std::vector<std::string> checkedKinds() {
-  return {"sensor", "environment", "policy", "replay_buffer"};
+  return {"sensor", "environment", "policy", "replay_buffer", "feature_augmenter"};
 }
 
 const std::vector<Check>& checksFor(const std::string& kind) {
@@ -40,6 +40,7 @@ const std::vector<Check>& checksFor(const std::string& kind) {
       {"environment", detail::environmentChecks()},
       {"policy", detail::policyChecks()},
       {"replay_buffer", detail::replayChecks()},
+      {"feature_augmenter", detail::augmenterChecks()},
   };
   const auto it = checks.find(kind);
   if (it == checks.end())
@@ -52,6 +53,7 @@ void preflight(const std::string& kind, const PluginUnderTest& plugin) {
   if (kind == "environment") return detail::preflightEnvironment(plugin);
   if (kind == "policy") return detail::preflightPolicy(plugin);
   if (kind == "replay_buffer") return detail::preflightReplay(plugin);
+  if (kind == "feature_augmenter") return detail::preflightAugmenter(plugin);
   throw std::invalid_argument("no checks for plugins of kind '" + kind + "'");
 }
 

@@ -4,6 +4,7 @@
 //   TEST_SENSOR_THROWS        configure() throws: std::runtime_error("boom"), or a
 //                             ConfigError when the params hold `config_error: true`
 //   TEST_KIND_LIE             the descriptor says "policy" but the class is a Sensor
+//   TEST_UNKNOWN_KIND         the descriptor says "teleporter", no kind of qplan's
 //   TEST_NULL_DESCRIPTOR      qplan_plugin_descriptor() returns nullptr
 //   TEST_SENSOR_ROLES         declares the roles grid_env needs: feature 0 is an
 //                             obstacle distance (range 1), feature 1 the goal distance
@@ -65,6 +66,11 @@ struct LiesAboutKind {
   static constexpr const char* kKind = "policy";
 };
 #endif
+#ifdef TEST_UNKNOWN_KIND
+struct UnknownKind {
+  static constexpr const char* kKind = "teleporter";
+};
+#endif
 
 }  // namespace qplan_test
 
@@ -73,6 +79,9 @@ extern "C" __attribute__((visibility("default"))) const qplan::PluginDescriptor*
 qplan_plugin_descriptor() {
   return nullptr;
 }
+#elif defined(TEST_UNKNOWN_KIND)
+QPLAN_REGISTER_PLUGIN(qplan_test::ConstantSensor, qplan_test::UnknownKind, TEST_PLUGIN_NAME,
+                      "0.0.1", "test: declares a kind no interface has")
 #elif defined(TEST_KIND_LIE)
 QPLAN_REGISTER_PLUGIN(qplan_test::ConstantSensor, qplan_test::LiesAboutKind, TEST_PLUGIN_NAME,
                       "0.0.1", "test: declares kind policy but is a sensor")

@@ -1,6 +1,7 @@
 #pragma once
 // LoadedPolicy: a learned qplan policy loaded once (the sensor plugin, the
-// observation model's configuration, the policy plugin and its weights) and
+// feature augmenter plugins, the observation model's configuration, the
+// policy plugin and its weights) and
 // shared by any number of PolicyPlanner, LocalPolicyStepper and HybridPlanner
 // objects, so that building a planner per task loads no plugin and reads no
 // weights file. `qplan bench` loads one per learned planner entry and builds
@@ -8,11 +9,12 @@
 //
 // What is shared, and what each planner owns. A LoadedPolicy is immutable
 // after load() and held by std::shared_ptr<const LoadedPolicy>:
-// - the sensor is shared: Sensor::measure is const and re-entrant by
-//   contract (qplan/sensor.hpp);
+// - the sensor and the feature augmenters are shared: Sensor::measure and
+//   FeatureAugmenter::write are const and re-entrant by contract
+//   (qplan/sensor.hpp, qplan/grid/feature_augmenter.hpp);
 // - the observation model is not: every planner takes its own
 //   grid::ObservationModel from makeObservationModel(), configured from the
-//   same `environment` section over the shared sensor, so its per-rollout
+//   same `environment` section over the shared sensor and augmenters, so its per-rollout
 //   state (visited cells, observation and mask buffers) is the planner's;
 // - the policy (with its weights) is shared: planners call act() on the one
 //   object, greedily, which reads the weights and may reuse the policy's own
@@ -44,11 +46,13 @@ class LoadedPolicy {
  public:
   /// A plugin file the policy uses, for provenance records (summary.json).
   struct Plugin {
-    std::string role;  ///< "environment.sensor" or "policy", as `qplan train` names them
+    std::string role;  ///< "environment.sensor", "environment.augmenters[i]" or "policy", as `qplan
+                       ///< train` names them
     PluginInfo info;   ///< name, kind, version, ABI, interface hash, resolved path
   };
 
   /// Loads and configures the sensor (config.environment.sensor), the
+  /// feature augmenters (config.environment.augmenters), the
   /// observation model (config.environment, the same code as grid_env) and
   /// the policy (config.policy, configured with config.seed) with its weights
   /// (config.weights_path; may be empty only for a policy whose
@@ -65,8 +69,8 @@ class LoadedPolicy {
   LoadedPolicy& operator=(const LoadedPolicy&) = delete;
 
   /// A new observation model for one planner: the loaded configuration over
-  /// the shared sensor, with fresh per-rollout state. Cheap (no plugin, no
-  /// file but the configured ones' paths).
+  /// the shared sensor and augmenters, with fresh per-rollout state. Cheap
+  /// (no plugin, no file but the configured ones' paths).
   grid::ObservationModel makeObservationModel() const;
   /// The configuration as loaded (spaces, masks, memory patch), for
   /// inspection; it never observes.
@@ -86,8 +90,8 @@ class LoadedPolicy {
   /// Sets config's policy, environment, weights_path, policy_config_path and
   /// plugin_search_path to the ones this policy was loaded from.
   void describeIn(PolicyPlannerConfig& config) const;
-  /// The sensor's and the policy's plugin files, in that order (objects made
-  /// in-process have none and are left out).
+  /// The sensor's, the feature augmenters' and the policy's plugin files, in
+  /// that order (objects made in-process have none and are left out).
   const std::vector<Plugin>& plugins() const { return plugins_; }
 
  private:
@@ -97,6 +101,7 @@ class LoadedPolicy {
   std::string weights_path_, config_path_;
   std::vector<std::string> search_path_;
   std::shared_ptr<const Sensor> sensor_;
+  grid::FeatureAugmenters augmenters_;
   grid::ObservationModel prototype_;
   PluginPtr<Policy> policy_;
   std::vector<Plugin> plugins_;

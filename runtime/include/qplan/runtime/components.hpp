@@ -13,12 +13,15 @@ namespace qplan::runtime {
 
 /// Which file a plugin of a run came from, for the run's outputs.
 struct LoadedPlugin {
-  std::string role;  // config section: "environment", "environment.sensor", "policy", "replay"
+  std::string role;  // config section: "environment", "environment.sensor",
+                     // "environment.augmenters[i]", "policy", "replay"
   PluginInfo info;   // name, kind, version, ABI, interface hash, resolved path
 };
 using LoadedPlugins = std::vector<LoadedPlugin>;
 
-/// Environment from `section` (its `sensor` sub-section gives the sensor).
+/// Environment from `section` (its `sensor` sub-section gives the sensor; a
+/// grid environment loads the feature augmenters of its `augmenters` list
+/// from the default search path and they are recorded too).
 /// Each function appends what it loaded to `loaded` when given, and warns on
 /// stderr (once per name) when the file used shadows another of the same name.
 PluginPtr<Environment> makeEnvironment(const PluginLoader& loader, Params section,

@@ -1,34 +1,45 @@
 #pragma once
-// Feature augmenters: observation features that are not sensor readings,
-// computed by grid::ObservationModel after the sensor (and the memory patch)
-// at every observation, in training (grid_env) and in planning (the OMPL
-// bridge) alike. An augmenter is registered once, by name, in the process;
-// an environment section then lists it (`augmenters: [name, ...]`) and both
-// grid_env and every PolicyPlanner built from that config see its features.
+// Feature augmenters, the plugin kind `feature_augmenter`: observation
+// features that are not sensor readings, computed from the lattice pose, the
+// goal and the episode so far. grid::ObservationModel appends them after the
+// sensor's (and the memory patch's) features at every observation, in
+// training (grid_env) and in planning (the OMPL bridge) alike; an environment
+// section lists them (`augmenters: [NAME, {plugin: NAME, ...}]`), and
+// loadFeatureAugmenters (qplan/grid/observation_model.hpp) loads them by
+// name. docs/plugins.md, "Feature augmenters".
 //
-// Threading: registration is thread safe; register before configuring the
-// environments or planners that use it. An augmenter's write() must be
-// deterministic and must not allocate; one instance serves one model.
-//
-// Lifetime: the registry keeps the factory, and every model keeps the
-// augmenters it made, so the code that registers (the application or a
-// library it links) must outlive them. A dlopen'ed plugin must not register
-// augmenters: its code would be unloaded while the registry still points
-// into it. unregisterFeatureAugmenter() removes a name.
+// Cross-.so contract: the key functions (destructors) of FeatureAugmenter and
+// FeatureAugmenterSource are in libqplan_grid.so, as GridEpisodeSource's, so
+// the loader's and the runtime's dynamic_casts work across plugins; a plugin
+// implementing either links qplan::grid (shared), never a copy.
 #include <Eigen/Core>
 
-#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "qplan/environment.hpp"
 #include "qplan/grid/grid_map.hpp"
 #include "qplan/params.hpp"
+#include "qplan/plugin.hpp"
+#include "qplan/sensor.hpp"
 #include "qplan/types.hpp"
+
+namespace qplan {
+class LibraryHandle;
+}  // namespace qplan
 
 namespace qplan::grid {
 
-class ObservationModel;
+/// The cells visited so far this episode. They are recorded only with a
+/// memory patch (`memory_patch_radius` > 0); without one, none is visited.
+class VisitedCells {
+ public:
+  virtual bool visited(int x, int y) const = 0;
+
+ protected:
+  ~VisitedCells() = default;
+};
 
 /// What an augmenter may read at one observation. Lattice frame as in
 /// qplan/grid/motion.hpp; world_pose and goal_point in the world frame.
@@ -37,35 +48,57 @@ struct AugmenterInput {
   GridCell goal_cell;
   const Pose2D& world_pose;
   const Eigen::Vector2d& goal_point;
-  const ObservationModel& model;  // visited cells (with a memory patch), sensor spec
+  const SensorSpec& sensor_spec;  // describes the first sensor_spec.features.dim() of `features`
+  /// The raw features before this augmenter's: the sensor's, the memory
+  /// patch's, the earlier augmenters'.
+  Eigen::Ref<const Eigen::VectorXd> features;
+  const VisitedCells& visited;
 };
 
-class FeatureAugmenter {
+/// Contract: configure() once, before anything else. Then features() and
+/// write() are const, deterministic and safe to call concurrently: one
+/// instance may serve several observation models (LoadedPolicy shares it
+/// among its planners). write() does not allocate.
+class FeatureAugmenter : public PluginBase {
  public:
-  virtual ~FeatureAugmenter();
-  /// Number of features, their raw bounds and unique names (appended to the
-  /// model's observation space in this order).
-  virtual int dim() const = 0;
-  virtual void appendFeatures(BoxSpace& space) const = 0;
-  /// Writes dim() raw values, within the declared bounds, into `out`.
+  static constexpr const char* kKind = "feature_augmenter";
+  ~FeatureAugmenter() override;
+
+  /// `params` is its own entry of `augmenters` (`plugin` already read).
+  /// Throws ConfigError on a bad parameter.
+  virtual void configure(Params& params) = 0;
+  /// Raw bounds (finite, low < high) and unique names of its features,
+  /// appended to the observation space in this order.
+  virtual BoxSpace features() const = 0;
+  /// Writes features().dim() finite raw values within those bounds into
+  /// `out` (out.size() == features().dim()).
   virtual void write(const AugmenterInput& input, Eigen::Ref<Eigen::VectorXd> out) const = 0;
 };
 
-/// Builds an augmenter from the environment section; may read its own keys
-/// (which count as used) and throw ConfigError naming them.
-using FeatureAugmenterFactory = std::function<std::unique_ptr<FeatureAugmenter>(Params&)>;
+/// A configured augmenter of an observation model.
+struct LoadedFeatureAugmenter {
+  std::string name;  // as `augmenters` names it
+  std::shared_ptr<const FeatureAugmenter> augmenter;
+  /// The plugin file it came from (kept loaded while it is), for provenance
+  /// (PluginLoader::libraryInfo); null for an augmenter made in process.
+  std::shared_ptr<const LibraryHandle> library;
+};
+using FeatureAugmenters = std::vector<LoadedFeatureAugmenter>;
 
-/// Registers `factory` under `name` for `augmenters: [...]`. Throws
-/// std::invalid_argument when the name is taken or empty.
-void registerFeatureAugmenter(const std::string& name, FeatureAugmenterFactory factory);
-/// Removes `name` from the registry (models already built keep their
-/// augmenters). Returns whether it was registered.
-bool unregisterFeatureAugmenter(const std::string& name);
-/// The registered names, sorted.
-std::vector<std::string> featureAugmenterNames();
-/// Builds the augmenter `name`; throws ConfigError (naming `environment`'s
-/// `augmenters` key and the registered names) when it is unknown.
-std::unique_ptr<FeatureAugmenter> makeFeatureAugmenter(const std::string& name,
-                                                       Params& environment);
+/// Side interface of an environment that observes through feature
+/// augmenters (grid_env): the ones it loaded, for a run's provenance.
+class FeatureAugmenterSource {
+ public:
+  virtual ~FeatureAugmenterSource();
+  /// Valid for the environment's lifetime once it is configured.
+  virtual const FeatureAugmenters& featureAugmenters() const = 0;
+};
+
+/// The feature augmenters `env` observes through, or nullptr when it has none
+/// to report (not a FeatureAugmenterSource).
+inline const FeatureAugmenters* featureAugmentersOf(const Environment& env) {
+  const auto* source = dynamic_cast<const FeatureAugmenterSource*>(&env);
+  return source ? &source->featureAugmenters() : nullptr;
+}
 
 }  // namespace qplan::grid

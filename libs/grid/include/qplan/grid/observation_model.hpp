@@ -11,7 +11,7 @@
 //      toward the goal point -> raw sensor features;
 //   2. augmenters append features: the memory patch of visited cells
 //      (`memory_patch_radius`, grid::writeVisitedPatch), then every feature
-//      augmenter listed in `augmenters` (qplan/grid/feature_augmenter.hpp),
+//      augmenter plugin listed in `augmenters` (qplan/grid/feature_augmenter.hpp),
 //      in list order;
 //   3. normalizeInto(raw, observationSpace()) (paper eq. 4);
 //   4. the action mask, the intersection of the configured modes (`mask`):
@@ -39,6 +39,7 @@
 #include "qplan/grid/pose_table.hpp"
 #include "qplan/params.hpp"
 #include "qplan/plugin.hpp"
+#include "qplan/plugin_loader.hpp"
 #include "qplan/sensor.hpp"
 #include "qplan/world.hpp"
 
@@ -58,7 +59,15 @@ const std::vector<std::string>& actionNames(ActionSet set);
 /// it stays as it was. Throws ConfigError naming the key on another value.
 ActionSet readActionSet(Params& environment);
 
-class ObservationModel {
+/// Loads and configures, in order, the feature augmenters an environment
+/// section lists in `augmenters`: each entry a plugin section
+/// {plugin: NAME, ...its parameters}, or a bare NAME for {plugin: NAME};
+/// default none. Each entry's unread keys are a ConfigError naming them; a
+/// load failure keeps its PluginError type (not found, wrong kind, ABI), its
+/// message located at the entry.
+FeatureAugmenters loadFeatureAugmenters(Params& environment, const PluginLoader& loader);
+
+class ObservationModel final : public VisitedCells {
  public:
   ObservationModel() = default;
   ObservationModel(const ObservationModel&) = delete;
@@ -73,8 +82,9 @@ class ObservationModel {
   /// intersection), `dead_end_lookahead` (steps, 1..8, default 3, with
   /// dead_end), `rules_file` (with table1; default the shipped Table 1),
   /// `memory_patch_radius` (cells, 0..8, default 0 = off), `augmenters`
-  /// (registered feature augmenters, default none) — and takes the
-  /// configured sensor. Other keys of the section are left unread.
+  /// (feature augmenter plugins, loaded by loadFeatureAugmenters from the
+  /// default plugin search path) — and takes the configured sensor. Other
+  /// keys of the section are left unread.
   /// Throws ConfigError naming the key, e.g. when a mask needs a feature role
   /// the sensor does not declare, or `dead_end` with paper3_plus_spin (a
   /// robot that turns in place has no dead ends; the lookahead models the
@@ -83,6 +93,10 @@ class ObservationModel {
   /// only (a spin enters no new cell); motion_valid asks "step is free" for
   /// every action, spins included.
   void configure(Params& environment, PluginPtr<Sensor> sensor);
+  /// The same with the augmenters already loaded (shared by several models,
+  /// or made in process); `augmenters` must name them, in order.
+  void configure(Params& environment, PluginPtr<Sensor> sensor,
+                 const FeatureAugmenters& augmenters);
 
   /// Sensor features followed by the augmenters' features (raw bounds).
   const BoxSpace& observationSpace() const { return space_; }
@@ -109,9 +123,9 @@ class ObservationModel {
   std::int64_t visitedCellCount() const { return visited_count_; }
   /// Whether lattice cell (x, y) was visited this episode (always false
   /// without a memory patch).
-  bool visited(int x, int y) const;
-  /// Names of the configured feature augmenters, in order.
-  const std::vector<std::string>& augmenterNames() const { return augmenter_names_; }
+  bool visited(int x, int y) const override;
+  /// The configured feature augmenters, in order.
+  const FeatureAugmenters& augmenters() const { return augmenters_; }
 
   /// Observes at `pose` (world-frame `world_pose`) toward `goal_point` (world
   /// frame), whose cell is `goal_cell`; `step_free(const GridPose&, int
@@ -143,6 +157,8 @@ class ObservationModel {
   const ActionMask& mask() const { return mask_; }
 
  private:
+  /// `given`: the augmenters to use, or null to load those `augmenters` lists.
+  void configure(Params& environment, PluginPtr<Sensor> sensor, const FeatureAugmenters* given);
   /// Steps 1-3 and the reading masks (table1, sensor_rule) of step 4.
   void senseAndNormalize(const WorldQuery& world, const GridPose& pose, const Pose2D& world_pose,
                          const Eigen::Vector2d& goal_point, GridCell goal_cell);
@@ -156,8 +172,8 @@ class ObservationModel {
   std::vector<int> action_features_;  // feature_role::kBlockedAction, for table1/sensor_rule
   int dead_end_depth_ = 3;
   int memory_radius_ = 0;
-  std::vector<std::string> augmenter_names_;
-  std::vector<std::shared_ptr<const FeatureAugmenter>> augmenters_;  // immutable once built
+  FeatureAugmenters augmenters_;
+  std::vector<int> augmenter_dims_;  // features().dim() of each, read once
 
   int width_ = 0, height_ = 0;               // > 0: visited_table_ is in use
   std::vector<std::uint8_t> visited_table_;  // bounded grids

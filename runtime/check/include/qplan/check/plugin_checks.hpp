@@ -37,13 +37,15 @@ struct PluginUnderTest {
   /// Replay buffers: `capacity` defaults to kDefaultReplayCapacity.
   std::vector<std::string> overrides;
   /// Finds `plugin` when it is a name, and the helper plugins some checks
-  /// need (grid_env for sensors, the sensor for environments).
+  /// need (grid_env for sensors, the sensor for environments, both for
+  /// feature augmenters).
   const PluginLoader* loader = nullptr;
 };
 
 /// Small, so that the replay checks overwrite and cover the whole buffer.
 inline constexpr int kDefaultReplayCapacity = 16;
-/// The sensor an environment is checked with unless `sensor.plugin` is set.
+/// The sensor an environment is checked with unless `sensor.plugin` is set,
+/// and the one feature augmenters observe with.
 inline constexpr const char* kDefaultEnvironmentSensor = "sector3";
 
 struct Check {
@@ -56,7 +58,8 @@ struct Check {
 /// True when `plugin` names a file: it contains '/' or ends in ".so".
 bool isPluginPath(const std::string& plugin);
 
-/// The kinds that have checks: sensor, environment, policy, replay_buffer.
+/// The kinds that have checks: sensor, environment, policy, replay_buffer,
+/// feature_augmenter.
 std::vector<std::string> checkedKinds();
 
 /// The checks of `kind`, in the order they should run. Throws
