@@ -69,6 +69,16 @@ inline std::vector<std::string> splitLines(const std::string& text) {
   return lines;
 }
 
+/// The line of `text` that starts with `prefix`, or "".
+inline std::string lineStartingWith(const std::string& text, const std::string& prefix) {
+  for (const auto& line : splitLines(text))
+    if (line.rfind(prefix, 0) == 0) return line;
+  return "";
+}
+
+/// The environment assignment that puts the test plugins on the search path.
+inline const std::string kTestPluginPath = "QPLAN_PLUGIN_PATH=" + shellQuote(QPLAN_TEST_PLUGIN_DIR);
+
 inline std::string joinLines(const std::vector<std::string>& lines) {
   std::string s;
   for (const auto& l : lines) s += l + "\n";

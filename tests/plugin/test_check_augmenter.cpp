@@ -12,17 +12,8 @@ namespace {
 
 using namespace qplan_cli_test;
 
-const std::string kTestPluginPath = "QPLAN_PLUGIN_PATH=" + shellQuote(QPLAN_TEST_PLUGIN_DIR);
-
 std::string testPluginFile(const std::string& name) {
   return std::string(QPLAN_TEST_PLUGIN_DIR) + "/qplan_" + name + ".so";
-}
-
-/// The line of `text` that starts with `prefix`, or "".
-std::string lineStartingWith(const std::string& text, const std::string& prefix) {
-  for (const auto& line : splitLines(text))
-    if (line.rfind(prefix, 0) == 0) return line;
-  return "";
 }
 
 TEST(CheckAugmenter, TheInTreeAugmenterPassesEveryCheck) {
