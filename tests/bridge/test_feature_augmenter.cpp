@@ -14,6 +14,7 @@
 #include <ompl/util/Console.h>
 
 #include "dump_replay.hpp"
+#include "qplan/bridge/loaded_policy.hpp"
 #include "qplan/config.hpp"
 #include "qplan/errors.hpp"
 #include "qplan/grid/feature_augmenter.hpp"
@@ -68,6 +69,14 @@ TEST(FeatureAugmenter, TrainingAndPlanningBothSeeAnAugmenterAddedInOnePlace) {
   const auto info = PluginLoader::libraryInfo(augmenters[0].library.get());
   ASSERT_TRUE(info.has_value());
   EXPECT_EQ(info->kind, "feature_augmenter");
+  // ... and a LoadedPolicy lists it among its plugin files, between the sensor
+  // and the policy: what bench summaries record.
+  const auto loaded = LoadedPolicy::load(planning);
+  std::vector<std::string> roles;
+  for (const auto& p : loaded->plugins()) roles.push_back(p.role + " " + p.info.name);
+  EXPECT_EQ(roles, (std::vector<std::string>{"environment.sensor sector3",
+                                             "environment.augmenters[0] heading_one_hot",
+                                             "policy double_bp_q"}));
   const BoxSpace& space = planner.observationModel().observationSpace();
   ASSERT_EQ(space.dim(), 13);
   EXPECT_EQ(space.names[5], "heading_is_0");
