@@ -1,5 +1,6 @@
 # The `qplan` command: main.cpp over libqplan_runtime (runtime/: train, eval,
-# curriculum, report, sweep, merge) and, when built with OMPL, libqplan_bench
+# curriculum, report, sweep, merge), check_plugin_command (`qplan check-plugin`
+# over runtime/check's qplan_plugin_checks) and, when built with OMPL, libqplan_bench
 # (bench/: `qplan bench`) and `qplan plan`: plan_cli (its options) over
 # plan_command (one query) and plan_picture (the PNG); the planners themselves
 # come from the OMPL bridge's PlannerRegistry.
@@ -13,7 +14,7 @@ if(TARGET qplan_bench)
                                                nlohmann_json::nlohmann_json PNG::PNG qplan_warnings)
 endif()
 
-add_executable(qplan main.cpp bench_commands.cpp)
+add_executable(qplan main.cpp bench_commands.cpp check_plugin_command.cpp)
 target_link_libraries(qplan PRIVATE qplan::runtime qplan_plugin_checks CLI11::CLI11 qplan_warnings)
 if(TARGET qplan_bench)
   target_link_libraries(qplan PRIVATE qplan::bench qplan_plan_app)
@@ -21,3 +22,14 @@ if(TARGET qplan_bench)
 endif()
 set_target_properties(qplan PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 install(TARGETS qplan RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The allocation checker: runs check-plugin's allocation-counting checks, so
+# that the malloc interposer (qplan_alloc_counter) stays out of the qplan
+# binary. Installed beside it; `qplan check-plugin` finds it next to itself.
+add_executable(qplan_check_allocations check_allocations_main.cpp)
+target_link_libraries(qplan_check_allocations PRIVATE qplan_plugin_checks qplan_alloc_counter
+                                                      qplan::runtime CLI11::CLI11 qplan_warnings)
+set_target_properties(qplan_check_allocations PROPERTIES
+                      INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+install(TARGETS qplan_check_allocations RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+add_dependencies(qplan qplan_check_allocations)

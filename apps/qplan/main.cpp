@@ -11,7 +11,7 @@
 #include <iostream>
 
 #include "bench_commands.hpp"
-#include "qplan/check/plugin_checks.hpp"
+#include "check_plugin_command.hpp"
 #include "qplan/config.hpp"
 #include "qplan/data_files.hpp"
 #include "qplan/errors.hpp"
@@ -187,9 +187,6 @@ int runPlugins() {
   return 0;
 }
 
-/// Exit code of `qplan check-plugin` when the plugin loads but fails a check.
-constexpr int kExitChecksFailed = 5;
-
 /// Parses the command line. Returns -1 to go on, or the exit code: 0 after
 /// --help or --version, runtime::kExitUsage after a usage error (printed on stderr
 /// with the usage of the subcommand concerned), whatever code CLI11 uses.
@@ -221,52 +218,6 @@ int parseCommandLine(CLI::App& cli, int argc, char** argv) {
     return runtime::kExitUsage;
   }
   return -1;
-}
-
-int runCheckPlugin(const std::string& plugin, const std::vector<std::string>& overrides) {
-  PluginLoader loader;
-  // A file is opened as given (relative to the current directory), never searched for.
-  const bool is_file = check::isPluginPath(plugin);
-  const std::string target_plugin = is_file ? std::filesystem::absolute(plugin).string() : plugin;
-  const PluginInfo info =
-      is_file ? PluginLoader::inspect(target_plugin) : loader.find(target_plugin);
-  const check::PluginUnderTest target{target_plugin, overrides, &loader};
-  std::vector<std::string> kinds = check::checkedKinds();
-  if (std::find(kinds.begin(), kinds.end(), info.kind) == kinds.end())
-    throw PluginError("plugin '" + info.name + "' (" + info.path + ") is a " + info.kind +
-                      "; check-plugin checks sensors, environments, policies and replay buffers");
-  // Loading or configuring errors keep their exit codes (3, 2): they are not check failures.
-  check::preflight(info.kind, target);
-  std::printf("checking %s '%s' %s (%s)\n", info.kind.c_str(), info.name.c_str(),
-              info.version.c_str(), info.path.c_str());
-  int passed = 0, failed = 0, skipped = 0;
-  if (is_file) {
-    // The loader finds a plugin by its file name: qplan_<declared name>.so.
-    const std::string expected = "qplan_" + info.name + ".so";
-    const std::string actual = std::filesystem::path(target_plugin).filename().string();
-    if (actual == expected) {
-      std::printf("PASS FileNameMatchesTheDeclaredName\n");
-      ++passed;
-    } else {
-      std::printf(
-          "FAIL FileNameMatchesTheDeclaredName: the file is %s but the plugin declares "
-          "itself '%s'; qplan finds it by name only as %s\n",
-          actual.c_str(), info.name.c_str(), expected.c_str());
-      ++failed;
-    }
-  }
-  for (const auto& c : check::checksFor(info.kind)) {
-    const check::CheckResult r = c.run(target);
-    std::printf("%s %s%s%s\n", check::toString(r.status), c.name.c_str(),
-                r.message.empty() ? "" : ": ", r.message.c_str());
-    std::fflush(stdout);
-    if (r.status == check::Status::Pass) ++passed;
-    if (r.status == check::Status::Fail) ++failed;
-    if (r.status == check::Status::Skip) ++skipped;
-  }
-  std::printf("%d passed, %d failed, %d skipped: %s %s\n", passed, failed, skipped,
-              info.name.c_str(), failed ? "FAILED its checks" : "passed its checks");
-  return failed ? kExitChecksFailed : 0;
 }
 
 }  // namespace
@@ -388,15 +339,24 @@ int main(int argc, char** argv) {
 
   auto* check_plugin = cli.add_subcommand(
       "check-plugin", "Run the conformance checks of its kind on a plugin (exit 5 if any fails)");
-  std::string check_target;
+  app::CheckPluginOptions check_options;
   check_plugin
-      ->add_option("plugin", check_target,
+      ->add_option("plugin", check_options.plugin,
                    "Plugin name on the search path, or a path to a .so file (contains '/' or "
                    "ends in .so)")
       ->required();
   check_plugin->add_option(
       "--set", overrides,
       "A parameter of the plugin: key=value (repeatable); environments: sensor.key=value");
+  check_plugin
+      ->add_option("--config", check_options.config,
+                   "Check with the params a run of this config gives the plugin (its section: "
+                   "environment.sensor, environment, policy or replay); --set applies on top")
+      ->check(non_empty);
+  check_plugin
+      ->add_option("--check-timeout", check_options.check_timeout_seconds,
+                   "Seconds each check may run before it is stopped and fails (0: no limit)")
+      ->check(CLI::Range(0.0, 1e9));
 
   if (const int rc = parseCommandLine(cli, argc, argv); rc >= 0) return rc;
   if (const std::string usage = bench_commands.finishParsing(); !usage.empty()) {
@@ -435,7 +395,11 @@ int main(int argc, char** argv) {
       return runtime::runMerge(merge_dir, merge_options);
     }
     if (*eval) return runEval(config_path, overrides, weights, episodes, seed, json, dump_path);
-    if (*check_plugin) return runCheckPlugin(check_target, overrides);
+    if (*check_plugin) {
+      check_options.overrides = overrides;
+      check_options.command_line = command_line;
+      return app::runCheckPlugin(check_options);
+    }
     return runPlugins();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "qplan: %s: %s\n", runtime::errorLabelOf(e), e.what());

@@ -1,6 +1,8 @@
 #include "grid_env.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 #include "qplan/config.hpp"
@@ -187,6 +189,27 @@ double GridEnv::obstacleDistance() const {
   return d;
 }
 
+void GridEnv::throwNonFiniteReward(double reward, double goal_before) const {
+  const SensorSpec& spec = observation_.sensorSpec();
+  const Eigen::VectorXd& raw = observation_.raw();
+  const auto feature = [&](int k) {
+    std::ostringstream s;
+    s << "feature " << k;
+    if (static_cast<std::size_t>(k) < spec.features.names.size())
+      s << " '" << spec.features.names[static_cast<std::size_t>(k)] << "'";
+    return s.str();
+  };
+  std::ostringstream s;
+  s << "grid_env's reward (" << (reward_.shaping == ShapingForm::Eq8 ? "eq. 8" : "potential")
+    << " shaping) is " << reward << "; it read the sensor's goal_distance, "
+    << feature(goal_distance_feature_) << " = " << goal_before << " before the step and "
+    << raw(goal_distance_feature_) << " after";
+  for (int k : obstacle_features_) s << ", obstacle_distance " << feature(k) << " = " << raw(k);
+  s << " (raw readings). A goal distance of 0 away from the goal divides by zero: check that "
+       "each of these features holds what its role says";
+  throw NonFiniteError(s.str());
+}
+
 void GridEnv::sense() {
   observation_.observe(world_, pose_, grid::toWorld(episode_.map, pose_),
                        episode_.map.cellCentre(episode_.goal), episode_.goal,
@@ -315,6 +338,7 @@ StepResult GridEnv::step(int action) {
   }
   if (reward_.shaping == ShapingForm::Potential && result.terminated)
     result.reward += potentialShaping(reward_, goal_before, -1.0);
+  if (!std::isfinite(result.reward)) throwNonFiniteReward(result.reward, goal_before);
   result.observation = observation_.observation();
   result.mask = observation_.mask();
   if (result.terminated || result.truncated) {

@@ -40,6 +40,8 @@ class GridEnv final : public Environment, public GridEpisodeSource {
  private:
   void sense();  // observation_ at the current pose
   double obstacleDistance() const;
+  /// The NonFiniteError of a non-finite `reward`: the role features it read.
+  [[noreturn]] void throwNonFiniteReward(double reward, double goal_before) const;
 
   grid::ObservationModel observation_;  // sensor, memory patch, normalisation, masks
   int goal_distance_feature_ = -1;      // feature_role::kGoalDistance

@@ -123,6 +123,7 @@ class PrioritizedReplay final : public ReplayBuffer {
     ReplaySpecs s;
     s.prioritised = true;
     s.resumable = true;
+    s.samples_whole_buffer = true;
     return s;
   }
   void add(const Transition& transition) override;

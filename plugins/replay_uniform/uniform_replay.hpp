@@ -14,6 +14,7 @@ class UniformReplay final : public ReplayBuffer {
     ReplaySpecs s;
     s.prioritised = false;
     s.resumable = true;
+    s.samples_whole_buffer = true;
     return s;
   }
   void add(const Transition& transition) override { ring_.add(transition); }

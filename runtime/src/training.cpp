@@ -125,17 +125,21 @@ void requireALegalStart(TrainingSetup& s, const Params& config) {
   throw ConfigError(noLegalActionMessage(config, kMaxBlockedStartsBeforeAnyStep));
 }
 
+std::string stepText(long round, long episode, long step) {
+  return " (round " + std::to_string(round) + ", training episode " + std::to_string(episode) +
+         ", step " + std::to_string(step) + ")";
+}
+std::string sourceText(const TrainingSetup& s) {
+  return "environment '" + s.env_name + "' with sensor '" + s.sensor_name + "'";
+}
+
 /// Stops the run on a non-finite observation or reward: a sensor or
 /// environment emitting NaN/inf would otherwise train on garbage and exit 0.
 void requireFinite(const TrainingSetup& s, const Eigen::VectorXd& observation, double reward,
                    bool has_reward, long round, long episode, long step) {
   // Called on every step: the messages are built only when something is wrong.
   if (observation.allFinite() && (!has_reward || std::isfinite(reward))) return;
-  const auto where = [&] {
-    return " (round " + std::to_string(round) + ", training episode " + std::to_string(episode) +
-           ", step " + std::to_string(step) + ")";
-  };
-  const std::string source = "environment '" + s.env_name + "' with sensor '" + s.sensor_name + "'";
+  const std::string source = sourceText(s);
   for (Eigen::Index i = 0; i < observation.size(); ++i)
     if (!std::isfinite(observation(i))) {
       const auto& names = s.env->observationSpace().names;
@@ -144,12 +148,28 @@ void requireFinite(const TrainingSetup& s, const Eigen::VectorXd& observation, d
                                    : std::string();
       throw NonFiniteError("training stopped: " + source +
                            " returned a non-finite observation: feature " + std::to_string(i) +
-                           name + " = " + formatValue(observation(i)) + where() +
+                           name + " = " + formatValue(observation(i)) +
+                           stepText(round, episode, step) +
                            "; check the sensor with `qplan check-plugin " + s.sensor_name + "`");
     }
   if (has_reward && !std::isfinite(reward))
     throw NonFiniteError("training stopped: " + source + " returned a non-finite reward " +
-                         formatValue(reward) + where() + "; check the reward section");
+                         formatValue(reward) + stepText(round, episode, step) +
+                         "; check the reward section, and the sensor's feature roles (what the "
+                         "reward reads) with `qplan check-plugin " +
+                         s.sensor_name + "`");
+}
+
+/// env->step, with a NonFiniteError the environment throws (a reward naming
+/// the features it read) placed in the run and pointed at the sensor.
+StepResult stepChecked(const TrainingSetup& s, int action, long round, long episode, long step) {
+  try {
+    return s.env->step(action);
+  } catch (const NonFiniteError& e) {
+    throw NonFiniteError("training stopped: " + sourceText(s) + ": " + e.what() +
+                         stepText(round, episode, step) + "; `qplan check-plugin " + s.sensor_name +
+                         "` checks the sensor's goal roles");
+  }
 }
 
 /// The run proper, into a folder that holds the run's manifest (and, when
@@ -252,7 +272,7 @@ TrainingResult trainInto(TrainingSetup& setup, const Params& config, const std::
       } else {
         action = policy->act(obs, mask, ActMode::Explore, explore_rng);
       }
-      StepResult s = env->step(action);
+      StepResult s = stepChecked(setup, action, round + 1, episode, env_steps + 1);
       ++env_steps;
       requireFinite(setup, s.observation, s.reward, true, round + 1, episode, env_steps);
       t.observation = obs;

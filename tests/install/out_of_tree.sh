@@ -18,7 +18,8 @@
 # 4. `qplan plugins` with QPLAN_PLUGIN_PATH set to both build folders lists
 #    range8 and replay_fifo; range_sensor's `ctest` runs the check_plugin.*
 #    ctests qplan_add_plugin added (its defaults and its CONFORMANCE_CASES),
-#    and `qplan check-plugin` checks replay_fifo;
+#    and `qplan check-plugin` checks replay_fifo, its allocation checks in the
+#    copy's bin/qplan_check_allocations;
 # 5. trains and evaluates (`qplan eval --json`) a short run with each, and
 #    evaluates once with mask table1 (the default rules table comes from the
 #    copy's share/qplan);
@@ -147,8 +148,23 @@ cat "$work/ctest-range_sensor.log"
 for t in check_plugin.range8 check_plugin.range8_short_rays; do
   grep -qE "Test +#[0-9]+: $t \.+ +Passed" "$work/ctest-range_sensor.log" || fail "ctest did not pass $t"
 done
+# qplan check-plugin from the moved prefix: each check in a child process, the
+# allocation checks in the moved prefix's own bin/qplan_check_allocations.
+[ -x "$copy/bin/qplan_check_allocations" ] || fail "bin/qplan_check_allocations not installed"
 step "qplan check-plugin $replay_dir/qplan_replay_fifo.so"
-"$qplan" check-plugin "$replay_dir/qplan_replay_fifo.so" || fail "check-plugin replay_fifo failed"
+checked="$("$qplan" check-plugin "$replay_dir/qplan_replay_fifo.so")" || {
+  echo "$checked"
+  fail "check-plugin replay_fifo failed"
+}
+echo "$checked"
+grep -qx "allocation checks: $copy/bin/qplan_check_allocations" <<<"$checked" ||
+  fail "check-plugin does not run the allocation checks in the moved prefix's checker"
+grep -qE "^(PASS SampleDoesNotAllocateOnceTheBatchIsSized|SKIP SampleDoesNotAllocateOnceTheBatchIsSized: allocation counting unavailable in this process)" <<<"$checked" ||
+  fail "replay_fifo's allocation check neither passed nor was skipped under a sanitizer"
+grep -qx "PASS SampleCoversTheWholeBuffer" <<<"$checked" ||
+  fail "replay_fifo declares samples_whole_buffer, but its coverage was not checked"
+grep -q "^set by the checker: capacity=16 " <<<"$checked" ||
+  fail "check-plugin does not say it sets replay_fifo's capacity"
 
 # 5. train and evaluate with each plugin.
 check_eval() {  # JSON file -> prints success rate; fails unless it is a proper report

@@ -87,8 +87,17 @@ target_include_directories(qplan_test_plugin_grid_drift_without_grid BEFORE PRIV
                            ${grid_drifted_include})
 # A policy that does not learn and needs no weights (Policy without Learner).
 qplan_test_plugin(straight_ahead SOURCES test_plugins/straight_ahead_policy.cpp)
-# A sensor that reads NaN on some poses: check-plugin must refuse it.
-qplan_test_plugin(nan_sensor SOURCES test_plugins/nan_sensor.cpp)
+# A sensor that reads NaN on some poses: check-plugin must refuse it; one that
+# crashes or hangs, and one whose roles lie.
+set(goal_sensor ${CMAKE_CURRENT_SOURCE_DIR}/test_plugins/goal_sensor.cpp)
+qplan_test_plugin(nan_sensor SOURCES ${goal_sensor}
+  DEFINITIONS TEST_PLUGIN_NAME="nan_sensor" TEST_NAN_FACING_WEST)
+qplan_test_plugin(crash_sensor SOURCES ${goal_sensor}
+  DEFINITIONS TEST_PLUGIN_NAME="crash_sensor" TEST_FAULTS)
+qplan_test_plugin(swapped_roles SOURCES ${goal_sensor}
+  DEFINITIONS TEST_PLUGIN_NAME="swapped_roles" TEST_SWAPPED_ROLES)
+# A replay buffer that samples only its newest entries, by design.
+qplan_test_plugin(recent_replay SOURCES test_plugins/recent_replay.cpp)
 # Not a shared object at all: list() must skip it, create() must say why.
 file(MAKE_DIRECTORY ${QPLAN_TEST_PLUGIN_OUTPUT_DIR})
 file(WRITE ${QPLAN_TEST_PLUGIN_OUTPUT_DIR}/qplan_not_elf.so "this is not an ELF file\n")
@@ -130,11 +139,22 @@ add_test(NAME check_plugin.straight_ahead
          COMMAND $<TARGET_FILE:qplan> check-plugin $<TARGET_FILE:qplan_test_plugin_straight_ahead>)
 qplan_test_timeout(check_timeout 300)
 set_tests_properties(check_plugin.straight_ahead PROPERTIES TIMEOUT ${check_timeout})
+# The malloc interposer is in the allocation checker, not in qplan.
+set(checker_interposes ON)
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[a-z,]*(address|thread)")
+  set(checker_interposes OFF)
+endif()
+add_test(NAME check_plugin.allocation_interposer_only_in_the_checker
+         COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DQPLAN=$<TARGET_FILE:qplan>
+                 -DCHECKER=$<TARGET_FILE:qplan_check_allocations>
+                 -DCHECKER_INTERPOSES=${checker_interposes}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/no_interposer.cmake)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/conformance_cases.inc.new "${conformance_cases_inc}")
 configure_file(${CMAKE_CURRENT_BINARY_DIR}/conformance_cases.inc.new
                ${CMAKE_CURRENT_BINARY_DIR}/conformance_cases.inc COPYONLY)
 
-qplan_test(test_conformance SOURCES test_conformance.cpp LIBS qplan_plugin_checks qplan::grid)
+qplan_test(test_conformance SOURCES test_conformance.cpp
+           LIBS qplan_plugin_checks qplan_alloc_counter qplan::grid)
 target_include_directories(test_conformance PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 add_dependencies(test_conformance ${qplan_plugin_targets})
 
@@ -145,6 +165,8 @@ qplan_test(test_cli SOURCES test_cli.cpp LIBS nlohmann_json::nlohmann_json)
 qplan_test(test_cli_plugins SOURCES test_cli_plugins.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_cli_plugins qplan_test_plugins ${QPLAN_RUNTIME_TARGETS})
 add_dependencies(test_cli qplan_test_plugins ${QPLAN_RUNTIME_TARGETS})
+qplan_test(test_cli_checks SOURCES test_cli_checks.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(test_cli_checks qplan_test_plugins ${QPLAN_RUNTIME_TARGETS})
 qplan_test(test_cli_faults SOURCES test_cli_faults.cpp
            LIBS nlohmann_json::nlohmann_json qplan::core ZLIB::ZLIB)
 add_dependencies(test_cli_faults ${QPLAN_RUNTIME_TARGETS})

@@ -69,6 +69,13 @@ inline std::vector<std::string> splitLines(const std::string& text) {
   return lines;
 }
 
+/// The first line of `text` that starts with `prefix`, or "".
+inline std::string lineStartingWith(const std::string& text, const std::string& prefix) {
+  for (const auto& line : splitLines(text))
+    if (line.rfind(prefix, 0) == 0) return line;
+  return "";
+}
+
 inline std::string joinLines(const std::vector<std::string>& lines) {
   std::string s;
   for (const auto& l : lines) s += l + "\n";

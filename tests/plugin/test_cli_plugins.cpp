@@ -88,13 +88,6 @@ TEST_F(Cli, PluginsReportsAShadowedBuiltIn) {
 const std::string kTestPluginPath = "QPLAN_PLUGIN_PATH=" + shellQuote(QPLAN_TEST_PLUGIN_DIR);
 const std::string kNanSensorFile = std::string(QPLAN_TEST_PLUGIN_DIR) + "/qplan_nan_sensor.so";
 
-/// The line of `text` that starts with `prefix`, or "".
-std::string lineStartingWith(const std::string& text, const std::string& prefix) {
-  for (const auto& line : splitLines(text))
-    if (line.rfind(prefix, 0) == 0) return line;
-  return "";
-}
-
 TEST(CheckPlugin, AGoodPluginPassesEveryCheckWithOneLineEach) {
   const RunResult r = runQplan({"check-plugin", "sector3"});
   ASSERT_EQ(r.exit_code, 0) << describe(r);

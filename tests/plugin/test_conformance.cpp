@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "qplan/check/linked_allocation_counter.hpp"
 #include "qplan/check/plugin_checks.hpp"
 #include "qplan/plugin_loader.hpp"
 
@@ -25,6 +26,14 @@ struct PluginCase {
   std::string plugin;
   std::vector<std::string> overrides;
 };
+
+/// This binary links qplan_alloc_counter: the allocation checks count here
+/// (in `qplan check-plugin` they run in qplan_check_allocations).
+const bool kCounterInstalled = check::installLinkedAllocationCounter();
+
+TEST(ConformanceSetup, TheAllocationChecksCountInThisBinary) {
+  EXPECT_EQ(check::allocationCountingAvailable(), kCounterInstalled);
+}
 
 const std::vector<PluginCase> kCases = {
 #include "conformance_cases.inc"

@@ -66,6 +66,9 @@ class Environment : public PluginBase {
   virtual ResetResult reset(std::uint64_t seed, const ResetOptions& options = {}) = 0;
   /// Precondition: an episode is running and `action` is in the action space.
   /// An action outside the current mask is still executed (and may collide).
+  /// A reward it cannot compute finitely is a defect, not an outcome: it may
+  /// throw NonFiniteError naming the features the reward read (the trainer
+  /// also refuses any non-finite reward it is given).
   virtual StepResult step(int action) = 0;
 
   virtual EnvironmentCapabilities capabilities() const { return {}; }

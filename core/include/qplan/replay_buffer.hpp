@@ -14,6 +14,10 @@ struct ReplaySpecs {
   /// saveCheckpoint()/loadCheckpoint() hold the complete state (contents,
   /// ring position, priorities, schedules); see Learner::saveCheckpoint.
   bool resumable = false;
+  /// Every stored transition can be drawn: over enough sample() calls each
+  /// one is (check-plugin's SampleCoversTheWholeBuffer, run only when set).
+  /// Leave it false for a buffer that favours some entries, e.g. the newest.
+  bool samples_whole_buffer = false;
 };
 
 /// Experience memory. Not thread safe.

@@ -24,6 +24,7 @@ class FifoReplay final : public qplan::ReplayBuffer {
     qplan::ReplaySpecs s;  // set by name, as OMPL sets PlannerSpecs
     s.prioritised = false;
     s.resumable = false;
+    s.samples_whole_buffer = true;
     return s;
   }
   void add(const qplan::Transition& transition) override;

@@ -57,6 +57,8 @@ class Context {
 
 using CheckFn = void (*)(Context&, const PluginUnderTest&);
 Check makeCheck(std::string name, std::string description, CheckFn fn);
+/// A check with counts_allocations set; it counts with AllocationCount.
+Check makeAllocationCheck(std::string name, std::string description, CheckFn fn);
 
 }  // namespace qplan::check::detail
 
@@ -108,6 +110,23 @@ bool contains(const std::string& haystack, const std::string& needle);
 
 /// Params from "key=value" assignments.
 Params paramsFrom(const std::vector<std::string>& overrides);
+/// The plugin's params: its base params (a config section or empty) with the
+/// overrides applied.
+Params paramsOf(const PluginUnderTest& p);
+
+/// Counts the heap allocations made during its lifetime with the installed
+/// AllocationCounter; skips the check (QC_SKIP) when none is installed.
+class AllocationCount {
+ public:
+  AllocationCount();
+  ~AllocationCount();
+  AllocationCount(const AllocationCount&) = delete;
+  AllocationCount& operator=(const AllocationCount&) = delete;
+  std::size_t count() const;
+
+ private:
+  std::size_t start_ = 0;
+};
 /// The effective configuration a plugin wrote back, as a fresh document (no
 /// key marked used): what `qplan train` saves as config.yaml.
 Params reparsed(const Params& effective);
@@ -160,5 +179,7 @@ void preflightSensor(const PluginUnderTest& p);
 void preflightEnvironment(const PluginUnderTest& p);
 void preflightPolicy(const PluginUnderTest& p);
 void preflightReplay(const PluginUnderTest& p);
+std::vector<InjectedParam> injectedEnvironmentParams(const PluginUnderTest& p);
+std::vector<InjectedParam> injectedReplayParams(const PluginUnderTest& p);
 
 }  // namespace qplan::check::detail

@@ -13,27 +13,34 @@
 namespace qplan::check::detail {
 namespace {
 
-/// An environment's params and those of the sensor it is given.
+/// An environment's params and those of the sensor it is given: the base
+/// params' `sensor` section and the `sensor.` overrides; the rest is the
+/// environment's.
 struct EnvironmentParams {
   std::string sensor_plugin = kDefaultEnvironmentSensor;
+  bool sensor_injected = true;  // no sensor.plugin given: the checker chose it
   Params sensor{"sensor params"};
   Params environment;
 };
 EnvironmentParams splitParams(const PluginUnderTest& p) {
   EnvironmentParams out;
-  std::vector<std::string> environment_overrides;
+  out.environment = p.params.clone();
+  if (out.environment.has("sensor")) {
+    out.sensor = out.environment.child("sensor").clone();
+    out.environment.erase("sensor");
+  }
   for (const auto& o : p.overrides) {
     if (o.rfind("sensor.", 0) == 0) {
       out.sensor.applyOverride(o.substr(7));
     } else {
-      environment_overrides.push_back(o);
+      out.environment.applyOverride(o);
     }
   }
   if (out.sensor.has("plugin")) {
     out.sensor_plugin = out.sensor.getString("plugin");
+    out.sensor_injected = false;
     out.sensor.erase("plugin");
   }
-  out.environment = paramsFrom(environment_overrides);
   return out;
 }
 
@@ -468,6 +475,12 @@ std::vector<Check> environmentChecks() {
                 "the config as used gives bit-identical episodes",
                 effectiveConfigReconfiguresIdentically),
   };
+}
+
+std::vector<InjectedParam> injectedEnvironmentParams(const PluginUnderTest& p) {
+  if (!splitParams(p).sensor_injected) return {};
+  return {{std::string("sensor.plugin=") + kDefaultEnvironmentSensor,
+           "the sensor the environment is checked with"}};
 }
 
 void preflightEnvironment(const PluginUnderTest& p) {

@@ -2,14 +2,16 @@
 
 #include <stdlib.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <stdexcept>
 
 #include "check_support.hpp"
-#include "qplan/check/allocation_counter.hpp"
+#include "qplan/config.hpp"
 
 namespace qplan::check {
 
@@ -47,6 +49,16 @@ const std::vector<Check>& checksFor(const std::string& kind) {
   return it->second;
 }
 
+const Check& checkNamed(const std::string& kind, const std::string& name) {
+  std::string names;
+  for (const auto& c : checksFor(kind)) {
+    if (c.name == name) return c;
+    names += (names.empty() ? "" : ", ") + c.name;
+  }
+  throw std::invalid_argument("no check named '" + name + "' for plugins of kind '" + kind +
+                              "'; the checks are: " + names);
+}
+
 void preflight(const std::string& kind, const PluginUnderTest& plugin) {
   if (kind == "sensor") return detail::preflightSensor(plugin);
   if (kind == "environment") return detail::preflightEnvironment(plugin);
@@ -55,8 +67,90 @@ void preflight(const std::string& kind, const PluginUnderTest& plugin) {
   throw std::invalid_argument("no checks for plugins of kind '" + kind + "'");
 }
 
+std::string configSectionPath(const std::string& kind) {
+  if (kind == "sensor") return "environment.sensor";
+  if (kind == "environment") return "environment";
+  if (kind == "policy") return "policy";
+  if (kind == "replay_buffer") return "replay";
+  throw std::invalid_argument("no checks for plugins of kind '" + kind + "'");
+}
+
+Params configSectionFor(const std::string& kind, const std::string& name,
+                        const std::string& config_path) {
+  const std::string path = configSectionPath(kind);
+  Params section = loadConfigFile(config_path);
+  std::string walked;
+  for (std::size_t start = 0; start <= path.size();) {
+    const std::size_t dot = std::min(path.find('.', start), path.size());
+    const std::string key = path.substr(start, dot - start);
+    if (!section.has(key))
+      throw ConfigError(section.location() + ": " + (walked.empty() ? key : walked + "." + key) +
+                        ": missing; a run of this config has no " + kind + " section to check '" +
+                        name + "' with (expected `" + path + ": {plugin: " + name + ", ...}`)");
+    section = section.child(key);
+    walked = walked.empty() ? key : walked + "." + key;
+    start = dot + 1;
+  }
+  const std::string used = section.getString("plugin");
+  if (used != name)
+    section.fail("plugin", "this config runs the " + kind + " '" + used + "', not '" + name +
+                               "'; check '" + used + "', or give a config that runs '" + name +
+                               "'");
+  Params params = section.clone();
+  params.erase("plugin");
+  return params;
+}
+
+ResolvedPlugin resolvePlugin(const std::string& plugin, std::vector<std::string> overrides,
+                             const std::string& config_path, const PluginLoader& loader) {
+  // A file is opened as given (relative to the current directory), never searched for.
+  const bool is_file = isPluginPath(plugin);
+  const std::string target = is_file ? std::filesystem::absolute(plugin).string() : plugin;
+  ResolvedPlugin out{is_file ? PluginLoader::inspect(target) : loader.find(target),
+                     {target, std::move(overrides), &loader}};
+  const std::vector<std::string> kinds = checkedKinds();
+  if (std::find(kinds.begin(), kinds.end(), out.info.kind) == kinds.end())
+    throw PluginError("plugin '" + out.info.name + "' (" + out.info.path + ") is a " +
+                      out.info.kind +
+                      "; check-plugin checks sensors, environments, policies and replay buffers");
+  if (!config_path.empty())
+    out.target.params = configSectionFor(out.info.kind, out.info.name, config_path);
+  return out;
+}
+
+std::vector<InjectedParam> injectedParams(const std::string& kind, const PluginUnderTest& plugin) {
+  if (kind == "environment") return detail::injectedEnvironmentParams(plugin);
+  if (kind == "replay_buffer") return detail::injectedReplayParams(plugin);
+  return {};
+}
+
+namespace {
+AllocationCounter g_allocation_counter;
+}  // namespace
+
+void installAllocationCounter(AllocationCounter counter) {
+  g_allocation_counter = counter;
+}
+
 bool allocationCountingAvailable() {
-  return kCanCountAllocations;
+  return g_allocation_counter.count && g_allocation_counter.set_counting;
+}
+
+std::string encodeResult(const CheckResult& result) {
+  // One status letter, the message, a NUL: a cut-off report has no NUL.
+  return std::string(1, toString(result.status)[0]) + result.message + '\0';
+}
+
+bool decodeResult(const std::string& bytes, CheckResult& result) {
+  if (bytes.size() < 2 || bytes.back() != '\0') return false;
+  const std::string message = bytes.substr(1, bytes.size() - 2);
+  if (message.find('\0') != std::string::npos) return false;
+  for (Status status : {Status::Pass, Status::Fail, Status::Skip})
+    if (bytes[0] == toString(status)[0]) {
+      result = {status, message};
+      return true;
+    }
+  return false;
 }
 
 namespace detail {
@@ -124,6 +218,34 @@ Params paramsFrom(const std::vector<std::string>& overrides) {
   Params p("check-plugin params");
   for (const auto& o : overrides) p.applyOverride(o);
   return p;
+}
+
+Params paramsOf(const PluginUnderTest& p) {
+  Params params = p.params.clone();
+  for (const auto& o : p.overrides) params.applyOverride(o);
+  return params;
+}
+
+AllocationCount::AllocationCount() {
+  if (!allocationCountingAvailable())
+    QC_SKIP("allocation counting unavailable in this process (it runs in " << kAllocationChecker
+                                                                           << ", and not under a "
+                                                                              "sanitizer, which "
+                                                                              "owns malloc)");
+  start_ = g_allocation_counter.count();
+  g_allocation_counter.set_counting(true);
+}
+AllocationCount::~AllocationCount() {
+  g_allocation_counter.set_counting(false);
+}
+std::size_t AllocationCount::count() const {
+  return g_allocation_counter.count() - start_;
+}
+
+Check makeAllocationCheck(std::string name, std::string description, CheckFn fn) {
+  Check check = makeCheck(std::move(name), std::move(description), fn);
+  check.counts_allocations = true;
+  return check;
 }
 
 Params reparsed(const Params& effective) {

@@ -6,7 +6,6 @@
 #include <set>
 
 #include "check_support.hpp"
-#include "qplan/check/allocation_counter.hpp"
 #include "qplan/policy.hpp"
 
 namespace qplan::check::detail {
@@ -32,7 +31,7 @@ PluginPtr<Policy> makePolicy(const PluginUnderTest& p, std::uint64_t seed, Param
   return policy;
 }
 PluginPtr<Policy> makePolicy(const PluginUnderTest& p, std::uint64_t seed) {
-  Params params = paramsFrom(p.overrides);
+  Params params = paramsOf(p);
   return makePolicy(p, seed, params);
 }
 
@@ -365,8 +364,6 @@ void theSeedSelectsTheInitialParameters(Context& ctx, const PluginUnderTest& p) 
 }
 
 void learnAndActDoNotAllocateOnceWarmedUp(Context& ctx, const PluginUnderTest& p) {
-  if (!kCanCountAllocations)
-    QC_SKIP("allocation counting unavailable (malloc is owned by a sanitizer)");
   const auto policy = makePolicy(p, 11);
   Learner* learner = learnerOf(*policy);
   Rng rng(31);
@@ -379,7 +376,7 @@ void learnAndActDoNotAllocateOnceWarmedUp(Context& ctx, const PluginUnderTest& p
   policy->act(o, ActionMask::all(kActionCount), ActMode::Greedy, act_rng);
   std::size_t allocations = 0;
   {
-    AllocationScope counter;
+    const AllocationCount counter;
     for (int i = 0; i < 10; ++i) {
       if (learner) learner->learn(batch, td);
       policy->act(o, ActionMask::all(kActionCount), ActMode::Explore, act_rng);
@@ -401,7 +398,7 @@ void rejectsUnknownParams(Context& ctx, const PluginUnderTest& p) {
 }
 
 void rejectsWronglyTypedParams(Context& ctx, const PluginUnderTest& p) {
-  Params effective = paramsFrom(p.overrides);
+  Params effective = paramsOf(p);
   makePolicy(p, 1, effective);
   expectWronglyTypedScalarsRejected(ctx, effective,
                                     [&](Params& params) { makePolicy(p, 1, params); });
@@ -409,7 +406,7 @@ void rejectsWronglyTypedParams(Context& ctx, const PluginUnderTest& p) {
 
 void effectiveConfigReconfiguresIdentically(Context& ctx, const PluginUnderTest& p) {
   const TempDir dir("qplan_check_policy");
-  Params effective = paramsFrom(p.overrides);
+  Params effective = paramsOf(p);
   const auto a = makePolicy(p, 3, effective);
   Params again = reparsed(effective);
   PluginPtr<Policy> b;
@@ -460,9 +457,9 @@ std::vector<Check> policyChecks() {
       makeCheck("TheSeedSelectsTheInitialParameters",
                 "the seed selects the initial parameters (or learning, for a constant start)",
                 theSeedSelectsTheInitialParameters),
-      makeCheck("LearnAndActDoNotAllocateOnceWarmedUp",
-                "no heap allocation in learn()/act() after warm-up",
-                learnAndActDoNotAllocateOnceWarmedUp),
+      makeAllocationCheck("LearnAndActDoNotAllocateOnceWarmedUp",
+                          "no heap allocation in learn()/act() after warm-up",
+                          learnAndActDoNotAllocateOnceWarmedUp),
       makeCheck("RejectsUnknownParams", "an unknown key is a ConfigError naming key and plugin",
                 rejectsUnknownParams),
       makeCheck("RejectsWronglyTypedParams",

@@ -1,13 +1,12 @@
-// Replay buffer checks: size and capacity, intact samples, coverage, seeded
-// sampling, allocation, params. Buffers hold 4-feature observations and are
-// configured with capacity kDefaultReplayCapacity unless the overrides say
-// otherwise.
+// Replay buffer checks: size and capacity, intact samples, coverage (for a
+// buffer that declares samples_whole_buffer), seeded sampling, allocation,
+// params. Buffers hold 4-feature observations and are configured with capacity
+// kDefaultReplayCapacity unless their params say otherwise.
 #include <algorithm>
 #include <cmath>
 #include <set>
 
 #include "check_support.hpp"
-#include "qplan/check/allocation_counter.hpp"
 #include "qplan/replay_buffer.hpp"
 
 namespace qplan::check::detail {
@@ -16,8 +15,8 @@ namespace {
 constexpr int kReplayObsDim = 4;
 
 Params replayParams(const PluginUnderTest& p) {
-  Params params = paramsFrom(p.overrides);
-  if (!params.has("capacity")) params.set("capacity", kDefaultReplayCapacity);
+  Params params = paramsOf(p);
+  for (const auto& injected : injectedReplayParams(p)) params.applyOverride(injected.assignment);
   return params;
 }
 /// The capacity the buffer is configured with.
@@ -158,6 +157,10 @@ void sampleFillsExactlyBatchSize(Context& ctx, const PluginUnderTest& p) {
 void sampleCoversTheWholeBuffer(Context& ctx, const PluginUnderTest& p) {
   const std::size_t capacity = configuredCapacity(p);
   const auto replay = makeReplay(p);
+  if (!replay->specs().samples_whole_buffer)
+    QC_SKIP(
+        "does not declare specs().samples_whole_buffer (it may favour some entries, e.g. "
+        "the newest)");
   for (int id = 1; id <= static_cast<int>(capacity); ++id) replay->add(transitionNumber(id));
   Rng rng(4);
   Batch batch;
@@ -169,9 +172,12 @@ void sampleCoversTheWholeBuffer(Context& ctx, const PluginUnderTest& p) {
     replay->sample(16, rng, batch);
     for (int k = 0; k < 16; ++k) seen.insert(static_cast<int>(batch.observations(0, k)));
   }
-  QC_EXPECT(seen.size() == capacity, "some stored transitions are never sampled: "
-                                         << seen.size() << " of " << capacity << " seen in "
-                                         << rounds << " batches of 16");
+  const bool injected = !injectedReplayParams(p).empty();
+  QC_EXPECT(seen.size() == capacity,
+            "some stored transitions are never sampled, yet specs().samples_whole_buffer is set: "
+                << seen.size() << " of " << capacity << " seen in " << rounds
+                << " batches of 16 from a full buffer (capacity=" << capacity
+                << (injected ? ", set by the checker" : "") << ")");
 }
 
 void sameRngSeedGivesIdenticalBatches(Context& ctx, const PluginUnderTest& p) {
@@ -207,8 +213,6 @@ void sameRngSeedGivesIdenticalBatches(Context& ctx, const PluginUnderTest& p) {
 }
 
 void sampleDoesNotAllocateOnceTheBatchIsSized(Context& ctx, const PluginUnderTest& p) {
-  if (!kCanCountAllocations)
-    QC_SKIP("allocation counting unavailable (malloc is owned by a sanitizer)");
   const auto replay = makeReplay(p);
   for (int id = 1; id <= 30; ++id) replay->add(transitionNumber(id));
   Rng rng(8);
@@ -218,7 +222,7 @@ void sampleDoesNotAllocateOnceTheBatchIsSized(Context& ctx, const PluginUnderTes
   const Transition t = transitionNumber(77);
   std::size_t allocations = 0;
   {
-    AllocationScope counter;
+    const AllocationCount counter;
     for (int i = 0; i < 20; ++i) {
       replay->sample(32, rng, batch);
       replay->updatePriorities(batch.indices, td);
@@ -260,14 +264,16 @@ std::vector<Check> replayChecks() {
       makeCheck("SampleFillsExactlyBatchSizeWithStoredTransitions",
                 "batches of the asked size holding intact stored transitions",
                 sampleFillsExactlyBatchSize),
-      makeCheck("SampleCoversTheWholeBuffer", "every stored transition is sampled eventually",
+      makeCheck("SampleCoversTheWholeBuffer",
+                "every stored transition is sampled eventually (when the buffer declares "
+                "samples_whole_buffer)",
                 sampleCoversTheWholeBuffer),
       makeCheck("SameRngSeedGivesIdenticalBatches",
                 "the same rng gives bit-identical batches; another rng other ones",
                 sameRngSeedGivesIdenticalBatches),
-      makeCheck("SampleDoesNotAllocateOnceTheBatchIsSized",
-                "no heap allocation in sample()/updatePriorities()/add() once sized",
-                sampleDoesNotAllocateOnceTheBatchIsSized),
+      makeAllocationCheck("SampleDoesNotAllocateOnceTheBatchIsSized",
+                          "no heap allocation in sample()/updatePriorities()/add() once sized",
+                          sampleDoesNotAllocateOnceTheBatchIsSized),
       makeCheck("RejectsUnknownParams", "an unknown key is a ConfigError naming key and plugin",
                 rejectsUnknownParams),
       makeCheck("RejectsWronglyTypedAndOutOfRangeParams",
@@ -278,6 +284,12 @@ std::vector<Check> replayChecks() {
 
 void preflightReplay(const PluginUnderTest& p) {
   makeReplay(p);
+}
+
+std::vector<InjectedParam> injectedReplayParams(const PluginUnderTest& p) {
+  if (paramsOf(p).has("capacity")) return {};
+  return {{"capacity=" + std::to_string(kDefaultReplayCapacity),
+           "small, so that overwriting and coverage are exercised"}};
 }
 
 }  // namespace qplan::check::detail

@@ -1,75 +1,22 @@
 // Sensor checks: spec, bounds, obstacle and action features, determinism,
-// concurrency, params, and the raw readings along real grid_env episodes.
+// concurrency, params, and the raw readings along real grid_env episodes
+// (the goal roles' meaning: sensor_role_checks.cpp).
 #include <atomic>
 #include <cmath>
 #include <limits>
 #include <set>
 #include <thread>
 
-#include "check_support.hpp"
 #include "qplan/environment.hpp"
 #include "qplan/grid/grid_episode.hpp"
 #include "qplan/grid/grid_world.hpp"
 #include "qplan/grid/motion.hpp"
 #include "qplan/normalize.hpp"
 #include "qplan/sensor.hpp"
+#include "sensor_support.hpp"
 
 namespace qplan::check::detail {
 namespace {
-
-PluginPtr<Sensor> makeSensor(const PluginLoader& loader, const std::string& plugin,
-                             Params& params) {
-  auto sensor = createPlugin<Sensor>(loader, plugin);
-  configurePlugin(displayName(plugin), params, [&] { sensor->configure(params); });
-  return sensor;
-}
-PluginPtr<Sensor> makeSensor(const PluginUnderTest& p) {
-  Params params = paramsFrom(p.overrides);
-  return makeSensor(loaderOf(p), p.plugin, params);
-}
-
-std::string poseText(const GridPose& p) {
-  return "(" + std::to_string(p.x) + "," + std::to_string(p.y) + "," + std::to_string(p.heading) +
-         ")";
-}
-
-std::string featureText(const SensorSpec& spec, int k) {
-  std::string s = "feature " + std::to_string(k);
-  if (static_cast<std::size_t>(k) < spec.features.names.size())
-    s += " '" + spec.features.names[static_cast<std::size_t>(k)] + "'";
-  return s;
-}
-
-/// A random grid world with robot poses on free cells (headings multiples of
-/// 45°, as on any grid) and goals within the sensor's default goal range.
-struct SensorScene {
-  GridMap map;
-  std::vector<Pose2D> poses;
-  std::vector<GridPose> grid_poses;
-  std::vector<Eigen::Vector2d> goals;
-};
-std::vector<SensorScene> sensorScenes() {
-  std::vector<SensorScene> scenes;
-  Rng rng(20240601);
-  for (int m = 0; m < 12; ++m) {
-    SensorScene s;
-    // At most 16x16: every goal lies within 30 cells, the default goal range
-    // (farther goals are clipped by normalisation, by design).
-    s.map = randomMap(rng, rng.uniformInt(4, 16), rng.uniformInt(4, 16), 0.05 * (m % 6));
-    if (s.map.occupiedCount() == s.map.width() * s.map.height()) continue;
-    for (int i = 0; i < 60; ++i) {
-      const GridCell c = randomFreeCell(rng, s.map);
-      const GridPose gp{c.x, c.y, rng.uniformInt(0, 7)};
-      s.grid_poses.push_back(gp);
-      s.poses.push_back(grid::toWorld(s.map, gp));
-      GridCell g = randomFreeCell(rng, s.map);
-      if (rng.bernoulli(0.05)) g = c;  // goal under the robot: bearing undefined, must not be NaN
-      s.goals.push_back(s.map.cellCentre(g));
-    }
-    scenes.push_back(std::move(s));
-  }
-  return scenes;
-}
 
 void specIsConsistent(Context& ctx, const PluginUnderTest& p) {
   const auto sensor = makeSensor(p);
@@ -300,14 +247,14 @@ void rejectsUnknownParams(Context& ctx, const PluginUnderTest& p) {
 }
 
 void rejectsWronglyTypedParams(Context& ctx, const PluginUnderTest& p) {
-  Params effective = paramsFrom(p.overrides);
+  Params effective = paramsOf(p);
   makeSensor(loaderOf(p), p.plugin, effective);
   expectWronglyTypedScalarsRejected(
       ctx, effective, [&](Params& params) { makeSensor(loaderOf(p), p.plugin, params); });
 }
 
 void effectiveConfigReconfiguresIdentically(Context& ctx, const PluginUnderTest& p) {
-  Params effective = paramsFrom(p.overrides);
+  Params effective = paramsOf(p);
   const auto a = makeSensor(loaderOf(p), p.plugin, effective);
   Params again = reparsed(effective);
   PluginPtr<Sensor> b;
@@ -406,7 +353,12 @@ void rawReadingsAlongGridEnvEpisodes(Context& ctx, const PluginUnderTest& p) {
       for (int t = 1; t <= 100000; ++t) {
         const int action =
             mask.nth(static_cast<int>(rng.uniformIndex(static_cast<std::uint64_t>(mask.count()))));
-        const StepResult r = env->step(action);
+        StepResult r;
+        try {
+          r = env->step(action);
+        } catch (const NonFiniteError& e) {  // a reward from what the sensor's roles name
+          QC_ASSERT(false, env_text << ", seed " << seed << ", step " << t << ": " << e.what());
+        }
         if (r.outcome != Outcome::Collision) checkPose(episode->poses.back(), t, r.observation);
         if (ctx.failed()) return;
         if (r.terminated || r.truncated) break;
@@ -446,6 +398,10 @@ std::vector<Check> sensorChecks() {
       makeCheck("EffectiveConfigReconfiguresIdentically",
                 "the config as used configures an identical sensor",
                 effectiveConfigReconfiguresIdentically),
+      makeCheck("GoalRolesReadTheGoalsDistanceAndBearing",
+                "goal_distance reads |goal - pose| / step and goal_bearing the relative bearing "
+                "on the random poses, at resolutions 1 and 0.25",
+                goalRolesReadTheGoalsDistanceAndBearing),
       makeCheck("RawReadingsAlongGridEnvEpisodesAreFiniteAndWithinBounds",
                 "episodes of grid_env (empty, sparse, dense; 8 seeds; random legal actions): "
                 "every raw reading finite, within bounds, and what grid_env observed",
