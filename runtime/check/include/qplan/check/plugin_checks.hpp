@@ -97,7 +97,7 @@ struct Check {
   bool counts_allocations = false;
 };
 
-/// The checks of `kind` named `name`; throws std::invalid_argument naming
+/// The check of `kind` named `name`; throws std::invalid_argument naming
 /// the kind's checks when there is none.
 const Check& checkNamed(const std::string& kind, const std::string& name);
 
