@@ -69,7 +69,7 @@ inline std::vector<std::string> splitLines(const std::string& text) {
   return lines;
 }
 
-/// The line of `text` that starts with `prefix`, or "".
+/// The first line of `text` that starts with `prefix`, or "".
 inline std::string lineStartingWith(const std::string& text, const std::string& prefix) {
   for (const auto& line : splitLines(text))
     if (line.rfind(prefix, 0) == 0) return line;

@@ -22,11 +22,13 @@ TEST(CheckAugmenter, TheInTreeAugmenterPassesEveryCheck) {
   const auto lines = splitLines(r.out);
   ASSERT_GE(lines.size(), 3u) << describe(r);
   EXPECT_CONTAINS(lines.front(), "checking feature_augmenter 'heading_one_hot' 1.0.0");
-  for (std::size_t i = 1; i + 1 < lines.size(); ++i)
+  // write()'s allocation check runs in the build tree's allocation checker.
+  EXPECT_CONTAINS(lines[1], "allocation checks: ") << describe(r);
+  for (std::size_t i = 2; i + 1 < lines.size(); ++i)
     EXPECT_TRUE(lines[i].rfind("PASS ", 0) == 0 || lines[i].rfind("SKIP ", 0) == 0) << describe(r);
-  for (const char* check :
-       {"WriteStaysWithinDeclaredBoundsAlongRandomGridWalks", "WriteIsDeterministic",
-        "WriteIsSafeToCallConcurrently", "GridEnvObservesItsFeaturesWhenListedByName"})
+  for (const char* check : {"WriteStaysWithinDeclaredBoundsAlongRandomGridWalks",
+                            "WriteIsDeterministic", "WriteIsSafeToCallConcurrently",
+                            "WriteDoesNotAllocate", "GridEnvObservesItsFeaturesWhenListedByName"})
     EXPECT_CONTAINS(r.out, std::string("PASS ") + check);
   EXPECT_CONTAINS(lines.back(), "heading_one_hot passed its checks");
 }

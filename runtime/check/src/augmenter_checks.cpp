@@ -12,7 +12,6 @@
 #include <thread>
 
 #include "check_support.hpp"
-#include "qplan/check/allocation_counter.hpp"
 #include "qplan/environment.hpp"
 #include "qplan/grid/feature_augmenter.hpp"
 #include "qplan/grid/grid_episode.hpp"
@@ -35,7 +34,7 @@ Augmenter makeAugmenter(const PluginLoader& loader, const std::string& plugin, P
   return Augmenter(std::move(augmenter));
 }
 Augmenter makeAugmenter(const PluginUnderTest& p) {
-  Params params = paramsFrom(p.overrides);
+  Params params = paramsOf(p);
   return makeAugmenter(loaderOf(p), p.plugin, params);
 }
 
@@ -242,8 +241,6 @@ void writeIsSafeToCallConcurrently(Context& ctx, const PluginUnderTest& p) {
 }
 
 void writeDoesNotAllocate(Context& ctx, const PluginUnderTest& p) {
-  if (!kCanCountAllocations)
-    QC_SKIP("allocation counting unavailable (malloc is owned by a sanitizer)");
   const Augmenter augmenter = makeAugmenter(p);
   const auto o = makeObserver(p, augmenter);
   Eigen::VectorXd out(o->dim);
@@ -251,7 +248,7 @@ void writeDoesNotAllocate(Context& ctx, const PluginUnderTest& p) {
   const std::vector<Walk> walks = randomWalks();
   for (std::size_t w = 0; w < 10 && w < walks.size(); ++w)
     observeWalk(*o, walks[w], [&](std::size_t i) {
-      AllocationScope counter;
+      const AllocationCount counter;
       writeAt(*o, *augmenter, walks[w], walks[w].poses[i], out);
       allocations += counter.count();
     });
@@ -265,14 +262,14 @@ void rejectsUnknownParams(Context& ctx, const PluginUnderTest& p) {
 }
 
 void rejectsWronglyTypedParams(Context& ctx, const PluginUnderTest& p) {
-  Params effective = paramsFrom(p.overrides);
+  Params effective = paramsOf(p);
   makeAugmenter(loaderOf(p), p.plugin, effective);
   expectWronglyTypedScalarsRejected(
       ctx, effective, [&](Params& params) { makeAugmenter(loaderOf(p), p.plugin, params); });
 }
 
 void effectiveConfigReconfiguresIdentically(Context& ctx, const PluginUnderTest& p) {
-  Params effective = paramsFrom(p.overrides);
+  Params effective = paramsOf(p);
   const Augmenter first = makeAugmenter(loaderOf(p), p.plugin, effective);
   Params again = reparsed(effective);
   Augmenter second;
@@ -300,11 +297,11 @@ void effectiveConfigReconfiguresIdentically(Context& ctx, const PluginUnderTest&
 }
 
 /// An environment section whose `augmenters` lists the plugin by name with
-/// the overrides as its parameters.
-Params gridEnvSection(const std::string& name, const std::vector<std::string>& overrides) {
+/// `params` (the plugin's, paramsOf) as its parameters.
+Params gridEnvSection(const std::string& name, const Params& params) {
   std::string text = "augmenters:\n  - plugin: " + name + "\n";
-  if (!overrides.empty()) {
-    std::istringstream lines(toYaml(paramsFrom(overrides)));
+  if (!params.keys().empty()) {
+    std::istringstream lines(toYaml(params));
     for (std::string line; std::getline(lines, line);) text += "    " + line + "\n";
   }
   text += "generator: sparse\nmask: motion_valid\nmemory_patch_radius: " +
@@ -317,7 +314,7 @@ void gridEnvObservesItsFeaturesByName(Context& ctx, const PluginUnderTest& p) {
     QC_SKIP("given as a file: grid_env loads augmenters by name from the search path");
   const PluginLoader& loader = loaderOf(p);
   auto env = loader.create<Environment>("grid_env");
-  Params section = gridEnvSection(p.plugin, p.overrides);
+  Params section = gridEnvSection(p.plugin, paramsOf(p));
   auto sensor = makeDefaultSensor(loader);
   configurePlugin("grid_env", section, [&] { env->configure(section, std::move(sensor)); });
   const grid::FeatureAugmenters* loaded = grid::featureAugmentersOf(*env);
@@ -389,7 +386,8 @@ std::vector<Check> augmenterChecks() {
       makeCheck("WriteIsSafeToCallConcurrently",
                 "4 threads' models sharing one instance observe what a serial run observes",
                 writeIsSafeToCallConcurrently),
-      makeCheck("WriteDoesNotAllocate", "no heap allocation in write()", writeDoesNotAllocate),
+      makeAllocationCheck("WriteDoesNotAllocate", "no heap allocation in write()",
+                          writeDoesNotAllocate),
       makeCheck("RejectsUnknownParams", "an unknown key is a ConfigError naming key and plugin",
                 rejectsUnknownParams),
       makeCheck("RejectsWronglyTypedParams",
