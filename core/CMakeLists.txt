@@ -8,6 +8,7 @@ add_library(qplan_core SHARED
   src/file_io.cpp
   src/interfaces.cpp
   src/params.cpp
+  src/params_inspect.cpp
   src/plugin_loader.cpp
   src/rng.cpp
   src/state_file.cpp

@@ -9,12 +9,13 @@
 #include <fstream>
 #include <sstream>
 
+#include "params_node.hpp"
 #include "qplan/errors.hpp"
 #include "qplan/file_io.hpp"
 
 namespace qplan {
 
-using Node = Params::Node;
+using Node = ParamsNodeAccess::Node;
 
 namespace {
 
@@ -95,32 +96,26 @@ std::shared_ptr<Node> convert(const YAML::Node& y, const std::string& path, int 
   return n;
 }
 
-void emit(YAML::Emitter& out, const Node& n) {
-  switch (n.kind) {
-    case Node::Kind::Null:
-      out << YAML::Null;
-      break;
-    case Node::Kind::Scalar:
-      if (n.quoted)
-        out << YAML::DoubleQuoted << n.scalar;
-      else
-        out << n.scalar;
-      break;
-    case Node::Kind::Sequence:
-      out << YAML::Flow << YAML::BeginSeq;
-      for (const auto& item : n.items) emit(out, *item);
-      out << YAML::EndSeq;
-      break;
-    case Node::Kind::Map:
-      out << YAML::BeginMap;
-      for (const auto& [key, child] : n.fields) {
-        out << YAML::Key << key << YAML::Value;
-        emit(out, *child);
-      }
-      out << YAML::EndMap;
-      break;
+/// Writes a Params tree as YAML: lists in flow style, quoted strings double-quoted.
+class YamlWriter final : public Params::Visitor {
+ public:
+  explicit YamlWriter(YAML::Emitter& out) : out_(out) {}
+  void beginMap() override { out_ << YAML::BeginMap; }
+  void key(const std::string& key) override { out_ << YAML::Key << key << YAML::Value; }
+  void endMap() override { out_ << YAML::EndMap; }
+  void beginList() override { out_ << YAML::Flow << YAML::BeginSeq; }
+  void endList() override { out_ << YAML::EndSeq; }
+  void scalar(const std::string& text, bool quoted) override {
+    if (quoted)
+      out_ << YAML::DoubleQuoted << text;
+    else
+      out_ << text;
   }
-}
+  void null() override { out_ << YAML::Null; }
+
+ private:
+  YAML::Emitter& out_;
+};
 
 }  // namespace
 
@@ -137,7 +132,7 @@ Params parseConfig(const std::string& yaml_text, const std::string& source) {
   }
   if (!root.IsMap()) throw ConfigError(source + ": expected a YAML map at the top level");
   Conversion conversion{source, std::max(kMinConfigNodes, yaml_text.size() / 2)};
-  return Params(convert(root, "", 0, conversion));
+  return ParamsNodeAccess::wrap(convert(root, "", 0, conversion));
 }
 
 namespace {
@@ -173,7 +168,8 @@ Params loadConfigFile(const std::string& path) {
 
 std::string toYaml(const Params& params) {
   YAML::Emitter out;
-  emit(out, *params.node());
+  YamlWriter writer(out);
+  params.visit(writer);
   return std::string(out.c_str()) + "\n";
 }
 
@@ -185,7 +181,7 @@ namespace qplan {
 std::string resolveConfigPath(const Params& params, const std::string& path) {
   namespace fs = std::filesystem;
   if (path.empty() || fs::path(path).is_absolute()) return path;
-  const std::string& source = params.node()->source;
+  const std::string& source = ParamsNodeAccess::node(params)->source;
   if (source.empty() || !fs::exists(source)) return path;
   return (fs::path(source).parent_path() / path).lexically_normal().string();
 }

@@ -7,63 +7,16 @@
 #include <cstddef>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <map>
 #include <sstream>
 
+#include "params_node.hpp"
 #include "qplan/errors.hpp"
 
 namespace qplan {
 
-using Node = Params::Node;
-
-std::size_t Node::indexOf(const std::string& key) const {
-  if (fields.size() > kIndexFrom) {
-    const auto it = index_.find(key);
-    return it == index_.end() ? kNoField : it->second;
-  }
-  for (std::size_t i = 0; i < fields.size(); ++i)
-    if (fields[i].first == key) return i;
-  return kNoField;
-}
-
-std::shared_ptr<Node> Node::find(const std::string& key) const {
-  const std::size_t i = indexOf(key);
-  return i == kNoField ? nullptr : fields[i].second;
-}
-
-void Node::rebuildIndex() {
-  index_.clear();
-  if (fields.size() <= kIndexFrom) return;
-  index_.reserve(fields.size());
-  for (std::size_t i = 0; i < fields.size(); ++i) index_.emplace(fields[i].first, i);
-}
-
-void Node::addField(std::string key, std::shared_ptr<Node> value) {
-  fields.emplace_back(std::move(key), std::move(value));
-  if (fields.size() == kIndexFrom + 1)
-    rebuildIndex();
-  else if (fields.size() > kIndexFrom + 1)
-    index_.emplace(fields.back().first, fields.size() - 1);
-}
-
-void Node::eraseField(std::size_t position) {
-  fields.erase(fields.begin() + static_cast<std::ptrdiff_t>(position));
-  rebuildIndex();
-}
-
-void Node::renameField(std::size_t position, std::string key) {
-  if (fields.size() > kIndexFrom) {
-    index_.erase(fields[position].first);
-    index_.emplace(key, position);
-  }
-  fields[position].first = std::move(key);
-}
-
-std::string Node::location() const {
-  std::string where = source.empty() ? std::string("<params>") : source;
-  if (line > 0) where += ":" + std::to_string(line) + ":" + std::to_string(column);
-  return where;
-}
+using Node = ParamsNodeAccess::Node;
 
 namespace {
 
@@ -79,10 +32,6 @@ std::string describe(const Node& n) {
       return "nothing (null)";
   }
   return "?";
-}
-
-std::string joinPath(const std::string& parent, const std::string& key) {
-  return parent.empty() ? key : parent + "." + key;
 }
 
 [[noreturn]] void typeError(const Node& n, const std::string& expected) {
@@ -131,16 +80,22 @@ bool parseBool(const Node& n, bool& out) {
   return false;
 }
 
-std::string formatDouble(double v) {
+/// A text that reads back as `v`: the %g form of the fewest significant
+/// digits (what the config as used and the range errors write: 30 is 3e+01),
+/// or with `fewest_characters` the shortest such form (30, 1e+09), which the
+/// read record shows.
+std::string formatDouble(double v, bool fewest_characters = false) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.17g", v);
-  // Prefer the shortest representation that round-trips.
+  std::string best = buf;
   for (int precision = 1; precision < 17; ++precision) {
     char shorter[64];
     std::snprintf(shorter, sizeof shorter, "%.*g", precision, v);
-    if (std::strtod(shorter, nullptr) == v) return shorter;
+    if (std::strtod(shorter, nullptr) != v) continue;
+    if (!fewest_characters) return shorter;
+    if (std::strlen(shorter) < best.size()) best = shorter;
   }
-  return buf;
+  return best;
 }
 
 std::shared_ptr<Node> makeScalar(const std::string& text, bool quoted) {
@@ -162,7 +117,7 @@ void stampTree(Node& n, const std::string& source, const std::string& path, std:
   if (n.source.empty()) n.source = source;
   n.path = path;
   n.layer = layer;
-  for (auto& [key, child] : n.fields) stampTree(*child, source, joinPath(path, key), layer);
+  for (auto& [key, child] : n.fields) stampTree(*child, source, joinParamsPath(path, key), layer);
   for (std::size_t i = 0; i < n.items.size(); ++i)
     stampTree(*n.items[i], source, path + "[" + std::to_string(i) + "]", layer);
 }
@@ -180,12 +135,28 @@ std::shared_ptr<Node> deepCopy(const Node& n) {
   return copy;
 }
 
+// ---- the types the read record names, and its text of a list default.
+constexpr const char* kNumber = "number";
+constexpr const char* kInteger = "integer";
+constexpr const char* kBool = "bool";
+constexpr const char* kString = "string";
+constexpr const char* kIntegerList = "integer list";
+constexpr const char* kStringList = "string list";
+constexpr const char* kMap = "map";
+
+template <class T, class Format>
+std::string listText(const std::vector<T>& items, Format&& format) {
+  std::string text = "[";
+  for (std::size_t i = 0; i < items.size(); ++i) text += (i ? ", " : "") + format(items[i]);
+  return text + "]";
+}
+
 }  // namespace
 
 namespace {
 void putField(Node& map, const std::string& key, std::shared_ptr<Node> value,
               std::uint64_t layer = nextLayer()) {
-  stampTree(*value, map.source, joinPath(map.path, key), layer);
+  stampTree(*value, map.source, joinParamsPath(map.path, key), layer);
   const std::size_t i = map.indexOf(key);
   if (i != Node::kNoField)
     map.fields[i].second = std::move(value);
@@ -211,7 +182,7 @@ void Params::fail(const std::string& key, const std::string& what) const {
   const auto n = node_->find(key);
   // n->path is the key as the user wrote it, an alias included.
   if (n) throw ConfigError(n->location() + ": " + n->path + ": " + what);
-  throw ConfigError(node_->location() + ": " + joinPath(node_->path, key) + ": " + what);
+  throw ConfigError(node_->location() + ": " + joinParamsPath(node_->path, key) + ": " + what);
 }
 
 void Params::declareAlias(const std::string& alias, const std::string& canonical) {
@@ -259,6 +230,7 @@ const Node& require(const Node& map, const std::string& key, const std::string& 
 }  // namespace
 
 double Params::getDouble(const std::string& key) const {
+  noteParamsRead(*node_, key, kNumber, nullptr);
   const Node& n = require(*node_, key, "a number");
   double v = 0;
   if (!parseDouble(n, v)) typeError(n, "a number");
@@ -266,11 +238,14 @@ double Params::getDouble(const std::string& key) const {
 }
 
 double Params::getDouble(const std::string& key, double fallback) {
+  const std::string text = formatDouble(fallback, true);
+  noteParamsRead(*node_, key, kNumber, &text);
   if (!has(key)) set(key, fallback);
   return getDouble(key);
 }
 
 std::int64_t Params::getInt(const std::string& key) const {
+  noteParamsRead(*node_, key, kInteger, nullptr);
   const Node& n = require(*node_, key, "an integer");
   std::int64_t v = 0;
   if (!parseInt(n, v)) typeError(n, "an integer");
@@ -278,11 +253,14 @@ std::int64_t Params::getInt(const std::string& key) const {
 }
 
 std::int64_t Params::getInt(const std::string& key, std::int64_t fallback) {
+  const std::string text = std::to_string(fallback);
+  noteParamsRead(*node_, key, kInteger, &text);
   if (!has(key)) set(key, fallback);
   return getInt(key);
 }
 
 bool Params::getBool(const std::string& key) const {
+  noteParamsRead(*node_, key, kBool, nullptr);
   const Node& n = require(*node_, key, "true or false");
   bool v = false;
   if (!parseBool(n, v)) typeError(n, "true or false");
@@ -290,32 +268,39 @@ bool Params::getBool(const std::string& key) const {
 }
 
 bool Params::getBool(const std::string& key, bool fallback) {
+  const std::string text = fallback ? "true" : "false";
+  noteParamsRead(*node_, key, kBool, &text);
   if (!has(key)) set(key, fallback);
   return getBool(key);
 }
 
 std::string Params::getString(const std::string& key) const {
+  noteParamsRead(*node_, key, kString, nullptr);
   const Node& n = require(*node_, key, "a string");
   if (n.kind != Node::Kind::Scalar) typeError(n, "a string");
   return n.scalar;
 }
 
 std::string Params::getString(const std::string& key, const std::string& fallback) {
+  const std::string text = fallback.empty() ? "\"\"" : fallback;
+  noteParamsRead(*node_, key, kString, &text);
   if (!has(key)) set(key, fallback);
   return getString(key);
 }
 
 std::string Params::getChoice(const std::string& key, const std::vector<std::string>& choices,
                               const std::string& fallback) {
+  std::string list;
+  for (const auto& c : choices) list += (list.empty() ? "" : ", ") + c;
+  noteParamsRead(*node_, key, kString, &fallback, "one of: " + list);
   const std::string value = getString(key, fallback);
   for (const auto& c : choices)
     if (c == value) return value;
-  std::string list;
-  for (const auto& c : choices) list += (list.empty() ? "" : ", ") + c;
   typeError(*node_->find(key), "one of: " + list);
 }
 
 std::vector<std::int64_t> Params::getIntList(const std::string& key) const {
+  noteParamsRead(*node_, key, kIntegerList, nullptr);
   const Node& n = require(*node_, key, "a list of integers");
   if (n.kind != Node::Kind::Sequence) typeError(n, "a list of integers");
   std::vector<std::int64_t> out;
@@ -329,12 +314,16 @@ std::vector<std::int64_t> Params::getIntList(const std::string& key) const {
 
 std::vector<std::int64_t> Params::getIntList(const std::string& key,
                                              const std::vector<std::int64_t>& fallback) {
+  const std::string text = listText(fallback, [](std::int64_t v) { return std::to_string(v); });
+  noteParamsRead(*node_, key, kIntegerList, &text);
   if (!has(key)) set(key, fallback);
   return getIntList(key);
 }
 
 std::vector<std::string> Params::getStringList(const std::string& key,
                                                const std::vector<std::string>& fallback) {
+  const std::string text = listText(fallback, [](const std::string& v) { return v; });
+  noteParamsRead(*node_, key, kStringList, &text);
   if (!has(key)) set(key, fallback);
   const Node& n = require(*node_, key, "a string or a list of strings");
   if (n.kind == Node::Kind::Scalar) return {n.scalar};
@@ -347,18 +336,32 @@ std::vector<std::string> Params::getStringList(const std::string& key,
   return out;
 }
 
-Params Params::child(const std::string& key) const {
-  const Node& n = require(*node_, key, "a map");
+namespace {
+/// child(key) without recording the read: the map's own keys are recorded.
+std::shared_ptr<Node> childNode(const Node& map, const std::string& key) {
+  const Node& n = require(map, key, "a map");
   if (n.kind != Node::Kind::Map) typeError(n, "a map");
-  return Params(node_->find(key));
+  auto child = map.find(key);
+  if (map.read_log && !child->read_log) child->read_log = map.read_log;
+  return child;
+}
+}  // namespace
+
+Params Params::child(const std::string& key) const {
+  // A map that is there is described by its keys; one that is not is missing.
+  if (!has(key)) noteParamsRead(*node_, key, kMap, nullptr);
+  return Params(childNode(*node_, key));
 }
 
 Params Params::child(const std::string& key, bool create_if_missing) {
   if (!has(key) && create_if_missing) setChild(key, Params());
-  return child(key);
+  return Params(childNode(*node_, key));
 }
 
 double Params::getDoubleIn(const std::string& key, double lo, double hi, double fallback) {
+  const std::string text = formatDouble(fallback, true);
+  noteParamsRead(*node_, key, kNumber, &text,
+                 "[" + formatDouble(lo, true) + ", " + formatDouble(hi, true) + "]");
   const double v = getDouble(key, fallback);
   if (v < lo || v > hi)
     fail(key, "expected a number in [" + formatDouble(lo) + ", " + formatDouble(hi) + "], got " +
@@ -368,6 +371,9 @@ double Params::getDoubleIn(const std::string& key, double lo, double hi, double 
 
 std::int64_t Params::getIntIn(const std::string& key, std::int64_t lo, std::int64_t hi,
                               std::int64_t fallback) {
+  const std::string text = std::to_string(fallback);
+  noteParamsRead(*node_, key, kInteger, &text,
+                 "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
   const std::int64_t v = getInt(key, fallback);
   if (v < lo || v > hi)
     fail(key, "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +

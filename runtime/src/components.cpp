@@ -15,9 +15,7 @@ auto withLocation(Params& section, Fn&& fn) {
   try {
     return fn();
   } catch (const PluginError& e) {
-    const std::string where = section.node()->find("plugin")
-                                  ? section.node()->find("plugin")->location()
-                                  : section.location();
+    const std::string where = section.locationOf("plugin");
     const std::string message = where + ": " + section.path() + ".plugin: " + e.what();
     if (dynamic_cast<const PluginNotFoundError*>(&e)) throw PluginNotFoundError(message);
     if (dynamic_cast<const PluginKindError*>(&e)) throw PluginKindError(message);

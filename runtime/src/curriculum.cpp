@@ -42,38 +42,56 @@ struct Plan {
   nlohmann::json paper = nlohmann::json::object();
 };
 
-/// The free-form `paper` section as JSON: numbers stay numbers.
-nlohmann::json nodeToJson(const Params::Node& node) {
-  node.used = true;
-  switch (node.kind) {
-    case Params::Node::Kind::Map: {
-      nlohmann::json j = nlohmann::json::object();
-      for (const auto& [key, child] : node.fields) j[key] = nodeToJson(*child);
-      return j;
-    }
-    case Params::Node::Kind::Sequence: {
-      nlohmann::json j = nlohmann::json::array();
-      for (const auto& item : node.items) j.push_back(nodeToJson(*item));
-      return j;
-    }
-    case Params::Node::Kind::Null:
-      return nullptr;
-    case Params::Node::Kind::Scalar:
-      break;
-  }
-  if (!node.quoted) {
-    if (node.scalar == "null" || node.scalar == "~") return nullptr;
-    char* end = nullptr;
-    const double value = std::strtod(node.scalar.c_str(), &end);
-    if (!node.scalar.empty() && end && *end == '\0') return value;
-  }
-  return node.scalar;
-}
+/// A free-form section as JSON: numbers stay numbers.
+class JsonBuilder final : public Params::Visitor {
+ public:
+  nlohmann::json result;
 
-void markRead(const Params::Node& node) {
-  node.used = true;
-  for (const auto& [key, child] : node.fields) markRead(*child);
-  for (const auto& item : node.items) markRead(*item);
+  void beginMap() override { open(nlohmann::json::object()); }
+  void key(const std::string& key) override { key_ = key; }
+  void endMap() override { close(); }
+  void beginList() override { open(nlohmann::json::array()); }
+  void endList() override { close(); }
+  void null() override { put(nullptr); }
+  void scalar(const std::string& text, bool quoted) override {
+    if (!quoted) {
+      if (text == "null" || text == "~") return put(nullptr);
+      char* end = nullptr;
+      const double value = std::strtod(text.c_str(), &end);
+      if (!text.empty() && end && *end == '\0') return put(value);
+    }
+    put(text);
+  }
+
+ private:
+  struct Open {
+    nlohmann::json value;
+    std::string key;  // where it goes in the map around it
+  };
+  void open(nlohmann::json value) { open_.push_back({std::move(value), key_}); }
+  void close() {
+    Open done = std::move(open_.back());
+    open_.pop_back();
+    key_ = std::move(done.key);
+    put(std::move(done.value));
+  }
+  void put(nlohmann::json value) {
+    if (open_.empty()) {
+      result = std::move(value);
+    } else if (open_.back().value.is_object()) {
+      open_.back().value[key_] = std::move(value);
+    } else {
+      open_.back().value.push_back(std::move(value));
+    }
+  }
+  std::vector<Open> open_;
+  std::string key_;
+};
+
+nlohmann::json sectionToJson(const Params& section) {
+  JsonBuilder builder;
+  section.visit(builder);
+  return std::move(builder.result);
 }
 
 Plan readPlan(Params& file, const CurriculumOptions& options) {
@@ -122,14 +140,16 @@ Plan readPlan(Params& file, const CurriculumOptions& options) {
       if (key != "policy" && key != "replay" && key != "set")
         adapt.fail(key, "unknown key (expected policy, replay or set)");
     // Its contents are checked when applied to each stage config.
-    markRead(*adapt.node());
+    adapt.markAllRead();
     if (wanted.empty() || wanted.count(name)) plan.algorithms.push_back({name, adapt});
   }
   for (const auto& name : wanted)
     if (!listed.count(name)) algorithms.fail(name, "not an algorithm of this curriculum");
   if (plan.algorithms.empty()) file.fail("algorithms", "expected at least one algorithm");
   if (file.has("paper")) {
-    plan.paper = nodeToJson(*file.child("paper").node());
+    const Params paper = file.child("paper");
+    paper.markAllRead();
+    plan.paper = sectionToJson(paper);
   }
   file.rejectUnusedKeys("qplan curriculum");
   return plan;
@@ -152,7 +172,7 @@ Params stageConfig(const Stage& stage, const Algorithm& algorithm, const Plan& p
     config.setChild("policy", policy);
   }
   if (adapt.has("replay")) {
-    if (adapt.node()->find("replay")->kind == Params::Node::Kind::Map) {
+    if (adapt.isMap("replay")) {
       config.setChild("replay", adapt.child("replay").clone());
     } else if (adapt.getString("replay") == "none") {
       config.erase("replay");

@@ -213,7 +213,7 @@ SweepGrid readSweepGrid(const std::string& path) {
   // <folder>-<stem> (configs/paper/empty.yaml: paper-empty).
   {
     if (!file.has("configs")) file.fail("configs", "expected a map of label: config path");
-    const bool is_map = file.node()->find("configs")->kind == Params::Node::Kind::Map;
+    const bool is_map = file.isMap("configs");
     if (is_map) {
       Params c = file.child("configs");
       for (const auto& label : c.keys()) {

@@ -32,8 +32,7 @@ inline constexpr const char* kGreedyProbabilityPaperKey = "epsilon";
 /// canonical key.
 inline void declareExploitationAliases(Params& policy_params) {
   policy_params.declareAlias(kGreedyProbabilityPaperKey, kGreedyProbabilityKey);
-  if (policy_params.has(kGreedyProbabilityKey) &&
-      policy_params.node()->find(kGreedyProbabilityKey)->kind == Params::Node::Kind::Map)
+  if (policy_params.isMap(kGreedyProbabilityKey))
     policy_params.child(kGreedyProbabilityKey)
         .declareAlias("increment", "increment_per_learn_call");
 }

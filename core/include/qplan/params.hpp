@@ -10,9 +10,9 @@
 // its canonical key, so the config as used names the canonical key, while
 // errors still name the key and line the user wrote.
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 namespace qplan {
@@ -93,63 +93,72 @@ class Params {
   /// Throws ConfigError naming every key of this map (recursively) that no
   /// getter read: a misspelt key must not be silently ignored.
   void rejectUnusedKeys(const std::string& owner) const;
-  /// Deep copy, detached from this tree.
+  /// Deep copy, detached from this tree (reads of it are recorded with this
+  /// tree's, see recordReads).
   Params clone() const;
 
   /// Error helper: "<location of key>: <path.key>: <what>".
   [[noreturn]] void fail(const std::string& key, const std::string& what) const;
 
-  struct Node;
+  // ---- inspecting the tree (for hosts: the runtime, the checks).
+  /// True when `key` is present and holds a map.
+  bool isMap(const std::string& key) const;
+  /// "file:line:col" of the value of `key`; location() when `key` is absent.
+  std::string locationOf(const std::string& key) const;
+  /// Marks this map and everything under it as read, so that
+  /// rejectUnusedKeys accepts it (a free-form section, or one checked later).
+  void markAllRead() const;
+  /// Calls `fn(path, text, quoted)` for every scalar of this map and of the
+  /// maps under it (not those inside lists), in document order; `path` is
+  /// dotted and relative to this map, `quoted` is true for a quoted string.
+  void forEachScalar(const std::function<void(const std::string& path, const std::string& text,
+                                              bool quoted)>& fn) const;
+
+  /// Receives a map's tree, in document order, from visit().
+  class Visitor {
+   public:
+    virtual ~Visitor() = default;
+    virtual void beginMap() = 0;
+    /// A key of the map being visited; its value follows.
+    virtual void key(const std::string& key) = 0;
+    virtual void endMap() = 0;
+    virtual void beginList() = 0;
+    virtual void endList() = 0;
+    /// A scalar as written; `quoted` for a quoted string (never a number or a bool).
+    virtual void scalar(const std::string& text, bool quoted) = 0;
+    virtual void null() = 0;
+  };
+  /// Walks this map (beginMap ... endMap) with `visitor`; marks nothing read.
+  void visit(Visitor& visitor) const;
+
+  // ---- recording what is read (`qplan plugins --params`, docs/plugins.md).
+  /// A key a getter read after recordReads().
+  struct ReadKey {
+    std::string key;  ///< dotted path in its document, e.g. "greedy_probability.start"
+    /// number, integer, bool, string, integer list, string list; map: child() found none.
+    std::string type;
+    bool required = false;  ///< read by a getter without a default
+    /// The getter's default as YAML text: a number in its shortest form (30,
+    /// 1e-08), a string as is ("" when empty), a list as [a, b]; empty when
+    /// required.
+    std::string fallback;
+    /// What a bounded getter declares: "[lo, hi]" or "one of: a, b, c"; else empty.
+    std::string range;
+    bool present = false;  ///< whether the key was there when it was first read
+  };
+  /// Records, from now on, every key a getter reads from this map or from a
+  /// map reached from it through child() or clone(), each once, first read
+  /// first (a later read of a key adds only a range it lacked). What the
+  /// getters return and write is unchanged.
+  void recordReads();
+  /// The record of this tree so far; empty when recordReads() was not called.
+  std::vector<ReadKey> readKeys() const;
+
+ private:
+  struct Node;  // the tree, private to core (core/src/params_node.hpp)
+  friend struct ParamsNodeAccess;
   explicit Params(std::shared_ptr<Node> node);
-  const std::shared_ptr<Node>& node() const { return node_; }
-
- private:
   std::shared_ptr<Node> node_;
-};
-
-/// The node tree behind Params; public so that the YAML reader and writer can
-/// build and walk it, but no plugin needs it.
-struct Params::Node {
-  enum class Kind { Scalar, Sequence, Map, Null };
-  Kind kind = Kind::Map;
-  std::string scalar;
-  bool quoted = false;
-  std::vector<std::shared_ptr<Node>> items;
-  /// A map's keys and values in insertion order. Read it and replace values
-  /// freely; add, remove or rename keys only through addField, eraseField
-  /// and renameField, which keep the key index in step.
-  std::vector<std::pair<std::string, std::shared_ptr<Node>>> fields;
-  std::string source;  // file path
-  int line = 0;        // 1-based, 0 when unknown
-  int column = 0;
-  std::string path;  // dotted path from the document root, as the user spelt it
-  mutable bool used = false;
-  /// Which write put this node here: 0 for a parsed document, a fresh number
-  /// for each set(), setChild(), applyOverride() and merge() level. Two
-  /// spellings of one key in the same layer were given together (an error);
-  /// in different layers the higher one is the later override.
-  std::uint64_t layer = 0;
-
-  /// The value of `key`, or null. O(1) on average: maps of more than a few
-  /// keys keep a hash index beside `fields` (a config with 100k keys parses
-  /// in linear time).
-  std::shared_ptr<Node> find(const std::string& key) const;
-  /// Position of `key` in fields, or kNoField.
-  static constexpr std::size_t kNoField = static_cast<std::size_t>(-1);
-  std::size_t indexOf(const std::string& key) const;
-  /// Appends a key that is not in the map yet.
-  void addField(std::string key, std::shared_ptr<Node> value);
-  void eraseField(std::size_t position);
-  /// Renames the key at `position` to one that is not in the map yet.
-  void renameField(std::size_t position, std::string key);
-  std::string location() const;
-
- private:
-  void rebuildIndex();
-  /// key -> position in fields; empty while the map has at most kIndexFrom
-  /// keys (a linear scan is faster there and costs no memory).
-  static constexpr std::size_t kIndexFrom = 8;
-  std::unordered_map<std::string, std::size_t> index_;
 };
 
 }  // namespace qplan

@@ -130,27 +130,15 @@ Params reparsed(const Params& effective) {
   return parseConfig(toYaml(effective), "effective.yaml");
 }
 
-namespace {
-void collectTypedScalars(const Params::Node& map, const std::string& prefix,
-                         std::vector<std::string>& out) {
-  for (const auto& [key, child] : map.fields) {
-    const std::string path = prefix.empty() ? key : prefix + "." + key;
-    if (child->kind == Params::Node::Kind::Map) {
-      collectTypedScalars(*child, path, out);
-    } else if (child->kind == Params::Node::Kind::Scalar && !child->quoted) {
-      const std::string& s = child->scalar;
-      char* end = nullptr;
-      std::strtod(s.c_str(), &end);
-      const bool number = !s.empty() && end && *end == '\0';
-      if (number || s == "true" || s == "false") out.push_back(path);
-    }
-  }
-}
-}  // namespace
-
 std::vector<std::string> typedScalars(const Params& effective) {
   std::vector<std::string> out;
-  collectTypedScalars(*effective.node(), "", out);
+  effective.forEachScalar([&](const std::string& path, const std::string& s, bool quoted) {
+    if (quoted) return;
+    char* end = nullptr;
+    std::strtod(s.c_str(), &end);
+    const bool number = !s.empty() && end && *end == '\0';
+    if (number || s == "true" || s == "false") out.push_back(path);
+  });
   return out;
 }
 
