@@ -1,4 +1,5 @@
-# The `qplan` command: main.cpp over libqplan_runtime (runtime/: train, eval,
+# The `qplan` command: main.cpp (plugins_command: `qplan plugins`, and its
+# --params listing) over libqplan_runtime (runtime/: train, eval,
 # curriculum, report, sweep, merge) and, when built with OMPL, libqplan_bench
 # (bench/: `qplan bench`) and `qplan plan`: plan_cli (its options) over
 # plan_command (one query) and plan_picture (the PNG); the planners themselves
@@ -13,8 +14,9 @@ if(TARGET qplan_bench)
                                                nlohmann_json::nlohmann_json PNG::PNG qplan_warnings)
 endif()
 
-add_executable(qplan main.cpp bench_commands.cpp)
-target_link_libraries(qplan PRIVATE qplan::runtime qplan_plugin_checks CLI11::CLI11 qplan_warnings)
+add_executable(qplan main.cpp bench_commands.cpp plugins_command.cpp)
+target_link_libraries(qplan PRIVATE qplan::runtime qplan_plugin_checks CLI11::CLI11
+                                    nlohmann_json::nlohmann_json qplan_warnings)
 if(TARGET qplan_bench)
   target_link_libraries(qplan PRIVATE qplan::bench qplan_plan_app)
   target_compile_definitions(qplan PRIVATE QPLAN_HAVE_BENCH=1)

@@ -1,12 +1,14 @@
 #include "bench_commands.hpp"
 
 #include <cstdlib>
+#include <stdexcept>
 
 #include "qplan/runtime/exit_codes.hpp"
 
 #ifdef QPLAN_HAVE_BENCH
 #include "plan_cli.hpp"
 #include "qplan/bench/bench.hpp"
+#include "qplan/bench/bench_config.hpp"
 #include "qplan/bench/sweep_command.hpp"
 #include "qplan/data_files.hpp"
 #endif
@@ -74,6 +76,30 @@ void BenchCommands::registerSweepCommand(const std::string& python) {
   registerBenchSweepCommand(options);
 }
 
+std::vector<std::string> BenchCommands::plannerTypes() {
+  return bridge::PlannerRegistry().types();
+}
+
+ParamsListing BenchCommands::plannerParams(const std::string& type,
+                                           const std::vector<std::string>& overrides) {
+  const bridge::PlannerRegistry registry;
+  Params section("qplan plugins --params " + type);
+  section.set("type", type);
+  if (type == "ompl") section.set("planner", bridge::omplGeometricPlannerNames().front());
+  for (const auto& o : overrides) section.applyOverride(o);
+  ParamsListing listing =
+      listReads(section,
+                [&](Params& s) {
+                  registry.read(type, s, kDefaultPlannerTimeLimit, kDefaultPlannerSimplifyTime);
+                },
+                {"type"});
+  for (auto& k : listing.keys)
+    if (k.fallback == type) k.fallback = "(the entry's name)";
+  listing.name = type;
+  listing.kind = "bench planner type";
+  return listing;
+}
+
 #else  // built with -DQPLAN_WITH_OMPL=OFF
 
 struct BenchCommands::Impl {
@@ -108,6 +134,15 @@ int BenchCommands::run(const std::string&) {
 }  // finishParsing refused it
 
 void BenchCommands::registerSweepCommand(const std::string&) {}
+
+std::vector<std::string> BenchCommands::plannerTypes() {
+  return {};
+}
+
+ParamsListing BenchCommands::plannerParams(const std::string& type,
+                                           const std::vector<std::string>&) {
+  throw std::logic_error("no bench planner type '" + type + "': qplan was built without OMPL");
+}
 
 #endif
 

@@ -7,6 +7,9 @@
 
 #include <memory>
 #include <string>
+#include <vector>
+
+#include "plugins_command.hpp"
 
 namespace qplan::app {
 
@@ -26,6 +29,17 @@ class BenchCommands {
   /// Registers `bench` with `qplan sweep` and `qplan merge` (with `python`
   /// for its bench.db); nothing without OMPL.
   void registerSweepCommand(const std::string& python);
+
+  /// The bench planner types (bridge::PlannerRegistry's); none without OMPL.
+  static std::vector<std::string> plannerTypes();
+  /// What a planner entry {type: `type`} plus `overrides` reads (`qplan
+  /// plugins --params TYPE`), with the bench's default time_limit and
+  /// simplify_time. `type` is not listed; a default that is the entry's name
+  /// (an `ompl` entry's `planner`) shows as "(the entry's name)", and an
+  /// `ompl` entry is read with `planner` set to the first OMPL planner name,
+  /// as its name is no planner's. Throws std::logic_error without OMPL.
+  static ParamsListing plannerParams(const std::string& type,
+                                     const std::vector<std::string>& overrides);
 
  private:
   struct Impl;

@@ -11,6 +11,7 @@
 #include <iostream>
 
 #include "bench_commands.hpp"
+#include "plugins_command.hpp"
 #include "qplan/check/plugin_checks.hpp"
 #include "qplan/config.hpp"
 #include "qplan/data_files.hpp"
@@ -160,29 +161,6 @@ int runCurriculum(const std::string& path, const app::CurriculumOptions& options
   const int rc = runReport({out_dir}, "");
   if (rc == 0) std::printf("report: %s/report.md\n", out_dir.c_str());
   return rc;
-}
-
-int runPlugins() {
-  PluginLoader loader;
-  const PluginScan scan = loader.scan();
-  std::printf("%-16s %-14s %-8s %s\n", "name", "kind", "version", "path");
-  for (const auto& p : scan.plugins)
-    std::printf("%-16s %-14s %-8s %s\n", p.name.c_str(), p.kind.c_str(), p.version.c_str(),
-                p.path.c_str());
-  if (!scan.shadowed.empty()) {
-    std::printf("shadowed (never loaded by name; the file above wins):\n");
-    for (const auto& s : scan.shadowed)
-      std::printf("  %-16s %s (shadowed by %s)\n", s.info.name.c_str(), s.info.path.c_str(),
-                  s.shadowed_by.c_str());
-  }
-  if (!scan.failures.empty()) {
-    std::printf("not loadable:\n");
-    for (const auto& f : scan.failures) std::printf("  %s: %s\n", f.path.c_str(), f.reason.c_str());
-  }
-  std::string dirs;
-  for (const auto& d : loader.searchPath()) dirs += (dirs.empty() ? "" : ":") + d;
-  std::printf("search path: %s\n", dirs.c_str());
-  return 0;
 }
 
 /// Exit code of `qplan check-plugin` when the plugin loads but fails a check.
@@ -382,7 +360,19 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingDirectory);
   merge->add_flag("--allow-partial", merge_options.allow_partial,
                   "Merge what is complete and exit 0 when jobs are missing or failed");
-  cli.add_subcommand("plugins", "List the plugins on the search path");
+  auto* plugins = cli.add_subcommand(
+      "plugins", "List the plugins on the search path, or with --params one plugin's keys");
+  std::string params_of;
+  auto* params_option =
+      plugins->add_option("--params", params_of,
+                          "Print every key this plugin (or bench planner type) reads on empty "
+                          "parameters, with its type, default and range");
+  plugins
+      ->add_option("--set", overrides,
+                   "With --params: a parameter given first, e.g. a required key: key=value "
+                   "(repeatable); environments: sensor.key=value")
+      ->needs("--params");
+  plugins->add_flag("--json", json, "With --params: print one JSON object")->needs("--params");
 
   auto* check_plugin = cli.add_subcommand(
       "check-plugin", "Run the conformance checks of its kind on a plugin (exit 5 if any fails)");
@@ -434,7 +424,10 @@ int main(int argc, char** argv) {
     }
     if (*eval) return runEval(config_path, overrides, weights, episodes, seed, json, dump_path);
     if (*check_plugin) return runCheckPlugin(check_target, overrides);
-    return runPlugins();
+    if (*params_option)
+      return app::runPluginParams(params_of, overrides, json, app::BenchCommands::plannerTypes(),
+                                  app::BenchCommands::plannerParams);
+    return app::runPlugins();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "qplan: %s: %s\n", app::errorLabelOf(e), e.what());
     return app::exitCodeOf(e);

@@ -379,9 +379,10 @@ BenchConfig readBenchConfig(const std::string& config_path,
   c.config_hash = hashOf(root, selection);
   c.seed = static_cast<std::uint32_t>(root.getIntIn("seed", 0, 0xFFFFFF, 0));
   c.robot_radius = root.getDoubleIn("robot_radius", 0.0, 0.49, 0.25);
-  const double default_time = root.getDoubleIn("time_limit", 1e-3, 3600.0, 1.0);
+  const double default_time =
+      root.getDoubleIn("time_limit", 1e-3, 3600.0, kDefaultPlannerTimeLimit);
   c.max_memory_mb = root.getDoubleIn("max_memory_mb", 64.0, 1e6, 4096.0);
-  c.simplify_time = root.getDoubleIn("simplify_time", 0.0, 60.0, 0.0);
+  c.simplify_time = root.getDoubleIn("simplify_time", 0.0, 60.0, kDefaultPlannerSimplifyTime);
   c.progress_every = root.getDoubleIn("progress_every", 0.1, 86400.0, 10.0);
   // OMPL's global sampler seed, before the first OMPL planner (the parameter
   // checks build some) draws from it.

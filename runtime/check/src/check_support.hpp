@@ -160,5 +160,10 @@ void preflightSensor(const PluginUnderTest& p);
 void preflightEnvironment(const PluginUnderTest& p);
 void preflightPolicy(const PluginUnderTest& p);
 void preflightReplay(const PluginUnderTest& p);
+/// configureOn(kind, ...) of each kind.
+void configureSensorOn(const PluginUnderTest& p, Params& params);
+void configureEnvironmentOn(const PluginUnderTest& p, Params& params);
+void configurePolicyOn(const PluginUnderTest& p, Params& params);
+void configureReplayOn(const PluginUnderTest& p, Params& params);
 
 }  // namespace qplan::check::detail

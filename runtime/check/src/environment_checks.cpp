@@ -474,4 +474,8 @@ void preflightEnvironment(const PluginUnderTest& p) {
   makeEnvironment(p);
 }
 
+void configureEnvironmentOn(const PluginUnderTest& p, Params& params) {
+  makeEnvironment(p, params);
+}
+
 }  // namespace qplan::check::detail

@@ -55,6 +55,14 @@ void preflight(const std::string& kind, const PluginUnderTest& plugin) {
   throw std::invalid_argument("no checks for plugins of kind '" + kind + "'");
 }
 
+void configureOn(const std::string& kind, const PluginUnderTest& plugin, Params& params) {
+  if (kind == "sensor") return detail::configureSensorOn(plugin, params);
+  if (kind == "environment") return detail::configureEnvironmentOn(plugin, params);
+  if (kind == "policy") return detail::configurePolicyOn(plugin, params);
+  if (kind == "replay_buffer") return detail::configureReplayOn(plugin, params);
+  throw std::invalid_argument("no checks for plugins of kind '" + kind + "'");
+}
+
 bool allocationCountingAvailable() {
   return kCanCountAllocations;
 }

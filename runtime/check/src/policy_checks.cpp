@@ -478,4 +478,8 @@ void preflightPolicy(const PluginUnderTest& p) {
   makePolicy(p, 1);
 }
 
+void configurePolicyOn(const PluginUnderTest& p, Params& params) {
+  makePolicy(p, 1, params);
+}
+
 }  // namespace qplan::check::detail

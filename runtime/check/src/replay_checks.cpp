@@ -280,4 +280,8 @@ void preflightReplay(const PluginUnderTest& p) {
   makeReplay(p);
 }
 
+void configureReplayOn(const PluginUnderTest& p, Params& params) {
+  makeReplay(p, params);
+}
+
 }  // namespace qplan::check::detail

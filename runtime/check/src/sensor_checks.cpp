@@ -457,4 +457,8 @@ void preflightSensor(const PluginUnderTest& p) {
   makeSensor(p);
 }
 
+void configureSensorOn(const PluginUnderTest& p, Params& params) {
+  makeSensor(loaderOf(p), p.plugin, params);
+}
+
 }  // namespace qplan::check::detail

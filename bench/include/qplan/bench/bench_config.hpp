@@ -89,6 +89,11 @@ struct BenchConfig {
 /// runs the bench needs, once. `Leave` for a process that only reads it.
 enum class OmplSeeding { Leave, BeforePlanners };
 
+/// The defaults of the top-level `time_limit` (seconds per query) and
+/// `simplify_time`, which are those of every planner entry without its own.
+inline constexpr double kDefaultPlannerTimeLimit = 1.0;
+inline constexpr double kDefaultPlannerSimplifyTime = 0.0;
+
 /// Loads `config_path` with the `--set` overrides applied. Throws
 /// ConfigError / FileFormatError / PluginError naming the file and key.
 BenchConfig readBenchConfig(const std::string& config_path,

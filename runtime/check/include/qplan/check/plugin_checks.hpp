@@ -68,6 +68,15 @@ const std::vector<Check>& checksFor(const std::string& kind);
 /// configured with these overrides" apart from "fails its checks".
 void preflight(const std::string& kind, const PluginUnderTest& plugin);
 
+/// Creates the plugin and configures it once on `params`, its own section
+/// (plugin.overrides are not applied to it), in the contexts the checks use:
+/// an environment gets the sensor of plugin.overrides (`sensor.plugin`,
+/// default kDefaultEnvironmentSensor, on its defaults), a policy a
+/// 5-feature, 3-action context (seed 1), a replay buffer 4-feature
+/// observations. Lets any error escape; `qplan plugins --params` reads what
+/// the plugin read from `params` (Params::recordReads).
+void configureOn(const std::string& kind, const PluginUnderTest& plugin, Params& params);
+
 /// Whether "no allocation" checks can count heap allocations in this process
 /// (false under sanitizers, which own malloc); they skip otherwise.
 bool allocationCountingAvailable();
