@@ -19,6 +19,15 @@ add_test(NAME report.make_report
 qplan_test_timeout(timeout 300)
 set_tests_properties(report.make_report PROPERTIES TIMEOUT ${timeout})
 
+# The docs' key tables are `qplan plugins --params` output (docs/plugins.md,
+# "Every key of a plugin"); the bench planner types' tables need qplan bench.
+if(TARGET qplan_bench)
+  add_test(NAME docs.plugin_param_tables
+           COMMAND ${QPLAN_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/plugin_param_tables.py
+                   --qplan $<TARGET_FILE:qplan> --check)
+  set_tests_properties(docs.plugin_param_tables PROPERTIES TIMEOUT ${timeout})
+endif()
+
 # The installed package (issue #9): install, move the prefix, build the two
 # out-of-tree example plugins with find_package(qplan), train/evaluate/plan
 # with them, and check no installed file names the source or build tree.
