@@ -17,9 +17,7 @@ auto withLocation(Params& section, Fn&& fn) {
   try {
     return fn();
   } catch (const PluginError& e) {
-    const std::string where = section.node()->find("plugin")
-                                  ? section.node()->find("plugin")->location()
-                                  : section.location();
+    const std::string where = section.locationOf("plugin");
     if (dynamic_cast<const PluginConfigureError*>(&e)) throw;
     throwPluginErrorLike(e, where + ": " + section.path() + ".plugin: " + e.what());
   }

@@ -407,4 +407,8 @@ void preflightAugmenter(const PluginUnderTest& p) {
   makeAugmenter(p);
 }
 
+void configureAugmenterOn(const PluginUnderTest& p, Params& params) {
+  makeAugmenter(loaderOf(p), p.plugin, params);
+}
+
 }  // namespace qplan::check::detail

@@ -183,5 +183,11 @@ void preflightReplay(const PluginUnderTest& p);
 void preflightAugmenter(const PluginUnderTest& p);
 std::vector<InjectedParam> injectedEnvironmentParams(const PluginUnderTest& p);
 std::vector<InjectedParam> injectedReplayParams(const PluginUnderTest& p);
+/// configureOn(kind, ...) of each kind.
+void configureSensorOn(const PluginUnderTest& p, Params& params);
+void configureEnvironmentOn(const PluginUnderTest& p, Params& params);
+void configurePolicyOn(const PluginUnderTest& p, Params& params);
+void configureReplayOn(const PluginUnderTest& p, Params& params);
+void configureAugmenterOn(const PluginUnderTest& p, Params& params);
 
 }  // namespace qplan::check::detail

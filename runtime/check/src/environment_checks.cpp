@@ -487,4 +487,8 @@ void preflightEnvironment(const PluginUnderTest& p) {
   makeEnvironment(p);
 }
 
+void configureEnvironmentOn(const PluginUnderTest& p, Params& params) {
+  makeEnvironment(p, params);
+}
+
 }  // namespace qplan::check::detail

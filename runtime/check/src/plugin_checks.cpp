@@ -162,6 +162,15 @@ void installAllocationCounter(AllocationCounter counter) {
   g_allocation_counter = counter;
 }
 
+void configureOn(const std::string& kind, const PluginUnderTest& plugin, Params& params) {
+  if (kind == "sensor") return detail::configureSensorOn(plugin, params);
+  if (kind == "environment") return detail::configureEnvironmentOn(plugin, params);
+  if (kind == "policy") return detail::configurePolicyOn(plugin, params);
+  if (kind == "replay_buffer") return detail::configureReplayOn(plugin, params);
+  if (kind == "feature_augmenter") return detail::configureAugmenterOn(plugin, params);
+  throw std::invalid_argument("no checks for plugins of kind '" + kind + "'");
+}
+
 bool allocationCountingAvailable() {
   return g_allocation_counter.count && g_allocation_counter.set_counting;
 }
@@ -282,27 +291,15 @@ Params reparsed(const Params& effective) {
   return parseConfig(toYaml(effective), "effective.yaml");
 }
 
-namespace {
-void collectTypedScalars(const Params::Node& map, const std::string& prefix,
-                         std::vector<std::string>& out) {
-  for (const auto& [key, child] : map.fields) {
-    const std::string path = prefix.empty() ? key : prefix + "." + key;
-    if (child->kind == Params::Node::Kind::Map) {
-      collectTypedScalars(*child, path, out);
-    } else if (child->kind == Params::Node::Kind::Scalar && !child->quoted) {
-      const std::string& s = child->scalar;
-      char* end = nullptr;
-      std::strtod(s.c_str(), &end);
-      const bool number = !s.empty() && end && *end == '\0';
-      if (number || s == "true" || s == "false") out.push_back(path);
-    }
-  }
-}
-}  // namespace
-
 std::vector<std::string> typedScalars(const Params& effective) {
   std::vector<std::string> out;
-  collectTypedScalars(*effective.node(), "", out);
+  effective.forEachScalar([&](const std::string& path, const std::string& s, bool quoted) {
+    if (quoted) return;
+    char* end = nullptr;
+    std::strtod(s.c_str(), &end);
+    const bool number = !s.empty() && end && *end == '\0';
+    if (number || s == "true" || s == "false") out.push_back(path);
+  });
   return out;
 }
 

@@ -292,4 +292,8 @@ std::vector<InjectedParam> injectedReplayParams(const PluginUnderTest& p) {
            "small, so that overwriting and coverage are exercised"}};
 }
 
+void configureReplayOn(const PluginUnderTest& p, Params& params) {
+  makeReplay(p, params);
+}
+
 }  // namespace qplan::check::detail
