@@ -17,23 +17,20 @@
 #include <vector>
 
 #include "qplan/errors.hpp"
+#include "qplan/temp_dir.hpp"
 
 namespace qplan::fuzz {
 
 /// One folder per fuzzing process under $TMPDIR (or /tmp), removed at exit.
 inline const std::filesystem::path& scratchDir() {
-  static const std::filesystem::path dir = [] {
-    const char* tmp = std::getenv("TMPDIR");
-    std::string pattern = std::string(tmp && *tmp ? tmp : "/tmp") + "/qplan-fuzz-XXXXXX";
-    if (!mkdtemp(pattern.data())) std::abort();
-    static const std::string keep = pattern;
-    std::atexit([] {
-      std::error_code ec;
-      std::filesystem::remove_all(keep, ec);
-    });
-    return std::filesystem::path(pattern);
+  static const TempDir dir = [] {
+    try {
+      return TempDir("qplan-fuzz");
+    } catch (const Error&) {
+      std::abort();  // the harness itself failed, not a parser: never an expected Error
+    }
   }();
-  return dir;
+  return dir.path();
 }
 
 /// Writes `bytes` to scratchDir()/name and returns the path.

@@ -3,6 +3,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "qplan/bit_cast.hpp"
 #include "qplan/errors.hpp"
 
 namespace qplan {
@@ -11,18 +12,6 @@ namespace {
 
 constexpr const char* kKindKey = "state_file";
 constexpr const char* kKindValue = "qplan checkpoint state 1";
-
-std::uint64_t bitsOf(double v) {
-  std::uint64_t b = 0;
-  std::memcpy(&b, &v, sizeof b);
-  return b;
-}
-
-double fromBits(std::uint64_t b) {
-  double v = 0;
-  std::memcpy(&v, &b, sizeof v);
-  return v;
-}
 
 }  // namespace
 
@@ -113,7 +102,7 @@ std::uint64_t StateReader::getUint(const std::string& key) const {
 }
 
 double StateReader::getDouble(const std::string& key) const {
-  return fromBits(getUint(key));
+  return doubleFromBits(getUint(key));
 }
 
 std::string StateReader::getString(const std::string& key) const {

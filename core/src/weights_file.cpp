@@ -2,8 +2,10 @@
 
 #include <cmath>
 #include <cstring>
+#include <exception>
 #include <sstream>
 
+#include "qplan/bit_cast.hpp"
 #include "qplan/checksum.hpp"
 #include "qplan/errors.hpp"
 #include "qplan/file_io.hpp"
@@ -42,11 +44,7 @@ void writeWeightsFile(const std::string& path, const WeightsFile& file) {
   putLE<std::uint32_t>(bytes, static_cast<std::uint32_t>(meta.size()));
   bytes += meta;
   putLE<std::uint64_t>(bytes, file.values.size());
-  for (double v : file.values) {
-    std::uint64_t bits = 0;
-    std::memcpy(&bits, &v, sizeof bits);
-    putLE<std::uint64_t>(bytes, bits);
-  }
+  for (double v : file.values) putLE<std::uint64_t>(bytes, bitsOf(v));
   putLE<std::uint64_t>(bytes, fnv1a64(bytes));
 
   writeFileAtomically(path, bytes);
@@ -90,8 +88,7 @@ WeightsFile readWeightsFile(const std::string& path, NonFiniteValues non_finite)
   }
   file.values.resize(count);
   for (std::uint64_t i = 0; i < count; ++i) {
-    const auto bits = getLE<std::uint64_t>(bytes, pos + i * 8);
-    std::memcpy(&file.values[i], &bits, sizeof bits);
+    file.values[i] = doubleFromBits(getLE<std::uint64_t>(bytes, pos + i * 8));
     if (non_finite == NonFiniteValues::Refuse && !std::isfinite(file.values[i]))
       throw NonFiniteError(path + ": parameter " + std::to_string(i) + " of " +
                            std::to_string(count) + " is " +
@@ -111,6 +108,23 @@ void expectMetadata(const WeightsFile& file, const std::string& path, const std:
   if (got != expected)
     throw FileFormatError(path + ": weights were saved with " + key + "=" + got +
                           ", but this policy has " + key + "=" + expected);
+}
+
+std::int64_t metadataCount(const WeightsFile& file, const std::string& path, const std::string& key,
+                           std::int64_t fallback) {
+  const auto it = file.metadata.find(key);
+  if (it == file.metadata.end()) return fallback;
+  std::size_t used = 0;
+  std::int64_t value = -1;
+  try {
+    value = std::stoll(it->second, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != it->second.size() || value < 0)
+    throw FileFormatError(path + ": metadata " + key + " '" + it->second +
+                          "' is not a non-negative integer");
+  return value;
 }
 
 }  // namespace qplan

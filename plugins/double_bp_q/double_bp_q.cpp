@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "double_q_target.hpp"
+#include "qplan/action_choice.hpp"
 #include "qplan/errors.hpp"
 #include "qplan/memory_budget.hpp"
 #include "qplan/weights_file.hpp"
@@ -149,7 +150,7 @@ int DoubleBpQ::act(const Eigen::Ref<const Eigen::VectorXd>& observation, const A
                    ActMode mode, Rng& rng) {
   if (mask.none()) throw std::logic_error("double_bp_q: act() called with no legal action");
   if (mode == ActMode::Explore && !rng.bernoulli(exploitationRate()))
-    return mask.nth(static_cast<int>(rng.uniformIndex(static_cast<std::uint64_t>(mask.count()))));
+    return randomAllowedAction(mask, rng);
   return visit([&](auto& nets) { return actWith(nets, observation, mask); });
 }
 
@@ -265,19 +266,8 @@ void DoubleBpQ::load(const std::string& path) {
   if (file.values.size() != 2 * count)
     throw FileFormatError(path + ": expected " + std::to_string(2 * count) + " parameters, found " +
                           std::to_string(file.values.size()));
-  std::int64_t calls = learn_calls_;
   // Resuming keeps the schedule where it was (transferFrom restarts it).
-  const auto found = file.metadata.find("learn_calls");
-  if (found != file.metadata.end()) {
-    try {
-      std::size_t used = 0;
-      calls = std::stoll(found->second, &used);
-      if (used != found->second.size() || calls < 0) throw std::invalid_argument("");
-    } catch (const std::exception&) {
-      throw FileFormatError(path + ": learn_calls '" + found->second +
-                            "' is not a non-negative integer");
-    }
-  }
+  const std::int64_t calls = metadataCount(file, path, "learn_calls", learn_calls_);
   visit([&](auto& nets) {
     using T = typename std::decay_t<decltype(nets.eval.parameters())>::Scalar;
     nets.eval.parameters() = fromDouble<T>(file.values.data(), count);

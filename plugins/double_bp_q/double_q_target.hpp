@@ -4,25 +4,20 @@
 // Templates over the Eigen expression, so float64 and float32 Q values share them.
 #include <Eigen/Core>
 
-#include <limits>
 #include <vector>
 
+#include "qplan/action_choice.hpp"
 #include "qplan/action_mask.hpp"
 
 namespace qplan::plugins {
 
-/// Highest-valued allowed action (lowest index on ties), or -1 if none is allowed.
+/// Highest-valued allowed action of a Q column (qplan/action_choice.hpp's
+/// rule: lowest index on ties), or -1 if none is allowed.
 template <class Derived>
 int maskedArgmax(const Eigen::DenseBase<Derived>& q, const ActionMask& mask) {
   using Scalar = typename Derived::Scalar;
-  int best = -1;
-  Scalar best_value = -std::numeric_limits<Scalar>::infinity();
-  for (int a = 0; a < static_cast<int>(q.size()); ++a)
-    if (mask.allowed(a) && (best < 0 || q(a) > best_value)) {
-      best = a;
-      best_value = q(a);
-    }
-  return best;
+  return qplan::maskedArgmax(mask, static_cast<int>(q.size()),
+                             [&q](int a) -> Scalar { return q(a); });
 }
 
 /// Writes y for the first `n` samples. q_eval_next, q_target_next: actions x n.

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "qplan/action_choice.hpp"
 #include "qplan/errors.hpp"
 #include "qplan/weights_file.hpp"
 
@@ -116,31 +117,15 @@ void DoubleQTabular::setQ(Table table, std::int64_t state, int action, double va
   row(table, state)[action] = value;
 }
 
-int DoubleQTabular::argmaxAllowed(const double* values, const ActionMask& mask) const {
-  int best = -1;
-  for (int a = 0; a < actions_; ++a)
-    if (mask.allowed(a) && (best < 0 || values[a] > values[best])) best = a;
-  return best;
-}
-
 int DoubleQTabular::act(const Eigen::Ref<const Eigen::VectorXd>& observation,
                         const ActionMask& mask, ActMode mode, Rng& rng) {
   if (mask.none()) throw std::logic_error("double_q_tabular: act() called with no legal action");
   if (mode == ActMode::Explore && !rng.bernoulli(exploitationRate()))
-    return mask.nth(static_cast<int>(rng.uniformIndex(static_cast<std::uint64_t>(mask.count()))));
+    return randomAllowedAction(mask, rng);
   const std::int64_t s = stateIndex(observation);
   const double* qa = row(Table::A, s);
   const double* qb = row(Table::B, s);
-  int best = -1;
-  double best_value = 0.0;
-  for (int a = 0; a < actions_; ++a) {
-    if (!mask.allowed(a)) continue;
-    const double v = qa[a] + qb[a];
-    if (best < 0 || v > best_value) {
-      best = a;
-      best_value = v;
-    }
-  }
+  const int best = maskedArgmax(mask, actions_, [qa, qb](int a) { return qa[a] + qb[a]; });
   // A mask wider than the action space can leave nothing inside it.
   if (best < 0) throw std::logic_error("double_q_tabular: act() called with no legal action");
   return best;
@@ -164,7 +149,8 @@ LearnResult DoubleQTabular::learn(const Batch& batch, Eigen::Ref<Eigen::VectorXd
     const double* evaluator = row(update_a ? Table::B : Table::A, s_next);
     double target = batch.rewards(i);
     if (batch.terminated(i) == 0.0) {
-      const int best = argmaxAllowed(chooser, batch.next_masks[static_cast<std::size_t>(i)]);
+      const int best = maskedArgmax(batch.next_masks[static_cast<std::size_t>(i)], actions_,
+                                    [chooser](int b) { return chooser[b]; });
       if (best >= 0) target += gamma_ * evaluator[best];
     }
     const double delta = target - updated[a];
@@ -204,19 +190,7 @@ void DoubleQTabular::load(const std::string& path) {
   if (file.values.size() != 2 * count)
     throw FileFormatError(path + ": expected " + std::to_string(2 * count) +
                           " table entries (A then B), found " + std::to_string(file.values.size()));
-  std::int64_t calls = learn_calls_;
-  const auto it = file.metadata.find("learn_calls");
-  if (it != file.metadata.end()) {
-    std::size_t used = 0;
-    try {
-      calls = std::stoll(it->second, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != it->second.size() || calls < 0)
-      throw FileFormatError(path + ": metadata learn_calls is not a non-negative integer: '" +
-                            it->second + "'");
-  }
+  const std::int64_t calls = metadataCount(file, path, "learn_calls", learn_calls_);
   // Everything checked: only now replace the tables.
   a_.assign(file.values.begin(), file.values.begin() + static_cast<std::ptrdiff_t>(count));
   b_.assign(file.values.begin() + static_cast<std::ptrdiff_t>(count), file.values.end());

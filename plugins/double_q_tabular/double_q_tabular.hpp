@@ -76,8 +76,6 @@ class DoubleQTabular final : public Policy, public Learner {
  private:
   std::string binsString() const;
   double* row(Table table, std::int64_t state);
-  /// Highest allowed entry of `row` (lowest index on ties), -1 if none allowed.
-  int argmaxAllowed(const double* row, const ActionMask& mask) const;
 
   std::vector<int> bins_;
   std::int64_t states_ = 0;

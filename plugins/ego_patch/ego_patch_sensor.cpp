@@ -1,8 +1,10 @@
 #include "ego_patch_sensor.hpp"
 
 #include <cmath>
+#include <optional>
 
 #include "qplan/errors.hpp"
+#include "qplan/grid/motion.hpp"
 
 namespace qplan::plugins {
 
@@ -44,12 +46,11 @@ int EgoPatchSensor::patchIndex(int u, int v) const {
 
 void EgoPatchSensor::measure(const WorldQuery& world, const Pose2D& pose,
                              const Eigen::Vector2d& goal, Eigen::Ref<Eigen::VectorXd> out) const {
-  const double k = pose.yaw / (M_PI / 4.0);
-  const double nearest = std::round(k);
-  if (std::fabs(k - nearest) > 1e-9)
+  const std::optional<int> lattice = grid::latticeHeading(pose.yaw);
+  if (!lattice)
     throw Error("ego_patch: heading " + std::to_string(pose.yaw) +
                 " rad is not a multiple of 45 degrees");
-  const int heading = ((static_cast<int>(nearest) % 8) + 8) % 8;
+  const int heading = *lattice;
   const int quarter_turns = heading / 2;
   const double step = world.resolution();
   const Eigen::Vector2d position(pose.x, pose.y);

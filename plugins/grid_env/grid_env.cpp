@@ -232,15 +232,8 @@ ResetResult GridEnv::reset(std::uint64_t seed, const ResetOptions& options) {
   observation_.resetEpisode(episode_.map.width(), episode_.map.height());
   observation_.markVisited(pose_.cell());
   if (detect_deadlock_) {
-    const std::size_t poses = static_cast<std::size_t>(episode_.map.width()) *
-                              static_cast<std::size_t>(episode_.map.height()) * grid::kHeadings;
-    if (pose_bits_.size() != (poses + 63) / 64) {
-      pose_bits_.assign((poses + 63) / 64, 0);
-      poses_set_.clear();
-    }
-    forgetPoses();
-    seen_count_ = observation_.visitedCellCount();
-    rememberPose(pose_);
+    loops_.clear();
+    loops_.repeats(pose_, observation_.visitedCellCount());
   }
   sense();
   return {observation_.observation(), observation_.mask()};
@@ -285,20 +278,9 @@ StepResult GridEnv::step(int action) {
               ? shapingReward(reward_, goal_before, observation_.raw()(goal_distance_feature_),
                               obstacle_before, obstacleDistance())
               : potentialShaping(reward_, goal_before, observation_.raw()(goal_distance_feature_));
-      if (detect_deadlock_) {
-        // A deterministic policy of the pose alone loops forever once a pose
-        // repeats. With the memory patch its state is the pose plus the visited
-        // cells, which repeat only if no new cell was visited since.
-        if (observation_.memoryPatchRadius() > 0 &&
-            observation_.visitedCellCount() != seen_count_) {
-          forgetPoses();
-          seen_count_ = observation_.visitedCellCount();
-        }
-        if (poseRemembered(pose_)) {
-          result.truncated = true;
-          result.outcome = Outcome::Deadlock;
-        }
-        rememberPose(pose_);
+      if (detect_deadlock_ && loops_.repeats(pose_, observation_.visitedCellCount())) {
+        result.truncated = true;
+        result.outcome = Outcome::Deadlock;
       }
       if (result.outcome == Outcome::Running && steps_ >= max_steps_) {
         result.truncated = true;
@@ -322,32 +304,6 @@ StepResult GridEnv::step(int action) {
     episode_.outcome = result.outcome;
   }
   return result;
-}
-
-std::size_t GridEnv::poseIndex(const GridPose& pose) const {
-  return (static_cast<std::size_t>(pose.y) * static_cast<std::size_t>(episode_.map.width()) +
-          static_cast<std::size_t>(pose.x)) *
-             grid::kHeadings +
-         static_cast<std::size_t>(pose.heading);
-}
-
-void GridEnv::rememberPose(const GridPose& pose) {
-  const std::size_t i = poseIndex(pose);
-  std::uint64_t& word = pose_bits_[i / 64];
-  const std::uint64_t bit = std::uint64_t{1} << (i % 64);
-  if (word & bit) return;
-  word |= bit;
-  poses_set_.push_back(i);
-}
-
-bool GridEnv::poseRemembered(const GridPose& pose) const {
-  const std::size_t i = poseIndex(pose);
-  return (pose_bits_[i / 64] >> (i % 64)) & 1U;
-}
-
-void GridEnv::forgetPoses() {
-  for (const std::size_t i : poses_set_) pose_bits_[i / 64] = 0;
-  poses_set_.clear();
 }
 
 EpisodeMetrics GridEnv::episodeMetrics(bool with_optimum) const {

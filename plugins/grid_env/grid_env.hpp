@@ -7,6 +7,7 @@
 #include "qplan/environment.hpp"
 #include "qplan/grid/grid_episode.hpp"
 #include "qplan/grid/grid_world.hpp"
+#include "qplan/grid/local_features.hpp"
 #include "qplan/grid/motion.hpp"
 #include "qplan/grid/observation_model.hpp"
 #include "qplan/grid/shortest_path.hpp"
@@ -57,18 +58,9 @@ class GridEnv final : public Environment, public GridEpisodeSource {
   int steps_ = 0;
   bool running_ = false;
   bool detect_deadlock_ = false;
-  // Deadlock detection: the poses a deterministic policy would repeat. One
-  // bit per pose (1 byte per cell), cleared through the list of set poses,
-  // so a reset costs the previous episode's length, not the map's size.
-  // Without the memory patch: every pose of the episode. With it: the poses
-  // visited since the visited-cell count last grew (to seen_count_).
-  void rememberPose(const GridPose& pose);
-  bool poseRemembered(const GridPose& pose) const;
-  void forgetPoses();
-  std::size_t poseIndex(const GridPose& pose) const;
-  std::vector<std::uint64_t> pose_bits_;
-  std::vector<std::size_t> poses_set_;
-  std::int64_t seen_count_ = 0;
+  // Deadlock detection: grid::LoopDetector, stamped with the visited-cell
+  // count (0 without the memory patch).
+  grid::LoopDetector loops_;
   mutable grid::MotionModelSearch search_;  // the optimum of episodeMetrics()
   // Tasks and optima per task seed: a task is a pure function of its seed
   // and of the configuration, and evaluation replays the same fixed task set

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <optional>
+
+#include "qplan/grid/motion.hpp"
 
 namespace qplan::plugins {
 
@@ -47,17 +50,13 @@ std::array<int, 3> readingsFrom(const std::vector<SectorSample>& samples, const 
 }  // namespace
 
 SectorSampler::SectorSampler(int range) : range_(range) {
-  for (int h = 0; h < 8; ++h) by_heading_[h] = sectorSamples(h * M_PI / 4.0, range_);
+  for (int h = 0; h < 8; ++h) by_heading_[h] = sectorSamples(grid::headingYaw(h), range_);
 }
 
 std::array<int, 3> SectorSampler::readings(const WorldQuery& world, const Eigen::Vector2d& position,
                                            double yaw, double step) const {
-  const double k = yaw / (M_PI / 4.0);
-  const double nearest = std::round(k);
-  if (std::fabs(k - nearest) < 1e-9) {
-    const int h = ((static_cast<int>(nearest) % 8) + 8) % 8;
-    return readingsFrom(by_heading_[h], world, position, step);
-  }
+  if (const std::optional<int> h = grid::latticeHeading(yaw))
+    return readingsFrom(by_heading_[*h], world, position, step);
   return readingsFrom(sectorSamples(yaw, range_), world, position, step);
 }
 

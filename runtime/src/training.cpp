@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "qplan/action_choice.hpp"
 #include "qplan/config.hpp"
 #include "qplan/errors.hpp"
 #include "qplan/file_io.hpp"
@@ -248,7 +249,7 @@ TrainingResult trainInto(TrainingSetup& setup, const Params& config, const std::
     for (;;) {
       int action;
       if (env_steps < schedule.roaming_steps) {
-        action = mask.nth(static_cast<int>(explore_rng.uniformIndex(mask.count())));
+        action = randomAllowedAction(mask, explore_rng);
       } else {
         action = policy->act(obs, mask, ActMode::Explore, explore_rng);
       }

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <nlohmann/json.hpp>
 
+#include "qplan/bit_cast.hpp"
 #include "qplan/errors.hpp"
 #include "qplan/file_io.hpp"
 #include "qplan/runtime/run_folder.hpp"
@@ -21,18 +22,6 @@ constexpr const char* kFolder = "checkpoints";
 // 2: the trainer counts learn calls, and rounds hold the learner's named
 // progress values (format 1 held one exploitation rate).
 constexpr int kFormat = 2;
-
-// Doubles as their bit patterns: exact whatever the JSON library prints.
-std::uint64_t bits(double v) {
-  std::uint64_t b = 0;
-  std::memcpy(&b, &v, sizeof b);
-  return b;
-}
-double unbits(std::uint64_t b) {
-  double v = 0;
-  std::memcpy(&v, &b, sizeof v);
-  return v;
-}
 
 nlohmann::json rngJson(const Rng& rng) {
   const auto s = rng.state();
@@ -78,10 +67,10 @@ void writeCheckpoint(const fs::path& out, const LoopState& s, const CheckpointPa
   j["counted_episodes"] = s.counted_episodes;
   j["episodes_run"] = s.episodes_run;
   j["blocked_starts"] = s.blocked_starts;
-  j["loss_sum_bits"] = bits(s.loss_sum);
+  j["loss_sum_bits"] = bitsOf(s.loss_sum);
   j["loss_count"] = s.loss_count;
-  j["best_success_bits"] = bits(s.best_success);
-  j["best_ratio_bits"] = bits(s.best_ratio);
+  j["best_success_bits"] = bitsOf(s.best_success);
+  j["best_ratio_bits"] = bitsOf(s.best_ratio);
   j["best_round"] = s.best_round;
   j["has_best"] = has_best;
   j["wall_seconds"] = s.wall_seconds;
@@ -92,9 +81,9 @@ void writeCheckpoint(const fs::path& out, const LoopState& s, const CheckpointPa
   nlohmann::json rounds = nlohmann::json::array();
   for (const auto& m : s.rounds) {
     nlohmann::json progress = nlohmann::json::array();
-    for (const double v : m.progress) progress.push_back(bits(v));
+    for (const double v : m.progress) progress.push_back(bitsOf(v));
     rounds.push_back({m.round, m.learn_calls, m.env_steps, m.episodes, progress,
-                      bits(m.eval_success), bits(m.mean_loss), bits(m.wall_seconds)});
+                      bitsOf(m.eval_success), bitsOf(m.mean_loss), bitsOf(m.wall_seconds)});
   }
   j["rounds"] = rounds;
   writeFileAtomically((out / kIndex).string(), j.dump() + "\n");  // the commit point
@@ -134,10 +123,10 @@ bool readCheckpoint(const fs::path& out, LoopState& s, const CheckpointParts& pa
     r.counted_episodes = j.at("counted_episodes").get<long>();
     r.episodes_run = j.at("episodes_run").get<long>();
     r.blocked_starts = j.at("blocked_starts").get<long>();
-    r.loss_sum = unbits(j.at("loss_sum_bits").get<std::uint64_t>());
+    r.loss_sum = doubleFromBits(j.at("loss_sum_bits").get<std::uint64_t>());
     r.loss_count = j.at("loss_count").get<long>();
-    r.best_success = unbits(j.at("best_success_bits").get<std::uint64_t>());
-    r.best_ratio = unbits(j.at("best_ratio_bits").get<std::uint64_t>());
+    r.best_success = doubleFromBits(j.at("best_success_bits").get<std::uint64_t>());
+    r.best_ratio = doubleFromBits(j.at("best_ratio_bits").get<std::uint64_t>());
     r.best_round = j.at("best_round").get<long>();
     has_best = j.at("has_best").get<bool>();
     r.wall_seconds = j.at("wall_seconds").get<double>();
@@ -145,15 +134,16 @@ bool readCheckpoint(const fs::path& out, LoopState& s, const CheckpointParts& pa
     r.progress_names = j.at("progress_names").get<std::vector<std::string>>();
     for (const auto& m : j.at("rounds")) {
       std::vector<double> progress;
-      for (const auto& v : m.at(4)) progress.push_back(unbits(v.get<std::uint64_t>()));
+      for (const auto& v : m.at(4)) progress.push_back(doubleFromBits(v.get<std::uint64_t>()));
       if (progress.size() != r.progress_names.size())
         throw FileFormatError(index.string() + ": a round has " + std::to_string(progress.size()) +
                               " progress values for " + std::to_string(r.progress_names.size()) +
                               " names");
-      r.rounds.push_back(
-          {m.at(0).get<long>(), m.at(1).get<std::int64_t>(), m.at(2).get<long>(),
-           m.at(3).get<long>(), std::move(progress), unbits(m.at(5).get<std::uint64_t>()),
-           unbits(m.at(6).get<std::uint64_t>()), unbits(m.at(7).get<std::uint64_t>())});
+      r.rounds.push_back({m.at(0).get<long>(), m.at(1).get<std::int64_t>(), m.at(2).get<long>(),
+                          m.at(3).get<long>(), std::move(progress),
+                          doubleFromBits(m.at(5).get<std::uint64_t>()),
+                          doubleFromBits(m.at(6).get<std::uint64_t>()),
+                          doubleFromBits(m.at(7).get<std::uint64_t>())});
     }
     Rng::State e{}, p{};
     for (std::size_t i = 0; i < 4; ++i) {

@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "qplan/temp_dir.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -57,20 +59,14 @@ std::string benchYaml(const std::string& set, const std::string& planner) {
 
 class BenchPaths : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("qplan-bench-paths-" + std::to_string(getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_ / "work");
-  }
-  void TearDown() override { fs::remove_all(dir_); }
+  void SetUp() override { fs::create_directories(dir_ / "work"); }
   std::string writeBench(const std::string& text) {
     const fs::path p = dir_ / "work" / "bench.yaml";
     std::ofstream(p) << text;
     return p.string();
   }
-  fs::path dir_;
+  const qplan::TempDir tmp_{"qplan-bench-paths"};
+  const fs::path dir_ = tmp_.path();
 };
 
 TEST_F(BenchPaths, TaskSetAndPlannerNamesThatAreNotFileNamesAreConfigErrorsBeforeWriting) {

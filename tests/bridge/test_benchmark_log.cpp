@@ -30,6 +30,7 @@
 #include "qplan/bridge/ompl_adapters.hpp"
 #include "qplan/maps/map_files.hpp"
 #include "qplan/rng.hpp"
+#include "qplan/temp_dir.hpp"
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
@@ -49,25 +50,6 @@ const bool kOmplQuiet = [] {
   ompl::RNG::setSeed(20240612);
   return true;
 }();
-
-// A per-process scratch folder, removed at exit.
-class TempDir {
- public:
-  TempDir()
-      : path_(fs::temp_directory_path() /
-              ("qplan-test-benchmark-log-" + std::to_string(::getpid()))) {
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  fs::path path_;
-};
 
 std::string readFile(const std::string& path) {
   std::ifstream in(path);
@@ -160,7 +142,7 @@ TEST(MergedBenchmarkLog, ThreeTasksIntoOneExperimentReadByOmplStatistics) {
     FAIL() << "OMPL's ompl_benchmark_statistics.py is missing at " << kStatisticsScript
            << "; run scripts/install-deps.sh (or scripts/fetch-ompl-tools.sh) and re-run cmake "
               "if QPLAN_TOOLS_DIR changed";
-  const TempDir dir;
+  const TempDir dir("qplan_test_benchmark_log");
 
   MergedBenchmarkLog log("dense-21x21");
   log.addExperimentParameter("map size", "INTEGER", "21");

@@ -331,7 +331,7 @@ TEST(PluginLoader, ListDoesNotOfferNamesThatCannotBeCreated) {
 }
 
 TEST(PluginLoader, ListFirstDirectoryWinsForDuplicateNames) {
-  TempDir dir;
+  TempDir dir("qplan_test_loader");
   const fs::path copy = dir.path() / "qplan_sector3.so";
   fs::copy_file(fs::path(kBuildDir) / "qplan_sector3.so", copy);
   const auto list = PluginLoader({dir.path().string(), kBuildDir}).list();
@@ -344,7 +344,7 @@ TEST(PluginLoader, ListFirstDirectoryWinsForDuplicateNames) {
 }
 
 TEST(PluginLoader, EnvironmentVariableIsSearchedFirst) {
-  TempDir dir;
+  TempDir dir("qplan_test_loader");
   const fs::path copy = dir.path() / "qplan_sector3.so";
   fs::copy_file(fs::path(kBuildDir) / "qplan_sector3.so", copy);
   const std::string value = dir.path().string() + "::" + kTestDir;  // empty entries are ignored

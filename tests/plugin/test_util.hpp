@@ -1,13 +1,14 @@
 #pragma once
 // Small helpers shared by the plugin-level tests.
 #include <gtest/gtest.h>
-#include <stdlib.h>
 
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+
+#include "qplan/temp_dir.hpp"
 
 namespace qplan_test {
 
@@ -26,25 +27,7 @@ inline ::testing::AssertionResult containsImpl(const char* h_expr, const char* n
   EXPECT_EQ(std::string(haystack).find(needle), std::string::npos) << (haystack)
 
 /// A fresh empty directory, removed with everything in it at the end of the scope.
-class TempDir {
- public:
-  explicit TempDir(const std::string& prefix = "qplan_test") {
-    std::string pattern = (std::filesystem::temp_directory_path() / (prefix + "_XXXXXX")).string();
-    if (!mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp failed");
-    path_ = pattern;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const std::filesystem::path& path() const { return path_; }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  std::filesystem::path path_;
-};
+using qplan::TempDir;
 
 inline std::string readFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

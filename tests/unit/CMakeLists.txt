@@ -2,6 +2,7 @@
 qplan_test(test_motion SOURCES test_motion.cpp LIBS qplan::grid)
 qplan_test(test_motion_search_big SOURCES test_motion_search_big.cpp LIBS qplan::grid)
 qplan_test(test_local_features SOURCES test_local_features.cpp LIBS qplan::grid)
+qplan_test(test_action_choice SOURCES test_action_choice.cpp)
 qplan_test(test_params_config SOURCES test_params_config.cpp)
 qplan_test(test_map_files SOURCES test_map_files.cpp LIBS qplan::maps)
 qplan_test(test_drawn_tasks SOURCES test_drawn_tasks.cpp LIBS qplan::maps)

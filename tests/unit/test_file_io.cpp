@@ -14,6 +14,7 @@
 #include "qplan/file_io.hpp"
 #include "qplan/runtime/episode_dump.hpp"
 #include "qplan/runtime/output_names.hpp"
+#include "qplan/temp_dir.hpp"
 
 namespace {
 
@@ -23,15 +24,10 @@ using namespace qplan;
 class OutputFiles : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("qplan_file_io_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
     fs::create_directories(dir_ / "out");
     outside_ = (dir_ / "outside.txt").string();
     std::ofstream(outside_) << "precious\n";
   }
-  void TearDown() override { fs::remove_all(dir_); }
   std::string read(const std::string& path) const {
     std::ifstream in(path, std::ios::binary);
     std::stringstream s;
@@ -39,7 +35,8 @@ class OutputFiles : public ::testing::Test {
     return s.str();
   }
   std::string out(const std::string& name) const { return (dir_ / "out" / name).string(); }
-  fs::path dir_;
+  const TempDir tmp_{"qplan_file_io"};
+  const fs::path dir_ = tmp_.path();
   std::string outside_;
 };
 

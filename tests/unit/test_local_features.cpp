@@ -4,6 +4,7 @@
 
 #include <set>
 #include <utility>
+#include <vector>
 
 #include "qplan/grid/local_features.hpp"
 
@@ -78,4 +79,23 @@ TEST(LocalFeatures, LoopDetectorFollowsTheMemoryStamp) {
   EXPECT_FALSE(loops.repeats({1, 1, 1}, 1));  // another heading is another pose
   loops.clear();
   EXPECT_FALSE(loops.repeats({1, 1, 0}, 1));
+}
+
+TEST(LocalFeatures, MaskBlockedStepsAsksAllowedActionsOnly) {
+  std::vector<int> asked;
+  const auto step_free = [&](const GridPose& p, int a) {
+    EXPECT_EQ(p, (GridPose{2, 3, 4}));
+    asked.push_back(a);
+    return a != 1;
+  };
+  ActionMask mask = ActionMask::fromBits(5, 0b11011);
+  maskBlockedSteps(mask, {2, 3, 4}, 5, step_free);
+  EXPECT_EQ(mask, ActionMask::fromBits(5, 0b11001));
+  EXPECT_EQ(asked, (std::vector<int>{0, 1, 3, 4}));
+  // Only actions below action_count are asked and cleared.
+  ActionMask wide = ActionMask::all(5);
+  asked.clear();
+  maskBlockedSteps(wide, {2, 3, 4}, 3, step_free);
+  EXPECT_EQ(wide, ActionMask::fromBits(5, 0b11101));
+  EXPECT_EQ(asked, (std::vector<int>{0, 1, 2}));
 }

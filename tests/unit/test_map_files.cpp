@@ -25,6 +25,7 @@
 #include "qplan/grid/motion.hpp"
 #include "qplan/grid/shortest_path.hpp"
 #include "qplan/maps/map_files.hpp"
+#include "qplan/temp_dir.hpp"
 
 namespace qplan::maps {
 namespace {
@@ -510,14 +511,6 @@ TEST(LoadMapFile, DispatchesByExtension) {
 
 class MapFiles : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) /
-           ("qplan_map_files_test_" + std::to_string(getpid()) + "_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
   std::string write(const std::string& relative, const std::string& text) {
     const fs::path p = dir_ / relative;
     fs::create_directories(p.parent_path());
@@ -531,7 +524,8 @@ class MapFiles : public ::testing::Test {
     return write(name, "image: " + image + "\nresolution: 0.5\norigin: [1.5, -2.0, 0.0]\nnegate: " +
                            negate + "\n" + thresholds + extra);
   }
-  fs::path dir_;
+  const TempDir tmp_{"qplan_map_files_test"};
+  const fs::path dir_ = tmp_.path();
 };
 
 // --- MovingAI ---------------------------------------------------------------

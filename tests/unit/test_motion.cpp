@@ -221,6 +221,53 @@ TEST(Motion, HeadingToward) {
   EXPECT_EQ(headingToward({10, 7}, {7, 7}), 4);
 }
 
+TEST(Motion, HeadingYawIsHTimesFortyFiveDegrees) {
+  for (int h = 0; h < kHeadings; ++h) EXPECT_EQ(headingYaw(h), h * M_PI / 4.0) << h;
+  EXPECT_EQ(headingYaw(0), 0.0);
+  EXPECT_EQ(headingYaw(4), M_PI);
+}
+
+TEST(Motion, NearestHeadingRoundsAndWraps) {
+  const double step = M_PI / 4.0;
+  for (int h = -16; h <= 16; ++h) {
+    EXPECT_EQ(nearestHeading(h * step), wrapHeading(h)) << h;
+    EXPECT_EQ(nearestHeading(h * step + 0.49 * step), wrapHeading(h)) << h;
+    EXPECT_EQ(nearestHeading(h * step - 0.49 * step), wrapHeading(h)) << h;
+  }
+  // An odd multiple of 22.5° rounds away from zero (std::lround): 0.5 -> 1,
+  // -0.5 -> -1 = 7, 1.5 -> 2, -1.5 -> -2 = 6.
+  EXPECT_EQ(nearestHeading(0.5 * step), 1);
+  EXPECT_EQ(nearestHeading(-0.5 * step), 7);
+  EXPECT_EQ(nearestHeading(1.5 * step), 2);
+  EXPECT_EQ(nearestHeading(-1.5 * step), 6);
+  EXPECT_EQ(nearestHeading(M_PI), 4);
+  EXPECT_EQ(nearestHeading(-M_PI), 4);
+  EXPECT_EQ(nearestHeading(-0.0), 0);
+  // SE2's yaw range [-pi, pi) and the lattice's [0, 2 pi) meet.
+  for (int h = 0; h < kHeadings; ++h)
+    EXPECT_EQ(nearestHeading(std::remainder(headingYaw(h), 2.0 * M_PI)), h) << h;
+}
+
+TEST(Motion, LatticeHeadingAcceptsMultiplesOfFortyFiveDegreesOnly) {
+  const double step = M_PI / 4.0;
+  for (int h = -8; h <= 15; ++h) {
+    ASSERT_TRUE(latticeHeading(h * step).has_value()) << h;
+    EXPECT_EQ(*latticeHeading(h * step), wrapHeading(h)) << h;
+  }
+  // The tolerance is in units of 45°: just inside it is the heading, just
+  // beyond it is not.
+  const double inside = 0.9 * kLatticeHeadingTolerance * step;
+  const double outside = 1.1 * kLatticeHeadingTolerance * step;
+  EXPECT_EQ(latticeHeading(2 * step + inside), 2);
+  EXPECT_EQ(latticeHeading(2 * step - inside), 2);
+  EXPECT_EQ(latticeHeading(-inside), 0);
+  EXPECT_EQ(latticeHeading(-inside), nearestHeading(-inside));
+  EXPECT_FALSE(latticeHeading(2 * step + outside).has_value());
+  EXPECT_FALSE(latticeHeading(-outside).has_value());
+  EXPECT_FALSE(latticeHeading(0.5 * step).has_value());
+  EXPECT_FALSE(latticeHeading(0.3).has_value());
+}
+
 TEST(Motion, PathLength) {
   EXPECT_DOUBLE_EQ(pathLength({}), 0.0);
   EXPECT_DOUBLE_EQ(pathLength({{3, 3, 0}}), 0.0);

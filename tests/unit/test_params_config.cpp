@@ -14,12 +14,14 @@
 #include <string>
 #include <vector>
 
+#include "qplan/bit_cast.hpp"
 #include "qplan/config.hpp"
 #include "qplan/errors.hpp"
 #include "qplan/params.hpp"
 #include "qplan/rng.hpp"
 #include "qplan/stats.hpp"
 #include "qplan/task_seeds.hpp"
+#include "qplan/temp_dir.hpp"
 #include "qplan/weights_file.hpp"
 
 namespace qplan {
@@ -319,14 +321,6 @@ TEST(Config, ApplyOverride) {
 
 class ConfigFiles : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) /
-           ("qplan_params_test_" + std::to_string(getpid()) + "_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
   std::string write(const std::string& relative, const std::string& text) {
     const fs::path p = dir_ / relative;
     fs::create_directories(p.parent_path());
@@ -337,7 +331,8 @@ class ConfigFiles : public ::testing::Test {
     std::ifstream in(path, std::ios::binary);
     return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
   }
-  fs::path dir_;
+  const TempDir tmp_{"qplan_params_test"};
+  const fs::path dir_ = tmp_.path();
 };
 
 TEST_F(ConfigFiles, ResolveConfigPathIsRelativeToTheConfigFolder) {
@@ -461,11 +456,7 @@ TEST_F(ConfigFiles, WeightsFileHasTheDocumentedLayout) {
   bytes += meta;
   putLE<std::uint64_t>(bytes, 2);
   const double vals[2] = {0.25, -3.0};
-  for (double v : vals) {
-    std::uint64_t b = 0;
-    std::memcpy(&b, &v, sizeof b);
-    putLE<std::uint64_t>(bytes, b);
-  }
+  for (double v : vals) putLE<std::uint64_t>(bytes, bitsOf(v));
   putLE<std::uint64_t>(bytes, fnv1a(bytes));
   const std::string path = write("hand.qw", bytes);
   const WeightsFile wf = readWeightsFile(path);
@@ -523,6 +514,26 @@ TEST_F(ConfigFiles, WeightsFileErrors) {
   EXPECT_THROW(writeWeightsFile((dir_ / "bv.qw").string(), bad_value), Error);
   // An unwritable location.
   EXPECT_THROW(writeWeightsFile((dir_ / "no" / "such" / "dir.qw").string(), wf), Error);
+}
+
+TEST(WeightsFileFormat, MetadataCountReadsANonNegativeIntegerOrTheFallback) {
+  WeightsFile wf;
+  wf.metadata = {{"plugin", "p"}, {"learn_calls", "400"}, {"zero", "0"}, {"big", "9000000000"}};
+  EXPECT_EQ(metadataCount(wf, "f.qw", "learn_calls", 7), 400);
+  EXPECT_EQ(metadataCount(wf, "f.qw", "zero", 7), 0);
+  EXPECT_EQ(metadataCount(wf, "f.qw", "big", 7), 9000000000LL);
+  EXPECT_EQ(metadataCount(wf, "f.qw", "absent", 7), 7);
+  for (const char* bad : {"", "-3", "12abc", "abc", "1.5", "99999999999999999999", "4 "}) {
+    wf.metadata["learn_calls"] = bad;
+    try {
+      metadataCount(wf, "f.qw", "learn_calls", 7);
+      ADD_FAILURE() << "'" << bad << "' was accepted";
+    } catch (const FileFormatError& e) {
+      EXPECT_CONTAINS(e.what(), "f.qw");
+      EXPECT_CONTAINS(e.what(), "learn_calls '" + std::string(bad) + "'");
+      EXPECT_CONTAINS(e.what(), "not a non-negative integer");
+    }
+  }
 }
 
 TEST(WeightsFileFormat, ExpectMetadata) {
@@ -718,20 +729,13 @@ namespace {
 
 class BaseFiles : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = std::filesystem::path(::testing::TempDir()) /
-           ("qplan_base_test_" + std::to_string(getpid()) + "_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
   std::string write(const std::string& name, const std::string& text) {
     const auto p = dir_ / name;
     std::ofstream(p, std::ios::binary) << text;
     return p.string();
   }
-  std::filesystem::path dir_;
+  const TempDir tmp_{"qplan_base_test"};
+  const std::filesystem::path dir_ = tmp_.path();
 };
 
 TEST_F(BaseFiles, ChildMergesOverItsBase) {

@@ -34,5 +34,11 @@ WeightsFile readWeightsFile(const std::string& path,
 /// Throws FileFormatError unless metadata[key] == expected.
 void expectMetadata(const WeightsFile& file, const std::string& path, const std::string& key,
                     const std::string& expected);
+/// metadata[key] as a non-negative decimal integer (as std::to_string wrote
+/// it; std::stoll's leading blanks and sign are accepted), or `fallback` when
+/// the key is absent. Throws FileFormatError naming the file, key and value
+/// otherwise.
+std::int64_t metadataCount(const WeightsFile& file, const std::string& path, const std::string& key,
+                           std::int64_t fallback);
 
 }  // namespace qplan

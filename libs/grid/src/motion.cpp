@@ -18,9 +18,23 @@ bool stepCollides(const GridMap& map, const GridPose& pose, int action, CornerCu
   return false;
 }
 
+double headingYaw(int heading) {
+  return heading * M_PI / 4.0;
+}
+
+int nearestHeading(double yaw) {
+  return wrapHeading(static_cast<int>(std::lround(yaw / (M_PI / 4.0))));
+}
+
+std::optional<int> latticeHeading(double yaw) {
+  const double k = yaw / (M_PI / 4.0);
+  const double nearest = std::round(k);
+  if (std::fabs(k - nearest) > kLatticeHeadingTolerance) return std::nullopt;
+  return wrapHeading(static_cast<int>(nearest));
+}
+
 int headingToward(GridCell from, GridCell to) {
-  const double angle = std::atan2(to.y - from.y, to.x - from.x);
-  return wrapHeading(static_cast<int>(std::lround(angle / (M_PI / 4.0))));
+  return nearestHeading(std::atan2(to.y - from.y, to.x - from.x));
 }
 
 double pathLength(const std::vector<GridPose>& poses) {
@@ -32,7 +46,7 @@ double pathLength(const std::vector<GridPose>& poses) {
 
 Pose2D toWorld(const GridMap& map, const GridPose& pose) {
   const Eigen::Vector2d c = map.cellCentre(pose.cell());
-  return {c.x(), c.y(), pose.heading * M_PI / 4.0};
+  return {c.x(), c.y(), headingYaw(pose.heading)};
 }
 
 }  // namespace qplan::grid

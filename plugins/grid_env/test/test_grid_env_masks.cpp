@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "grid_env_test_support.hpp"
+#include "qplan/action_choice.hpp"
 
 namespace qplan::plugins {
 namespace {
@@ -172,7 +173,7 @@ void walkMasks(
     for (int t = 0; t < 80; ++t) {
       check(env.gridEpisode(), obs, mask);
       if (mask.none()) break;
-      const int a = mask.nth(static_cast<int>(rng.uniformIndex(mask.count())));
+      const int a = randomAllowedAction(mask, rng);
       const StepResult s = env.step(a);
       if (mask_prevents_collisions) {
         EXPECT_NE(s.outcome, Outcome::Collision) << "a legal action collided";

@@ -18,6 +18,7 @@
 #include "qplan/params.hpp"
 #include "qplan/plugin_loader.hpp"
 #include "qplan/rng.hpp"
+#include "qplan/temp_dir.hpp"
 #include "qplan/types.hpp"
 
 namespace qplan::check::detail {
@@ -135,19 +136,6 @@ void expectWronglyTypedScalarsRejected(Context& ctx, const Params& effective,
 GridMap randomMap(Rng& rng, int width, int height, double density);
 GridCell randomFreeCell(Rng& rng, const GridMap& map);
 
-/// A fresh empty directory, removed with everything in it at the end of the scope.
-class TempDir {
- public:
-  explicit TempDir(const std::string& prefix);
-  ~TempDir();
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const std::filesystem::path& path() const { return path_; }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  std::filesystem::path path_;
-};
 std::string readFile(const std::string& path);
 void writeFile(const std::string& path, const std::string& text);
 

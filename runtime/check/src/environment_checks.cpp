@@ -5,6 +5,7 @@
 #include <set>
 
 #include "check_support.hpp"
+#include "qplan/action_choice.hpp"
 #include "qplan/environment.hpp"
 #include "qplan/grid/grid_episode.hpp"
 #include "qplan/grid/motion.hpp"
@@ -76,8 +77,7 @@ struct EpisodeRecord {
 /// Actions: mostly allowed ones (uniform over the mask), sometimes any action
 /// (a disallowed one is still executed, per the interface).
 int chooseAction(Rng& rng, const ActionMask& mask, int n) {
-  if (!mask.none() && rng.bernoulli(0.85))
-    return mask.nth(static_cast<int>(rng.uniformIndex(static_cast<std::uint64_t>(mask.count()))));
+  if (!mask.none() && rng.bernoulli(0.85)) return randomAllowedAction(mask, rng);
   return rng.uniformInt(0, n - 1);
 }
 

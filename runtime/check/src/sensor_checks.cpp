@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "check_support.hpp"
+#include "qplan/action_choice.hpp"
 #include "qplan/environment.hpp"
 #include "qplan/grid/grid_episode.hpp"
 #include "qplan/grid/grid_world.hpp"
@@ -404,8 +405,7 @@ void rawReadingsAlongGridEnvEpisodes(Context& ctx, const PluginUnderTest& p) {
       if (start.mask.none()) continue;
       ActionMask mask = start.mask;
       for (int t = 1; t <= 100000; ++t) {
-        const int action =
-            mask.nth(static_cast<int>(rng.uniformIndex(static_cast<std::uint64_t>(mask.count()))));
+        const int action = randomAllowedAction(mask, rng);
         const StepResult r = env->step(action);
         if (r.outcome != Outcome::Collision) checkPose(episode->poses.back(), t, r.observation);
         if (ctx.failed()) return;

@@ -63,6 +63,16 @@ bool canContinue(const GridPose& pose, GridCell goal, int depth, StepFree&& step
   return false;
 }
 
+/// Clears from `mask` each allowed action among 0..action_count-1 whose step
+/// from `pose` is not collision-free (`step_free(pose, action)`, asked of
+/// allowed actions only, in index order): the motion-validity mask.
+template <class StepFree>
+void maskBlockedSteps(ActionMask& mask, const GridPose& pose, int action_count,
+                      StepFree&& step_free) {
+  for (int a = 0; a < action_count; ++a)
+    if (mask.allowed(a) && !step_free(pose, a)) mask.set(a, false);
+}
+
 /// The actions whose step is collision-free and after which `depth` further
 /// collision-free steps remain possible: a pocket that the three-action turning
 /// radius cannot leave is masked before the robot drives into it.

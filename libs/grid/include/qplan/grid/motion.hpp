@@ -5,6 +5,7 @@
 // in place, 4 = turn 90° right in place (docs/beyond-the-paper.md, "Turning in
 // place"). Actions 0..2 mean the same in both sets.
 #include <cmath>
+#include <optional>
 
 #include "qplan/grid/grid_map.hpp"
 
@@ -91,8 +92,24 @@ inline double moveLength(const GridPose& pose, int action) {
 /// collides only where the robot already is in an occupied cell.
 bool stepCollides(const GridMap& map, const GridPose& pose, int action, CornerCutting rule);
 
-/// The nearest of the 8 headings pointing from `from` toward `to`
-/// (ties broken toward the lower heading index). from != to.
+/// The yaw of heading h: h * pi / 4 radians (h = 0..7 gives [0, 2 pi)).
+double headingYaw(int heading);
+
+/// The nearest of the 8 headings to `yaw` (radians, any finite value):
+/// round(yaw / 45°) wrapped to 0..7, an odd multiple of 22.5° rounding away
+/// from zero (std::lround's rule: 22.5° gives 1, -22.5° gives 7).
+int nearestHeading(double yaw);
+
+/// How far from a multiple of 45° (in units of 45°, inclusive) a yaw may be
+/// and still be that lattice heading: rounding from h * pi / 4 and back.
+inline constexpr double kLatticeHeadingTolerance = 1e-9;
+
+/// The heading `yaw` is when it is a multiple of 45° (to within
+/// kLatticeHeadingTolerance): nearestHeading(yaw); otherwise nullopt.
+std::optional<int> latticeHeading(double yaw);
+
+/// nearestHeading of the direction from `from` toward `to`. from != to.
+/// (An integer offset never points at an odd multiple of 22.5°: no ties.)
 int headingToward(GridCell from, GridCell to);
 
 /// Euclidean length of a path of grid poses.

@@ -126,9 +126,7 @@ class ObservationModel {
                const Eigen::Vector2d& goal_point, GridCell goal_cell, StepFree&& step_free,
                bool dead_end = true, LookaheadMemo* lookahead = nullptr) {
     senseAndNormalize(world, pose, world_pose, goal_point, goal_cell);
-    if (masks_.motion_valid)
-      for (int a = 0; a < actionCount(); ++a)
-        if (mask_.allowed(a) && !step_free(pose, a)) mask_.set(a, false);
+    if (masks_.motion_valid) maskBlockedSteps(mask_, pose, actionCount(), step_free);
     if (dead_end && masks_.dead_end && !mask_.none())
       mask_ = mask_ & (lookahead != nullptr
                            ? lookahead->deadEndFreeMask(pose, goal_cell, dead_end_depth_, step_free)
