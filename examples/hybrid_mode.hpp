@@ -122,7 +122,7 @@ inline HybridRun runHybrid(const GridMap& known_map, const bridge::PolicyPlanner
   const Eigen::Vector2d sc = known_map.cellCentre(task.start), gc = known_map.cellCentre(task.goal);
   bridge::poseToState(SpaceKind::R2, {sc.x(), sc.y(), 0.0}, s.get());
   bridge::poseToState(SpaceKind::R2, {gc.x(), gc.y(), 0.0}, g.get());
-  pdef->setStartAndGoalStates(s, g, 0.49 * res);  // the goal cell
+  pdef->setStartAndGoalStates(s, g, bridge::kGoalToleranceCells * res);  // the goal cell
   planner.setProblemDefinition(pdef);
   const ob::PlannerStatus status = planner.solve(ob::timedPlannerTerminationCondition(30.0));
   run.reached_goal = status == ob::PlannerStatus::EXACT_SOLUTION;

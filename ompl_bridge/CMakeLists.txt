@@ -25,6 +25,7 @@ add_library(qplan_ompl_bridge SHARED
   src/local_policy_stepper.cpp
   src/ompl_adapters.cpp
   src/ompl_param_check.cpp
+  src/planner_query.cpp
   src/planner_registry.cpp
   src/policy_planner.cpp
   src/policy_step_core.cpp

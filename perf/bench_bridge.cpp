@@ -54,8 +54,8 @@ void motionChecks(benchmark::State& state, const RobotShape& robot) {
   for (int i = 0; i < 1024; ++i) {
     const GridPose p{rng.uniformInt(0, 20), rng.uniformInt(0, 20), rng.uniformInt(0, 7)};
     const GridPose q = grid::kinematicStep(p, rng.uniformInt(0, 2));
-    steps.push_back({{p.x + 0.5, p.y + 0.5, p.heading * M_PI / 4},
-                     {q.x + 0.5, q.y + 0.5, q.heading * M_PI / 4}});
+    steps.push_back({{p.x + 0.5, p.y + 0.5, grid::headingYaw(p.heading)},
+                     {q.x + 0.5, q.y + 0.5, grid::headingYaw(q.heading)}});
   }
   std::size_t i = 0;
   for (auto _ : state) {
@@ -100,14 +100,15 @@ GridMap tiledRoom(int tiles) {
   return map;
 }
 
-/// A query from cell `start` to cell `goal` on `si` (R2, goal region 0.49).
+/// A query from cell `start` to cell `goal` on `si` (R2, goal region
+/// kGoalToleranceCells on 1-cell resolution).
 ob::ProblemDefinitionPtr roomQuery(const ob::SpaceInformationPtr& si, GridCell start,
                                    GridCell goal) {
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
   ob::ScopedState<> s(si->getStateSpace()), g(si->getStateSpace());
   poseToState(SpaceKind::R2, {start.x + 0.5, start.y + 0.5, 0.0}, s.get());
   poseToState(SpaceKind::R2, {goal.x + 0.5, goal.y + 0.5, 0.0}, g.get());
-  pdef->setStartAndGoalStates(s, g, 0.49);
+  pdef->setStartAndGoalStates(s, g, kGoalToleranceCells);
   return pdef;
 }
 
@@ -203,7 +204,7 @@ void BM_OmplBenchmarkRun(benchmark::State& state) {
     ob::ScopedState<> s(si->getStateSpace()), g(si->getStateSpace());
     poseToState(SpaceKind::R2, {r.start.x + 0.5, r.start.y + 0.5, 0.0}, s.get());
     poseToState(SpaceKind::R2, {r.goal.x + 0.5, r.goal.y + 0.5, 0.0}, g.get());
-    ss.setStartAndGoalStates(s, g, 0.49);
+    ss.setStartAndGoalStates(s, g, kGoalToleranceCells);
     ompl::tools::Benchmark bench(ss, "room-32-32-4");
     bench.addPlanner(planner);
     bench.benchmark(ompl::tools::Benchmark::Request(10.0, 4096.0, runs, 0.05, false, false, false));

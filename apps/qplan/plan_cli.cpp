@@ -8,6 +8,7 @@
 #include <functional>
 #include <utility>
 
+#include "qplan/bridge/ompl_adapters.hpp"
 #include "qplan/bridge/unknown_obstacles.hpp"
 
 namespace qplan::app {
@@ -40,6 +41,13 @@ CLI::Validator finiteNumber(std::function<bool(double)> ok, const std::string& e
         return "";
       },
       description);
+}
+
+/// `v` as %g prints it (0.49, 0.25, 3600).
+std::string shortNumber(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", v);
+  return text;
 }
 
 CLI::Validator finiteIn(double lo, double hi, const std::string& expected) {
@@ -91,9 +99,13 @@ PlanCommand::PlanCommand(CLI::App& cli, const CLI::Validator& path_check)
                    "A qplan bench YAML: --planner names one of its planners (and its "
                    "robot_radius and time_limit apply)")
       ->check(path_check);
+  const std::string max_radius = shortNumber(bridge::kMaxRobotRadiusCells);
   radius_ = sub_->add_option("--robot-radius", options_.robot_radius,
-                             "Robot radius in cells, 0..0.49 (default 0.25, or the bench config's)")
-                ->check(finiteIn(0.0, 0.49, "a robot radius in cells from 0 to 0.49"));
+                             "Robot radius in cells, 0.." + max_radius + " (default " +
+                                 shortNumber(bridge::kDefaultRobotRadiusCells) +
+                                 ", or the bench config's)")
+                ->check(finiteIn(0.0, bridge::kMaxRobotRadiusCells,
+                                 "a robot radius in cells from 0 to " + max_radius));
   time_limit_ = sub_->add_option("--time-limit", options_.time_limit,
                                  "Seconds per query (default 1, or the bench config's)")
                     ->check(finiteIn(1e-3, 3600.0, "seconds from 0.001 to 3600"));

@@ -35,9 +35,6 @@ namespace {
 
 constexpr const char* kPathFile = "path.json";
 constexpr const char* kPictureFile = "path.png";
-/// The goal region's radius around the goal cell's centre, in cells (qplan
-/// bench's, and scripts/verify_bench_paths.py's goal_tolerance).
-constexpr double kGoalToleranceCells = 0.49;
 
 std::string number(double v) {
   char buf[64];
@@ -100,7 +97,8 @@ bridge::PlannerEntry readEntry(const PlanOptions& options, double* robot_radius)
   if (!options.bench_config.empty()) {
     Params root = loadConfigFile(options.bench_config);
     if (!options.robot_radius_given)
-      *robot_radius = root.getDoubleIn("robot_radius", 0.0, 0.49, options.robot_radius);
+      *robot_radius =
+          root.getDoubleIn("robot_radius", 0.0, bridge::kMaxRobotRadiusCells, options.robot_radius);
     const double default_time = options.time_limit_given
                                     ? options.time_limit
                                     : root.getDoubleIn("time_limit", 1e-3, 3600.0, 1.0);
@@ -304,9 +302,9 @@ int runPlan(const PlanOptions& options) {
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
   if (kind == bridge::SpaceKind::SE2) {
     pdef->addStartState(s);
-    pdef->setGoal(std::make_shared<PlanarGoal>(si, g.get(), kGoalToleranceCells * res));
+    pdef->setGoal(std::make_shared<PlanarGoal>(si, g.get(), bridge::kGoalToleranceCells * res));
   } else {
-    pdef->setStartAndGoalStates(s, g, kGoalToleranceCells * res);  // as qplan bench
+    pdef->setStartAndGoalStates(s, g, bridge::kGoalToleranceCells * res);  // as qplan bench
   }
   bridge::PlannerTask task;
   task.map = map;  // what the planner knows
@@ -341,7 +339,7 @@ int runPlan(const PlanOptions& options) {
   j["robot_radius"] = robot_radius * res;
   j["start"] = pointJson(sc);
   j["goal"] = pointJson(gc);
-  j["goal_tolerance"] = kGoalToleranceCells * res;
+  j["goal_tolerance"] = bridge::kGoalToleranceCells * res;
   j["optimal_length"] = optimal ? nlohmann::json(*optimal * res) : nlohmann::json();
   j["success"] = planner->exact();
   nlohmann::json states = nlohmann::json::array();

@@ -13,13 +13,13 @@
 // PPM and ROS PGM images; OMPL's own (x, y) for OMPL text grids (as their
 // start(cells)/end(cells) lines). Either way the query runs between the
 // centres of the two cells, as `qplan bench` tasks do (goal region: the goal
-// centre ± 0.49 cells); path.json records both the given and the used points.
+// centre ± bridge::kGoalToleranceCells); path.json records both the given and the used points.
 // The optional yaw (radians, CCW from +x) plans in SE2 from that heading,
 // to the goal centre at any heading; without it the space is R2 (the learned
 // planners then start facing the goal).
 //
 // Errors. A malformed or non-finite point, a numeric flag that is not a
-// finite number in its range (--robot-radius 0..0.49, --time-limit
+// finite number in its range (--robot-radius 0..bridge::kMaxRobotRadiusCells, --time-limit
 // 0.001..3600, --max-detour -1 or 0..1e6, --new-obstacles 0..10000, the seeds;
 // NaN included), an unknown --planner (without --bench-config) or a learned
 // planner without --config/--weights is a usage error of the CLI parser
@@ -33,6 +33,8 @@
 #include <cstdint>
 #include <string>
 #include <vector>
+
+#include "qplan/bridge/ompl_adapters.hpp"
 
 namespace qplan::app {
 
@@ -62,7 +64,8 @@ struct PlanOptions {
   std::string planner;
   std::string config, weights;  ///< --config, --weights (policy, hybrid)
   std::string bench_config;     ///< --bench-config: --planner names an entry of its `planners`
-  double robot_radius = 0.25;   ///< cells (0: a point robot), as qplan bench
+  /// Cells (0: a point robot), as qplan bench.
+  double robot_radius = bridge::kDefaultRobotRadiusCells;
   bool robot_radius_given = false;
   double time_limit = 1.0;  ///< seconds, unless the bench entry sets its own
   bool time_limit_given = false;

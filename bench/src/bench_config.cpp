@@ -7,6 +7,7 @@
 
 #include <ompl/util/RandomNumbers.h>
 
+#include "qplan/bridge/ompl_adapters.hpp"
 #include "qplan/bridge/unknown_obstacles.hpp"
 #include "qplan/config.hpp"
 #include "qplan/file_io.hpp"
@@ -378,7 +379,8 @@ BenchConfig readBenchConfig(const std::string& config_path,
   c.path = config_path;
   c.config_hash = hashOf(root, selection);
   c.seed = static_cast<std::uint32_t>(root.getIntIn("seed", 0, 0xFFFFFF, 0));
-  c.robot_radius = root.getDoubleIn("robot_radius", 0.0, 0.49, 0.25);
+  c.robot_radius = root.getDoubleIn("robot_radius", 0.0, bridge::kMaxRobotRadiusCells,
+                                    bridge::kDefaultRobotRadiusCells);
   const double default_time = root.getDoubleIn("time_limit", 1e-3, 3600.0, 1.0);
   c.max_memory_mb = root.getDoubleIn("max_memory_mb", 64.0, 1e6, 4096.0);
   c.simplify_time = root.getDoubleIn("simplify_time", 0.0, 60.0, 0.0);

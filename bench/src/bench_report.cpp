@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "qplan/bench/bench_experiments.hpp"
+#include "qplan/bridge/ompl_adapters.hpp"
 #include "qplan/errors.hpp"
 #include "qplan/runtime/components.hpp"
 #include "qplan/runtime/process.hpp"
@@ -106,7 +107,7 @@ void BenchReport::addTask(const TaskSet& set, std::size_t index,
     j["robot_radius"] = config_.robot_radius * res;
     j["start"] = {sc.x(), sc.y()};
     j["goal"] = {gc.x(), gc.y()};
-    j["goal_tolerance"] = 0.49 * res;
+    j["goal_tolerance"] = bridge::kGoalToleranceCells * res;
     j["optimal_length"] = task.optimal;
     j["success"] = p.exact();
     nlohmann::json path = nlohmann::json::array();

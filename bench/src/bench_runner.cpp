@@ -70,7 +70,7 @@ void runTask(const BenchConfig& config, const TaskSet& set, std::size_t index, d
   const Eigen::Vector2d sc = map.cellCentre(task.start), gc = map.cellCentre(task.goal);
   bridge::poseToState(bridge::SpaceKind::R2, {sc.x(), sc.y(), 0.0}, start.get());
   bridge::poseToState(bridge::SpaceKind::R2, {gc.x(), gc.y(), 0.0}, goal.get());
-  ss.setStartAndGoalStates(start, goal, 0.49 * res);  // the goal cell's centre region
+  ss.setStartAndGoalStates(start, goal, bridge::kGoalToleranceCells * res);
   ot::Benchmark bench(ss, set.name);
   std::vector<std::shared_ptr<bridge::BenchPlanner>> planners;
   for (const std::size_t pi : set.planners) {

@@ -3,7 +3,8 @@
 # interface. Shared, so that GridEpisodeSource's type_info is unique across
 # plugins (grid_env implements it, the runtime dynamic_casts to it).
 add_library(qplan_grid SHARED src/action_masks.cpp src/feature_augmenter.cpp src/grid_episode.cpp src/grid_map.cpp
-                              src/motion.cpp src/observation_model.cpp src/shortest_path.cpp)
+                              src/motion.cpp src/observation_model.cpp src/octile_search.cpp
+                              src/shortest_path.cpp)
 add_library(qplan::grid ALIAS qplan_grid)
 target_include_directories(qplan_grid PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

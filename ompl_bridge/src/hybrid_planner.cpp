@@ -13,6 +13,7 @@
 #include <ompl/geometric/PathSimplifier.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 
+#include "planner_query.hpp"
 #include "qplan/bridge/local_policy_stepper.hpp"
 #include "qplan/bridge/ompl_adapters.hpp"
 #include "qplan/bridge/policy_step_core.hpp"
@@ -131,21 +132,16 @@ void HybridPlanner::clear() {
 ob::PlannerStatus HybridPlanner::solve(const ob::PlannerTerminationCondition& ptc) {
   checkValidity();
   report_ = {};
-  ob::GoalSampleableRegion* goal = nullptr;
-  const ob::State* start = nullptr;
-  if (const auto status = detail::readQuery(pdef_, pis_, getName(), &goal, &start);
-      status != ob::PlannerStatus::UNKNOWN)
-    return status;
-  const SpaceKind kind = detectSpaceKind(*si_->getStateSpace());
-  ob::ScopedState<> goal_state(si_->getStateSpace());
-  goal->sampleGoal(goal_state.get());
-  const double goal_threshold = goal->getThreshold();
+  const detail::Query query = detail::readQuery(si_, pdef_, pis_, getName());
+  if (!query) return query.status;
+  ob::GoalSampleableRegion* const goal = query.goal;
+  const SpaceKind kind = query.kind;
 
   LocalPolicyStepper& stepper = *stepper_;
   stepper.reset();
   stepper.setTurnInPlace(settings_.turn_in_place);
   ob::ScopedState<> current(si_->getStateSpace()), next(si_->getStateSpace());
-  si_->copyState(current.get(), start);
+  si_->copyState(current.get(), query.start);
   auto driven = std::make_shared<og::PathGeometric>(si_);
   driven->append(current.get());
   double best_distance = std::numeric_limits<double>::infinity();
@@ -175,8 +171,8 @@ ob::PlannerStatus HybridPlanner::solve(const ob::PlannerTerminationCondition& pt
     auto gpdef = std::make_shared<ob::ProblemDefinition>(plan_si);
     gpdef->addStartState(current.get());
     auto ggoal = std::make_shared<ob::GoalState>(plan_si);
-    ggoal->setState(goal_state.get());
-    ggoal->setThreshold(goal_threshold);
+    ggoal->setState(query.goal_state->get());
+    ggoal->setThreshold(query.goal_tolerance);
     gpdef->setGoal(ggoal);
     ob::PlannerPtr global = global_alloc_(world);
     global->setProblemDefinition(gpdef);

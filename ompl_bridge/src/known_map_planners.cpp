@@ -13,6 +13,7 @@
 #include <ompl/base/goals/GoalState.h>
 #include <ompl/geometric/PathGeometric.h>
 
+#include "planner_query.hpp"
 #include "qplan/bridge/grid_astar_planner.hpp"
 #include "qplan/bridge/ompl_adapters.hpp"
 #include "qplan/bridge/policy_step_core.hpp"
@@ -92,22 +93,18 @@ void BlindExecution::getPlannerData(ob::PlannerData& data) const {
 ob::PlannerStatus BlindExecution::solve(const ob::PlannerTerminationCondition& ptc) {
   checkValidity();
   stats_ = {};
-  ob::GoalSampleableRegion* goal = nullptr;
-  const ob::State* start = nullptr;
-  if (const auto status = detail::readQuery(pdef_, pis_, getName(), &goal, &start);
-      status != ob::PlannerStatus::UNKNOWN)
-    return status;
-  const SpaceKind kind = detectSpaceKind(*si_->getStateSpace());
+  const detail::Query query = detail::readQuery(si_, pdef_, pis_, getName());
+  if (!query) return query.status;
+  const ob::GoalSampleableRegion& goal = *query.goal;
+  const SpaceKind kind = query.kind;
   // (1) The plan, on the known map.
   const auto t0 = Clock::now();
   const std::uint64_t checks_before = collisionChecks(*known_si_);
   auto kpdef = std::make_shared<ob::ProblemDefinition>(known_si_);
   ob::ScopedState<> s(known_si_->getStateSpace()), g(known_si_->getStateSpace());
-  setPose(*known_si_, stateToPose(kind, start), s.get());
-  ob::ScopedState<> goal_state(si_->getStateSpace());
-  goal->sampleGoal(goal_state.get());
-  setPose(*known_si_, stateToPose(kind, goal_state.get()), g.get());
-  kpdef->setStartAndGoalStates(s, g, goal->getThreshold());
+  setPose(*known_si_, query.start_pose, s.get());
+  setPose(*known_si_, query.goal_pose, g.get());
+  kpdef->setStartAndGoalStates(s, g, query.goal_tolerance);
   inner_->setProblemDefinition(kpdef);
   inner_->setup();
   const ob::PlannerStatus status = inner_->solve(ptc);
@@ -147,7 +144,7 @@ ob::PlannerStatus BlindExecution::solve(const ob::PlannerTerminationCondition& p
   const bool approximate = collided || kpdef->hasApproximateSolution();
   pdef_->addSolutionPath(
       driven, approximate,
-      approximate ? goalDistance(*goal, driven->getState(driven->getStateCount() - 1)) : 0.0,
+      approximate ? goalDistance(goal, driven->getState(driven->getStateCount() - 1)) : 0.0,
       getName());
   return collided ? ob::PlannerStatus(ob::PlannerStatus::APPROXIMATE_SOLUTION) : status;
 }
@@ -173,25 +170,18 @@ void ReplanningGridAStar::clear() {
 ob::PlannerStatus ReplanningGridAStar::solve(const ob::PlannerTerminationCondition& ptc) {
   checkValidity();
   stats_ = {};
-  ob::GoalSampleableRegion* goal = nullptr;
-  const ob::State* start = nullptr;
-  if (const auto status = detail::readQuery(pdef_, pis_, getName(), &goal, &start);
-      status != ob::PlannerStatus::UNKNOWN)
-    return status;
-  const SpaceKind kind = detectSpaceKind(*si_->getStateSpace());
-  ob::ScopedState<> goal_state(si_->getStateSpace());
-  goal->sampleGoal(goal_state.get());
-  const Pose2D start_pose = stateToPose(kind, start),
-               goal_pose = stateToPose(kind, goal_state.get());
-  GridCell cell = known_->cellAt({start_pose.x, start_pose.y});
-  const GridCell goal_cell = known_->cellAt({goal_pose.x, goal_pose.y});
+  const detail::Query query = detail::readQuery(si_, pdef_, pis_, getName());
+  if (!query) return query.status;
+  const SpaceKind kind = query.kind;
+  GridCell cell = known_->cellAt({query.start_pose.x, query.start_pose.y});
+  const GridCell goal_cell = known_->cellAt({query.goal_pose.x, query.goal_pose.y});
   if (known_->occupied(cell) || truth_->occupied(cell)) return ob::PlannerStatus::INVALID_START;
   if (known_->occupied(goal_cell)) return ob::PlannerStatus::INVALID_GOAL;
 
   SensedMap belief(*known_, truth_, range_);
   auto driven = std::make_shared<og::PathGeometric>(si_);
   ob::ScopedState<> current(si_->getStateSpace()), next(si_->getStateSpace());
-  si_->copyState(current.get(), start);
+  si_->copyState(current.get(), query.start);
   driven->append(current.get());
   const auto t_start = Clock::now();
   belief.sense(known_->cellCentre(cell));
@@ -240,7 +230,7 @@ ob::PlannerStatus ReplanningGridAStar::solve(const ob::PlannerTerminationConditi
   }
   if (driven->getStateCount() > 1)
     pdef_->addSolutionPath(driven, true,
-                           goalDistance(*goal, driven->getState(driven->getStateCount() - 1)),
+                           goalDistance(*query.goal, driven->getState(driven->getStateCount() - 1)),
                            getName());
   return status;
 }

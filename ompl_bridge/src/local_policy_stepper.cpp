@@ -98,7 +98,7 @@ StepOutcome LocalPolicyStepper::step(const ob::State* current, const Eigen::Vect
   const GridCell cell = detail::cellOf(config_, here.x, here.y);
   GridPose pose{cell.x, cell.y, 0};
   if (kind_ == SpaceKind::SE2)
-    pose.heading = detail::nearestHeading(here.yaw);
+    pose.heading = grid::nearestHeading(here.yaw);
   else if (last_pose_ && last_pose_->cell() == cell)
     pose.heading = last_pose_->heading;
   else

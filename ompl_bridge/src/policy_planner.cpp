@@ -8,6 +8,7 @@
 #include <ompl/base/goals/GoalSampleableRegion.h>
 #include <ompl/geometric/PathGeometric.h>
 
+#include "planner_query.hpp"
 #include "qplan/bridge/ompl_adapters.hpp"
 #include "qplan/bridge/policy_step_core.hpp"
 #include "qplan/config.hpp"
@@ -23,7 +24,6 @@ namespace qplan::bridge {
 
 using detail::cellCentre;
 using detail::cellOf;
-using detail::nearestHeading;
 using detail::worldPose;
 
 const char* toString(RolloutEnd end) {
@@ -56,7 +56,14 @@ PolicyPlannerConfig policyPlannerConfigFromFile(const std::string& config_path,
   c.resolution = resolution;
   c.policy = root.child("policy").clone();
   Params env = root.child("environment");
-  c.max_steps = static_cast<int>(env.getIntIn("max_steps", 1, 100000000, 168));
+  // The environment's own step limit, as the run used it: `qplan train`
+  // writes the config as used with every default filled in, so no second
+  // default (or a recomputation of the environment's) is made here.
+  if (!env.has("max_steps"))
+    env.fail("max_steps",
+             "missing: give the config as used (the run folder's config.yaml, written by "
+             "qplan train), which holds the environment's step limit");
+  c.max_steps = static_cast<int>(env.getIntIn("max_steps", 1, 100000000, /*present*/ 1));
   c.environment = env.clone();
   return c;
 }
@@ -154,30 +161,24 @@ ob::PlannerStatus PolicyPlanner::solve(const ob::PlannerTerminationCondition& pt
   last_end_ = RolloutEnd::None;
   last_poses_.clear();
 
-  ob::GoalSampleableRegion* goal = nullptr;
-  const ob::State* start = nullptr;
-  if (const auto status = detail::readQuery(pdef_, pis_, getName(), &goal, &start);
-      status != ob::PlannerStatus::UNKNOWN)
-    return status;
-
-  const SpaceKind kind = detectSpaceKind(*si_->getStateSpace());
+  const detail::Query query = detail::readQuery(si_, pdef_, pis_, getName());
+  if (!query) return query.status;
+  ob::GoalSampleableRegion* const goal = query.goal;
+  const ob::State* const start = query.start;
+  const SpaceKind kind = query.kind;
   const WorldQuery& world = worldQuery();
 
-  ob::State* goal_sample = si_->allocState();
-  goal->sampleGoal(goal_sample);
-  const Pose2D goal_pose = stateToPose(kind, goal_sample);
-  si_->freeState(goal_sample);
-  const GridCell goal_cell = cellOf(config_, goal_pose.x, goal_pose.y);
+  const GridCell goal_cell = cellOf(config_, query.goal_pose.x, query.goal_pose.y);
   const Eigen::Vector2d goal_point = cellCentre(config_, goal_cell);
 
-  const Pose2D start_pose = stateToPose(kind, start);
+  const Pose2D start_pose = query.start_pose;
   GridPose pose;
   {
     const GridCell c = cellOf(config_, start_pose.x, start_pose.y);
     pose.x = c.x;
     pose.y = c.y;
     if (kind == SpaceKind::SE2)
-      pose.heading = nearestHeading(start_pose.yaw);
+      pose.heading = grid::nearestHeading(start_pose.yaw);
     else
       pose.heading = c == goal_cell ? 0 : grid::headingToward(c, goal_cell);
   }

@@ -27,27 +27,7 @@ Eigen::Vector2d cellCentre(const PolicyPlannerConfig& c, GridCell cell) {
 
 Pose2D worldPose(const PolicyPlannerConfig& c, const GridPose& p) {
   const Eigen::Vector2d centre = cellCentre(c, p.cell());
-  return {centre.x(), centre.y(), p.heading * M_PI / 4.0};
-}
-
-int nearestHeading(double yaw) {
-  return grid::wrapHeading(static_cast<int>(std::lround(yaw / (M_PI / 4.0))));
-}
-
-ob::PlannerStatus::StatusType readQuery(const ob::ProblemDefinitionPtr& pdef,
-                                        ob::PlannerInputStates& pis, const std::string& planner,
-                                        ob::GoalSampleableRegion** goal, const ob::State** start) {
-  *goal = dynamic_cast<ob::GoalSampleableRegion*>(pdef->getGoal().get());
-  if (*goal == nullptr || !(*goal)->canSample()) {
-    OMPL_ERROR("%s: the goal must be a sampleable region (e.g. GoalState)", planner.c_str());
-    return ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE;
-  }
-  *start = pis.nextStart();
-  if (*start == nullptr) {
-    OMPL_ERROR("%s: no valid start state", planner.c_str());
-    return ob::PlannerStatus::INVALID_START;
-  }
-  return ob::PlannerStatus::UNKNOWN;
+  return {centre.x(), centre.y(), grid::headingYaw(p.heading)};
 }
 
 PolicyStepCore::PolicyStepCore() = default;
@@ -194,8 +174,7 @@ GreedyStep PolicyStepCore::step(const PolicyPlannerConfig& config, const ob::Spa
                        !skip_dead_end, &lookahead_);
   ActionMask mask = observation_.mask();
   if (config.motion_validator_mask || force_motion_validator_mask)
-    for (int a = 0; a < observation_.actionCount(); ++a)
-      if (mask.allowed(a) && !step_free(pose, a)) mask.set(a, false);
+    grid::maskBlockedSteps(mask, pose, observation_.actionCount(), step_free);
   if (mask.none()) return GreedyStep::MaskBlocked;
   const int action = policy_->act(observation_.observation(), mask, rng);
   if (action_out != nullptr) *action_out = action;

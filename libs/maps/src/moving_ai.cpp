@@ -5,13 +5,11 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <functional>
 #include <limits>
-#include <queue>
 #include <string_view>
 #include <utility>
 
-#include "qplan/grid/shortest_path.hpp"
+#include "qplan/grid/octile_search.hpp"
 
 #include "map_file_common.hpp"
 
@@ -244,32 +242,13 @@ std::vector<ScenarioEntry> loadMovingAiScenario(const std::string& path, const G
 std::optional<double> octileShortestPath(const GridMap& map, GridCell start, GridCell goal,
                                          CornerCutting rule) {
   if (map.occupied(start) || map.occupied(goal)) return std::nullopt;
-  if (start == goal) return 0.0;
-  const int width = map.width();
-  const auto index = [width](int x, int y) { return static_cast<std::size_t>(y) * width + x; };
-  std::vector<double> dist(static_cast<std::size_t>(width) * map.height(),
-                           std::numeric_limits<double>::infinity());
-  using Item = std::pair<double, std::size_t>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
-  dist[index(start.x, start.y)] = 0.0;
-  open.push({0.0, index(start.x, start.y)});
-  const std::size_t target = index(goal.x, goal.y);
-  while (!open.empty()) {
-    const auto [d, at] = open.top();
-    open.pop();
-    if (d > dist[at]) continue;
-    if (at == target) return d;
-    grid::forEachOctileStep(map, static_cast<int>(at % width), static_cast<int>(at / width), rule,
-                            [&, d = d](int nx, int ny, double cost) {
-                              const double nd = d + cost;
-                              const std::size_t next = index(nx, ny);
-                              if (nd < dist[next]) {
-                                dist[next] = nd;
-                                open.push({nd, next});
-                              }
-                            });
-  }
-  return std::nullopt;
+  // Dijkstra (no heuristic): the lengths MovingAI's rows are checked against.
+  grid::OctileSearchOptions options;
+  options.heuristic = false;
+  options.path = false;
+  const auto r = grid::octileSearch(map, {start}, {goal}, rule, options);
+  if (r.end != grid::OctileSearchEnd::Found) return std::nullopt;
+  return r.length;
 }
 
 }  // namespace qplan::maps

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "qplan/bench/bench_summary.hpp"
+#include "qplan/bridge/ompl_adapters.hpp"
 #include "qplan/bridge/planner_registry.hpp"
 #include "qplan/grid/grid_map.hpp"
 
@@ -73,8 +74,9 @@ struct BenchConfig {
     std::size_t tasks = 0;
   };
   std::vector<PlannedTaskSet> plan;
-  std::uint32_t seed = 0;                      ///< `seed`: generated tasks and OMPL's sampler
-  double robot_radius = 0.25;                  ///< `robot_radius`, cells (0: a point robot)
+  std::uint32_t seed = 0;  ///< `seed`: generated tasks and OMPL's sampler
+  /// `robot_radius`, cells (0: a point robot)
+  double robot_radius = bridge::kDefaultRobotRadiusCells;
   double max_memory_mb = 4096;                 ///< `max_memory_mb`, the Benchmark request's
   double max_time_limit = 0.0;                 ///< the largest planner time limit, seconds
   double simplify_time = 0.0;                  ///< `simplify_time`, seconds (0: off)

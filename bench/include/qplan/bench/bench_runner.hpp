@@ -1,7 +1,7 @@
 #pragma once
 // `qplan bench`, part 2 of 3: every task set's tasks × every planner under
 // ompl::tools::Benchmark, one SimpleSetup per task (R2, a circle robot of
-// robot_radius cells, goal region = the goal cell's centre ± 0.49 cells), one
+// robot_radius cells, goal region = the goal cell's centre ± bridge::kGoalToleranceCells), one
 // run per planner, each planner made for the task from its config entry
 // (bridge::PlannerEntry::make: the learned ones reuse their loaded policy).
 // The results go to a BenchSink: a BenchReport (the output folder,

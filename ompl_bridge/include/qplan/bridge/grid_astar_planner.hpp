@@ -1,9 +1,11 @@
 #pragma once
 // GridAStarPlanner: the optimal yardstick of `qplan bench` as an OMPL planner.
-// 8-connected A* over a qplan::GridMap with the octile heuristic, step costs
-// 1 (axis) and √2 (diagonal) cells; with CornerCutting::Forbid a diagonal step
-// needs both orthogonal neighbours free (MovingAI's rule). Its path length in
-// cells equals maps::octileShortestPath's (which returns only the length).
+// 8-connected A* over a qplan::GridMap with the octile heuristic
+// (grid::octileSearch), step costs 1 (axis) and √2 (diagonal) cells; with
+// CornerCutting::Forbid a diagonal step needs both orthogonal neighbours free
+// (MovingAI's rule). Its path length in cells equals maps::octileShortestPath's
+// (the same search without the heuristic, returning only the length) up to
+// the last bit of the sum.
 //
 // What it reads. The grid only: no state validity or motion check goes through
 // the SpaceInformation (collision-check counters stay untouched), so the

@@ -46,6 +46,19 @@ void poseToState(SpaceKind kind, const Pose2D& pose, ompl::base::State* state);
 /// CornerCutting::Allow answer), and a circle robot of radius r in
 /// (0.036, 0.5) cells answers CornerCutting::Forbid (fcl_world.hpp).
 inline constexpr double kDefaultMotionResolutionCells = 0.1;
+/// The goal region of a query between grid cells (qplan bench, qplan plan):
+/// the goal cell's centre ± 0.49 cells, a disc inside the goal cell, so that
+/// reaching it means standing in that cell (times map.resolution() in map
+/// units; summary.json and path.json record it as goal_tolerance).
+inline constexpr double kGoalToleranceCells = 0.49;
+/// The largest robot radius of a grid task (qplan bench's robot_radius, qplan
+/// plan's --robot-radius), in cells. Below half a cell a circle robot fits in
+/// every free cell (maps::robotFreeCells keeps them all) and its grid steps
+/// answer CornerCutting::Forbid, the rule of MovingAI's optimal lengths.
+inline constexpr double kMaxRobotRadiusCells = 0.49;
+/// The robot radius of a grid task when none is given, in cells.
+inline constexpr double kDefaultRobotRadiusCells = 0.25;
+
 /// kDefaultMotionResolutionCells * map.resolution(), in map units.
 inline double defaultMotionResolution(const GridMap& map) {
   return kDefaultMotionResolutionCells * map.resolution();

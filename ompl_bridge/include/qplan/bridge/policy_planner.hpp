@@ -79,8 +79,10 @@ struct PolicyPlannerConfig {
   /// Path of the config the sections came from (reported by the
   /// `policy_config` param; informational when the sections were built in code).
   std::string policy_config_path;
-  /// Rollout step limit (grid steps).
-  int max_steps = 168;
+  /// Rollout step limit (grid steps): environment.max_steps of the config
+  /// as used (policyPlannerConfigFromFile), or set in code; setup() refuses
+  /// a value below 1, so it has no default of its own.
+  int max_steps = 0;
   /// Grid cell size in map units (the step size of an axis step) and the grid
   /// origin in the world frame.
   double resolution = 1.0;
@@ -97,8 +99,10 @@ struct PolicyPlannerConfig {
   std::uint64_t seed = 0;
 };
 
-/// Reads a qplan training config (loadConfigFile): its `policy` and
-/// `environment` sections and `environment.max_steps` (default 168). The
+/// Reads a qplan training config (loadConfigFile), normally the config as
+/// used (a run folder's config.yaml): its `policy` and `environment` sections
+/// and `environment.max_steps`, which must be there (ConfigError naming the
+/// file and key otherwise: no second default is guessed). The
 /// observation keys are validated when a planner loads the config, by the
 /// same grid::ObservationModel code as in training (ConfigError naming the
 /// file and key).

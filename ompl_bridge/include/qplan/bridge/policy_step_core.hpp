@@ -55,17 +55,6 @@ GridCell cellOf(const PolicyPlannerConfig& c, double x, double y);
 Eigen::Vector2d cellCentre(const PolicyPlannerConfig& c, GridCell cell);
 /// A grid pose as a world-frame pose (cell centre, heading * 45°).
 Pose2D worldPose(const PolicyPlannerConfig& c, const GridPose& p);
-/// Nearest of the 8 headings to `yaw` (radians; ties away from zero).
-int nearestHeading(double yaw);
-
-/// Reads a solve's goal (a sampleable region: the sensor needs a goal point)
-/// and its first valid start, logging like OMPL's planners. Returns
-/// PlannerStatus::UNKNOWN when both are there, else the status to return.
-ompl::base::PlannerStatus::StatusType readQuery(const ompl::base::ProblemDefinitionPtr& pdef,
-                                                ompl::base::PlannerInputStates& pis,
-                                                const std::string& planner,
-                                                ompl::base::GoalSampleableRegion** goal,
-                                                const ompl::base::State** start);
 
 /// How one greedy step ended.
 enum class GreedyStep { Ok, MaskBlocked, InvalidMotion };

@@ -6,7 +6,7 @@
 // The robot is a disc of `robot_radius` cells standing on cell centres. A cell
 // is free for the robot when the disc centred on the cell's centre overlaps
 // no occupied cell and stays on the map (robotFreeCells). Below 0.5 cells
-// (qplan bench's range, robot_radius <= 0.49) that is every free cell, and a
+// (qplan bench's range, up to bridge::kMaxRobotRadiusCells) that is every free cell, and a
 // lattice step between free cells is collision-free for the disc exactly when
 // the no-corner-cutting rule allows it: the FCL world's swept-disc check and
 // CornerCutting::Forbid agree on every lattice step (docs/ompl-bridge.md,

@@ -109,7 +109,8 @@ std::vector<ScenarioEntry> loadMovingAiScenario(const std::string& path, const G
 /// costs 1 (axis) and √2 (diagonal) — the metric of MovingAI's optimal
 /// lengths. With CornerCutting::Forbid (MovingAI's rule) a diagonal step needs
 /// both orthogonal neighbours free. 0 when start == goal; nullopt when either
-/// end is occupied / off the map or the goal is unreachable.
+/// end is occupied / off the map or the goal is unreachable. grid::octileSearch
+/// without a heuristic (Dijkstra).
 std::optional<double> octileShortestPath(const GridMap& map, GridCell start, GridCell goal,
                                          CornerCutting rule = CornerCutting::Forbid);
 
