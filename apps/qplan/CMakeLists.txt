@@ -1,12 +1,13 @@
 # The `qplan` command: main.cpp over libqplan_runtime (runtime/: train, eval,
 # curriculum, report, sweep, merge) and, when built with OMPL, libqplan_bench
 # (bench/: `qplan bench`) and `qplan plan`: plan_cli (its options) over
-# plan_command (one query) and plan_picture (the PNG); the planners themselves
+# plan_command (one query), plan_picture (the PNG) and plan_rollout (why a
+# learned planner stopped); the planners themselves
 # come from the OMPL bridge's PlannerRegistry.
 if(TARGET qplan_bench)
   # `qplan plan` (issue #11 §4): one query on any map, its picture through libpng.
   find_package(PNG REQUIRED)
-  add_library(qplan_plan_app STATIC plan_cli.cpp plan_command.cpp plan_picture.cpp)
+  add_library(qplan_plan_app STATIC plan_cli.cpp plan_command.cpp plan_picture.cpp plan_rollout.cpp)
   target_include_directories(qplan_plan_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(qplan_plan_app PUBLIC qplan::runtime CLI11::CLI11
                                        PRIVATE qplan::ompl_bridge qplan::maps

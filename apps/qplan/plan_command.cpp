@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "plan_picture.hpp"
+#include "plan_rollout.hpp"
 #include "qplan/bridge/ompl_adapters.hpp"
 #include "qplan/bridge/planner_registry.hpp"
 #include "qplan/bridge/unknown_obstacles.hpp"
@@ -24,6 +25,7 @@
 #include "qplan/file_io.hpp"
 #include "qplan/maps/drawn_tasks.hpp"
 #include "qplan/maps/map_files.hpp"
+#include "qplan/runtime/clip_watch.hpp"
 #include "qplan/runtime/output_names.hpp"
 
 namespace fs = std::filesystem;
@@ -315,13 +317,19 @@ int runPlan(const PlanOptions& options) {
   auto planner = entry.make(si, task);
   planner->setProblemDefinition(pdef);
   planner->setup();
+  ClipWatch clips;  // warns once per feature the learned planner's readings exceeded
+  if (const grid::ObservationModel* model = observationModelOf(*planner->inner()))
+    clips.watch(model->clippedReadings(), model->observationSpace(),
+                "planner '" + entry.name + "'");
   const auto t0 = std::chrono::steady_clock::now();
   const ob::PlannerStatus status =
       planner->solve(ob::timedPlannerTerminationCondition(entry.time_limit + 1.0));
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  clips.poll();
   const std::vector<Eigen::Vector2d>& path = planner->path();
   const std::string outcome = planner->exact() ? "exact" : path.empty() ? "failed" : "approximate";
+  const StopReason stop = stopReasonOf(*planner->inner());
   const auto optimal = maps::octileShortestPath(world.free_map, start, goal, CornerCutting::Forbid);
 
   // path.json: the bench dump's fields (scripts/verify_bench_paths.py replays
@@ -349,6 +357,9 @@ int runPlan(const PlanOptions& options) {
   j["path"] = std::move(states);
   j["outcome"] = outcome;
   j["status"] = status.asString();
+  if (!stop.code.empty()) j["stop_reason"] = {{"code", stop.code}, {"text", stop.text}};
+  if (observationModelOf(*planner->inner()))
+    j["clipped_readings"] = nlohmann::json::parse(toJson(clips.counts()));
   j["length"] = planner->pathLength();
   j["time_s"] = seconds;
   j["planner_type"] = entry.type;
@@ -374,9 +385,12 @@ int runPlan(const PlanOptions& options) {
   fs::create_directories(options.out_dir);
   writeFileAtomically((fs::path(options.out_dir) / kPathFile).string(), j.dump(1) + "\n");
   writeFileAtomically((fs::path(options.out_dir) / kPictureFile).string(), picture.png);
+  // Why a learned planner stopped short, when it did.
+  const std::string why =
+      !planner->exact() && !stop.text.empty() ? " (" + stop.text + ")" : std::string();
   std::printf(
-      "plan: %s, %zu states, length %s map units (optimal %s), %.2f ms; %s on %s; wrote %s\n",
-      outcome.c_str(), path.size(), number(planner->pathLength()).c_str(),
+      "plan: %s%s, %zu states, length %s map units (optimal %s), %.2f ms; %s on %s; wrote %s\n",
+      outcome.c_str(), why.c_str(), path.size(), number(planner->pathLength()).c_str(),
       optimal ? number(*optimal * res).c_str() : "none", 1e3 * seconds, entry.name.c_str(),
       options.map_path.c_str(), options.out_dir.c_str());
   return 0;

@@ -20,6 +20,9 @@ Environment::~Environment() = default;
 EpisodeMetrics Environment::episodeMetrics(bool /*with_optimum*/) const {
   return {};
 }
+const ClippedReadings* Environment::clippedReadings() const {
+  return nullptr;
+}
 Policy::~Policy() = default;
 Learner::~Learner() = default;
 void Learner::saveCheckpoint(const std::string& /*path*/) const {

@@ -59,6 +59,26 @@ std::vector<Eigen::Vector2d> cutPath(const og::PathGeometric& path, double spaci
   return out;
 }
 
+const char* toString(HybridEnd end) {
+  switch (end) {
+    case HybridEnd::None:
+      return "none";
+    case HybridEnd::Goal:
+      return "goal";
+    case HybridEnd::GlobalPlanFailed:
+      return "global_plan_failed";
+    case HybridEnd::LocalGaveUp:
+      return "local_gave_up";
+    case HybridEnd::Terminated:
+      return "terminated";
+  }
+  return "?";
+}
+
+const grid::ObservationModel& HybridPlanner::observationModel() const {
+  return stepper_->observationModel();
+}
+
 HybridPlanner::HybridPlanner(const ob::SpaceInformationPtr& si, PolicyPlannerConfig local,
                              ob::SpaceInformationPtr global_si, HybridSettings settings)
     : HybridPlanner(si, std::move(local), std::move(global_si), settings, 0) {
@@ -184,6 +204,7 @@ ob::PlannerStatus HybridPlanner::solve(const ob::PlannerTerminationCondition& pt
     ++report_.global_plans;
     global_status = global->solve(ob::plannerOrTerminationCondition(
         ptc, ob::timedPlannerTerminationCondition(settings_.global_time)));
+    report_.global_status = global_status.asString();
     const auto endGlobal = [&] {
       report_.global_seconds += secondsSince(global_start);
       if (other_world) report_.global_checks += collisionChecks(*plan_si) - checks_before;
@@ -222,13 +243,17 @@ ob::PlannerStatus HybridPlanner::solve(const ob::PlannerTerminationCondition& pt
       // A failed waypoint (blocked, deadlock, budget) is given up, not the
       // run: the next one may be reachable from where the robot stands.
       const int limit = budget + (last ? settings_.goal_budget : 0);
+      const char* gave_up = "step_budget";
       for (int i = 0; i < limit; ++i) {
         if (ptc()) {
           timed_out = true;
           break;
         }
         const StepOutcome out = stepper.step(current.get(), waypoints[w], next.get());
-        if (out.status == StepStatus::Blocked) break;
+        if (out.status == StepStatus::Blocked) {
+          gave_up = "blocked";
+          break;
+        }
         if (out.status == StepStatus::Rotated) ++report_.rotations;
         if (si_->distance(current.get(), next.get()) > 0.0) {
           ++report_.policy_steps;
@@ -244,14 +269,23 @@ ob::PlannerStatus HybridPlanner::solve(const ob::PlannerTerminationCondition& pt
         }
         if (out.status == StepStatus::ReachedSubgoal) {
           ++report_.waypoints_reached;
+          gave_up = nullptr;
           break;
         }
-        if (out.status == StepStatus::Deadlock) break;
+        if (out.status == StepStatus::Deadlock) {
+          gave_up = "deadlock";
+          break;
+        }
       }
+      if (gave_up && !reached && !timed_out) report_.local_end = gave_up;
     }
     report_.local_seconds += secondsSince(local_start);
   }
 
+  report_.end = reached                                              ? HybridEnd::Goal
+                : timed_out                                          ? HybridEnd::Terminated
+                : global_status != ob::PlannerStatus::EXACT_SOLUTION ? HybridEnd::GlobalPlanFailed
+                                                                     : HybridEnd::LocalGaveUp;
   if (reached) {
     pdef_->addSolutionPath(driven, false, 0.0, getName());
     return ob::PlannerStatus::EXACT_SOLUTION;

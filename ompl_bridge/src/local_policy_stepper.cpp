@@ -70,6 +70,10 @@ void LocalPolicyStepper::setTurnInPlace(bool on) {
 
 LocalPolicyStepper::~LocalPolicyStepper() = default;
 
+const grid::ObservationModel& LocalPolicyStepper::observationModel() const {
+  return core_->observationModel();
+}
+
 void LocalPolicyStepper::reset() {
   seen_.clear();
   core_->beginQuery();

@@ -36,6 +36,9 @@ class GridEnv final : public Environment, public GridEpisodeSource {
   /// motion-model optimum (grid::motionModelOptimalLength / MinSteps), in cells.
   EpisodeMetrics episodeMetrics(bool with_optimum) const override;
   const GridEpisode& gridEpisode() const override { return episode_; }
+  const ClippedReadings* clippedReadings() const override {
+    return &observation_.clippedReadings();
+  }
 
  private:
   void sense();  // observation_ at the current pose

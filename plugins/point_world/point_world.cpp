@@ -129,11 +129,13 @@ void PointWorld::configure(Params& params, PluginPtr<Sensor> sensor) {
   spec_ = sensor_->spec();
   raw_.setZero(spec_.features.dim());
   obs_.setZero(spec_.features.dim());
+  clipped_.reset(spec_.features.dim());
   running_ = false;
 }
 
 void PointWorld::sense() {
   sensor_->measure(task_.world, pose_, task_.goal, raw_);
+  clipped_.record(raw_, spec_.features, pose_);
   normalizeInto(raw_, spec_.features, obs_);
 }
 

@@ -98,6 +98,7 @@ class PointWorld final : public Environment {
   /// nothing is in the way, as the start faces the goal); optimal_steps:
   /// ceil(optimal_length / step), the matching lower bound.
   EpisodeMetrics episodeMetrics(bool with_optimum) const override;
+  const ClippedReadings* clippedReadings() const override { return &clipped_; }
 
   const PointTask& task() const { return task_; }
   const Pose2D& pose() const { return pose_; }
@@ -115,6 +116,7 @@ class PointWorld final : public Environment {
   bool running_ = false;
   Eigen::VectorXd raw_;
   Eigen::VectorXd obs_;
+  ClippedReadings clipped_;
 };
 
 }  // namespace qplan::plugins

@@ -47,9 +47,12 @@ nlohmann::json episodeJson(Outcome outcome, std::uint64_t seed, const EpisodeMet
 }  // namespace
 
 EvalReport evaluate(Environment& env, Policy& policy, TaskStream stream, std::uint32_t run_seed,
-                    long episodes, std::ostream* dump, bool path_metrics) {
+                    long episodes, std::ostream* dump, bool path_metrics, ClipWatch* clip_watch) {
   const auto t0 = std::chrono::steady_clock::now();
   EvalReport r;
+  ClipWatch clipped(clip_watch == nullptr);  // this call's counts; warns without a run's watch
+  clipped.watch(env);
+  ClipWatch& warnings = clip_watch ? *clip_watch : clipped;
   Rng unused_rng(0);  // greedy acting draws nothing
   double ratio_sum = 0.0;
   double length_sum = 0.0;
@@ -77,6 +80,7 @@ EvalReport evaluate(Environment& env, Policy& policy, TaskStream stream, std::ui
       }
     }
     ++r.episodes;
+    warnings.poll();
     const EpisodeMetrics metrics = env.episodeMetrics(path_metrics || dump);
     switch (outcome) {
       case Outcome::Success: {
@@ -126,6 +130,7 @@ EvalReport evaluate(Environment& env, Policy& policy, TaskStream stream, std::ui
     r.path_ratio_mean = ratio_sum / measured;
     r.path_steps_ratio_mean = steps_ratio_sum / measured;
   }
+  r.clipped = clipped.counts();
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }
@@ -144,6 +149,7 @@ std::string toJson(const EvalReport& r) {
   j["path_ratio_mean"] = r.path_ratio_mean;
   j["path_ratio_max"] = r.path_ratio_max;
   j["path_steps_ratio_mean"] = r.path_steps_ratio_mean;
+  j["clipped_readings"] = nlohmann::json::parse(toJson(r.clipped));
   j["wall_seconds"] = r.wall_seconds;
   return j.dump();
 }

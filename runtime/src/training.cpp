@@ -30,6 +30,7 @@ enum SeedStream : std::uint64_t { kPolicyInit = 1, kExploration = 2, kReplaySamp
 struct TrainingSetup {
   std::uint32_t run_seed = 0;
   std::string env_name, sensor_name, policy_name;  // for error messages
+  std::string eval_env_label;                      // for warnings
   TrainingSchedule schedule;
   PluginPtr<Environment> env;       // training tasks
   PluginPtr<Environment> eval_env;  // evaluation-curve and test tasks
@@ -77,6 +78,9 @@ TrainingSetup prepare(Params& config) {
   s.sensor_name = train_env_section.child("sensor").getString("plugin");
   s.policy_name = config.child("policy").getString("plugin");
   s.env = makeEnvironment(loader, train_env_section, &s.plugins);
+  s.eval_env_label = "evaluation environment '" + config.child("environment").getString("plugin") +
+                     "' with sensor '" +
+                     config.child("environment").child("sensor").getString("plugin") + "'";
   s.eval_env = makeEnvironment(loader, config.child("environment"));
   s.policy = makePolicy(loader, config.child("policy"), *s.env, deriveSeed(s.run_seed, kPolicyInit),
                         &s.plugins);
@@ -192,8 +196,13 @@ TrainingResult trainInto(TrainingSetup& setup, const Params& config, const std::
   TrainingResult result;
   LoopState st;
   Learner& learner = *setup.learner;
+  // From here on the run's observations count (not requireALegalStart's probes).
+  ClipWatch clips;
+  clips.watch(*env, "environment '" + setup.env_name + "' with sensor '" + setup.sensor_name + "'");
+  clips.watch(*eval_env, setup.eval_env_label);
   const CheckpointParts parts{&explore_rng, &replay_rng, &learner, replay.get(), best_path};
   if (resuming && readCheckpoint(out, st, parts)) {
+    clips.restore(st.clipped);
     wall_before = st.wall_seconds;
     result.rounds = st.rounds;
     result.progress_names = st.progress_names;
@@ -227,6 +236,7 @@ TrainingResult trainInto(TrainingSetup& setup, const Params& config, const std::
       st.rounds = result.rounds;
       st.progress_names = result.progress_names;
       st.wall_seconds = elapsed();
+      st.clipped = clips.counts();
       writeCheckpoint(out, st, parts);
       last_checkpoint_round = round;
       last_checkpoint_seconds = elapsed();
@@ -235,6 +245,7 @@ TrainingResult trainInto(TrainingSetup& setup, const Params& config, const std::
     ++episodes_run;
     ResetResult start =
         env->reset(taskSeed(TaskStream::Training, run_seed, static_cast<std::uint32_t>(episode)));
+    clips.poll();  // the previous episode's and this start's readings
     requireFinite(setup, start.observation, 0.0, false, round + 1, episode, 0);
     if (start.mask.none()) {
       // A task whose start allows no action ends at once. If no task ever
@@ -293,8 +304,9 @@ TrainingResult trainInto(TrainingSetup& setup, const Params& config, const std::
         ++loss_count;
         if (st.learn_calls % schedule.learn_calls_per_round == 0) {
           ++round;
-          const EvalReport e = evaluate(*eval_env, *policy, TaskStream::EvaluationCurve, 0,
-                                        schedule.eval_episodes, nullptr, schedule.keep_best);
+          const EvalReport e =
+              evaluate(*eval_env, *policy, TaskStream::EvaluationCurve, 0, schedule.eval_episodes,
+                       nullptr, schedule.keep_best, &clips);
           RoundMetrics m{
               round,
               st.learn_calls,
@@ -350,8 +362,9 @@ TrainingResult trainInto(TrainingSetup& setup, const Params& config, const std::
   std::unique_ptr<EpisodeDumpFile> dump;
   if (!options.test_dump_path.empty())
     dump = std::make_unique<EpisodeDumpFile>(options.test_dump_path);
+  clips.poll();
   result.test = evaluate(*eval_env, *policy, TaskStream::Test, schedule.test_seed,
-                         schedule.test_episodes, dump ? &dump->stream() : nullptr);
+                         schedule.test_episodes, dump ? &dump->stream() : nullptr, true, &clips);
   if (dump) dump->commit();
 
   nlohmann::json summary;
@@ -368,6 +381,8 @@ TrainingResult trainInto(TrainingSetup& setup, const Params& config, const std::
   summary["test_seed"] = schedule.test_seed;
   summary["weights"] = weights_path;
   summary["plugins"] = nlohmann::json::parse(toJson(setup.plugins));
+  // Training, evaluation-curve and test observations (the test's alone: test).
+  summary["clipped_readings"] = nlohmann::json::parse(toJson(clips.counts()));
   writeFileAtomically((out / "summary.json").string(), summary.dump(2) + "\n");
   // Kept until here: a kill during the final test resumes from the checkpoint.
   fs::remove(best_path);

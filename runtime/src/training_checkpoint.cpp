@@ -97,6 +97,7 @@ void writeCheckpoint(const fs::path& out, const LoopState& s, const CheckpointPa
                       bits(m.eval_success), bits(m.mean_loss), bits(m.wall_seconds)});
   }
   j["rounds"] = rounds;
+  j["clipped_readings"] = nlohmann::json::parse(toJson(s.clipped));
   writeFileAtomically((out / kIndex).string(), j.dump() + "\n");  // the commit point
   for (const auto& entry : fs::directory_iterator(out / kFolder))
     if (entry.path().filename() != name) fs::remove_all(entry.path());
@@ -155,6 +156,9 @@ bool readCheckpoint(const fs::path& out, LoopState& s, const CheckpointParts& pa
            m.at(3).get<long>(), std::move(progress), unbits(m.at(5).get<std::uint64_t>()),
            unbits(m.at(6).get<std::uint64_t>()), unbits(m.at(7).get<std::uint64_t>())});
     }
+    // Absent in checkpoints of a qplan that did not count them: none so far.
+    if (j.contains("clipped_readings"))
+      r.clipped = clipCountsFromJson(j["clipped_readings"].dump());
     Rng::State e{}, p{};
     for (std::size_t i = 0; i < 4; ++i) {
       e[i] = j.at("explore_rng").at(i).get<std::uint64_t>();

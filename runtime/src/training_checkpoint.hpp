@@ -38,6 +38,7 @@ struct LoopState {
   std::int64_t learn_calls = 0;
   std::vector<std::string> progress_names;  // of RoundMetrics::progress
   std::vector<RoundMetrics> rounds;
+  ClipCounts clipped;  // the run's readings outside their bounds so far
 };
 
 /// The names qplan's `train` writes into its folder (for --overwrite).

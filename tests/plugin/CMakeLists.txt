@@ -89,6 +89,9 @@ target_include_directories(qplan_test_plugin_grid_drift_without_grid BEFORE PRIV
 qplan_test_plugin(straight_ahead SOURCES test_plugins/straight_ahead_policy.cpp)
 # A sensor that reads NaN on some poses: check-plugin must refuse it.
 qplan_test_plugin(nan_sensor SOURCES test_plugins/nan_sensor.cpp)
+# The same sensor with readings outside their declared bounds: warned about and counted.
+qplan_test_plugin(overrange_sensor SOURCES test_plugins/nan_sensor.cpp
+  DEFINITIONS TEST_SENSOR_OVERRANGE)
 # Not a shared object at all: list() must skip it, create() must say why.
 file(MAKE_DIRECTORY ${QPLAN_TEST_PLUGIN_OUTPUT_DIR})
 file(WRITE ${QPLAN_TEST_PLUGIN_OUTPUT_DIR}/qplan_not_elf.so "this is not an ELF file\n")
@@ -182,6 +185,8 @@ qplan_test(test_cli_inputs SOURCES test_cli_inputs.cpp LIBS nlohmann_json::nlohm
 add_dependencies(test_cli_inputs ${QPLAN_RUNTIME_TARGETS})
 qplan_test(test_cli_paths SOURCES test_cli_paths.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_cli_paths ${QPLAN_RUNTIME_TARGETS})
+qplan_test(test_cli_clipping SOURCES test_cli_clipping.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(test_cli_clipping qplan_test_plugins ${QPLAN_RUNTIME_TARGETS})
 if(TARGET qplan_bench)
   # `qplan plan`; the test decodes its PNG with libpng.
   find_package(PNG REQUIRED)
@@ -247,6 +252,12 @@ if(Python3_Interpreter_FOUND)
     COMMAND ${Python3_EXECUTABLE} ${resume_check} --qplan $<TARGET_FILE:qplan> --seed 3
             --config ${PROJECT_SOURCE_DIR}/tests/plugin/data/tabular_empty.yaml
             --work ${work}/../resume/tabular ${tiny} --set training.episodes=200)
+  # Clipped readings (a goal_distance bound of 5 cells) are counted across resumes.
+  add_test(NAME resume.clipped_readings
+    COMMAND ${Python3_EXECUTABLE} ${resume_check} --qplan $<TARGET_FILE:qplan> --seed 5
+            --config ${PROJECT_SOURCE_DIR}/configs/paper/empty.yaml --work ${work}/../resume/clipped
+            ${tiny} --set replay.capacity=2000 --set environment.sensor.goal_distance_max=5
+            --expect-clipped)
   add_test(NAME resume.curriculum
     COMMAND ${Python3_EXECUTABLE} ${resume_check} --qplan $<TARGET_FILE:qplan> --seed 4
             --mode curriculum --config ${PROJECT_SOURCE_DIR}/configs/paper/curriculum.yaml
@@ -257,7 +268,7 @@ if(Python3_Interpreter_FOUND)
             --work ${work}/../run_folder ${tiny})
   qplan_test_timeout(timeout 300)
   set_tests_properties(resume.double_bp_q_per resume.double_bp_q_uniform resume.double_q_tabular
-                       resume.curriculum run_folder.rules PROPERTIES TIMEOUT ${timeout})
+                       resume.clipped_readings resume.curriculum run_folder.rules PROPERTIES TIMEOUT ${timeout})
 else()
   message(WARNING "python3 not found: verify_episodes tests are not registered")
 endif()

@@ -104,6 +104,8 @@ def main():
     p.add_argument("--kills", type=int, default=3)
     p.add_argument("--set", action="append", default=[])
     p.add_argument("--stage", action="append", default=[], help="curriculum: only this stage")
+    p.add_argument("--expect-clipped", action="store_true",
+                   help="the run's summary.json must count clipped readings (their resume is checked)")
     args = p.parse_args()
 
     shutil.rmtree(args.work, ignore_errors=True)
@@ -117,6 +119,11 @@ def main():
     os.rename(args.out, reference)  # the same --out for both runs: paths in summary.json match
     expected = {os.path.relpath(f, reference): normalised(f) for f in run_folders(reference, args.mode)}
     print("uninterrupted run: %.2f s, %d run folder(s)" % (duration, len(expected)))
+    if args.expect_clipped:
+        for folder in run_folders(reference, args.mode):
+            with open(os.path.join(folder, "summary.json"), encoding="utf-8") as f:
+                if not json.load(f)["clipped_readings"]:
+                    sys.exit("resume_check: %s/summary.json counts no clipped readings" % folder)
 
     rng = random.Random(args.seed)
     interrupted = 0

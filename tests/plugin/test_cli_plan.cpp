@@ -387,3 +387,50 @@ TEST(CliPlan, OutMustBeEmptyUnlessOverwritingAnEarlierPlan) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(CliPlan, AnApproximateLearnedPlanSaysWhyThePolicyStoppedAndWhatItClipped) {
+  const TempDir tmp("qplan_plan_stop");
+  // The dense stage's policy on a 32x32 room: the goal is 41 cells away,
+  // beyond the sensor's goal_distance bound of 30, and the policy stops
+  // short (a dead end: its mask allows nothing).
+  const RunResult r = runQplan({"plan", kRoom, "--start", "1.5,1.5", "--goal", "30.5,30.5",
+                                "--planner", "policy", "--config", kStage + "config.yaml",
+                                "--weights", kStage + "weights.qpw", "--out", tmp.file("blocked")});
+  ASSERT_EQ(r.exit_code, 0) << describe(r);
+  const nlohmann::json j = readJson(tmp.file("blocked") + "/path.json");
+  ASSERT_EQ(j["outcome"], "approximate") << j.dump();
+  EXPECT_EQ(j["stop_reason"]["code"], "mask_blocked");
+  EXPECT_CONTAINS(r.out, "plan: approximate (the action mask allowed no action)");
+  EXPECT_GT(j["clipped_readings"]["goal_distance"].get<long>(), 0) << j.dump();
+  EXPECT_CONTAINS(r.err,
+                  "planner 'policy': feature 3 'goal_distance' read 41.0122, above its "
+                  "declared bound 30, at pose (1.5, 1.5, yaw 0.7854)");
+  EXPECT_EQ(verify(tmp.file("blocked") + "/path.json").first, 0);
+
+  // A bench entry with a step limit of 4: the same rollout stops at it.
+  const std::string bench = tmp.file("short.yaml");
+  writeFile(bench, "planners:\n  Short:\n    type: policy\n    config: " + kStage +
+                       "config.yaml\n    weights: " + kStage + "weights.qpw\n    max_steps: 4\n");
+  const RunResult limited =
+      runQplan({"plan", kRoom, "--start", "1.5,1.5", "--goal", "30.5,30.5", "--bench-config", bench,
+                "--planner", "Short", "--out", tmp.file("limited")});
+  ASSERT_EQ(limited.exit_code, 0) << describe(limited);
+  const nlohmann::json l = readJson(tmp.file("limited") + "/path.json");
+  EXPECT_EQ(l["outcome"], "approximate");
+  EXPECT_EQ(l["stop_reason"]["code"], "max_steps");
+  EXPECT_CONTAINS(limited.out,
+                  "(the policy used its step limit (max_steps 4) before reaching the "
+                  "goal)");
+
+  // Planners that are not learned have no stop reason and count nothing.
+  const RunResult astar = runQplan({"plan", kRoom, "--start", "1.5,1.5", "--goal", "30.5,30.5",
+                                    "--planner", "grid_astar", "--out", tmp.file("astar")});
+  ASSERT_EQ(astar.exit_code, 0) << describe(astar);
+  const nlohmann::json a = readJson(tmp.file("astar") + "/path.json");
+  EXPECT_FALSE(a.contains("stop_reason"));
+  EXPECT_FALSE(a.contains("clipped_readings"));
+}
+
+}  // namespace

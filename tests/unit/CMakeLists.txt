@@ -11,3 +11,5 @@ qplan_test(test_state_file SOURCES test_state_file.cpp)
 qplan_test(test_input_bounds SOURCES test_input_bounds.cpp LIBS qplan::maps)
 target_include_directories(test_input_bounds PRIVATE ${PROJECT_SOURCE_DIR}/tests/plugin)
 qplan_test(test_file_io SOURCES test_file_io.cpp LIBS qplan::runtime)
+# Readings outside their bounds: core's counter and the runtime's warnings.
+qplan_test(test_clipped_readings SOURCES test_clipped_readings.cpp LIBS qplan::runtime qplan_alloc_counter)

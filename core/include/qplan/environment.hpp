@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <limits>
 
+#include "qplan/clipped_readings.hpp"
 #include "qplan/params.hpp"
 #include "qplan/plugin.hpp"
 #include "qplan/sensor.hpp"
@@ -75,6 +76,11 @@ class Environment : public PluginBase {
   /// returns all NaN. Grid environments also implement GridEpisodeSource
   /// (qplan/grid/grid_episode.hpp, libqplan_grid), which core does not know.
   virtual EpisodeMetrics episodeMetrics(bool with_optimum) const;
+  /// The readings outside their declared bounds in every observation reset()
+  /// and step() returned since configure(), indexed like observationSpace()
+  /// (qplan/clipped_readings.hpp); the host warns and counts from it. The
+  /// default, nullptr, counts nothing. Valid while the environment lives.
+  virtual const ClippedReadings* clippedReadings() const;
 };
 
 }  // namespace qplan

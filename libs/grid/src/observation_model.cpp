@@ -129,6 +129,7 @@ void ObservationModel::configure(Params& environment, PluginPtr<Sensor> sensor) 
   augmenters_ = std::move(augmenters);
   raw_.resize(space_.dim());
   obs_.resize(space_.dim());
+  clipped_.reset(space_.dim());
   resetEpisode();
 }
 
@@ -183,6 +184,7 @@ void ObservationModel::senseAndNormalize(const WorldQuery& world, const GridPose
       offset += augmenter->dim();
     }
   }
+  clipped_.record(raw_, space_, world_pose);
   normalizeInto(raw_, space_, obs_);
   mask_ = ActionMask::all(actionCount());
   if (masks_.needsReading()) {

@@ -1,7 +1,18 @@
-// A sensor that is valid except for one thing: feature 1 ("goal_bearing") is
-// NaN whenever the robot faces west-ish (cos(yaw) < -0.5). `qplan
-// check-plugin nan_sensor` must refuse it, naming the check, the feature and
-// the value (tests/plugin/test_cli.cpp).
+// A sensor that is valid except for one thing, compiled into two test
+// plugins (tests/plugin/CMakeLists.txt):
+//   nan_sensor        feature 1 ("goal_bearing") is NaN whenever the robot
+//                     faces west-ish (cos(yaw) < -0.5). `qplan check-plugin
+//                     nan_sensor` must refuse it, naming the check, the feature
+//                     and the value (tests/plugin/test_cli_plugins.cpp).
+//   overrange_sensor  (TEST_SENSOR_OVERRANGE) readings leave the declared
+//                     bounds on ordinary grid tasks: feature 3
+//                     ("goal_distance") is not clamped to its bound
+//                     `goal_range` (default 4 cells), and feature 2
+//                     ("heading_cos", cos(yaw) rounded to 1e-12) has the
+//                     bounds [0, 1], so it reads below them facing west-ish.
+//                     Normalisation clips both; train, eval and plan warn
+//                     once per feature and count them
+//                     (tests/plugin/test_cli_clipping.cpp).
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -15,13 +26,21 @@ namespace qplan_test {
 class NanSensor final : public qplan::Sensor {
  public:
   void configure(qplan::Params& params) override {
+#ifdef TEST_SENSOR_OVERRANGE
+    goal_range_ = params.getDoubleIn("goal_range", 1.0, 1e6, 4.0);
+#else
     spare_ = params.getDoubleIn("value", 0.0, 1.0, 0.5);
+#endif
   }
   qplan::SensorSpec spec() const override {
     qplan::SensorSpec s;
     s.features.low = Eigen::Vector4d(0.0, -M_PI, 0.0, 0.0);
-    s.features.high = Eigen::Vector4d(kRange, M_PI, 1.0, kGoalRange);
+    s.features.high = Eigen::Vector4d(kRange, M_PI, 1.0, goal_range_);
+#ifdef TEST_SENSOR_OVERRANGE
+    s.features.names = {"obstacle_ahead", "goal_bearing", "heading_cos", "goal_distance"};
+#else
     s.features.names = {"obstacle_ahead", "goal_bearing", "spare", "goal_distance"};
+#endif
     s.roles[qplan::feature_role::kObstacleDistance] = {0};
     s.roles[qplan::feature_role::kGoalBearing] = {1};
     s.roles[qplan::feature_role::kGoalDistance] = {3};
@@ -43,19 +62,35 @@ class NanSensor final : public qplan::Sensor {
         to_goal.norm() > 0.0
             ? std::remainder(std::atan2(to_goal.y(), to_goal.x()) - pose.yaw, 2.0 * M_PI)
             : 0.0;
+#ifdef TEST_SENSOR_OVERRANGE
+    out(1) = bearing;
+    // Rounded, so that facing north or south (cos(±pi/2) = ±6e-17) reads 0.
+    out(2) = std::round(std::cos(pose.yaw) * 1e12) / 1e12;
+    out(3) = to_goal.norm() / world.resolution();  // not clamped to goal_range_
+#else
     out(1) = std::cos(pose.yaw) < -0.5 ? std::numeric_limits<double>::quiet_NaN()
                                        : std::clamp(bearing, -M_PI, M_PI);
     out(2) = spare_;
-    out(3) = std::min(to_goal.norm() / world.resolution(), kGoalRange);
+    out(3) = std::min(to_goal.norm() / world.resolution(), goal_range_);
+#endif
   }
 
  private:
   static constexpr double kRange = 3.0;
-  static constexpr double kGoalRange = 30.0;
+#ifdef TEST_SENSOR_OVERRANGE
+  double goal_range_ = 4.0;
+#else
+  double goal_range_ = 30.0;
   double spare_ = 0.5;
+#endif
 };
 
 }  // namespace qplan_test
 
+#ifdef TEST_SENSOR_OVERRANGE
+QPLAN_REGISTER_PLUGIN(qplan_test::NanSensor, qplan::Sensor, "overrange_sensor", "0.0.1",
+                      "test: goal_distance and heading_cos read outside their bounds")
+#else
 QPLAN_REGISTER_PLUGIN(qplan_test::NanSensor, qplan::Sensor, "nan_sensor", "0.0.1",
                       "test: feature goal_bearing is NaN when facing west")
+#endif

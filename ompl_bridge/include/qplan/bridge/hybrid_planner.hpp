@@ -30,6 +30,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include <ompl/base/Planner.h>
@@ -65,6 +66,16 @@ struct HybridSettings {
 /// Cuts a path into points every `spacing` map units of arc length (in the
 /// xy plane), ending with its last state's position.
 std::vector<Eigen::Vector2d> cutPath(const ompl::geometric::PathGeometric& path, double spacing);
+
+/// Why the last HybridPlanner solve ended.
+enum class HybridEnd {
+  None,
+  Goal,
+  GlobalPlanFailed,  ///< a global plan was not exact (Report::global_status)
+  LocalGaveUp,       ///< every plan's last waypoint failed, re-plans spent (Report::local_end)
+  Terminated,        ///< the termination condition fired
+};
+const char* toString(HybridEnd end);
 
 /// A world to plan on: its SpaceInformation and, when it is a grid, the grid
 /// (null otherwise; grid planners need it).
@@ -126,8 +137,15 @@ class HybridPlanner : public ompl::base::Planner, public ReportsExecution {
     double global_seconds = 0.0;      ///< in global planning and simplification
     double local_seconds = 0.0;       ///< in local policy steps
     std::uint64_t global_checks = 0;  ///< collision checks of the global plans' worlds
+    HybridEnd end = HybridEnd::None;
+    std::string global_status;  ///< the last global plan's OMPL status
+    /// Why the local policy last gave up on a waypoint: "blocked", "deadlock"
+    /// or "step_budget" ("" when it never did).
+    std::string local_end;
   };
   const Report& lastReport() const { return report_; }
+  /// The local stepper's observation model.
+  const grid::ObservationModel& observationModel() const;
   ExecutionStats executionStats() const override {
     return {report_.global_plans, report_.global_seconds, report_.local_seconds,
             report_.global_checks};

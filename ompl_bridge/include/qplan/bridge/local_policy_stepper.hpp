@@ -142,6 +142,8 @@ class LocalPolicyStepper {
 
   const PolicyPlannerConfig& config() const { return config_; }
   const ompl::base::SpaceInformationPtr& spaceInformation() const { return si_; }
+  /// The stepper's observation model (configured from the policy's config).
+  const grid::ObservationModel& observationModel() const;
 
  private:
   ompl::base::SpaceInformationPtr si_;

@@ -6,6 +6,7 @@
 
 #include "qplan/environment.hpp"
 #include "qplan/policy.hpp"
+#include "qplan/runtime/clip_watch.hpp"
 #include "qplan/task_seeds.hpp"
 
 namespace qplan::app {
@@ -24,6 +25,7 @@ struct EvalReport {
   double path_ratio_max = 0.0;
   double path_steps_ratio_mean = 0.0;  // steps / fewest possible steps, over successes
   double wall_seconds = 0.0;
+  ClipCounts clipped;  // readings outside their bounds in these episodes' observations
 };
 
 /// Greedy evaluation with deadlock detection on tasks taskSeed(stream,
@@ -31,9 +33,13 @@ struct EvalReport {
 /// (map, corner_cutting, start, goal, actions, poses, outcome) that an outside
 /// checker can replay.
 /// `path_metrics` false skips the optimal-path search (evaluation curves
-/// during training only need the success rate).
+/// during training only need the success rate). Readings outside their bounds
+/// are counted into the report and warned about after each episode: through
+/// `clip_watch` (the run's, which must watch `env`) when given, else once
+/// per feature of this call.
 EvalReport evaluate(Environment& env, Policy& policy, TaskStream stream, std::uint32_t run_seed,
-                    long episodes, std::ostream* dump = nullptr, bool path_metrics = true);
+                    long episodes, std::ostream* dump = nullptr, bool path_metrics = true,
+                    ClipWatch* clip_watch = nullptr);
 
 /// The JSON object `qplan eval --json` prints.
 std::string toJson(const EvalReport& report);

@@ -13,7 +13,8 @@
 //      (`memory_patch_radius`, grid::writeVisitedPatch), then every feature
 //      augmenter listed in `augmenters` (qplan/grid/feature_augmenter.hpp),
 //      in list order;
-//   3. normalizeInto(raw, observationSpace()) (paper eq. 4);
+//   3. normalizeInto(raw, observationSpace()) (paper eq. 4), counting the raw
+//      values outside their bounds (clippedReadings());
 //   4. the action mask, the intersection of the configured modes (`mask`):
 //      table1 (the rules table read from `rules_file`), sensor_rule (both on
 //      the sensor's feature_role::kBlockedAction readings), motion_valid and
@@ -32,6 +33,7 @@
 #include <vector>
 
 #include "qplan/action_mask.hpp"
+#include "qplan/clipped_readings.hpp"
 #include "qplan/grid/action_masks.hpp"
 #include "qplan/grid/feature_augmenter.hpp"
 #include "qplan/grid/grid_map.hpp"
@@ -141,6 +143,9 @@ class ObservationModel {
   const Eigen::VectorXd& observation() const { return obs_; }
   /// Legal actions at the last observed pose.
   const ActionMask& mask() const { return mask_; }
+  /// The raw values outside observationSpace()'s bounds (which normalisation
+  /// clipped) of every observation since configure().
+  const ClippedReadings& clippedReadings() const { return clipped_; }
 
  private:
   /// Steps 1-3 and the reading masks (table1, sensor_rule) of step 4.
@@ -166,6 +171,7 @@ class ObservationModel {
 
   Eigen::VectorXd raw_, obs_;
   ActionMask mask_;
+  ClippedReadings clipped_;
 };
 
 }  // namespace qplan::grid
