@@ -6,7 +6,7 @@
 # sweep_commands.hpp), none of which needs OMPL. Talks to
 # plugins through core's interfaces only; libqplan_grid is used privately, for
 # the grid fields of episode dumps.
-add_library(qplan_runtime SHARED src/clip_watch.cpp src/components.cpp src/curriculum.cpp src/episode_dump.cpp src/output_names.cpp
+add_library(qplan_runtime SHARED src/clip_watch.cpp src/components.cpp src/sha256.cpp src/curriculum.cpp src/episode_dump.cpp src/output_names.cpp
                                  src/evaluation.cpp src/process.cpp src/run_folder.cpp src/training.cpp
                                  src/training_checkpoint.cpp src/training_metrics.cpp src/merge.cpp src/merge_table.cpp src/sweep.cpp
                                  src/sweep_commands.cpp src/sweep_file.cpp src/sweep_record.cpp)

@@ -86,8 +86,9 @@ int runEval(const std::string& config_path, const std::vector<std::string>& over
             const std::string& dump_path) {
   Params config = loadWithOverrides(config_path, overrides);
   PluginLoader loader;
-  auto env = app::makeEnvironment(loader, config.child("environment"));
-  auto policy = app::makePolicy(loader, config.child("policy"), *env, 0);
+  app::LoadedPlugins plugins;
+  auto env = app::makeEnvironment(loader, config.child("environment"), &plugins);
+  auto policy = app::makePolicy(loader, config.child("policy"), *env, 0, &plugins);
   if (!weights.empty()) {
     policy->load(weights);
   } else if (policy->specs().needs_weights) {
@@ -104,7 +105,7 @@ int runEval(const std::string& config_path, const std::vector<std::string>& over
                                     dump ? &dump->stream() : nullptr);
   if (dump) dump->commit();
   if (json) {
-    std::printf("%s\n", app::toJson(report).c_str());
+    std::printf("%s\n", app::toJson(report, plugins).c_str());
   } else {
     std::printf("success %.1f%% [%.1f, %.1f] on %ld tasks; path ratio %.3f; %.2f s\n",
                 100 * report.success_rate, 100 * report.success_ci95[0],

@@ -11,6 +11,7 @@
 #include "qplan/errors.hpp"
 #include "qplan/runtime/components.hpp"
 #include "qplan/runtime/process.hpp"
+#include "qplan/runtime/sha256.hpp"
 
 namespace fs = std::filesystem;
 
@@ -22,8 +23,9 @@ namespace {
 /// train`'s summary.json format.
 nlohmann::json pluginsOf(const bridge::LoadedPolicy& policy) {
   LoadedPlugins loaded;
-  for (const auto& p : policy.plugins()) loaded.push_back({p.role, p.info});
-  return nlohmann::json::parse(toJson(loaded));
+  for (const auto& p : policy.plugins())
+    loaded.push_back({p.role, p.info, sha256OfFile(p.info.path)});
+  return nlohmann::json::parse(toJson(loaded, true));
 }
 
 nlohmann::json summaryHeader(const BenchConfig& config) {

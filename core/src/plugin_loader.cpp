@@ -218,8 +218,10 @@ PluginScan PluginLoader::scan() const {
     for (const auto& file : pluginFilesIn(dir)) {
       const std::string name = nameOfFile(file);
       const auto [it, first] = winner.try_emplace(name, file);
+      std::string declared;
       try {
         PluginInfo info = inspect(file);
+        declared = info.name;
         // The file name decides the lookup; a file declaring another name is unusable.
         if (info.name != name)
           throw PluginSymbolError("named '" + name + "' on disk but declares itself '" + info.name +
@@ -231,7 +233,7 @@ PluginScan PluginLoader::scan() const {
       } catch (const PluginError& e) {
         std::string reason = e.what();
         if (!first) reason += " (shadowed by " + it->second + " anyway)";
-        out.failures.push_back({file, reason});
+        out.failures.push_back({file, reason, declared});
       }
     }
   return out;
@@ -261,11 +263,21 @@ std::string PluginLoader::findFile(const std::string& name) const {
       const fs::path candidate = fs::path(dir) / (kFilePrefix + name + kFileSuffix);
       if (entryExists(candidate)) return candidate.string();
     }
+  const PluginScan found = scan();
   std::string available;
-  for (const auto& info : list()) available += "\n  " + info.name + " (" + info.kind + ")";
+  for (const auto& info : found.plugins) available += "\n  " + info.name + " (" + info.kind + ")";
+  // A file that declares the name under another file name is never found by it.
+  std::string misnamed;
+  for (const auto& f : found.failures)
+    if (valid && f.declared_name == name)
+      misnamed += "; " + f.path + " declares the name '" + name +
+                  "', but plugins are found by file name (qplan_<name>.so): rename it " +
+                  kFilePrefix + name + kFileSuffix + ", or build it with qplan_add_plugin(NAME " +
+                  name + " ...)";
   std::string dirs;
   for (const auto& d : search_path_) dirs += (dirs.empty() ? "" : ":") + d;
   throw PluginNotFoundError("no plugin named '" + name + "' on the search path [" + dirs + "]" +
+                            misnamed +
                             (available.empty() ? std::string("; no plugins found at all")
                                                : "; available plugins:" + available));
 }
@@ -278,7 +290,10 @@ PluginLoader::Opened PluginLoader::open(const std::string& name, const std::stri
   lib->setInfo(info);
   if (info.name != name)
     throw PluginSymbolError(path + " is named '" + name + "' on disk but declares itself '" +
-                            info.name + "'");
+                            info.name + "'; a plugin file must declare the name it is named for " +
+                            "(qplan_<name>.so): rebuild it with the name its " +
+                            "QPLAN_REGISTER_PLUGIN declares, or rename it " + kFilePrefix +
+                            info.name + kFileSuffix);
   if (info.kind != kind)
     throw PluginKindError("plugin '" + name + "' (" + path + ") is a " + info.kind + ", but a " +
                           kind + " was asked for here");

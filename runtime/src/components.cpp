@@ -6,6 +6,8 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "qplan/runtime/sha256.hpp"
+
 namespace qplan::app {
 
 namespace {
@@ -49,7 +51,10 @@ PluginPtr<Interface> load(const PluginLoader& loader, Params& section, const std
   auto object = withLocation(section, [&] { return loader.create<Interface>(name); });
   warnIfShadowing(loader, name);
   if (loaded)
-    if (auto info = PluginLoader::provenance(object)) loaded->push_back({role, std::move(*info)});
+    if (auto info = PluginLoader::provenance(object)) {
+      std::string sha256 = sha256OfFile(info->path);
+      loaded->push_back({role, std::move(*info), std::move(sha256)});
+    }
   return object;
 }
 
@@ -100,16 +105,19 @@ PluginPtr<ReplayBuffer> makeReplay(const PluginLoader& loader, Params section, i
   return replay;
 }
 
-std::string toJson(const LoadedPlugins& loaded) {
+std::string toJson(const LoadedPlugins& loaded, bool with_sha256) {
   nlohmann::json list = nlohmann::json::array();
-  for (const auto& p : loaded)
-    list.push_back({{"role", p.role},
-                    {"name", p.info.name},
-                    {"kind", p.info.kind},
-                    {"version", p.info.version},
-                    {"abi", p.info.abi_version},
-                    {"interface_hash", p.info.interface_hash},
-                    {"path", p.info.path}});
+  for (const auto& p : loaded) {
+    nlohmann::json entry{{"role", p.role},
+                         {"name", p.info.name},
+                         {"kind", p.info.kind},
+                         {"version", p.info.version},
+                         {"abi", p.info.abi_version},
+                         {"interface_hash", p.info.interface_hash},
+                         {"path", p.info.path}};
+    if (with_sha256) entry["sha256"] = p.sha256;
+    list.push_back(std::move(entry));
+  }
   return list.dump();
 }
 

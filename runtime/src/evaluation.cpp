@@ -154,4 +154,10 @@ std::string toJson(const EvalReport& r) {
   return j.dump();
 }
 
+std::string toJson(const EvalReport& report, const LoadedPlugins& loaded) {
+  nlohmann::json j = nlohmann::json::parse(toJson(report));
+  j["plugins"] = nlohmann::json::parse(toJson(loaded, true));
+  return j.dump();
+}
+
 }  // namespace qplan::app

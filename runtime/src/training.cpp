@@ -380,7 +380,7 @@ TrainingResult trainInto(TrainingSetup& setup, const Params& config, const std::
   summary["test"] = nlohmann::json::parse(toJson(result.test));
   summary["test_seed"] = schedule.test_seed;
   summary["weights"] = weights_path;
-  summary["plugins"] = nlohmann::json::parse(toJson(setup.plugins));
+  summary["plugins"] = nlohmann::json::parse(toJson(setup.plugins, true));
   // Training, evaluation-curve and test observations (the test's alone: test).
   summary["clipped_readings"] = nlohmann::json::parse(toJson(clips.counts()));
   writeFileAtomically((out / "summary.json").string(), summary.dump(2) + "\n");

@@ -15,6 +15,7 @@
 
 #include "qplan/bench/bench.hpp"
 #include "qplan/errors.hpp"
+#include "qplan/runtime/sha256.hpp"
 
 namespace fs = std::filesystem;
 using namespace qplan;
@@ -145,6 +146,10 @@ TEST(BenchApp, WritesEveryOutputAndTheDatabaseConverts) {
       EXPECT_TRUE(fs::exists(p["path"].get<std::string>())) << p.dump();
       EXPECT_FALSE(p["interface_hash"].get<std::string>().empty()) << p.dump();
       EXPECT_GT(p["abi"].get<int>(), 0) << p.dump();
+      // The file's SHA-256 when it was loaded (sha256.hpp; the file is unchanged).
+      EXPECT_EQ(p["sha256"].get<std::string>(),
+                qplan::app::sha256OfFile(p["path"].get<std::string>()))
+          << p.dump();
     }
   }
 

@@ -187,6 +187,8 @@ qplan_test(test_cli_paths SOURCES test_cli_paths.cpp LIBS nlohmann_json::nlohman
 add_dependencies(test_cli_paths ${QPLAN_RUNTIME_TARGETS})
 qplan_test(test_cli_clipping SOURCES test_cli_clipping.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_cli_clipping qplan_test_plugins ${QPLAN_RUNTIME_TARGETS})
+qplan_test(test_cli_records SOURCES test_cli_records.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(test_cli_records ${QPLAN_RUNTIME_TARGETS})
 if(TARGET qplan_bench)
   # `qplan plan`; the test decodes its PNG with libpng.
   find_package(PNG REQUIRED)

@@ -241,8 +241,18 @@ TEST(PluginLoader, MisnamedPluginIsRejectedNamingBothNames) {
   const std::string msg = messageOf<PluginSymbolError>([&] { loader.create<Sensor>("misnamed"); });
   EXPECT_CONTAINS(msg, "misnamed");
   EXPECT_CONTAINS(msg, "something_else");
-  // Nor can it be reached under the name it declares: files are found by name.
-  EXPECT_THROW(loader.create<Sensor>("something_else"), PluginNotFoundError);
+  EXPECT_CONTAINS(msg, "rename it qplan_something_else.so");
+  // Nor can it be reached under the name it declares: files are found by
+  // name, and the lookup says which file declares it under another file name.
+  const std::string missing =
+      messageOf<PluginNotFoundError>([&] { loader.create<Sensor>("something_else"); });
+  EXPECT_CONTAINS(missing, "no plugin named 'something_else'");
+  EXPECT_CONTAINS(missing, testPluginFile("misnamed") + " declares the name 'something_else'");
+  EXPECT_CONTAINS(missing, "rename it qplan_something_else.so");
+  // A name no file declares has no such hint.
+  const std::string unknown =
+      messageOf<PluginNotFoundError>([&] { loader.create<Sensor>("nobody_declares_this"); });
+  EXPECT_EQ(unknown.find("declares the name"), std::string::npos) << unknown;
 }
 
 TEST(PluginLoader, ConfigureThatThrowsBecomesPluginConfigureError) {

@@ -13,3 +13,4 @@ target_include_directories(test_input_bounds PRIVATE ${PROJECT_SOURCE_DIR}/tests
 qplan_test(test_file_io SOURCES test_file_io.cpp LIBS qplan::runtime)
 # Readings outside their bounds: core's counter and the runtime's warnings.
 qplan_test(test_clipped_readings SOURCES test_clipped_readings.cpp LIBS qplan::runtime qplan_alloc_counter)
+qplan_test(test_sha256 SOURCES test_sha256.cpp LIBS qplan::runtime)

@@ -38,6 +38,9 @@ struct PluginScan {
   struct Failure {
     std::string path;
     std::string reason;
+    /// The name the file's descriptor declares, when it could be read (a
+    /// file named for one plugin that declares another).
+    std::string declared_name;
   };
   std::vector<Failure> failures;
 };
@@ -46,7 +49,9 @@ struct PluginScan {
 /// QPLAN_PLUGIN_PATH (colon-separated), then pluginDirectory() (data_files.hpp:
 /// qplan/plugins beside the loaded libqplan_core, in the build tree as in an
 /// installed prefix). The current directory is never searched
-/// implicitly. Plugin files are named qplan_<name>.so.
+/// implicitly. Plugin files are named qplan_<name>.so: the file name decides
+/// the lookup, and a file must declare the name it is named for (a name not
+/// found says which files declare it under another file name).
 /// Thread safety: create() may be called concurrently.
 class PluginLoader {
  public:

@@ -13,8 +13,9 @@ namespace qplan::app {
 
 /// Which file a plugin of a run came from, for the run's outputs.
 struct LoadedPlugin {
-  std::string role;  // config section: "environment", "environment.sensor", "policy", "replay"
-  PluginInfo info;   // name, kind, version, ABI, interface hash, resolved path
+  std::string role;    // config section: "environment", "environment.sensor", "policy", "replay"
+  PluginInfo info;     // name, kind, version, ABI, interface hash, resolved path
+  std::string sha256;  // of the file when it was loaded (sha256.hpp)
 };
 using LoadedPlugins = std::vector<LoadedPlugin>;
 
@@ -29,7 +30,9 @@ PluginPtr<ReplayBuffer> makeReplay(const PluginLoader& loader, Params section, i
                                    LoadedPlugins* loaded = nullptr);
 
 /// `loaded` as a JSON array text: [{"role", "name", "kind", "version", "abi",
-/// "interface_hash", "path"}, ...].
-std::string toJson(const LoadedPlugins& loaded);
+/// "interface_hash", "path"}, ...], with "sha256" too when `with_sha256`
+/// (summary.json and eval --json; run.json leaves it out, so that a rebuilt
+/// plugin of the same version still resumes a run).
+std::string toJson(const LoadedPlugins& loaded, bool with_sha256 = false);
 
 }  // namespace qplan::app

@@ -7,6 +7,7 @@
 #include "qplan/environment.hpp"
 #include "qplan/policy.hpp"
 #include "qplan/runtime/clip_watch.hpp"
+#include "qplan/runtime/components.hpp"
 #include "qplan/task_seeds.hpp"
 
 namespace qplan::app {
@@ -41,7 +42,10 @@ EvalReport evaluate(Environment& env, Policy& policy, TaskStream stream, std::ui
                     long episodes, std::ostream* dump = nullptr, bool path_metrics = true,
                     ClipWatch* clip_watch = nullptr);
 
-/// The JSON object `qplan eval --json` prints.
+/// The report as a JSON object (summary.json's "test").
 std::string toJson(const EvalReport& report);
+/// The JSON object `qplan eval --json` prints: toJson(report) with
+/// "plugins", the files of `loaded` with their SHA-256.
+std::string toJson(const EvalReport& report, const LoadedPlugins& loaded);
 
 }  // namespace qplan::app
