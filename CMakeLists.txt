@@ -53,6 +53,7 @@ if(QPLAN_BUILD_TESTS)
 endif()
 include(QplanInstall)
 include(QplanData)
+include(QplanBuildInfo)
 
 # Data found through qplan::findDataFile: copied into the build tree's data
 # folder at build time and installed into ${CMAKE_INSTALL_DATADIR}/qplan.

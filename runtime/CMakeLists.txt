@@ -6,11 +6,13 @@
 # sweep_commands.hpp), none of which needs OMPL. Talks to
 # plugins through core's interfaces only; libqplan_grid is used privately, for
 # the grid fields of episode dumps.
-add_library(qplan_runtime SHARED src/clip_watch.cpp src/components.cpp src/sha256.cpp src/curriculum.cpp src/episode_dump.cpp src/output_names.cpp
+add_library(qplan_runtime SHARED src/build_info.cpp src/clip_watch.cpp src/components.cpp src/sha256.cpp src/curriculum.cpp src/episode_dump.cpp src/output_names.cpp
                                  src/evaluation.cpp src/process.cpp src/run_folder.cpp src/training.cpp
                                  src/training_checkpoint.cpp src/training_metrics.cpp src/merge.cpp src/merge_table.cpp src/sweep.cpp
                                  src/sweep_commands.cpp src/sweep_file.cpp src/sweep_record.cpp)
 add_library(qplan::runtime ALIAS qplan_runtime)
+# buildInfo(): the git commit, the compiler, the instruction set (run.json).
+qplan_build_info(qplan_runtime SOURCE_DIR ${PROJECT_SOURCE_DIR})
 target_include_directories(qplan_runtime PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

@@ -30,6 +30,11 @@ if(TARGET qplan_ompl_bridge)
   set_tests_properties(install.out_of_tree PROPERTIES TIMEOUT ${timeout} LABELS install)
 endif()
 
+# The build information run.json records: a new commit recompiles one file.
+add_test(NAME build_info.rebuild
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/build_info/rebuild.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(build_info.rebuild PROPERTIES TIMEOUT ${timeout} SKIP_RETURN_CODE 77)
+
 # Sweep engines (issue #13): the same 4-job sweep run by GNU parallel, and as a
 # Slurm array job on a private one-node cluster that the test starts and
 # stops (tests/slurm/cluster.sh; it fails with the daemons' logs when they

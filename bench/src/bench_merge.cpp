@@ -1,5 +1,6 @@
 #include "qplan/bench/bench_merge.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <memory>
 
@@ -111,6 +112,14 @@ nlohmann::json mergeBenchShards(const std::vector<std::string>& shard_dirs,
   nlohmann::json header;
   for (const char* key : {"config", "seed", "robot_radius_cells", "inputs_hash", "plugins"})
     if (first.contains(key)) header[key] = first[key];
+  // The build the shards ran: one, or each shard's when they differ.
+  nlohmann::json builds = nlohmann::json::array();
+  for (const auto& s : summaries) builds.push_back(s.value("build", nlohmann::json()));
+  if (std::all_of(builds.begin(), builds.end(), [&](const auto& b) { return b == builds[0]; })) {
+    if (!builds[0].is_null()) header["build"] = builds[0];
+  } else {
+    header["build"] = {{"shards", builds}};
+  }
   BenchSummary summary(header);
   std::vector<std::string> logs;
   std::size_t runs = 0, k = 0;  // k: the split's task counter, as in applySelection

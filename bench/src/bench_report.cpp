@@ -9,6 +9,7 @@
 
 #include "qplan/bench/bench_experiments.hpp"
 #include "qplan/errors.hpp"
+#include "qplan/runtime/build_info.hpp"
 #include "qplan/runtime/components.hpp"
 #include "qplan/runtime/process.hpp"
 #include "qplan/runtime/sha256.hpp"
@@ -33,8 +34,12 @@ nlohmann::json summaryHeader(const BenchConfig& config) {
   h["config"] = config.path;
   h["seed"] = config.seed;
   h["robot_radius_cells"] = config.robot_radius;
+  h["build"] = nlohmann::json::parse(buildInfoJson());
   for (const auto& p : config.planners)
-    if (p.policy) h["plugins"][p.name] = pluginsOf(*p.policy);
+    if (p.policy) {
+      h["plugins"][p.name] = pluginsOf(*p.policy);
+      h["build"]["kernel_instruction_set"][p.name] = p.policy->specs().kernel_instruction_set;
+    }
   h["inputs_hash"] = config.inputs_hash;
   if (config.selection.shards > 1) {
     h["shard"] = {{"index", config.selection.shard}, {"count", config.selection.shards}};

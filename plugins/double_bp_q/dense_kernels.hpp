@@ -25,6 +25,8 @@
 #include <cstddef>
 #include <cstring>
 
+#include "qplan/instruction_set.hpp"
+
 namespace qplan::plugins::dense {
 
 // One tile is one vector register of the target: 16 bytes (SSE2, the
@@ -45,15 +47,9 @@ inline constexpr int kRowBlock = 4;
 inline constexpr int kTileBlock = 2;
 // SSE2 has no broadcasting load (AVX's vbroadcastsd is one).
 inline constexpr bool kPackWeights = kTileBytes == 16;
-#if defined(__AVX512F__)
-inline constexpr const char* kIsa = "avx512f";
-#elif defined(__AVX2__)
-inline constexpr const char* kIsa = "avx2";
-#elif defined(__AVX__)
-inline constexpr const char* kIsa = "avx";
-#else
-inline constexpr const char* kIsa = "sse2";
-#endif
+// The instruction set these kernels are compiled for (and so run: there is
+// no run-time dispatch), by the same predefined macros as kTileBytes.
+inline constexpr const char* kIsa = kCompiledInstructionSet;
 
 template <class T>
 struct TileOf;

@@ -47,7 +47,12 @@ class DoubleBpQ final : public Policy, public Learner {
   DoubleBpQ();
   ~DoubleBpQ() override;
   void configure(Params& params, const PolicyContext& context) override;
-  PolicySpecs specs() const override { return PolicySpecs{}; }  // masks, needs weights
+  /// Masks, needs weights; the dense kernels' instruction set (denseKernelIsa).
+  PolicySpecs specs() const override {
+    PolicySpecs s;
+    s.kernel_instruction_set = denseKernelIsa();
+    return s;
+  }
   LearnerSpecs learnerSpecs() const override {
     LearnerSpecs s;
     s.uses_replay = true;

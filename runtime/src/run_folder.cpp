@@ -12,6 +12,7 @@
 #include "qplan/errors.hpp"
 #include "qplan/file_io.hpp"
 #include "qplan/plugin.hpp"
+#include "qplan/runtime/build_info.hpp"
 #include "qplan/version.hpp"
 
 namespace qplan::app {
@@ -152,6 +153,11 @@ RunManifest::RunManifest(std::string dir, const nlohmann::json& fields)
     : dir_(std::move(dir)), impl_(new Impl{fields}) {
   impl_->fields["qplan_version"] = kVersion;
   impl_->fields["plugin_abi"] = kPluginAbiVersion;
+  // What this qplan was built from and with; a caller's "build" keys (the
+  // policy's kernel_instruction_set) are kept beside it.
+  nlohmann::json build = nlohmann::json::parse(buildInfoJson());
+  if (impl_->fields.contains("build")) build.update(impl_->fields["build"]);
+  impl_->fields["build"] = std::move(build);
 }
 
 RunManifest::~RunManifest() {

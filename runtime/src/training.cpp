@@ -444,6 +444,7 @@ TrainingResult train(Params config, const std::string& out_dir, const ProgressFn
   fields["config_hash"] = hashText(config_yaml);
   fields["plugins"] = nlohmann::json::parse(toJson(setup.plugins));
   fields["checkpoint_every"] = setup.schedule.checkpoint_every;
+  fields["build"]["kernel_instruction_set"] = setup.policy->specs().kernel_instruction_set;
   bool resuming = false;
   if (prepareRunFolder(out_dir, options.folder, trainingOutputs())) {
     const nlohmann::json manifest = readManifest(out_dir);

@@ -128,6 +128,14 @@ TEST(BenchApp, WritesEveryOutputAndTheDatabaseConverts) {
   EXPECT_EQ(summary["task_sets"]["dense"]["tasks"], 3);
   EXPECT_GE(summary["task_sets"]["room"]["planners"]["Hybrid"]["success_rate"].get<double>(), 0.75);
 
+  // The build, with the instruction set of each learned planner's kernels.
+  EXPECT_TRUE(summary["build"].contains("git_commit")) << summary["build"].dump();
+  for (const char* planner : {"BPQ", "Hybrid"})
+    EXPECT_EQ(summary["build"]["kernel_instruction_set"][planner],
+              summary["build"]["instruction_set"])
+        << summary["build"].dump();
+  EXPECT_FALSE(summary["build"]["kernel_instruction_set"].contains("GridAStar"));
+
   // Every learned planner records the plugin files it loaded, as `qplan
   // train` does: role, name, kind, version, ABI, interface hash, path.
   ASSERT_TRUE(summary.contains("plugins"));

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <vector>
 
@@ -145,6 +146,24 @@ TEST(BenchShards, FourMergedShardsAreTheSingleProcessRun) {
   EXPECT_EQ(rows[1].rfind("dense,0,", 0), 0u);
   EXPECT_EQ(rows[3].rfind("dense,4,", 0), 0u);
   EXPECT_EQ(rows[5].rfind("room,3,", 0), 0u);
+
+  // The build the shards ran is the merged summary's; shards of different
+  // builds keep each one's (docs/reliability.md, "What a run records").
+  const nlohmann::json build = readJson(b.single + "/summary.json")["build"];
+  ASSERT_TRUE(build.contains("git_commit")) << build.dump();
+  EXPECT_EQ(readJson(merged + "/summary.json")["build"], build);
+  EXPECT_EQ(manifest["build"]["git_commit"], build["git_commit"]);
+  const std::string shard_summary = b.sweep_dir + "/jobs/" + shard0 + "/summary.json";
+  nlohmann::json edited = readJson(shard_summary);
+  edited["build"]["compiler"] = "another compiler";
+  std::ofstream(shard_summary) << edited.dump(2);
+  fs::remove_all(b.sweep_dir + "/merged");
+  const auto remerge = runQplan("merge '" + b.sweep_dir + "'");
+  ASSERT_EQ(remerge.rc, 0) << remerge.output;
+  const nlohmann::json shards = readJson(merged + "/summary.json")["build"]["shards"];
+  ASSERT_EQ(shards.size(), 4u) << shards.dump();
+  EXPECT_EQ(shards[0]["compiler"], "another compiler");
+  EXPECT_EQ(shards[1], build);
 }
 
 TEST(BenchShards, MoreShardsThanTasksAndADamagedShard) {

@@ -1,7 +1,9 @@
 // What a run records about what produced it (docs/reliability.md, "What a
-// run records"), through the qplan binary: the SHA-256 of every plugin file
-// in summary.json and eval --json.
+// run records"), through the qplan binary: run.json's build (git commit,
+// compiler, instruction sets) and the SHA-256 of every plugin file in
+// summary.json and eval --json.
 #include <cstdio>
+#include <regex>
 
 #include "cli_support.hpp"
 
@@ -31,6 +33,41 @@ void expectFileHashes(const nlohmann::json& plugins, const std::string& where) {
     const std::string path = p.at("path");
     EXPECT_EQ(p.at("sha256").get<std::string>(), sha256sum(path)) << where << ": " << path;
   }
+}
+
+TEST_F(Cli, RunJsonRecordsTheBuild) {
+  const std::string out = dir_.file("build_run");
+  trainInto(out);
+  const nlohmann::json manifest = nlohmann::json::parse(readFile(out + "/run.json"));
+  const nlohmann::json& build = manifest.at("build");
+  const std::string commit = build.at("git_commit");
+  const std::string src = shellQuote(QPLAN_SOURCE_DIR);
+  if (firstLineOf("git -C " + src + " rev-parse --show-toplevel").empty()) {
+    EXPECT_EQ(commit, "not a git checkout");
+  } else {
+    // The commit built from (not necessarily HEAD now): a commit of this repository.
+    EXPECT_TRUE(std::regex_match(commit, std::regex("[0-9a-f]{40}"))) << commit;
+    EXPECT_EQ(firstLineOf("git -C " + src + " cat-file -t " + commit), "commit") << commit;
+  }
+  EXPECT_TRUE(build.at("git_modified").is_boolean());
+  EXPECT_TRUE(std::regex_match(build.at("compiler").get<std::string>(),
+                               std::regex("(GNU|Clang) [0-9]+\\..*")))
+      << build.dump();
+  const std::regex isa("sse2|avx|avx2|avx512f|scalar");
+  EXPECT_TRUE(std::regex_match(build.at("instruction_set").get<std::string>(), isa))
+      << build.dump();
+  // double_bp_q's dense kernels, compiled with the same flags as the runtime here.
+  EXPECT_EQ(build.at("kernel_instruction_set"), build.at("instruction_set")) << build.dump();
+  // run.json's plugin list carries no file hash: a rebuilt plugin still resumes.
+  for (const auto& p : manifest.at("plugins")) EXPECT_FALSE(p.contains("sha256")) << p.dump();
+
+  // Tabular Double Q has no such kernels.
+  const std::string tabular = dir_.file("tabular_run");
+  trainInto(tabular, std::string(QPLAN_SOURCE_DIR) + "/tests/plugin/data/tabular_empty.yaml",
+            {"--set", "training.episodes=20", "--set", "training.test_episodes=5"});
+  const nlohmann::json t = nlohmann::json::parse(readFile(tabular + "/run.json"));
+  EXPECT_EQ(t.at("build").at("kernel_instruction_set"), "") << t.dump(2);
+  EXPECT_EQ(t.at("build").at("git_commit"), commit);
 }
 
 TEST_F(Cli, SummaryAndEvalRecordEachPluginFilesSha256) {

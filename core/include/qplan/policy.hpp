@@ -26,6 +26,11 @@ struct PolicySpecs {
   /// save()/load() may then throw PluginError. (The OMPL bridge's planners
   /// still require weights for every policy.)
   bool needs_weights = true;
+  /// The instruction set the policy's numeric kernels are compiled for, and
+  /// so run (qplan/instruction_set.hpp: kCompiledInstructionSet in the
+  /// kernels' own translation unit), e.g. "avx2"; empty for a policy without
+  /// such kernels. Recorded in run.json and bench summaries.
+  std::string kernel_instruction_set;
 };
 
 /// What a policy is configured against.

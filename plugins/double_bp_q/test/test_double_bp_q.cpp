@@ -156,6 +156,7 @@ TEST(DoubleBpQConfigure, DefaultArchitectureAndWrittenBackParams) {
   EXPECT_FALSE(p.has("replace_size") || p.has("epsilon"));
   const PolicySpecs specs = policy->specs();
   EXPECT_TRUE(specs.supports_masks && specs.needs_weights);
+  EXPECT_EQ(specs.kernel_instruction_set, denseKernelIsa());  // what run.json records
   ASSERT_EQ(learnerOf(*policy), static_cast<Learner*>(policy.get()));
   const LearnerSpecs learns = learnerOf(*policy)->learnerSpecs();
   EXPECT_TRUE(learns.uses_replay && learns.uses_importance_weights &&

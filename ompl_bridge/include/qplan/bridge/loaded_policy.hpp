@@ -88,6 +88,8 @@ class LoadedPolicy {
   /// The sensor's and the policy's plugin files, in that order (objects made
   /// in-process have none and are left out).
   const std::vector<Plugin>& plugins() const { return plugins_; }
+  /// The policy's specs (PolicySpecs::kernel_instruction_set for records).
+  PolicySpecs specs() const { return policy_->specs(); }
 
  private:
   LoadedPolicy() = default;
