@@ -54,6 +54,7 @@ endif()
 include(QplanInstall)
 include(QplanData)
 include(QplanBuildInfo)
+include(QplanStarterKit)
 
 # Data found through qplan::findDataFile: copied into the build tree's data
 # folder at build time and installed into ${CMAKE_INSTALL_DATADIR}/qplan.
@@ -98,3 +99,4 @@ if(QPLAN_BUILD_PERF)
   add_subdirectory(perf)
 endif()
 qplan_install_package()
+qplan_install_starter_kit()

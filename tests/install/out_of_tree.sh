@@ -12,15 +12,22 @@
 #    elsewhere (cp -a) and delete the original: everything below uses the copy;
 # 2. `qplan --version`; `qplan plugins` finds the copy's own plugins (relative
 #    to its libqplan_core) with no QPLAN_PLUGIN_PATH;
-# 3. builds examples/out_of_tree/range_sensor, replay_buffer (COMPONENTS
-#    core, with OMPL and Boost made unfindable) and bench_two_planners with
-#    only find_package(qplan) (-DCMAKE_PREFIX_PATH=<copy>);
+# 3. the starter kit: share/qplan/configs (the qplan and paper configs, the
+#    README's minimal config, which must equal the README's), share/qplan/
+#    examples/out_of_tree and bin/qplan-verify-{episodes,paths}; builds the
+#    installed copies of examples/out_of_tree/range_sensor, replay_buffer
+#    (COMPONENTS core, with a poisoned ompl_DIR whose config fails if loaded,
+#    and Boost and FCL unfindable) and bench_two_planners with only
+#    find_package(qplan) (-DCMAKE_PREFIX_PATH=<copy>);
 # 4. `qplan plugins` with QPLAN_PLUGIN_PATH set to both build folders lists
 #    range8 and replay_fifo;
 # 5. trains and evaluates (`qplan eval --json`) a short run with each, and
 #    evaluates once with mask table1 (the default rules table comes from the
 #    copy's share/qplan);
 # 6. plans one PolicyPlanner query (qplan::ompl_bridge) with the range8 weights;
+#    trains the installed minimal config and paper/special.yaml (a base: and
+#    the table1 mask) briefly; replays an eval dump of the replay_fifo run with
+#    bin/qplan-verify-episodes and a `qplan plan` path with bin/qplan-verify-paths;
 # 7. a plugin built against a copy of the installed headers with one edited
 #    struct (a member added to SensorSpec), put ahead of the installed ones on
 #    its include path, is refused at load naming the core interface hash, by
@@ -42,7 +49,6 @@ cxx_flags="${4:-}"
 install_args=()
 case "$build_type" in Debug | RelWithDebInfo) install_args=(--strip) ;; esac
 [[ " $cxx_flags " == *" -g"* ]] && install_args=(--strip)
-examples="$src/examples/out_of_tree"
 
 fail() {
   echo "install.out_of_tree: FAIL: $*" >&2
@@ -73,9 +79,27 @@ for f in lib/cmake/qplan/qplanConfig.cmake lib/cmake/qplan/qplanConfigVersion.cm
   share/qplan/slurm/sweep.sbatch share/qplan/slurm/merge.sbatch \
   include/qplan/version.hpp include/qplan/bridge/policy_planner.hpp \
   include/qplan/bench/bench_config.hpp include/qplan/bench/bench_runner.hpp \
-  lib/cmake/qplan/qplanOmplTargets.cmake; do
+  lib/cmake/qplan/qplanOmplTargets.cmake \
+  share/qplan/configs/minimal.yaml share/qplan/configs/qplan/curriculum.yaml \
+  share/qplan/configs/qplan/dense.yaml share/qplan/configs/paper/curriculum.yaml \
+  share/qplan/configs/paper/special.yaml \
+  share/qplan/examples/out_of_tree/range_sensor/CMakeLists.txt \
+  share/qplan/examples/out_of_tree/replay_buffer/CMakeLists.txt \
+  share/qplan/examples/out_of_tree/bench_two_planners/CMakeLists.txt; do
   [ -f "$copy/$f" ] || fail "$f not installed"
 done
+for f in bin/qplan-verify-episodes bin/qplan-verify-paths; do
+  [ -x "$copy/$f" ] || fail "$f not installed as a command"
+done
+# The starter kit's minimal config is the README's, character for character.
+python3 - "$src/README.md" "$copy/share/qplan/configs/minimal.yaml" <<'PY' || fail "share/qplan/configs/minimal.yaml is not the README's minimal config"
+import re, sys
+readme = open(sys.argv[1], encoding="utf-8").read()
+block = re.search(r"## A minimal config\n.*?```yaml\n(.*?)```", readme, re.S)
+sys.exit(0 if block and block.group(1) == open(sys.argv[2], encoding="utf-8").read() else 1)
+PY
+# Everything below uses the installed examples, not the source tree's.
+examples="$copy/share/qplan/examples/out_of_tree"
 ls "$copy"/lib/libqplan_core.so.* >/dev/null 2>&1 || fail "no versioned libqplan_core.so.* installed"
 ls "$copy"/lib/libqplan_ompl_bridge.so.* >/dev/null 2>&1 || fail "no versioned libqplan_ompl_bridge.so.*"
 ls "$copy"/lib/libqplan_bench.so.* >/dev/null 2>&1 || fail "no versioned libqplan_bench.so.*"
@@ -95,12 +119,17 @@ grep -qx "search path: $copy/lib/qplan/plugins" <<<"$own" ||
   fail "default search path is not the moved prefix's lib/qplan/plugins"
 
 # 3. the examples, with only find_package(qplan): replay_buffer asks for
-# COMPONENTS core, which must not look for OMPL or Boost (both disabled).
+# COMPONENTS core, which must not look for OMPL, Boost or FCL: OMPL's config
+# is poisoned (it fails if anything loads it), Boost and FCL are disabled.
+mkdir -p "$work/poison/ompl"
+echo 'message(FATAL_ERROR "find_package(ompl) was called for a COMPONENTS core project")' \
+  >"$work/poison/ompl/omplConfig.cmake"
 for example in range_sensor replay_buffer bench_two_planners; do
-  step "build examples/out_of_tree/$example against $copy"
+  step "build $examples/$example against $copy"
   no_ompl=()
   [ "$example" = replay_buffer ] &&
-    no_ompl=(-DCMAKE_DISABLE_FIND_PACKAGE_ompl=ON -DCMAKE_DISABLE_FIND_PACKAGE_Boost=ON)
+    no_ompl=(-Dompl_DIR="$work/poison/ompl" -DCMAKE_DISABLE_FIND_PACKAGE_Boost=ON
+      -DCMAKE_DISABLE_FIND_PACKAGE_fcl=ON)
   cmake -S "$examples/$example" -B "$work/build-$example" -G Ninja -DCMAKE_BUILD_TYPE="$build_type" \
     -DCMAKE_CXX_FLAGS="$cxx_flags" -DCMAKE_EXE_LINKER_FLAGS="$cxx_flags" \
     -DCMAKE_MODULE_LINKER_FLAGS="$cxx_flags" -DCMAKE_PREFIX_PATH="$copy" "${no_ompl[@]}" \
@@ -192,6 +221,34 @@ fi
 step "plan_one_query (qplan::ompl_bridge, range8 weights)"
 "$range_dir/plan_one_query" "$examples/range_sensor/train.yaml" \
   "$work/run-range_sensor/weights.qpw" || fail "plan_one_query failed"
+
+# 6b. the starter kit's configs with the installed qplan, and the installed verifiers.
+configs="$copy/share/qplan/configs"
+tiny=(--set training.episodes=20 --set training.start_step=200 --set training.batch_size=32
+  --set training.learn_step=10 --set training.eval_episodes=5
+  --set training.test_episodes=10)
+for config in minimal.yaml paper/special.yaml; do
+  step "qplan train $configs/$config (a short budget)"
+  "$qplan" train "$configs/$config" --out "$work/run-kit-${config//\//-}" --quiet "${tiny[@]}" ||
+    fail "training the installed $config failed"
+done
+step "qplan-verify-episodes (from $copy/bin) on an eval dump of the replay_fifo run"
+"$qplan" eval "$examples/replay_buffer/train.yaml" --weights "$work/run-replay_buffer/weights.qpw" \
+  --episodes 20 --seed 4 --dump-episodes "$work/kit-episodes.jsonl.gz" >/dev/null ||
+  fail "eval --dump-episodes of the replay_fifo run failed"
+verified="$(cd / && "$copy/bin/qplan-verify-episodes" "$work/kit-episodes.jsonl.gz")" ||
+  fail "qplan-verify-episodes rejected the dump: $verified"
+echo "$verified"
+grep -qE "^20 episodes, [1-9][0-9]* successes verified, 0 failed$" <<<"$verified" ||
+  fail "qplan-verify-episodes: unexpected summary '$verified'"
+step "qplan-verify-paths (from $copy/bin) on a qplan plan path"
+"$qplan" plan "$examples/bench_two_planners/room-12.map" --cells --start 1,1 --goal 10,10 \
+  --planner grid_astar --out "$work/kit-plan" >/dev/null || fail "qplan plan on room-12.map failed"
+verified="$(cd / && "$copy/bin/qplan-verify-paths" "$work/kit-plan/path.json")" ||
+  fail "qplan-verify-paths rejected the plan: $verified"
+echo "$verified"
+grep -qx "1 of 1 claimed successes replay" <<<"$verified" ||
+  fail "qplan-verify-paths: unexpected summary"
 
 # 7. edited copies of the installed headers ahead of them on the include path.
 # edited_plugin NAME EDIT: builds range8 from the example's sources against
