@@ -53,6 +53,8 @@ if(QPLAN_BUILD_TESTS)
 endif()
 include(QplanInstall)
 include(QplanData)
+include(QplanBuildInfo)
+include(QplanStarterKit)
 
 # Data found through qplan::findDataFile: copied into the build tree's data
 # folder at build time and installed into ${CMAKE_INSTALL_DATADIR}/qplan.
@@ -97,3 +99,4 @@ if(QPLAN_BUILD_PERF)
   add_subdirectory(perf)
 endif()
 qplan_install_package()
+qplan_install_starter_kit()

@@ -56,6 +56,10 @@ add_test(NAME plugin_folder.scratch_plugin
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/scratch_plugin ${scratch_cmake_args})
 qplan_test_timeout(timeout 1800)
 set_tests_properties(plugin_folder.scratch_plugin PROPERTIES TIMEOUT ${timeout} LABELS plugin_folder)
+# The build information run.json records: a new commit recompiles one file.
+add_test(NAME build_info.rebuild
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/build_info/rebuild.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(build_info.rebuild PROPERTIES TIMEOUT ${timeout} SKIP_RETURN_CODE 77)
 
 # Sweep engines (issue #13): the same 4-job sweep run by GNU parallel, and as a
 # Slurm array job on a private one-node cluster that the test starts and

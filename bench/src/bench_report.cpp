@@ -10,8 +10,10 @@
 #include "qplan/bench/bench_experiments.hpp"
 #include "qplan/bridge/ompl_adapters.hpp"
 #include "qplan/errors.hpp"
+#include "qplan/runtime/build_info.hpp"
 #include "qplan/runtime/components.hpp"
 #include "qplan/runtime/process.hpp"
+#include "qplan/runtime/sha256.hpp"
 
 namespace fs = std::filesystem;
 
@@ -23,8 +25,9 @@ namespace {
 /// train`'s summary.json format.
 nlohmann::json pluginsOf(const bridge::LoadedPolicy& policy) {
   runtime::LoadedPlugins loaded;
-  for (const auto& p : policy.plugins()) loaded.push_back({p.role, p.info});
-  return nlohmann::json::parse(toJson(loaded));
+  for (const auto& p : policy.plugins())
+    loaded.push_back({p.role, p.info, runtime::sha256OfFile(p.info.path)});
+  return nlohmann::json::parse(toJson(loaded, true));
 }
 
 nlohmann::json summaryHeader(const BenchConfig& config) {
@@ -32,8 +35,12 @@ nlohmann::json summaryHeader(const BenchConfig& config) {
   h["config"] = config.path;
   h["seed"] = config.seed;
   h["robot_radius_cells"] = config.robot_radius;
+  h["build"] = nlohmann::json::parse(runtime::buildInfoJson());
   for (const auto& p : config.planners)
-    if (p.policy) h["plugins"][p.name] = pluginsOf(*p.policy);
+    if (p.policy) {
+      h["plugins"][p.name] = pluginsOf(*p.policy);
+      h["build"]["kernel_instruction_set"][p.name] = p.policy->specs().kernel_instruction_set;
+    }
   h["inputs_hash"] = config.inputs_hash;
   if (config.selection.shards > 1) {
     h["shard"] = {{"index", config.selection.shard}, {"count", config.selection.shards}};

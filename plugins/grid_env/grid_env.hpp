@@ -41,6 +41,9 @@ class GridEnv final : public Environment,
   /// motion-model optimum (grid::motionModelOptimalLength / MinSteps), in cells.
   EpisodeMetrics episodeMetrics(bool with_optimum) const override;
   const GridEpisode& gridEpisode() const override { return episode_; }
+  const ClippedReadings* clippedReadings() const override {
+    return &observation_.clippedReadings();
+  }
   const grid::FeatureAugmenters& featureAugmenters() const override {
     return observation_.augmenters();
   }

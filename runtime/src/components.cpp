@@ -7,6 +7,7 @@
 #include <set>
 
 #include "qplan/grid/feature_augmenter.hpp"
+#include "qplan/runtime/sha256.hpp"
 
 namespace qplan::runtime {
 
@@ -44,7 +45,10 @@ PluginPtr<Interface> load(const PluginLoader& loader, Params& section, const std
   auto object = withLocation(section, [&] { return loader.create<Interface>(name); });
   warnIfShadowing(loader, name);
   if (loaded)
-    if (auto info = PluginLoader::provenance(object)) loaded->push_back({role, std::move(*info)});
+    if (auto info = PluginLoader::provenance(object)) {
+      std::string sha256 = sha256OfFile(info->path);
+      loaded->push_back({role, std::move(*info), std::move(sha256)});
+    }
   return object;
 }
 
@@ -81,8 +85,11 @@ PluginPtr<Environment> makeEnvironment(const PluginLoader& loader, Params sectio
       const grid::LoadedFeatureAugmenter& a = (*augmenters)[i];
       warnIfShadowing(loader, a.name);
       if (loaded)
-        if (auto info = PluginLoader::libraryInfo(a.library.get()))
-          loaded->push_back({"environment.augmenters[" + std::to_string(i) + "]", *info});
+        if (auto info = PluginLoader::libraryInfo(a.library.get())) {
+          std::string sha256 = sha256OfFile(info->path);
+          loaded->push_back({"environment.augmenters[" + std::to_string(i) + "]", std::move(*info),
+                             std::move(sha256)});
+        }
     }
   return env;
 }
@@ -104,16 +111,19 @@ PluginPtr<ReplayBuffer> makeReplay(const PluginLoader& loader, Params section, i
   return replay;
 }
 
-std::string toJson(const LoadedPlugins& loaded) {
+std::string toJson(const LoadedPlugins& loaded, bool with_sha256) {
   nlohmann::json list = nlohmann::json::array();
-  for (const auto& p : loaded)
-    list.push_back({{"role", p.role},
-                    {"name", p.info.name},
-                    {"kind", p.info.kind},
-                    {"version", p.info.version},
-                    {"abi", p.info.abi_version},
-                    {"interface_hash", p.info.interface_hash},
-                    {"path", p.info.path}});
+  for (const auto& p : loaded) {
+    nlohmann::json entry{{"role", p.role},
+                         {"name", p.info.name},
+                         {"kind", p.info.kind},
+                         {"version", p.info.version},
+                         {"abi", p.info.abi_version},
+                         {"interface_hash", p.info.interface_hash},
+                         {"path", p.info.path}};
+    if (with_sha256) entry["sha256"] = p.sha256;
+    list.push_back(std::move(entry));
+  }
   return list.dump();
 }
 

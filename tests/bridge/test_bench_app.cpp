@@ -15,6 +15,7 @@
 
 #include "qplan/bench/bench.hpp"
 #include "qplan/errors.hpp"
+#include "qplan/runtime/sha256.hpp"
 
 namespace fs = std::filesystem;
 using namespace qplan;
@@ -127,6 +128,14 @@ TEST(BenchApp, WritesEveryOutputAndTheDatabaseConverts) {
   EXPECT_EQ(summary["task_sets"]["dense"]["tasks"], 3);
   EXPECT_GE(summary["task_sets"]["room"]["planners"]["Hybrid"]["success_rate"].get<double>(), 0.75);
 
+  // The build, with the instruction set of each learned planner's kernels.
+  EXPECT_TRUE(summary["build"].contains("git_commit")) << summary["build"].dump();
+  for (const char* planner : {"BPQ", "Hybrid"})
+    EXPECT_EQ(summary["build"]["kernel_instruction_set"][planner],
+              summary["build"]["instruction_set"])
+        << summary["build"].dump();
+  EXPECT_FALSE(summary["build"]["kernel_instruction_set"].contains("GridAStar"));
+
   // Every learned planner records the plugin files it loaded, as `qplan
   // train` does: role, name, kind, version, ABI, interface hash, path.
   ASSERT_TRUE(summary.contains("plugins"));
@@ -145,6 +154,10 @@ TEST(BenchApp, WritesEveryOutputAndTheDatabaseConverts) {
       EXPECT_TRUE(fs::exists(p["path"].get<std::string>())) << p.dump();
       EXPECT_FALSE(p["interface_hash"].get<std::string>().empty()) << p.dump();
       EXPECT_GT(p["abi"].get<int>(), 0) << p.dump();
+      // The file's SHA-256 when it was loaded (sha256.hpp; the file is unchanged).
+      EXPECT_EQ(p["sha256"].get<std::string>(),
+                qplan::runtime::sha256OfFile(p["path"].get<std::string>()))
+          << p.dump();
     }
   }
 

@@ -100,6 +100,8 @@ qplan_test_plugin(swapped_roles SOURCES ${goal_sensor}
   DEFINITIONS TEST_PLUGIN_NAME="swapped_roles" TEST_SWAPPED_ROLES)
 # A replay buffer that samples only its newest entries, by design.
 qplan_test_plugin(recent_replay SOURCES test_plugins/recent_replay.cpp)
+# A sensor whose readings leave their declared bounds: warned about and counted.
+qplan_test_plugin(overrange_sensor SOURCES test_plugins/overrange_sensor.cpp)
 # Feature augmenters with one defect each: check-plugin must refuse them.
 foreach(defect out_of_bounds nan drifting)
   string(TOUPPER ${defect} upper)
@@ -194,6 +196,10 @@ qplan_test(test_cli_inputs SOURCES test_cli_inputs.cpp LIBS nlohmann_json::nlohm
 add_dependencies(test_cli_inputs ${QPLAN_RUNTIME_TARGETS})
 qplan_test(test_cli_paths SOURCES test_cli_paths.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_cli_paths ${QPLAN_RUNTIME_TARGETS})
+qplan_test(test_cli_clipping SOURCES test_cli_clipping.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(test_cli_clipping qplan_test_plugins ${QPLAN_RUNTIME_TARGETS})
+qplan_test(test_cli_records SOURCES test_cli_records.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(test_cli_records ${QPLAN_RUNTIME_TARGETS})
 if(TARGET qplan_bench)
   # `qplan plan`; the test decodes its PNG with libpng.
   find_package(PNG REQUIRED)
@@ -259,6 +265,12 @@ if(Python3_Interpreter_FOUND)
     COMMAND ${Python3_EXECUTABLE} ${resume_check} --qplan $<TARGET_FILE:qplan> --seed 3
             --config ${PROJECT_SOURCE_DIR}/tests/plugin/data/tabular_empty.yaml
             --work ${work}/../resume/tabular ${tiny} --set training.episodes=200)
+  # Clipped readings (a goal_distance bound of 5 cells) are counted across resumes.
+  add_test(NAME resume.clipped_readings
+    COMMAND ${Python3_EXECUTABLE} ${resume_check} --qplan $<TARGET_FILE:qplan> --seed 5
+            --config ${PROJECT_SOURCE_DIR}/configs/paper/empty.yaml --work ${work}/../resume/clipped
+            ${tiny} --set replay.capacity=2000 --set environment.sensor.goal_distance_max=5
+            --expect-clipped)
   add_test(NAME resume.curriculum
     COMMAND ${Python3_EXECUTABLE} ${resume_check} --qplan $<TARGET_FILE:qplan> --seed 4
             --mode curriculum --config ${PROJECT_SOURCE_DIR}/configs/paper/curriculum.yaml
@@ -269,7 +281,7 @@ if(Python3_Interpreter_FOUND)
             --work ${work}/../run_folder ${tiny})
   qplan_test_timeout(timeout 300)
   set_tests_properties(resume.double_bp_q_per resume.double_bp_q_uniform resume.double_q_tabular
-                       resume.curriculum run_folder.rules PROPERTIES TIMEOUT ${timeout})
+                       resume.clipped_readings resume.curriculum run_folder.rules PROPERTIES TIMEOUT ${timeout})
 else()
   message(WARNING "python3 not found: verify_episodes tests are not registered")
 endif()

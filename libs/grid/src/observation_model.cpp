@@ -172,6 +172,7 @@ void ObservationModel::configure(Params& environment, PluginPtr<Sensor> sensor,
   augmenter_dims_ = std::move(augmenter_dims);
   raw_.resize(space_.dim());
   obs_.resize(space_.dim());
+  clipped_.reset(space_.dim());
   resetEpisode();
 }
 
@@ -225,6 +226,7 @@ void ObservationModel::senseAndNormalize(const WorldQuery& world, const GridPose
     augmenters_[i].augmenter->write(input, raw_.segment(offset, augmenter_dims_[i]));
     offset += augmenter_dims_[i];
   }
+  clipped_.record(raw_, space_, world_pose);
   normalizeInto(raw_, space_, obs_);
   mask_ = ActionMask::all(actionCount());
   if (masks_.needsReading()) {
