@@ -101,7 +101,8 @@ qplan_test_plugin(swapped_roles SOURCES ${goal_sensor}
 # A replay buffer that samples only its newest entries, by design.
 qplan_test_plugin(recent_replay SOURCES test_plugins/recent_replay.cpp)
 # A sensor whose readings leave their declared bounds: warned about and counted.
-qplan_test_plugin(overrange_sensor SOURCES test_plugins/overrange_sensor.cpp)
+qplan_test_plugin(overrange_sensor SOURCES ${goal_sensor}
+  DEFINITIONS TEST_PLUGIN_NAME="overrange_sensor" TEST_OVERRANGE)
 # Feature augmenters with one defect each: check-plugin must refuse them.
 foreach(defect out_of_bounds nan drifting)
   string(TOUPPER ${defect} upper)

@@ -10,6 +10,13 @@
 //   TEST_NAN_FACING_WEST the goal_bearing feature reads NaN whenever the robot
 //                        faces west-ish (cos(yaw) < -0.5): check-plugin must
 //                        refuse it naming the check, the feature and the value
+//   TEST_OVERRANGE       readings leave their declared bounds on ordinary grid
+//                        tasks (no defect check-plugin's bounds checks miss:
+//                        train, eval and plan warn and count, test_cli_clipping.cpp):
+//                        a feature 2 "heading_cos" (cos(yaw) rounded to 1e-12,
+//                        bounds [0, 1], so below them facing west-ish) goes
+//                        before "goal_distance", which is not clamped to its
+//                        bound, param `goal_range` (default 4 cells)
 //   TEST_FAULTS          measure() faults whenever the robot faces west-ish
 //                        (cos(yaw) < -0.5), after printing one line on stdout;
 //                        param `fault`: segv (default), abort, exit or hang;
@@ -39,22 +46,30 @@ class GoalSensor final : public qplan::Sensor {
 #ifdef TEST_FAULTS
     fault_ = params.getChoice("fault", {"segv", "abort", "exit", "hang"}, "segv");
     if (params.getBool("fault_in_configure", false)) faultNow("configure");
+#elif defined(TEST_OVERRANGE)
+    goal_range_ = params.getDoubleIn("goal_range", 1.0, 1e6, 4.0);
 #else
     (void)params;
 #endif
   }
   qplan::SensorSpec spec() const override {
     qplan::SensorSpec s;
+#ifdef TEST_OVERRANGE
+    s.features.low = Eigen::Vector4d(0.0, -M_PI, 0.0, 0.0);
+    s.features.high = Eigen::Vector4d(kRange, M_PI, 1.0, goal_range_);
+    s.features.names = {"obstacle_ahead", "goal_bearing", "heading_cos", "goal_distance"};
+#else
     s.features.low = Eigen::Vector3d(0.0, -M_PI, 0.0);
-    s.features.high = Eigen::Vector3d(kRange, M_PI, kGoalRange);
+    s.features.high = Eigen::Vector3d(kRange, M_PI, goal_range_);
     s.features.names = {"obstacle_ahead", "goal_bearing", "goal_distance"};
+#endif
     s.roles[qplan::feature_role::kObstacleDistance] = {0};
 #ifdef TEST_SWAPPED_ROLES
     s.roles[qplan::feature_role::kGoalDistance] = {1};
     s.roles[qplan::feature_role::kGoalBearing] = {2};
 #else
     s.roles[qplan::feature_role::kGoalBearing] = {1};
-    s.roles[qplan::feature_role::kGoalDistance] = {2};
+    s.roles[qplan::feature_role::kGoalDistance] = {kGoalDistanceIndex};
 #endif
     s.obstacle_range = kRange;
     return s;
@@ -79,7 +94,13 @@ class GoalSensor final : public qplan::Sensor {
 #ifdef TEST_NAN_FACING_WEST
     if (std::cos(pose.yaw) < -0.5) out(1) = std::numeric_limits<double>::quiet_NaN();
 #endif
-    out(2) = std::min(to_goal.norm() / world.resolution(), kGoalRange);
+#ifdef TEST_OVERRANGE
+    // Rounded, so that facing north or south (cos(±pi/2) = ±6e-17) reads 0.
+    out(2) = std::round(std::cos(pose.yaw) * 1e12) / 1e12;
+    out(kGoalDistanceIndex) = to_goal.norm() / world.resolution();  // not clamped
+#else
+    out(kGoalDistanceIndex) = std::min(to_goal.norm() / world.resolution(), goal_range_);
+#endif
   }
 
  private:
@@ -97,7 +118,13 @@ class GoalSensor final : public qplan::Sensor {
   std::string fault_ = "segv";
 #endif
   static constexpr double kRange = 3.0;
-  static constexpr double kGoalRange = 30.0;
+#ifdef TEST_OVERRANGE
+  static constexpr int kGoalDistanceIndex = 3;
+  double goal_range_ = 4.0;
+#else
+  static constexpr int kGoalDistanceIndex = 2;
+  double goal_range_ = 30.0;
+#endif
 };
 
 }  // namespace qplan_test
