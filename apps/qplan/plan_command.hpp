@@ -1,35 +1,19 @@
 #pragma once
-// `qplan plan MAP --start x,y[,yaw] --goal x,y --planner NAME --out DIR`
-// (issue #11 §4): one query on a map of any format loadMapFile reads, with
-// any planner `qplan bench` runs (bridge::PlannerRegistry), written as
-// DIR/path.json and DIR/path.png. docs/plan.md has the commands.
+// `qplan plan MAP --start x,y[,yaw] --goal x,y --planner NAME --out DIR`: one
+// query on a map of any format loadMapFile reads, with any planner `qplan
+// bench` runs (bridge::PlannerRegistry), written as DIR/path.json and
+// DIR/path.png. The commands, coordinates (world or --cells), outputs and
+// every error with its exit code: docs/plan.md.
 //
-// Coordinates. By default --start and --goal are world coordinates in the
-// map's frame and units (x right, y up; metres for a ROS map, whose YAML
-// origin is the lower-left corner of the image; cells for MovingAI, PPM and
-// text-grid maps, whose lower-left corner is (0, 0)). With --cells they are
-// integer cell indices the way the map file counts them: column and row with
-// row 0 the file's first (top) row for MovingAI .map (as .scen files count),
-// PPM and ROS PGM images; OMPL's own (x, y) for OMPL text grids (as their
-// start(cells)/end(cells) lines). Either way the query runs between the
-// centres of the two cells, as `qplan bench` tasks do (goal region: the goal
-// centre ± bridge::kGoalToleranceCells); path.json records both the given and the used points.
-// The optional yaw (radians, CCW from +x) plans in SE2 from that heading,
-// to the goal centre at any heading; without it the space is R2 (the learned
-// planners then start facing the goal).
+// Units and frames: world coordinates are the map's frame and units (x right,
+// y up; metres for a ROS map, cells for MovingAI, PPM and text-grid maps); the
+// optional yaw is radians, CCW from +x (SE2; without it R2). The query runs
+// between the two cells' centres, as `qplan bench` tasks do.
 //
-// Errors. A malformed or non-finite point, a numeric flag that is not a
-// finite number in its range (--robot-radius 0..bridge::kMaxRobotRadiusCells, --time-limit
-// 0.001..3600, --max-detour -1 or 0..1e6, --new-obstacles 0..10000, the seeds;
-// NaN included), an unknown --planner (without --bench-config) or a learned
-// planner without --config/--weights is a usage error of the CLI parser
-// (exit 64, main.cpp), naming the flag and what it expects. A point off the map or in a
-// cell not free for the robot (maps::robotFreeCells), a name missing from
-// --bench-config and a refused --out are ConfigError (2); bad map, config or
-// weights files keep their loaders' errors (4, 2, 3). Everything is loaded
-// and checked, and the query solved, before anything is written; both
-// outputs are written atomically (file_io.hpp). A query that finds no path is
-// no error: outcome "failed", exit 0.
+// Errors: malformed flags are usage errors of the CLI parser (exit 64,
+// main.cpp); other bad input is a typed exception (ConfigError etc.). Nothing
+// is written before the query is solved; both outputs are written atomically
+// (file_io.hpp). A query that finds no path is no error: outcome "failed".
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -86,7 +70,8 @@ struct PlanOptions {
 };
 
 /// Runs the query and writes out_dir/path.json and out_dir/path.png; prints
-/// one summary line. Returns 0; throws the errors listed above.
+/// one summary line. Returns 0; throws ConfigError, FileFormatError or
+/// PluginError on bad input (docs/plan.md, "Errors and exit codes").
 int runPlan(const PlanOptions& options);
 
 }  // namespace qplan::app

@@ -1,26 +1,20 @@
 #pragma once
 // Dense-layer kernels sized for small layers (5 -> 13 -> 3 up to 150 -> 64 -> 64
-// -> 4), the engine under mlp.cpp. Rationale and measurements: docs/benchmarks.md.
+// -> 4), the engine under mlp.cpp. Measurements: docs/benchmarks.md; the fixed
+// summation order and why results are bit-identical per build:
+// plugins/double_bp_q/README.md, "Precision and instruction sets".
 //
 // Layout: a "panel" is a features x batch block stored row by row, with the
 // batch contiguous: element (f, i) at p[f * ld + i], where ld (elements) is a
-// multiple of kLanes<T>. Kernels work on `tiles` tiles of kLanes<T> samples
-// (one vector register each, GCC vector extensions), so the columns past the batch up to
-// the next tile boundary are computed as well: callers keep those columns
-// finite (loadPanel zero-pads them) and their gradients zero, so they add
-// nothing to any reduction.
+// multiple of kLanes<T>. Kernels work on whole tiles of kLanes<T> samples, so
+// the columns past the batch up to the next tile boundary are computed as
+// well: callers keep those columns finite (loadPanel zero-pads them) and their
+// gradients zero, so they add nothing to any reduction.
 //
-// Arithmetic: each output is summed in a fixed order (bias first, then inputs
-// 0, 1, 2, ...; reductions over the batch add tile by tile, then the lanes
-// 0..kLanes-1 in order), element-wise, with no fused multiply-add (the
-// plugin compiles with -ffp-contract=off, CMakeLists.txt). Results are
-// therefore deterministic per build; the lane count, and with it the order of
-// the batch reductions, follows the instruction set, so a -march=native build
-// (preset release-native) can differ from the portable one in the last bits.
-// denseOne (one sample, scalar) computes the same bits as a column of
-// panelProduct.
-//
-// Thread safety: pure functions on caller-owned memory; no allocation.
+// Determinism: results are bit-identical per build (no fused multiply-add:
+// -ffp-contract=off, CMakeLists.txt); denseOne computes the same bits as a
+// column of panelProduct. Thread safety: pure functions on caller-owned
+// memory; no allocation.
 #include <cmath>
 #include <cstddef>
 #include <cstring>

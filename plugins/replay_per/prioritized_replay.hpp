@@ -1,35 +1,15 @@
 #pragma once
 // Prioritised experience replay (Schaul et al. 2016; paper §4.3), two variants
-// chosen by `variant`:
+// chosen by `variant`: proportional (eq. 10, P ∝ p^α over a SumTree) and rank
+// (eq. 11, P ∝ rank^-α, ranks kept exact by RankOrder, an order-statistics
+// treap). The formulas, the stratified draw, new samples' priority and the
+// importance weights: plugins/replay_per/README.md, "The two variants".
 //
-//  proportional (eq. 10): p_i = min(|δ_i| + ε, clip), P(i) = p_i^α / Σ_k p_k^α.
-//      The p_i^α = exp(α ln p_i) live in a SumTree (sum_tree.hpp: 8-ary,
-//      one cache line per node), and α ln p_i per slot beside it, so that an
-//      importance weight is one exp (below), not a pow. Sampling is
-//      stratified: batch slot k draws a uniform mass in the k-th of
-//      batch_size equal-mass segments and finds its leaf; a batch's descents
-//      run together, and a batch of priority updates fixes each ancestor
-//      once. add/update O(log N), sample O(log N) per draw.
-//
-//  rank (eq. 11): p_i = 1 / rank(i), rank 1 = the largest priority (the same
-//      p_i as above, so the largest |δ|), P(i) = rank(i)^-α / Σ_{r=1..N} r^-α.
-//      The ranks are kept EXACT at all times (why: docs/paper-mapping.md §8):
-//      RankOrder below is an order-statistics treap whose nodes are the
-//      buffer slots, ordered by priority, with ties broken in favour of the
-//      most recently inserted or updated slot. P depends on the rank only, so the cumulative mass
-//      C(r) = Σ_{j<=r} j^-α is tabulated once per buffer size; a draw picks a
-//      rank by binary search of C (stratified into batch_size equal-mass
-//      segments exactly like the proportional variant) and the slot of that
-//      rank by an order-statistics select. add/update O(log N) expected,
-//      sample O(log N) per draw, memory O(capacity); nothing is ever sorted.
-//
-// Both: new samples enter at the largest priority ever given (1 before any
-// update, or the clip if that is smaller), so for rank at rank 1, ties going
-// to the newest; priority_epsilon and priority_clip shape p for both (for
-// rank, ε cannot change the order, and a clip makes ties); importance weights
-// w_i = (N·P(i))^−β / max_j w_j over the N stored samples, β annealed linearly
-// from beta_start to 1 by setProgress(fraction). Neither add(), sample() (once
-// `out` is sized) nor updatePriorities() allocates.
+// Contract: P(i) is exactly eq. 10 or eq. 11 after every update; importance
+// weights w_i = (N·P(i))^-β / max_j w_j, β annealed linearly from beta_start
+// to 1 by setProgress(fraction). add/update O(log N), sample O(log N) per
+// draw. Neither add(), sample() (once `out` is sized) nor updatePriorities()
+// allocates. One thread (the ReplayBuffer contract).
 #include <algorithm>
 #include <cmath>
 #include <cstdint>

@@ -1,30 +1,14 @@
 #pragma once
 // A B-ary tree over `capacity` leaves that keeps the sum and the minimum of
 // the leaves: prefix-sum search, total and minimum, single and batched leaf
-// updates. Knows nothing of replay or plugins.
+// updates. Knows nothing of replay or plugins. Its cache-line layout:
+// plugins/replay_per/README.md, "The sum tree".
 //
-// Layout (blocked, for the cache): a node is B = kFanout consecutive values,
-// the inclusive prefix sums of its B children's totals, so that one node is
-// one 64-byte cache line for the default fan-out (8 doubles, 16 floats or
-// ints). The levels lie top-down in one array, root first, each level's
-// nodes in order; each node's summary (total, minimum, first leaf of the
-// minimum) lies in one more array in the same order, so that a parent's
-// recomputation reads its children's side by side, and each leaf's value and
-// its value for the minimum lie side by side too. A descent reads one line
-// per level and picks the child by counting the prefix sums <= the mass,
-// without a data-dependent branch.
-//
-// Every node is recomputed from its children alone (never adjusted by a
-// difference), so the whole tree is a function of the leaf values: set()
-// one by one and setBatch() give bit-identical trees whatever the order of
-// the updates, and a tree rebuilt from saved leaves equals the saved one. In
-// floating point the root total is the leaves' sum in a fixed B-ary
-// summation order, within (depth · ε) relative of the exact sum (ε the
-// type's epsilon; depth = levels()).
-//
-// Leaves beyond `capacity` (padding to whole nodes) hold 0 and count as
-// "never set" for the minimum, so a capacity that is not a multiple of B
-// behaves like one whose extra leaves were never set.
+// Determinism: every node is recomputed from its children alone, so the tree
+// is a function of the leaf values (set() one by one and setBatch() give
+// bit-identical trees in any order); the root total is the leaves' sum in a
+// fixed B-ary order, within (depth · ε) relative of the exact sum. Leaves
+// beyond `capacity` hold 0 and count as "never set" for the minimum.
 //
 // Thread safety: const members may run concurrently; set()/setBatch()/reset()
 // need exclusive access. No member allocates except reset().

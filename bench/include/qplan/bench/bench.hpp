@@ -1,28 +1,10 @@
 #pragma once
-// `qplan bench CONFIG` (issue #4 §6): learned planners, hybrid mode, OMPL's
-// planners and grid A* on the same tasks, in the same run, under
-// ompl::tools::Benchmark. Writes, into the output folder:
-//   - results.csv: one row per (task, planner) run;
-//   - summary.json and summary.md: per task set and planner, success rate,
-//     path-length ratio to the grid optimum, median / p95 time per query,
-//     median collision checks per query; summary.json's `plugins` also
-//     records, per learned planner, the sensor and policy plugin files it
-//     loaded (role, name, kind, version, ABI, interface hash, resolved path;
-//     the format of `qplan train`'s summary.json);
-//   - <task set>.log: OMPL's benchmark log (one experiment per task set, one
-//     run per task and planner), for ompl_benchmark_statistics / Planner Arena;
-//   - paths.jsonl.gz: every run's map, start, goal, robot radius, path and
-//     claimed outcome (scripts/verify_bench_paths.py replays the claims);
-//   - run.json: the run's manifest (kind bench, command, config_hash, state
-//     running / complete / failed; qplan/runtime/run_folder.hpp);
-//   - with --shard i/N only: <task set>.experiments.jsonl.gz, what `qplan
-//     merge` needs to rebuild one OMPL log per task set from the shards
-//     (bench_experiments.hpp).
-// --task-set, --planner and --shard run a part of the file (BenchSelection
-// in bench_config.hpp); `qplan merge` joins the shards of a sweep.
-// The parts: bench_config (the YAML, validated), bench_runner (tasks x
-// planners), bench_report (the files). See docs/ompl-bridge.md for the config
-// format.
+// `qplan bench CONFIG`: learned planners, hybrid mode, OMPL's planners and
+// grid A* on the same tasks, in the same run, under ompl::tools::Benchmark,
+// into one output folder. The config, every key and every file written:
+// docs/ompl-bridge.md, "qplan bench"; shards and their merge:
+// docs/scale-out.md. The parts: bench_config (the YAML, validated),
+// bench_runner (tasks x planners), bench_report (the files).
 #include <string>
 #include <vector>
 

@@ -1,11 +1,12 @@
 #pragma once
-// `qplan bench --shard i/N` (issue #13): a shard also writes, per task set,
-// <task set>.experiments.jsonl.gz: one JSON line per task, holding the task's
-// index and the ompl::tools::Benchmark::CompleteExperiment it recorded,
-// losslessly (every run and progress property as OMPL's own string). `qplan
-// merge` reads the shards' lines back, orders them by task and appends them
-// to one bridge::MergedBenchmarkLog, so the merged <task set>.log is the log a
-// single-process run writes (timings, host and start time aside).
+// `qplan bench --shard i/N`'s <task set>.experiments.jsonl.gz: one JSON line
+// per task, holding the task's index and the
+// ompl::tools::Benchmark::CompleteExperiment it recorded, losslessly (every
+// run and progress property as OMPL's own string). `qplan merge` reads the
+// shards' lines back, orders them by task and appends them to one
+// bridge::MergedBenchmarkLog, so the merged <task set>.log is the log a
+// single-process run writes, timings, host and start time aside
+// (docs/scale-out.md, "The job model").
 #include <cstddef>
 #include <string>
 #include <vector>

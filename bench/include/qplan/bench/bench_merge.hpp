@@ -1,12 +1,8 @@
 #pragma once
-// `qplan merge` (issue #13), the bench part: joins the output folders of
+// `qplan merge`, the bench part: joins the output folders of
 // `qplan bench --shard i/N` for i = 0..N-1 (one bench file, one selection)
-// into one folder holding what a single-process run writes -- results.csv
-// and paths.jsonl.gz (rows in task order), one OMPL log per task set rebuilt
-// from the shards' per-task experiments (bench_experiments.hpp), bench.db
-// with one run row per run, summary.md and summary.json recomputed from the
-// merged rows by the same BenchSummary -- the same content as a
-// single-process run's, timings, host and start times aside.
+// into one folder with the content a single-process run writes, timings, host
+// and start times aside (what it holds: docs/scale-out.md, "The job model").
 #include <string>
 #include <vector>
 

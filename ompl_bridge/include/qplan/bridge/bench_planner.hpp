@@ -1,35 +1,16 @@
 #pragma once
 // BenchPlanner: one planner under ompl::tools::Benchmark, as `qplan bench`
-// runs it (planner_registry.hpp makes them from config entries).
+// runs it (PlannerRegistry makes them from config entries). It wraps an inner
+// planner and adds its own time limit, the solve's own collision checks, the
+// raw path at full precision, optional timed simplification and the inner
+// planner's ExecutionStats; everything else forwards to the inner planner,
+// except BIT*'s and ABIT*'s planner data (their properties only). What each
+// adds and why: docs/ompl-bridge.md, "BenchPlanner: what a fair comparison
+// adds".
 //
-// It wraps an inner planner and adds what a fair comparison needs:
-// - its own time limit: the inner solve ends at the first of the
-//   Benchmark's termination condition and `time_limit` seconds;
-// - the collision checks of the solve alone: the SpaceInformation's counters
-//   (ompl_adapters.hpp) are reset before and read after the inner solve, so
-//   the checks OMPL's Benchmark makes afterwards (path validation and
-//   simplification, through the same validator) are not counted;
-// - the raw solution path at full precision, (x, y) in map units, before the
-//   Benchmark simplifies it, and whether it is exact: EXACT_SOLUTION and the
-//   ProblemDefinition holds no approximate solution.
-//
-// - optional path simplification (`simplify_time` > 0): an exact solution
-//   is shortcut by OMPL's PathSimplifier for at most that many seconds (a
-//   step that has started is finished), inside solve(), so its time counts in
-//   the time Benchmark measures; simplifiedLength() gives the result, the
-//   ProblemDefinition keeps the raw path;
-// - the inner planner's ExecutionStats (execution_stats.hpp), when it
-//   reports them, and its collision checks on other worlds added to checks().
-//
-// Everything else (setup, clear, planner data, specs) forwards to the inner
-// planner, with one exception: for BIT* and ABIT*, getPlannerData() gives
-// only the planner's properties (its progress properties at the end of the
-// run: graph vertices, free states, collision checks, best cost), not its
-// graph. OMPL 1.5.2's BITstar::ImplicitGraph::getGraphAsPlannerData keeps
-// every sample it lists in a function-local static set, alive until the
-// process exits, and ompl::tools::Benchmark asks for the planner data after
-// every run: about 1 MB kept per query (docs/benchmarks.md "Bench memory"). The state space must be
-// SE2 or RealVector(2) (ompl_adapters.hpp). Not thread safe, like the planners it wraps.
+// Units: (x, y) in map units, seconds. The state space must be SE2 or
+// RealVector(2) (ompl_adapters.hpp). Not thread safe, like the planners it
+// wraps.
 #include <Eigen/Core>
 
 #include <cstdint>
@@ -63,7 +44,8 @@ class BenchPlanner : public ompl::base::Planner {
   const ompl::base::PlannerPtr& inner() const { return inner_; }
   double timeLimit() const { return time_limit_; }
 
-  /// The last solve: its status, whether it was exact (see above), its
+  /// The last solve: its status, whether it was exact (EXACT_SOLUTION with no
+  /// approximate solution in the ProblemDefinition), its
   /// collision checks and its raw path ((x, y) per state; empty when the
   /// ProblemDefinition had no solution).
   ompl::base::PlannerStatus status() const { return status_; }

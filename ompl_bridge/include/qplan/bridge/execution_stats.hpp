@@ -1,6 +1,7 @@
 #pragma once
 // ExecutionStats: what a planner that plans on a known map and executes in a
-// true world did in its last solve (issue #11 §2). BenchPlanner records these
+// true world did in its last solve (docs/ompl-bridge.md, "Unknown
+// obstacles"). BenchPlanner records these
 // as run properties for every inner planner that implements
 // ReportsExecution: HybridPlanner, ReplanningGridAStar, BlindExecution.
 #include <cstdint>

@@ -1,5 +1,5 @@
 #pragma once
-// A continuous 2D collision world backed by FCL (issue #4 §1).
+// A continuous 2D collision world backed by FCL.
 //
 // Obstacles are CLOSED axis-aligned rectangles (a point on an edge is inside),
 // up to floating-point rounding of the edges. A grid cell's own rule is
@@ -129,19 +129,10 @@ class FclWorld {
   /// the disc swept from each sample to the next (a capsule) must be free, so
   /// its answer is exact, not sampled (first_invalid is then the first sample
   /// whose pose or incoming sweep collides). Throws ConfigError unless
-  /// resolution > 0.
-  ///
-  /// Grid steps, centre to centre (tests/bridge/test_fcl_world.cpp):
-  /// - point robot: an axis step meets only the start and target cells, so it
-  ///   matches CornerCutting::Allow. A diagonal step passes exactly through the
-  ///   corner shared with the two side cells; when a sample lands on it (n
-  ///   even and exact arithmetic, e.g. unit cells at the origin) the closed
-  ///   boxes make it collide with an occupied side cell (the Forbid answer),
-  ///   otherwise only start and target matter (the Allow answer).
-  /// - circle of radius r: matches CornerCutting::Forbid for 0 < r < 0.5
-  ///   cells. Below 0.5 the swept disc reaches no cell beyond start, target
-  ///   and (diagonal) the two side cells, which it always touches at their
-  ///   shared corner. E.g. r = 0.25.
+  /// resolution > 0. On grid steps, centre to centre, a circle of radius
+  /// 0 < r < 0.5 cells gives CornerCutting::Forbid's answers and a point
+  /// robot Allow's (why, and the point robot's diagonal exception:
+  /// docs/ompl-bridge.md, "Collision checking").
   bool isMotionValid(const Pose2D& a, const Pose2D& b, double resolution) const;
 
   /// isMotionValid's sampling, with what a caller needs to count checks and

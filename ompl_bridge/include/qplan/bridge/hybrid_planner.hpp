@@ -1,24 +1,16 @@
 #pragma once
-// HybridPlanner (issue #4 §4): a global OMPL plan on the map the robot knows,
-// cut into waypoints, and the learned local policy (LocalPolicyStepper)
-// driving between them on the world it actually moves in. The known map may
-// lack obstacles of the true world; the local policy then detours around them.
+// HybridPlanner: a global OMPL plan on the map the robot knows, cut into
+// waypoints, and the learned local policy (LocalPolicyStepper) driving between
+// them on the world it actually moves in, re-planning when the waypoints run
+// out. How it plans, drives and re-plans: docs/ompl-bridge.md, "HybridPlanner";
+// one step of it: docs/architecture.md, "One planning query".
 //
-// Two SpaceInformations:
-//   - `si` (the planner's own): the true world. Every driven motion is checked
-//     with its motion validator, and the solution path is valid in it.
-//   - `global_si`: the known map the global planner plans on (default: `si`).
-//     Both must be the same kind of space (SE2 or RealVector(2)) with the same
-//     bounds and frame.
+// Two SpaceInformations: `si` (the planner's own) is the true world, which
+// checks every driven motion, so the solution path is valid in it;
+// `global_si` (default `si`) is the known map the global planner plans on, the
+// same kind of space (SE2 or RealVector(2)) with the same bounds and frame.
 //
-// The global planner is RRTConnect unless setGlobalPlanner names another (any
-// OMPL geometric planner, or a grid planner such as GridAStarPlanner, which
-// reads the PlanningWorld's map: setKnownMap gives the grid of `global_si`).
-// When the local policy gives up on a waypoint (blocked, deadlock, step
-// budget) it goes for the next one; when the last waypoint fails, the global
-// planner is asked again from where the robot stands, up to `max_replans`
-// times, on the world setReplanWorld's mapping layer returns (default: the
-// known map again). Status: EXACT_SOLUTION at the goal; else APPROXIMATE_SOLUTION with the
+// Statuses: EXACT_SOLUTION at the goal; else APPROXIMATE_SOLUTION with the
 // driven path up to its state closest to the goal, or TIMEOUT when the
 // termination condition fired first; a global failure before any motion gives
 // the global planner's status.

@@ -1,28 +1,20 @@
 #pragma once
 // LoadedPolicy: a learned qplan policy loaded once (the sensor plugin, the
-// feature augmenter plugins, the observation model's configuration, the
-// policy plugin and its weights) and
-// shared by any number of PolicyPlanner, LocalPolicyStepper and HybridPlanner
-// objects, so that building a planner per task loads no plugin and reads no
-// weights file. `qplan bench` loads one per learned planner entry and builds
-// every task's planner from it.
+// feature augmenter plugins, the observation model's configuration, the policy
+// plugin and its weights) and shared by any number of PolicyPlanner,
+// LocalPolicyStepper and HybridPlanner objects, so that building a planner per
+// task loads no plugin and reads no weights file (docs/ompl-bridge.md, "One
+// loaded policy, many planners").
 //
-// What is shared, and what each planner owns. A LoadedPolicy is immutable
-// after load() and held by std::shared_ptr<const LoadedPolicy>:
-// - the sensor and the feature augmenters are shared: Sensor::measure and
-//   FeatureAugmenter::write are const and re-entrant by contract
-//   (qplan/sensor.hpp, qplan/grid/feature_augmenter.hpp);
-// - the observation model is not: every planner takes its own
-//   grid::ObservationModel from makeObservationModel(), configured from the
-//   same `environment` section over the shared sensor and augmenters, so its per-rollout
-//   state (visited cells, observation and mask buffers) is the planner's;
-// - the policy (with its weights) is shared: planners call act() on the one
-//   object, greedily, which reads the weights and may reuse the policy's own
-//   scratch buffers. Policy::act is not declared thread safe.
+// Ownership: immutable after load(), held by std::shared_ptr<const
+// LoadedPolicy>. The sensor and the feature augmenters (const, re-entrant by
+// contract) and the policy with its weights are shared; every planner takes
+// its own grid::ObservationModel from makeObservationModel(), so per-rollout
+// state (visited cells, observation and mask buffers) is the planner's.
 //
-// Threading rule: planners sharing one LoadedPolicy must not solve or step
-// concurrently (one thread at a time, any thread). To plan in parallel, load
-// one LoadedPolicy per thread.
+// Threading rule: Policy::act is not declared thread safe, so planners sharing
+// one LoadedPolicy must not solve or step concurrently (one thread at a time,
+// any thread). To plan in parallel, load one LoadedPolicy per thread.
 #include <Eigen/Core>
 
 #include <cstdint>

@@ -1,59 +1,17 @@
 #pragma once
-// The planners of `qplan bench` as library API: read a planner entry from a
-// config section once (PlannerRegistry::read), then make that planner for
-// each task (PlannerEntry::make), wrapped in a BenchPlanner
-// (bench_planner.hpp). Usable outside the bench, e.g. to run the bench's
-// "DoubleBPQ-qplan" on one's own queries:
+// PlannerRegistry: the planners of `qplan bench` as library API. Read a
+// planner entry from a config section once (read), then make that planner for
+// each task (PlannerEntry::make), wrapped in a BenchPlanner. A use, the
+// built-in types (their keys: docs/ompl-bridge.md, "qplan bench", or
+// `qplan plugins --params TYPE`) and how each meets unknown obstacles:
+// docs/ompl-bridge.md, "PlannerRegistry: the bench's planners as a library".
 //
-//   PlannerRegistry registry;
-//   PlannerEntry entry = registry.read("BPQ", config.child("planners").child("BPQ"), 1.0);
-//   for (each task) {
-//     auto si = makeSpaceInformation(*map, RobotShape::circle(0.25), SpaceKind::R2);
-//     auto planner = entry.make(si, {map});   // cheap: the policy is loaded once
-//     ...
-//   }
+// Errors: read() throws ConfigError naming file, line and key (every value is
+// range-checked by Params); a learned type loads its policy there, once, so a
+// bad plugin or weights file fails before any query.
 //
-// Built-in types and their keys (besides `type`, `time_limit` and
-// `simplify_time`: seconds of OMPL path simplification after an exact solve,
-// counted in the planner's time, 0 = off, default the bench's), each value
-// range-checked by Params (ConfigError naming file, line and key):
-//   grid_astar  GridAStarPlanner on the task's map, CornerCutting::Forbid;
-//   ompl        `planner`: one of omplGeometricPlannerNames() (default: the
-//               entry's name); `params`: a map of OMPL planner parameters
-//               (ParamSet names, e.g. {range: 2.0}), checked at read time;
-//   policy      PolicyPlanner: `config` (a training config) and `weights`
-//               (paths relative to the section's file), `max_steps`
-//               (1..1000000, default 300), `motion_validator_mask` (default
-//               false);
-//   hybrid      HybridPlanner: the policy keys, `global_planner` (grid_astar
-//               or an OMPL planner name, default RRTConnect), `global_params`
-//               (as `params`), `simplify_global` (default true, false
-//               for grid_astar),
-//               `global_simplify_time` (seconds, 0..60, default 0.1),
-//               `waypoint_spacing` (cells, 0.5..100, default 3),
-//               `max_replans` (0..100, default 3), `global_time` (seconds,
-//               0.001..60, default 0.5), `turn_in_place` (default true),
-//               `sensor_range` (cells, 0..100, default 3: what a re-plan
-//               knows of obstacles the known map lacks);
-//   grid_astar_replanning  ReplanningGridAStar (known_map_planners.hpp):
-//               `sensor_range` (cells, 0..100, default 3).
-// With unknown obstacles (PlannerTask::true_map set), the global-only types
-// (grid_astar, ompl) plan on the known map and execute blind
-// (BlindExecution); policy runs in the true world, which its sensor sees;
-// hybrid plans globally on the known map, re-plans on a SensedMap and drives
-// in the true world; grid_astar_replanning senses and re-plans.
-// The learned types load their policy in read(), once (LoadedPolicy, shared by
-// every planner the entry makes, under its threading rule), so a bad plugin
-// or weights file fails there, before any query; their grid resolution and
-// origin are the task map's.
-//
-// Seeding. read() of an `ompl` entry with `params` (or a hybrid one with
-// `global_params`) builds that OMPL planner once to check them, and every
-// OMPL planner constructs an ompl::RNG, which draws from OMPL's global seed
-// generator. Call ompl::RNG::setSeed before read(), as `qplan bench` and
-// `qplan plan` do: seeded later, OMPL prints "Random number generation
-// already started", and ompl::RNG::getSeed() (the seed OMPL's Benchmark logs)
-// stays the clock's.
+// Precondition: call ompl::RNG::setSeed before read() (an `ompl` entry with
+// `params` builds its planner, and so an ompl::RNG, to check them).
 //
 // Not thread safe to add() while reading; read() and make() are const. The
 // planners of one learned entry share a policy: use them from one thread at a

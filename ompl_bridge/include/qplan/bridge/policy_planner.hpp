@@ -1,43 +1,23 @@
 #pragma once
-// PolicyPlanner (issue #4 §3): an ompl::base::Planner that rolls out a learned
-// qplan policy on the grid motion model (qplan/grid/motion.hpp). One query
-// step by step, and why it observes exactly what grid_env showed the policy in
-// training: docs/architecture.md ("One planning query") and docs/ompl-bridge.md
-// ("PolicyPlanner").
+// PolicyPlanner: an ompl::base::Planner that rolls out a learned qplan policy
+// on the grid motion model (qplan/grid/motion.hpp), observing through
+// grid::ObservationModel exactly what grid_env showed the policy in training.
+// One query step by step: docs/architecture.md, "One planning query"; where
+// the lattice-step answers come from: docs/ompl-bridge.md, "PolicyPlanner".
 //
-// The rollout, from the start state:
-// - the start pose (SE2, or R2 with the heading toward the goal) is snapped
-//   to its grid cell's centre and to the nearest of the 8 headings
-//   (round(yaw / 45°), ties away from zero as std::lround does; for R2
-//   grid::headingToward(start cell, goal cell)). When the snapped pose differs
-//   from the start state, the path starts with the start state and the motion
-//   start -> snapped pose is checked with si->checkMotion like every step;
-// - each step: the observation model (below) observes at the cell-centre
-//   pose toward the goal cell's centre, as grid_env does, the policy acts
-//   greedily under its mask (narrowed by the motion-validator mask when
-//   PolicyPlannerConfig::motion_validator_mask), the next pose is
-//   grid::kinematicStep, and the motion current -> next decides (read
-//   from the grid on a grid world, policy_step_core.hpp, else si->checkMotion);
-// - it stops when the goal region is satisfied (EXACT_SOLUTION), on an
-//   invalid motion, an all-blocked mask, a repeated grid pose (deadlock; with
-//   the memory patch only when no new cell was visited since, grid_env's rule,
-//   grid::LoopDetector), at max_steps (all APPROXIMATE_SOLUTION, the path
-//   prefix ending at the state closest to the goal), or when the termination
-//   condition fires (the same approximate path is added, but the status is
-//   TIMEOUT).
+// Statuses: EXACT_SOLUTION when the goal region is satisfied; otherwise the
+// path prefix ending at the state closest to the goal is added as approximate,
+// with APPROXIMATE_SOLUTION (invalid motion, all-blocked mask, deadlock,
+// max_steps: lastRolloutEnd() says which) or TIMEOUT (the termination
+// condition fired). The goal must be a GoalSampleableRegion: the sensor needs
+// a goal point, the first goal sample (snapped to its cell centre).
 //
-// What the policy observes (sensor features, memory patch, normalisation and
-// the action mask) is grid::ObservationModel, configured from the training
-// config's `environment` section by the same code grid_env uses; its "step is
-// free" callable reads the grid on a world built from one (the same answers
-// as si->checkMotion, which decides otherwise; policy_step_core.hpp), and
-// the executed step is checked the same way.
-//
-// The world the sensor reads: PolicyPlannerConfig::world when set, else an
-// FclWorldQuery over the SpaceInformation's FclValidityChecker's world.
-//
-// The goal must be a GoalSampleableRegion (e.g. GoalState): the sensor needs a
-// goal point, the first goal sample (snapped to its cell centre).
+// Units and frames: states in the SpaceInformation's space (SE2 or R2), world
+// frame, map units, yaw in radians; grid cells of `resolution` map units,
+// cell (0, 0)'s lower corner at `origin` (PolicyPlannerConfig). The sensor
+// reads PolicyPlannerConfig::world, else an FclWorldQuery over the
+// SpaceInformation's FclValidityChecker's world. Not thread safe (a shared
+// LoadedPolicy: one thread at a time, loaded_policy.hpp).
 #include <Eigen/Core>
 
 #include <cstdint>

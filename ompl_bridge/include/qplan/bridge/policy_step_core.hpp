@@ -1,22 +1,17 @@
 #pragma once
 // Internal: the greedy policy step shared by PolicyPlanner and
-// LocalPolicyStepper (issue #4 §3, §4). Not a stable API.
+// LocalPolicyStepper. Not a stable API. Where its lattice-step answers come
+// from (the grid on a world built from one, else si.checkMotion, memoised):
+// docs/ompl-bridge.md, "PolicyPlanner"; the step itself: docs/architecture.md,
+// "One planning query".
 //
 // Frames and units: world-frame map units; the grid has cells of
 // PolicyPlannerConfig::resolution map units with cell (0, 0)'s lower corner at
 // PolicyPlannerConfig::origin; headings are the 8 grid headings (k * 45°).
 //
-// Lattice steps ("is this grid step free?", for the masks, the dead-end
-// lookahead and the executed step): when the SpaceInformation's motion
-// validator is an FclMotionValidator over a world built from a grid
-// (FclWorld::sourceGrid) whose lattice-step rule is exact
-// (FclWorld::latticeStepRule) and the config's resolution and origin are the
-// grid's, they are read from the grid (grid::stepCollides' rule), the same
-// answers at a few nanoseconds each; otherwise si.checkMotion decides,
-// memoised per pose and action for the query. The lookahead's answers are
-// memoised for the query and goal too (grid::LookaheadMemo). A query is what
-// lies between two beginQuery() calls; the world must not change within one.
-// Nothing here allocates per step once a query of the same size has run
+// Precondition: a query is what lies between two beginQuery() calls, and the
+// world must not change within one (answers are memoised per query). Nothing
+// allocates per step once a query of the same size has run
 // (tests/bridge/test_policy_fast_path.cpp).
 //
 // Not thread safe (the observation buffers are reused; the policy is a
@@ -107,11 +102,10 @@ class PolicyStepCore {
 
   /// One greedy step from `pose` (whose state is `current`) toward
   /// `goal_point`: the observation model observes on `world` with
-  /// the lattice-step answers above deciding whether a step is free (plus the
-  /// motion-validator mask when config.motion_validator_mask or
-  /// `force_motion_validator_mask`; the dead-end lookahead unless
-  /// `skip_dead_end`), the policy acts greedily, grid::kinematicStep and
-  /// checkMotion(pose, current, next pose, next). Writes the next pose and its state (on
+  /// the lattice-step answers (the grid's or checkMotion's) deciding whether a step is free (plus
+  /// the motion-validator mask when config.motion_validator_mask or `force_motion_validator_mask`;
+  /// the dead-end lookahead unless `skip_dead_end`), the policy acts greedily, grid::kinematicStep
+  /// and checkMotion(pose, current, next pose, next). Writes the next pose and its state (on
   /// InvalidMotion `next` holds the rejected state; on MaskBlocked it is
   /// unspecified).
   GreedyStep step(const PolicyPlannerConfig& config, const ompl::base::SpaceInformation& si,

@@ -1,24 +1,10 @@
 #pragma once
-// The transfer curriculum (paper §4.4, Figure 5; docs/paper-mapping.md §11): stages trained in
-// order, each initialised from its parent's weights, for every algorithm.
-//
-// A curriculum file names its stage configs (paths relative to itself) and,
-// per algorithm, how a stage config is adapted to it:
-//
-//   name: paper
-//   seed: 0
-//   stages:                      # in run order; a parent comes before its children
-//     empty:   {config: empty.yaml}
-//     sparse:  {config: sparse.yaml, parent: empty}
-//   algorithms:
-//     double_bp_q: {}            # the stage configs as written
-//     double_q_tabular:
-//       policy: {plugin: double_q_tabular, lr: 0.1}  # replaces the stage's policy
-//                                # section; the stage's epsilon schedule is kept
-//       replay: none             # drop the stage's replay section (or a new one)
-//       set: [training.learn_step=100]               # like `qplan train --set`
-//   paper:                       # the paper's numbers, for the report (optional)
-//     sparse: {double_bp_q: {success: 0.76, text: "76% on varied maps"}}
+// The transfer curriculum (paper §4.4, Figure 5; docs/paper-mapping.md,
+// "Reading 11: transfer learning"): stages trained in order, each initialised
+// from its parent's weights, for every algorithm. A curriculum file names its
+// stage configs (paths relative to itself) and, per algorithm, how a stage
+// config is adapted to it; the format and a run step by step:
+// docs/architecture.md, "A curriculum".
 #include <string>
 #include <vector>
 

@@ -1,24 +1,11 @@
 #pragma once
-// `qplan sweep SWEEP.yaml` (issue #13, docs/scale-out.md): runs the jobs of a
-// sweep file (sweep_file.hpp), each as its own `qplan train|curriculum|bench`
-// process into OUT/jobs/<id>/, the ordinary output folder of that command
-// with its run.json manifest. It schedules nothing itself: an engine (GNU
-// parallel, a Slurm array) starts one `qplan sweep` per job or shard.
+// `qplan sweep SWEEP.yaml`: runs the jobs of a sweep file (sweep_file.hpp),
+// each as its own `qplan train|curriculum|bench` process into OUT/jobs/<id>/,
+// the ordinary output folder of that command with its run.json manifest. It
+// schedules nothing itself: an engine (GNU parallel, a Slurm array) starts one
+// `qplan sweep` per job or shard. Which jobs are skipped, resumed or run
+// again, and what OUT holds: docs/scale-out.md, "The job model".
 //
-// Per selected job, in --list order:
-//   - OUT/jobs/<id>.lock is taken (flock); a job locked by another process
-//     is reported busy and counts as not done;
-//   - run.json complete, with the config hash this job has now, and every
-//     file a complete run of its kind has: skipped (a missing one is named
-//     and the job is run again, with --overwrite);
-//     complete with another hash: failed (the config changed under the same
-//     job; remove the folder to redo it);
-//   - run.json running or failed (an interrupted or failed run): train and
-//     curriculum resume it (--resume), bench runs it again;
-//   - no run.json: run fresh.
-// OUT/sweep.json records the jobs (written by every invocation, the same
-// content; a different sweep in the same OUT is refused), and
-// OUT/logs/<id>.json each run's wall time, peak RSS and exit code.
 // Exit status: 0 when every selected job is complete, 1 otherwise.
 #include <string>
 #include <vector>

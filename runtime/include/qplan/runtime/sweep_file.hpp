@@ -1,43 +1,15 @@
 #pragma once
-// `qplan sweep` (issue #13), part 1: a sweep file expanded into its jobs.
+// `qplan sweep`, part 1: a sweep file expanded into its jobs. The format
+// (every key), the grid's order, job ids and the job-count bound:
+// docs/scale-out.md, "The job model".
 //
-//   name: paper-qplan-3seeds      # default: the file's stem
-//   command: curriculum           # train | curriculum | bench
-//   configs:                      # label: config path (relative to this file);
-//                                 # or a list of paths, labelled <folder>-<stem>
-//     paper: ../paper/curriculum.yaml
-//     qplan: ../qplan/curriculum.yaml
-//   seeds: [1, 2, 3]              # curriculum --seed / train and bench --set seed=
-//   algorithms: [double_bp_q, double_q_tabular]   # curriculum --algorithm, one job each
-//   variants:                     # named --set groups, one job each (default: none)
-//     base: []
-//     lr3: [policy.lr=0.003]
-//   set: [training.checkpoint_seconds=60]          # --set on every job
-//   task_sets: [room-32-32-4]     # bench --task-set, one job each
-//   planners: [GridAStar]         # bench --planner, one job each
-//   shards: 4                     # bench --shard i/4: each grid point in 4 jobs
-//   out: runs/sweeps/paper-qplan  # default runs/sweeps/<name>, relative to the
-//                                 # current folder; `qplan sweep --out` wins
-//   max_jobs: 80000               # default 50000, at most 100000
-//
-// The sweep name, config labels, variant names and the algorithms, task_sets
-// and planners values follow the one name rule (output_names.hpp), checked
-// while the file is read.
-//
-// The grid is configs x variants x algorithms x task_sets x planners x seeds
-// x shards, in that order (the --list order; --shard i/N takes every N-th).
-// A job's id depends only on the job: its command, config label and path as
-// written, overrides, seed, algorithm, task set, planner and shard (a
-// readable prefix, then 8 hex digits of FNV-1a over all of them), so adding a
-// seed or a config adds jobs without renaming the others. A sweep folder
-// may grow that way (sweep.json is rewritten with the new jobs); a sweep
-// that drops jobs of the record is refused.
-//
-// The job count is the product of the axis sizes, computed before any job
-// is made; over max_jobs it is a ConfigError naming the keys. A job id and a
-// grid point's folder name are at most kMaxJobIdLength characters: a longer
-// readable prefix is cut, and the hash keeps the id unique (an id that fits
-// is unchanged).
+// Contract: the grid is configs x variants x algorithms x task_sets x
+// planners x seeds x shards, in that order (the --list order). A job's id
+// depends only on the job (a readable prefix, then 8 hex digits of FNV-1a over
+// everything that makes it), so adding a seed or a config renames no job; an
+// id and a grid point name are at most kMaxJobIdLength characters. Names
+// follow the one name rule (output_names.hpp). Errors are ConfigError (a sweep
+// file) or FileFormatError (a record) naming the file and key.
 #include <cstddef>
 #include <cstdint>
 #include <string>

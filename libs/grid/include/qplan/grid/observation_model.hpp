@@ -6,23 +6,16 @@
 // mask added here is seen by both (tests/bridge/test_dump_replay.cpp replays
 // training episodes through the bridge).
 //
-// One observation, in order:
-//   1. the sensor measures at the pose (world frame: cell centre, heading*45°)
-//      toward the goal point -> raw sensor features;
-//   2. augmenters append features: the memory patch of visited cells
-//      (`memory_patch_radius`, grid::writeVisitedPatch), then every feature
-//      augmenter plugin listed in `augmenters` (qplan/grid/feature_augmenter.hpp),
-//      in list order;
-//   3. normalizeInto(raw, observationSpace()) (paper eq. 4), counting the raw
-//      values outside their bounds (clippedReadings());
-//   4. the action mask, the intersection of the configured modes (`mask`):
-//      table1 (the rules table read from `rules_file`), sensor_rule (both on
-//      the sensor's feature_role::kBlockedAction readings), motion_valid and
-//      dead_end (`dead_end_lookahead`) over a "step is free" callable that
-//      the caller provides (grid_env: its GridMap; the bridge: OMPL's motion
-//      validator).
+// One observation, in order: the sensor measures; the memory patch and the
+// feature augmenter plugins (in `augmenters` order) append features;
+// normalizeInto (paper eq. 4) clips, counting the readings outside their
+// bounds (clippedReadings()); the action mask is the intersection of the
+// `mask` modes, over a "step is free" callable the caller provides (grid_env:
+// its GridMap; the bridge: OMPL's motion validator). Each step in full:
+// docs/architecture.md, "One training step" (step 2).
 //
-// Frames and units: lattice cells and the 8 headings of qplan/grid/motion.hpp.
+// Frames and units: lattice cells and the 8 headings of qplan/grid/motion.hpp;
+// the sensor measures at the cell centre, heading·45°, in the world frame.
 // Not thread safe: one instance per environment or planner.
 #include <Eigen/Core>
 

@@ -1,21 +1,15 @@
 #pragma once
-// Start/goal tasks drawn at random on any GridMap (issue #11 §3): the task
-// sets of maps that come without a MovingAI .scen (ROS map_server maps, OMPL
-// mazes and text grids, or a MovingAI map of one's own).
+// Start/goal tasks drawn at random on any GridMap: the task sets of maps that
+// come without a MovingAI .scen (ROS map_server maps, OMPL mazes and text
+// grids, or a MovingAI map of one's own). How tasks are drawn and checked, and
+// why the grid rule is exact for the bench's robots: docs/ompl-bridge.md,
+// "qplan bench" (drawReachableTasks).
 //
-// The robot is a disc of `robot_radius` cells standing on cell centres. A cell
-// is free for the robot when the disc centred on the cell's centre overlaps
-// no occupied cell and stays on the map (robotFreeCells). Below 0.5 cells
-// (qplan bench's range, up to bridge::kMaxRobotRadiusCells) that is every free cell, and a
-// lattice step between free cells is collision-free for the disc exactly when
-// the no-corner-cutting rule allows it: the FCL world's swept-disc check and
-// CornerCutting::Forbid agree on every lattice step (docs/ompl-bridge.md,
-// "Collision checking"). Each drawn task is therefore checked by
-// maps::octileShortestPath (8-connected, √2 diagonals, CornerCutting::Forbid)
-// on the robot-free cells, and its optimal length is that path's. From 0.5
-// cells up the robot-free grid is the disc's configuration space sampled at
-// cell centres, and the grid rule is an approximation of the disc's motion
-// (no planner in qplan uses such radii).
+// The robot is a disc of `robot_radius` cells standing on cell centres; a cell
+// is free for it when the disc centred on the cell's centre overlaps no
+// occupied cell and stays on the map (robotFreeCells). A drawn task's optimum
+// is maps::octileShortestPath's (8-connected, √2 diagonals,
+// CornerCutting::Forbid) on the robot-free cells, exact below 0.5 cells.
 //
 // Determinism: the draw uses qplan's Rng (xoshiro256**) seeded with `seed`,
 // never a standard distribution, so a seed gives the same tasks with any

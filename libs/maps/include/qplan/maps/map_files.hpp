@@ -1,6 +1,7 @@
 #pragma once
-// Loaders for real map files (issue #4 §5): MovingAI benchmark .map/.scen,
-// ROS map_server YAML + PGM, OMPL maze PPM images and OMPL's 2D text grid.
+// Loaders for real map files: MovingAI benchmark .map/.scen, ROS map_server
+// YAML + PGM, OMPL maze PPM images and OMPL's 2D text grid (docs/plan.md,
+// "Maps and coordinates").
 //
 // Frames. Every loader returns a GridMap in qplan's frame: x right, y UP, so
 // cell (x, y) covers [x, x+1) x [y, y+1) in cell units, i.e.
@@ -16,11 +17,6 @@
 // "<path>: byte <offset> (pixel (<column>, <row>) in file order): ..." for
 // binary image data; "<path>: ..." when no position makes sense (missing
 // file, wrong size). Grids are limited to 2^28 cells and 2^20 cells a side.
-//
-// Sources of the formats: the MovingAI benchmark format description
-// (movingai.com/benchmarks/formats.html), ROS map_server / nav2_map_server
-// documentation, Netpbm's PGM/PPM specifications, and OMPL's
-// tests/resources/environment2D.h (for the text grid).
 #include <optional>
 #include <string>
 #include <vector>
