@@ -1,4 +1,4 @@
-# Examples (issue #4): they need the OMPL bridge and the learned policy plugins.
+# Examples (docs/ompl-bridge.md): they need the OMPL bridge and the learned policy plugins.
 if(TARGET qplan_ompl_bridge)
   add_executable(qplan_example_hybrid hybrid_mode.cpp)
   target_link_libraries(qplan_example_hybrid PRIVATE qplan_ompl_bridge qplan_core

@@ -1,6 +1,7 @@
-// qplan_example_hybrid: hybrid mode (issue #4 §4). RRTConnect plans on the
+// qplan_example_hybrid: hybrid mode (docs/ompl-bridge.md, "HybridPlanner").
+// RRTConnect plans on the
 // map the robot knows; cells of that map's optimal path then become obstacles
-// of the true world, and the learned local policy (issue #3's dense-stage
+// of the true world, and the learned local policy (the qplan curriculum's dense-stage
 // Double BP Q policy) drives between waypoints every 3 cells on the true
 // world, re-planning globally when it is stuck.
 //

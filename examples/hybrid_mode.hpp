@@ -1,5 +1,5 @@
 #pragma once
-// Hybrid mode (issue #4 §4): bridge::HybridPlanner plans globally with
+// Hybrid mode (docs/ompl-bridge.md, "HybridPlanner"): bridge::HybridPlanner plans globally with
 // RRTConnect on the map the robot knows and lets the learned local policy
 // drive between waypoints on the *true* world, which has obstacles the known
 // map did not have. Header-only so that the example and its test share it.
@@ -32,7 +32,7 @@
 
 namespace qplan::examples {
 
-/// The local policy the example uses: issue #3's dense-stage Double BP Q
+/// The local policy the example uses: the curriculum's dense-stage Double BP Q
 /// policy of the qplan config set (ego_patch, memory patch, dead-end mask).
 inline bridge::PolicyPlannerConfig defaultLocalPolicy(double resolution = 1.0) {
   const std::string stage =

@@ -1,11 +1,11 @@
-# The OMPL bridge (issue #4): one shared library, libqplan_ompl_bridge
+# The OMPL bridge (docs/ompl-bridge.md): one shared library, libqplan_ompl_bridge
 # (qplan::ompl_bridge, installed with its headers), holding
 # - the FCL world (fcl_world.cpp): a continuous 2D collision world; its header
 #   does not include FCL (pimpl), so FCL is a private dependency;
 # - the OMPL adapters over it (ompl_adapters.cpp): StateValidityChecker /
 #   MotionValidator and a SpaceInformation factory (SE2 and RealVector(2));
 # - PolicyPlanner, an OMPL planner rolling out a learned qplan policy on the
-#   grid motion model (issue #4 §3), LocalPolicyStepper (§4) and HybridPlanner,
+#   grid motion model, LocalPolicyStepper and HybridPlanner,
 #   sharing the greedy step (policy_step_core) and, when given one, a
 #   LoadedPolicy (loaded_policy.cpp: plugins and weights loaded once);
 # - what `qplan bench` needs around OMPL's benchmarking: GridAStarPlanner (the

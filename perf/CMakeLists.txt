@@ -17,7 +17,7 @@ target_link_libraries(qplan_probe_aliasing PRIVATE qplan_core qplan::runtime qpl
                                                    qplan_ego_patch_impl qplan_grid_env_impl
                                                    qplan_warnings)
 
-# The OMPL bridge's hot paths (issue #4).
+# The OMPL bridge's hot paths (docs/benchmarks.md).
 if(TARGET qplan_ompl_bridge)
   add_executable(qplan_perf_bridge bench_bridge.cpp)
   target_link_libraries(qplan_perf_bridge PRIVATE benchmark::benchmark qplan_ompl_bridge

@@ -1,4 +1,5 @@
-// Google Benchmark micro-benchmarks of the OMPL bridge's hot paths (issue #4):
+// Google Benchmark micro-benchmarks of the OMPL bridge's hot paths
+// (docs/benchmarks.md, "The OMPL bridge"):
 // FCL motion checks of lattice steps, grid A*, PolicyPlanner queries (alone,
 // per policy step on a 32x32 and a 512x512 map, and under
 // ompl::tools::Benchmark beside Benchmark's own per-run floor), and the cost of

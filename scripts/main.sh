@@ -17,7 +17,7 @@ jobs=$("$qplan" sweep "$sweep" --out "$out" --list)
 echo "$jobs" | parallel --will-cite -j 2 --halt soon,fail=1 \
   "$qplan" sweep "$sweep" --out "$out" --job {}
 "$qplan" merge "$out"
-# The report of issue #3 over both curricula (paper first, as listed).
+# The reproduction report (`qplan report`) over both curricula (paper first, as listed).
 dirs=()
 for id in $jobs; do dirs+=("$out/jobs/$id"); done
 "$qplan" report "${dirs[@]}" --out "$out"

@@ -7,7 +7,7 @@
 # learned planner stopped); the planners themselves
 # come from the OMPL bridge's PlannerRegistry.
 if(TARGET qplan_bench)
-  # `qplan plan` (issue #11 §4): one query on any map, its picture through libpng.
+  # `qplan plan` (docs/plan.md): one query on any map, its picture through libpng.
   find_package(PNG REQUIRED)
   add_library(qplan_plan_app STATIC plan_cli.cpp plan_command.cpp plan_picture.cpp plan_rollout.cpp)
   target_include_directories(qplan_plan_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

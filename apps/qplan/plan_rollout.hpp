@@ -2,7 +2,7 @@
 // What a `qplan plan` query's learned planner (PolicyPlanner, or
 // HybridPlanner's local policy) tells beyond its path: why the rollout
 // stopped, and where its observation model counts the readings it clipped
-// (docs/plan.md, "path.json").
+// (docs/plan.md, "Outputs": path.json).
 #include <string>
 
 #include <ompl/base/Planner.h>

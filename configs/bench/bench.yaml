@@ -1,4 +1,4 @@
-# qplan bench (issue #4 §6): every planner on the same tasks, in one run.
+# qplan bench (docs/ompl-bridge.md, "qplan bench"): every planner on the same tasks.
 # Paths are relative to this file.
 seed: 0               # the generated tasks are the curriculum's test tasks 0..N-1
 robot_radius: 0.25    # cells: a circle of r < 0.5 moves like corner_cutting: forbid,
@@ -68,7 +68,7 @@ planners:
   RRTstar: {type: ompl, time_limit: 0.1}
   PRMstar: {type: ompl, time_limit: 0.1}
   BITstar: {type: ompl, time_limit: 0.1}
-  # The learned planners: issue #3's dense-stage weights of both config sets
+  # The learned planners: the curricula's dense-stage weights of both config sets
   # (trained with corner_cutting: allow), ...
   DoubleBPQ-qplan:
     type: policy
@@ -111,7 +111,7 @@ planners:
     waypoint_spacing: 2
     config: ../../docs/results/curriculum/qplan/double_bp_q/dense/config.yaml
     weights: ../../docs/results/curriculum/qplan/double_bp_q/dense/weights.qpw
-  # Issue #11 §5: a purely local policy with turning in place
+  # docs/beyond-the-paper.md §11: a purely local policy with turning in place
   # (environment.actions: paper3_plus_spin in its config), trained by
   # configs/qplan/curriculum_rooms.yaml on generated rooms, mazes, corridors
   # and random maps (corner_cutting: forbid), never on these task sets.

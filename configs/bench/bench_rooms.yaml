@@ -1,4 +1,4 @@
-# qplan bench restricted to the MovingAI room and maze maps (issue #11 §5):
+# qplan bench restricted to the MovingAI room and maze maps (docs/beyond-the-paper.md §11):
 # the purely local policy with turning in place (DoubleBPQ-qplan-rooms,
 # trained by configs/qplan/curriculum_rooms.yaml on generated maps only)
 # beside the three-action qplan policy and grid A*. The same task sets, seed,

@@ -1,4 +1,4 @@
-# A local policy for rooms and corridors (issue #11 §5): obstacle-free maps,
+# A local policy for rooms and corridors (docs/beyond-the-paper.md §11): obstacle-free maps,
 # rooms, then a mixed stage of rooms, mazes, corridors and random obstacles,
 # with turning in place
 # (environment.actions: paper3_plus_spin). Double BP Q only. Run:

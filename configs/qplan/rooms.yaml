@@ -1,4 +1,4 @@
-# qplan rooms stage (issue #11 §5), initialised from rooms_empty.yaml: 32x32
+# qplan rooms stage (docs/beyond-the-paper.md §11), initialised from rooms_empty.yaml: 32x32
 # maps of rooms with doors (grid_env's generator rooms).
 base: rooms_empty.yaml
 

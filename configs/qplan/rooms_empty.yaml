@@ -1,10 +1,10 @@
-# qplan rooms curriculum, first stage (issue #11 §5): a purely local policy
+# qplan rooms curriculum, first stage (docs/beyond-the-paper.md §11): a purely local policy
 # for rooms and corridors, with turning in place, learns to drive to the goal
 # on obstacle-free 32x32 maps. The robot of `qplan bench` (corner_cutting:
 # forbid, the rule of a circle of radius < 0.5 cells) and the five actions of
 # paper3_plus_spin: the paper's three forward-moving actions plus turning 90°
 # in place to either side. Not a paper config: docs/beyond-the-paper.md,
-# "Turning in place". Trained only on generated maps; the MovingAI bench maps
+# "A purely local policy". Trained only on generated maps; the MovingAI bench maps
 # are its test set. The later stages (rooms.yaml, rooms_mixed.yaml) inherit
 # everything but the maps and the budget.
 seed: 11

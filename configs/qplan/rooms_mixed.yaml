@@ -1,4 +1,4 @@
-# qplan mixed stage (issue #11 §5), initialised from the rooms stage: each
+# qplan mixed stage (docs/beyond-the-paper.md §11), initialised from the rooms stage: each
 # task's map is rooms, a maze, a corridor network or 20% random obstacles,
 # drawn per task (grid_env's generator mixed).
 base: rooms.yaml

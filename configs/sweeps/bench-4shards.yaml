@@ -1,6 +1,6 @@
 # The bench of record (configs/bench/bench.yaml) split into 4 shards
-# (issue #13): `qplan merge` joins them into runs/sweeps/bench-4shards/
-# merged/bench/bench/, the single-process run's files (docs/scale-out.md).
+# (docs/scale-out.md): `qplan merge` joins them into runs/sweeps/bench-4shards/
+# merged/bench/bench/, the single-process run's files.
 #   qplan sweep configs/sweeps/bench-4shards.yaml --list |
 #     parallel -j 2 qplan sweep configs/sweeps/bench-4shards.yaml --job {}
 #   qplan merge runs/sweeps/bench-4shards

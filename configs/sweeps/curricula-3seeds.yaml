@@ -1,5 +1,5 @@
 # The transfer curricula of both config sets over three training seeds
-# (issue #13): 2 configs x 2 algorithms x 3 seeds = 12 `qplan curriculum`
+# (docs/scale-out.md): 2 configs x 2 algorithms x 3 seeds = 12 `qplan curriculum`
 # jobs. Seed 1 is the run of record's (docs/results/curriculum/); each seed
 # draws its own training and test tasks (the test stream is disjoint from
 # training). Run on one machine with GNU parallel (docs/scale-out.md):

@@ -1,6 +1,6 @@
-# The paper-faithful Double BP Q curriculum over ten training seeds (issue
-# #13): settles whether issue #12's prioritised-replay tree changed the dense
-# stage (docs/results/ablations.md, "Issue #12's PER tree over ten seeds").
+# The paper-faithful Double BP Q curriculum over ten training seeds, a sweep
+# (docs/scale-out.md): settles whether the 8-ary prioritised-replay tree changed
+# the dense stage (docs/results/ablations.md, "The 8-ary PER sum tree over ten seeds").
 #   qplan sweep configs/sweeps/paper-double-bp-q-10seeds.yaml --list |
 #     parallel -j 2 qplan sweep configs/sweeps/paper-double-bp-q-10seeds.yaml --job {}
 #   qplan merge runs/sweeps/paper-double-bp-q-10seeds

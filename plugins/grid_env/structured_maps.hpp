@@ -1,6 +1,6 @@
 #pragma once
-// Structured maps of grid_env (not in the paper; docs/beyond-the-paper.md,
-// "Rooms, corridors and mazes"): rooms with doors, corridor networks and
+// Structured maps of grid_env (not in the paper; plugins/grid_env/README.md,
+// "Structured maps"): rooms with doors, corridor networks and
 // mazes, each a pure function of an Rng. They place walls only; start, goal
 // and the reachability check are TaskGenerator's.
 //

@@ -1,5 +1,5 @@
 #pragma once
-// point_world: a continuous 2-D world that is not a grid (issue #9 point 3).
+// point_world: a continuous 2-D world that is not a grid (plugins/point_world/README.md).
 // A point robot in the square [0, size]² with disc obstacles drives with three
 // actions: turn `turn_deg` left and move `step`, move `step` straight on, turn
 // right and move. It exists to show that core, the runtime and the sensors

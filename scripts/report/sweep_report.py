@@ -22,7 +22,7 @@ Everything is written to temporary files first and renamed into place at the end
 never leaves a half-written report.  Exit status 0 on success, 2 (with a message naming the file and
 the key or line) on missing or malformed input.  Only the standard library and matplotlib (Agg).
 
-Loaders and formatting come from make_report.py (the single-run curriculum report of issue #3),
+Loaders and formatting come from make_report.py (the single-run curriculum report, `qplan report`),
 which lies in the same folder both in the source tree and where it is installed.
 
 Input

@@ -1,5 +1,6 @@
 // Reproduces the BIT* memory growth under ompl::tools::Benchmark with OMPL
-// alone (docs/benchmarks.md "Bench memory"). Build and run:
+// alone (docs/ompl-bridge.md, "BenchPlanner: what a fair comparison adds").
+// Build and run:
 //   g++ -O1 -std=c++17 scripts/repro/bitstar_benchmark_growth.cpp \
 //     -I/usr/include/ompl-1.5 -I/usr/include/eigen3 -lompl -o /tmp/bitstar_growth
 //   /tmp/bitstar_growth benchmark   # heap in use grows ~1 MB per run

@@ -1,4 +1,4 @@
-# Tuning the hybrid planner's settings (issue #11) on generated maps and seeds
+# Tuning the hybrid planner's settings on generated maps and seeds
 # the bench of record never uses (it draws the test tasks of seed 0; these are
 # seed 99). Result: docs/ompl-bridge.md, the `simplify_global` row.
 seed: 99

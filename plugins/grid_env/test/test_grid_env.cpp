@@ -598,7 +598,7 @@ TEST(GridEnvConfig, BadParamsNameTheKey) {
                        "min_start_goal_distance");
   expectEnvConfigError(Params("env.yaml").set("max_steps", 0), "max_steps");
   expectEnvConfigError(Params("env.yaml").set("generator", "castle"),
-                       "generator");  // maze is a kind since issue #11
+                       "generator");  // maze is a kind of its own
   expectEnvConfigError(Params("env.yaml").set("start_heading", "north"), "start_heading");
   Params reward("env.yaml");
   reward.child("reward", true).set("mu", 0.0);

@@ -1,9 +1,8 @@
-// Issue #10: one episode on a map of the documented maximum size (4096 x
-// 4096, 20% obstacles) runs from reset to success, with deadlock detection,
-// and reports the optimum that a full search finds on a small window of the
-// same map. (The old per-episode searches covered the whole map and held
-// about 3 GB; no wall time is asserted here, docs/benchmarks.md has the
-// timings.)
+// docs/reliability.md, "Sizes that fit": one episode on a map of the documented maximum size (4096
+// x 4096, 20% obstacles) runs from reset to success, with deadlock detection, and reports the
+// optimum that a full search finds on a small window of the same map. (The old per-episode searches
+// covered the whole map and held about 3 GB; no wall time is asserted here, docs/benchmarks.md has
+// the timings.)
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -92,7 +92,7 @@ TEST(TaskGenerator, ImpossibleDensityFailsClearlyInsteadOfLooping) {
 
 TEST(TaskGenerator, RejectsBadConfig) {
   TaskGeneratorConfig c = kindConfig("sparse");
-  c.kind = "castle";  // maze is a kind since issue #11
+  c.kind = "castle";  // maze is a kind of its own
   EXPECT_THROW(TaskGenerator{c}, ConfigError);
   c = kindConfig("sparse");
   c.obstacle_density = -0.1;

@@ -44,7 +44,7 @@ struct TaskSet {
 };
 
 /// Which part of a bench file a run covers (`qplan bench --task-set,
-/// --planner, --shard`; issue #13). The shard split: the tasks of the
+/// --planner, --shard`; docs/scale-out.md). The shard split: the tasks of the
 /// selected task sets, counted across the sets in file order from 0, go to
 /// shard k mod `shards`; a task runs all its (selected) planners in its shard,
 /// under one Benchmark, as in a single-process run.

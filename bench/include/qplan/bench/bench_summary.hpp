@@ -1,7 +1,7 @@
 #pragma once
 // `qplan bench`: summary.md and summary.json, computed from results.csv rows.
-// The single-process run feeds each row as it writes it; `qplan merge` (issue
-// #13) feeds the merged rows of a sharded bench, so both summaries come from
+// The single-process run feeds each row as it writes it; `qplan merge` feeds
+// the merged rows of a sharded bench, so both summaries come from
 // the same code and the same numbers (the CSV holds every value the summary
 // reads at full precision: %.17g, or OMPL's own string for `time`).
 #include <cstddef>

@@ -1,7 +1,7 @@
 #pragma once
-// OMPL adapters over the FCL world (issue #4 §2): a StateValidityChecker, a
-// MotionValidator and a SpaceInformation factory, for SE2 (x, y, yaw) and
-// RealVector(2) (x, y; yaw 0) state spaces.
+// OMPL adapters over the FCL world (docs/ompl-bridge.md, "Collision checking"):
+// a StateValidityChecker, a MotionValidator and a SpaceInformation factory,
+// for SE2 (x, y, yaw) and RealVector(2) (x, y; yaw 0) state spaces.
 //
 // Both adapters detect the state space at construction and throw
 // std::invalid_argument for any other space (or a RealVector space whose

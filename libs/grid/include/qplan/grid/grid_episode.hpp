@@ -55,7 +55,7 @@ inline const GridEpisode* gridEpisodeOf(const Environment& env) {
 
 namespace qplan {
 // The names these had in namespace qplan before plugin ABI 4, kept for one
-// release (docs/plugins.md, "Plugin ABI 4").
+// release (docs/plugins.md, "Contract": namespaces follow libraries).
 using grid::GridEpisode;
 using grid::gridEpisodeOf;
 using grid::GridEpisodeSource;

@@ -35,7 +35,8 @@ const char* toString(CornerCutting corner_cutting);
 /// The actions of a grid robot (qplan/grid/motion.hpp): `Paper3`, the paper's
 /// three forward-moving actions (turn left and step, step, turn right and
 /// step); `Paper3PlusSpin`, those plus turning 90° in place to either side
-/// (not in the paper; docs/beyond-the-paper.md, "Turning in place").
+/// (not in the paper; docs/beyond-the-paper.md, "A purely local policy for
+/// rooms and mazes").
 enum class ActionSet { Paper3, Paper3PlusSpin };
 /// "paper3" or "paper3_plus_spin", the config spelling (environment key `actions`).
 const char* toString(ActionSet actions);
@@ -86,7 +87,7 @@ class GridMap {
 
 namespace qplan {
 // The names these had in namespace qplan before plugin ABI 4, kept for one
-// release (docs/plugins.md, "Plugin ABI 4").
+// release (docs/plugins.md, "Contract": namespaces follow libraries).
 using grid::ActionSet;
 using grid::CornerCutting;
 using grid::GridCell;

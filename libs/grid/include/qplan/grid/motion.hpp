@@ -2,8 +2,8 @@
 // The paper's motion model (docs/paper-mapping.md §1): three actions relative to the heading,
 // a1 = turn 45° left and step, a2 = step forward, a3 = turn 45° right and step.
 // ActionSet::Paper3PlusSpin adds two actions that do not move: 3 = turn 90° left
-// in place, 4 = turn 90° right in place (docs/beyond-the-paper.md, "Turning in
-// place"). Actions 0..2 mean the same in both sets.
+// in place, 4 = turn 90° right in place (docs/beyond-the-paper.md, "A purely
+// local policy for rooms and mazes"). Actions 0..2 mean the same in both sets.
 #include <cmath>
 #include <optional>
 
