@@ -17,6 +17,16 @@ add_test(NAME report.make_report
 qplan_test_timeout(timeout 300)
 set_tests_properties(report.make_report PROPERTIES TIMEOUT ${timeout})
 
+# Sources cite docs sections, never issue numbers, and every cited section
+# exists (docs/architecture.md, "Where things are explained"); the checker's own
+# tests run it on scratch trees.
+add_test(NAME docs.citations
+         COMMAND ${QPLAN_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/check_doc_citations.py
+                 ${PROJECT_SOURCE_DIR})
+add_test(NAME docs.citations_checker
+         COMMAND ${QPLAN_SYSTEM_PYTHON} -m unittest discover -s ${PROJECT_SOURCE_DIR}/tests/docs)
+set_tests_properties(docs.citations docs.citations_checker PROPERTIES TIMEOUT ${timeout})
+
 # The docs' key tables are `qplan plugins --params` output (docs/plugins.md,
 # "Every key of a plugin"); the bench planner types' tables need qplan bench.
 if(TARGET qplan_bench)
