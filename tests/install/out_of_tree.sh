@@ -10,6 +10,7 @@
 #
 # 1. `cmake --install BUILD_DIR` into a temporary prefix, copy the prefix
 #    elsewhere (cp -a) and delete the original: everything below uses the copy;
+#    docs/architecture.md's install tree names every installed file;
 # 2. `qplan --version`; `qplan plugins` finds the copy's own plugins (relative
 #    to its libqplan_core) with no QPLAN_PLUGIN_PATH;
 # 3. the starter kit: share/qplan/configs (the qplan and paper configs, the
@@ -101,6 +102,34 @@ import re, sys
 readme = open(sys.argv[1], encoding="utf-8").read()
 block = re.search(r"## A minimal config\n.*?```yaml\n(.*?)```", readme, re.S)
 sys.exit(0 if block and block.group(1) == open(sys.argv[2], encoding="utf-8").read() else 1)
+PY
+# docs/architecture.md's install tree names every installed file: each file
+# outside include/qplan/, lib/qplan/plugins/ and share/qplan/{configs,examples}/
+# by name (a `*` or `<name>` of the tree matches any part; a library's .so links
+# go with its versioned file), and each folder of include/qplan/.
+python3 - "$src/docs/architecture.md" "$copy" <<'PY' || fail "docs/architecture.md's install tree (\"Install layout\") misses installed files"
+import fnmatch, os, re, sys
+doc = open(sys.argv[1], encoding="utf-8").read()
+tree = re.search(r"## Install layout\n.*?```\n(.*?)```", doc, re.S).group(1)
+names = {w.replace("<name>", "*") for w in re.findall(r"[\w.*<>-]+", tree)}
+def named(base):
+    base = re.sub(r"(\.so)(\.\d+)*$", r"\1.0.1.0", base) if base.startswith("libqplan_") else base
+    return any(fnmatch.fnmatchcase(base, n) for n in names)
+root, missing = sys.argv[2], []
+for folder, dirs, files in os.walk(root):
+    rel = os.path.relpath(folder, root)
+    if rel == os.path.join("include", "qplan"):
+        missing += [d + "/" for d in dirs if d + "/" not in tree]
+        dirs[:] = []
+        continue
+    kits = (os.path.join("share", "qplan", "configs"), os.path.join("share", "qplan", "examples"))
+    if rel == os.path.join("lib", "qplan", "plugins") or rel.startswith(kits):
+        dirs[:] = []
+        continue
+    missing += [os.path.join(rel, f) for f in files if not named(f)]
+for m in missing:
+    print("install.out_of_tree: not in docs/architecture.md's install tree: " + m, file=sys.stderr)
+sys.exit(1 if missing else 0)
 PY
 # Everything below uses the installed examples, not the source tree's.
 examples="$copy/share/qplan/examples/out_of_tree"
