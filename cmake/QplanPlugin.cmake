@@ -18,7 +18,7 @@
 # (a word without "=" names a case, the key=value words after it are its
 # `--set`s; case names use letters, digits and _). They are added where
 # testing is enabled: in qplan's tree with QPLAN_BUILD_TESTS (the cases also
-# run as GoogleTests of tests/plugin/test_conformance), out of tree after
+# run as GoogleTests of tests/runtime/test_conformance), out of tree after
 # enable_testing() or include(CTest), with the installed qplan
 # (qplan_EXECUTABLE, set by find_package(qplan)) and QPLAN_PLUGIN_PATH set to
 # the plugin's output folder, so that the project's other plugins are found.

@@ -21,7 +21,8 @@ endfunction()
 # qplan_test(<name> SOURCES ... LIBS ...): one GoogleTest binary, discovered
 # into ctest. Unit tests link plugin implementations directly; loader,
 # conformance and CLI tests go through dlopen and the qplan binary like users.
-# tests/support/ holds helpers shared by tests anywhere (alloc_counter.hpp).
+# tests/support/ holds helpers shared by tests anywhere (alloc_counter.hpp, the
+# qplan command runner cli_support.hpp, test_util.hpp, ...).
 function(qplan_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})

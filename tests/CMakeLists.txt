@@ -5,10 +5,35 @@ find_program(QPLAN_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(NOT QPLAN_SYSTEM_PYTHON)
   find_program(QPLAN_SYSTEM_PYTHON NAMES python3 REQUIRED)
 endif()
-add_subdirectory(unit)
-add_subdirectory(plugin)
-add_subdirectory(learning)
+
+# What the dlopen-based tests need built, though nothing links it: the CLI and
+# every plugin (cmake/QplanPlugin.cmake collects them in QPLAN_PLUGIN_TARGETS).
+get_property(qplan_plugin_targets GLOBAL PROPERTY QPLAN_PLUGIN_TARGETS)
+set(QPLAN_RUNTIME_TARGETS qplan ${qplan_plugin_targets})
+
+# qplan_sweep_test(<name>): a test of `qplan sweep` / `qplan merge` (<name>.cpp)
+# that runs the qplan binary on the in-tree plugins and reads its outputs.
+function(qplan_sweep_test name)
+  qplan_test(${name} SOURCES ${name}.cpp LIBS qplan::runtime nlohmann_json::nlohmann_json)
+  target_compile_definitions(${name} PRIVATE QPLAN_BINARY="$<TARGET_FILE:qplan>"
+                             QPLAN_SYSTEM_PYTHON="${QPLAN_SYSTEM_PYTHON}")
+  add_dependencies(${name} qplan qplan_grid_env qplan_sector3 qplan_ego_patch qplan_double_bp_q
+                   qplan_double_q_tabular qplan_replay_per qplan_replay_uniform)
+endfunction()
+
+# The folders mirror the code (docs/architecture.md): each library's tests,
+# the command's end-to-end tests (cli), the test plugins they load
+# (fixtures/plugins), and the suites that are no one library's.
+add_subdirectory(fixtures/plugins)
+add_subdirectory(core)
+add_subdirectory(grid)
+add_subdirectory(maps)
+add_subdirectory(runtime)
 add_subdirectory(bridge)
+add_subdirectory(bench)
+add_subdirectory(cli)
+add_subdirectory(app)
+add_subdirectory(learning)
 add_subdirectory(interface_hash)
 
 # The report script (matplotlib, Debian's /usr/bin/python3): stdlib unittest.

@@ -1,5 +1,5 @@
 # point_world with the paper's sector3 sensor and Double BP Q, a budget that
-# trains in a few seconds. Used by tests/test_point_world_cli.cpp; the
+# trains in a few seconds. Used by test/test_point_world_cli.cpp; the
 # environment values are the plugin's defaults (README.md), spelled out.
 seed: 1
 

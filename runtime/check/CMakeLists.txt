@@ -1,5 +1,5 @@
 # qplan_plugin_checks: the plugin conformance checks as a library (no test
-# framework), run by `qplan check-plugin` and by tests/plugin/test_conformance,
+# framework), run by `qplan check-plugin` and by tests/runtime/test_conformance,
 # and the child processes check-plugin runs each check in (child_process).
 #
 # qplan_alloc_counter: counts heap allocations for the "no allocation" checks.

@@ -1,3 +1,8 @@
+# Tests of ompl_bridge/ (libqplan_ompl_bridge): the FCL world, the OMPL
+# adapters, PolicyPlanner, LocalPolicyStepper, HybridPlanner, LoadedPolicy,
+# grid A*, the bench's planners and benchmark logs, the unknown-obstacle
+# planners, and the rollouts that retrace grid_env's dumped episodes. Built
+# only with OMPL.
 if(TARGET qplan_ompl_bridge)
   qplan_test(test_fcl_world SOURCES test_fcl_world.cpp LIBS qplan_ompl_bridge qplan::maps qplan_sector3_impl)
 endif()
@@ -67,46 +72,8 @@ if(TARGET qplan_ompl_bridge)
   qplan_test(test_hybrid_planner SOURCES test_hybrid_planner.cpp LIBS qplan_ompl_bridge)
   add_dependencies(test_hybrid_planner qplan_ego_patch qplan_double_bp_q)
 endif()
-if(TARGET qplan_bench)
-  qplan_test(test_bench_app SOURCES test_bench_app.cpp LIBS qplan::bench)
-  target_compile_definitions(test_bench_app PRIVATE
-    QPLAN_OMPL_BENCHMARK_STATISTICS="${QPLAN_OMPL_BENCHMARK_STATISTICS}"
-    QPLAN_SYSTEM_PYTHON="${QPLAN_SYSTEM_PYTHON}"
-    QPLAN_BINARY="$<TARGET_FILE:qplan>")
-  add_dependencies(test_bench_app qplan qplan_grid_env qplan_ego_patch qplan_double_bp_q)
-  qplan_test(test_bench_scenario_check SOURCES test_bench_scenario_check.cpp
-             LIBS qplan::bench)
-  target_compile_definitions(test_bench_scenario_check PRIVATE QPLAN_BINARY="$<TARGET_FILE:qplan>")
-  add_dependencies(test_bench_scenario_check qplan)
-  qplan_test(test_bench_paths SOURCES test_bench_paths.cpp)
-  target_compile_definitions(test_bench_paths PRIVATE QPLAN_BINARY="$<TARGET_FILE:qplan>")
-  add_dependencies(test_bench_paths qplan)
-  qplan_test(test_bench_inputs SOURCES test_bench_inputs.cpp LIBS ZLIB::ZLIB)
-  add_dependencies(test_bench_inputs qplan qplan_ego_patch qplan_double_bp_q)
-  qplan_test(test_bench_drawn_tasks SOURCES test_bench_drawn_tasks.cpp
-             LIBS qplan::bench)
-  target_compile_definitions(test_bench_drawn_tasks PRIVATE QPLAN_SYSTEM_PYTHON="${QPLAN_SYSTEM_PYTHON}")
-endif()
 if(TARGET qplan_ompl_bridge)
   qplan_test(test_policy_fast_path SOURCES test_policy_fast_path.cpp
              LIBS qplan_ompl_bridge qplan::maps qplan_alloc_counter)
   add_dependencies(test_policy_fast_path qplan_ego_patch qplan_double_bp_q)
 endif()
-
-# `qplan sweep` and `qplan merge` (issue #13; libqplan_runtime, no OMPL
-# needed), and `qplan bench --shard` with the merge of its shards (or, built
-# without OMPL, test_without_ompl).
-set(sweep_tests test_sweep test_sweep_bounds test_sweep_truth)
-if(TARGET qplan_bench)
-  list(APPEND sweep_tests test_bench_shards test_bench_shard_names)
-else()
-  # -DQPLAN_WITH_OMPL=OFF: a 2-seed training sweep and its merge; bench and plan refused.
-  list(APPEND sweep_tests test_without_ompl)
-endif()
-foreach(name ${sweep_tests})
-  qplan_test(${name} SOURCES ${name}.cpp LIBS qplan::runtime nlohmann_json::nlohmann_json)
-  target_compile_definitions(${name} PRIVATE QPLAN_BINARY="$<TARGET_FILE:qplan>"
-                             QPLAN_SYSTEM_PYTHON="${QPLAN_SYSTEM_PYTHON}")
-  add_dependencies(${name} qplan qplan_grid_env qplan_sector3 qplan_ego_patch qplan_double_bp_q
-                   qplan_double_q_tabular qplan_replay_per qplan_replay_uniform)
-endforeach()

@@ -1,6 +1,6 @@
 # The interface hashes as CMake scripts (cmake/QplanInterfaceHash.cmake): the
 # committed pins, what counts in a header, and issue #21's three copies of the
-# tree. The load-time side is tests/plugin/test_interface_hash.cpp.
+# tree. The load-time side is tests/core/test_interface_hash.cpp.
 add_test(NAME interface_hash.pinned
          COMMAND ${CMAKE_COMMAND} -P ${PROJECT_SOURCE_DIR}/cmake/CheckInterfaceHashes.cmake)
 add_test(NAME interface_hash.normalize

@@ -86,7 +86,7 @@ for t in check_plugin.range8 check_plugin.range8_short_rays; do
     fail "$t is not registered"
   }
 done
-cases="$build/tests/plugin/conformance_cases.inc"
+cases="$build/tests/runtime/conformance_cases.inc"
 grep -qF '{"range8", "range8", {}}' "$cases" || fail "$cases has no default case for range8"
 grep -qF '{"range8_short_rays", "range8", {"range=1", }}' "$cases" ||
   fail "$cases has no range8_short_rays case"

@@ -4,7 +4,6 @@ qplan_test(test_heading_one_hot SOURCES test_heading_one_hot.cpp
            LIBS qplan_heading_one_hot_impl qplan::grid)
 qplan_test(test_heading_one_hot_cli SOURCES test_heading_one_hot_cli.cpp
            LIBS nlohmann_json::nlohmann_json)
-target_include_directories(test_heading_one_hot_cli PRIVATE ${PROJECT_SOURCE_DIR}/tests/plugin)
 target_compile_definitions(test_heading_one_hot_cli PRIVATE
   QPLAN_HEADING_ONE_HOT_CONFIG="${PROJECT_SOURCE_DIR}/plugins/heading_one_hot/heading_one_hot.yaml")
 add_dependencies(test_heading_one_hot_cli qplan qplan_heading_one_hot qplan_grid_env qplan_sector3

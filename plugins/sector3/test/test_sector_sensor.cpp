@@ -4,7 +4,7 @@
 //   left  when α − φ ∈ [20°, 70°],  front when α − φ ∈ [−20°, 20°),
 //   right when α − φ ∈ [−70°, −20°).
 // Distances are Chebyshev steps; 0 means nothing within range 3. The sector
-// rule and sample lists themselves: tests/unit/test_sector_sampler.cpp.
+// rule and sample lists themselves: tests/grid/test_sector_sampler.cpp.
 #include <gtest/gtest.h>
 
 #include <array>

@@ -2,7 +2,7 @@
 // The plugin conformance checks, as a library: what every plugin of a kind
 // must do, whatever it computes. In the spirit of Gymnasium's check_env.
 // `qplan check-plugin NAME|PATH.so` runs them from the command line, and the
-// GoogleTest conformance suite (tests/plugin/test_conformance.cpp) drives the
+// GoogleTest conformance suite (tests/runtime/test_conformance.cpp) drives the
 // same checks for every plugin the build produces.
 //
 // The checks use only the interface headers and load plugins through

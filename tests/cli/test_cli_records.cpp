@@ -63,7 +63,7 @@ TEST_F(Cli, RunJsonRecordsTheBuild) {
 
   // Tabular Double Q has no such kernels.
   const std::string tabular = dir_.file("tabular_run");
-  trainInto(tabular, std::string(QPLAN_SOURCE_DIR) + "/tests/plugin/data/tabular_empty.yaml",
+  trainInto(tabular, std::string(QPLAN_SOURCE_DIR) + "/tests/cli/data/tabular_empty.yaml",
             {"--set", "training.episodes=20", "--set", "training.test_episodes=5"});
   const nlohmann::json t = nlohmann::json::parse(readFile(tabular + "/run.json"));
   EXPECT_EQ(t.at("build").at("kernel_instruction_set"), "") << t.dump(2);

@@ -3,7 +3,7 @@
 // against (qplan_plugin_interface_hash), and the loader refuses one whose core
 // hash, or grid hash when it links qplan::grid, differs from this qplan's,
 // saying which hash, both values and what to do. The test plugins are built
-// against copies of single headers put ahead of qplan's (tests/plugin/CMakeLists.txt).
+// against copies of single headers put ahead of qplan's (tests/fixtures/plugins/CMakeLists.txt).
 #include <gtest/gtest.h>
 
 #include <filesystem>

@@ -3,7 +3,7 @@
 // per feature on stderr (name, value, bound, pose) and count every such
 // reading in summary.json and eval --json; eval's counts are checked against
 // an independent count over its episode dump. The test sensor
-// overrange_sensor (tests/plugin/test_plugins/nan_sensor.cpp) reads
+// overrange_sensor (tests/fixtures/plugins/overrange_sensor.cpp) reads
 // goal_distance above its bound 4 whenever the goal is farther, and
 // heading_cos below its bound 0 whenever the robot faces west-ish.
 #include <cmath>

@@ -12,16 +12,9 @@ namespace {
 using namespace qplan_cli_test;
 namespace fs = std::filesystem;
 using qplan_test::readFile;
+using qplan_test::snapshot;
 using qplan_test::TempDir;
 using qplan_test::writeFile;
-
-/// Every file under `dir` with its content (a snapshot to compare).
-std::map<std::string, std::string> snapshot(const fs::path& dir) {
-  std::map<std::string, std::string> files;
-  for (const auto& e : fs::recursive_directory_iterator(dir))
-    if (e.is_regular_file()) files[fs::relative(e.path(), dir).string()] = readFile(e.path());
-  return files;
-}
 
 /// A one-stage curriculum of the tiny config; `stage` and `algorithm` are
 /// written into the YAML as given (quoted).

@@ -1,5 +1,7 @@
 // qplan/file_io.hpp's output promises (docs/reliability.md, "Outputs never
-// follow a planted link") and the name rule of qplan/runtime/output_names.hpp.
+// follow a planted link"), for every writer: core's and the runtime's episode
+// dump. The name rule of qplan/runtime/output_names.hpp:
+// tests/runtime/test_output_names.cpp.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -13,7 +15,6 @@
 #include "qplan/errors.hpp"
 #include "qplan/file_io.hpp"
 #include "qplan/runtime/episode_dump.hpp"
-#include "qplan/runtime/output_names.hpp"
 #include "qplan/temp_dir.hpp"
 
 namespace {
@@ -124,21 +125,6 @@ TEST_F(OutputFiles, WritersProduceTheBytesGiven) {
   }
   EXPECT_FALSE(fs::exists(out("dropped")));
   EXPECT_FALSE(fs::exists(out("dropped.partial")));
-}
-
-TEST(OutputNames, TheRuleAcceptsFileNamesAndRefusesPathsSeparatorsAndLongNames) {
-  for (const std::string& good :
-       std::vector<std::string>{"dense-21x21", "room-32-32-4", "GridAStar", "a.b_c+d-e", "x", "..a",
-                                std::string(100, 'n')})
-    EXPECT_EQ(runtime::outputNameProblem(good), "") << good;
-  for (const std::string& bad :
-       std::vector<std::string>{"", ".", "..", "../x", "a/b", "a,b", "a b", "a\nb", "a:b", "a*",
-                                "$HOME", std::string(101, 'n'), std::string(300, 'n')})
-    EXPECT_NE(runtime::outputNameProblem(bad), "") << bad;
-  EXPECT_NE(runtime::outputNameProblem("a/b").find("'/'"), std::string::npos);
-  EXPECT_NE(runtime::outputNameProblem(std::string(300, 'n')).find("300 characters"),
-            std::string::npos);
-  EXPECT_NE(runtime::outputNameProblem(std::string("a\0b", 3)).find("0x00"), std::string::npos);
 }
 
 }  // namespace

@@ -1,5 +1,5 @@
 // PluginLoader against the real plugins and against deliberately broken ones
-// (tests/plugin/test_plugins). Every failure must be its own typed exception
+// (tests/fixtures/plugins). Every failure must be its own typed exception
 // with a message that says what went wrong and what to do.
 #include <dlfcn.h>
 #include <gtest/gtest.h>

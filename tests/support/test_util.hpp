@@ -1,9 +1,11 @@
 #pragma once
-// Small helpers shared by the plugin-level tests.
+// Small helpers shared by tests anywhere: EXPECT_CONTAINS, TempDir, reading,
+// writing and snapshotting files.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -41,6 +43,15 @@ inline void writeFile(const std::string& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   if (!out) throw std::runtime_error("cannot write " + path);
   out << text;
+}
+
+/// Every file under `dir` with its content (a snapshot to compare).
+inline std::map<std::string, std::string> snapshot(const std::filesystem::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir))
+    if (e.is_regular_file())
+      files[std::filesystem::relative(e.path(), dir).string()] = readFile(e.path().string());
+  return files;
 }
 
 }  // namespace qplan_test
