@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "config_error.hpp"
 #include "qplan/bit_cast.hpp"
 #include "qplan/config.hpp"
 #include "qplan/errors.hpp"
@@ -28,20 +29,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Runs `f`, expects a ConfigError, and returns its message.
-template <class F>
-std::string configError(F&& f) {
-  try {
-    f();
-  } catch (const ConfigError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "expected ConfigError, got another exception: " << e.what();
-    return {};
-  }
-  ADD_FAILURE() << "expected ConfigError, nothing thrown";
-  return {};
-}
+using test::configError;
 
 #define EXPECT_CONTAINS(haystack, needle)                          \
   EXPECT_NE(std::string(haystack).find(needle), std::string::npos) \

@@ -40,3 +40,14 @@ qplan_test(test_conformance SOURCES test_conformance.cpp
 target_include_directories(test_conformance PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 add_dependencies(test_conformance ${qplan_plugin_targets})
 
+# evaluate(), the resume rules and training, through the runtime library on
+# point_world (a scripted corridor too, for evaluate()).
+set(point_world_plugins qplan_point_world qplan_sector3 qplan_double_bp_q qplan_replay_uniform)
+qplan_test(test_evaluation SOURCES test_evaluation.cpp LIBS qplan::runtime nlohmann_json::nlohmann_json)
+add_dependencies(test_evaluation ${point_world_plugins})
+qplan_test(test_resume_rules SOURCES test_resume_rules.cpp
+           LIBS qplan::runtime nlohmann_json::nlohmann_json)
+add_dependencies(test_resume_rules ${point_world_plugins})
+qplan_test(test_training_point_world SOURCES test_training_point_world.cpp
+           LIBS qplan::runtime nlohmann_json::nlohmann_json)
+add_dependencies(test_training_point_world ${point_world_plugins})
