@@ -194,8 +194,11 @@ void requireCheckpointFolderInside(const fs::path& out) {
 }
 
 void removeCheckpoints(const fs::path& out) {
-  fs::remove_all(out / kFolder);
+  // The index first: it is the commit point, so a kill between the two leaves
+  // a folder no index names (a resume starts the run again), never an index
+  // naming a removed folder (a resume would fail on its missing files).
   fs::remove(out / kIndex);
+  fs::remove_all(out / kFolder);
 }
 
 }  // namespace qplan::runtime
