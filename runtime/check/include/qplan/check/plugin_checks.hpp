@@ -136,8 +136,8 @@ void installAllocationCounter(AllocationCounter counter);
 /// an environment gets the sensor of plugin.overrides (`sensor.plugin`,
 /// default kDefaultEnvironmentSensor, on its defaults), a policy a
 /// 5-feature, 3-action context (seed 1), a replay buffer 4-feature
-/// observations, a feature augmenter nothing more. Lets any error escape; `qplan plugins --params` reads what
-/// the plugin read from `params` (Params::recordReads).
+/// observations, a feature augmenter nothing more. Lets any error escape; `qplan plugins --params`
+/// reads what the plugin read from `params` (Params::recordReads).
 void configureOn(const std::string& kind, const PluginUnderTest& plugin, Params& params);
 
 /// Whether "no allocation" checks can count heap allocations in this process
