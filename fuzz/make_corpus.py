@@ -104,8 +104,8 @@ seeds("fuzz_rules_table", [("table1.csv", read(src / "configs" / "rules" / "tabl
 weights = sorted((src / "docs" / "results" / "weights").glob("*.qpw"))
 seeds("fuzz_weights", [(p.name, read(p)) for p in weights if p.stat().st_size < 16384])
 
-# Crowd dumps: two hand-built episodes (a success with a wall, a collision with
-# a human), in the format of docs/crowd.md, "Episode dumps, the verifier and
+# Crowd dumps: hand-built episodes (a success with a wall, a collision with a
+# human, a success with a human replaced), in the format of docs/crowd.md, "Episode dumps, the verifier and
 # pictures".
 crowd_success = ('{"seed": 1, "outcome": "success", "path_length": 0.5, "crowd": {'
                  '"scenario": "circle_crossing", "dt": 0.25, "time_limit": 25.0, '
@@ -117,5 +117,8 @@ crowd_success = ('{"seed": 1, "outcome": "success", "path_length": 0.5, "crowd":
                  '"human_positions": [[1.5, 0.0], [1.5, 0.1], [1.5, 0.2]], "collision": null}}\n')
 crowd_collision = crowd_success.replace('"success"', '"collision"').replace(
     '"collision": null', '"collision": {"with": "human", "index": 0}')
+crowd_respawn = crowd_success.replace('"collision": null',
+                                     '"collision": null, "human_respawns": [[2, 0, 1.5, 0.2]]')
 seeds("fuzz_crowd_dump", [("success.jsonl", crowd_success),
-                          ("two.jsonl", crowd_success + crowd_collision)])
+                          ("two.jsonl", crowd_success + crowd_collision),
+                          ("respawn.jsonl", crowd_respawn)])

@@ -10,7 +10,9 @@ format's definition alone:
 
   * within step i everything moves linearly: the robot from robot_poses[i]
     to robot_poses[i+1] (x, y), human h from its position in row i of
-    human_positions to row i+1;
+    human_positions to row i+1; a human replaced after step i (an entry
+    [i+1, h, x, y] of the optional "human_respawns") moves to (x, y) in
+    step i instead, and row i+1 holds its replacement's start;
   * the robot collides with human h in step i when the closest approach of
     the two moving centres over the step (the point of the relative motion
     segment nearest the origin, exactly) is < robot radius + human radius;
@@ -149,6 +151,24 @@ class Crowd:
         self.poses = rows(c["robot_poses"], self.steps + 1, 3, "crowd.robot_poses")
         self.humans = rows(c["human_positions"], self.steps + 1, 2 * len(self.human_radii),
                            "crowd.human_positions")
+        self.respawn_ends = {}  # (row, human) -> where the replaced human ended
+        respawns = c.get("human_respawns", [])
+        if not isinstance(respawns, list):
+            raise ValueError("crowd.human_respawns must be a list")
+        for j, entry in enumerate(respawns):
+            what = "crowd.human_respawns[%d]" % j
+            if (not isinstance(entry, list) or len(entry) != 4
+                    or any(isinstance(v, bool) or not isinstance(v, int) for v in entry[:2])):
+                raise ValueError("%s must be [row, human, x, y] with integer row and human, got %r"
+                                 % (what, entry))
+            row, human = entry[0], entry[1]
+            if not 1 <= row <= self.steps or not 0 <= human < len(self.human_radii):
+                raise ValueError("%s names row %d and human %d; expected a row in [1, %d] and a "
+                                 "human below %d" % (what, row, human, self.steps,
+                                                     len(self.human_radii)))
+            if (row, human) in self.respawn_ends:
+                raise ValueError("%s repeats row %d, human %d" % (what, row, human))
+            self.respawn_ends[(row, human)] = numbers(entry[2:], 2, what + "[2:]")
         self.collision = c["collision"]
         if self.collision is not None:
             col = self.collision
@@ -252,7 +272,7 @@ def step_contacts(c):
         seps = []
         for h, rh in enumerate(c.human_radii):
             q0 = c.humans[i][2 * h:2 * h + 2]
-            q1 = c.humans[i + 1][2 * h:2 * h + 2]
+            q1 = c.respawn_ends.get((i + 1, h), c.humans[i + 1][2 * h:2 * h + 2])
             seps.append(closest_approach(p0, p1, q0, q1) - c.radius - rh)
         out.append((seps, [segment_box_distance(p0, p1, w) for w in c.walls]))
     return out

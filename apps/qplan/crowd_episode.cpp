@@ -111,6 +111,19 @@ CrowdEpisode parseEpisode(const std::string& line, const std::string& source) {
     for (std::size_t h = 0; h < ep.humans(); ++h)
       ep.human_positions.emplace_back(row[2 * h], row[2 * h + 1]);
   }
+  if (c.contains("human_respawns")) {
+    const json& respawns = r.list(c["human_respawns"], "crowd.human_respawns");
+    for (std::size_t j = 0; j < respawns.size(); ++j) {
+      const std::string key = "crowd.human_respawns[" + std::to_string(j) + "]";
+      const auto v = r.numbers(respawns[j], key, 4);
+      if (v[0] != std::floor(v[0]) || v[0] < 1 || v[0] > static_cast<double>(ep.steps()) ||
+          v[1] != std::floor(v[1]) || v[1] < 0 || v[1] >= static_cast<double>(ep.humans()))
+        r.fail(key, "expected [row, human, x, y] with a row in [1, " + std::to_string(ep.steps()) +
+                        "] and a human below " + std::to_string(ep.humans()));
+      ep.respawns.push_back({static_cast<std::size_t>(v[0]), static_cast<std::size_t>(v[1]),
+                             Eigen::Vector2d(v[2], v[3])});
+    }
+  }
   const json& collision = r.member(c, "crowd", "collision");
   if (!collision.is_null()) {
     const json& with = r.member(collision, "crowd.collision", "with");

@@ -23,6 +23,14 @@ struct CrowdEpisode {
   std::vector<Eigen::Vector3d> robot_poses;  ///< steps + 1 rows: x, y, yaw
   /// (steps + 1) x humans positions, row-major: humanAt(row, h).
   std::vector<Eigen::Vector2d> human_positions;
+  /// Humans replaced after a step (the dump's optional human_respawns):
+  /// in the step into `row`, human `human` moved to `before`; humanAt(row,
+  /// human) is its replacement's start.
+  struct Respawn {
+    std::size_t row = 0, human = 0;
+    Eigen::Vector2d before{0.0, 0.0};
+  };
+  std::vector<Respawn> respawns;
   std::string collision_with;  ///< "", "human" or "wall"
   int collision_index = -1;
 
@@ -30,6 +38,13 @@ struct CrowdEpisode {
   std::size_t humans() const { return human_radii.size(); }
   const Eigen::Vector2d& humanAt(std::size_t row, std::size_t h) const {
     return human_positions[row * humans() + h];
+  }
+  /// Where human h was at the end of the step into `row` (row >= 1): humanAt
+  /// unless it was replaced after that step.
+  const Eigen::Vector2d& humanEndOfStep(std::size_t row, std::size_t h) const {
+    for (const Respawn& r : respawns)
+      if (r.row == row && r.human == h) return r.before;
+    return humanAt(row, h);
   }
 };
 

@@ -185,7 +185,7 @@ RgbImage drawCrowdFrame(const CrowdEpisode& ep, const CrowdLayout& l, std::size_
   const double dot = std::max(1.5, 0.05 * s);
   for (std::size_t h = 0; h < ep.humans(); ++h)
     for (std::size_t k = 1; k <= row; ++k)
-      image.segment(l.toPixel(ep.humanAt(k - 1, h)), l.toPixel(ep.humanAt(k, h)),
+      image.segment(l.toPixel(ep.humanAt(k - 1, h)), l.toPixel(ep.humanEndOfStep(k, h)),
                     std::max(0.75, 0.02 * s), humanTrail(h));
   for (std::size_t k = 1; k <= row; ++k)
     image.segment(l.toPixel(ep.robot_poses[k - 1].head<2>()),

@@ -4,3 +4,4 @@ base: world-circle20.yaml
 policy:
   plugin: social_force_robot
   sensing_range: 5     # CrowdNav++ robot.sensor_range: the humans farther away are not seen
+  out_of_range: extrapolate   # crowd_sim.py update_last_human_states: unseen humans move on at their last velocity

@@ -1,13 +1,17 @@
 # CrowdNav++'s setting (Shuijing725/CrowdNav_Prediction_AttnGraph
-# crowd_nav/configs/config.py, crowd_sim/envs/crowd_sim.py and
-# crowd_sim/envs/utils/agent.py; docs/crowd.md, "Published settings"):
-# 20 ORCA humans in circle crossing of radius 6*sqrt(2) m with randomised
-# attributes (radius U(0.3, 0.5) m, preferred speed U(0.5, 1.5) m/s), goals
-# changing on arrival and, with chance 0.5, every 5 s; the invisible robot
-# (radius 0.3 m, 1 m/s, holonomic) starts and ends at uniform points of the
-# square [-6 sqrt 2, 6 sqrt 2]^2 at least 6 m apart; ORCA safety_space 0.15;
-# discomfort distance 0.25 m; time_limit 50 with the episode ending at
-# global_time >= time_limit - 1, hence 49 here.
+# crowd_nav/configs/config.py, crowd_sim/envs/crowd_sim_var_num.py, the
+# environment of its tests, crowd_sim/envs/crowd_sim.py and
+# crowd_nav/policy/orca.py; docs/crowd.md, "Published settings"):
+# 20 ORCA humans in circle crossing of radius 6*sqrt(2) m, each starting on
+# the circle plus a noise of U[0, 2) m per axis and walking to the antipode,
+# with randomised attributes (radius U(0.3, 0.5) m, preferred speed
+# U(0.5, 1.5) m/s: ORCA's unit preferred velocity makes them walk at
+# min(1, v_pref) and avoid at up to v_pref); a human that arrives is
+# replaced by a new one, and every 5 s each changes its goal with chance
+# 0.5; the invisible robot (radius 0.3 m, 1 m/s, holonomic) starts and ends
+# at uniform points of [-6, 6]^2 (arena_size) at least 8 m apart; ORCA
+# safety_space 0.15; discomfort distance 0.25 m; time_limit 50 with the
+# episode ending at global_time >= time_limit - 1, hence 49 here.
 environment:
   plugin: crowd_env
   scenario: circle_crossing
@@ -21,7 +25,8 @@ environment:
     kinematics: holonomic
     visible: false
     placement: uniform
-    min_start_goal_distance: 6
+    placement_half_width: 6     # config.py sim.arena_size
+    min_start_goal_distance: 8  # crowd_sim_var_num.py generate_robot_humans
   humans:
     count: 20
     model: orca
@@ -29,10 +34,12 @@ environment:
     radius_max: 0.5
     speed_min: 0.5
     speed_max: 1.5
-    goal_change_on_arrival: true
-    goal_change_period: 5
-    goal_change_chance: 0.5
-    speed_cap: 1          # CrowdNav++'s orca.py: a unit preferred velocity, so humans walk at min(1, v_pref)
+    start_noise: positive       # crowd_sim_var_num.py: U[0, 2) m per axis
+    respawn_on_arrival: true    # end_goal_changing (holonomic): a new circle-crossing human
+    goal_change_period: 5       # random_goal_changing every 5 s ...
+    goal_change_chance: 0.5     # ... with goal_change_chance each
+    speed_cap: 1          # CrowdNav++'s orca.py: a unit preferred velocity, so humans walk at min(1, v_pref) ...
+    max_speed: drawn      # ... and avoid at up to v_pref (RVO2's maxSpeed)
   actions:
     speeds: 5
     headings: 12

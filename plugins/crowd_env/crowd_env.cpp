@@ -340,6 +340,12 @@ StepResult CrowdEnv::step(int action) {
                                         std::floor((time - c.dt) / h.goal_change_period + 1e-9);
   for (std::size_t i = 1; i < agents.size(); ++i) {
     const bool arrived = (agents[i].goal - agents[i].position).norm() < agents[i].radius;
+    if (h.respawn_on_arrival && arrived) {
+      const Vec2 before = agents[i].position;
+      if (respawnHuman(c, s.walls, s.arena, agents, static_cast<int>(i), s.rng))
+        s.episode.human_respawns.push_back({s.steps, static_cast<int>(i) - 1, before});
+      continue;
+    }
     const bool change =
         (h.goal_change_on_arrival && arrived) ||
         (period_due && h.goal_change_chance > 0.0 && s.rng.bernoulli(h.goal_change_chance));

@@ -22,6 +22,7 @@ namespace qplan::plugins {
 
 enum class CrowdScenario { CircleCrossing, SquareCrossing, MapCrossing };
 enum class RobotPlacement { Antipodal, Uniform };
+enum class StartNoise { Centred, Positive };
 
 struct HumanSpec {
   int count = 5;
@@ -32,6 +33,9 @@ struct HumanSpec {
   double goal_change_period = 0.0;      // s; 0: never (CrowdNav++: 5)
   double goal_change_chance = 0.0;      // per human and period
   double speed_cap = 0.0;  // m/s; > 0 caps every human's speed (CrowdNav++'s ORCA humans: 1)
+  bool max_speed_drawn = false;  // avoid at up to the drawn speed, above speed_cap
+  StartNoise start_noise = StartNoise::Centred;  // circle_crossing starts
+  bool respawn_on_arrival = false;  // CrowdNav++ holonomic end_goal_changing: a new human
 };
 
 struct CrowdEnvConfig {
@@ -39,7 +43,8 @@ struct CrowdEnvConfig {
   double circle_radius = 4.0;
   double square_width = 10.0;
   RobotPlacement robot_placement = RobotPlacement::Antipodal;
-  double min_start_goal_distance = 6.0;  // Uniform placement only
+  double min_start_goal_distance = 6.0;     // Uniform placement only
+  double robot_placement_half_width = 0.0;  // m; Uniform: > 0 draws in [-w, w]^2, 0 the arena
   HumanSpec humans;
   crowd::RobotModel robot;
   bool robot_visible = false;

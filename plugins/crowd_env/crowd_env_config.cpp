@@ -55,6 +55,8 @@ CrowdEnvConfig readCrowdEnvConfig(Params& params) {
     robot.fail("placement", "antipodal needs circle_crossing or square_crossing, not map_crossing");
   c.min_start_goal_distance =
       robot.getDoubleIn("min_start_goal_distance", 0.0, kBig, c.min_start_goal_distance);
+  c.robot_placement_half_width =
+      robot.getDoubleIn("placement_half_width", 0.0, kBig, c.robot_placement_half_width);
 
   Params actions = params.child("actions", true);
   c.speed_samples = static_cast<int>(actions.getIntIn("speeds", 1, 63, c.speed_samples));
@@ -81,12 +83,23 @@ CrowdEnvConfig readCrowdEnvConfig(Params& params) {
   if (h.models.empty()) humans.fail("model", "expected at least one motion model");
   readRange(humans, "radius_min", "radius_max", 1e-3, 0.3, 0.3, h.radius_min, h.radius_max);
   readRange(humans, "speed_min", "speed_max", 0.0, 1.0, 1.0, h.speed_min, h.speed_max);
-  h.goal_change_on_arrival =
-      humans.getBool("goal_change_on_arrival",
-                     c.scenario == CrowdScenario::MapCrossing || h.goal_change_on_arrival);
+  h.respawn_on_arrival = humans.getBool("respawn_on_arrival", h.respawn_on_arrival);
+  h.goal_change_on_arrival = humans.getBool(
+      "goal_change_on_arrival",
+      (c.scenario == CrowdScenario::MapCrossing && !h.respawn_on_arrival) ||
+          h.goal_change_on_arrival);
+  if (h.respawn_on_arrival && h.goal_change_on_arrival)
+    humans.fail("respawn_on_arrival",
+                "expected at most one of respawn_on_arrival (a new human replaces one that "
+                "arrives) and goal_change_on_arrival (the same human walks on to a new goal)");
+  h.start_noise = humans.getChoice("start_noise", {"centred", "positive"}, "centred") == "centred"
+                      ? StartNoise::Centred
+                      : StartNoise::Positive;
   h.goal_change_period = humans.getDoubleIn("goal_change_period", 0.0, kBig, h.goal_change_period);
   h.goal_change_chance = humans.getDoubleIn("goal_change_chance", 0.0, 1.0, h.goal_change_chance);
   h.speed_cap = humans.getDoubleIn("speed_cap", 0.0, kBig, h.speed_cap);
+  h.max_speed_drawn =
+      humans.getChoice("max_speed", {"preferred", "drawn"}, "preferred") == "drawn";
 
   Params reward = params.child("reward", true);
   c.reward_success = reward.getDoubleIn("success", -kBig, kBig, c.reward_success);

@@ -46,13 +46,65 @@ Vec2 randomPoint(const CrowdArena& arena, Rng& rng) {
   return {x, uniform(rng, arena.lo.y(), arena.hi.y())};
 }
 
-/// CrowdNav's circle position: a random angle on the circle plus a noise of
-/// +-v_pref/2 in each coordinate.
-Vec2 circlePoint(double radius, double speed, Rng& rng) {
+/// A random angle on the circle plus a start noise in each coordinate:
+/// CrowdNav's uniform +-v_pref/2 (`centred`, also every goal change's), or
+/// CrowdNav++'s uniform [0, 2) m (`positive`, crowd_sim_var_num.py's
+/// generate_circle_crossing_human).
+Vec2 circlePoint(double radius, double speed, StartNoise noise, Rng& rng) {
   const double angle = rng.uniform01() * 2.0 * M_PI;
-  const double noise_x = (rng.uniform01() - 0.5) * speed;
-  const double noise_y = (rng.uniform01() - 0.5) * speed;
+  double noise_x = 0.0, noise_y = 0.0;
+  if (noise == StartNoise::Centred) {
+    noise_x = (rng.uniform01() - 0.5) * speed;
+    noise_y = (rng.uniform01() - 0.5) * speed;
+  } else {
+    noise_x = rng.uniform01() * 2.0;
+    noise_y = rng.uniform01() * 2.0;
+  }
   return {radius * std::cos(angle) + noise_x, radius * std::sin(angle) + noise_y};
+}
+
+/// A start and goal for `human` (its model, radius and speed already set),
+/// clear of the walls and apart from every agent of `others` but `skip`;
+/// false when none is found in the tries.
+bool placeHuman(const CrowdEnvConfig& c, const crowd::WallIndex& walls, const CrowdArena& arena,
+                const std::vector<Agent>& others, int skip, double noise_speed, Agent& human,
+                Rng& rng) {
+  for (int t = 0; t < kPlacementTries; ++t) {
+    Vec2 p(0.0, 0.0), g(0.0, 0.0);
+    switch (c.scenario) {
+      case CrowdScenario::CircleCrossing:
+        p = circlePoint(c.circle_radius, noise_speed, c.humans.start_noise, rng);
+        g = -p;
+        break;
+      case CrowdScenario::SquareCrossing: {
+        const double sign = rng.uniform01() > 0.5 ? -1.0 : 1.0;
+        p = {rng.uniform01() * c.square_width * 0.5 * sign,
+             (rng.uniform01() - 0.5) * c.square_width};
+        g = {rng.uniform01() * c.square_width * 0.5 * -sign,
+             (rng.uniform01() - 0.5) * c.square_width};
+        break;
+      }
+      case CrowdScenario::MapCrossing: {
+        p = randomPoint(arena, rng);
+        if (!clearOfWalls(walls, p, human.radius)) continue;
+        bool reachable = false;  // a goal in line of sight, of kGoalTries draws
+        for (int u = 0; u < kGoalTries && !reachable; ++u) {
+          g = randomPoint(arena, rng);
+          reachable =
+              clearOfWalls(walls, g, human.radius) && lineOfSight(walls, p, g, human.radius);
+        }
+        if (!reachable) continue;
+        break;
+      }
+    }
+    if (!clearOfWalls(walls, p, human.radius) || !clearOfWalls(walls, g, human.radius)) continue;
+    if (!apartFrom(others, p, human.radius, c.discomfort_distance, skip)) continue;
+    human.position = p;
+    human.goal = g;
+    human.velocity = Vec2(0.0, 0.0);
+    return true;
+  }
+  return false;
 }
 
 }  // namespace
@@ -122,11 +174,14 @@ std::optional<CrowdTask> drawCrowdTask(const CrowdEnvConfig& c, const crowd::Wal
       return std::nullopt;
     }
   } else if (c.scenario != CrowdScenario::MapCrossing) {
-    // CrowdNav++'s draw: start and goal together, rejected together.
+    // CrowdNav++'s draw: start and goal together, rejected together, in the
+    // square of robot.placement_half_width when it is set.
+    const double w = c.robot_placement_half_width;
+    const CrowdArena square = w > 0.0 ? CrowdArena{Vec2(-w, -w), Vec2(w, w)} : arena;
     bool found = false;
     for (int t = 0; t < kPlacementTries && !found; ++t) {
-      start = randomPoint(arena, rng);
-      goal = randomPoint(arena, rng);
+      start = randomPoint(square, rng);
+      goal = randomPoint(square, rng);
       found = (goal - start).norm() >= c.min_start_goal_distance &&
               clearOfWalls(walls, start, rr) && clearOfWalls(walls, goal, rr);
     }
@@ -170,42 +225,9 @@ std::optional<CrowdTask> drawCrowdTask(const CrowdEnvConfig& c, const crowd::Wal
     human.preferred_speed = uniform(rng, h.speed_min, h.speed_max);
     const double noise_speed = human.preferred_speed;  // CrowdNav's placement noise
     if (h.speed_cap > 0.0) human.preferred_speed = std::min(human.preferred_speed, h.speed_cap);
-    bool found = false;
-    for (int t = 0; t < kPlacementTries && !found; ++t) {
-      Vec2 p(0.0, 0.0), g(0.0, 0.0);
-      switch (c.scenario) {
-        case CrowdScenario::CircleCrossing:
-          p = circlePoint(c.circle_radius, noise_speed, rng);
-          g = -p;
-          break;
-        case CrowdScenario::SquareCrossing: {
-          const double sign = rng.uniform01() > 0.5 ? -1.0 : 1.0;
-          p = {rng.uniform01() * c.square_width * 0.5 * sign,
-               (rng.uniform01() - 0.5) * c.square_width};
-          g = {rng.uniform01() * c.square_width * 0.5 * -sign,
-               (rng.uniform01() - 0.5) * c.square_width};
-          break;
-        }
-        case CrowdScenario::MapCrossing: {
-          p = randomPoint(arena, rng);
-          if (!clearOfWalls(walls, p, human.radius)) continue;
-          bool reachable = false;  // a goal in line of sight, of kGoalTries draws
-          for (int u = 0; u < kGoalTries && !reachable; ++u) {
-            g = randomPoint(arena, rng);
-            reachable =
-                clearOfWalls(walls, g, human.radius) && lineOfSight(walls, p, g, human.radius);
-          }
-          if (!reachable) continue;
-          break;
-        }
-      }
-      if (!clearOfWalls(walls, p, human.radius) || !clearOfWalls(walls, g, human.radius)) continue;
-      if (!apartFrom(placed_agents, p, human.radius, c.discomfort_distance)) continue;
-      human.position = p;
-      human.goal = g;
-      found = true;
-    }
-    if (!found) return std::nullopt;
+    if (h.max_speed_drawn) human.max_speed = noise_speed;
+    if (!placeHuman(c, walls, arena, placed_agents, -1, noise_speed, human, rng))
+      return std::nullopt;
     placed_agents.push_back(human);
     task.humans.push_back(human);
     ++*placed;
@@ -220,7 +242,7 @@ Vec2 nextHumanGoal(const CrowdEnvConfig& c, const crowd::WallIndex& walls, const
     Vec2 g(0.0, 0.0);
     switch (c.scenario) {
       case CrowdScenario::CircleCrossing:
-        g = circlePoint(c.circle_radius, self.preferred_speed, rng);
+        g = circlePoint(c.circle_radius, crowd::speedLimit(self), StartNoise::Centred, rng);
         break;
       case CrowdScenario::SquareCrossing: {
         const double sign = self.position.x() > 0.0 ? -1.0 : 1.0;
@@ -240,6 +262,15 @@ Vec2 nextHumanGoal(const CrowdEnvConfig& c, const crowd::WallIndex& walls, const
       return g;
   }
   return self.goal;
+}
+
+bool respawnHuman(const CrowdEnvConfig& c, const crowd::WallIndex& walls, const CrowdArena& arena,
+                  std::vector<crowd::Agent>& agents, int index, Rng& rng) {
+  Agent human = agents[static_cast<std::size_t>(index)];
+  if (!placeHuman(c, walls, arena, agents, index, crowd::speedLimit(human), human, rng))
+    return false;
+  agents[static_cast<std::size_t>(index)] = human;
+  return true;
 }
 
 }  // namespace qplan::plugins

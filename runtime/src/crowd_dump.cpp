@@ -34,7 +34,7 @@ nlohmann::json crowdEpisodeJson(const crowd::CrowdEpisode& e) {
   if (e.collision != crowd::CollisionWith::Nothing)
     collision = {{"with", e.collision == crowd::CollisionWith::Human ? "human" : "wall"},
                  {"index", e.collision_index}};
-  return {{"scenario", e.scenario},
+  nlohmann::json out = {{"scenario", e.scenario},
           {"dt", e.dt},
           {"time_limit", e.time_limit},
           {"discomfort_distance", e.discomfort_distance},
@@ -45,6 +45,13 @@ nlohmann::json crowdEpisodeJson(const crowd::CrowdEpisode& e) {
           {"robot_velocities", std::move(velocities)},
           {"human_positions", std::move(positions)},
           {"collision", std::move(collision)}};
+  if (!e.human_respawns.empty()) {  // only with humans.respawn_on_arrival
+    nlohmann::json respawns = nlohmann::json::array();
+    for (const crowd::HumanRespawn& r : e.human_respawns)
+      respawns.push_back({r.row, r.human, r.before.x(), r.before.y()});
+    out["human_respawns"] = std::move(respawns);
+  }
+  return out;
 }
 
 }  // namespace qplan::runtime

@@ -243,10 +243,13 @@ TEST(CliRender, BadInputFailsWithTheDocumentedCodeAndWritesNothing) {
   no_goal["crowd"]["robot"].erase("goal");
   json negative_radius = successEpisode();
   negative_radius["crowd"]["robot"]["radius"] = -1.0;
+  json bad_respawn = successEpisode();
+  bad_respawn["crowd"]["human_respawns"] = json::array({json::array({0, 0, 1.0, 1.0})});
   const json grid_episode = {{"seed", 1}, {"outcome", "success"}, {"map", {"..."}}};
-  const std::string dump = writeDump(tmp, "dump.jsonl",
-                                     {successEpisode(), json("{\"seed\": 2, \"outcome\":"),
-                                      grid_episode, short_row, no_goal, negative_radius});
+  const std::string dump = writeDump(
+      tmp, "dump.jsonl",
+      {successEpisode(), json("{\"seed\": 2, \"outcome\":"), grid_episode, short_row, no_goal,
+       negative_radius, bad_respawn});
   const std::string garbage_gz = tmp.file("garbage.jsonl.gz");
   writeFile(garbage_gz, std::string("\x1f\x8b\x08\x00garbage", 11));
   const std::string missing = tmp.file("missing.jsonl");
@@ -254,9 +257,9 @@ TEST(CliRender, BadInputFailsWithTheDocumentedCodeAndWritesNothing) {
       {"missing dump", {missing, "--episode", "0"}, 4, missing + ": not found"},
       {"corrupt gzip", {garbage_gz, "--episode", "0"}, 4, garbage_gz},
       {"episode past the end",
-       {dump, "--episode", "6"},
+       {dump, "--episode", "7"},
        2,
-       "--episode 6: " + dump + " has 6 episode lines (0 to 5)"},
+       "--episode 7: " + dump + " has 7 episode lines (0 to 6)"},
       {"not JSON", {dump, "--episode", "1"}, 4, dump + ":2: not JSON"},
       {"no crowd record", {dump, "--episode", "2"}, 4, dump + ":3: no \"crowd\" record"},
       {"short row",
@@ -268,6 +271,10 @@ TEST(CliRender, BadInputFailsWithTheDocumentedCodeAndWritesNothing) {
        {dump, "--episode", "5"},
        4,
        dump + ":6: crowd.robot.radius: expected a number >= 0"},
+      {"respawn in row 0",
+       {dump, "--episode", "6"},
+       4,
+       dump + ":7: crowd.human_respawns[0]: expected [row, human, x, y] with a row in [1, 4]"},
       {"scale too large for the world",
        {dump, "--episode", "0", "--scale", "1000"},
        2,

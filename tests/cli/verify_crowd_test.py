@@ -5,7 +5,8 @@ hand, run through the verifier as a user runs it (exit code, summary line,
 the message naming file and line).
 
   ValidDumps     a success, a collision with a human, a collision with a wall
-                 and a truncated unicycle episode pass, also gzip-compressed;
+                 and a truncated unicycle episode pass, also gzip-compressed,
+                 and a success with a human replaced mid-episode;
   Corruptions    each kind of lie is a failed episode (exit 1) whose message
                  says what is wrong;
   UnusableInput  a missing file, a line that is not JSON, a corrupt or fake
@@ -177,8 +178,42 @@ class ValidDumps(VerifierCase):
         result = self.verify(self.write("ok.jsonl", [episode]))
         self.assertEqual(result.returncode, 0, result.stderr)
 
+    def test_a_respawn_moves_the_old_human_to_its_recorded_end(self):
+        result = self.verify(self.write("respawn.jsonl", [respawn_episode()]))
+        self.assertEqual(result.returncode, 0, result.stderr)
+        self.assertEqual(result.stdout, "1 episodes, 1 successes verified, 0 failed\n")
+
+
+def respawn_episode():
+    """success_episode, but human 1 is replaced after step 3: it ended that
+    step at (-1, 2), and its replacement stands at (1, 0) from row 4 on. Read
+    as one motion, row 3 -> row 4 would run (-1, 2.25) -> (1, 0), 0.25 from
+    the robot's centre half-way through step 3; the record says it did not."""
+    episode = success_episode()
+    for row in episode["crowd"]["human_positions"][4:]:
+        row[2:4] = [1.0, 0.0]
+    episode["crowd"]["human_respawns"] = [[4, 1, -1.0, 2.0]]
+    return episode
+
 
 class Corruptions(VerifierCase):
+    def test_a_respawn_left_out_is_a_motion_through_the_robot(self):
+        episode = respawn_episode()
+        del episode["crowd"]["human_respawns"]
+        self.assertRejected(episode, "success, but step 3 collides with human 1")
+
+    def test_malformed_respawns(self):
+        for entry, message in (([0, 1, 0.0, 0.0], r"human_respawns\[0\] names row 0"),
+                               ([4, 2, 0.0, 0.0], r"and human 2; expected .* below 2"),
+                               ([4, 1, 0.0], r"human_respawns\[0\] must be \[row, human, x, y\]"),
+                               ([4.0, 1, 0.0, 0.0], r"must be \[row, human, x, y\]")):
+            episode = respawn_episode()
+            episode["crowd"]["human_respawns"] = [entry]
+            self.assertRejected(episode, message)
+        episode = respawn_episode()
+        episode["crowd"]["human_respawns"] *= 2
+        self.assertRejected(episode, "repeats row 4, human 1")
+
     def test_human_on_the_path_of_a_success(self):
         episode = success_episode()
         for row in episode["crowd"]["human_positions"]:

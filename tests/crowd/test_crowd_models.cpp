@@ -330,6 +330,38 @@ TEST_P(CrowdSpeed, NoAgentExceedsItsPreferredSpeed) {
   EXPECT_LE(stats.worst_speed_excess, 0.0) << toString(GetParam());
 }
 
+TEST_P(CrowdSpeed, AMaxSpeedAboveThePreferredOneIsTheLimitInstead) {
+  // CrowdNav's ORCA humans: they walk at the preferred speed and avoid at up
+  // to max_speed (speedLimit).
+  Crowd crowd = mixedCrowd(5, 30);
+  for (Agent& a : crowd.agents()) {
+    a.model = GetParam();
+    a.position *= 0.4;
+    a.velocity *= 6.0;
+    a.max_speed = a.preferred_speed + 0.5;
+  }
+  double worst_excess = -1.0, fastest_over_preferred = -1.0;
+  for (int s = 0; s < 80; ++s) {
+    crowd.step(kDt);
+    for (const Agent& a : crowd.agents()) {
+      worst_excess = std::max(worst_excess, a.velocity.norm() - speedLimit(a));
+      fastest_over_preferred =
+          std::max(fastest_over_preferred, a.velocity.norm() - a.preferred_speed);
+    }
+  }
+  EXPECT_LE(worst_excess, 0.0) << toString(GetParam());
+  // Avoiding models use the room above the preferred speed; the linear
+  // model walks its preferred velocity.
+  if (GetParam() == MotionModel::Linear)
+    EXPECT_LE(fastest_over_preferred, 0.0);
+  else
+    EXPECT_GT(fastest_over_preferred, 0.1) << toString(GetParam());
+  Agent a;
+  a.preferred_speed = 1.0;
+  a.max_speed = 0.5;  // at or below the preferred speed: the preferred speed rules
+  EXPECT_EQ(speedLimit(a), 1.0);
+}
+
 INSTANTIATE_TEST_SUITE_P(EachModel, CrowdSpeed,
                          ::testing::Values(MotionModel::Linear, MotionModel::Orca,
                                            MotionModel::SocialForce),

@@ -154,7 +154,7 @@ Vec2 Crowd::chooseVelocity(int self, MotionModel model, double dt, double sensin
       sensed();
       // Walls the agent can reach within the obstacle time horizon.
       const double reach =
-          orca_.time_horizon_obstacles * agent.preferred_speed + agent.radius + orca_.radius_margin;
+          orca_.time_horizon_obstacles * speedLimit(agent) + agent.radius + orca_.radius_margin;
       wall_grid_.query(agent.position, reach, scratch_walls_);
       const detail::ModelInput input{agents_, self,          preferred, dt, scratch_neighbors_,
                                      walls_,  scratch_walls_};

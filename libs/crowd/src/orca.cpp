@@ -291,7 +291,7 @@ Vec2 orcaVelocity(const ModelInput& input, const OrcaParams& params,
                                    params.radius_margin, params.time_horizon, params.responsibility,
                                    input.dt, input.self < other));
   }
-  return solveOrcaProgram(lines, hard, input.preferred, self.preferred_speed, projected);
+  return solveOrcaProgram(lines, hard, input.preferred, speedLimit(self), projected);
 }
 
 }  // namespace qplan::crowd::detail

@@ -25,7 +25,7 @@ Vec2 socialForceVelocity(const ModelInput& input, const SocialForceParams& param
         wallContact(self.position, input.walls[static_cast<std::size_t>(id)]);
     change += params.A * std::exp((self.radius - contact.distance) / params.B) * contact.normal;
   }
-  return clampSpeed(self.velocity + change * input.dt, self.preferred_speed);
+  return clampSpeed(self.velocity + change * input.dt, speedLimit(self));
 }
 
 }  // namespace qplan::crowd::detail

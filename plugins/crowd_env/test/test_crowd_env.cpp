@@ -225,7 +225,130 @@ TEST(CrowdEnv, MapCrossingOnARealMapKeepsEveryoneInTheFreeSpace) {
   EXPECT_GE(successes, 16) << "of 20";
 }
 
+TEST(CrowdEnv, ARespawnedHumanStartsAfreshAndTheRecordSaysWhereTheOldOneEnded) {
+  // A slow robot keeps the episode running while the humans cross and arrive.
+  auto env = makeEnv(world(
+      "humans: {count: 5, respawn_on_arrival: true, start_noise: positive}\n"
+      "robot: {preferred_speed: 0.1}\ntime_limit: 30"));
+  auto policy = makePolicy<StraightLinePolicy>(*env);
+  Rng rng(0);
+  std::size_t respawns = 0;
+  for (std::uint64_t seed = 0; seed < 6; ++seed) {
+    ResetResult start = env->reset(seed, {});
+    Eigen::VectorXd obs = start.observation;
+    std::vector<crowd::Vec2> goals;
+    for (;;) {
+      goals.clear();
+      for (std::size_t i = 1; i < env->crowd().agents().size(); ++i)
+        goals.push_back(env->crowd().agents()[i].goal);
+      const std::size_t before = env->crowdEpisode().human_respawns.size();
+      const StepResult s = env->step(policy->act(obs, start.mask, ActMode::Greedy, rng));
+      const crowd::CrowdEpisode& e = env->crowdEpisode();
+      for (std::size_t k = before; k < e.human_respawns.size(); ++k) {
+        const crowd::HumanRespawn& r = e.human_respawns[k];
+        const crowd::Agent& fresh = env->crowd().agents()[static_cast<std::size_t>(r.human) + 1];
+        const std::size_t n = e.human_radii.size(), row = static_cast<std::size_t>(r.row);
+        ASSERT_EQ(row + 1, e.robot_poses.size());
+        // The old human ended this step on its goal; the new one starts in
+        // the dump's row, at rest, bound for its antipode, on the circle
+        // plus CrowdNav++'s noise of [0, 2) m per axis.
+        EXPECT_LT((r.before - goals[static_cast<std::size_t>(r.human)]).norm(),
+                  e.human_radii[static_cast<std::size_t>(r.human)]);
+        EXPECT_EQ(e.human_positions[row * n + static_cast<std::size_t>(r.human)], fresh.position);
+        EXPECT_EQ(fresh.goal, -fresh.position);
+        EXPECT_EQ(fresh.velocity, crowd::Vec2(0.0, 0.0));
+        EXPECT_GE(fresh.position.norm(), 4.0 - 1e-9 - 2.0 * std::sqrt(2.0));
+        EXPECT_LE(fresh.position.norm(), 4.0 + 2.0 * std::sqrt(2.0));
+        ++respawns;
+      }
+      if (s.terminated || s.truncated) break;
+      obs = s.observation;
+    }
+  }
+  EXPECT_GT(respawns, 5u);
+}
+
+TEST(CrowdEnv, UniformPlacementKeepsToItsSquare) {
+  auto env = makeEnv(world(
+      "humans: {count: 5}\nrobot: {placement: uniform, placement_half_width: 2, "
+      "min_start_goal_distance: 3}"));
+  for (std::uint64_t seed = 0; seed < 30; ++seed) {
+    env->reset(seed, {});
+    const crowd::Vec2 start(env->robotPose().x, env->robotPose().y);
+    const crowd::Vec2 goal = env->crowdEpisode().goal;
+    EXPECT_LE(start.cwiseAbs().maxCoeff(), 2.0);
+    EXPECT_LE(goal.cwiseAbs().maxCoeff(), 2.0);
+    EXPECT_GE((goal - start).norm(), 3.0);
+  }
+}
+
+std::unique_ptr<OrcaRobotPolicy> orcaRobot(const Environment& env, const std::string& yaml) {
+  auto p = std::make_unique<OrcaRobotPolicy>();
+  Params params = parseConfig(yaml, "policy");
+  PolicyContext context{env.observationSpace(), env.actionSpace(), 1, &env};
+  p->configure(params, context);
+  return p;
+}
+
+TEST(CrowdEnv, AnExtrapolatingOrcaRobotKeepsTheHumansItCanNoLongerSee) {
+  // Linear humans walk at a constant velocity (short of their goals within
+  // 11 s), so a belief moved on at the last seen velocity is the truth: once
+  // it has seen everyone, the extrapolating robot of sensing range 4 acts
+  // like one that sees everything.
+  auto env = makeEnv(world(
+      "circle_radius: 6\ntime_limit: 11\nhumans: {count: 8, model: linear}"));
+  auto everything = orcaRobot(*env, "{}");
+  auto extrapolating = orcaRobot(*env, "{sensing_range: 4, out_of_range: extrapolate}");
+  // And memory matters: at 1 m, humans that just passed are still near.
+  auto near_extrapolating = orcaRobot(*env, "{sensing_range: 1, out_of_range: extrapolate}");
+  auto near_forgetting = orcaRobot(*env, "{sensing_range: 1}");
+  Rng rng(0);
+  int compared = 0, forgetting_differs = 0, unseen_at_some_step = 0;
+  for (std::uint64_t seed = 0; seed < 8; ++seed) {
+    const ResetResult start = env->reset(seed, {});
+    std::vector<char> seen(8, 0);
+    Eigen::VectorXd obs = start.observation;
+    for (;;) {
+      const auto& agents = env->crowd().agents();
+      bool all_seen = true, one_unseen_now = false;
+      for (std::size_t h = 1; h < agents.size(); ++h) {
+        const double gap = (agents[h].position - agents[0].position).norm() - agents[h].radius -
+                           agents[0].radius;
+        seen[h - 1] |= gap <= 4.0 ? 1 : 0;
+        all_seen = all_seen && seen[h - 1];
+        one_unseen_now = one_unseen_now || gap > 4.0;
+      }
+      const int a_all = everything->act(obs, start.mask, ActMode::Greedy, rng);
+      const int a_extrapolating = extrapolating->act(obs, start.mask, ActMode::Greedy, rng);
+      forgetting_differs += near_extrapolating->act(obs, start.mask, ActMode::Greedy, rng) !=
+                                    near_forgetting->act(obs, start.mask, ActMode::Greedy, rng)
+                                ? 1
+                                : 0;
+      if (all_seen && one_unseen_now) {
+        ++compared;
+        EXPECT_EQ(a_extrapolating, a_all) << "seed " << seed;
+      }
+      unseen_at_some_step += one_unseen_now ? 1 : 0;
+      const StepResult s = env->step(a_all);
+      if (s.terminated || s.truncated) break;
+      obs = s.observation;
+    }
+  }
+  EXPECT_GT(compared, 20);
+  EXPECT_GT(forgetting_differs, 0);
+  EXPECT_GT(unseen_at_some_step, compared);
+}
+
 TEST(CrowdEnv, BadInputIsAConfigErrorNamingTheKey) {
+  const std::string both =
+      configErrorOf("humans: {respawn_on_arrival: true, goal_change_on_arrival: true}");
+  EXPECT_NE(both.find("respawn_on_arrival"), std::string::npos) << both;
+  EXPECT_NE(both.find("at most one of"), std::string::npos) << both;
+  EXPECT_NE(configErrorOf("humans: {start_noise: gaussian}").find("start_noise"),
+            std::string::npos);
+  EXPECT_NE(configErrorOf("humans: {max_speed: fast}").find("max_speed"), std::string::npos);
+  EXPECT_NE(configErrorOf("robot: {placement_half_width: -1}").find("placement_half_width"),
+            std::string::npos);
   EXPECT_NE(configErrorOf("scenario: spiral").find("scenario"), std::string::npos);
   EXPECT_NE(configErrorOf("humans: {model: rvo}").find("unknown motion model 'rvo'"),
             std::string::npos);

@@ -26,8 +26,13 @@ struct Agent {
   Vec2 velocity{0.0, 0.0};  // held over the last step
   Vec2 goal{0.0, 0.0};
   double radius = 0.3;
-  /// Preferred speed, also the largest speed a model may choose.
+  /// Preferred speed: the speed it walks at towards its goal, and the largest
+  /// speed a model may choose unless max_speed is larger.
   double preferred_speed = 1.0;
+  /// > preferred_speed: the largest speed a model may choose when avoiding
+  /// (CrowdNav's ORCA humans walk at min(1, v_pref) and avoid at up to
+  /// v_pref); otherwise preferred_speed is the limit. See speedLimit().
+  double max_speed = 0.0;
   MotionModel model = MotionModel::Orca;
   /// Whether other agents see, and so avoid, this agent (CrowdNav's invisible
   /// robot: false).
@@ -36,6 +41,11 @@ struct Agent {
   /// sets position and velocity (the robot); step() leaves it alone.
   bool controlled = true;
 };
+
+/// The largest speed any model chooses for `agent`.
+inline double speedLimit(const Agent& agent) {
+  return agent.max_speed > agent.preferred_speed ? agent.max_speed : agent.preferred_speed;
+}
 
 /// ORCA's parameters (RVO2's names; CrowdNav's values as defaults).
 struct OrcaParams {

@@ -5,6 +5,7 @@
 // the environment from PolicyContext::environment, refuses any other, and
 // has no parameters to save or load. Header-only: each plugin compiles it.
 #include <string>
+#include <vector>
 
 #include "qplan/crowd/crowd_world.hpp"
 #include "qplan/errors.hpp"
@@ -56,24 +57,36 @@ class CrowdController : public Policy {
   const CrowdWorldSource* world_ = nullptr;
 };
 
-/// A robot that moves as an agent driven by `model` would, seeing every
-/// human and the walls (orca_robot, social_force_robot): the allowed action
-/// nearest to Crowd::velocityFor(robot, model), with the environment's own
-/// model parameters. No parameters of its own.
+/// A robot that moves as an agent driven by `model` would, seeing the humans
+/// and the walls (orca_robot, social_force_robot): the allowed action nearest
+/// to the velocity the model chooses for it, with the environment's own
+/// model parameters.
+///
+/// Parameters: `sensing_range` (m, surface to surface, default unlimited):
+/// the humans farther than this are not seen. `out_of_range` (what it
+/// believes about a human it no longer sees): `forget` (default: ignored
+/// until seen again) or `extrapolate` (CrowdNav++'s
+/// update_last_human_states: its last seen state moved on at its last seen
+/// velocity; a human never seen this episode is ignored). A new episode is
+/// recognised by the world's episode record holding the start pose only.
+/// act() is called once per step; not thread safe.
 class ModelRobot : public CrowdController {
  public:
   ModelRobot(MotionModel model, std::string name) : model_(model), name_(std::move(name)) {}
-  /// `sensing_range` (m, default unlimited): the humans farther than this
-  /// (surface to surface) are not seen.
   void configure(Params& params, const PolicyContext& context) override {
     sensing_range_ = params.getDoubleIn("sensing_range", 0.0, 1e9, 1e9);
+    extrapolate_ = params.getChoice("out_of_range", {"forget", "extrapolate"}, "forget") ==
+                   "extrapolate";
     attach(params, context);
   }
   int act(const Eigen::Ref<const Eigen::VectorXd>& /*observation*/, const ActionMask& mask,
           ActMode /*mode*/, Rng& /*rng*/) override {
-    return actionNearest(
-        world().crowd().velocityFor(world().robotIndex(), model_, world().dt(), sensing_range_),
-        mask);
+    const Crowd& crowd = world().crowd();
+    const int self = world().robotIndex();
+    if (!extrapolate_)
+      return actionNearest(crowd.velocityFor(self, model_, world().dt(), sensing_range_), mask);
+    updateBelief(crowd, self);
+    return actionNearest(belief_.velocityFor(self, model_, world().dt()), mask);
   }
 
  protected:
@@ -83,6 +96,42 @@ class ModelRobot : public CrowdController {
   MotionModel model_;
   std::string name_;
   double sensing_range_ = 1e9;
+  bool extrapolate_ = false;
+  Crowd belief_;            // the agents as the robot believes them
+  std::vector<char> seen_;  // per agent: seen this episode
+
+  /// belief_: the robot as it is, each human seen now as it is, each human
+  /// seen before moved on by its believed velocity over one step, the rest
+  /// invisible.
+  void updateBelief(const Crowd& crowd, int self) {
+    const std::vector<Agent>& truth = crowd.agents();
+    const bool new_episode = world().crowdEpisode().robot_poses.size() <= 1 ||
+                             belief_.agents().size() != truth.size();
+    if (new_episode) {
+      belief_ = Crowd(crowd.orcaParams(), crowd.socialForceParams());
+      belief_.setWalls(crowd.walls());
+      belief_.agents() = truth;
+      seen_.assign(truth.size(), 0);
+    }
+    const Agent& robot = truth[static_cast<std::size_t>(self)];
+    std::vector<Agent>& belief = belief_.agents();
+    for (std::size_t i = 0; i < truth.size(); ++i) {
+      if (static_cast<int>(i) == self) {
+        belief[i] = robot;
+        continue;
+      }
+      const Agent& human = truth[i];
+      const double gap = (human.position - robot.position).norm() - human.radius - robot.radius;
+      if (human.visible && gap <= sensing_range_) {
+        belief[i] = human;
+        seen_[i] = 1;
+      } else if (seen_[i] && !new_episode) {
+        belief[i].position += belief[i].velocity * world().dt();
+      } else {
+        belief[i].visible = false;
+      }
+    }
+  }
 };
 
 }  // namespace qplan::crowd

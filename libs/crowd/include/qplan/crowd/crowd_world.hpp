@@ -62,6 +62,16 @@ int nearestAction(const RobotModel& robot, const Pose2D& pose,
 
 enum class CollisionWith { Nothing, Human, Wall };
 
+/// A human replaced by a new arrival after a step (crowd_env's
+/// humans.respawn_on_arrival): row `row` of human_positions holds the new
+/// human's start, and `before` where the old one ended that step, so that
+/// the step's motion runs from row - 1 to `before`, not to the new start.
+struct HumanRespawn {
+  int row = 0;
+  int human = 0;
+  Vec2 before{0.0, 0.0};
+};
+
 /// Record of the current episode, for dumps, verifiers and pictures.
 struct CrowdEpisode {
   std::string scenario;
@@ -77,6 +87,7 @@ struct CrowdEpisode {
   std::vector<Pose2D> robot_poses;     // steps + 1, the start first
   std::vector<Vec2> robot_velocities;  // steps
   std::vector<Vec2> human_positions;   // (steps + 1) rows of human_radii.size()
+  std::vector<HumanRespawn> human_respawns;  // ascending rows
   Outcome outcome = Outcome::Running;
   CollisionWith collision = CollisionWith::Nothing;
   int collision_index = -1;  // the human or wall hit
