@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The crowd baselines of record (docs/crowd.md, "Baselines"): every
-# configs/crowd/circle{5,20}-<baseline>.yaml and map-{turtlebot3,room32}-<baseline>.yaml under `qplan eval` on 500 test
+# configs/crowd/circle{5,20}-<baseline>.yaml, map-{turtlebot3,room32}-<baseline>.yaml and
+# fidelity-circle20-{orca,social_force}.yaml under `qplan eval` on 500 test
 # episodes of seed 1, each dump replayed by scripts/verify_crowd_episodes.py,
 # the summaries written to OUT (default docs/results/crowd/baselines) with the
 # tables as OUT/tables.md. Dumps stay in OUT/dumps (not committed: about 70 MB).
@@ -17,6 +18,7 @@ done
 for m in turtlebot3 room32; do
   for b in straight_line orca dwa; do names+=("map-$m-$b"); done
 done
+names+=(fidelity-circle20-orca fidelity-circle20-social_force)
 for name in "${names[@]}"; do
   "$qplan" eval "configs/crowd/$name.yaml" --episodes 500 --seed 1 --json \
     --dump-episodes "$out/dumps/$name.jsonl.gz" > "$out/$name.json.partial"

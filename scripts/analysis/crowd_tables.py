@@ -4,7 +4,7 @@
     python3 scripts/analysis/crowd_tables.py docs/results/crowd/baselines
 
 Reads <folder>/<setting>-<baseline>.json (circle5, circle20, map-turtlebot3,
-map-room32); prints one table per setting.
+map-room32, fidelity-circle20); prints one table per setting.
 Navigation time, path length and time ratio are means over the successes,
 minimum separation and discomfort over all episodes. Standard library only.
 """
@@ -20,6 +20,7 @@ def main():
     folder = pathlib.Path(sys.argv[1])
     settings = [(f"circle{n}", BASELINES) for n in (5, 20)]
     settings += [(f"map-{m}", ["straight_line", "orca", "dwa"]) for m in ("turtlebot3", "room32")]
+    settings += [("fidelity-circle20", ["orca", "social_force"])]
     for setting, baselines in settings:
         print(f"| {setting} | success [95% CI] | collision (human / wall) | timeout | navigation "
               "time, s | path, m | min. separation, m | discomfort | time ratio |")
