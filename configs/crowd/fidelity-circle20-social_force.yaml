@@ -4,7 +4,7 @@
 # radius and preferred speed" (config.py humans.radius 0.3, v_pref 1) and the
 # folder's config.py turns random_goal_changing off. So: circle20's world
 # with fixed humans and without the 5 s goal changes (docs/crowd.md,
-# "Simulator fidelity").
+# "Baselines").
 #   qplan eval configs/crowd/fidelity-circle20-social_force.yaml --episodes 500 --seed S
 base: circle20-social_force.yaml
 environment:
