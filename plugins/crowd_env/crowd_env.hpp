@@ -32,7 +32,7 @@ struct HumanSpec {
   bool goal_change_on_arrival = false;  // CrowdNav++ end_goal_changing
   double goal_change_period = 0.0;      // s; 0: never (CrowdNav++: 5)
   double goal_change_chance = 0.0;      // per human and period
-  double speed_cap = 0.0;  // m/s; > 0 caps every human's speed (CrowdNav++'s ORCA humans: 1)
+  double speed_cap = 0.0;        // m/s; > 0 caps every human's speed (CrowdNav++'s ORCA humans: 1)
   bool max_speed_drawn = false;  // avoid at up to the drawn speed, above speed_cap
   StartNoise start_noise = StartNoise::Centred;  // circle_crossing starts
   bool respawn_on_arrival = false;  // CrowdNav++ holonomic end_goal_changing: a new human

@@ -84,10 +84,10 @@ CrowdEnvConfig readCrowdEnvConfig(Params& params) {
   readRange(humans, "radius_min", "radius_max", 1e-3, 0.3, 0.3, h.radius_min, h.radius_max);
   readRange(humans, "speed_min", "speed_max", 0.0, 1.0, 1.0, h.speed_min, h.speed_max);
   h.respawn_on_arrival = humans.getBool("respawn_on_arrival", h.respawn_on_arrival);
-  h.goal_change_on_arrival = humans.getBool(
-      "goal_change_on_arrival",
-      (c.scenario == CrowdScenario::MapCrossing && !h.respawn_on_arrival) ||
-          h.goal_change_on_arrival);
+  h.goal_change_on_arrival =
+      humans.getBool("goal_change_on_arrival",
+                     (c.scenario == CrowdScenario::MapCrossing && !h.respawn_on_arrival) ||
+                         h.goal_change_on_arrival);
   if (h.respawn_on_arrival && h.goal_change_on_arrival)
     humans.fail("respawn_on_arrival",
                 "expected at most one of respawn_on_arrival (a new human replaces one that "
@@ -98,8 +98,7 @@ CrowdEnvConfig readCrowdEnvConfig(Params& params) {
   h.goal_change_period = humans.getDoubleIn("goal_change_period", 0.0, kBig, h.goal_change_period);
   h.goal_change_chance = humans.getDoubleIn("goal_change_chance", 0.0, 1.0, h.goal_change_chance);
   h.speed_cap = humans.getDoubleIn("speed_cap", 0.0, kBig, h.speed_cap);
-  h.max_speed_drawn =
-      humans.getChoice("max_speed", {"preferred", "drawn"}, "preferred") == "drawn";
+  h.max_speed_drawn = humans.getChoice("max_speed", {"preferred", "drawn"}, "preferred") == "drawn";
 
   Params reward = params.child("reward", true);
   c.reward_success = reward.getDoubleIn("success", -kBig, kBig, c.reward_success);

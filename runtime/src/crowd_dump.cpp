@@ -35,16 +35,16 @@ nlohmann::json crowdEpisodeJson(const crowd::CrowdEpisode& e) {
     collision = {{"with", e.collision == crowd::CollisionWith::Human ? "human" : "wall"},
                  {"index", e.collision_index}};
   nlohmann::json out = {{"scenario", e.scenario},
-          {"dt", e.dt},
-          {"time_limit", e.time_limit},
-          {"discomfort_distance", e.discomfort_distance},
-          {"robot", std::move(robot)},
-          {"walls", std::move(walls)},
-          {"humans", std::move(humans)},
-          {"robot_poses", std::move(poses)},
-          {"robot_velocities", std::move(velocities)},
-          {"human_positions", std::move(positions)},
-          {"collision", std::move(collision)}};
+                        {"dt", e.dt},
+                        {"time_limit", e.time_limit},
+                        {"discomfort_distance", e.discomfort_distance},
+                        {"robot", std::move(robot)},
+                        {"walls", std::move(walls)},
+                        {"humans", std::move(humans)},
+                        {"robot_poses", std::move(poses)},
+                        {"robot_velocities", std::move(velocities)},
+                        {"human_positions", std::move(positions)},
+                        {"collision", std::move(collision)}};
   if (!e.human_respawns.empty()) {  // only with humans.respawn_on_arrival
     nlohmann::json respawns = nlohmann::json::array();
     for (const crowd::HumanRespawn& r : e.human_respawns)

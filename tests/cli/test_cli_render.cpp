@@ -246,10 +246,10 @@ TEST(CliRender, BadInputFailsWithTheDocumentedCodeAndWritesNothing) {
   json bad_respawn = successEpisode();
   bad_respawn["crowd"]["human_respawns"] = json::array({json::array({0, 0, 1.0, 1.0})});
   const json grid_episode = {{"seed", 1}, {"outcome", "success"}, {"map", {"..."}}};
-  const std::string dump = writeDump(
-      tmp, "dump.jsonl",
-      {successEpisode(), json("{\"seed\": 2, \"outcome\":"), grid_episode, short_row, no_goal,
-       negative_radius, bad_respawn});
+  const std::string dump =
+      writeDump(tmp, "dump.jsonl",
+                {successEpisode(), json("{\"seed\": 2, \"outcome\":"), grid_episode, short_row,
+                 no_goal, negative_radius, bad_respawn});
   const std::string garbage_gz = tmp.file("garbage.jsonl.gz");
   writeFile(garbage_gz, std::string("\x1f\x8b\x08\x00garbage", 11));
   const std::string missing = tmp.file("missing.jsonl");

@@ -227,9 +227,9 @@ TEST(CrowdEnv, MapCrossingOnARealMapKeepsEveryoneInTheFreeSpace) {
 
 TEST(CrowdEnv, ARespawnedHumanStartsAfreshAndTheRecordSaysWhereTheOldOneEnded) {
   // A slow robot keeps the episode running while the humans cross and arrive.
-  auto env = makeEnv(world(
-      "humans: {count: 5, respawn_on_arrival: true, start_noise: positive}\n"
-      "robot: {preferred_speed: 0.1}\ntime_limit: 30"));
+  auto env =
+      makeEnv(world("humans: {count: 5, respawn_on_arrival: true, start_noise: positive}\n"
+                    "robot: {preferred_speed: 0.1}\ntime_limit: 30"));
   auto policy = makePolicy<StraightLinePolicy>(*env);
   Rng rng(0);
   std::size_t respawns = 0;
@@ -269,9 +269,9 @@ TEST(CrowdEnv, ARespawnedHumanStartsAfreshAndTheRecordSaysWhereTheOldOneEnded) {
 }
 
 TEST(CrowdEnv, UniformPlacementKeepsToItsSquare) {
-  auto env = makeEnv(world(
-      "humans: {count: 5}\nrobot: {placement: uniform, placement_half_width: 2, "
-      "min_start_goal_distance: 3}"));
+  auto env =
+      makeEnv(world("humans: {count: 5}\nrobot: {placement: uniform, placement_half_width: 2, "
+                    "min_start_goal_distance: 3}"));
   for (std::uint64_t seed = 0; seed < 30; ++seed) {
     env->reset(seed, {});
     const crowd::Vec2 start(env->robotPose().x, env->robotPose().y);
@@ -295,8 +295,7 @@ TEST(CrowdEnv, AnExtrapolatingOrcaRobotKeepsTheHumansItCanNoLongerSee) {
   // 11 s), so a belief moved on at the last seen velocity is the truth: once
   // it has seen everyone, the extrapolating robot of sensing range 4 acts
   // like one that sees everything.
-  auto env = makeEnv(world(
-      "circle_radius: 6\ntime_limit: 11\nhumans: {count: 8, model: linear}"));
+  auto env = makeEnv(world("circle_radius: 6\ntime_limit: 11\nhumans: {count: 8, model: linear}"));
   auto everything = orcaRobot(*env, "{}");
   auto extrapolating = orcaRobot(*env, "{sensing_range: 4, out_of_range: extrapolate}");
   // And memory matters: at 1 m, humans that just passed are still near.
@@ -312,8 +311,8 @@ TEST(CrowdEnv, AnExtrapolatingOrcaRobotKeepsTheHumansItCanNoLongerSee) {
       const auto& agents = env->crowd().agents();
       bool all_seen = true, one_unseen_now = false;
       for (std::size_t h = 1; h < agents.size(); ++h) {
-        const double gap = (agents[h].position - agents[0].position).norm() - agents[h].radius -
-                           agents[0].radius;
+        const double gap =
+            (agents[h].position - agents[0].position).norm() - agents[h].radius - agents[0].radius;
         seen[h - 1] |= gap <= 4.0 ? 1 : 0;
         all_seen = all_seen && seen[h - 1];
         one_unseen_now = one_unseen_now || gap > 4.0;

@@ -75,8 +75,8 @@ class ModelRobot : public CrowdController {
   ModelRobot(MotionModel model, std::string name) : model_(model), name_(std::move(name)) {}
   void configure(Params& params, const PolicyContext& context) override {
     sensing_range_ = params.getDoubleIn("sensing_range", 0.0, 1e9, 1e9);
-    extrapolate_ = params.getChoice("out_of_range", {"forget", "extrapolate"}, "forget") ==
-                   "extrapolate";
+    extrapolate_ =
+        params.getChoice("out_of_range", {"forget", "extrapolate"}, "forget") == "extrapolate";
     attach(params, context);
   }
   int act(const Eigen::Ref<const Eigen::VectorXd>& /*observation*/, const ActionMask& mask,
@@ -105,8 +105,8 @@ class ModelRobot : public CrowdController {
   /// invisible.
   void updateBelief(const Crowd& crowd, int self) {
     const std::vector<Agent>& truth = crowd.agents();
-    const bool new_episode = world().crowdEpisode().robot_poses.size() <= 1 ||
-                             belief_.agents().size() != truth.size();
+    const bool new_episode =
+        world().crowdEpisode().robot_poses.size() <= 1 || belief_.agents().size() != truth.size();
     if (new_episode) {
       belief_ = Crowd(crowd.orcaParams(), crowd.socialForceParams());
       belief_.setWalls(crowd.walls());

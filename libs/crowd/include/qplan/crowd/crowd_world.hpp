@@ -84,9 +84,9 @@ struct CrowdEpisode {
   std::vector<Box> walls;
   std::vector<double> human_radii;
   std::vector<MotionModel> human_models;
-  std::vector<Pose2D> robot_poses;     // steps + 1, the start first
-  std::vector<Vec2> robot_velocities;  // steps
-  std::vector<Vec2> human_positions;   // (steps + 1) rows of human_radii.size()
+  std::vector<Pose2D> robot_poses;           // steps + 1, the start first
+  std::vector<Vec2> robot_velocities;        // steps
+  std::vector<Vec2> human_positions;         // (steps + 1) rows of human_radii.size()
   std::vector<HumanRespawn> human_respawns;  // ascending rows
   Outcome outcome = Outcome::Running;
   CollisionWith collision = CollisionWith::Nothing;
