@@ -26,7 +26,10 @@ Checks, per episode:
     are finite, robot_poses and human_positions have steps + 1 rows (steps =
     the rows of robot_velocities), a row of human_positions 2 numbers per
     human, radii >= 0, dt, time_limit and preferred_speed > 0, known
-    kinematics and human models; a malformed episode is a failed one;
+    kinematics and human models, human_respawns entries [row, human, x, y]
+    with integer row in [1, steps] and human in range, ascending by (row,
+    human), none twice; a malformed episode is a failed one;
+  * a replacement human starts clear of the robot's pose in its row;
   * kinematics, every step: robot_poses[i+1].xy == robot_poses[i].xy +
     v[i]*dt (1e-9 relative) and |v[i]| <= preferred_speed (1e-9 relative);
     unicycle also |wrap(yaw[i+1] - yaw[i])| <= max_rotation (+1e-9) and v[i]
@@ -168,6 +171,10 @@ class Crowd:
                                                      len(self.human_radii)))
             if (row, human) in self.respawn_ends:
                 raise ValueError("%s repeats row %d, human %d" % (what, row, human))
+            if self.respawn_ends and (row, human) < max(self.respawn_ends):
+                raise ValueError("%s: row %d, human %d after row %d, human %d; entries must "
+                                 "ascend by (row, human)" % ((what, row, human)
+                                                             + max(self.respawn_ends)))
             self.respawn_ends[(row, human)] = numbers(entry[2:], 2, what + "[2:]")
         self.collision = c["collision"]
         if self.collision is not None:
@@ -389,6 +396,21 @@ def metric_problems(episode, c, outcome, contacts):
     return problems
 
 
+def respawn_problems(c):
+    """A replacement human starts clear of the robot: crowd_env places it at
+    least both radii plus the discomfort distance from the robot (checked
+    here without the discomfort distance)."""
+    problems = []
+    for (row, h), _ in sorted(c.respawn_ends.items()):
+        x, y = c.humans[row][2 * h:2 * h + 2]
+        gap = (math.hypot(x - c.poses[row][0], y - c.poses[row][1]) - c.radius
+               - c.human_radii[h])
+        if gap < 0.0:
+            problems.append("human %d is replaced at row %d inside the robot (separation %.6g)"
+                            % (h, row, gap))
+    return problems
+
+
 def check_episode(episode):
     """Returns a list of problems (empty when the episode is consistent).
     Raises KeyError, ValueError or TypeError on a malformed episode."""
@@ -401,7 +423,7 @@ def check_episode(episode):
         raise ValueError("outcome must be success, collision or truncated, got %r" % (outcome,))
     c = Crowd(episode["crowd"])
     contacts = step_contacts(c)
-    return (kinematics_problems(c) + outcome_problems(c, outcome, contacts)
+    return (kinematics_problems(c) + respawn_problems(c) + outcome_problems(c, outcome, contacts)
             + metric_problems(episode, c, outcome, contacts))
 
 

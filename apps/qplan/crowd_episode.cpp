@@ -1,6 +1,5 @@
 #include "crowd_episode.hpp"
 
-#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "qplan/errors.hpp"
@@ -116,12 +115,20 @@ CrowdEpisode parseEpisode(const std::string& line, const std::string& source) {
     for (std::size_t j = 0; j < respawns.size(); ++j) {
       const std::string key = "crowd.human_respawns[" + std::to_string(j) + "]";
       const auto v = r.numbers(respawns[j], key, 4);
-      if (v[0] != std::floor(v[0]) || v[0] < 1 || v[0] > static_cast<double>(ep.steps()) ||
-          v[1] != std::floor(v[1]) || v[1] < 0 || v[1] >= static_cast<double>(ep.humans()))
+      const json& e = respawns[j];
+      if (!e[0].is_number_integer() || !e[1].is_number_integer() || v[0] < 1 ||
+          v[0] > static_cast<double>(ep.steps()) || v[1] < 0 ||
+          v[1] >= static_cast<double>(ep.humans()))
         r.fail(key, "expected [row, human, x, y] with a row in [1, " + std::to_string(ep.steps()) +
                         "] and a human below " + std::to_string(ep.humans()));
-      ep.respawns.push_back({static_cast<std::size_t>(v[0]), static_cast<std::size_t>(v[1]),
-                             Eigen::Vector2d(v[2], v[3])});
+      const CrowdEpisode::Respawn respawn{static_cast<std::size_t>(v[0]),
+                                          static_cast<std::size_t>(v[1]),
+                                          Eigen::Vector2d(v[2], v[3])};
+      if (!ep.respawns.empty() &&
+          (respawn.row < ep.respawns.back().row ||
+           (respawn.row == ep.respawns.back().row && respawn.human <= ep.respawns.back().human)))
+        r.fail(key, "expected entries in ascending (row, human) order, each once");
+      ep.respawns.push_back(respawn);
     }
   }
   const json& collision = r.member(c, "crowd", "collision");

@@ -189,7 +189,11 @@ void CrowdEnv::configure(Params& params, PluginPtr<Sensor> sensor) {
               : "no start and goal at least min_start_goal_distance (" +
                     std::to_string(c.min_start_goal_distance) + ") apart" +
                     (c.scenario == CrowdScenario::MapCrossing ? ", in line of sight," : "") +
-                    " fit " + where);
+                    " fit " +
+                    (c.robot_placement_half_width > 0.0
+                         ? "the square of robot.placement_half_width (" +
+                               std::to_string(c.robot_placement_half_width) + ")"
+                         : where));
     params.fail("humans",
                 std::to_string(c.humans.count) + " humans do not fit " + where + ": placed " +
                     std::to_string(placed) +
@@ -332,25 +336,27 @@ StepResult CrowdEnv::step(int action) {
   e.outcome = r.outcome;
   if (r.terminated || r.truncated) s.running = false;
 
-  // Humans pick new goals: on arrival, and every goal_change_period seconds
-  // with goal_change_chance each (CrowdNav++'s two rules).
+  // Humans pick new goals: every goal_change_period seconds with
+  // goal_change_chance each, then on arrival at the (possibly new) goal, a
+  // new goal or a replacement human (CrowdNav++'s random_goal_changing, then
+  // end_goal_changing, in crowd_sim_var_num.py's order).
   const HumanSpec& h = c.humans;
   const bool period_due =
       h.goal_change_period > 0.0 && std::floor(time / h.goal_change_period + 1e-9) >
                                         std::floor((time - c.dt) / h.goal_change_period + 1e-9);
+  if (period_due && h.goal_change_chance > 0.0)
+    for (std::size_t i = 1; i < agents.size(); ++i)
+      if (s.rng.bernoulli(h.goal_change_chance))
+        agents[i].goal = nextHumanGoal(c, s.walls, s.arena, agents, static_cast<int>(i), s.rng);
   for (std::size_t i = 1; i < agents.size(); ++i) {
-    const bool arrived = (agents[i].goal - agents[i].position).norm() < agents[i].radius;
-    if (h.respawn_on_arrival && arrived) {
+    if ((agents[i].goal - agents[i].position).norm() >= agents[i].radius) continue;
+    if (h.respawn_on_arrival) {
       const Vec2 before = agents[i].position;
       if (respawnHuman(c, s.walls, s.arena, agents, static_cast<int>(i), s.rng))
         s.episode.human_respawns.push_back({s.steps, static_cast<int>(i) - 1, before});
-      continue;
-    }
-    const bool change =
-        (h.goal_change_on_arrival && arrived) ||
-        (period_due && h.goal_change_chance > 0.0 && s.rng.bernoulli(h.goal_change_chance));
-    if (change)
+    } else if (h.goal_change_on_arrival) {
       agents[i].goal = nextHumanGoal(c, s.walls, s.arena, agents, static_cast<int>(i), s.rng);
+    }
   }
   s.syncHumans();
   s.pushFrame();

@@ -57,6 +57,11 @@ CrowdEnvConfig readCrowdEnvConfig(Params& params) {
       robot.getDoubleIn("min_start_goal_distance", 0.0, kBig, c.min_start_goal_distance);
   c.robot_placement_half_width =
       robot.getDoubleIn("placement_half_width", 0.0, kBig, c.robot_placement_half_width);
+  if (c.robot_placement_half_width > 0.0 &&
+      (c.robot_placement != RobotPlacement::Uniform || c.scenario == CrowdScenario::MapCrossing))
+    robot.fail("placement_half_width",
+               "applies to placement: uniform in circle_crossing or square_crossing only (a "
+               "map_crossing task is drawn in the map)");
 
   Params actions = params.child("actions", true);
   c.speed_samples = static_cast<int>(actions.getIntIn("speeds", 1, 63, c.speed_samples));
@@ -95,6 +100,8 @@ CrowdEnvConfig readCrowdEnvConfig(Params& params) {
   h.start_noise = humans.getChoice("start_noise", {"centred", "positive"}, "centred") == "centred"
                       ? StartNoise::Centred
                       : StartNoise::Positive;
+  if (h.start_noise == StartNoise::Positive && c.scenario != CrowdScenario::CircleCrossing)
+    humans.fail("start_noise", "positive is a circle_crossing start noise");
   h.goal_change_period = humans.getDoubleIn("goal_change_period", 0.0, kBig, h.goal_change_period);
   h.goal_change_chance = humans.getDoubleIn("goal_change_chance", 0.0, 1.0, h.goal_change_chance);
   h.speed_cap = humans.getDoubleIn("speed_cap", 0.0, kBig, h.speed_cap);

@@ -267,8 +267,9 @@ Vec2 nextHumanGoal(const CrowdEnvConfig& c, const crowd::WallIndex& walls, const
 bool respawnHuman(const CrowdEnvConfig& c, const crowd::WallIndex& walls, const CrowdArena& arena,
                   std::vector<crowd::Agent>& agents, int index, Rng& rng) {
   Agent human = agents[static_cast<std::size_t>(index)];
-  if (!placeHuman(c, walls, arena, agents, index, crowd::speedLimit(human), human, rng))
-    return false;
+  // Apart from every agent, the one it replaces included (CrowdNav++ draws
+  // with the old human still in place).
+  if (!placeHuman(c, walls, arena, agents, -1, crowd::speedLimit(human), human, rng)) return false;
   agents[static_cast<std::size_t>(index)] = human;
   return true;
 }

@@ -43,10 +43,12 @@ crowd::Vec2 nextHumanGoal(const CrowdEnvConfig& config, const crowd::WallIndex& 
 
 /// Replaces human `index` of `agents` by a new arrival, as CrowdNav++'s
 /// holonomic end_goal_changing does (crowd_sim_var_num.py): a fresh start and
-/// goal for the scenario, drawn as at reset, apart from the other agents'
-/// positions and goals; its model, radius and preferred speed are kept (the
-/// dump records one radius per human). Returns false, changing nothing, when
-/// no place is found in the tries.
+/// goal for the scenario, placed as at reset, apart from every agent's
+/// position and goal (the replaced one's included, as in CrowdNav++). Its
+/// model, radius and speeds are kept (the dump records one radius per human;
+/// CrowdNav++ draws new ones), and a centred start noise scales with
+/// speedLimit() where reset uses the speed drawn before speed_cap. Returns
+/// false, changing nothing, when no place is found in the tries.
 bool respawnHuman(const CrowdEnvConfig& config, const crowd::WallIndex& walls,
                   const CrowdArena& arena, std::vector<crowd::Agent>& agents, int index, Rng& rng);
 

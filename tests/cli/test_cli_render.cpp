@@ -176,6 +176,38 @@ TEST(CliRender, PngIsTheLastFrameWithEverythingWhereTheLayoutPutsIt) {
   EXPECT_EQ(readFile(out), readFile(again));
 }
 
+TEST(CliRender, AReplacedHumansTrailEndsWhereItWasReplaced) {
+  // Human 1 is replaced after step 2: it ended that step at (-2, 1), and its
+  // replacement stands at (-1.5, 2.5) from row 2 on (inside the same world
+  // box). Its trail runs (-2, 2) -> (-2, 1.5) -> (-2, 1), never on to the
+  // replacement.
+  json respawn = successEpisode();
+  auto& rows = respawn["crowd"]["human_positions"];
+  for (std::size_t k = 2; k < rows.size(); ++k) {
+    rows[k][2] = -1.5;
+    rows[k][3] = 2.5;
+  }
+  respawn["crowd"]["human_respawns"] = json::array({json::array({2, 1, -2.0, 1.0})});
+  json unrecorded = respawn;
+  unrecorded["crowd"].erase("human_respawns");
+  const TempDir tmp("qplan_render_respawn");
+  const std::string dump = writeDump(tmp, "dump.jsonl", {respawn, unrecorded});
+  for (int episode : {0, 1}) {
+    const std::string out = tmp.file("e" + std::to_string(episode) + ".png");
+    const RunResult r = runQplan(
+        {"render", dump, "--episode", std::to_string(episode), "--out", out, "--scale", "48"});
+    ASSERT_EQ(r.exit_code, 0) << describe(r);
+    const Image png = decodePng(out);
+    EXPECT_EQ(at(png, -1.8, 2.5), kHuman1);  // the replacement
+    // A third of the way from (-2, 1.5) to (-1.5, 2.5): on a trail only when
+    // the dump does not say that the human was replaced.
+    if (episode == 0)
+      EXPECT_EQ(at(png, -2.0 + 0.5 / 3.0, 1.5 + 1.0 / 3.0), kWhite);
+    else
+      EXPECT_NE(at(png, -2.0 + 0.5 / 3.0, 1.5 + 1.0 / 3.0), kWhite);
+  }
+}
+
 TEST(CliRender, GifHasAFramePerPoseAndEndsOnThePicture) {
   const TempDir tmp("qplan_render_gif");
   const std::string dump = writeDump(tmp, "dump.jsonl", {successEpisode(), collisionEpisode()});

@@ -213,6 +213,21 @@ class Corruptions(VerifierCase):
         episode = respawn_episode()
         episode["crowd"]["human_respawns"] *= 2
         self.assertRejected(episode, "repeats row 4, human 1")
+        episode = respawn_episode()
+        episode["crowd"]["human_respawns"] = [[4, 1, -1.0, 2.0], [2, 0, 0.75, 1.0]]
+        self.assertRejected(episode, "row 2, human 0 after row 4, human 1; entries must ascend")
+        for value, message in ((True, r"human_respawns must be a list"),
+                               ([[9, 1, 0.0, 0.0]], r"names row 9 .* in \[1, 7\]"),
+                               ([[True, 1, 0.0, 0.0]], r"must be \[row, human, x, y\]")):
+            episode = respawn_episode()
+            episode["crowd"]["human_respawns"] = value
+            self.assertRejected(episode, message)
+
+    def test_a_replacement_inside_the_robot(self):
+        episode = respawn_episode()
+        for row in episode["crowd"]["human_positions"][4:]:
+            row[2:4] = [0.2, 1.0]  # the robot is at (0, 1) in row 4
+        self.assertRejected(episode, "human 1 is replaced at row 4 inside the robot")
 
     def test_human_on_the_path_of_a_success(self):
         episode = success_episode()

@@ -9,7 +9,7 @@ src=$2
 scratch=$(mktemp -d)
 trap 'rm -rf "$scratch"' EXIT
 for config in "$src"/configs/crowd/circle5-*.yaml "$src"/configs/crowd/circle20-*.yaml \
-              "$src"/configs/crowd/map-*.yaml; do
+              "$src"/configs/crowd/map-*.yaml "$src"/configs/crowd/fidelity-*.yaml; do
   name=$(basename "$config" .yaml)
   "$qplan" eval "$config" --episodes 30 --seed 7 --json --dump-episodes "$scratch/$name.jsonl.gz" \
     > "$scratch/$name.json"

@@ -268,6 +268,48 @@ TEST(CrowdEnv, ARespawnedHumanStartsAfreshAndTheRecordSaysWhereTheOldOneEnded) {
   EXPECT_GT(respawns, 5u);
 }
 
+TEST(CrowdEnv, TheStartNoiseIsCentredOrPositiveAsConfigured) {
+  // Circle points average to the centre; CrowdNav++'s positive noise of
+  // U[0, 2) m per axis moves the average to (1, 1).
+  for (const std::string noise : {"centred", "positive"}) {
+    auto env = makeEnv(world("circle_radius: 6\nhumans: {count: 5, start_noise: " + noise + "}"));
+    crowd::Vec2 sum(0.0, 0.0);
+    int n = 0;
+    for (std::uint64_t seed = 0; seed < 200; ++seed) {
+      env->reset(seed, {});
+      for (std::size_t i = 1; i < env->crowd().agents().size(); ++i, ++n)
+        sum += env->crowd().agents()[i].position;
+    }
+    const crowd::Vec2 mean = sum / n;
+    const double expected = noise == "positive" ? 1.0 : 0.0;
+    EXPECT_NEAR(mean.x(), expected, 0.4) << noise;
+    EXPECT_NEAR(mean.y(), expected, 0.4) << noise;
+  }
+}
+
+TEST(CrowdEnv, DrawnMaxSpeedsLetHumansAvoidAboveTheirCap) {
+  auto env = makeEnv(
+      world("humans: {count: 5, speed_min: 0.5, speed_max: 1.5, speed_cap: 1, max_speed: drawn}"));
+  int above_cap = 0;
+  for (std::uint64_t seed = 0; seed < 10; ++seed) {
+    env->reset(seed, {});
+    for (std::size_t i = 1; i < env->crowd().agents().size(); ++i) {
+      const crowd::Agent& h = env->crowd().agents()[i];
+      EXPECT_LE(h.preferred_speed, 1.0);
+      EXPECT_GE(h.max_speed, 0.5);
+      EXPECT_LE(h.max_speed, 1.5);
+      EXPECT_EQ(crowd::speedLimit(h), std::max(h.max_speed, h.preferred_speed));
+      above_cap += h.max_speed > 1.0 ? 1 : 0;
+    }
+  }
+  EXPECT_GT(above_cap, 10);
+  auto capped = makeEnv(world("humans: {count: 5, speed_min: 0.5, speed_max: 1.5, speed_cap: 1}"));
+  capped->reset(0, {});
+  for (std::size_t i = 1; i < capped->crowd().agents().size(); ++i)
+    EXPECT_EQ(crowd::speedLimit(capped->crowd().agents()[i]),
+              capped->crowd().agents()[i].preferred_speed);
+}
+
 TEST(CrowdEnv, UniformPlacementKeepsToItsSquare) {
   auto env =
       makeEnv(world("humans: {count: 5}\nrobot: {placement: uniform, placement_half_width: 2, "
@@ -319,10 +361,16 @@ TEST(CrowdEnv, AnExtrapolatingOrcaRobotKeepsTheHumansItCanNoLongerSee) {
       }
       const int a_all = everything->act(obs, start.mask, ActMode::Greedy, rng);
       const int a_extrapolating = extrapolating->act(obs, start.mask, ActMode::Greedy, rng);
-      forgetting_differs += near_extrapolating->act(obs, start.mask, ActMode::Greedy, rng) !=
-                                    near_forgetting->act(obs, start.mask, ActMode::Greedy, rng)
-                                ? 1
-                                : 0;
+      // A second call in the same step moves no belief on.
+      EXPECT_EQ(extrapolating->act(obs, start.mask, ActMode::Greedy, rng), a_extrapolating);
+      const int a_near_extrapolating =
+          near_extrapolating->act(obs, start.mask, ActMode::Greedy, rng);
+      const int a_near_forgetting = near_forgetting->act(obs, start.mask, ActMode::Greedy, rng);
+      // Nothing is remembered across episodes: at the start both see alike.
+      if (env->crowdEpisode().robot_poses.size() == 1) {
+        EXPECT_EQ(a_near_extrapolating, a_near_forgetting) << "seed " << seed;
+      }
+      forgetting_differs += a_near_extrapolating != a_near_forgetting ? 1 : 0;
       if (all_seen && one_unseen_now) {
         ++compared;
         EXPECT_EQ(a_extrapolating, a_all) << "seed " << seed;
@@ -339,6 +387,14 @@ TEST(CrowdEnv, AnExtrapolatingOrcaRobotKeepsTheHumansItCanNoLongerSee) {
 }
 
 TEST(CrowdEnv, BadInputIsAConfigErrorNamingTheKey) {
+  EXPECT_NE(configErrorOf("robot: {placement_half_width: 3}").find("placement: uniform"),
+            std::string::npos);  // with the antipodal default
+  EXPECT_NE(configErrorOf("scenario: square_crossing\nhumans: {start_noise: positive}")
+                .find("start_noise"),
+            std::string::npos);
+  const std::string tight = configErrorOf(
+      "robot: {placement: uniform, placement_half_width: 1, min_start_goal_distance: 3}");
+  EXPECT_NE(tight.find("robot.placement_half_width"), std::string::npos) << tight;
   const std::string both =
       configErrorOf("humans: {respawn_on_arrival: true, goal_change_on_arrival: true}");
   EXPECT_NE(both.find("respawn_on_arrival"), std::string::npos) << both;

@@ -148,7 +148,7 @@ class Crowd {
   /// Advances time by dt > 0: every controlled agent's new velocity is chosen
   /// from the state at the start of the step (all from the same state), then
   /// every controlled agent moves by velocity * dt. A model never chooses a
-  /// speed above the agent's preferred_speed. Does not allocate once the
+  /// speed above the agent's speedLimit(). Does not allocate once the
   /// scratch has grown to the crowd's size. Throws std::invalid_argument for
   /// a dt that is not positive and finite, or a non-finite position.
   void step(double dt);

@@ -67,9 +67,9 @@ class CrowdController : public Policy {
 /// believes about a human it no longer sees): `forget` (default: ignored
 /// until seen again) or `extrapolate` (CrowdNav++'s
 /// update_last_human_states: its last seen state moved on at its last seen
-/// velocity; a human never seen this episode is ignored). A new episode is
-/// recognised by the world's episode record holding the start pose only.
-/// act() is called once per step; not thread safe.
+/// velocity, for the steps since the last act(); a human never seen this
+/// episode is ignored). A new episode is recognised from the world's episode
+/// record (updateBelief). Not thread safe.
 class ModelRobot : public CrowdController {
  public:
   ModelRobot(MotionModel model, std::string name) : model_(model), name_(std::move(name)) {}
@@ -101,18 +101,30 @@ class ModelRobot : public CrowdController {
   std::vector<char> seen_;  // per agent: seen this episode
 
   /// belief_: the robot as it is, each human seen now as it is, each human
-  /// seen before moved on by its believed velocity over one step, the rest
-  /// invisible.
+  /// seen before moved on by its believed velocity over the steps since the
+  /// last call, the rest invisible. A new episode (the record back at its
+  /// start, shorter than at the last call, or with another start or goal)
+  /// forgets everything.
   void updateBelief(const Crowd& crowd, int self) {
     const std::vector<Agent>& truth = crowd.agents();
-    const bool new_episode =
-        world().crowdEpisode().robot_poses.size() <= 1 || belief_.agents().size() != truth.size();
+    const CrowdEpisode& episode = world().crowdEpisode();
+    const std::size_t rows = episode.robot_poses.size();
+    const Pose2D& start = episode.robot_poses.front();
+    const bool new_episode = rows <= 1 || rows < last_rows_ ||
+                             belief_.agents().size() != truth.size() || start.x != start_.x ||
+                             start.y != start_.y || start.yaw != start_.yaw ||
+                             episode.goal != goal_;
     if (new_episode) {
       belief_ = Crowd(crowd.orcaParams(), crowd.socialForceParams());
       belief_.setWalls(crowd.walls());
       belief_.agents() = truth;
       seen_.assign(truth.size(), 0);
     }
+    const double elapsed =
+        new_episode ? 0.0 : static_cast<double>(rows - last_rows_) * world().dt();
+    last_rows_ = rows;
+    start_ = start;
+    goal_ = episode.goal;
     const Agent& robot = truth[static_cast<std::size_t>(self)];
     std::vector<Agent>& belief = belief_.agents();
     for (std::size_t i = 0; i < truth.size(); ++i) {
@@ -125,13 +137,16 @@ class ModelRobot : public CrowdController {
       if (human.visible && gap <= sensing_range_) {
         belief[i] = human;
         seen_[i] = 1;
-      } else if (seen_[i] && !new_episode) {
-        belief[i].position += belief[i].velocity * world().dt();
+      } else if (seen_[i]) {
+        belief[i].position += belief[i].velocity * elapsed;
       } else {
         belief[i].visible = false;
       }
     }
   }
+  std::size_t last_rows_ = 0;  // the episode record's rows at the last call
+  Pose2D start_;               // and its start and goal
+  Vec2 goal_{0.0, 0.0};
 };
 
 }  // namespace qplan::crowd
