@@ -3,13 +3,13 @@
 #   cmake -P cmake/CheckInterfaceHashes.cmake                 # check (ctest interface_hash.pinned)
 #   cmake -DMODE=update -P cmake/CheckInterfaceHashes.cmake   # rewrite the file after an ABI bump
 #
-# The file records kPluginAbiVersion with the core and grid interface hashes
+# The file records kPluginAbiVersion with the core, grid and crowd interface hashes
 # (QplanInterfaceHash.cmake). A hash that differs from the file while
 # kPluginAbiVersion is still the file's fails, and `update` refuses it: a
 # boundary change needs an ABI bump, so that it is caught in review and not at
 # a user's dlopen. Comments and layout do not count (docs/plugins.md).
-# Optional: -DINCLUDE_DIRS=<dir;...> (default: core/include;libs/grid/include of
-# this tree) and -DHASHES_FILE=<file> (default: cmake/interface_hashes.txt), for
+# Optional: -DINCLUDE_DIRS=<dir;...> (default: core/include;libs/grid/include;
+# libs/crowd/include of this tree) and -DHASHES_FILE=<file> (default: cmake/interface_hashes.txt), for
 # tests on scratch copies.
 cmake_minimum_required(VERSION 3.22)
 include(${CMAKE_CURRENT_LIST_DIR}/QplanInterfaceHash.cmake)
@@ -19,7 +19,8 @@ if(NOT DEFINED MODE)
   set(MODE check)
 endif()
 if(NOT DEFINED INCLUDE_DIRS)
-  set(INCLUDE_DIRS "${source_dir}/core/include" "${source_dir}/libs/grid/include")
+  set(INCLUDE_DIRS "${source_dir}/core/include" "${source_dir}/libs/grid/include"
+                   "${source_dir}/libs/crowd/include")
 endif()
 if(NOT DEFINED HASHES_FILE)
   set(HASHES_FILE "${source_dir}/cmake/interface_hashes.txt")
@@ -44,10 +45,12 @@ set(abi "${CMAKE_MATCH_1}")
 
 qplan_interface_hash(core CORE INCLUDE_DIRS ${INCLUDE_DIRS})
 qplan_interface_hash(grid GRID INCLUDE_DIRS ${INCLUDE_DIRS})
+qplan_interface_hash(crowd CROWD INCLUDE_DIRS ${INCLUDE_DIRS})
 
 set(pinned_abi "")
 set(pinned_core "")
 set(pinned_grid "")
+set(pinned_crowd "")
 if(EXISTS "${HASHES_FILE}")
   file(STRINGS "${HASHES_FILE}" lines REGEX "^[a-z_]+ [0-9a-f]+$")
   foreach(line IN LISTS lines)
@@ -57,6 +60,8 @@ if(EXISTS "${HASHES_FILE}")
       set(pinned_core "${CMAKE_MATCH_1}")
     elseif(line MATCHES "^grid ([0-9a-f]+)$")
       set(pinned_grid "${CMAKE_MATCH_1}")
+    elseif(line MATCHES "^crowd ([0-9a-f]+)$")
+      set(pinned_crowd "${CMAKE_MATCH_1}")
     endif()
   endforeach()
 endif()
@@ -68,9 +73,13 @@ endif()
 if(NOT grid STREQUAL pinned_grid)
   string(APPEND changed "  grid interface hash ${grid}, pinned ${pinned_grid}\n")
 endif()
+if(NOT crowd STREQUAL pinned_crowd)
+  string(APPEND changed "  crowd interface hash ${crowd}, pinned ${pinned_crowd}\n")
+endif()
 qplan_boundary_headers(core_headers within CORE)
 qplan_boundary_headers(grid_headers within GRID)
-set(headers "${core_headers};${grid_headers}")
+qplan_boundary_headers(crowd_headers within CROWD)
+set(headers "${core_headers};${grid_headers};${crowd_headers}")
 string(REPLACE ";" ", " headers "${headers}")
 if(changed AND abi STREQUAL pinned_abi)
   math(EXPR next "${abi} + 1")
@@ -95,15 +104,17 @@ if(MODE STREQUAL "update")
 plugin_abi ${abi}
 core ${core}
 grid ${grid}
+crowd ${crowd}
 ")
-  message(STATUS "${HASHES_FILE}: plugin_abi ${abi}, core ${core}, grid ${grid}")
+  message(STATUS "${HASHES_FILE}: plugin_abi ${abi}, core ${core}, grid ${grid}, crowd ${crowd}")
 elseif(MODE STREQUAL "check")
   if(NOT abi STREQUAL pinned_abi)
     message(FATAL_ERROR
       "kPluginAbiVersion is ${abi} but ${HASHES_FILE} pins plugin ABI '${pinned_abi}':\n"
       "${changed}regenerate the pins with:\n  ${update_command}\n")
   endif()
-  message(STATUS "interface hashes as pinned: plugin ABI ${abi}, core ${core}, grid ${grid}")
+  message(STATUS
+    "interface hashes as pinned: plugin ABI ${abi}, core ${core}, grid ${grid}, crowd ${crowd}")
 else()
   message(FATAL_ERROR "MODE is check or update, not '${MODE}'")
 endif()

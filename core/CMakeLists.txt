@@ -15,12 +15,13 @@ add_library(qplan_core SHARED
   src/types.cpp
   src/weights_file.cpp)
 add_library(qplan::core ALIAS qplan_core)
-# qplan/interface_hash.hpp: the hashes of the plugin boundary headers (core's
-# and libs/grid's GridMap and GridEpisode), which the loader compares with every
+# qplan/interface_hash.hpp: the hashes of the plugin boundary headers (core's,
+# libs/grid's GridMap and GridEpisode, libs/crowd's crowd world), which the loader compares with every
 # plugin's descriptor (cmake/QplanInterfaceHash.cmake, pinned in
 # cmake/interface_hashes.txt).
 qplan_write_interface_hash_header(${CMAKE_CURRENT_BINARY_DIR}/include/qplan/interface_hash.hpp
-  INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/libs/grid/include)
+  INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/libs/grid/include
+               ${PROJECT_SOURCE_DIR}/libs/crowd/include)
 # qplan/version.hpp, generated from project(qplan VERSION ...).
 configure_file(version.hpp.in ${PROJECT_BINARY_DIR}/include/qplan/version.hpp @ONLY)
 target_include_directories(qplan_core PUBLIC

@@ -101,7 +101,7 @@ std::shared_ptr<const LibraryHandle> openLibrary(const std::string& path) {
   return std::make_shared<const LibraryHandle>(handle, path);
 }
 
-/// The refusal of a plugin whose `which` ("core" or "grid") interface hash
+/// The refusal of a plugin whose `which` ("core", "grid" or "crowd") interface hash
 /// differs from this qplan's, with both values and what to do.
 std::string hashMismatch(const std::string& path, const std::string& which,
                          const std::string& plugin_hash, const std::string& own_hash) {
@@ -109,7 +109,9 @@ std::string hashMismatch(const std::string& path, const std::string& which,
       which == "core"
           ? "core boundary headers (qplan/plugin.hpp, sensor.hpp, environment.hpp, "
             "policy.hpp, learner.hpp, replay_buffer.hpp, types.hpp, ... and what they include)"
-          : "grid boundary headers (qplan/grid/grid_episode.hpp, grid_map.hpp)";
+      : which == "grid"
+          ? "grid boundary headers (qplan/grid/grid_episode.hpp, grid_map.hpp)"
+          : "crowd boundary headers (qplan/crowd/crowd_world.hpp, crowd.hpp, wall_index.hpp)";
   return path + " was built against other qplan " + which + " interface headers: its " + which +
          " interface hash is " + (plugin_hash.empty() ? std::string("none") : plugin_hash) +
          ", this qplan's is " + own_hash + ", although both say plugin ABI " +
@@ -138,6 +140,9 @@ const PluginDescriptor& descriptorOf(const LibraryHandle& lib) {
   if (d->grid_interface_hash && std::string(d->grid_interface_hash) != kGridInterfaceHash)
     throw PluginAbiError(
         hashMismatch(lib.path(), "grid", d->grid_interface_hash, kGridInterfaceHash));
+  if (d->crowd_interface_hash && std::string(d->crowd_interface_hash) != kCrowdInterfaceHash)
+    throw PluginAbiError(
+        hashMismatch(lib.path(), "crowd", d->crowd_interface_hash, kCrowdInterfaceHash));
   if (!d->kind || !d->name || !d->create)
     throw PluginSymbolError(lib.path() + ": incomplete plugin descriptor");
   const std::string kind = d->kind;
@@ -159,7 +164,8 @@ PluginInfo infoOf(const PluginDescriptor& d, const std::string& path) {
           path,
           d.abi_version,
           d.interface_hash ? d.interface_hash : "",
-          d.grid_interface_hash ? d.grid_interface_hash : ""};
+          d.grid_interface_hash ? d.grid_interface_hash : "",
+          d.crowd_interface_hash ? d.crowd_interface_hash : ""};
 }
 
 /// qplan_<name>.so -> <name>; empty when the file name is not a plugin's.

@@ -9,5 +9,8 @@ target_include_directories(qplan_crowd PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(qplan_crowd PUBLIC qplan::core PRIVATE qplan_warnings)
+# Plugins that link qplan::crowd carry and are checked against the crowd
+# interface hash (cmake/QplanInterfaceHash.cmake).
+target_compile_definitions(qplan_crowd INTERFACE QPLAN_LINKS_CROWD)
 qplan_install_library(qplan_crowd EXPORT_NAME crowd)
 install(DIRECTORY include/qplan DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

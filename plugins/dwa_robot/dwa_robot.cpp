@@ -27,6 +27,16 @@ int DwaRobotPolicy::act(const Eigen::Ref<const Eigen::VectorXd>& /*observation*/
   const int steps = std::max(1, static_cast<int>(std::ceil(w_.horizon / dt - 1e-9)));
   const double goal_now = (self.goal - self.position).norm();
   const auto& walls = w.crowd().walls();
+  const auto same_box = [](const crowd::Box& a, const crowd::Box& b) {
+    return a.min == b.min && a.max == b.max;
+  };
+  if (walls.size() != walls_.walls().size() ||
+      !std::equal(walls.begin(), walls.end(), walls_.walls().begin(), same_box))
+    walls_ = crowd::WallIndex(walls, 2.0);
+  // Walls farther than this from a step's segment change neither the contact
+  // test nor the clearance score (which caps at clearance_cap): the same
+  // result as testing every wall, for a fraction of the work on maps.
+  const double wall_search = w_.clearance_cap + robot.radius;
   int best = -1, latest = -1;
   double best_score = -std::numeric_limits<double>::infinity();
   double latest_contact = -1.0;
@@ -48,8 +58,9 @@ int DwaRobotPolicy::act(const Eigen::Ref<const Eigen::VectorXd>& /*observation*/
         separation = std::min(
             separation, crowd::closestApproach(from, to, h0, h1) - robot.radius - agents[i].radius);
       }
-      for (const crowd::Box& b : walls)
-        separation = std::min(separation, crowd::segmentBoxDistance(from, to, b) - robot.radius);
+      if (!walls_.empty())
+        separation =
+            std::min(separation, walls_.segmentDistance(from, to, wall_search) - robot.radius);
       if (separation < 0.0) {
         contact = k * dt;
         break;

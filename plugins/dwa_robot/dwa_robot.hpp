@@ -12,6 +12,7 @@
 // tie). When none is admissible it takes the action whose first contact comes
 // latest. Deterministic; no weights.
 #include "qplan/crowd/crowd_controller.hpp"
+#include "qplan/crowd/wall_index.hpp"
 
 namespace qplan::plugins {
 
@@ -34,6 +35,9 @@ class DwaRobotPolicy final : public crowd::CrowdController {
 
  private:
   DwaWeights w_;
+  /// The world's walls, bucketed, so that a rollout step tests only the walls
+  /// near it; rebuilt when the walls change. act() is not thread safe.
+  crowd::WallIndex walls_;
 };
 
 }  // namespace qplan::plugins

@@ -43,7 +43,7 @@ std::string refusalOf(const std::string& name) {
 }
 
 TEST(InterfaceHash, HashesAreSixteenHexDigits) {
-  for (const std::string hash : {kInterfaceHash, kGridInterfaceHash}) {
+  for (const std::string hash : {kInterfaceHash, kGridInterfaceHash, kCrowdInterfaceHash}) {
     EXPECT_EQ(hash.size(), 16u) << hash;
     EXPECT_EQ(hash.find_first_not_of("0123456789abcdef"), std::string::npos) << hash;
   }
@@ -56,6 +56,33 @@ TEST(InterfaceHash, PluginsCarryTheGridHashOnlyWhenTheyLinkTheGrid) {
   const PluginInfo replay = PluginLoader::inspect(kBuildDir + "/qplan_replay_uniform.so");
   EXPECT_EQ(replay.interface_hash, kInterfaceHash);
   EXPECT_EQ(replay.grid_interface_hash, "");
+  EXPECT_EQ(replay.crowd_interface_hash, "");
+}
+
+TEST(InterfaceHash, PluginsCarryTheCrowdHashOnlyWhenTheyLinkTheCrowd) {
+  const PluginInfo crowd_env = PluginLoader::inspect(kBuildDir + "/qplan_crowd_env.so");
+  EXPECT_EQ(crowd_env.interface_hash, kInterfaceHash);
+  EXPECT_EQ(crowd_env.crowd_interface_hash, kCrowdInterfaceHash);
+  const PluginInfo grid_env = PluginLoader::inspect(kBuildDir + "/qplan_grid_env.so");
+  EXPECT_EQ(grid_env.crowd_interface_hash, "");
+}
+
+TEST(InterfaceHash, AMemberAddedToAgentIsRefusedNamingTheCrowdHash) {
+  const std::string msg = refusalOf("drifted_crowd_headers");
+  EXPECT_CONTAINS(msg, "qplan_drifted_crowd_headers.so");
+  EXPECT_CONTAINS(msg, "other qplan crowd interface headers");
+  EXPECT_CONTAINS(msg, "its crowd interface hash is ");
+  EXPECT_CONTAINS(msg, "this qplan's is " + std::string(kCrowdInterfaceHash));
+  EXPECT_CONTAINS(msg, "crowd_world.hpp");
+  EXPECT_CONTAINS(msg, "rebuild the plugin");
+}
+
+TEST(InterfaceHash, CrowdHeadersDoNotMatterToAPluginThatDoesNotLinkTheCrowd) {
+  const auto sensor = testLoader().create<Sensor>("crowd_drift_without_crowd");
+  const auto info = PluginLoader::provenance(sensor);
+  ASSERT_TRUE(info.has_value());
+  EXPECT_EQ(info->interface_hash, kInterfaceHash);
+  EXPECT_EQ(info->crowd_interface_hash, "");
 }
 
 TEST(InterfaceHash, CommentsAndBlankLinesInABoundaryHeaderChangeNothing) {

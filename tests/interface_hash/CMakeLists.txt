@@ -10,3 +10,17 @@ add_test(NAME interface_hash.three_trees
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -DSCRATCH=${CMAKE_CURRENT_BINARY_DIR}/three_trees
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/three_trees.cmake)
+# A plugin's descriptor (QPLAN_REGISTER_PLUGIN with build-time hashes) is
+# initialised statically: no guard variable, no code that writes it at the
+# first call (docs/reliability.md, "Sanitizer presets": ThreadSanitizer
+# reported such a write as a race after a library was unloaded and loaded
+# again at the same address). Checked on a plugin of each library kind.
+find_program(QPLAN_NM nm)
+if(QPLAN_NM)
+  foreach(plugin replay_uniform grid_env crowd_env)
+    add_test(NAME interface_hash.static_descriptor.${plugin}
+             COMMAND sh -c "! '${QPLAN_NM}' -C \"$1\" | grep -F 'guard variable for qplan_plugin_descriptor' \
+                            && '${QPLAN_NM}' -C \"$1\" | grep -q 'qplan_plugin_descriptor::descriptor'"
+                     sh $<TARGET_FILE:qplan_${plugin}>)
+  endforeach()
+endif()

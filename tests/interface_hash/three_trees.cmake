@@ -4,7 +4,8 @@
 # hash the same, the third differently, and that change fails the pinned-hash
 # check (cmake/CheckInterfaceHashes.cmake) until kPluginAbiVersion is bumped and
 # the pins are regenerated. Also: a GridEpisode member changes the grid hash
-# only; an edit of a header no boundary header includes changes nothing; a
+# only, an Agent member the crowd hash only; an edit of a header no boundary
+# header includes changes nothing; a
 # header a boundary header starts to include becomes part of the boundary.
 #   cmake -DSOURCE_DIR=<tree> -DSCRATCH=<folder> -P three_trees.cmake
 cmake_minimum_required(VERSION 3.22)
@@ -15,10 +16,11 @@ endif()
 set(check_script "${SOURCE_DIR}/cmake/CheckInterfaceHashes.cmake")
 file(REMOVE_RECURSE "${SCRATCH}")
 
-# copy(<name>): SCRATCH/<name>/{core,grid}/qplan, the tree's header folders.
+# copy(<name>): SCRATCH/<name>/{core,grid,crowd}/qplan, the tree's header folders.
 function(copy name)
   file(COPY "${SOURCE_DIR}/core/include/qplan" DESTINATION "${SCRATCH}/${name}/core")
   file(COPY "${SOURCE_DIR}/libs/grid/include/qplan" DESTINATION "${SCRATCH}/${name}/grid")
+  file(COPY "${SOURCE_DIR}/libs/crowd/include/qplan" DESTINATION "${SCRATCH}/${name}/crowd")
 endfunction()
 # edit(<name> <header> <after> <text>): puts <text> after the first <after> in
 # <header>, failing when <after> is not there (the test must not pass vacuously).
@@ -43,7 +45,7 @@ endfunction()
 function(pinned name mode hashes_file expect_rc expect_text)
   execute_process(
     COMMAND "${CMAKE_COMMAND}" "-DMODE=${mode}"
-            "-DINCLUDE_DIRS=${SCRATCH}/${name}/core;${SCRATCH}/${name}/grid"
+            "-DINCLUDE_DIRS=${SCRATCH}/${name}/core;${SCRATCH}/${name}/grid;${SCRATCH}/${name}/crowd"
             "-DHASHES_FILE=${hashes_file}" -P "${check_script}"
     RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   set(all "${out}${err}")
@@ -114,6 +116,23 @@ if(grid_g STREQUAL grid_unchanged OR NOT core_g STREQUAL core_unchanged)
   message(FATAL_ERROR "a GridEpisode member: core ${core_g} (was ${core_unchanged}), "
                       "grid ${grid_g} (was ${grid_unchanged})")
 endif()
+# Crowd: an Agent member changes the crowd hash, not the core or grid hash.
+function(crowd_hash var name)
+  qplan_interface_hash(crowd CROWD INCLUDE_DIRS "${SCRATCH}/${name}/core" "${SCRATCH}/${name}/grid"
+                       "${SCRATCH}/${name}/crowd")
+  set(${var} "${crowd}" PARENT_SCOPE)
+endfunction()
+copy(crowd_member)
+edit(crowd_member crowd/qplan/crowd/crowd.hpp "struct Agent {\n" "  int added_member = 0;\n")
+crowd_hash(crowd_unchanged unchanged)
+crowd_hash(crowd_m crowd_member)
+hashes(core_m grid_m crowd_member)
+if(NOT crowd_unchanged OR crowd_m STREQUAL crowd_unchanged OR NOT core_m STREQUAL core_unchanged
+   OR NOT grid_m STREQUAL grid_unchanged)
+  message(FATAL_ERROR "an Agent member: crowd ${crowd_m} (was ${crowd_unchanged}), core ${core_m}, "
+                      "grid ${grid_m}")
+endif()
+pinned(crowd_member check "${pins}" 1 "crowd interface hash .* pinned")
 # Host-only headers are not the boundary: a code edit of file_io.hpp or
 # shortest_path.hpp changes neither hash.
 copy(host_only)

@@ -35,8 +35,8 @@ class PluginBase {
 };
 
 /// Layout contract: `abi_version` is first and stays first in every ABI;
-/// `interface_hash` is second from ABI 2 on, `grid_interface_hash` third from
-/// ABI 4 on.
+/// `interface_hash` is second from ABI 2 on, `grid_interface_hash` third and
+/// `crowd_interface_hash` fourth from ABI 4 on.
 struct PluginDescriptor {
   std::uint32_t abi_version;
   /// Hash of the core boundary headers the plugin was compiled against; the
@@ -45,6 +45,9 @@ struct PluginDescriptor {
   /// Hash of libs/grid's boundary headers for a plugin that links qplan::grid,
   /// else nullptr; a non-null value must equal core's kGridInterfaceHash.
   const char* grid_interface_hash;
+  /// The same for libs/crowd (a plugin that links qplan::crowd; else nullptr;
+  /// a non-null value must equal core's kCrowdInterfaceHash).
+  const char* crowd_interface_hash;
   const char* kind;         // one of kPluginKinds
   const char* name;         // the name configs use
   const char* version;      // the plugin's own version string
@@ -95,17 +98,25 @@ PluginPtr<T> adoptInProcess(std::unique_ptr<U> object) {
 #endif
 // qplan_add_plugin hashes the headers the plugin really compiles against at
 // build time (qplan_plugin_interface_hash); without it the installed
-// interface_hash.hpp's values are used.
+// interface_hash.hpp's values are used. The build's hashes are char arrays,
+// so that the descriptor holds only address constants: it is initialised
+// statically, never by code at its first call (which a thread sanitizer
+// reports as a race once a library is unloaded and loaded again at the same
+// address).
 #ifdef QPLAN_PLUGIN_HASH_FROM_BUILD
 namespace qplan::plugin_build {
-extern const char* const kInterfaceHash;
-extern const char* const kGridInterfaceHash;
+extern const char kInterfaceHash[];
+extern const char kGridInterfaceHash[];   // defined only with QPLAN_LINKS_GRID
+extern const char kCrowdInterfaceHash[];  // defined only with QPLAN_LINKS_CROWD
 }  // namespace qplan::plugin_build
 #ifndef QPLAN_PLUGIN_INTERFACE_HASH
 #define QPLAN_PLUGIN_INTERFACE_HASH ::qplan::plugin_build::kInterfaceHash
 #endif
-#ifndef QPLAN_PLUGIN_GRID_INTERFACE_HASH
+#if !defined(QPLAN_PLUGIN_GRID_INTERFACE_HASH) && defined(QPLAN_LINKS_GRID)
 #define QPLAN_PLUGIN_GRID_INTERFACE_HASH ::qplan::plugin_build::kGridInterfaceHash
+#endif
+#if !defined(QPLAN_PLUGIN_CROWD_INTERFACE_HASH) && defined(QPLAN_LINKS_CROWD)
+#define QPLAN_PLUGIN_CROWD_INTERFACE_HASH ::qplan::plugin_build::kCrowdInterfaceHash
 #endif
 #endif
 #ifndef QPLAN_PLUGIN_INTERFACE_HASH
@@ -118,6 +129,13 @@ extern const char* const kGridInterfaceHash;
 #define QPLAN_PLUGIN_GRID_INTERFACE_HASH nullptr
 #endif
 #endif
+#ifndef QPLAN_PLUGIN_CROWD_INTERFACE_HASH
+#ifdef QPLAN_LINKS_CROWD  // defined for everything that links qplan::crowd
+#define QPLAN_PLUGIN_CROWD_INTERFACE_HASH ::qplan::kCrowdInterfaceHash
+#else
+#define QPLAN_PLUGIN_CROWD_INTERFACE_HASH nullptr
+#endif
+#endif
 
 /// Exports `Class` (default-constructible, derived from the interface whose
 /// kKind is used) under `name`. Use once per MODULE library.
@@ -128,6 +146,7 @@ extern const char* const kGridInterfaceHash;
         QPLAN_PLUGIN_ABI_VERSION,                                                            \
         QPLAN_PLUGIN_INTERFACE_HASH,                                                         \
         QPLAN_PLUGIN_GRID_INTERFACE_HASH,                                                    \
+        QPLAN_PLUGIN_CROWD_INTERFACE_HASH,                                                   \
         Interface::kKind,                                                                    \
         name,                                                                                \
         version,                                                                             \

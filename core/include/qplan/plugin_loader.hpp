@@ -18,7 +18,8 @@ struct PluginInfo {
   std::string path;  // the file it was (or would be) loaded from
   std::uint32_t abi_version = 0;
   std::string interface_hash;
-  std::string grid_interface_hash;  // empty for a plugin that does not link qplan::grid
+  std::string grid_interface_hash;   // empty for a plugin that does not link qplan::grid
+  std::string crowd_interface_hash;  // empty for a plugin that does not link qplan::crowd
 };
 
 /// Everything on a search path, for listings (`qplan plugins`).
