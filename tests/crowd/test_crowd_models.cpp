@@ -318,14 +318,20 @@ TEST(CrowdDeterminism, SameStateGivesBitIdenticalTrajectories) {
 
 class CrowdSpeed : public ::testing::TestWithParam<MotionModel> {};
 
-TEST_P(CrowdSpeed, NoAgentExceedsItsPreferredSpeed) {
-  // Dense and fast: agents start close, with velocities above their speeds.
+/// Dense and fast: mixedCrowd's agents, all under `model`, start close, with
+/// velocities above their speeds.
+Crowd denseFastCrowd(MotionModel model) {
   Crowd crowd = mixedCrowd(5, 30);
   for (Agent& a : crowd.agents()) {
-    a.model = GetParam();
+    a.model = model;
     a.position *= 0.4;
     a.velocity *= 6.0;
   }
+  return crowd;
+}
+
+TEST_P(CrowdSpeed, NoAgentExceedsItsPreferredSpeed) {
+  Crowd crowd = denseFastCrowd(GetParam());
   const RunStats stats = run(crowd, 80);
   EXPECT_LE(stats.worst_speed_excess, 0.0) << toString(GetParam());
 }
@@ -333,13 +339,8 @@ TEST_P(CrowdSpeed, NoAgentExceedsItsPreferredSpeed) {
 TEST_P(CrowdSpeed, AMaxSpeedAboveThePreferredOneIsTheLimitInstead) {
   // CrowdNav's ORCA humans: they walk at the preferred speed and avoid at up
   // to max_speed (speedLimit).
-  Crowd crowd = mixedCrowd(5, 30);
-  for (Agent& a : crowd.agents()) {
-    a.model = GetParam();
-    a.position *= 0.4;
-    a.velocity *= 6.0;
-    a.max_speed = a.preferred_speed + 0.5;
-  }
+  Crowd crowd = denseFastCrowd(GetParam());
+  for (Agent& a : crowd.agents()) a.max_speed = a.preferred_speed + 0.5;
   double worst_excess = -1.0, fastest_over_preferred = -1.0;
   for (int s = 0; s < 80; ++s) {
     crowd.step(kDt);
