@@ -1,8 +1,9 @@
 # Double BP Q over agent_states in circle5's world (world-circle5.yaml):
 # the first learned try in the crowd, trained end to end with
 #   qplan train configs/crowd/circle5.yaml --out runs/crowd/circle5
-# The learning targets (docs/crowd.md, "Baselines") belong to the next step of
-# the crowd work; this budget shows that training runs, not what it reaches.
+# Over 3 seeds (configs/sweeps/crowd-circle5-3seeds.yaml) it reaches 0.268
+# success on 500 test episodes, below DWA's 0.810 (docs/crowd.md, "Learned
+# policies"); the learning targets of the crowd work are far above it.
 base: world-circle5.yaml
 seed: 1
 
