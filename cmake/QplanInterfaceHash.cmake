@@ -1,6 +1,6 @@
 # The plugin boundary's interface hashes (docs/plugins.md, "Interface hash").
 #
-# Two hashes, each the SHA-256 (first 16 hex digits) of a set of headers:
+# Three hashes, each the SHA-256 (first 16 hex digits) of a set of headers:
 #  - core: the headers whose types cross the plugin boundary (qplan_boundary_headers)
 #    plus every qplan/*.hpp they include (a header a boundary header includes is
 #    part of the boundary);

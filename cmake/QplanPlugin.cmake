@@ -11,7 +11,8 @@
 # QplanInterfaceHash.cmake): a plugin built on edited copies of the headers is
 # refused at load, naming the hash that differs, instead of crashing. When the
 # plugin uses grid types, link qplan::grid to it (LIBS qplan::grid, or PUBLIC
-# through a library of yours) so that it carries the grid hash too.
+# through a library of yours) so that it carries the grid hash too; the same
+# for crowd types and qplan::crowd.
 #
 # Conformance ctests (docs/plugins.md, "Checking a plugin"): check_plugin.<name>
 # runs `qplan check-plugin` on the built .so with its default parameters, and

@@ -111,7 +111,8 @@ std::string hashMismatch(const std::string& path, const std::string& which,
             "policy.hpp, learner.hpp, replay_buffer.hpp, types.hpp, ... and what they include)"
       : which == "grid"
           ? "grid boundary headers (qplan/grid/grid_episode.hpp, grid_map.hpp)"
-          : "crowd boundary headers (qplan/crowd/crowd_world.hpp, crowd.hpp, wall_index.hpp)";
+          : "crowd boundary headers (qplan/crowd/crowd_world.hpp, crowd.hpp, geometry.hpp, "
+            "wall_index.hpp)";
   return path + " was built against other qplan " + which + " interface headers: its " + which +
          " interface hash is " + (plugin_hash.empty() ? std::string("none") : plugin_hash) +
          ", this qplan's is " + own_hash + ", although both say plugin ABI " +

@@ -58,9 +58,9 @@ int DwaRobotPolicy::act(const Eigen::Ref<const Eigen::VectorXd>& /*observation*/
         separation = std::min(
             separation, crowd::closestApproach(from, to, h0, h1) - robot.radius - agents[i].radius);
       }
-      if (!walls_.empty())
-        separation =
-            std::min(separation, walls_.segmentDistance(from, to, wall_search) - robot.radius);
+      int near_wall = -1;  // none within wall_search: no wall counts (as if all were tested)
+      const double wall_distance = walls_.segmentDistance(from, to, wall_search, &near_wall);
+      if (near_wall >= 0) separation = std::min(separation, wall_distance - robot.radius);
       if (separation < 0.0) {
         contact = k * dt;
         break;

@@ -59,7 +59,8 @@ TEST_F(Cli, PluginsHonoursQplanPluginPathAndReportsBrokenFiles) {
            {"unknown_kind", "declares the plugin kind 'teleporter'"},
            {"misnamed", "declares itself 'something_else'"},
            {"drifted_headers", "core interface hash"},
-           {"drifted_grid_headers", "grid interface hash"}}) {
+           {"drifted_grid_headers", "grid interface hash"},
+           {"drifted_crowd_headers", "crowd interface hash"}}) {
     EXPECT_NOT_CONTAINS(table, broken);
     bool found = false;
     for (const auto& line : splitLines(broken_section))

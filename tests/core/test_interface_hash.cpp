@@ -130,17 +130,22 @@ TEST(InterfaceHash, ScanListsARefusedPluginAsNotLoadableWithTheReason) {
   const PluginScan scan = testLoader().scan();
   bool core = false;
   bool grid = false;
+  bool crowd = false;
   for (const auto& failure : scan.failures) {
     if (failure.path.find("qplan_drifted_headers.so") != std::string::npos)
       core = failure.reason.find("core interface hash") != std::string::npos;
     if (failure.path.find("qplan_drifted_grid_headers.so") != std::string::npos)
       grid = failure.reason.find("grid interface hash") != std::string::npos;
+    if (failure.path.find("qplan_drifted_crowd_headers.so") != std::string::npos)
+      crowd = failure.reason.find("crowd interface hash") != std::string::npos;
   }
   EXPECT_TRUE(core);
   EXPECT_TRUE(grid);
+  EXPECT_TRUE(crowd);
   for (const auto& info : scan.plugins) {
     EXPECT_NE(info.name, "drifted_headers");
     EXPECT_NE(info.name, "drifted_grid_headers");
+    EXPECT_NE(info.name, "drifted_crowd_headers");
   }
 }
 

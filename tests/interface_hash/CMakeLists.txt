@@ -15,12 +15,12 @@ add_test(NAME interface_hash.three_trees
 # first call (docs/reliability.md, "Sanitizer presets": ThreadSanitizer
 # reported such a write as a race after a library was unloaded and loaded
 # again at the same address). Checked on a plugin of each library kind.
-find_program(QPLAN_NM nm)
-if(QPLAN_NM)
-  foreach(plugin replay_uniform grid_env crowd_env)
-    add_test(NAME interface_hash.static_descriptor.${plugin}
-             COMMAND sh -c "! '${QPLAN_NM}' -C \"$1\" | grep -F 'guard variable for qplan_plugin_descriptor' \
-                            && '${QPLAN_NM}' -C \"$1\" | grep -q 'qplan_plugin_descriptor::descriptor'"
-                     sh $<TARGET_FILE:qplan_${plugin}>)
-  endforeach()
+if(NOT CMAKE_NM)
+  message(SEND_ERROR "interface_hash.static_descriptor needs nm (binutils), which CMake did not find")
 endif()
+foreach(plugin replay_uniform grid_env crowd_env)
+  add_test(NAME interface_hash.static_descriptor.${plugin}
+           COMMAND sh -c "! '${CMAKE_NM}' -C \"$1\" | grep -F 'guard variable for qplan_plugin_descriptor' \
+                          && '${CMAKE_NM}' -C \"$1\" | grep -q 'qplan_plugin_descriptor::descriptor'"
+                   sh $<TARGET_FILE:qplan_${plugin}>)
+endforeach()

@@ -17,7 +17,8 @@ namespace qplan {
 /// boundary's hashes at this value (ctest interface_hash.pinned); drift that was
 /// not bumped is caught by PluginDescriptor's hashes (docs/plugins.md).
 /// 4: Policy only acts (learning is the Learner side interface); the
-/// descriptor carries a grid interface hash; the hash covers boundary headers.
+/// descriptor carries grid and crowd interface hashes; the hash covers
+/// boundary headers.
 inline constexpr std::uint32_t kPluginAbiVersion = 4;
 
 /// The plugin kinds (PluginDescriptor::kind), each the kKind of one interface:
@@ -36,7 +37,9 @@ class PluginBase {
 
 /// Layout contract: `abi_version` is first and stays first in every ABI;
 /// `interface_hash` is second from ABI 2 on, `grid_interface_hash` third and
-/// `crowd_interface_hash` fourth from ABI 4 on.
+/// `crowd_interface_hash` fourth from ABI 4 on (the crowd hash joined before
+/// ABI 4's first release; a plugin built before it differs in the core hash,
+/// which is checked before any later field is read).
 struct PluginDescriptor {
   std::uint32_t abi_version;
   /// Hash of the core boundary headers the plugin was compiled against; the
