@@ -158,6 +158,7 @@ class Crowd:
         respawns = c.get("human_respawns", [])
         if not isinstance(respawns, list):
             raise ValueError("crowd.human_respawns must be a list")
+        last = None  # the previous entry's (row, human)
         for j, entry in enumerate(respawns):
             what = "crowd.human_respawns[%d]" % j
             if (not isinstance(entry, list) or len(entry) != 4
@@ -171,10 +172,10 @@ class Crowd:
                                                      len(self.human_radii)))
             if (row, human) in self.respawn_ends:
                 raise ValueError("%s repeats row %d, human %d" % (what, row, human))
-            if self.respawn_ends and (row, human) < max(self.respawn_ends):
+            if last is not None and (row, human) < last:
                 raise ValueError("%s: row %d, human %d after row %d, human %d; entries must "
-                                 "ascend by (row, human)" % ((what, row, human)
-                                                             + max(self.respawn_ends)))
+                                 "ascend by (row, human)" % ((what, row, human) + last))
+            last = (row, human)
             self.respawn_ends[(row, human)] = numbers(entry[2:], 2, what + "[2:]")
         self.collision = c["collision"]
         if self.collision is not None:

@@ -64,11 +64,10 @@ Vec2 circlePoint(double radius, double speed, StartNoise noise, Rng& rng) {
 }
 
 /// A start and goal for `human` (its model, radius and speed already set),
-/// clear of the walls and apart from every agent of `others` but `skip`;
-/// false when none is found in the tries.
+/// clear of the walls and apart from every agent of `others`; false when
+/// none is found in the tries.
 bool placeHuman(const CrowdEnvConfig& c, const crowd::WallIndex& walls, const CrowdArena& arena,
-                const std::vector<Agent>& others, int skip, double noise_speed, Agent& human,
-                Rng& rng) {
+                const std::vector<Agent>& others, double noise_speed, Agent& human, Rng& rng) {
   for (int t = 0; t < kPlacementTries; ++t) {
     Vec2 p(0.0, 0.0), g(0.0, 0.0);
     switch (c.scenario) {
@@ -98,7 +97,7 @@ bool placeHuman(const CrowdEnvConfig& c, const crowd::WallIndex& walls, const Cr
       }
     }
     if (!clearOfWalls(walls, p, human.radius) || !clearOfWalls(walls, g, human.radius)) continue;
-    if (!apartFrom(others, p, human.radius, c.discomfort_distance, skip)) continue;
+    if (!apartFrom(others, p, human.radius, c.discomfort_distance)) continue;
     human.position = p;
     human.goal = g;
     human.velocity = Vec2(0.0, 0.0);
@@ -226,8 +225,7 @@ std::optional<CrowdTask> drawCrowdTask(const CrowdEnvConfig& c, const crowd::Wal
     const double noise_speed = human.preferred_speed;  // CrowdNav's placement noise
     if (h.speed_cap > 0.0) human.preferred_speed = std::min(human.preferred_speed, h.speed_cap);
     if (h.max_speed_drawn) human.max_speed = noise_speed;
-    if (!placeHuman(c, walls, arena, placed_agents, -1, noise_speed, human, rng))
-      return std::nullopt;
+    if (!placeHuman(c, walls, arena, placed_agents, noise_speed, human, rng)) return std::nullopt;
     placed_agents.push_back(human);
     task.humans.push_back(human);
     ++*placed;
@@ -269,7 +267,7 @@ bool respawnHuman(const CrowdEnvConfig& c, const crowd::WallIndex& walls, const 
   Agent human = agents[static_cast<std::size_t>(index)];
   // Apart from every agent, the one it replaces included (CrowdNav++ draws
   // with the old human still in place).
-  if (!placeHuman(c, walls, arena, agents, -1, crowd::speedLimit(human), human, rng)) return false;
+  if (!placeHuman(c, walls, arena, agents, crowd::speedLimit(human), human, rng)) return false;
   agents[static_cast<std::size_t>(index)] = human;
   return true;
 }

@@ -42,6 +42,31 @@ std::string refusalOf(const std::string& name) {
   return {};
 }
 
+/// The refusal of plugin `name`, built against a drifted header of library
+/// `which` ("grid", "crowd"), names that library's hash, both values and the
+/// `header`.
+void expectRefusedNamingTheLibraryHash(const std::string& name, const std::string& which,
+                                       const std::string& own_hash, const std::string& header) {
+  const std::string msg = refusalOf(name);
+  EXPECT_CONTAINS(msg, "qplan_" + name + ".so");
+  EXPECT_CONTAINS(msg, "other qplan " + which + " interface headers");
+  EXPECT_CONTAINS(msg, "its " + which + " interface hash is ");
+  EXPECT_CONTAINS(msg, "this qplan's is " + own_hash);
+  EXPECT_CONTAINS(msg, header);
+  EXPECT_CONTAINS(msg, "rebuild the plugin");
+}
+
+/// Plugin `name` has the same drifted header ahead on its include path but
+/// does not link the library: it loads, and carries no hash of that library.
+void expectLoadsWithoutTheLibraryHash(const std::string& name,
+                                      std::string PluginInfo::*library_hash) {
+  const auto sensor = testLoader().create<Sensor>(name);
+  const auto info = PluginLoader::provenance(sensor);
+  ASSERT_TRUE(info.has_value());
+  EXPECT_EQ(info->interface_hash, kInterfaceHash);
+  EXPECT_EQ((*info).*library_hash, "");
+}
+
 TEST(InterfaceHash, HashesAreSixteenHexDigits) {
   for (const std::string hash : {kInterfaceHash, kGridInterfaceHash, kCrowdInterfaceHash}) {
     EXPECT_EQ(hash.size(), 16u) << hash;
@@ -68,21 +93,12 @@ TEST(InterfaceHash, PluginsCarryTheCrowdHashOnlyWhenTheyLinkTheCrowd) {
 }
 
 TEST(InterfaceHash, AMemberAddedToAgentIsRefusedNamingTheCrowdHash) {
-  const std::string msg = refusalOf("drifted_crowd_headers");
-  EXPECT_CONTAINS(msg, "qplan_drifted_crowd_headers.so");
-  EXPECT_CONTAINS(msg, "other qplan crowd interface headers");
-  EXPECT_CONTAINS(msg, "its crowd interface hash is ");
-  EXPECT_CONTAINS(msg, "this qplan's is " + std::string(kCrowdInterfaceHash));
-  EXPECT_CONTAINS(msg, "crowd_world.hpp");
-  EXPECT_CONTAINS(msg, "rebuild the plugin");
+  expectRefusedNamingTheLibraryHash("drifted_crowd_headers", "crowd", kCrowdInterfaceHash,
+                                    "crowd_world.hpp");
 }
 
 TEST(InterfaceHash, CrowdHeadersDoNotMatterToAPluginThatDoesNotLinkTheCrowd) {
-  const auto sensor = testLoader().create<Sensor>("crowd_drift_without_crowd");
-  const auto info = PluginLoader::provenance(sensor);
-  ASSERT_TRUE(info.has_value());
-  EXPECT_EQ(info->interface_hash, kInterfaceHash);
-  EXPECT_EQ(info->crowd_interface_hash, "");
+  expectLoadsWithoutTheLibraryHash("crowd_drift_without_crowd", &PluginInfo::crowd_interface_hash);
 }
 
 TEST(InterfaceHash, CommentsAndBlankLinesInABoundaryHeaderChangeNothing) {
@@ -108,22 +124,13 @@ TEST(InterfaceHash, AMemberAddedToSensorSpecIsRefusedNamingTheCoreHash) {
 }
 
 TEST(InterfaceHash, AMemberAddedToGridEpisodeIsRefusedNamingTheGridHash) {
-  const std::string msg = refusalOf("drifted_grid_headers");
-  EXPECT_CONTAINS(msg, "qplan_drifted_grid_headers.so");
-  EXPECT_CONTAINS(msg, "other qplan grid interface headers");
-  EXPECT_CONTAINS(msg, "its grid interface hash is ");
-  EXPECT_CONTAINS(msg, "this qplan's is " + std::string(kGridInterfaceHash));
-  EXPECT_CONTAINS(msg, "grid_episode.hpp");
-  EXPECT_CONTAINS(msg, "rebuild the plugin");
+  expectRefusedNamingTheLibraryHash("drifted_grid_headers", "grid", kGridInterfaceHash,
+                                    "grid_episode.hpp");
 }
 
 TEST(InterfaceHash, GridHeadersDoNotMatterToAPluginThatDoesNotLinkTheGrid) {
   // Same edited grid_episode.hpp ahead on its include path, no qplan::grid.
-  const auto sensor = testLoader().create<Sensor>("grid_drift_without_grid");
-  const auto info = PluginLoader::provenance(sensor);
-  ASSERT_TRUE(info.has_value());
-  EXPECT_EQ(info->interface_hash, kInterfaceHash);
-  EXPECT_EQ(info->grid_interface_hash, "");
+  expectLoadsWithoutTheLibraryHash("grid_drift_without_grid", &PluginInfo::grid_interface_hash);
 }
 
 TEST(InterfaceHash, ScanListsARefusedPluginAsNotLoadableWithTheReason) {

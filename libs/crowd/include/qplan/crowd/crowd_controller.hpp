@@ -97,8 +97,7 @@ class ModelRobot : public CrowdController {
   std::string name_;
   double sensing_range_ = 1e9;
   bool extrapolate_ = false;
-  Crowd belief_;            // the agents as the robot believes them
-  std::vector<char> seen_;  // per agent: seen this episode
+  Crowd belief_;  // the agents as the robot believes them; visible = seen this episode
 
   /// belief_: the robot as it is, each human seen now as it is, each human
   /// seen before moved on by its believed velocity over the steps since the
@@ -118,7 +117,7 @@ class ModelRobot : public CrowdController {
       belief_ = Crowd(crowd.orcaParams(), crowd.socialForceParams());
       belief_.setWalls(crowd.walls());
       belief_.agents() = truth;
-      seen_.assign(truth.size(), 0);
+      for (Agent& a : belief_.agents()) a.visible = false;  // nobody seen yet
     }
     const double elapsed =
         new_episode ? 0.0 : static_cast<double>(rows - last_rows_) * world().dt();
@@ -134,14 +133,10 @@ class ModelRobot : public CrowdController {
       }
       const Agent& human = truth[i];
       const double gap = (human.position - robot.position).norm() - human.radius - robot.radius;
-      if (human.visible && gap <= sensing_range_) {
+      if (human.visible && gap <= sensing_range_)
         belief[i] = human;
-        seen_[i] = 1;
-      } else if (seen_[i]) {
+      else if (belief[i].visible)  // seen before: moved on at its last seen velocity
         belief[i].position += belief[i].velocity * elapsed;
-      } else {
-        belief[i].visible = false;
-      }
     }
   }
   std::size_t last_rows_ = 0;  // the episode record's rows at the last call
