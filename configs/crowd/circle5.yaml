@@ -1,8 +1,8 @@
 # Double BP Q over agent_states in circle5's world (world-circle5.yaml):
 # the first learned try in the crowd, trained end to end with
 #   qplan train configs/crowd/circle5.yaml --out runs/crowd/circle5
-# Over 3 seeds (configs/sweeps/crowd-circle5-3seeds.yaml) it reaches 0.268
-# success on 500 test episodes, below DWA's 0.810 (docs/crowd.md, "Learned
+# Over 3 seeds (configs/sweeps/crowd-circle5-3seeds.yaml) it reaches 0.077
+# success on 500 test episodes, below DWA's 0.774 (docs/crowd.md, "Learned
 # policies"); the learning targets of the crowd work are far above it.
 base: world-circle5.yaml
 seed: 1

@@ -41,8 +41,8 @@ environment:
     speed_cap: 1          # CrowdNav++'s orca.py: a unit preferred velocity, so humans walk at min(1, v_pref) ...
     max_speed: drawn      # ... and avoid at up to v_pref (RVO2's maxSpeed)
   actions:
-    speeds: 5
-    headings: 12
+    speeds: 5       # CrowdNav's 5 speeds x 16 headings + stop (CrowdNav++'s robot is continuous)
+    headings: 16
   reward:
     success: 10
     collision: -20

@@ -26,7 +26,7 @@ environment:
     speed_max: 1
   actions:
     speeds: 5      # CrowdNav's 5 exponentially spaced speeds
-    headings: 12   # CrowdNav has 16; 1 + 5 x 16 = 81 exceeds qplan's 64-action masks
+    headings: 16   # and 16 headings, + stop: CrowdNav's 81 actions
   reward:
     success: 1
     collision: -0.25

@@ -11,5 +11,5 @@ environment:
   discomfort_distance: 0.2
   robot: {radius: 0.2, preferred_speed: 0.5, kinematics: holonomic, min_start_goal_distance: 3}
   humans: {count: 10, model: orca, radius_min: 0.2, radius_max: 0.25, speed_min: 0.3, speed_max: 0.5}
-  actions: {speeds: 5, headings: 12}
+  actions: {speeds: 5, headings: 16}
   sensor: {plugin: agent_states, humans: 10, range: 5, goal_range: 25, max_speed: 1, max_radius: 0.5}

@@ -52,7 +52,7 @@ struct CrowdEnvConfig {
   double dt = 0.25;
   double time_limit = 25.0;
   int speed_samples = 5;
-  int heading_samples = 12;
+  int heading_samples = 16;  // CrowdNav's 1 + 5 x 16 = 81 actions
   double discomfort_distance = 0.2;
   // Reward (CrowdNav's by default).
   double reward_success = 1.0;

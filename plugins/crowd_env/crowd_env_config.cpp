@@ -64,8 +64,8 @@ CrowdEnvConfig readCrowdEnvConfig(Params& params) {
                "map_crossing task is drawn in the map)");
 
   Params actions = params.child("actions", true);
-  c.speed_samples = static_cast<int>(actions.getIntIn("speeds", 1, 63, c.speed_samples));
-  c.heading_samples = static_cast<int>(actions.getIntIn("headings", 1, 63, c.heading_samples));
+  c.speed_samples = static_cast<int>(actions.getIntIn("speeds", 1, 255, c.speed_samples));
+  c.heading_samples = static_cast<int>(actions.getIntIn("headings", 1, 255, c.heading_samples));
   if (1 + c.speed_samples * c.heading_samples > ActionMask::kMaxActions)
     actions.fail(
         "headings",

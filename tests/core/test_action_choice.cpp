@@ -71,3 +71,50 @@ TEST(RandomAllowedAction, UniformOverTheAllowedOnesWithOneDraw) {
   for (int a : {1, 2, 4}) EXPECT_NEAR(counts[static_cast<std::size_t>(a)], 10000, 400) << a;
   EXPECT_EQ(randomAllowedAction(ActionMask::fromBits(3, 0b100), rng), 2);
 }
+
+// Masks wider than one 64-bit word: CrowdNav's 81 actions and the 256 limit.
+TEST(ActionMask, AllAndFromWordsCoverEveryWordUpToTheSize) {
+  for (int n : {0, 1, 63, 64, 65, 81, 128, 129, 255, 256}) {
+    const ActionMask all = ActionMask::all(n);
+    EXPECT_EQ(all.size(), n);
+    EXPECT_EQ(all.count(), n) << n;
+    EXPECT_EQ(all.none(), n == 0);
+    for (int a = -1; a <= n; ++a) EXPECT_EQ(all.allowed(a), a >= 0 && a < n) << n << " " << a;
+    ActionMask::Words ones;
+    ones.fill(~0ULL);
+    EXPECT_EQ(ActionMask::fromWords(n, ones), all) << "bits at or above the size are dropped";
+  }
+}
+
+TEST(ActionMask, SetNthAndAndAcrossWords) {
+  ActionMask m = ActionMask::fromBits(81, 0);
+  for (int a : {3, 63, 64, 80}) m.set(a, true);
+  EXPECT_EQ(m.count(), 4);
+  EXPECT_EQ(m.word(0), (1ULL << 3) | (1ULL << 63));
+  EXPECT_EQ(m.word(1), (1ULL << 0) | (1ULL << 16));
+  EXPECT_EQ(m.nth(0), 3);
+  EXPECT_EQ(m.nth(1), 63);
+  EXPECT_EQ(m.nth(2), 64);
+  EXPECT_EQ(m.nth(3), 80);
+  m.set(63, false);
+  EXPECT_FALSE(m.allowed(63));
+  EXPECT_EQ(m.nth(1), 64);
+  ActionMask high = ActionMask::fromBits(81, 0);
+  high.set(80, true);
+  EXPECT_EQ(m & high, high);
+  EXPECT_NE(m, high);
+  EXPECT_NE(ActionMask::fromBits(81, 1), ActionMask::fromBits(82, 1)) << "sizes differ";
+}
+
+TEST(ActionMask, ChoicesReachActionsBeyondTheFirstWord) {
+  ActionMask m = ActionMask::fromBits(81, 0b1);
+  m.set(77, true);
+  std::vector<double> values(81, 0.0);
+  values[77] = 1.0;
+  EXPECT_EQ(argmaxOf(values, m), 77);
+  Rng rng(3);
+  std::vector<int> counts(81, 0);
+  for (int i = 0; i < 2000; ++i) ++counts[static_cast<std::size_t>(randomAllowedAction(m, rng))];
+  EXPECT_EQ(counts[0] + counts[77], 2000);
+  EXPECT_NEAR(counts[77], 1000, 150);
+}

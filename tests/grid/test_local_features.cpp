@@ -32,9 +32,9 @@ TEST(LocalFeatures, DeadEndMaskMasksTheBranchWithoutContinuation) {
   const GridPose start{5, 5, 0};
   const auto only_first_forward = [&](const GridPose& p, int a) { return p == start && a == 1; };
   EXPECT_TRUE(deadEndFreeMask(start, {40, 40}, 1, only_first_forward).none());
-  EXPECT_EQ(deadEndFreeMask(start, {40, 40}, 0, only_first_forward).bits(), 0b010u);
+  EXPECT_EQ(deadEndFreeMask(start, {40, 40}, 0, only_first_forward).word(0), 0b010u);
   // The pocket holds the goal: not a dead end.
-  EXPECT_EQ(deadEndFreeMask(start, kinematicStep(start, 1).cell(), 3, only_first_forward).bits(),
+  EXPECT_EQ(deadEndFreeMask(start, kinematicStep(start, 1).cell(), 3, only_first_forward).word(0),
             0b010u);
 }
 

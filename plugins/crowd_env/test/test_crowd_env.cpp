@@ -95,6 +95,20 @@ TEST(CrowdEnv, TheTaskIsAPureFunctionOfTheSeed) {
     EXPECT_EQ(b->crowd().agents()[i].goal, -b->crowd().agents()[i].position);
 }
 
+TEST(CrowdEnv, TheDefaultActionSetIsCrowdNavsEightyOneAndEveryActionIsReachable) {
+  auto env = makeEnv(world("humans: {count: 0}"));
+  ASSERT_EQ(env->actionSpace().n, 81);
+  const ResetResult start = env->reset(1, {});
+  EXPECT_EQ(start.mask, ActionMask::all(81));
+  // The last action: the top speed (v_pref) in the 16th heading, 337.5 degrees.
+  const Eigen::Vector2d before(env->robotPose().x, env->robotPose().y);
+  const StepResult s = env->step(80);
+  EXPECT_EQ(s.mask, ActionMask::all(81));
+  const Eigen::Vector2d moved = Eigen::Vector2d(env->robotPose().x, env->robotPose().y) - before;
+  EXPECT_NEAR(moved.norm(), 0.25, 1e-12);
+  EXPECT_NEAR(std::atan2(moved.y(), moved.x()), -M_PI / 8, 1e-12);
+}
+
 TEST(CrowdEnv, StraightLineReachesTheGoalOfAnEmptyFloorInTheFewestSteps) {
   auto env = makeEnv(world("humans: {count: 0}"));
   auto policy = makePolicy<StraightLinePolicy>(*env);
@@ -164,7 +178,8 @@ TEST(CrowdEnv, OutcomesAgreeWithTheRecordedTrajectories) {
 }
 
 TEST(CrowdEnv, OrcaAndDwaBeatTheStraightLineInCircleCrossing) {
-  auto env = makeEnv(world("humans: {count: 5}"));
+  // The 61 actions these thresholds were measured with (the default is 81).
+  auto env = makeEnv(world("humans: {count: 5}\nactions: {headings: 12}"));
   auto straight = makePolicy<StraightLinePolicy>(*env);
   auto orca = makePolicy<OrcaRobotPolicy>(*env);
   auto dwa = makePolicy<DwaRobotPolicy>(*env);
@@ -337,7 +352,10 @@ TEST(CrowdEnv, AnExtrapolatingOrcaRobotKeepsTheHumansItCanNoLongerSee) {
   // 11 s), so a belief moved on at the last seen velocity is the truth: once
   // it has seen everyone, the extrapolating robot of sensing range 4 acts
   // like one that sees everything.
-  auto env = makeEnv(world("circle_radius: 6\ntime_limit: 11\nhumans: {count: 8, model: linear}"));
+  // The 61 actions its coverage counts were measured with (the default is 81).
+  auto env =
+      makeEnv(world("circle_radius: 6\ntime_limit: 11\nhumans: {count: 8, model: linear}\nactions: "
+                    "{headings: 12}"));
   auto everything = orcaRobot(*env, "{}");
   auto extrapolating = orcaRobot(*env, "{sensing_range: 4, out_of_range: extrapolate}");
   // And memory matters: at 1 m, humans that just passed are still near.
@@ -412,7 +430,9 @@ TEST(CrowdEnv, BadInputIsAConfigErrorNamingTheKey) {
   EXPECT_NE(configErrorOf("humans: {radius_min: -1}").find("radius_min"), std::string::npos);
   EXPECT_NE(configErrorOf("humans: {speed_min: 1, speed_max: 0.5}").find("speed_max"),
             std::string::npos);
-  EXPECT_NE(configErrorOf("actions: {speeds: 5, headings: 16}").find("64"), std::string::npos);
+  const std::string too_many = configErrorOf("actions: {speeds: 5, headings: 52}");
+  EXPECT_NE(too_many.find("actions.headings"), std::string::npos) << too_many;
+  EXPECT_NE(too_many.find("261 actions, more than the 256"), std::string::npos) << too_many;
   EXPECT_NE(configErrorOf("scenario: map_crossing").find("needs a `map`"), std::string::npos);
   // A map without two free points that far apart names the map.
   const std::string map = std::string(QPLAN_SHARED_DATA_DIR) + "/movingai/empty-16-16.map";

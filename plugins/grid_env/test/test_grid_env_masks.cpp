@@ -112,10 +112,10 @@ TEST(DeadEndMask, ForbidsSteppingIntoAPocketTheRobotCannotLeave) {
   const GridPose pose{3, 1, 2};  // heading N, the pocket ahead
   const GridCell far_goal{6, 6};
   // Forward reaches (3,2), which has no legal action; left/right stay open.
-  EXPECT_EQ(deadEndFreeMask(map, pose, far_goal, CornerCutting::Allow, 1).bits(), 0b101u);
-  EXPECT_EQ(motionValidMask(map, pose, CornerCutting::Allow).bits(), 0b111u);
+  EXPECT_EQ(deadEndFreeMask(map, pose, far_goal, CornerCutting::Allow, 1).word(0), 0b101u);
+  EXPECT_EQ(motionValidMask(map, pose, CornerCutting::Allow).word(0), 0b111u);
   // The goal ends the episode, so a pocket holding the goal is no dead end.
-  EXPECT_EQ(deadEndFreeMask(map, pose, GridCell{3, 2}, CornerCutting::Allow, 3).bits(), 0b111u);
+  EXPECT_EQ(deadEndFreeMask(map, pose, GridCell{3, 2}, CornerCutting::Allow, 3).word(0), 0b111u);
   // Deeper lookahead sees further: from (3,0) heading N, forward is fine at
   // depth 1 (then turn away at (3,1)) and at depth 3 as well.
   EXPECT_TRUE(deadEndFreeMask(map, {3, 0, 2}, far_goal, CornerCutting::Allow, 3).allowed(1));

@@ -10,6 +10,8 @@
 #include "qplan/errors.hpp"
 #include "qplan/params.hpp"
 #include "qplan/rng.hpp"
+#include "qplan/state_file.hpp"
+#include "qplan/temp_dir.hpp"
 #include "uniform_replay.hpp"
 
 namespace qplan::plugins {
@@ -238,6 +240,67 @@ TEST(UniformReplay, SampleFromEmptyThrows) {
   Rng rng(1);
   Batch b;
   EXPECT_THROW(r->sample(4, rng, b), std::logic_error);
+}
+
+}  // namespace
+}  // namespace qplan::plugins
+
+namespace qplan::plugins {
+namespace {
+
+// A transition with CrowdNav's 81 actions, bits set in both words.
+Transition wideTransition(int id) {
+  Transition t = transition(id);
+  t.next_mask = ActionMask::fromBits(81, static_cast<std::uint64_t>(id) | (1ULL << 63));
+  t.next_mask.set(64 + id % 17, true);
+  return t;
+}
+
+TEST(UniformReplay, MasksOfMoreThanSixtyFourActionsRoundTrip) {
+  auto r = makeReplay(8);
+  for (int i = 0; i < 6; ++i) r->add(i % 2 ? wideTransition(i) : transition(i));
+  Rng rng(4);
+  Batch b;
+  r->sample(64, rng, b);
+  std::set<int> seen;
+  for (int k = 0; k < b.size(); ++k) {
+    const int id = static_cast<int>(std::lround(b.rewards(k) - 100.0));
+    seen.insert(id);
+    const Transition t = id % 2 ? wideTransition(id) : transition(id);
+    EXPECT_EQ(b.next_masks[static_cast<std::size_t>(k)], t.next_mask) << id;
+  }
+  EXPECT_EQ(seen.size(), 6u);
+}
+
+TEST(UniformReplay, CheckpointsKeepWideMasksAndNarrowOnesInTheirOldFormat) {
+  const TempDir dir("qplan_replay_wide");
+  auto narrow = makeReplay(4);
+  for (int i = 0; i < 3; ++i) narrow->add(transition(i));
+  narrow->saveCheckpoint(dir.file("narrow.state"));
+  // A ring of masks of at most 64 actions writes what it wrote before wide
+  // masks existed, so older checkpoints and newer ones read alike.
+  const StateReader narrow_file(dir.file("narrow.state"), "replay_uniform");
+  EXPECT_THROW(narrow_file.getArray("ring.mask_wide", 3 * 6), FileFormatError);
+
+  auto wide = makeReplay(4);
+  for (int i = 0; i < 6; ++i) wide->add(wideTransition(i));  // wraps: ids 4, 5, 2, 3
+  wide->saveCheckpoint(dir.file("wide.state"));
+  auto restored = makeReplay(4);
+  restored->loadCheckpoint(dir.file("wide.state"));
+  Rng rng_a(9), rng_b(9);
+  Batch a, b;
+  wide->sample(32, rng_a, a);
+  restored->sample(32, rng_b, b);
+  EXPECT_EQ(a.indices, b.indices);
+  EXPECT_EQ(a.next_masks, b.next_masks);
+  for (int k = 0; k < b.size(); ++k) {
+    const int id = static_cast<int>(std::lround(b.rewards(k) - 100.0));
+    EXPECT_EQ(b.next_masks[static_cast<std::size_t>(k)], wideTransition(id).next_mask) << id;
+  }
+  // The narrow checkpoint loads into a buffer that held wide masks, and back.
+  restored->loadCheckpoint(dir.file("narrow.state"));
+  restored->sample(16, rng_b, b);
+  for (int k = 0; k < b.size(); ++k) expectConsistent(b, k);
 }
 
 }  // namespace

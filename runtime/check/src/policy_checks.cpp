@@ -122,7 +122,7 @@ void actReturnsOnlyAllowedActionsForEveryMask(Context& ctx, const PluginUnderTes
       for (const auto& m : allMasks())
         for (ActMode mode : {ActMode::Explore, ActMode::Greedy}) {
           const int a = policy->act(o, m, mode, act_rng);
-          QC_ASSERT(m.allowed(a), "action " << a << " for mask bits " << m.bits() << ", mode "
+          QC_ASSERT(m.allowed(a), "action " << a << " for mask bits " << m.word(0) << ", mode "
                                             << (mode == ActMode::Greedy ? "greedy" : "explore")
                                             << (phase ? ", after learning" : ""));
         }
@@ -163,7 +163,7 @@ void greedyIsDeterministicAndDrawsNothing(Context& ctx, const PluginUnderTest& p
       QC_EXPECT(rng.nextU64() == before.nextU64(), "Greedy drew from the rng");
       for (int k = 0; k < 3; ++k)
         QC_ASSERT(policy->act(o, m, ActMode::Greedy, rng) == a,
-                  "observation " << i << ", mask bits " << m.bits()
+                  "observation " << i << ", mask bits " << m.word(0)
                                  << ": greedy chose another action when asked again");
     }
   }

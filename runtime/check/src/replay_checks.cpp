@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <sstream>
+#include <string>
 
 #include "check_support.hpp"
 #include "qplan/replay_buffer.hpp"
@@ -45,8 +47,24 @@ Transition transitionNumber(int id) {
   t.action = id % 3;
   t.reward = 0.25 * id;
   t.terminated = id % 4 == 0;
-  t.next_mask = ActionMask::fromBits(3, static_cast<std::uint64_t>(id % 7 + 1));
+  if (id % 5 == 2) {  // the widest mask, so that actions 64 and up must round-trip too
+    const auto u = static_cast<std::uint64_t>(id);
+    ActionMask::Words words{};
+    for (int w = 0; w < ActionMask::kWords; ++w)
+      words[static_cast<std::size_t>(w)] =
+          (u * 0x9E3779B97F4A7C15ULL) ^ (u << (8 * w)) ^ (1ULL << 63);
+    t.next_mask = ActionMask::fromWords(ActionMask::kMaxActions, words);
+  } else {
+    t.next_mask = ActionMask::fromBits(3, static_cast<std::uint64_t>(id % 7 + 1));
+  }
   return t;
+}
+
+std::string describeMask(const ActionMask& m) {
+  std::ostringstream s;
+  s << m.size() << " actions, words" << std::hex;
+  for (int w = 0; w < ActionMask::kWords; ++w) s << " 0x" << m.word(w);
+  return s.str();
 }
 
 /// Checks a sampled batch: right size, indices in range, and every sample is
@@ -85,7 +103,9 @@ std::vector<int> checkBatch(Context& ctx, const ReplayBuffer& replay, const Batc
     QC_EXPECT(b.rewards(i) == t.reward, where << ": reward " << b.rewards(i));
     QC_EXPECT(b.terminated(i) == (t.terminated ? 1.0 : 0.0),
               where << ": terminated " << b.terminated(i));
-    QC_EXPECT(b.next_masks[si] == t.next_mask, where << ": next mask " << b.next_masks[si].bits());
+    QC_EXPECT(b.next_masks[si] == t.next_mask, where << ": next mask of "
+                                                     << describeMask(b.next_masks[si]) << ", added "
+                                                     << describeMask(t.next_mask));
     QC_EXPECT(b.indices[si] < replay.capacity(),
               where << ": index " << b.indices[si] << " >= capacity " << replay.capacity());
     QC_EXPECT(std::isfinite(b.weights(i)) && b.weights(i) > 0.0,

@@ -3,8 +3,12 @@
 // docs/plugins.md "Libraries for plugins"): replay_uniform and replay_per
 // store in it and differ only in which slots they sample and how they weight
 // them. Each transition is one record of consecutive doubles starting on a
-// cache line, so that a random draw reads as few lines as possible.
+// cache line, so that a random draw reads as few lines as possible. A mask's
+// actions 0..63 are in the record; the ring allocates a side array for the
+// rest (24 bytes per transition) at the first mask of more than 64 actions,
+// so that the grid worlds' records keep their size.
 // Header-only: it is compiled into each plugin and crosses no plugin boundary.
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <stdexcept>
@@ -19,9 +23,11 @@ namespace qplan::replay {
 
 class TransitionRing {
  public:
-  /// Bytes reset() allocates per transition of `observation_dim` values.
-  static double bytesPerTransition(int observation_dim) {
-    return sizeof(double) * static_cast<double>(strideFor(observation_dim));
+  /// Bytes reset() allocates per transition of `observation_dim` values;
+  /// with `wide_masks` (more than 64 actions), what it holds once one is stored.
+  static double bytesPerTransition(int observation_dim, bool wide_masks = false) {
+    return sizeof(double) * static_cast<double>(strideFor(observation_dim)) +
+           (wide_masks ? sizeof(std::uint64_t) * static_cast<double>(kWideWords) : 0.0);
   }
   void reset(std::size_t capacity, int observation_dim) {
     if (capacity == 0) throw std::invalid_argument("replay: capacity must be positive");
@@ -30,6 +36,8 @@ class TransitionRing {
     dim_ = static_cast<std::size_t>(observation_dim);
     stride_ = strideFor(observation_dim);
     storage_.assign(capacity * stride_, 0.0);
+    wide_.clear();
+    wide_.shrink_to_fit();
     size_ = next_ = 0;  // all zeros: every record holds ActionMask() too
   }
 
@@ -107,10 +115,23 @@ class TransitionRing {
     for (std::size_t i = 0; i < size_; ++i) column[i] = mask(i).size();
     out.putArray("ring.mask_sizes", column.data(), size_);
     for (std::size_t i = 0; i < size_; ++i)
-      column[i] = static_cast<double>(mask(i).bits() & 0xFFFFFFFFULL);
+      column[i] = static_cast<double>(mask(i).word(0) & 0xFFFFFFFFULL);
     out.putArray("ring.mask_low", column.data(), size_);
-    for (std::size_t i = 0; i < size_; ++i) column[i] = static_cast<double>(mask(i).bits() >> 32);
+    for (std::size_t i = 0; i < size_; ++i) column[i] = static_cast<double>(mask(i).word(0) >> 32);
     out.putArray("ring.mask_high", column.data(), size_);
+    // Actions 64 and up, only when some mask has them (a ring of narrow masks
+    // writes the format it always did): words 1.. of each slot, as 32-bit halves.
+    if (!wide_.empty()) {
+      std::vector<double> halves(size_ * kWideWords * 2);
+      for (std::size_t i = 0; i < size_; ++i)
+        for (std::size_t w = 0; w < kWideWords; ++w) {
+          const std::uint64_t bits = wide_[i * kWideWords + w];
+          halves[(i * kWideWords + w) * 2] = static_cast<double>(bits & 0xFFFFFFFFULL);
+          halves[(i * kWideWords + w) * 2 + 1] = static_cast<double>(bits >> 32);
+        }
+      out.putUint("ring.mask_words", ActionMask::kWords);
+      out.putArray("ring.mask_wide", halves.data(), halves.size());
+    }
   }
 
   /// Restores saveState()'s ring into one reset() with the same capacity and
@@ -133,11 +154,28 @@ class TransitionRing {
     const auto mask_sizes = in.getArray("ring.mask_sizes", size);
     const auto low = in.getArray("ring.mask_low", size);
     const auto high = in.getArray("ring.mask_high", size);
-    for (std::size_t i = 0; i < size; ++i)
-      if (!(mask_sizes[i] >= 0 && mask_sizes[i] <= ActionMask::kMaxActions && low[i] >= 0 &&
-            low[i] <= 4294967295.0 && high[i] >= 0 && high[i] <= 4294967295.0))
+    const auto is_half = [](double v) { return v >= 0 && v <= 4294967295.0 && v == std::floor(v); };
+    bool any_wide = false;
+    for (std::size_t i = 0; i < size; ++i) {
+      if (!(mask_sizes[i] >= 0 && mask_sizes[i] <= ActionMask::kMaxActions &&
+            mask_sizes[i] == std::floor(mask_sizes[i]) && is_half(low[i]) && is_half(high[i])))
         throw FileFormatError(in.path() + ": checkpoint replay ring: bad action mask in slot " +
                               std::to_string(i));
+      any_wide = any_wide || mask_sizes[i] > 64;
+    }
+    std::vector<double> halves;
+    if (any_wide) {
+      const std::uint64_t words = in.getUint("ring.mask_words");
+      if (words != ActionMask::kWords)
+        throw FileFormatError(in.path() + ": checkpoint replay ring: masks of " +
+                              std::to_string(words) + " words, this build's hold " +
+                              std::to_string(ActionMask::kWords));
+      halves = in.getArray("ring.mask_wide", size * kWideWords * 2);
+      for (std::size_t j = 0; j < halves.size(); ++j)
+        if (!is_half(halves[j]))
+          throw FileFormatError(in.path() + ": checkpoint replay ring: bad action mask in slot " +
+                                std::to_string(j / (kWideWords * 2)));
+    }
     // Everything read and checked: only now change state.
     for (std::size_t i = 0; i < size; ++i) {
       double* r = record(i);
@@ -148,9 +186,13 @@ class TransitionRing {
       r[2 * dim_ + kAction] = static_cast<int>(actions[i]);
       r[2 * dim_ + kReward] = rewards[i];
       r[2 * dim_ + kTerminated] = terminated[i];
-      const auto bits =
-          static_cast<std::uint64_t>(low[i]) | (static_cast<std::uint64_t>(high[i]) << 32);
-      setMask(i, ActionMask::fromBits(static_cast<int>(mask_sizes[i]), bits));
+      ActionMask::Words words{};
+      words[0] = static_cast<std::uint64_t>(low[i]) | (static_cast<std::uint64_t>(high[i]) << 32);
+      if (any_wide)
+        for (std::size_t w = 0; w < kWideWords; ++w)
+          words[w + 1] = static_cast<std::uint64_t>(halves[(i * kWideWords + w) * 2]) |
+                         (static_cast<std::uint64_t>(halves[(i * kWideWords + w) * 2 + 1]) << 32);
+      setMask(i, ActionMask::fromWords(static_cast<int>(mask_sizes[i]), words));
     }
     size_ = size;
     next_ = next;
@@ -162,6 +204,8 @@ class TransitionRing {
   static constexpr std::size_t kAction = 0, kReward = 1, kTerminated = 2, kMaskSize = 3,
                                kMaskBits = 4, kFields = 5;
   static constexpr std::size_t kLine = kCacheLineBytes / sizeof(double);
+  /// Mask words beyond the first, in the side array wide_.
+  static constexpr std::size_t kWideWords = ActionMask::kWords - 1;
   /// Doubles per record: whole cache lines, so one record spans as few as
   /// it can (2 lines for 5 features, where the columns took 6).
   static std::size_t strideFor(int observation_dim) {
@@ -173,15 +217,21 @@ class TransitionRing {
   const double* record(std::size_t slot) const { return storage_.data() + slot * stride_; }
   ActionMask mask(std::size_t slot) const {
     const double* r = record(slot);
-    std::uint64_t bits = 0;
-    std::memcpy(&bits, &r[2 * dim_ + kMaskBits], sizeof bits);
-    return ActionMask::fromBits(static_cast<int>(r[2 * dim_ + kMaskSize]), bits);
+    ActionMask::Words words{};
+    std::memcpy(&words[0], &r[2 * dim_ + kMaskBits], sizeof words[0]);
+    if (!wide_.empty())
+      for (std::size_t w = 0; w < kWideWords; ++w) words[w + 1] = wide_[slot * kWideWords + w];
+    return ActionMask::fromWords(static_cast<int>(r[2 * dim_ + kMaskSize]), words);
   }
   void setMask(std::size_t slot, const ActionMask& m) {
     double* r = record(slot);
     r[2 * dim_ + kMaskSize] = m.size();
-    const std::uint64_t bits = m.bits();
-    std::memcpy(&r[2 * dim_ + kMaskBits], &bits, sizeof bits);
+    const std::uint64_t low = m.word(0);
+    std::memcpy(&r[2 * dim_ + kMaskBits], &low, sizeof low);
+    if (m.size() > 64 && wide_.empty()) wide_.assign(capacity_ * kWideWords, 0);
+    if (!wide_.empty())
+      for (std::size_t w = 0; w < kWideWords; ++w)
+        wide_[slot * kWideWords + w] = m.word(static_cast<int>(w + 1));
   }
 
   std::size_t capacity_ = 0;
@@ -190,6 +240,7 @@ class TransitionRing {
   std::size_t dim_ = 0;
   std::size_t stride_ = 0;
   std::vector<double, CacheLineAllocator<double>> storage_;  // records, stride_ apart
+  std::vector<std::uint64_t> wide_;  // kWideWords per slot once a mask exceeds 64 actions
 };
 
 }  // namespace qplan::replay
