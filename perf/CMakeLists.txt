@@ -34,7 +34,9 @@ if(TARGET qplan_ompl_bridge)
   add_dependencies(qplan_perf_bridge qplan_ego_patch qplan_double_bp_q)
 endif()
 
-# One whole crowd_env step (humans, collisions, record, agent_states).
+# One whole crowd_env step (humans, collisions, record, agent_states), and one
+# greedy value_lookahead action.
 add_executable(qplan_perf_crowd_env bench_crowd_env.cpp)
 target_link_libraries(qplan_perf_crowd_env PRIVATE benchmark::benchmark qplan_crowd_env_impl
-                                                   qplan_agent_states_impl qplan_warnings)
+                                                   qplan_agent_states_impl
+                                                   qplan_value_lookahead_impl qplan_warnings)

@@ -6,12 +6,17 @@
 // timed). Run: build/release/bin/qplan_perf_crowd_env --benchmark_repetitions=5
 //   --benchmark_report_aggregates_only=true
 // 100 humans need a 50 m circle (CrowdNav's placement). Figures:
-// docs/benchmarks.md, "One whole crowd_env step".
+// docs/benchmarks.md, "One whole crowd_env step". BM_ValueLookaheadGreedyAct
+// times one greedy value_lookahead action in CrowdNav's 5-human circle
+// crossing with its 81 actions: 81 predicted steps (predictStep) and one
+// batched pass of the value network, CrowdNav's 150-100-100 by default (the
+// argument: 0 for that, 1 for [64, 64]).
 #include <benchmark/benchmark.h>
 
 #include "agent_states.hpp"
 #include "crowd_env.hpp"
 #include "qplan/config.hpp"
+#include "value_lookahead.hpp"
 
 namespace {
 
@@ -46,6 +51,26 @@ void BM_CrowdEnvStep(benchmark::State& state) {
 }
 
 BENCHMARK(BM_CrowdEnvStep)->Arg(20)->Arg(100)->Unit(benchmark::kMicrosecond);
+
+void BM_ValueLookaheadGreedyAct(benchmark::State& state) {
+  Params params = parseConfig("humans: {count: 5}", "bench");
+  auto sensor = std::make_unique<plugins::AgentStatesSensor>();
+  Params sensor_params = parseConfig("humans: 5\nrange: 10", "bench");
+  sensor->configure(sensor_params);
+  plugins::CrowdEnv env;
+  env.configure(params, adoptInProcess<Sensor>(std::move(sensor)));
+  plugins::ValueLookahead policy;
+  Params policy_params =
+      parseConfig(state.range(0) == 0 ? "hidden: [150, 100, 100]" : "hidden: [64, 64]", "bench");
+  const PolicyContext context{env.observationSpace(), env.actionSpace(), 1, &env};
+  policy.configure(policy_params, context);
+  ResetResult start = env.reset(1, {});
+  Rng rng(0);
+  for (auto _ : state)
+    benchmark::DoNotOptimize(policy.act(start.observation, start.mask, ActMode::Greedy, rng));
+}
+
+BENCHMARK(BM_ValueLookaheadGreedyAct)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -10,8 +10,8 @@
 #include <cstdlib>
 #include <string>
 
-#include "mlp.hpp"
-#include "optimizer.hpp"
+#include "qplan/nn/mlp.hpp"
+#include "qplan/nn/optimizer.hpp"
 #include "qplan/grid/grid_world.hpp"
 #include "qplan/grid/motion.hpp"
 #include "qplan/grid/shortest_path.hpp"
@@ -21,6 +21,7 @@
 
 using namespace qplan;
 using namespace qplan::plugins;
+using namespace qplan::nn;
 using namespace qplan::grid;
 
 namespace {

@@ -25,6 +25,11 @@ Vec2 xy(const Pose2D& p) {
   return {p.x, p.y};
 }
 
+/// The outcomes that terminate an episode (the time limit truncates it).
+bool endsEpisode(Outcome outcome) {
+  return outcome == Outcome::Collision || outcome == Outcome::Success;
+}
+
 }  // namespace
 
 /// The WorldQuery the sensor measures through: static walls and the crowd.
@@ -74,6 +79,56 @@ struct CrowdEnv::State {
   Eigen::VectorXd raw, obs;
   ClippedReadings clipped;
   std::vector<Vec2> before;  // human positions at the start of a step
+  // predictStep()'s scratch: the humans moved on at constant velocity, and
+  // the sensor's reading of that state.
+  mutable std::vector<Agent> predicted_humans;
+  mutable std::vector<Vec2> predicted_positions;
+  mutable Eigen::VectorXd predicted_raw;
+
+  /// The robot's move from `from` to `to` while the humans move from
+  /// `before` to their positions in `humans_after`: step()'s collision test
+  /// (exact closest approach of the straight motions), outcome and reward.
+  struct Judgement {
+    Outcome outcome = Outcome::Running;
+    double reward = 0.0;
+    double separation = std::numeric_limits<double>::infinity();
+    int nearest_human = -1;
+    int wall = -1;
+    bool hit_wall = false;
+  };
+  Judgement judge(const Vec2& from, const Vec2& to, const std::vector<Vec2>& humans_before,
+                  const std::vector<Agent>& humans_after, int steps_after) const {
+    const CrowdEnvConfig& c = config;
+    Judgement j;
+    for (std::size_t i = 0; i < humans_after.size(); ++i) {
+      const double d =
+          crowd::closestApproach(from, to, humans_before[i], humans_after[i].position) -
+          c.robot.radius - humans_after[i].radius;
+      if (d < j.separation) {
+        j.separation = d;
+        j.nearest_human = static_cast<int>(i);
+      }
+    }
+    j.hit_wall =
+        !walls.empty() && walls.segmentDistance(from, to, c.robot.radius, &j.wall) < c.robot.radius;
+    const double goal_before = (episode.goal - from).norm();
+    const double goal_now = (episode.goal - to).norm();
+    if (j.separation < 0.0 || j.hit_wall) {
+      j.outcome = Outcome::Collision;
+      j.reward = c.reward_collision;
+    } else if (goal_now < c.goal_tolerance) {
+      j.outcome = Outcome::Success;
+      j.reward = c.reward_success;
+    } else if (steps_after * c.dt >= c.time_limit - 1e-9) {
+      j.outcome = Outcome::Truncated;
+      j.reward = c.reward_timeout;
+    } else {
+      j.reward = c.reward_progress * (goal_before - goal_now);
+      if (j.separation < c.discomfort_distance)  // CrowdNav's discomfort penalty
+        j.reward += (j.separation - c.discomfort_distance) * c.discomfort_penalty_factor * c.dt;
+    }
+    return j;
+  }
 
   void sense() {
     sensor->measure(query, pose, episode.goal, raw);
@@ -122,6 +177,35 @@ const std::vector<crowd::Box>& CrowdQuery::walls() const {
 double CrowdQuery::wallRayDistance(const Vec2& origin, const Vec2& direction, double range) const {
   return s_.walls.rayDistance(origin, direction, range);
 }
+
+/// The WorldQuery of predictStep(): the state after the predicted step as
+/// the newest frame, the episode's frames before it.
+class PredictedQuery final : public crowd::CrowdWorldQuery {
+ public:
+  PredictedQuery(const CrowdEnv::State& s, const Pose2D& pose, const Vec2& velocity)
+      : s_(s), pose_(pose), velocity_(velocity) {}
+  bool occupiedAt(const Eigen::Vector2d& point) const override {
+    return s_.query.occupiedAt(point);
+  }
+  double resolution() const override { return s_.query.resolution(); }
+  const std::vector<Agent>& humans() const override { return s_.predicted_humans; }
+  const std::vector<Vec2>& humanPositionsAgo(int lag) const override {
+    return lag <= 0 ? s_.predicted_positions : s_.query.humanPositionsAgo(lag - 1);
+  }
+  const Pose2D& robotPoseAgo(int lag) const override {
+    return lag <= 0 ? pose_ : s_.query.robotPoseAgo(lag - 1);
+  }
+  const Vec2& robotVelocity() const override { return velocity_; }
+  const std::vector<crowd::Box>& walls() const override { return s_.query.walls(); }
+  double wallRayDistance(const Vec2& origin, const Vec2& direction, double range) const override {
+    return s_.query.wallRayDistance(origin, direction, range);
+  }
+
+ private:
+  const CrowdEnv::State& s_;
+  Pose2D pose_;
+  Vec2 velocity_;
+};
 
 std::vector<crowd::RobotCommand> crowdActionSet(const CrowdEnvConfig& c) {
   std::vector<crowd::RobotCommand> actions{{0.0, 0.0}};
@@ -281,22 +365,10 @@ StepResult CrowdEnv::step(int action) {
   s.before.clear();
   for (std::size_t i = 1; i < agents.size(); ++i) s.before.push_back(agents[i].position);
   s.crowd.step(c.dt);  // the humans, from the state at the start of the step
+  s.syncHumans();
   const Vec2 from = xy(s.pose), to = xy(motion.pose);
-  // Collisions over the step: exact closest approach of the straight motions.
-  double separation = std::numeric_limits<double>::infinity();
-  int nearest_human = -1;
-  for (std::size_t i = 1; i < agents.size(); ++i) {
-    const double d = crowd::closestApproach(from, to, s.before[i - 1], agents[i].position) -
-                     c.robot.radius - agents[i].radius;
-    if (d < separation) {
-      separation = d;
-      nearest_human = static_cast<int>(i) - 1;
-    }
-  }
-  int wall = -1;
-  const bool hit_wall =
-      !s.walls.empty() && s.walls.segmentDistance(from, to, c.robot.radius, &wall) < c.robot.radius;
-  const double goal_before = (s.episode.goal - from).norm();
+  const State::Judgement j = s.judge(from, to, s.before, s.humans, s.steps + 1);
+  const double separation = j.separation;
   s.pose = motion.pose;
   agents.front().position = to;
   agents.front().velocity = motion.velocity;
@@ -309,29 +381,13 @@ StepResult CrowdEnv::step(int action) {
   StepResult r;
   crowd::CrowdEpisode& e = s.episode;
   const double time = s.steps * c.dt;
-  const double goal_now = (e.goal - to).norm();
-  if (separation < 0.0) {
-    r.outcome = Outcome::Collision;
-    e.collision = crowd::CollisionWith::Human;
-    e.collision_index = nearest_human;
-    r.reward = c.reward_collision;
-  } else if (hit_wall) {
-    r.outcome = Outcome::Collision;
-    e.collision = crowd::CollisionWith::Wall;
-    e.collision_index = wall;
-    r.reward = c.reward_collision;
-  } else if (goal_now < c.goal_tolerance) {
-    r.outcome = Outcome::Success;
-    r.reward = c.reward_success;
-  } else if (time >= c.time_limit - 1e-9) {
-    r.outcome = Outcome::Truncated;
-    r.reward = c.reward_timeout;
-  } else {
-    r.reward = c.reward_progress * (goal_before - goal_now);
-    if (separation < c.discomfort_distance)  // CrowdNav's discomfort penalty
-      r.reward += (separation - c.discomfort_distance) * c.discomfort_penalty_factor * c.dt;
+  r.outcome = j.outcome;
+  r.reward = j.reward;
+  if (j.outcome == Outcome::Collision) {  // a human first, as the reward's order had it
+    e.collision = separation < 0.0 ? crowd::CollisionWith::Human : crowd::CollisionWith::Wall;
+    e.collision_index = separation < 0.0 ? j.nearest_human : j.wall;
   }
-  r.terminated = r.outcome == Outcome::Collision || r.outcome == Outcome::Success;
+  r.terminated = endsEpisode(r.outcome);
   r.truncated = r.outcome == Outcome::Truncated;
   e.outcome = r.outcome;
   if (r.terminated || r.truncated) s.running = false;
@@ -407,6 +463,42 @@ double CrowdEnv::dt() const {
 }
 const crowd::CrowdEpisode& CrowdEnv::crowdEpisode() const {
   return s_->episode;
+}
+
+crowd::PredictedStep CrowdEnv::predictStep(int action,
+                                           Eigen::Ref<Eigen::VectorXd> observation) const {
+  const State& s = *s_;
+  if (!s.running) throw std::logic_error("crowd_env: predictStep() without a running episode");
+  if (action < 0 || action >= static_cast<int>(s.actions.size()))
+    throw std::out_of_range("crowd_env: predictStep(" + std::to_string(action) +
+                            "): not an action in [0, " + std::to_string(s.actions.size()) + ")");
+  if (observation.size() != s.spec.features.dim())
+    throw std::invalid_argument(
+        "crowd_env: predictStep() into " + std::to_string(observation.size()) +
+        " values, the observation has " + std::to_string(s.spec.features.dim()));
+  const CrowdEnvConfig& c = s.config;
+  const crowd::RobotMotion motion =
+      crowd::applyCommand(c.robot, s.pose, s.actions[static_cast<std::size_t>(action)], c.dt);
+  s.predicted_humans = s.humans;
+  s.predicted_positions.clear();
+  for (Agent& h : s.predicted_humans) {
+    s.predicted_positions.push_back(h.position);  // where it starts the step
+    h.position += h.velocity * c.dt;
+  }
+  const State::Judgement j =
+      s.judge(xy(s.pose), xy(motion.pose), s.predicted_positions, s.predicted_humans, s.steps + 1);
+  for (std::size_t i = 0; i < s.predicted_humans.size(); ++i)
+    s.predicted_positions[i] = s.predicted_humans[i].position;
+  const PredictedQuery query(s, motion.pose, motion.velocity);
+  s.predicted_raw.resize(s.spec.features.dim());
+  s.sensor->measure(query, motion.pose, s.episode.goal, s.predicted_raw);
+  normalizeInto(s.predicted_raw, s.spec.features, observation);
+  crowd::PredictedStep p;
+  p.reward = j.reward;
+  p.outcome = j.outcome;
+  p.terminated = endsEpisode(j.outcome);
+  p.truncated = j.outcome == Outcome::Truncated;
+  return p;
 }
 
 }  // namespace qplan::plugins

@@ -94,6 +94,8 @@ class CrowdEnv final : public Environment, public crowd::CrowdWorldSource {
   const std::vector<crowd::RobotCommand>& actions() const override;
   double dt() const override;
   const crowd::CrowdEpisode& crowdEpisode() const override;
+  crowd::PredictedStep predictStep(int action,
+                                   Eigen::Ref<Eigen::VectorXd> observation) const override;
 
   struct State;  // crowd_env.cpp
 

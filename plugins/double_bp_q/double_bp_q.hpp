@@ -1,12 +1,23 @@
 #pragma once
 #include <memory>
 
-#include "mlp.hpp"
-#include "optimizer.hpp"
 #include "qplan/exploration.hpp"
+#include "qplan/nn/mlp.hpp"
+#include "qplan/nn/optimizer.hpp"
 #include "qplan/policy.hpp"
 
 namespace qplan::plugins {
+
+using nn::Activation;
+using nn::BasicMlp;
+using nn::BasicOptimizer;
+using nn::denseKernelIsa;
+using nn::Mlp;
+using nn::MlpF32;
+using nn::OptimizerConfig;
+using nn::OptimizerKind;
+using nn::parseActivation;
+using nn::parseOptimizer;
 
 enum class Precision { Float64, Float32 };
 

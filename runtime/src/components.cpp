@@ -79,6 +79,11 @@ PluginPtr<Environment> makeEnvironment(const PluginLoader& loader, Params sectio
   configureSection(sensor_name, sensor_section, [&] { sensor->configure(sensor_section); });
   auto env = load<Environment>(loader, section, name, "environment", loaded);
   configureSection(name, section, [&] { env->configure(section, std::move(sensor)); });
+  const int actions = env->actionSpace().n;
+  if (actions < 1 || actions > ActionMask::kMaxActions)
+    throw PluginError("environment '" + name + "' (" + section.location() + ") has " +
+                      std::to_string(actions) + " actions; qplan's ActionMask holds 1 to " +
+                      std::to_string(ActionMask::kMaxActions));
   // The feature augmenters a grid environment loaded for its observations.
   if (const grid::FeatureAugmenters* augmenters = grid::featureAugmentersOf(*env))
     for (std::size_t i = 0; i < augmenters->size(); ++i) {

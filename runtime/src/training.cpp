@@ -36,6 +36,11 @@ struct TrainingSetup {
   PluginPtr<Environment> env;       // training tasks
   PluginPtr<Environment> eval_env;  // evaluation-curve and test tasks
   PluginPtr<Policy> policy;
+  /// A policy that reads its environment (PolicySpecs::reads_environment)
+  /// acts only in the one it was configured with: a second instance, of the
+  /// same parameters, acts in eval_env with the learner's weights copied in
+  /// before every evaluation. Null for every other policy.
+  PluginPtr<Policy> eval_policy;
   Learner* learner = nullptr;      // the policy's learning side
   PluginPtr<ReplayBuffer> replay;  // null for online learners
   std::string init_from;
@@ -85,6 +90,22 @@ TrainingSetup prepare(Params& config) {
   s.eval_env = makeEnvironment(loader, config.child("environment"));
   s.policy = makePolicy(loader, config.child("policy"), *s.env, deriveSeed(s.run_seed, kPolicyInit),
                         &s.plugins);
+  if (s.policy->specs().reads_environment) {
+    if (s.env->observationSpace().dim() != s.eval_env->observationSpace().dim() ||
+        s.env->actionSpace().n != s.eval_env->actionSpace().n)
+      schedule_section.fail(
+          "environment_overrides",
+          "policy '" + s.policy_name +
+              "' reads its environment and is evaluated by a copy configured for the "
+              "evaluation environment, which needs the training environment's observation size "
+              "and action count (" +
+              std::to_string(s.env->observationSpace().dim()) + ", " +
+              std::to_string(s.env->actionSpace().n) + "), not " +
+              std::to_string(s.eval_env->observationSpace().dim()) + ", " +
+              std::to_string(s.eval_env->actionSpace().n));
+    s.eval_policy = makePolicy(loader, config.child("policy"), *s.eval_env,
+                               deriveSeed(s.run_seed, kPolicyInit));
+  }
   s.learner = learnerOf(*s.policy);
   if (!s.learner)
     config.child("policy").fail(
@@ -196,6 +217,7 @@ TrainingResult trainInto(TrainingSetup& setup, const Params& config, const std::
   const fs::path out(out_dir);
   const std::string weights_path = (out / "weights.qpw").string();
   const std::string best_path = (out / "best.qpw.partial").string();
+  const std::string eval_copy_path = (out / "eval-policy.qpw.partial").string();
   // The best round's weights are a working file: a run that stops on an
   // error (a failed write, a diverged loss) must not leave it behind.
   struct RemoveOnExit {
@@ -204,7 +226,14 @@ TrainingResult trainInto(TrainingSetup& setup, const Params& config, const std::
       std::error_code ignored;
       fs::remove(path, ignored);
     }
-  } remove_best{best_path};
+  } remove_best{best_path}, remove_eval_copy{eval_copy_path};
+  // The policy that acts in eval_env, with the learner's current weights.
+  const auto evaluated = [&]() -> Policy& {
+    if (!setup.eval_policy) return *setup.policy;
+    setup.policy->save(eval_copy_path);
+    setup.eval_policy->load(eval_copy_path);
+    return *setup.eval_policy;
+  };
   writeFileAtomically((out / "config.yaml").string(), config_yaml);
 
   Rng explore_rng(deriveSeed(run_seed, kExploration));
@@ -326,8 +355,8 @@ TrainingResult trainInto(TrainingSetup& setup, const Params& config, const std::
         if (st.learn_calls % schedule.learn_calls_per_round == 0) {
           ++round;
           const EvalReport e =
-              evaluate(*eval_env, *policy, TaskStream::EvaluationCurve, 0, schedule.eval_episodes,
-                       nullptr, schedule.keep_best, &clips);
+              evaluate(*eval_env, evaluated(), TaskStream::EvaluationCurve, 0,
+                       schedule.eval_episodes, nullptr, schedule.keep_best, &clips);
           RoundMetrics m{
               round,
               st.learn_calls,
@@ -384,7 +413,7 @@ TrainingResult trainInto(TrainingSetup& setup, const Params& config, const std::
   if (!options.test_dump_path.empty())
     dump = std::make_unique<EpisodeDumpFile>(options.test_dump_path);
   clips.poll();
-  result.test = evaluate(*eval_env, *policy, TaskStream::Test, schedule.test_seed,
+  result.test = evaluate(*eval_env, evaluated(), TaskStream::Test, schedule.test_seed,
                          schedule.test_episodes, dump ? &dump->stream() : nullptr, true, &clips);
   if (dump) dump->commit();
 

@@ -38,9 +38,17 @@ std::string checkpointFolderOf(long round) {
 }  // namespace
 
 const std::vector<std::string>& trainingOutputs() {
-  static const std::vector<std::string> names{
-      "run.json", "config.yaml", "weights.qpw", "metrics.csv",      "summary.json",
-      "best.qpw", kIndex,        kFolder,       "best.qpw.partial", "test_episodes.jsonl.gz"};
+  static const std::vector<std::string> names{"run.json",
+                                              "config.yaml",
+                                              "weights.qpw",
+                                              "metrics.csv",
+                                              "summary.json",
+                                              "best.qpw",
+                                              kIndex,
+                                              kFolder,
+                                              "best.qpw.partial",
+                                              "test_episodes.jsonl.gz",
+                                              "eval-policy.qpw.partial"};
   return names;
 }
 

@@ -118,3 +118,13 @@ TEST(ActionMask, ChoicesReachActionsBeyondTheFirstWord) {
   EXPECT_EQ(counts[0] + counts[77], 2000);
   EXPECT_NEAR(counts[77], 1000, 150);
 }
+
+TEST(ActionMask, ActionsOutsideTheSizeAreNeverSetAndSizesAreClamped) {
+  ActionMask m = ActionMask::fromBits(81, 0);
+  for (int a : {-1, 81, 255, 256, 1000}) m.set(a, true);
+  EXPECT_TRUE(m.none());
+  EXPECT_EQ(m, ActionMask::fromBits(81, 0));
+  EXPECT_EQ(ActionMask::all(300).size(), ActionMask::kMaxActions);
+  EXPECT_FALSE(ActionMask::all(300).allowed(256));
+  EXPECT_EQ(ActionMask::all(-3).size(), 0);
+}

@@ -101,6 +101,16 @@ TEST(Learning, CurriculumTransfersTabularDoubleQToSparseMaps) {
   std::filesystem::remove_all(out);
 }
 
+TEST(Learning, ValueLookaheadCrossesAFewHumans) {
+  // CrowdNav's 5-human circle crossing with value_lookahead's configuration
+  // of record (docs/crowd.md, "Learned policies": 0.967 after 5000
+  // episodes), on 300 episodes; its first tuning try reached 0.825 on that
+  // budget, and every classical baseline stays below 0.78 here.
+  const auto result = trainReduced("crowd/circle5-value_lookahead.yaml", 300, "value-lookahead");
+  EXPECT_EQ(result.test.episodes, 200);
+  EXPECT_GE(result.test.success_rate, 0.60);
+}
+
 TEST(Learning, TurningInPlaceIsTrainedOnRoomMaps) {
   // configs/qplan/curriculum_rooms.yaml's first two stages (obstacle-free,
   // then rooms with doors; actions: paper3_plus_spin, corner_cutting: forbid)

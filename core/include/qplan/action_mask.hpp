@@ -7,9 +7,10 @@ namespace qplan {
 /// Set of legal actions among `size()` discrete actions, at most kMaxActions
 /// (256: CrowdNav's 81 and finer crowd action sets fit; the grid worlds use 3
 /// to 8). A value type of fixed size: cheap to copy, no allocation.
-/// Preconditions: 0 <= n <= kMaxActions for every `n`, and 0 <= action <
-/// size() for set(); allowed() is false for any action outside [0, size()).
-/// Bits at and above size() are always clear, so == compares only the set.
+/// Sizes are clamped to [0, kMaxActions] (qplan refuses an environment with
+/// more actions at load); allowed() is false and set() does nothing for an
+/// action outside [0, size()). Bits at and above size() are always clear, so
+/// == compares only the set.
 class ActionMask {
  public:
   static constexpr int kMaxActions = 256;
@@ -21,6 +22,7 @@ class ActionMask {
   /// All `n` actions allowed.
   static ActionMask all(int n) {
     ActionMask m;
+    n = n < 0 ? 0 : n > kMaxActions ? kMaxActions : n;
     m.size_ = n;
     for (int w = 0; w < kWords; ++w) {
       const int in_word = n - 64 * w;
@@ -49,6 +51,7 @@ class ActionMask {
     return action >= 0 && action < size_ && ((words_[action >> 6] >> (action & 63)) & 1ULL);
   }
   void set(int action, bool allow) {
+    if (action < 0 || action >= size_) return;
     const std::uint64_t bit = 1ULL << (action & 63);
     if (allow)
       words_[action >> 6] |= bit;

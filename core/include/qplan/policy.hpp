@@ -34,10 +34,15 @@ struct PolicySpecs {
   /// such kernels. Recorded in run.json and bench summaries.
   std::string kernel_instruction_set;
   /// Acts from its environment's state through a side interface of that
-  /// environment (e.g. a crowd world's agents, qplan/crowd/crowd_world.hpp),
-  /// not from the observation alone: a classical controller. The host must
+  /// environment (e.g. a crowd world's agents or its one-step prediction,
+  /// qplan/crowd/crowd_world.hpp), not from the observation alone: a
+  /// classical controller, or a learner that looks ahead. The host must
   /// configure it with PolicyContext::environment set to the environment it
-  /// acts in; a host without one (the OMPL bridge) refuses it by this flag.
+  /// acts in, and that environment's spaces; it acts only there. A host
+  /// without one (the OMPL bridge) refuses it by this flag; `qplan train`
+  /// evaluates such a learner through a second instance configured against
+  /// the evaluation environment, with save()/load() copying the weights in,
+  /// so save() must hold everything its greedy act() depends on.
   bool reads_environment = false;
 };
 

@@ -447,3 +447,56 @@ TEST(CrowdEnv, BadInputIsAConfigErrorNamingTheKey) {
 
 }  // namespace
 }  // namespace qplan::plugins
+
+namespace qplan::plugins {
+namespace {
+
+// predictStep is step() with the humans moved on at constant velocity: for
+// constant-velocity humans (after their first step, once they have a
+// velocity) it is the step itself, up to the rounding of the linear model's
+// heading (recomputed towards the goal every step), and it changes nothing.
+TEST(CrowdEnv, APredictedStepOfConstantVelocityHumansIsTheStepItself) {
+  auto env = makeEnv(world("time_limit: 7\nhumans: {count: 5, model: linear}"));
+  auto twin = makeEnv(world("time_limit: 7\nhumans: {count: 5, model: linear}"));
+  auto dwa = makePolicy<DwaRobotPolicy>(*env);
+  Eigen::VectorXd predicted(env->observationSpace().dim());
+  int compared = 0;
+  for (std::uint64_t seed = 0; seed < 10; ++seed) {
+    ResetResult start = env->reset(seed, {});
+    twin->reset(seed, {});
+    Eigen::VectorXd obs = start.observation;
+    Rng rng(0);
+    for (int step = 0;; ++step) {
+      const int a = dwa->act(obs, start.mask, ActMode::Greedy, rng);
+      crowd::PredictedStep p{};
+      for (int other : {0, 80, a}) p = env->predictStep(other, predicted);  // `a` last
+      std::vector<crowd::Vec2> velocities;
+      for (const auto& agent : env->crowd().agents()) velocities.push_back(agent.velocity);
+      const StepResult s = env->step(a);
+      const StepResult t = twin->step(a);  // never asked to predict
+      ASSERT_EQ(s.observation, t.observation) << "predictStep changed the episode";
+      ASSERT_EQ(s.reward, t.reward);
+      // Compared while every human kept its velocity (not when one slows
+      // down on reaching its goal).
+      bool constant = true;
+      for (std::size_t i = 1; i < velocities.size(); ++i)
+        constant = constant && (env->crowd().agents()[i].velocity - velocities[i]).norm() < 1e-9;
+      if (step > 0 && constant && s.outcome != Outcome::Truncated) {
+        EXPECT_LT((predicted - s.observation).cwiseAbs().maxCoeff(), 1e-9)
+            << "seed " << seed << " step " << step;
+        EXPECT_NEAR(p.reward, s.reward, 1e-12) << "seed " << seed << " step " << step;
+        EXPECT_EQ(p.outcome, s.outcome) << "seed " << seed << " step " << step;
+        ++compared;
+      }
+      if (s.terminated || s.truncated) break;
+      obs = s.observation;
+    }
+  }
+  EXPECT_GT(compared, 100);
+  EXPECT_THROW(env->predictStep(0, predicted), std::logic_error) << "no running episode";
+  env->reset(1, {});
+  EXPECT_THROW(env->predictStep(81, predicted), std::out_of_range);
+}
+
+}  // namespace
+}  // namespace qplan::plugins

@@ -12,10 +12,10 @@
 #include <vector>
 
 #include "alloc_counter.hpp"
-#include "dense_kernels.hpp"
+#include "qplan/nn/dense_kernels.hpp"
 #include "double_bp_q.hpp"
 #include "double_bp_q_test_support.hpp"
-#include "mlp.hpp"
+#include "qplan/nn/mlp.hpp"
 #include "qplan/errors.hpp"
 
 namespace qplan::plugins {
@@ -148,7 +148,7 @@ TEST(DenseKernels, ReportsTheInstructionSet) {
   const std::string isa = denseKernelIsa();
   EXPECT_TRUE(isa == "sse2" || isa == "avx" || isa == "avx2" || isa == "avx512f") << isa;
   // The width of a tile follows the same macros as the name.
-  EXPECT_EQ(dense::kTileBytes, isa == "avx512f" ? 64 : isa == "sse2" ? 16 : 32) << isa;
+  EXPECT_EQ(nn::dense::kTileBytes, isa == "avx512f" ? 64 : isa == "sse2" ? 16 : 32) << isa;
 }
 
 // ---------------------------------------------------------------------------

@@ -1,6 +1,9 @@
 // Policy checks: masks, exploration, greedy determinism, learning, weights
 // files, seeds, allocation after warm-up, params. Policies are configured for
-// a 5-feature observation space in [0, 1] and 3 actions.
+// a 5-feature observation space in [0, 1] and 3 actions, or, when they read
+// their environment (PolicySpecs::reads_environment), for that environment's
+// spaces, as every host configures them; the probes' masks allow only among
+// the first 3 actions either way.
 #include <cmath>
 #include <filesystem>
 #include <set>
@@ -12,25 +15,52 @@
 namespace qplan::check::detail {
 namespace {
 
-constexpr int kObsDim = 5;
-constexpr int kActionCount = 3;
+constexpr int kActionCount = 3;  // actions the probes' masks allow among
 
-PolicyContext policyContext(std::uint64_t seed) {
+/// The spaces of the policies made last (every check makes its policies
+/// before probing them, all of one plugin): the observations the probes draw
+/// and the size of their masks.
+struct ProbeSpaces {
+  int observation_dim = 5;
+  int actions = kActionCount;
+};
+ProbeSpaces probe;
+
+/// The context of a policy under test: `environment`'s spaces when given,
+/// else 5 features in [0, 1] and 3 actions. Sets `probe`.
+PolicyContext policyContext(std::uint64_t seed, const Environment* environment) {
   PolicyContext c;
-  c.observation_space.low = Eigen::VectorXd::Zero(kObsDim);
-  c.observation_space.high = Eigen::VectorXd::Ones(kObsDim);
-  c.observation_space.names = {"o0", "o1", "o2", "o3", "o4"};
-  c.action_space = {kActionCount, {"left", "forward", "right"}};
+  if (environment) {
+    c.observation_space = environment->observationSpace();
+    c.action_space = environment->actionSpace();
+  } else {
+    c.observation_space.low = Eigen::VectorXd::Zero(5);
+    c.observation_space.high = Eigen::VectorXd::Ones(5);
+    c.observation_space.names = {"o0", "o1", "o2", "o3", "o4"};
+    c.action_space = {kActionCount, {"left", "forward", "right"}};
+  }
   c.seed = seed;
+  c.environment = environment;
+  probe = {c.observation_space.dim(), c.action_space.n};
   return c;
 }
 
 PluginPtr<Policy> makePolicy(const PluginUnderTest& p, std::uint64_t seed, Params& params) {
   auto policy = createPlugin<Policy>(loaderOf(p), p.plugin);
-  PolicyContext context = policyContext(seed);
-  context.environment = environmentFor(p, *policy);
+  const PolicyContext context = policyContext(seed, environmentFor(p, *policy));
   configurePlugin(displayName(p.plugin), params, [&] { policy->configure(params, context); });
   return policy;
+}
+
+/// The mask allowing the actions of `bits` among the first 3 (in an
+/// environment with fewer, those it has, and its first when none is left:
+/// no probe mask is empty).
+ActionMask probeMask(std::uint64_t bits) {
+  if (probe.actions < kActionCount) {
+    bits &= (1ULL << probe.actions) - 1ULL;
+    if (bits == 0) bits = 1;
+  }
+  return ActionMask::fromBits(probe.actions, bits);
 }
 PluginPtr<Policy> makePolicy(const PluginUnderTest& p, std::uint64_t seed) {
   Params params = policyParamsOf(p);
@@ -41,19 +71,19 @@ PluginPtr<Policy> makePolicy(const PluginUnderTest& p, std::uint64_t seed) {
 std::vector<ActionMask> allMasks() {
   std::vector<ActionMask> masks;
   for (std::uint64_t bits = 1; bits < (1u << kActionCount); ++bits)
-    masks.push_back(ActionMask::fromBits(kActionCount, bits));
+    masks.push_back(probeMask(bits));
   return masks;
 }
 
 Eigen::VectorXd randomObservation(Rng& rng) {
-  Eigen::VectorXd o(kObsDim);
-  for (int k = 0; k < kObsDim; ++k) o(k) = rng.uniform01();
+  Eigen::VectorXd o(probe.observation_dim);
+  for (int k = 0; k < probe.observation_dim; ++k) o(k) = rng.uniform01();
   return o;
 }
 
 /// A random batch: terminal samples may have an empty next mask (dead ends).
 void randomBatch(Rng& rng, int size, bool weighted, Batch& b) {
-  b.resize(kObsDim, size);
+  b.resize(probe.observation_dim, size);
   for (int i = 0; i < size; ++i) {
     b.observations.col(i) = randomObservation(rng);
     b.next_observations.col(i) = randomObservation(rng);
@@ -62,7 +92,7 @@ void randomBatch(Rng& rng, int size, bool weighted, Batch& b) {
     b.terminated(i) = rng.bernoulli(0.2) ? 1.0 : 0.0;
     const int lo = b.terminated(i) > 0 ? 0 : 1;
     b.next_masks[static_cast<std::size_t>(i)] =
-        ActionMask::fromBits(kActionCount, static_cast<std::uint64_t>(rng.uniformInt(lo, 7)));
+        probeMask(static_cast<std::uint64_t>(rng.uniformInt(lo, 7)));
     b.weights(i) = weighted ? 0.1 + 0.9 * rng.uniform01() : 1.0;
     b.indices[static_cast<std::size_t>(i)] = static_cast<std::size_t>(i);
   }
@@ -141,10 +171,10 @@ void exploreExploresWhenExploitationIsLow(Context& ctx, const PluginUnderTest& p
   QC_EXPECT(rate <= 1.0, "exploitation_rate " << rate << " > 1");
   if (rate > 0.9) QC_SKIP("starts nearly greedy (exploitation rate " << rate << ")");
   Rng act_rng(5);
-  const Eigen::VectorXd o = Eigen::VectorXd::Constant(kObsDim, 0.5);
+  const Eigen::VectorXd o = Eigen::VectorXd::Constant(probe.observation_dim, 0.5);
   std::set<int> chosen;
   for (int i = 0; i < 300; ++i)
-    chosen.insert(policy->act(o, ActionMask::all(kActionCount), ActMode::Explore, act_rng));
+    chosen.insert(policy->act(o, probeMask(0b111), ActMode::Explore, act_rng));
   QC_EXPECT(chosen.size() == static_cast<std::size_t>(kActionCount),
             "300 explore calls at exploitation rate " << rate << " chose only " << chosen.size()
                                                       << " of " << kActionCount << " actions");
@@ -375,14 +405,14 @@ void learnAndActDoNotAllocateOnceWarmedUp(Context& ctx, const PluginUnderTest& p
   const Eigen::VectorXd o = randomObservation(rng);
   Rng act_rng(1);
   if (learner) learner->learn(batch, td);  // warm-up on this batch size
-  policy->act(o, ActionMask::all(kActionCount), ActMode::Greedy, act_rng);
+  policy->act(o, probeMask(0b111), ActMode::Greedy, act_rng);
   std::size_t allocations = 0;
   {
     const AllocationCount counter;
     for (int i = 0; i < 10; ++i) {
       if (learner) learner->learn(batch, td);
-      policy->act(o, ActionMask::all(kActionCount), ActMode::Explore, act_rng);
-      policy->act(o, ActionMask::fromBits(kActionCount, 5), ActMode::Greedy, act_rng);
+      policy->act(o, probeMask(0b111), ActMode::Explore, act_rng);
+      policy->act(o, probeMask(5), ActMode::Greedy, act_rng);
     }
     allocations = counter.count();
   }
@@ -394,8 +424,7 @@ void rejectsUnknownParams(Context& ctx, const PluginUnderTest& p) {
   const std::string name = displayName(p.plugin);
   expectUnknownKeyRejected(ctx, Params("policy.yaml"), name, [&](Params& params) {
     auto policy = createPlugin<Policy>(loaderOf(p), p.plugin);
-    PolicyContext context = policyContext(1);
-    context.environment = environmentFor(p, *policy);
+    const PolicyContext context = policyContext(1, environmentFor(p, *policy));
     configurePlugin(name, params, [&] { policy->configure(params, context); });
   });
 }

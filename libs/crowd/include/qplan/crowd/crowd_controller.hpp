@@ -37,13 +37,7 @@ class CrowdController : public Policy {
   /// Keeps the crowd world of `context`; throws ConfigError naming `params`
   /// when the context has no environment or one that is not a crowd world.
   void attach(const Params& params, const PolicyContext& context) {
-    world_ = context.environment ? crowdWorldOf(*context.environment) : nullptr;
-    if (!world_)
-      throw ConfigError(
-          params.location() + ": " + params.path() + ": policy '" + name() +
-          "' plans from a crowd world's state and needs an environment that "
-          "provides one (crowd_env); " +
-          (context.environment ? "this environment does not" : "none was given to it"));
+    world_ = &requireCrowdWorld(params, context, name());
   }
   const CrowdWorldSource& world() const { return *world_; }
   /// The allowed action whose velocity is nearest to `velocity`.

@@ -17,6 +17,9 @@
 
 #include "qplan/crowd/crowd.hpp"
 #include "qplan/environment.hpp"
+#include "qplan/errors.hpp"
+#include "qplan/params.hpp"
+#include "qplan/policy.hpp"
 #include "qplan/world.hpp"
 
 namespace qplan::crowd {
@@ -93,6 +96,17 @@ struct CrowdEpisode {
   int collision_index = -1;  // the human or wall hit
 };
 
+/// One step as the robot would predict it: see CrowdWorldSource::predictStep.
+struct PredictedStep {
+  double reward = 0.0;
+  /// Success, Collision, Truncated (the time limit) or Running.
+  Outcome outcome = Outcome::Running;
+  /// As step()'s StepResult would say: the episode ends (success or
+  /// collision), or is cut off by the time limit.
+  bool terminated = false;
+  bool truncated = false;
+};
+
 /// The live state of the crowd world: what a classical robot policy plans
 /// from. Valid after reset(); references stay valid for the environment's
 /// lifetime, their contents change with every reset() and step().
@@ -110,10 +124,38 @@ class CrowdWorldSource {
   virtual const std::vector<RobotCommand>& actions() const = 0;
   virtual double dt() const = 0;
   virtual const CrowdEpisode& crowdEpisode() const = 0;
+  /// CADRL's and SARL's one-step look-ahead: the step `action` would make if
+  /// every human moved on at its current velocity for dt (no model, no goal
+  /// changes). The robot moves by applyCommand; collisions, reward and
+  /// outcome are step()'s own test over every human (also those the sensor
+  /// does not report: out of its range, or beyond its slots), and
+  /// `observation` receives what the environment's sensor would read after
+  /// it, normalised as step()'s observation, with the frames before. Changes
+  /// nothing of the episode, counts no clipped readings. Throws
+  /// std::logic_error without a running episode, std::out_of_range for an
+  /// action outside [0, actions().size()), std::invalid_argument when
+  /// `observation` does not have observationSpace().dim() values. Does not
+  /// allocate once the first call has sized its scratch. Not thread safe.
+  virtual PredictedStep predictStep(int action, Eigen::Ref<Eigen::VectorXd> observation) const = 0;
 };
 
 inline const CrowdWorldSource* crowdWorldOf(const Environment& env) {
   return dynamic_cast<const CrowdWorldSource*>(&env);
+}
+
+/// The crowd world of `context`, for a policy named `policy` that reads it
+/// (PolicySpecs::reads_environment); throws ConfigError naming `params` when
+/// the context has no environment or one that is not a crowd world.
+inline const CrowdWorldSource& requireCrowdWorld(const Params& params, const PolicyContext& context,
+                                                 const std::string& policy) {
+  const CrowdWorldSource* world =
+      context.environment ? crowdWorldOf(*context.environment) : nullptr;
+  if (!world)
+    throw ConfigError(params.location() + ": " + params.path() + ": policy '" + policy +
+                      "' plans from a crowd world's state and needs an environment that "
+                      "provides one (crowd_env); " +
+                      (context.environment ? "this environment does not" : "none was given to it"));
+  return *world;
 }
 
 /// The WorldQuery a crowd world hands its sensor: occupiedAt() is true in the

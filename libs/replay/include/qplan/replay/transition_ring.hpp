@@ -23,11 +23,10 @@ namespace qplan::replay {
 
 class TransitionRing {
  public:
-  /// Bytes reset() allocates per transition of `observation_dim` values;
-  /// with `wide_masks` (more than 64 actions), what it holds once one is stored.
-  static double bytesPerTransition(int observation_dim, bool wide_masks = false) {
-    return sizeof(double) * static_cast<double>(strideFor(observation_dim)) +
-           (wide_masks ? sizeof(std::uint64_t) * static_cast<double>(kWideWords) : 0.0);
+  /// Bytes reset() allocates per transition of `observation_dim` values (a
+  /// mask of more than 64 actions adds 24 more, allocated at the first one).
+  static double bytesPerTransition(int observation_dim) {
+    return sizeof(double) * static_cast<double>(strideFor(observation_dim));
   }
   void reset(std::size_t capacity, int observation_dim) {
     if (capacity == 0) throw std::invalid_argument("replay: capacity must be positive");
@@ -176,6 +175,7 @@ class TransitionRing {
           throw FileFormatError(in.path() + ": checkpoint replay ring: bad action mask in slot " +
                                 std::to_string(j / (kWideWords * 2)));
     }
+    if (any_wide && wide_.empty()) wide_.assign(capacity_ * kWideWords, 0);  // may throw: before
     // Everything read and checked: only now change state.
     for (std::size_t i = 0; i < size; ++i) {
       double* r = record(i);

@@ -13,7 +13,7 @@
 
 #include "qplan/rng.hpp"
 
-namespace qplan::plugins {
+namespace qplan::nn {
 
 enum class Activation { Relu, Tanh, Sigmoid, LeakyRelu };
 Activation parseActivation(const std::string& name);  // throws std::invalid_argument
@@ -105,4 +105,4 @@ using MlpF32 = BasicMlp<float>;
 extern template class BasicMlp<double>;
 extern template class BasicMlp<float>;
 
-}  // namespace qplan::plugins
+}  // namespace qplan::nn

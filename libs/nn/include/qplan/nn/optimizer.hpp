@@ -8,7 +8,7 @@
 
 #include "qplan/state_file.hpp"
 
-namespace qplan::plugins {
+namespace qplan::nn {
 
 enum class OptimizerKind { Sgd, RmsProp, Adam };
 OptimizerKind parseOptimizer(const std::string& name);  // throws std::invalid_argument
@@ -54,4 +54,4 @@ using OptimizerF32 = BasicOptimizer<float>;
 extern template class BasicOptimizer<double>;
 extern template class BasicOptimizer<float>;
 
-}  // namespace qplan::plugins
+}  // namespace qplan::nn

@@ -1,12 +1,12 @@
-#include "mlp.hpp"
+#include "qplan/nn/mlp.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-#include "dense_kernels.hpp"
+#include "qplan/nn/dense_kernels.hpp"
 
-namespace qplan::plugins {
+namespace qplan::nn {
 
 Activation parseActivation(const std::string& name) {
   if (name == "relu") return Activation::Relu;
@@ -202,4 +202,4 @@ const T* BasicMlp<T>::forwardOne(const Eigen::Ref<const Eigen::VectorXd>& input,
 template class BasicMlp<double>;
 template class BasicMlp<float>;
 
-}  // namespace qplan::plugins
+}  // namespace qplan::nn

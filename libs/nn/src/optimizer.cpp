@@ -1,4 +1,4 @@
-#include "optimizer.hpp"
+#include "qplan/nn/optimizer.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -6,7 +6,7 @@
 
 #include "qplan/errors.hpp"
 
-namespace qplan::plugins {
+namespace qplan::nn {
 
 OptimizerKind parseOptimizer(const std::string& name) {
   if (name == "sgd") return OptimizerKind::Sgd;
@@ -110,4 +110,4 @@ void BasicOptimizer<T>::step(Eigen::Ref<Vector> params, Eigen::Ref<Vector> grad)
 template class BasicOptimizer<double>;
 template class BasicOptimizer<float>;
 
-}  // namespace qplan::plugins
+}  // namespace qplan::nn

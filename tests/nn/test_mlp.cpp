@@ -1,9 +1,9 @@
 #include <gtest/gtest.h>
 
-#include "mlp.hpp"
-#include "optimizer.hpp"
+#include "qplan/nn/mlp.hpp"
+#include "qplan/nn/optimizer.hpp"
 
-namespace qplan::plugins {
+namespace qplan::nn {
 namespace {
 
 // Loss L = sum(C .* output) so that dL/doutput = C.
@@ -87,4 +87,4 @@ INSTANTIATE_TEST_SUITE_P(Kinds, OptimizerDescent,
                          [](const auto& p) { return std::string(toString(p.param)); });
 
 }  // namespace
-}  // namespace qplan::plugins
+}  // namespace qplan::nn

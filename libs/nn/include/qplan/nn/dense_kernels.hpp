@@ -21,7 +21,7 @@
 
 #include "qplan/instruction_set.hpp"
 
-namespace qplan::plugins::dense {
+namespace qplan::nn::dense {
 
 // One tile is one vector register of the target: 16 bytes (SSE2, the
 // portable build), 32 (AVX) or 64 (AVX-512). panelProduct computes
@@ -370,4 +370,4 @@ void denseOne(const T* w, int out, int in, const T* b, const T* x, T* y) {
   }
 }
 
-}  // namespace qplan::plugins::dense
+}  // namespace qplan::nn::dense
