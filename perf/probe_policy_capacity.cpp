@@ -10,11 +10,11 @@
 #include <cstdlib>
 #include <string>
 
-#include "qplan/nn/mlp.hpp"
-#include "qplan/nn/optimizer.hpp"
 #include "qplan/grid/grid_world.hpp"
 #include "qplan/grid/motion.hpp"
 #include "qplan/grid/shortest_path.hpp"
+#include "qplan/nn/mlp.hpp"
+#include "qplan/nn/optimizer.hpp"
 #include "qplan/normalize.hpp"
 #include "sector_sensor.hpp"
 #include "task_generator.hpp"

@@ -86,7 +86,8 @@ struct CrowdEnv::State {
   mutable Eigen::VectorXd predicted_raw;
 
   /// The robot's move from `from` to `to` while the humans move from
-  /// `before` to their positions in `humans_after`: step()'s collision test
+  /// `humans_before` to their positions in `humans_after` (as many, in the
+  /// same order): step()'s collision test
   /// (exact closest approach of the straight motions), outcome and reward.
   struct Judgement {
     Outcome outcome = Outcome::Running;
@@ -97,10 +98,10 @@ struct CrowdEnv::State {
     bool hit_wall = false;
   };
   Judgement judge(const Vec2& from, const Vec2& to, const std::vector<Vec2>& humans_before,
-                  const std::vector<Agent>& humans_after, int steps_after) const {
+                  const Agent* humans_after, int steps_after) const {
     const CrowdEnvConfig& c = config;
     Judgement j;
-    for (std::size_t i = 0; i < humans_after.size(); ++i) {
+    for (std::size_t i = 0; i < humans_before.size(); ++i) {
       const double d =
           crowd::closestApproach(from, to, humans_before[i], humans_after[i].position) -
           c.robot.radius - humans_after[i].radius;
@@ -365,9 +366,8 @@ StepResult CrowdEnv::step(int action) {
   s.before.clear();
   for (std::size_t i = 1; i < agents.size(); ++i) s.before.push_back(agents[i].position);
   s.crowd.step(c.dt);  // the humans, from the state at the start of the step
-  s.syncHumans();
   const Vec2 from = xy(s.pose), to = xy(motion.pose);
-  const State::Judgement j = s.judge(from, to, s.before, s.humans, s.steps + 1);
+  const State::Judgement j = s.judge(from, to, s.before, agents.data() + 1, s.steps + 1);
   const double separation = j.separation;
   s.pose = motion.pose;
   agents.front().position = to;
@@ -485,8 +485,8 @@ crowd::PredictedStep CrowdEnv::predictStep(int action,
     s.predicted_positions.push_back(h.position);  // where it starts the step
     h.position += h.velocity * c.dt;
   }
-  const State::Judgement j =
-      s.judge(xy(s.pose), xy(motion.pose), s.predicted_positions, s.predicted_humans, s.steps + 1);
+  const State::Judgement j = s.judge(xy(s.pose), xy(motion.pose), s.predicted_positions,
+                                     s.predicted_humans.data(), s.steps + 1);
   for (std::size_t i = 0; i < s.predicted_humans.size(); ++i)
     s.predicted_positions[i] = s.predicted_humans[i].position;
   const PredictedQuery query(s, motion.pose, motion.velocity);

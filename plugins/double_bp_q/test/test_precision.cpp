@@ -12,11 +12,11 @@
 #include <vector>
 
 #include "alloc_counter.hpp"
-#include "qplan/nn/dense_kernels.hpp"
 #include "double_bp_q.hpp"
 #include "double_bp_q_test_support.hpp"
-#include "qplan/nn/mlp.hpp"
 #include "qplan/errors.hpp"
+#include "qplan/nn/dense_kernels.hpp"
+#include "qplan/nn/mlp.hpp"
 
 namespace qplan::plugins {
 namespace {

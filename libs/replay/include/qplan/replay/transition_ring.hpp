@@ -113,10 +113,9 @@ class TransitionRing {
     put_field("ring.terminated", kTerminated);
     for (std::size_t i = 0; i < size_; ++i) column[i] = mask(i).size();
     out.putArray("ring.mask_sizes", column.data(), size_);
-    for (std::size_t i = 0; i < size_; ++i)
-      column[i] = static_cast<double>(mask(i).word(0) & 0xFFFFFFFFULL);
+    for (std::size_t i = 0; i < size_; ++i) column[i] = lowHalf(mask(i).word(0));
     out.putArray("ring.mask_low", column.data(), size_);
-    for (std::size_t i = 0; i < size_; ++i) column[i] = static_cast<double>(mask(i).word(0) >> 32);
+    for (std::size_t i = 0; i < size_; ++i) column[i] = highHalf(mask(i).word(0));
     out.putArray("ring.mask_high", column.data(), size_);
     // Actions 64 and up, only when some mask has them (a ring of narrow masks
     // writes the format it always did): words 1.. of each slot, as 32-bit halves.
@@ -125,8 +124,8 @@ class TransitionRing {
       for (std::size_t i = 0; i < size_; ++i)
         for (std::size_t w = 0; w < kWideWords; ++w) {
           const std::uint64_t bits = wide_[i * kWideWords + w];
-          halves[(i * kWideWords + w) * 2] = static_cast<double>(bits & 0xFFFFFFFFULL);
-          halves[(i * kWideWords + w) * 2 + 1] = static_cast<double>(bits >> 32);
+          halves[(i * kWideWords + w) * 2] = lowHalf(bits);
+          halves[(i * kWideWords + w) * 2 + 1] = highHalf(bits);
         }
       out.putUint("ring.mask_words", ActionMask::kWords);
       out.putArray("ring.mask_wide", halves.data(), halves.size());
@@ -187,11 +186,11 @@ class TransitionRing {
       r[2 * dim_ + kReward] = rewards[i];
       r[2 * dim_ + kTerminated] = terminated[i];
       ActionMask::Words words{};
-      words[0] = static_cast<std::uint64_t>(low[i]) | (static_cast<std::uint64_t>(high[i]) << 32);
+      words[0] = joinHalves(low[i], high[i]);
       if (any_wide)
         for (std::size_t w = 0; w < kWideWords; ++w)
-          words[w + 1] = static_cast<std::uint64_t>(halves[(i * kWideWords + w) * 2]) |
-                         (static_cast<std::uint64_t>(halves[(i * kWideWords + w) * 2 + 1]) << 32);
+          words[w + 1] =
+              joinHalves(halves[(i * kWideWords + w) * 2], halves[(i * kWideWords + w) * 2 + 1]);
       setMask(i, ActionMask::fromWords(static_cast<int>(mask_sizes[i]), words));
     }
     size_ = size;
@@ -206,6 +205,12 @@ class TransitionRing {
   static constexpr std::size_t kLine = kCacheLineBytes / sizeof(double);
   /// Mask words beyond the first, in the side array wide_.
   static constexpr std::size_t kWideWords = ActionMask::kWords - 1;
+  /// A mask word in a state file: two exact doubles of 32 bits each.
+  static double lowHalf(std::uint64_t bits) { return static_cast<double>(bits & 0xFFFFFFFFULL); }
+  static double highHalf(std::uint64_t bits) { return static_cast<double>(bits >> 32); }
+  static std::uint64_t joinHalves(double low, double high) {
+    return static_cast<std::uint64_t>(low) | (static_cast<std::uint64_t>(high) << 32);
+  }
   /// Doubles per record: whole cache lines, so one record spans as few as
   /// it can (2 lines for 5 features, where the columns took 6).
   static std::size_t strideFor(int observation_dim) {
